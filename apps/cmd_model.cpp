@@ -1,0 +1,135 @@
+// `bodytwin model info` and `bodytwin model template`.
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "apps/command_registry.hpp"
+#include "model/error.hpp"
+#include "model/fullbody_template.hpp"
+#include "model/urdf.hpp"
+
+namespace bodytwin::app {
+namespace {
+
+struct InfoOptions {
+  std::string file;
+  std::string base = "auto";
+  bool json = false;
+};
+
+UrdfOptions urdf_options(const std::string& base) {
+  UrdfOptions o;
+  if (base == "auto") o.base = UrdfOptions::Base::Auto;
+  else if (base == "fixed") o.base = UrdfOptions::Base::Fixed;
+  else if (base == "floating") o.base = UrdfOptions::Base::Floating;
+  else throw InputError("--base: '" + base + "' is not one of auto, fixed, floating");
+  return o;
+}
+
+std::string limit_text(const Model& m, int i) {
+  if (std::isinf(m.q_min[i]) && std::isinf(m.q_max[i])) return "unlimited";
+  std::ostringstream s;
+  const bool rev = m.joint_type[i] == JointType::Revolute;
+  const double k = rev ? 180.0 / M_PI : 1.0;
+  s << std::fixed << std::setprecision(rev ? 0 : 3) << m.q_min[i] * k << " .. " << m.q_max[i] * k << (rev ? " deg" : " m");
+  return s.str();
+}
+
+void print_tree(const Model& m, std::ostream& out) {
+  std::vector<std::vector<int>> children(m.nv());
+  std::vector<int> roots;
+  for (int i = 0; i < m.nv(); ++i) (m.parent[i] < 0 ? roots : children[m.parent[i]]).push_back(i);
+  std::function<void(int, int)> walk = [&](int i, int depth) {
+    out << std::string(2 * depth + 2, ' ') << m.body_name[i] << "  [" << m.dof_name[i] << ", "
+        << (m.joint_type[i] == JointType::Revolute ? "revolute" : "prismatic") << ", " << limit_text(m, i) << "]";
+    if (m.I[i].m > 0) out << "  " << std::fixed << std::setprecision(3) << m.I[i].m << " kg";
+    out << "\n";
+    for (int c : children[i]) walk(c, depth + 1);
+  };
+  out << "  " << m.root_link << "\n";
+  for (int r : roots) walk(r, 1);
+}
+
+void run_info(const InfoOptions& o) {
+  std::vector<std::string> warnings;
+  const Model m = load_urdf(o.file, urdf_options(o.base), &warnings);
+  for (const auto& w : warnings) std::cerr << "bodytwin: warning: " << w << "\n";
+  if (o.json) {
+    nlohmann::json j;
+    j["name"] = m.name;
+    j["nv"] = m.nv();
+    j["dof_names"] = m.dof_name;
+    j["bodies"] = m.body_name;
+    j["total_mass_kg"] = m.total_mass();
+    j["markers"] = nlohmann::json::array();
+    for (const auto& mk : m.markers) j["markers"].push_back(mk.name);
+    j["segments"] = nlohmann::json::array();
+    for (const auto& s : m.segments) j["segments"].push_back({{"name", s.name}, {"link", m.body_name[s.body]}, {"mass_kg", m.I[s.body].m}});
+    j["groups"] = nlohmann::json::array();
+    for (const auto& g : m.groups) {
+      std::vector<std::string> d;
+      for (int i : g.dofs) d.push_back(m.dof_name[i]);
+      j["groups"].push_back({{"name", g.name}, {"dofs", d}, {"order", g.rotation_order}});
+    }
+    std::cout << j.dump(2) << "\n";
+    return;
+  }
+  int rot = 0, trans = 0;
+  for (auto t : m.joint_type) (t == JointType::Revolute ? rot : trans)++;
+  std::cout << "model " << m.name << " (" << o.file << ")\n"
+            << "  DoFs: " << m.nv() << " (" << rot << " rotational, " << trans << " translational)\n"
+            << "  bodies: " << m.nv() << " movable, " << m.frames.size() << " fixed frames, " << m.segments.size()
+            << " segments\n"
+            << "  total mass: " << std::fixed << std::setprecision(3) << m.total_mass() << " kg\n"
+            << "  markers: " << m.markers.size() << "\n"
+            << "  joints:\n";
+  for (const auto& g : m.groups) {
+    std::cout << "    " << std::left << std::setw(14) << g.name << std::right;
+    for (size_t k = 0; k < g.dofs.size(); ++k) std::cout << (k ? ", " : "") << m.dof_name[g.dofs[k]];
+    if (!g.rotation_order.empty() && g.dofs.size() > 1) std::cout << "   (" << g.rotation_order << ")";
+    std::cout << "\n";
+  }
+  std::cout << "  tree:\n";
+  print_tree(m, std::cout);
+}
+
+struct TemplateOptions {
+  std::string output;
+  double stature = 1.75, mass = 75.0;
+  std::string sex = "male";
+};
+
+void run_template(const TemplateOptions& o) {
+  const Model m = build_fullbody_model(generic_dimensions(o.stature, o.mass, parse_sex(o.sex)));
+  save_urdf(m, o.output);
+  std::cerr << "bodytwin: wrote " << o.output << " (" << m.nv() << " DoFs, " << m.markers.size() << " markers, "
+            << std::fixed << std::setprecision(2) << m.total_mass() << " kg)\n";
+}
+
+void setup(CLI::App& app) {
+  CLI::App& model = command_group(app, "model", "Inspect, create and evaluate multibody models (URDF)");
+
+  auto info = std::make_shared<InfoOptions>();
+  CLI::App* ci = model.add_subcommand("info", "Print a URDF model's DoFs, bodies, total mass and tree");
+  ci->add_option("file", info->file, "URDF file")->required()->check(CLI::ExistingFile);
+  ci->add_option("--base", info->base, "root: auto (massive root link floats), fixed or floating")->capture_default_str();
+  ci->add_flag("--json", info->json, "print JSON (keys: name, nv, dof_names, bodies, total_mass_kg, markers, segments, groups)");
+  ci->footer("Example:\n  bodytwin model info out/model.urdf\n  bodytwin model info robot.urdf --base floating --json");
+  ci->callback([info] { run_info(*info); });
+
+  auto tpl = std::make_shared<TemplateOptions>();
+  CLI::App* ct = model.add_subcommand("template", "Write the generic 39-DoF full-body model as URDF");
+  ct->add_option("-o,--output", tpl->output, "output URDF file")->required();
+  ct->add_option("--stature", tpl->stature, "stature [m]")->capture_default_str();
+  ct->add_option("--mass", tpl->mass, "body mass [kg]")->capture_default_str();
+  ct->add_option("--sex", tpl->sex, "male or female (De Leva 1996 table)")->capture_default_str();
+  ct->footer("Example:\n  bodytwin model template -o out/template.urdf --stature 1.80 --mass 82");
+  ct->callback([tpl] { run_template(*tpl); });
+}
+
+const bool registered = register_command(&setup, 10);
+
+}  // namespace
+}  // namespace bodytwin::app

@@ -1,0 +1,26 @@
+#pragma once
+/// \file
+/// Writing outputs so that a reader never sees a half-written file: content goes
+/// to `<path>.tmp.<pid>` in the same directory and is renamed over `path` only
+/// when complete. Inputs are never overwritten: callers pass the input paths
+/// they read so the write can refuse.
+
+#include <string>
+#include <vector>
+
+namespace bodytwin {
+
+/// Writes `content` to `path` atomically (temporary file + rename). Creates the
+/// parent directory if missing. Throws InputError if `path` is one of
+/// `inputs` (same file after resolving), or on any I/O failure; on failure the
+/// old `path` (if any) is left untouched and no temporary file remains.
+void write_file_atomic(const std::string& path, const std::string& content,
+                       const std::vector<std::string>& inputs = {});
+
+/// Reads a whole file; throws InputError("<path>: cannot open ...") if it is missing.
+std::string read_file(const std::string& path);
+
+/// Creates `dir` and its parents; throws InputError naming `dir` on failure.
+void ensure_directory(const std::string& dir);
+
+}  // namespace bodytwin

@@ -1,0 +1,187 @@
+#pragma once
+/// \file
+/// Forward kinematics, points on bodies, Jacobians and the centre of mass,
+/// templated on the scalar (double or an AD scalar such as ceres::Jet).
+///
+/// Jacobians are "world aligned": a 6 × nv matrix J with [ω; ṗ] = J q̇, where ω
+/// is the body's angular velocity and ṗ the velocity of the chosen point, both
+/// in world coordinates. Featherstone RBDA §4.4 / eq. 3.39 for the column
+/// of joint j: revolute [a_j; a_j × (p − o_j)], prismatic [0; a_j], with a_j
+/// the joint axis and o_j the joint origin in world coordinates.
+
+#include "model/data.hpp"
+
+namespace bodytwin {
+
+/// Joint transform X_J(q) of body i (RBDA Table 4.1): revolute E = R(a, q)^T,
+/// prismatic r = q·a.
+template <typename S>
+inline Transform<S> joint_transform(const ModelTpl<S>& model, int i, const S& q) {
+  if (model.joint_type[i] == JointType::Revolute)
+    return Transform<S>(rotation_about_axis<S>(model.axis[i], q).transpose(), Vec3<S>::Zero());
+  return Transform<S>(Mat3<S>::Identity(), model.axis[i] * q);
+}
+
+/// Body poses: data.X_J, data.X_up and data.X_0 (world -> body) for all bodies.
+/// \param q joint coordinates (dim nv) [rad | m]
+template <typename S, typename VecQ>
+void forward_kinematics(const ModelTpl<S>& model, DataTpl<S>& data, const VecQ& q) {
+  for (int i = 0; i < model.nv(); ++i) {
+    data.X_J[i] = joint_transform(model, i, S(q[i]));
+    const Transform<S>& XT = model.X_tree[i];
+    // λX_i = X_J X_T; a revolute X_J has no translation, so r = r_T + E_T^T r_J.
+    data.X_up[i] = data.X_J[i] * XT;
+    const int p = model.parent[i];
+    data.X_0[i] = p < 0 ? data.X_up[i] : data.X_up[i] * data.X_0[p];
+  }
+}
+
+/// Poses and body velocities v_i = λX_i v_λ + S_i q̇_i (RBDA eq. 5.7), body frames.
+template <typename S, typename VecQ, typename VecV>
+void forward_kinematics(const ModelTpl<S>& model, DataTpl<S>& data, const VecQ& q, const VecV& qd) {
+  forward_kinematics(model, data, q);
+  for (int i = 0; i < model.nv(); ++i) {
+    const int p = model.parent[i];
+    const Vec6<S> vJ = data.S_[i] * S(qd[i]);
+    data.v[i] = p < 0 ? vJ : Vec6<S>(data.X_up[i].apply(data.v[p]) + vJ);
+  }
+}
+
+/// Poses, velocities and accelerations a_i = λX_i a_λ + S_i q̈_i + v_i ×m S_i q̇_i
+/// (RBDA eq. 5.7, gravity not included), body frames.
+template <typename S, typename VecQ, typename VecV, typename VecA>
+void forward_kinematics(const ModelTpl<S>& model, DataTpl<S>& data, const VecQ& q, const VecV& qd,
+                        const VecA& qdd) {
+  forward_kinematics(model, data, q, qd);
+  for (int i = 0; i < model.nv(); ++i) {
+    const int p = model.parent[i];
+    Vec6<S> ai = data.S_[i] * S(qdd[i]) + cross_motion<S>(data.v[i], data.S_[i] * S(qd[i]));
+    if (p >= 0) ai += data.X_up[i].apply(data.a[p]);
+    data.a[i] = ai;
+  }
+}
+
+/// Rotation (body axes in world) and origin [m, world] of a body after forward_kinematics.
+template <typename S>
+struct Pose {
+  Mat3<S> R = Mat3<S>::Identity();
+  Vec3<S> p = Vec3<S>::Zero();
+};
+
+template <typename S>
+inline Pose<S> body_pose(const DataTpl<S>& data, int body) {
+  if (body < 0) return Pose<S>();
+  return Pose<S>{data.X_0[body].pose_rotation(), data.X_0[body].r};
+}
+
+/// World -> frame transform of a fixed frame (after forward_kinematics).
+template <typename S>
+inline Transform<S> frame_transform(const ModelTpl<S>& model, const DataTpl<S>& data, int frame) {
+  const auto& f = model.frames[frame];
+  return f.body < 0 ? f.X_body : f.X_body * data.X_0[f.body];
+}
+
+/// World position [m] of a point given in a body's frame.
+template <typename S>
+inline Vec3<S> point_position(const DataTpl<S>& data, int body, const Vec3<S>& p_local) {
+  return body < 0 ? p_local : data.X_0[body].point_from_local(p_local);
+}
+
+/// World velocity [m/s] of a body point (needs the velocity pass).
+template <typename S>
+inline Vec3<S> point_velocity(const DataTpl<S>& data, int body, const Vec3<S>& p_local) {
+  if (body < 0) return Vec3<S>::Zero();
+  const Vec6<S>& v = data.v[body];
+  const Vec3<S> vb = v.template tail<3>() + v.template head<3>().cross(p_local);
+  return data.X_0[body].E.transpose() * vb;
+}
+
+/// World classical acceleration [m/s²] of a body point (needs the acceleration
+/// pass): ω̇ × p + a_O + ω × (v_O + ω × p), from the spatial acceleration.
+template <typename S>
+inline Vec3<S> point_acceleration(const DataTpl<S>& data, int body, const Vec3<S>& p_local) {
+  if (body < 0) return Vec3<S>::Zero();
+  const Vec6<S>& v = data.v[body];
+  const Vec6<S>& a = data.a[body];
+  const Vec3<S> w = v.template head<3>();
+  const Vec3<S> vp = v.template tail<3>() + w.cross(p_local);
+  const Vec3<S> ab = a.template head<3>().cross(p_local) + a.template tail<3>() + w.cross(vp);
+  return data.X_0[body].E.transpose() * ab;
+}
+
+/// World-aligned 6 × nv Jacobian of a point on a body (see file comment).
+/// Columns of joints that do not support the body are zero.
+template <typename S>
+void point_jacobian6(const ModelTpl<S>& model, const DataTpl<S>& data, int body, const Vec3<S>& p_local,
+                     MatX<S>& J) {
+  J.setZero(6, model.nv());
+  if (body < 0) return;
+  const Vec3<S> p = point_position(data, body, p_local);
+  for (int j = body; j >= 0; j = model.parent[j]) {
+    const Vec3<S> a = data.X_0[j].E.transpose() * model.axis[j];
+    if (model.joint_type[j] == JointType::Revolute) {
+      J.template block<3, 1>(0, j) = a;
+      J.template block<3, 1>(3, j) = a.cross(p - data.X_0[j].r);
+    } else {
+      J.template block<3, 1>(3, j) = a;
+    }
+  }
+}
+
+/// 3 × nv Jacobian of a point's world position.
+template <typename S>
+void point_jacobian(const ModelTpl<S>& model, const DataTpl<S>& data, int body, const Vec3<S>& p_local,
+                    MatX<S>& J) {
+  MatX<S> J6;
+  point_jacobian6(model, data, body, p_local, J6);
+  J = J6.template bottomRows<3>();
+}
+
+/// Whole-body centre of mass [m, world]; also fills data.subtree_mass/com.
+template <typename S>
+Vec3<S> center_of_mass(const ModelTpl<S>& model, DataTpl<S>& data) {
+  const int n = model.nv();
+  for (int i = 0; i < n; ++i) {
+    data.subtree_mass[i] = model.I[i].m;
+    data.subtree_com[i] = data.X_0[i].point_from_local(model.I[i].com()) * model.I[i].m;  // m·c for now
+  }
+  S mass(0);
+  Vec3<S> mc = Vec3<S>::Zero();
+  for (int i = n - 1; i >= 0; --i) {
+    const int p = model.parent[i];
+    if (p >= 0) {
+      data.subtree_mass[p] += data.subtree_mass[i];
+      data.subtree_com[p] += data.subtree_com[i];
+    } else {
+      mass += data.subtree_mass[i];
+      mc += data.subtree_com[i];
+    }
+  }
+  for (int i = 0; i < n; ++i)
+    if (data.subtree_mass[i] > S(0)) data.subtree_com[i] /= data.subtree_mass[i];
+  data.com = mass > S(0) ? Vec3<S>(mc / mass) : Vec3<S>::Zero();
+  return data.com;
+}
+
+/// 3 × nv Jacobian of the whole-body centre of mass: column j is
+/// (m_subtree(j)/M)·(a_j × (c_subtree(j) − o_j)) for a revolute joint and
+/// (m_subtree(j)/M)·a_j for a prismatic one. Needs forward_kinematics.
+template <typename S>
+void center_of_mass_jacobian(const ModelTpl<S>& model, DataTpl<S>& data, MatX<S>& J) {
+  center_of_mass(model, data);
+  S mass(0);
+  for (int i = 0; i < model.nv(); ++i)
+    if (model.parent[i] < 0) mass += data.subtree_mass[i];
+  J.setZero(3, model.nv());
+  if (!(mass > S(0))) return;
+  for (int j = 0; j < model.nv(); ++j) {
+    const Vec3<S> a = data.X_0[j].E.transpose() * model.axis[j];
+    const S w = data.subtree_mass[j] / mass;
+    if (model.joint_type[j] == JointType::Revolute)
+      J.col(j) = w * a.cross(data.subtree_com[j] - data.X_0[j].r);
+    else
+      J.col(j) = w * a;
+  }
+}
+
+}  // namespace bodytwin

@@ -1,0 +1,277 @@
+// URDF import through urdfdom; see urdf.hpp for the mapping.
+#include <console_bridge/console.h>
+#include <tinyxml.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <queue>
+#include <set>
+#include <sstream>
+
+#include "model/atomic_file.hpp"
+#include "model/error.hpp"
+#include "model/urdf.hpp"
+
+namespace bodytwin {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Collects urdfdom's console messages so they end up in our error message
+/// instead of on stderr.
+class CaptureHandler : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) messages.push_back(text);
+  }
+  std::vector<std::string> messages;
+};
+
+std::mutex g_urdfdom_mutex;  // console_bridge's handler is process-global
+
+Eigen::Matrix3d rotation_of(const urdf::Rotation& q) {
+  return Eigen::Quaterniond(q.w, q.x, q.y, q.z).normalized().toRotationMatrix();
+}
+Eigen::Vector3d vec_of(const urdf::Vector3& v) { return Eigen::Vector3d(v.x, v.y, v.z); }
+
+/// Transform parent link -> child link (joint frame at q = 0).
+Transform<double> transform_of(const urdf::Pose& pose) {
+  return Transform<double>::from_pose(rotation_of(pose.rotation), vec_of(pose.position));
+}
+
+SpatialInertia<double> inertia_of(const urdf::Link& link, const std::string& source) {
+  if (!link.inertial) return SpatialInertia<double>();
+  const auto& in = *link.inertial;
+  if (!(in.mass >= 0) || !std::isfinite(in.mass))
+    throw ParseError(source, "link '" + link.name + "': mass " + std::to_string(in.mass) + " is not a physical mass");
+  Eigen::Matrix3d Ii;
+  Ii << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+  if (!Ii.allFinite()) throw ParseError(source, "link '" + link.name + "': inertia has a non-finite entry");
+  const Eigen::Matrix3d R = rotation_of(in.origin.rotation);
+  const Eigen::Matrix3d Ic = R * Ii * R.transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(Ic);
+  const Eigen::Vector3d p = es.eigenvalues();
+  const double tol = 1e-9 * std::max(1e-12, p.cwiseAbs().maxCoeff());
+  if (p.minCoeff() < -tol || p(0) + p(1) < p(2) - tol)
+    throw ParseError(source, "link '" + link.name +
+                                 "': inertia tensor is not physical (negative principal moment or triangle inequality "
+                                 "violated); fix its <inertia> values");
+  return SpatialInertia<double>::from_com(in.mass, vec_of(in.origin.position), Ic);
+}
+
+std::vector<std::string> split_words(const std::string& s) {
+  std::istringstream ss(s);
+  std::vector<std::string> out;
+  for (std::string w; ss >> w;) out.push_back(w);
+  return out;
+}
+
+struct Importer {
+  const urdf::ModelInterface& urdf;
+  const std::string& source;
+  std::map<std::string, int> joint_order;  // XML position of every joint
+  std::vector<std::string>* warnings;
+  Model m;
+  std::map<std::string, int> link_body;                 // link -> movable body (-1 world)
+  std::map<std::string, Transform<double>> link_frame;  // link -> transform from that body's frame
+
+  void warn(const std::string& w) {
+    if (warnings) warnings->push_back(source + ": " + w);
+  }
+
+  int order_of(const std::string& joint) const {
+    auto it = joint_order.find(joint);
+    return it == joint_order.end() ? 1 << 30 : it->second;
+  }
+
+  void add_floating_root(const std::string& link_name, const SpatialInertia<double>& I, const Transform<double>& X) {
+    const Eigen::Vector3d ex = Eigen::Vector3d::UnitX(), ey = Eigen::Vector3d::UnitY(), ez = Eigen::Vector3d::UnitZ();
+    JointGroup g{"root", {}, "translations x, y, z (world); then tilt(y), list(x'), rotation(z''); singular at list = +-90 deg"};
+    int b = -1;
+    const char* names[6] = {"root_tx", "root_ty", "root_tz", "root_tilt", "root_list", "root_rotation"};
+    const Eigen::Vector3d axes[6] = {ex, ey, ez, ey, ex, ez};
+    for (int k = 0; k < 6; ++k) {
+      const bool last = k == 5;
+      const JointType t = k < 3 ? JointType::Prismatic : JointType::Revolute;
+      b = m.add_body(b, k == 0 ? X : Transform<double>::identity(), t, axes[k],
+                     last ? I : SpatialInertia<double>(), last ? link_name : link_name + "__" + names[k], names[k],
+                     k < 3 ? -100.0 : -kInf, k < 3 ? 100.0 : kInf);
+      g.dofs.push_back(b);
+    }
+    m.groups.push_back(g);
+    link_body[link_name] = b;
+    link_frame[link_name] = Transform<double>::identity();
+  }
+
+  void run(const UrdfOptions& opt) {
+    auto root = urdf.getRoot();
+    if (!root) throw ParseError(source, "URDF has no root link");
+    m.name = urdf.getName();
+    const SpatialInertia<double> root_I = inertia_of(*root, source);
+    bool floating = opt.base == UrdfOptions::Base::Floating ||
+                    (opt.base == UrdfOptions::Base::Auto && root_I.m > 0);
+    if (floating) {
+      m.root_link = "world";
+      add_floating_root(root->name, root_I, Transform<double>::identity());
+    } else {
+      m.root_link = root->name;
+      link_body[root->name] = -1;
+      link_frame[root->name] = Transform<double>::identity();
+      if (root_I.m > 0) warn("root link '" + root->name + "' has mass but the base is fixed: its inertia is ignored");
+    }
+
+    // Kahn's algorithm over joints, smallest XML position first.
+    using Item = std::pair<int, const urdf::Joint*>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> ready;
+    auto push_children = [&](const urdf::Link& link) {
+      for (const auto& j : link.child_joints) ready.push({order_of(j->name), j.get()});
+    };
+    push_children(*root);
+    while (!ready.empty()) {
+      const urdf::Joint& j = *ready.top().second;
+      ready.pop();
+      auto child = urdf.getLink(j.child_link_name);
+      if (!child) throw ParseError(source, "joint '" + j.name + "' names a missing child link '" + j.child_link_name + "'");
+      const int pb = link_body.at(j.parent_link_name);
+      const Transform<double> X = transform_of(j.parent_to_joint_origin_transform) * link_frame.at(j.parent_link_name);
+      const SpatialInertia<double> I = inertia_of(*child, source);
+      switch (j.type) {
+        case urdf::Joint::FIXED: {
+          const bool marker = child->name.rfind("marker_", 0) == 0 && I.m == 0 && child->child_joints.empty();
+          if (marker) {
+            m.add_marker(child->name.substr(7), pb, X.r);  // X.r: the link origin in the body frame
+          } else {
+            m.add_frame(child->name, pb, X, I, j.parent_link_name);
+            link_body[child->name] = pb;
+            link_frame[child->name] = X;
+          }
+          break;
+        }
+        case urdf::Joint::REVOLUTE:
+        case urdf::Joint::CONTINUOUS:
+        case urdf::Joint::PRISMATIC: {
+          Eigen::Vector3d axis = vec_of(j.axis);
+          if (!(axis.norm() > 1e-12)) throw ParseError(source, "joint '" + j.name + "' has a zero axis");
+          axis.normalize();
+          double lo = -kInf, hi = kInf, vel = kInf, eff = kInf;
+          if (j.type != urdf::Joint::CONTINUOUS && j.limits) {
+            lo = j.limits->lower;
+            hi = j.limits->upper;
+            if (lo == 0 && hi == 0) lo = -kInf, hi = kInf;  // URDF default "no limits given"
+          }
+          if (j.limits) {
+            if (j.limits->velocity > 0) vel = j.limits->velocity;
+            if (j.limits->effort > 0) eff = j.limits->effort;
+          }
+          if (j.mimic) warn("joint '" + j.name + "' mimics another joint; it is imported as an independent DoF");
+          const int b = m.add_body(pb, X, j.type == urdf::Joint::PRISMATIC ? JointType::Prismatic : JointType::Revolute,
+                                   axis, I, child->name, j.name, lo, hi);
+          m.qd_max[b] = vel;
+          m.tau_max[b] = eff;
+          link_body[child->name] = b;
+          link_frame[child->name] = Transform<double>::identity();
+          break;
+        }
+        case urdf::Joint::FLOATING:
+          if (m.nv() > 0 || pb != -1)
+            throw ParseError(source, "joint '" + j.name + "': a floating joint is only supported at the root");
+          add_floating_root(child->name, I, X);
+          break;
+        default:
+          throw ParseError(source, "joint '" + j.name + "' has an unsupported type (planar or unknown); use revolute, "
+                                   "prismatic, continuous, fixed or floating");
+      }
+      push_children(*child);
+    }
+  }
+};
+
+void read_extension(const TiXmlElement* robot, Model& m, const std::string& source) {
+  const TiXmlElement* ext = robot->FirstChildElement("bodytwin");
+  if (!ext) {
+    // Third-party URDF: every DoF is its own group; every body with mass a segment.
+    for (int i = 0; i < m.nv(); ++i) {
+      const bool in_group = [&] {
+        for (const auto& g : m.groups)
+          for (int d : g.dofs)
+            if (d == i) return true;
+        return false;
+      }();
+      if (!in_group) m.groups.push_back(JointGroup{m.dof_name[i], {i}, m.dof_name[i]});
+      if (m.body_inertia[i].m > 0) m.segments.push_back(Segment{m.body_name[i], i});
+    }
+    return;
+  }
+  m.groups.clear();
+  for (const TiXmlElement* g = ext->FirstChildElement("group"); g; g = g->NextSiblingElement("group")) {
+    JointGroup jg;
+    jg.name = g->Attribute("name") ? g->Attribute("name") : "";
+    jg.rotation_order = g->Attribute("order") ? g->Attribute("order") : "";
+    for (const auto& d : split_words(g->Attribute("dofs") ? g->Attribute("dofs") : "")) {
+      const int i = m.dof_index(d);
+      if (i < 0) throw ParseError(source, "<bodytwin><group name=\"" + jg.name + "\"> names unknown joint '" + d + "'");
+      jg.dofs.push_back(i);
+    }
+    m.groups.push_back(jg);
+  }
+  for (const TiXmlElement* s = ext->FirstChildElement("segment"); s; s = s->NextSiblingElement("segment")) {
+    const std::string name = s->Attribute("name") ? s->Attribute("name") : "";
+    const std::string link = s->Attribute("link") ? s->Attribute("link") : "";
+    const int b = m.body_index(link);
+    if (b < 0) throw ParseError(source, "<bodytwin><segment name=\"" + name + "\"> names unknown link '" + link + "'");
+    m.segments.push_back(Segment{name, b});
+  }
+}
+
+}  // namespace
+
+Model parse_urdf(const std::string& xml, const std::string& source, const UrdfOptions& options,
+                 std::vector<std::string>* warnings) {
+  TiXmlDocument doc;
+  doc.Parse(xml.c_str());
+  if (doc.Error())
+    throw ParseError(source, "not well-formed XML at line " + std::to_string(doc.ErrorRow()) + ": " + doc.ErrorDesc());
+  const TiXmlElement* robot = doc.FirstChildElement("robot");
+  if (!robot) throw ParseError(source, "no <robot> element: this is not a URDF file");
+
+  urdf::ModelInterfaceSharedPtr urdf_model;
+  std::vector<std::string> messages;
+  {
+    std::lock_guard<std::mutex> lock(g_urdfdom_mutex);
+    CaptureHandler capture;
+    console_bridge::OutputHandler* previous = console_bridge::getOutputHandler();
+    console_bridge::useOutputHandler(&capture);
+    urdf_model = urdf::parseURDF(xml);
+    console_bridge::useOutputHandler(previous);
+    messages = capture.messages;
+  }
+  if (!urdf_model) {
+    std::string why = messages.empty() ? "urdfdom rejected it" : messages.back();
+    for (auto& c : why)
+      if (c == '\n') c = ' ';
+    throw ParseError(source, "invalid URDF: " + why);
+  }
+  Importer imp{*urdf_model, source, {}, warnings, Model(), {}, {}};
+  int k = 0;
+  for (const TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint"))
+    if (j->Attribute("name")) imp.joint_order[j->Attribute("name")] = k++;
+  imp.run(options);
+  Model m = std::move(imp.m);
+  read_extension(robot, m, source);
+  m.update_inertias();
+  try {
+    m.validate();
+  } catch (const ModelError& e) {
+    throw ParseError(source, e.what());
+  }
+  return m;
+}
+
+Model load_urdf(const std::string& path, const UrdfOptions& options, std::vector<std::string>* warnings) {
+  return parse_urdf(read_file(path), path, options, warnings);
+}
+
+}  // namespace bodytwin

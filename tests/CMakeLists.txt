@@ -1,0 +1,8 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp)
+bodytwin_test_suite(test_model model DEPS bodytwin_model)
+bodytwin_test_suite(test_calib calib DEPS bodytwin_calib)
+bodytwin_test_suite(test_identify identify DEPS bodytwin_identify)
+bodytwin_test_suite(test_ocp ocp DEPS bodytwin_ocp)
+bodytwin_test_suite(test_apps apps DEPS bodytwin_model)
