@@ -1,0 +1,178 @@
+#include "model/svg_plot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace bodytwin {
+
+namespace {
+const char* kPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf"};
+
+std::string fmt(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+std::string px(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f", v);
+  return buf;
+}
+}  // namespace
+
+std::string xml_escape(const std::string& s) {
+  std::string o;
+  o.reserve(s.size());
+  for (char c : s) {
+    switch (c) {
+      case '&': o += "&amp;"; break;
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '"': o += "&quot;"; break;
+      default: o += c;
+    }
+  }
+  return o;
+}
+
+std::vector<double> nice_ticks(double lo, double hi, int target) {
+  std::vector<double> t;
+  if (!(hi > lo) || !std::isfinite(lo) || !std::isfinite(hi)) return t;
+  const double raw = (hi - lo) / std::max(1, target);
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = mag;
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    step = m * mag;
+    if (step >= raw) break;
+  }
+  for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * step; v += step) t.push_back(std::abs(v) < 1e-12 * step ? 0.0 : v);
+  return t;
+}
+
+SvgPlot::SvgPlot(std::string title, std::string x_label, std::string y_label)
+    : title_(std::move(title)), x_label_(std::move(x_label)), y_label_(std::move(y_label)) {}
+
+SvgPlot& SvgPlot::add_line(const std::vector<double>& x, const std::vector<double>& y, const std::string& label,
+                           const std::string& color, bool dashed) {
+  series_.push_back(SvgSeries{x, y, label, color, false, dashed});
+  return *this;
+}
+SvgPlot& SvgPlot::add_points(const std::vector<double>& x, const std::vector<double>& y, const std::string& label,
+                             const std::string& color) {
+  series_.push_back(SvgSeries{x, y, label, color, true, false});
+  return *this;
+}
+SvgPlot& SvgPlot::add_vertical(double x, const std::string& label) {
+  verticals_.emplace_back(x, label);
+  return *this;
+}
+SvgPlot& SvgPlot::x_range(double lo, double hi) {
+  fixed_x_ = true, x_lo_ = lo, x_hi_ = hi;
+  return *this;
+}
+SvgPlot& SvgPlot::y_range(double lo, double hi) {
+  fixed_y_ = true, y_lo_ = lo, y_hi_ = hi;
+  return *this;
+}
+SvgPlot& SvgPlot::size(int w, int h) {
+  width_ = w, height_ = h;
+  return *this;
+}
+
+std::string SvgPlot::to_svg() const { return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + to_svg_element(); }
+
+std::string SvgPlot::to_svg_element() const {
+  double xl = x_lo_, xh = x_hi_, yl = y_lo_, yh = y_hi_;
+  if (!fixed_x_ || !fixed_y_) {
+    double ax = INFINITY, bx = -INFINITY, ay = INFINITY, by = -INFINITY;
+    for (const auto& s : series_)
+      for (size_t i = 0; i < std::min(s.x.size(), s.y.size()); ++i) {
+        if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
+        ax = std::min(ax, s.x[i]), bx = std::max(bx, s.x[i]);
+        ay = std::min(ay, s.y[i]), by = std::max(by, s.y[i]);
+      }
+    for (const auto& v : verticals_) ax = std::min(ax, v.first), bx = std::max(bx, v.first);
+    if (!(bx >= ax)) ax = 0, bx = 1;
+    if (!(by >= ay)) ay = 0, by = 1;
+    if (bx == ax) ax -= 0.5, bx += 0.5;
+    if (by == ay) ay -= 0.5, by += 0.5;
+    const double py = 0.05 * (by - ay);
+    if (!fixed_x_) xl = ax, xh = bx;
+    if (!fixed_y_) yl = ay - py, yh = by + py;
+  }
+  const double L = 70, R = 20, T = 36, B = 50;
+  const double W = width_ - L - R, H = height_ - T - B;
+  auto sx = [&](double x) { return L + (x - xl) / (xh - xl) * W; };
+  auto sy = [&](double y) { return T + (yh - y) / (yh - yl) * H; };
+
+  std::ostringstream o;
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width_ << "\" height=\"" << height_
+    << "\" viewBox=\"0 0 " << width_ << " " << height_ << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
+  o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  o << "<text x=\"" << px(L + W / 2) << "\" y=\"20\" text-anchor=\"middle\" font-size=\"14\" font-weight=\"bold\">"
+    << xml_escape(title_) << "</text>\n";
+  for (double t : nice_ticks(xl, xh)) {
+    o << "<line x1=\"" << px(sx(t)) << "\" y1=\"" << px(T) << "\" x2=\"" << px(sx(t)) << "\" y2=\"" << px(T + H)
+      << "\" stroke=\"#eee\"/>\n";
+    o << "<text x=\"" << px(sx(t)) << "\" y=\"" << px(T + H + 16) << "\" text-anchor=\"middle\">" << fmt(t) << "</text>\n";
+  }
+  for (double t : nice_ticks(yl, yh)) {
+    o << "<line x1=\"" << px(L) << "\" y1=\"" << px(sy(t)) << "\" x2=\"" << px(L + W) << "\" y2=\"" << px(sy(t))
+      << "\" stroke=\"#eee\"/>\n";
+    o << "<text x=\"" << px(L - 6) << "\" y=\"" << px(sy(t) + 4) << "\" text-anchor=\"end\">" << fmt(t) << "</text>\n";
+  }
+  o << "<rect x=\"" << px(L) << "\" y=\"" << px(T) << "\" width=\"" << px(W) << "\" height=\"" << px(H)
+    << "\" fill=\"none\" stroke=\"#333\"/>\n";
+  o << "<text x=\"" << px(L + W / 2) << "\" y=\"" << px(height_ - 10) << "\" text-anchor=\"middle\">"
+    << xml_escape(x_label_) << "</text>\n";
+  o << "<text transform=\"translate(16," << px(T + H / 2) << ") rotate(-90)\" text-anchor=\"middle\">"
+    << xml_escape(y_label_) << "</text>\n";
+  o << "<clipPath id=\"plotarea\"><rect x=\"" << px(L) << "\" y=\"" << px(T) << "\" width=\"" << px(W)
+    << "\" height=\"" << px(H) << "\"/></clipPath>\n<g clip-path=\"url(#plotarea)\">\n";
+  for (const auto& v : verticals_) {
+    o << "<line x1=\"" << px(sx(v.first)) << "\" y1=\"" << px(T) << "\" x2=\"" << px(sx(v.first)) << "\" y2=\""
+      << px(T + H) << "\" stroke=\"#888\" stroke-dasharray=\"4 3\"/>\n";
+    if (!v.second.empty())
+      o << "<text x=\"" << px(sx(v.first) + 3) << "\" y=\"" << px(T + 12) << "\" fill=\"#555\">" << xml_escape(v.second)
+        << "</text>\n";
+  }
+  int k = 0;
+  std::vector<std::pair<std::string, std::string>> legend;
+  for (const auto& s : series_) {
+    const std::string color = s.color.empty() ? kPalette[k++ % 8] : s.color;
+    const size_t n = std::min(s.x.size(), s.y.size());
+    if (s.points) {
+      for (size_t i = 0; i < n; ++i)
+        if (std::isfinite(s.x[i]) && std::isfinite(s.y[i]))
+          o << "<circle cx=\"" << px(sx(s.x[i])) << "\" cy=\"" << px(sy(s.y[i])) << "\" r=\"2\" fill=\"" << color
+            << "\" fill-opacity=\"0.6\"/>\n";
+    } else {
+      std::string d;
+      bool pen = false;
+      for (size_t i = 0; i < n; ++i) {
+        if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) {
+          pen = false;
+          continue;
+        }
+        d += (pen ? "L" : "M") + px(sx(s.x[i])) + " " + px(sy(s.y[i])) + " ";
+        pen = true;
+      }
+      o << "<path d=\"" << d << "\" fill=\"none\" stroke=\"" << color << "\" stroke-width=\"1.5\""
+        << (s.dashed ? " stroke-dasharray=\"6 4\"" : "") << "/>\n";
+    }
+    if (!s.label.empty()) legend.emplace_back(s.label, color);
+  }
+  o << "</g>\n";
+  for (size_t i = 0; i < legend.size(); ++i) {
+    const double y = T + 14 + 16 * static_cast<double>(i);
+    o << "<rect x=\"" << px(L + W - 150) << "\" y=\"" << px(y - 9) << "\" width=\"12\" height=\"10\" fill=\""
+      << legend[i].second << "\"/>\n";
+    o << "<text x=\"" << px(L + W - 133) << "\" y=\"" << px(y) << "\">" << xml_escape(legend[i].first) << "</text>\n";
+  }
+  o << "</svg>\n";
+  return o.str();
+}
+
+}  // namespace bodytwin

@@ -1,0 +1,64 @@
+#pragma once
+/// \file
+/// A small, dependency-free SVG line/scatter plot for reports: one or more
+/// panels sharing a figure, each with axes, ticks, labels, a legend and
+/// optional vertical markers (e.g. stage changes). The output is a standalone
+/// SVG document (also fine to inline in HTML).
+///
+/// Example:
+///   SvgPlot plot("Knee extensor", "angle [deg]", "torque [N·m]");
+///   plot.add_line(angle, torque, "fit");
+///   plot.add_points(angle_data, torque_data, "data");
+///   write_file_atomic("fit.svg", plot.to_svg());
+
+#include <string>
+#include <vector>
+
+namespace bodytwin {
+
+struct SvgSeries {
+  std::vector<double> x, y;
+  std::string label;
+  std::string color;     ///< CSS colour; empty = next from the palette
+  bool points = false;   ///< scatter instead of a line
+  bool dashed = false;
+};
+
+class SvgPlot {
+ public:
+  SvgPlot(std::string title, std::string x_label, std::string y_label);
+
+  SvgPlot& add_line(const std::vector<double>& x, const std::vector<double>& y, const std::string& label = "",
+                    const std::string& color = "", bool dashed = false);
+  SvgPlot& add_points(const std::vector<double>& x, const std::vector<double>& y, const std::string& label = "",
+                      const std::string& color = "");
+  /// A labelled vertical line at x (e.g. a stage boundary or an event).
+  SvgPlot& add_vertical(double x, const std::string& label = "");
+  /// Fixes an axis range instead of fitting the data.
+  SvgPlot& x_range(double lo, double hi);
+  SvgPlot& y_range(double lo, double hi);
+  SvgPlot& size(int width_px, int height_px);
+
+  /// The SVG document. Non-finite samples break a line (gaps stay visible).
+  std::string to_svg() const;
+  /// Just the <svg> element (no XML declaration), for inlining in HTML.
+  std::string to_svg_element() const;
+
+  const std::vector<SvgSeries>& series() const { return series_; }
+
+ private:
+  std::string title_, x_label_, y_label_;
+  std::vector<SvgSeries> series_;
+  std::vector<std::pair<double, std::string>> verticals_;
+  bool fixed_x_ = false, fixed_y_ = false;
+  double x_lo_ = 0, x_hi_ = 1, y_lo_ = 0, y_hi_ = 1;
+  int width_ = 640, height_ = 400;
+};
+
+/// "Nice" tick positions covering [lo, hi] (about `target` ticks, steps of 1, 2 or 5 × 10^k).
+std::vector<double> nice_ticks(double lo, double hi, int target = 6);
+
+/// Escapes &, <, >, " for XML text and attributes.
+std::string xml_escape(const std::string& s);
+
+}  // namespace bodytwin

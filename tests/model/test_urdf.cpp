@@ -1,0 +1,147 @@
+// URDF import/export: template round trip, a third-party floating-base URDF,
+// malformed files rejected with a clear message.
+#include <gtest/gtest.h>
+
+#include "model/error.hpp"
+#include "model/fullbody_template.hpp"
+#include "model/kinematics.hpp"
+#include "model/urdf.hpp"
+
+using namespace bodytwin;
+
+namespace {
+const std::string kData = BODYTWIN_DATA_DIR;
+
+void expect_same_model(const Model& a, const Model& b) {
+  ASSERT_EQ(a.nv(), b.nv());
+  for (int i = 0; i < a.nv(); ++i) {
+    SCOPED_TRACE(a.dof_name[i]);
+    EXPECT_EQ(a.dof_name[i], b.dof_name[i]);
+    EXPECT_EQ(a.body_name[i], b.body_name[i]);
+    EXPECT_EQ(a.parent[i], b.parent[i]);
+    EXPECT_EQ(a.joint_type[i], b.joint_type[i]);
+    EXPECT_LE((a.axis[i] - b.axis[i]).norm(), 1e-15);
+    EXPECT_LE((a.X_tree[i].E - b.X_tree[i].E).norm(), 1e-14);
+    EXPECT_LE((a.X_tree[i].r - b.X_tree[i].r).norm(), 1e-15);
+    EXPECT_NEAR(a.body_inertia[i].m, b.body_inertia[i].m, 1e-15);
+    EXPECT_LE((a.body_inertia[i].h - b.body_inertia[i].h).norm(), 1e-14);
+    EXPECT_LE((a.body_inertia[i].I - b.body_inertia[i].I).norm(), 1e-14);
+    EXPECT_EQ(a.q_min[i], b.q_min[i]);
+    EXPECT_EQ(a.q_max[i], b.q_max[i]);
+  }
+  ASSERT_EQ(a.markers.size(), b.markers.size());
+  for (size_t k = 0; k < a.markers.size(); ++k) {
+    EXPECT_EQ(a.markers[k].name, b.markers[k].name);
+    EXPECT_EQ(a.markers[k].body, b.markers[k].body);
+    EXPECT_LE((a.markers[k].position - b.markers[k].position).norm(), 1e-15);
+  }
+  ASSERT_EQ(a.groups.size(), b.groups.size());
+  for (size_t k = 0; k < a.groups.size(); ++k) {
+    EXPECT_EQ(a.groups[k].name, b.groups[k].name);
+    EXPECT_EQ(a.groups[k].dofs, b.groups[k].dofs);
+    EXPECT_EQ(a.groups[k].rotation_order, b.groups[k].rotation_order);
+  }
+  ASSERT_EQ(a.segments.size(), b.segments.size());
+  for (size_t k = 0; k < a.segments.size(); ++k) EXPECT_EQ(a.segments[k].body, b.segments[k].body);
+}
+
+std::string error_of(const std::string& xml) {
+  try {
+    parse_urdf(xml, "broken.urdf");
+  } catch (const ParseError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const char* kHeader = "<?xml version=\"1.0\"?>\n";
+}  // namespace
+
+TEST(Urdf, TemplateRoundTripReproducesEverything) {
+  const Model m = fullbody_template();
+  const std::string xml = to_urdf(m);
+  const Model back = parse_urdf(xml, "template.urdf");
+  expect_same_model(m, back);
+  EXPECT_NEAR(back.total_mass(), 75.0, 1e-12);
+}
+
+TEST(Urdf, RpyConversionIsExactAwayFromAndAtGimbalLock) {
+  for (const Eigen::Vector3d rpy : {Eigen::Vector3d(0.3, -0.4, 2.9), Eigen::Vector3d(-2.0, 1.2, -0.1),
+                                    Eigen::Vector3d(0.0, M_PI / 2, 0.4)}) {
+    const Eigen::Matrix3d R = rotation_from_rpy(rpy);
+    EXPECT_LE((rotation_from_rpy(rpy_from_rotation(R)) - R).norm(), 1e-12);
+  }
+}
+
+TEST(Urdf, ThirdPartyFloatingBaseRobotLoads) {
+  std::vector<std::string> warnings;
+  const Model m = load_urdf(kData + "/urdf/r2d2.urdf", {}, &warnings);
+  // Root link base_link has mass: a 6-DoF floating root is added, then 8 movable joints.
+  EXPECT_EQ(m.nv(), 14);
+  EXPECT_EQ(m.dof_name[0], "root_tx");
+  EXPECT_EQ(m.body_name[5], "base_link");
+  EXPECT_NEAR(m.total_mass(), 65.25, 1e-12);  // fixed links (legs, bases, box, tips) merged
+  const int grip = m.require_dof("gripper_extension");
+  EXPECT_EQ(m.joint_type[grip], JointType::Prismatic);
+  EXPECT_DOUBLE_EQ(m.q_min[grip], -0.38);
+  EXPECT_DOUBLE_EQ(m.q_max[grip], 0.0);
+  EXPECT_DOUBLE_EQ(m.qd_max[grip], 0.5);
+  EXPECT_TRUE(std::isinf(m.q_max[m.require_dof("head_swivel")]));
+  EXPECT_DOUBLE_EQ(m.q_max[m.require_dof("left_gripper_joint")], 0.548);
+  // The right gripper axis is (0, 0, -1) in the file.
+  EXPECT_LE((m.axis[m.require_dof("right_gripper_joint")] - Eigen::Vector3d(0, 0, -1)).norm(), 1e-15);
+  // Wheel joints hang from fixed links: their joint origins include the fixed chain
+  // base_link -> right_leg (0.22, 0, 0.25) -> right_base (0, 0, -0.6).
+  const int w = m.require_dof("right_front_wheel_joint");
+  EXPECT_EQ(m.parent[w], 5);
+  EXPECT_LE((m.X_tree[w].r - Eigen::Vector3d(0.22, 0.133333333333, 0.25 - 0.6 - 0.085)).norm(), 1e-12);
+  // Whole-body centre of mass at q = 0, by hand from the file: sum(m_i c_i) / 65.25.
+  Data d(m);
+  forward_kinematics(m, d, Eigen::VectorXd::Zero(m.nv()));
+  const Eigen::Vector3d com = center_of_mass(m, d);
+  const double mz = 10 * 0 + 10 * (0.25 - 0.3) * 2 + 10 * (0.25 - 0.6) * 2 + 4 * (0.25 - 0.6 - 0.085) +
+                    0.25 * 0.2 + 10 * 0.3 + 1 * (0.3 + 0.1414);
+  EXPECT_NEAR(com.z(), mz / 65.25, 1e-9);
+  // Fixed base on request.
+  UrdfOptions fixed;
+  fixed.base = UrdfOptions::Base::Fixed;
+  EXPECT_EQ(load_urdf(kData + "/urdf/r2d2.urdf", fixed).nv(), 8);
+}
+
+TEST(Urdf, ThirdPartyRoundTripKeepsDynamicsRelevantData) {
+  const Model m = load_urdf(kData + "/urdf/r2d2.urdf");
+  const Model back = parse_urdf(to_urdf(m), "r2d2-again.urdf");
+  ASSERT_EQ(back.nv(), m.nv());
+  for (int i = 0; i < m.nv(); ++i) {
+    EXPECT_NEAR(back.I[i].m, m.I[i].m, 1e-12);
+    EXPECT_LE((back.I[i].I - m.I[i].I).norm(), 1e-12);
+    EXPECT_LE((back.X_tree[i].r - m.X_tree[i].r).norm(), 1e-12);
+  }
+}
+
+TEST(Urdf, MalformedFilesAreRejectedWithAClearMessage) {
+  EXPECT_NE(error_of("<robot name='x'><link name='a'>").find("broken.urdf: not well-formed XML at line"),
+            std::string::npos);
+  EXPECT_NE(error_of(std::string(kHeader) + "<model/>").find("no <robot> element"), std::string::npos);
+  // A joint whose child link does not exist: urdfdom's reason is passed on.
+  const std::string missing = error_of(std::string(kHeader) +
+                                       "<robot name='r'><link name='a'/><joint name='j' type='revolute'>"
+                                       "<parent link='a'/><child link='nowhere'/><axis xyz='0 0 1'/>"
+                                       "<limit lower='0' upper='1' effort='1' velocity='1'/></joint></robot>");
+  EXPECT_NE(missing.find("broken.urdf: invalid URDF"), std::string::npos) << missing;
+  EXPECT_NE(missing.find("nowhere"), std::string::npos) << missing;
+  const std::string planar = error_of(std::string(kHeader) +
+                                      "<robot name='r'><link name='a'/><link name='b'><inertial><mass value='1'/>"
+                                      "<inertia ixx='1' ixy='0' ixz='0' iyy='1' iyz='0' izz='1'/></inertial></link>"
+                                      "<joint name='p' type='planar'><parent link='a'/><child link='b'/>"
+                                      "<axis xyz='0 0 1'/></joint></robot>");
+  EXPECT_NE(planar.find("joint 'p'"), std::string::npos) << planar;
+  const std::string bad_inertia = error_of(std::string(kHeader) +
+                                           "<robot name='r'><link name='a'/><link name='b'><inertial><mass value='1'/>"
+                                           "<inertia ixx='1' ixy='0' ixz='0' iyy='1' iyz='0' izz='5'/></inertial></link>"
+                                           "<joint name='j' type='continuous'><parent link='a'/><child link='b'/>"
+                                           "<axis xyz='0 0 1'/></joint></robot>");
+  EXPECT_NE(bad_inertia.find("link 'b'"), std::string::npos) << bad_inertia;
+  EXPECT_NE(bad_inertia.find("triangle"), std::string::npos) << bad_inertia;
+  EXPECT_THROW(load_urdf(kData + "/urdf/does-not-exist.urdf"), InputError);
+}
