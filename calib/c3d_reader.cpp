@@ -1,0 +1,365 @@
+// Reading C3D files: header -> parameter section -> interpretation of the
+// POINT, ANALOG, TRIAL and EVENT groups -> streamed decode of the data section.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "calib/c3d.hpp"
+#include "calib/detail/byte_source.hpp"
+#include "calib/detail/c3d_codec.hpp"
+#include "calib/force_plate.hpp"
+#include "model/error.hpp"
+
+namespace bodytwin::calib {
+namespace {
+
+using detail::ByteSource;
+using detail::load_f32;
+using detail::load_i16;
+using detail::load_u16;
+using detail::Processor;
+
+constexpr std::size_t kBlock = 512;
+constexpr std::size_t kChunkBytes = 4u << 20;  // decode buffer; bounds memory beyond the decoded data
+
+struct Layout {
+  std::size_t points = 0, channels = 0, samples_per_frame = 0;
+  bool is_float = false, analog_unsigned = false;
+  double scale = 0, unit = 1e-3;
+  std::uint64_t data_offset = 0, frame_bytes = 0;
+  Eigen::Index frames = 0;
+};
+
+double first_number(const ParameterSet& ps, const char* g, const char* n, double fallback) {
+  const Parameter* p = ps.find(g, n);
+  return p && !p->numbers.empty() ? p->numbers[0] : fallback;
+}
+
+/// C3D stores counts in signed 16-bit words; counts above 32767 wrap negative.
+double as_unsigned16(double v) { return v < 0 && v >= -32768 ? v + 65536 : v; }
+
+/// Strings of GROUP:NAME, GROUP:NAME2, GROUP:NAME3, ... (C3D extends label lists past 255 that way).
+std::vector<std::string> string_list(const ParameterSet& ps, const std::string& g, const std::string& n) {
+  std::vector<std::string> out;
+  for (int k = 1; k < 1000; ++k) {
+    const Parameter* p = ps.find(g, k == 1 ? n : n + std::to_string(k));
+    if (!p) break;
+    for (auto& s : p->strings()) out.push_back(s);
+  }
+  return out;
+}
+
+/// 32-bit frame number from a TRIAL:ACTUAL_*_FIELD pair of 16-bit words (low word first).
+long field_value(const Parameter* p) {
+  if (!p || p->numbers.size() < 2) return -1;
+  return static_cast<long>(as_unsigned16(p->numbers[0])) + 65536L * static_cast<long>(as_unsigned16(p->numbers[1]));
+}
+
+void read_events(Recording& rec, const unsigned char* h, Processor proc) {
+  const ParameterSet& ps = rec.parameters;
+  const Parameter* times = ps.find("EVENT", "TIMES");
+  const std::size_t used = static_cast<std::size_t>(std::max(0.0, as_unsigned16(first_number(ps, "EVENT", "USED", 0))));
+  if (times && used > 0) {
+    const auto labels = string_list(ps, "EVENT", "LABELS");
+    const auto contexts = string_list(ps, "EVENT", "CONTEXTS");
+    const auto descriptions = string_list(ps, "EVENT", "DESCRIPTIONS");
+    const auto subjects = string_list(ps, "EVENT", "SUBJECTS");
+    const std::size_t n = std::min(used, times->numbers.size() / 2);
+    if (n < used)
+      rec.warnings.push_back(rec.source + ": EVENT:USED is " + std::to_string(used) + " but EVENT:TIMES holds " +
+                             std::to_string(n) + " events; reading " + std::to_string(n));
+    for (std::size_t i = 0; i < n; ++i) {
+      Event e;
+      e.time = 60.0 * times->numbers[2 * i] + times->numbers[2 * i + 1];  // (minutes, seconds)
+      if (i < labels.size()) e.label = labels[i];
+      if (i < contexts.size()) e.context = contexts[i];
+      if (i < descriptions.size()) e.description = descriptions[i];
+      if (i < subjects.size()) e.subject = subjects[i];
+      rec.events.push_back(e);
+    }
+    return;
+  }
+  // Header events (words 150..234): older files keep up to 18 labelled times only there.
+  const std::size_t count = std::min<std::size_t>(load_u16(h + 300, proc), 18);
+  for (std::size_t i = 0; i < count; ++i) {
+    Event e;
+    e.time = load_f32(h + 304 + 4 * i, proc);
+    std::string label(reinterpret_cast<const char*>(h + 396 + 4 * i), 4);
+    while (!label.empty() && (label.back() == ' ' || label.back() == '\0')) label.pop_back();
+    e.label = label;
+    if (std::isfinite(e.time)) rec.events.push_back(e);
+  }
+}
+
+template <Processor P, bool Float, bool Unsigned>
+void decode_frames(const unsigned char* buf, Eigen::Index f0, Eigen::Index n, const Layout& L,
+                   const std::vector<double*>& pos, const std::vector<double*>& res,
+                   const std::vector<std::uint8_t*>& cam, const std::vector<double*>& analog,
+                   const std::vector<double>& offset, const std::vector<double>& scale) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double k = Float ? L.unit : L.scale * L.unit;  // file value -> metres
+  const double kres = std::abs(L.scale) * L.unit;
+  constexpr std::size_t esize = Float ? 4 : 2;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const unsigned char* q = buf + static_cast<std::size_t>(i) * L.frame_bytes;
+    const Eigen::Index f = f0 + i;
+    for (std::size_t m = 0; m < L.points; ++m, q += 4 * esize) {
+      double x, y, z;
+      int word;
+      bool valid;
+      if constexpr (Float) {
+        x = load_f32(q, P), y = load_f32(q + 4, P), z = load_f32(q + 8, P);
+        const float w = load_f32(q + 12, P);
+        valid = w >= 0.0f;  // false for NaN too
+        word = valid && w < 32768.0f ? static_cast<int>(w) : 0;
+      } else {
+        x = load_i16(q, P), y = load_i16(q + 2, P), z = load_i16(q + 4, P);
+        word = load_i16(q + 6, P);
+        valid = word >= 0;
+      }
+      double* p = pos[m] + 3 * f;
+      if (valid) {
+        p[0] = x * k, p[1] = y * k, p[2] = z * k;
+        res[m][f] = (word & 0xFF) * kres;
+        cam[m][f] = static_cast<std::uint8_t>((word >> 8) & 0x7F);
+      } else {
+        p[0] = p[1] = p[2] = nan;
+        res[m][f] = nan;
+        cam[m][f] = 0;
+      }
+    }
+    for (std::size_t s = 0; s < L.samples_per_frame; ++s) {
+      const std::size_t j = static_cast<std::size_t>(f) * L.samples_per_frame + s;
+      for (std::size_t c = 0; c < L.channels; ++c, q += esize) {
+        double raw;
+        if constexpr (Float) raw = load_f32(q, P);
+        else if constexpr (Unsigned) raw = load_u16(q, P);
+        else raw = load_i16(q, P);
+        analog[c][j] = (raw - offset[c]) * scale[c];
+      }
+    }
+  }
+}
+
+template <Processor P>
+auto pick_decoder(bool is_float, bool is_unsigned) {
+  if (is_float) return &decode_frames<P, true, false>;
+  return is_unsigned ? &decode_frames<P, false, true> : &decode_frames<P, false, false>;
+}
+
+Recording read_source(ByteSource& src, const std::string& where, const C3DReadOptions& options) {
+  if (const std::string msg = options.validate(); !msg.empty()) throw InputError("C3D read options: " + msg);
+  Recording rec;
+  rec.source = where;
+  rec.format = "c3d";
+  auto warn = [&](const std::string& w) { rec.warnings.push_back(where + ": " + w); };
+  const std::uint64_t fsize = src.size();
+  if (fsize < kBlock)
+    throw ParseError(where, "file has " + std::to_string(fsize) +
+                                " bytes, less than the 512-byte C3D header; not a C3D file");
+  unsigned char h[kBlock];
+  src.read(0, kBlock, h);
+  if (h[1] != 0x50)
+    throw ParseError(where, "byte 1 of the header is " + std::to_string(h[1]) + ", not 80 (0x50); not a C3D file");
+
+  // Parameter section: follow the header pointer (byte 0); its byte 3 names the processor.
+  std::size_t pblock = h[0];
+  if (pblock == 0 || (pblock - 1) * kBlock + kBlock > fsize) {
+    if (fsize < 2 * kBlock)
+      throw ParseError(where, "header byte 0 points the parameter section to block " + std::to_string(pblock) +
+                                  ", outside the file");
+    warn("header points the parameter section to block " + std::to_string(pblock) +
+         ", outside the file; trying block 2");
+    pblock = 2;
+  }
+  const std::uint64_t poffset = (pblock - 1) * kBlock;
+  unsigned char ph[4];
+  src.read(poffset, 4, ph);
+  Processor proc = Processor::Intel;
+  if (ph[3] >= 84 && ph[3] <= 86) proc = static_cast<Processor>(ph[3]);
+  else warn("unknown processor type " + std::to_string(ph[3]) + " at byte " + std::to_string(poffset + 3) +
+            " (84 Intel, 85 DEC, 86 MIPS expected); assuming Intel");
+  rec.c3d.processor = proc;
+
+  const std::size_t data_block = load_u16(h + 16, proc);
+  std::uint64_t pend = data_block > pblock ? (data_block - 1) * kBlock : fsize;
+  pend = std::min<std::uint64_t>({pend, fsize, poffset + 255 * kBlock * 16});
+  std::vector<unsigned char> pbuf(pend - poffset);
+  src.read(poffset, pbuf.size(), pbuf.data());
+  rec.parameters = detail::parse_parameters(pbuf.data(), pbuf.size(), proc, poffset, where, rec.warnings);
+  pbuf = {};
+  const ParameterSet& ps = rec.parameters;
+  if (ps.groups.empty()) throw ParseError(where + ": byte " + std::to_string(poffset), "no parameter groups could be read");
+
+  Layout L;
+  const double header_points = load_u16(h + 2, proc);
+  L.points = static_cast<std::size_t>(as_unsigned16(first_number(ps, "POINT", "USED", header_points)));
+  if (L.points != header_points)
+    warn("POINT:USED (" + std::to_string(L.points) + ") differs from the header's point count (" +
+         std::to_string(static_cast<long>(header_points)) + "); using POINT:USED");
+  const double header_scale = load_f32(h + 12, proc);
+  const double scale = first_number(ps, "POINT", "SCALE", header_scale);
+  L.is_float = scale < 0 || (scale == 0 && header_scale < 0);
+  L.scale = std::isfinite(scale) ? std::abs(scale) : 0.0;
+  if (!L.is_float && L.scale == 0 && L.points > 0) warn("POINT:SCALE is 0 for integer data; all coordinates read as 0");
+  rec.c3d.is_float = L.is_float;
+  rec.c3d.point_scale = L.scale;
+
+  const Parameter* units = ps.find("POINT", "UNITS");
+  rec.source_units = units && !units->strings().empty() ? units->strings()[0] : "";
+  L.unit = unit_to_metres(rec.source_units);
+  if (L.unit == 0) {
+    warn("POINT:UNITS is " + (units ? "'" + rec.source_units + "'" : std::string("missing")) +
+         "; assuming mm (the C3D default)");
+    rec.source_units = "mm";
+    L.unit = 1e-3;
+  }
+
+  const double header_rate = load_f32(h + 20, proc);
+  rec.point_rate = first_number(ps, "POINT", "RATE", header_rate);
+  if (!(rec.point_rate > 0) || !std::isfinite(rec.point_rate)) {
+    warn("the point rate is " + std::to_string(rec.point_rate) + " Hz; times are given as frame numbers (rate 1 Hz)");
+    rec.point_rate = 1.0;
+  }
+
+  // Analog layout: ANALOG:USED channels, each sampled (ANALOG:RATE / POINT:RATE) times per frame.
+  const std::size_t header_analog = load_u16(h + 4, proc);
+  std::size_t header_spf = load_u16(h + 18, proc);
+  L.channels = static_cast<std::size_t>(std::max(0.0, as_unsigned16(first_number(ps, "ANALOG", "USED", 0))));
+  if (!ps.find("ANALOG", "USED") && header_spf > 0) L.channels = header_analog / header_spf;
+  if (L.channels > 0 && header_spf == 0) header_spf = header_analog / L.channels;
+  L.samples_per_frame = L.channels > 0 ? header_spf : 0;
+  if (L.channels > 0 && L.samples_per_frame * L.channels != header_analog)
+    warn("header says " + std::to_string(header_analog) + " analog values per frame but ANALOG:USED x samples is " +
+         std::to_string(L.samples_per_frame * L.channels) + "; using the latter");
+  const double analog_rate_param = first_number(ps, "ANALOG", "RATE", 0);
+  rec.analog_rate = rec.point_rate * static_cast<double>(L.samples_per_frame);
+  if (L.channels > 0 && analog_rate_param > 0 && std::abs(analog_rate_param - rec.analog_rate) > 1e-3 * rec.analog_rate)
+    warn("ANALOG:RATE (" + std::to_string(analog_rate_param) + " Hz) is not samples per frame x POINT:RATE (" +
+         std::to_string(rec.analog_rate) + " Hz); using the latter, which the data layout implies");
+  const Parameter* fmt = ps.find("ANALOG", "FORMAT");
+  L.analog_unsigned = fmt && !fmt->strings().empty() && fmt->strings()[0].rfind("UNSIGNED", 0) == 0;
+
+  // Frames: TRIAL fields (32-bit) > POINT:LONG_FRAMES / POINT:FRAMES > header words 4-5.
+  const long hfirst = load_u16(h + 6, proc), hlast = load_u16(h + 8, proc);
+  long first = hfirst, last = hlast;
+  const long tstart = field_value(ps.find("TRIAL", "ACTUAL_START_FIELD"));
+  const long tend = field_value(ps.find("TRIAL", "ACTUAL_END_FIELD"));
+  double declared = hlast >= hfirst ? static_cast<double>(hlast - hfirst + 1) : 0.0;
+  if (tstart > 0 && tend >= tstart) {
+    first = tstart;
+    last = tend;
+    declared = static_cast<double>(last - first + 1);
+  } else if (const Parameter* lf = ps.find("POINT", "LONG_FRAMES"); lf && !lf->numbers.empty() && lf->numbers[0] > 0) {
+    declared = lf->numbers[0];
+  } else if (const Parameter* pf = ps.find("POINT", "FRAMES"); pf && !pf->numbers.empty()) {
+    const double v = pf->type == Parameter::Type::Int16 ? as_unsigned16(pf->numbers[0]) : pf->numbers[0];
+    if (v != declared && !(hlast == 65535 && v > declared))
+      warn("POINT:FRAMES (" + std::to_string(static_cast<long>(v)) + ") differs from the header's frame range " +
+           std::to_string(hfirst) + ".." + std::to_string(hlast) + "; using POINT:FRAMES");
+    declared = v;
+  }
+  rec.first_frame = first;
+  if (!(declared >= 0) || !std::isfinite(declared)) declared = 0;
+
+  if (data_block == 0) throw ParseError(where + ": byte 16", "the header's data-section pointer is 0");
+  L.data_offset = (data_block - 1) * static_cast<std::uint64_t>(kBlock);
+  const std::size_t esize = L.is_float ? 4 : 2;
+  L.frame_bytes = (4 * L.points + L.samples_per_frame * L.channels) * esize;
+  const std::uint64_t available =
+      L.frame_bytes == 0 || L.data_offset >= fsize ? 0 : (fsize - L.data_offset) / L.frame_bytes;
+  if (L.frame_bytes == 0) {
+    if (declared > 0) warn("the file declares " + std::to_string(static_cast<long>(declared)) +
+                           " frames but no points or analog channels; reading 0 frames");
+    declared = 0;
+  } else if (declared > static_cast<double>(available)) {
+    warn("the parameters declare " + std::to_string(static_cast<long long>(declared)) + " frames but the file holds " +
+         std::to_string(available) + " after the data start (block " + std::to_string(data_block) +
+         "); the file is truncated, reading " + std::to_string(available));
+    declared = static_cast<double>(available);
+  }
+  L.frames = static_cast<Eigen::Index>(declared);
+
+  // Allocate, bounded by the file: frames * frame_bytes <= file size.
+  auto labels = string_list(ps, "POINT", "LABELS");
+  const auto descriptions = string_list(ps, "POINT", "DESCRIPTIONS");
+  if (labels.size() < L.points && L.points > 0)
+    warn("POINT:LABELS names " + std::to_string(labels.size()) + " of " + std::to_string(L.points) +
+         " points; the others are called POINT<n>");
+  for (std::size_t i = labels.size(); i < L.points; ++i) labels.push_back("POINT" + std::to_string(i + 1));
+  labels.resize(L.points);
+  rec.allocate_markers(labels, L.frames, true);
+  for (std::size_t i = 0; i < L.points && i < descriptions.size(); ++i) rec.markers[i].description = descriptions[i];
+
+  auto alabels = string_list(ps, "ANALOG", "LABELS");
+  const auto adesc = string_list(ps, "ANALOG", "DESCRIPTIONS");
+  const auto aunits = string_list(ps, "ANALOG", "UNITS");
+  const Parameter* ascale = ps.find("ANALOG", "SCALE");
+  const Parameter* aoffset = ps.find("ANALOG", "OFFSET");
+  const double gen_scale = first_number(ps, "ANALOG", "GEN_SCALE", 1.0);
+  if (L.channels > 0 && (!ascale || ascale->numbers.size() < L.channels || !aoffset || aoffset->numbers.size() < L.channels))
+    warn("ANALOG:SCALE or ANALOG:OFFSET has fewer than " + std::to_string(L.channels) +
+         " values; missing scales are 1 and missing offsets 0");
+  std::vector<double> offset(L.channels), factor(L.channels);
+  rec.analogs.resize(L.channels);
+  const Eigen::Index nsamples = L.frames * static_cast<Eigen::Index>(L.samples_per_frame);
+  for (std::size_t c = 0; c < L.channels; ++c) {
+    AnalogChannel& a = rec.analogs[c];
+    a.label = c < alabels.size() ? alabels[c] : "ANALOG" + std::to_string(c + 1);
+    if (c < adesc.size()) a.description = adesc[c];
+    if (c < aunits.size()) a.unit = aunits[c];
+    a.offset = aoffset ? aoffset->number(c, 0.0) : 0.0;
+    if (L.analog_unsigned) a.offset = as_unsigned16(a.offset);
+    a.scale = (ascale ? ascale->number(c, 1.0) : 1.0) * gen_scale;
+    offset[c] = a.offset;
+    factor[c] = a.scale;
+    a.values.resize(nsamples);
+  }
+
+  std::vector<double*> pos, res, analog;
+  std::vector<std::uint8_t*> cam;
+  for (auto& m : rec.markers) {
+    m.cameras.assign(static_cast<std::size_t>(L.frames), 0);
+    pos.push_back(m.position.data());
+    res.push_back(m.residual.data());
+    cam.push_back(m.cameras.data());
+  }
+  for (auto& a : rec.analogs) analog.push_back(a.values.data());
+
+  auto decode = proc == Processor::Intel ? pick_decoder<Processor::Intel>(L.is_float, L.analog_unsigned)
+                : proc == Processor::Dec ? pick_decoder<Processor::Dec>(L.is_float, L.analog_unsigned)
+                                         : pick_decoder<Processor::Mips>(L.is_float, L.analog_unsigned);
+  const Eigen::Index chunk = std::max<Eigen::Index>(1, static_cast<Eigen::Index>(kChunkBytes / std::max<std::uint64_t>(L.frame_bytes, 1)));
+  std::vector<unsigned char> buf(L.frames > 0 ? static_cast<std::size_t>(std::min(chunk, L.frames) * L.frame_bytes) : 0);
+  for (Eigen::Index f0 = 0; f0 < L.frames; f0 += chunk) {
+    const Eigen::Index n = std::min(chunk, L.frames - f0);
+    src.read(L.data_offset + static_cast<std::uint64_t>(f0) * L.frame_bytes, static_cast<std::size_t>(n * L.frame_bytes),
+             buf.data());
+    decode(buf.data(), f0, n, L, pos, res, cam, analog, offset, factor);
+  }
+
+  read_events(rec, h, proc);
+  compute_force_plates(rec, options.plates, L.unit);
+  return rec;
+}
+
+}  // namespace
+
+std::string ForcePlateOptions::validate() const {
+  if (!(cop_threshold >= 0) || !std::isfinite(cop_threshold)) return "cop_threshold must be a finite force >= 0 N";
+  return "";
+}
+
+std::string C3DReadOptions::validate() const { return plates.validate(); }
+
+Recording read_c3d(const std::string& path, const C3DReadOptions& options) {
+  detail::FileSource src(path);
+  return read_source(src, path, options);
+}
+
+Recording read_c3d_memory(const void* data, std::size_t size, const std::string& name, const C3DReadOptions& options) {
+  detail::MemorySource src(data, size);
+  return read_source(src, name, options);
+}
+
+}  // namespace bodytwin::calib

@@ -1,0 +1,32 @@
+#pragma once
+/// \file
+/// Internal helpers of the text recording formats (TRC, CSV): line splitting
+/// that accepts LF, CRLF and lone CR, cell splitting, and locale-independent
+/// number parsing that accepts every NaN spelling (NaN, nan, NAN, -nan) and
+/// exponent notation.
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace bodytwin::calib::detail {
+
+/// The lines of `text` without their terminators (views into `text`).
+std::vector<std::string_view> split_lines(std::string_view text);
+
+/// Cells separated by `sep`; with sep == ' ' any run of blanks/tabs separates.
+std::vector<std::string_view> split_cells(std::string_view line, char sep);
+
+/// `s` without leading and trailing blanks (space, tab, CR).
+std::string_view trim(std::string_view s);
+
+enum class CellKind { Number, Blank, Invalid };
+
+/// Parses a numeric cell: blank -> Blank (value NaN), NaN spellings -> Number
+/// with value NaN, "+1.5e-3" etc. -> Number; anything else -> Invalid.
+CellKind parse_cell(std::string_view cell, double& value);
+
+/// Shortest text that reads back to exactly `v` ("NaN" for NaN).
+std::string format_number(double v);
+
+}  // namespace bodytwin::calib::detail
