@@ -3,6 +3,14 @@
 /// Per-call workspace of the algorithms (Pinocchio's Model/Data split): sized
 /// once from a model, reused across calls, so the algorithms never allocate.
 /// Every field states its frame.
+///
+/// The dynamics algorithms (rnea.hpp, crba.hpp, nle.hpp, aba.hpp, ...) work in
+/// world coordinates, as Pinocchio does: motion and force vectors are
+/// expressed in the world frame and referred to the world origin (prefix `o`).
+/// Then S_i, v_i, a_i of a subtree never need a coordinate transform between
+/// parent and child — v_i = v_λ(i) + S_i q̇_i — and only the bodies' poses X_0
+/// are propagated. They update X_J, X_up and X_0 but not the body-frame
+/// velocities `v`/`a` (call forward_kinematics for point velocities).
 
 #include <vector>
 
@@ -22,17 +30,22 @@ struct DataTpl {
   std::vector<Vec6<S>> v;          ///< body spatial velocity in body frame
   std::vector<Vec6<S>> a;          ///< body spatial acceleration in body frame (without gravity)
 
-  // --- dynamics workspace (RNEA, CRBA, ABA, constraints) ---
-  std::vector<Vec6<S>> f;          ///< body force in body frame
-  std::vector<Vec6<S>> c;          ///< velocity-product acceleration c_i = v_i ×m S_i q̇_i
-  std::vector<Mat6<S>> IA;         ///< articulated-body inertia, body frame
-  std::vector<Vec6<S>> pA;         ///< articulated bias force, body frame
-  std::vector<Vec6<S>> U;          ///< IA S
-  std::vector<S> d;                ///< S^T U
-  std::vector<S> u;                ///< τ - S^T pA
-  std::vector<SpatialInertia<S>> Ic;  ///< composite inertia (CRBA)
+  // --- dynamics workspace, world frame at the world origin ---
+  std::vector<Vec6<S>> oS;         ///< joint motion subspace S_i (world)
+  std::vector<Vec6<S>> ov;         ///< body spatial velocity (world)
+  std::vector<Vec6<S>> oa;         ///< body spatial acceleration, gravity included as a_0 = -g (world)
+  std::vector<Vec6<S>> oc;         ///< velocity-product term c_i = v_i ×m S_i q̇_i (world)
+  std::vector<SpatialInertia<S>> oI;   ///< body inertia (with merged frames) in world
+  std::vector<SpatialInertia<S>> oIc;  ///< composite inertia of the subtree of i (CRBA), world
+  std::vector<Vec6<S>> of;         ///< RNEA: force transmitted by joint i onto its subtree (world)
+  std::vector<Mat6<S>> oIA;        ///< ABA: articulated-body inertia (world)
+  std::vector<Vec6<S>> opA;        ///< ABA: articulated bias force (world)
+  std::vector<Vec6<S>> oU;         ///< ABA: U_i = IA_i S_i
+  std::vector<S> D;                ///< ABA: D_i = S_i^T U_i
+  std::vector<S> u;                ///< ABA: u_i = τ_i − S_i^T pA_i
   VecX<S> tau;                     ///< generalized forces [N·m or N], size nv
   VecX<S> qdd;                     ///< generalized accelerations, size nv
+  VecX<S> nle;                     ///< nonlinear effects C(q,q̇)q̇ + g(q), size nv
   MatX<S> M;                       ///< joint-space mass matrix, nv × nv
 
   // --- centre of mass ---
@@ -52,16 +65,21 @@ DataTpl<S>::DataTpl(const ModelTpl<S>& model) {
   S_.resize(n);
   v.assign(n, Vec6<S>::Zero());
   a.assign(n, Vec6<S>::Zero());
-  f.assign(n, Vec6<S>::Zero());
-  c.assign(n, Vec6<S>::Zero());
-  IA.assign(n, Mat6<S>::Zero());
-  pA.assign(n, Vec6<S>::Zero());
-  U.assign(n, Vec6<S>::Zero());
-  d.assign(n, S(0));
+  oS.assign(n, Vec6<S>::Zero());
+  ov.assign(n, Vec6<S>::Zero());
+  oa.assign(n, Vec6<S>::Zero());
+  oc.assign(n, Vec6<S>::Zero());
+  oI.resize(n);
+  oIc.resize(n);
+  of.assign(n, Vec6<S>::Zero());
+  oIA.assign(n, Mat6<S>::Zero());
+  opA.assign(n, Vec6<S>::Zero());
+  oU.assign(n, Vec6<S>::Zero());
+  D.assign(n, S(0));
   u.assign(n, S(0));
-  Ic.resize(n);
   tau = VecX<S>::Zero(n);
   qdd = VecX<S>::Zero(n);
+  nle = VecX<S>::Zero(n);
   M = MatX<S>::Zero(n, n);
   subtree_mass.assign(n, S(0));
   subtree_com.assign(n, Vec3<S>::Zero());

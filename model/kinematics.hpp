@@ -22,18 +22,65 @@ inline Transform<S> joint_transform(const ModelTpl<S>& model, int i, const S& q)
   return Transform<S>(Mat3<S>::Identity(), model.axis[i] * q);
 }
 
+namespace detail {
+
+/// Pose of body i from q_i and its parent's pose (which must be current):
+/// fills X_J[i], X_up[i] = X_J X_T and X_0[i] = X_up X_0[λ(i)]. Written out
+/// (no Transform temporaries) because every dynamics algorithm starts here.
+template <typename S>
+inline void update_body_pose(const ModelTpl<S>& model, DataTpl<S>& data, int i, const S& qi) {
+  const Transform<S>& XT = model.X_tree[i];
+  Transform<S>& XJ = data.X_J[i];
+  Transform<S>& Xup = data.X_up[i];
+  if (model.joint_type[i] == JointType::Revolute) {
+    // A revolute X_J has no translation, so λX_i = (E_J E_T, r_T).
+    XJ.E = rotation_about_axis<S>(model.axis[i], qi).transpose();
+    XJ.r.setZero();
+    Xup.E.noalias() = XJ.E * XT.E;
+    Xup.r = XT.r;
+  } else {
+    XJ.E.setIdentity();
+    XJ.r = model.axis[i] * qi;
+    Xup.E = XT.E;
+    Xup.r = XT.r;
+    Xup.r.noalias() += XT.E.transpose() * XJ.r;
+  }
+  const int p = model.parent[i];
+  Transform<S>& X0 = data.X_0[i];
+  if (p < 0) {
+    X0 = Xup;
+  } else {
+    const Transform<S>& X0p = data.X_0[p];
+    X0.E.noalias() = Xup.E * X0p.E;
+    X0.r = X0p.r;
+    X0.r.noalias() += X0p.E.transpose() * Xup.r;
+  }
+}
+
+/// World-frame joint motion subspace of body i after update_body_pose:
+/// revolute [a; o × a], prismatic [0; a], with a the axis and o the joint
+/// origin in world coordinates (the axis is the same in the joint and body
+/// frames because X_J leaves it fixed).
+template <typename S>
+inline void update_world_subspace(const ModelTpl<S>& model, DataTpl<S>& data, int i) {
+  const Transform<S>& X0 = data.X_0[i];
+  Vec6<S>& s = data.oS[i];
+  if (model.joint_type[i] == JointType::Revolute) {
+    s.template head<3>().noalias() = X0.E.transpose() * model.axis[i];
+    s.template tail<3>() = X0.r.cross(Vec3<S>(s.template head<3>()));
+  } else {
+    s.template head<3>().setZero();
+    s.template tail<3>().noalias() = X0.E.transpose() * model.axis[i];
+  }
+}
+
+}  // namespace detail
+
 /// Body poses: data.X_J, data.X_up and data.X_0 (world -> body) for all bodies.
 /// \param q joint coordinates (dim nv) [rad | m]
 template <typename S, typename VecQ>
 void forward_kinematics(const ModelTpl<S>& model, DataTpl<S>& data, const VecQ& q) {
-  for (int i = 0; i < model.nv(); ++i) {
-    data.X_J[i] = joint_transform(model, i, S(q[i]));
-    const Transform<S>& XT = model.X_tree[i];
-    // λX_i = X_J X_T; a revolute X_J has no translation, so r = r_T + E_T^T r_J.
-    data.X_up[i] = data.X_J[i] * XT;
-    const int p = model.parent[i];
-    data.X_0[i] = p < 0 ? data.X_up[i] : data.X_up[i] * data.X_0[p];
-  }
+  for (int i = 0; i < model.nv(); ++i) detail::update_body_pose(model, data, i, S(q[i]));
 }
 
 /// Poses and body velocities v_i = λX_i v_λ + S_i q̇_i (RBDA eq. 5.7), body frames.

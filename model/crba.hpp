@@ -1,0 +1,44 @@
+#pragma once
+/// \file
+/// Joint-space mass matrix M(q) by the composite-rigid-body algorithm (CRBA,
+/// Featherstone RBDA §6.2, Table 6.2), in world coordinates: the composite
+/// inertia of a subtree is the plain sum of its bodies' world inertias,
+///   Ic_i = I_i + Σ_{children c} Ic_c,
+/// and, for j an ancestor of i (or i itself),
+///   M_ij = M_ji = S_j^T (Ic_i S_i)                 (eq. 6.15 in world terms).
+/// All other entries are zero (DoFs on different branches do not couple).
+
+#include "model/dynamics_common.hpp"
+
+namespace bodytwin {
+
+/// The symmetric positive-definite mass matrix (nv × nv) [kg, kg·m, kg·m²].
+/// \param q joint coordinates (dim nv) [rad | m]
+/// \return data.M (full: both triangles). Also fills data.X_0, oS, oI, oIc.
+template <typename S, typename VecQ>
+const MatX<S>& crba(const ModelTpl<S>& model, DataTpl<S>& data, const VecQ& q) {
+  const int n = model.nv();
+  detail::check_size(q, n, "crba: q");
+  for (int i = 0; i < n; ++i) {
+    detail::update_body_pose(model, data, i, S(q[i]));
+    detail::update_world_subspace(model, data, i);
+    detail::update_world_inertia(model, data, i);
+    data.oIc[i] = data.oI[i];
+  }
+  for (int i = n - 1; i >= 0; --i) {
+    const int p = model.parent[i];
+    if (p >= 0) data.oIc[p] += data.oIc[i];
+  }
+  data.M.setZero();
+  for (int i = 0; i < n; ++i) {
+    const Vec6<S> F = data.oIc[i] * data.oS[i];
+    data.M(i, i) = data.oS[i].dot(F);
+    for (int j = model.parent[i]; j >= 0; j = model.parent[j]) {
+      data.M(j, i) = data.oS[j].dot(F);
+      data.M(i, j) = data.M(j, i);
+    }
+  }
+  return data.M;
+}
+
+}  // namespace bodytwin
