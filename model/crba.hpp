@@ -32,12 +32,11 @@ const MatX<S>& crba(const ModelTpl<S>& model, DataTpl<S>& data, const VecQ& q) {
   data.M.setZero();
   for (int i = 0; i < n; ++i) {
     const Vec6<S> F = data.oIc[i] * data.oS[i];
-    data.M(i, i) = data.oS[i].dot(F);
-    for (int j = model.parent[i]; j >= 0; j = model.parent[j]) {
-      data.M(j, i) = data.oS[j].dot(F);
-      data.M(i, j) = data.M(j, i);
-    }
+    // Column i from row i up to the root; the row is mirrored afterwards.
+    S* Mi = &data.M(0, i);
+    for (int j = i; j >= 0; j = model.parent[j]) Mi[j] = data.oS[j].dot(F);
   }
+  data.M.template triangularView<Eigen::StrictlyLower>() = data.M.transpose();
   return data.M;
 }
 

@@ -11,7 +11,6 @@
 /// turns with the body must be rebuilt by the caller at every state).
 
 #include <string>
-#include <type_traits>
 #include <vector>
 
 #include "model/error.hpp"
@@ -31,25 +30,9 @@ inline Vec6<S> spatial_force_at(const Vec3<S>& p, const Vec3<S>& f, const Vec3<S
 
 namespace detail {
 
-/// True when x is exactly zero, derivative parts included for AD scalars
-/// (ceres::Jet compares only values with ==), so skipping work on it never
-/// drops a derivative.
-template <typename S, typename = void>
-struct ExactlyZero {
-  static bool get(const S& x) { return x == S(0); }
-};
-template <typename S>
-struct ExactlyZero<S, std::void_t<decltype(std::declval<S>().v)>> {
-  static bool get(const S& x) {
-    if (!ExactlyZero<std::decay_t<decltype(x.a)>>::get(x.a)) return false;
-    for (int k = 0; k < x.v.size(); ++k)
-      if (!ExactlyZero<std::decay_t<decltype(x.v[k])>>::get(x.v[k])) return false;
-    return true;
-  }
-};
 template <typename S>
 inline bool exactly_zero(const S& x) {
-  return ExactlyZero<S>::get(x);
+  return exact_value(x, 0.0);
 }
 
 /// A body without mass or inertia (the intermediate bodies of multi-DoF joints).
@@ -64,13 +47,35 @@ inline bool is_massless(const SpatialInertia<S>& I) {
 }
 
 /// data.oI[i]: body i's inertia (merged frames included) in world coordinates
-/// about the world origin, X_0^T I X_0 (RBDA eq. 2.66). Needs X_0[i].
+/// about the world origin (RBDA eq. 2.66). With R = E^T the body's rotation,
+/// r its origin and y = R h:
+///   h_w = m r + y,
+///   Ī_w = R Ī R^T + (m r·r + 2 r·y) 1 − m r r^T − r y^T − y r^T
+/// (the parallel-axis terms, from −[a]×[b]× = (a·b) 1 − b a^T); only the
+/// six independent entries of the symmetric result are computed.
 template <typename S>
 inline void update_world_inertia(const ModelTpl<S>& model, DataTpl<S>& data, int i) {
-  if (is_massless(model.I[i]))
-    data.oI[i] = SpatialInertia<S>();
-  else
-    data.oI[i] = model.I[i].expressed_in_parent(data.X_0[i]);
+  const SpatialInertia<S>& Ib = model.I[i];
+  SpatialInertia<S>& Iw = data.oI[i];
+  if (is_massless(Ib)) {
+    Iw = SpatialInertia<S>();
+    return;
+  }
+  const Mat3<S>& E = data.X_0[i].E;
+  const Vec3<S>& r = data.X_0[i].r;
+  const Vec3<S> y = E.transpose() * Ib.h;
+  const Mat3<S> T = Ib.I * E;  // Ī R^T
+  const S diag = Ib.m * r.squaredNorm() + S(2) * r.dot(y);
+  Iw.m = Ib.m;
+  Iw.h = Ib.m * r + y;
+  for (int a = 0; a < 3; ++a) {
+    for (int b = a; b < 3; ++b) {
+      S v = E.col(a).dot(T.col(b)) - Ib.m * r[a] * r[b] - r[a] * y[b] - y[a] * r[b];
+      if (a == b) v += diag;
+      Iw.I(a, b) = v;
+      Iw.I(b, a) = v;
+    }
+  }
 }
 
 /// Throws InputError unless v has n entries.

@@ -6,3 +6,15 @@ bodytwin_test_suite(test_calib calib DEPS bodytwin_calib)
 bodytwin_test_suite(test_identify identify DEPS bodytwin_identify)
 bodytwin_test_suite(test_ocp ocp DEPS bodytwin_ocp)
 bodytwin_test_suite(test_apps apps DEPS bodytwin_model)
+
+# Independent oracle for the dynamics tests: orocos KDL's tree inverse
+# dynamics on the URDF export (Debian liborocos-kdl-dev, libkdl-parser-dev).
+# kdl_parser's .pc file requires ROS packages Debian does not ship as .pc, so
+# the library is found directly.
+pkg_check_modules(OROCOS_KDL REQUIRED IMPORTED_TARGET orocos-kdl)
+find_library(KDL_PARSER_LIBRARY kdl_parser REQUIRED)
+find_path(KDL_PARSER_INCLUDE_DIR kdl_parser/kdl_parser.hpp REQUIRED)
+if(TARGET test_model)
+  target_include_directories(test_model PRIVATE ${KDL_PARSER_INCLUDE_DIR})
+  target_link_libraries(test_model PRIVATE ${KDL_PARSER_LIBRARY} PkgConfig::OROCOS_KDL)
+endif()
