@@ -1,8 +1,6 @@
 // Black-box tests of `bodytwin model dynamics`.
 #include <gtest/gtest.h>
 
-#include <cstdio>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -10,25 +8,12 @@
 #include "model/fullbody_template.hpp"
 #include "model/rnea.hpp"
 #include "model/urdf.hpp"
+#include "tests/support/cli_run.hpp"
 
 namespace bodytwin {
 namespace {
 
-struct CliResult {
-  int status;
-  std::string out;
-};
-
-CliResult run(const std::string& args) {
-  const std::string cmd = std::string(BODYTWIN_EXE) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  size_t k;
-  while ((k = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, k);
-  const int rc = pclose(p);
-  return {WEXITSTATUS(rc), out};
-}
+using testing::run_bodytwin;
 
 std::string csv(const Eigen::VectorXd& v) {
   std::ostringstream s;
@@ -54,8 +39,8 @@ class CmdModelDynamics : public ::testing::Test {
 };
 
 TEST_F(CmdModelDynamics, InverseDynamicsPrintsTheLibraryTorques) {
-  const CliResult r = run("model dynamics " + path + " --q " + csv(q) + " --qdot " + csv(qd) + " --qddot " + csv(qdd));
-  ASSERT_EQ(r.status, 0) << r.out;
+  const auto r = run_bodytwin("model dynamics " + path + " --q " + csv(q) + " --qdot " + csv(qd) + " --qddot " + csv(qdd));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["dof_names"].size(), 39u);
   EXPECT_EQ(j["dof_names"][0], "root_tx");
@@ -68,30 +53,31 @@ TEST_F(CmdModelDynamics, InverseDynamicsPrintsTheLibraryTorques) {
 TEST_F(CmdModelDynamics, ForwardDynamicsInvertsInverseDynamics) {
   Data data(model);
   const Eigen::VectorXd tau = rnea(model, data, q, qd, qdd);
-  const CliResult r = run("model dynamics " + path + " --q " + csv(q) + " --qdot " + csv(qd) + " --tau " + csv(tau));
-  ASSERT_EQ(r.status, 0) << r.out;
+  const auto r = run_bodytwin("model dynamics " + path + " --q " + csv(q) + " --qdot " + csv(qd) + " --tau " + csv(tau));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["qddot"].size(), 39u);
   for (int i = 0; i < 39; ++i) EXPECT_NEAR(j["qddot"][i].get<double>(), qdd[i], 1e-8);
 }
 
 TEST_F(CmdModelDynamics, WrongLengthNamesTheOptionAndTheDofCount) {
-  const CliResult r = run("model dynamics " + path + " --q 0,0 --qdot " + csv(qd) + " --qddot " + csv(qdd));
-  EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.out.find("bodytwin: error: --q: 2 values given"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("39 DoFs"), std::string::npos) << r.out;
+  const auto r = run_bodytwin("model dynamics " + path + " --q 0,0 --qdot " + csv(qd) + " --qddot " + csv(qdd));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("bodytwin: error: --q: 2 values given"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("39 DoFs"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err_lines(), 1);
 }
 
 TEST_F(CmdModelDynamics, NeedsExactlyOneOfQddotAndTau) {
-  const CliResult none = run("model dynamics " + path + " --q " + csv(q) + " --qdot " + csv(qd));
-  EXPECT_EQ(none.status, 1);
-  EXPECT_NE(none.out.find("exactly one of --qddot"), std::string::npos) << none.out;
-  const CliResult both = run("model dynamics " + path + " --q " + csv(q) + " --qdot " + csv(qd) + " --qddot " + csv(qdd) +
+  const auto none = run_bodytwin("model dynamics " + path + " --q " + csv(q) + " --qdot " + csv(qd));
+  EXPECT_EQ(none.exit_code, 1);
+  EXPECT_NE(none.err.find("exactly one of --qddot"), std::string::npos) << none.err;
+  const auto both = run_bodytwin("model dynamics " + path + " --q " + csv(q) + " --qdot " + csv(qd) + " --qddot " + csv(qdd) +
                        " --tau " + csv(qdd));
-  EXPECT_NE(both.status, 0);
-  const CliResult bad = run("model dynamics " + path + " --q " + csv(q) + " --qdot " + csv(qd) + " --tau 1,x");
-  EXPECT_EQ(bad.status, 1);
-  EXPECT_NE(bad.out.find("--tau: 'x' is not a finite number"), std::string::npos) << bad.out;
+  EXPECT_NE(both.exit_code, 0);
+  const auto bad = run_bodytwin("model dynamics " + path + " --q " + csv(q) + " --qdot " + csv(qd) + " --tau 1,x");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.err.find("--tau: 'x' is not a finite number"), std::string::npos) << bad.err;
 }
 
 }  // namespace
