@@ -1,0 +1,250 @@
+#include "ocp/integrator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "model/scalar.hpp"
+
+namespace bodytwin::ocp {
+namespace {
+
+/// Butcher tableau of an explicit RK method (at most 6 stages).
+struct Tableau {
+  int s = 0;
+  double c[6] = {};
+  double a[6][6] = {};
+  double b[6] = {};     ///< weights of the solution that is propagated
+  double e[6] = {};     ///< b - b_embedded: local error estimate weights (adaptive only)
+};
+
+Tableau euler() {
+  Tableau t;
+  t.s = 1;
+  t.b[0] = 1;
+  return t;
+}
+
+Tableau midpoint() {
+  Tableau t;
+  t.s = 2;
+  t.c[1] = 0.5;
+  t.a[1][0] = 0.5;
+  t.b[1] = 1;
+  return t;
+}
+
+Tableau rk4() {
+  Tableau t;
+  t.s = 4;
+  t.c[1] = t.c[2] = 0.5;
+  t.c[3] = 1;
+  t.a[1][0] = 0.5;
+  t.a[2][1] = 0.5;
+  t.a[3][2] = 1;
+  t.b[0] = t.b[3] = 1.0 / 6;
+  t.b[1] = t.b[2] = 1.0 / 3;
+  return t;
+}
+
+/// Fehlberg's 4(5) pair (E. Fehlberg, NASA TR R-315, 1969, table III).
+Tableau rkf45() {
+  Tableau t;
+  t.s = 6;
+  const double c[6] = {0, 1.0 / 4, 3.0 / 8, 12.0 / 13, 1, 1.0 / 2};
+  const double a[6][5] = {{0, 0, 0, 0, 0},
+                          {1.0 / 4, 0, 0, 0, 0},
+                          {3.0 / 32, 9.0 / 32, 0, 0, 0},
+                          {1932.0 / 2197, -7200.0 / 2197, 7296.0 / 2197, 0, 0},
+                          {439.0 / 216, -8, 3680.0 / 513, -845.0 / 4104, 0},
+                          {-8.0 / 27, 2, -3544.0 / 2565, 1859.0 / 4104, -11.0 / 40}};
+  const double b4[6] = {25.0 / 216, 0, 1408.0 / 2565, 2197.0 / 4104, -1.0 / 5, 0};
+  const double b5[6] = {16.0 / 135, 0, 6656.0 / 12825, 28561.0 / 56430, -9.0 / 50, 2.0 / 55};
+  for (int i = 0; i < 6; ++i) {
+    t.c[i] = c[i];
+    for (int j = 0; j < 5; ++j) t.a[i][j] = a[i][j];
+    t.b[i] = b5[i];
+    t.e[i] = b5[i] - b4[i];
+  }
+  return t;
+}
+
+const Tableau& tableau(IntegratorMethod m) {
+  static const Tableau e = euler(), m2 = midpoint(), r4 = rk4(), f45 = rkf45();
+  switch (m) {
+    case IntegratorMethod::Euler: return e;
+    case IntegratorMethod::RK2: return m2;
+    case IntegratorMethod::RK4: return r4;
+    case IntegratorMethod::RKF45: return f45;
+  }
+  return r4;
+}
+
+/// Workspace and right-hand side of dz/dτ for one interval.
+template <typename T>
+struct IntervalOde {
+  const IntervalSpec& spec;
+  const T* ua;
+  const T* ub;
+  const T* p;
+  T h;  // interval length [s]
+  int nz;
+  std::vector<T> u, xdot;
+
+  IntervalOde(const IntervalSpec& s, const T* ua_, const T* ub_, const T* p_, const T& duration)
+      : spec(s), ua(ua_), ub(ub_), p(p_), h(duration / double(s.intervals)),
+        nz(s.nx + (s.lagrange && !s.lagrange->empty() ? 1 : 0)), u(s.nu), xdot(s.nx) {}
+
+  void rhs(double tau, const T* z, T* dz) {
+    const T t = h * double(spec.interval + tau);
+    for (int i = 0; i < spec.nu; ++i) u[i] = spec.piecewise_linear ? ua[i] * (1 - tau) + ub[i] * tau : ua[i];
+    (*spec.dynamics)(t, z, u.data(), p, xdot.data());
+    for (int i = 0; i < spec.nx; ++i) dz[i] = h * xdot[i];
+    if (nz > spec.nx) {
+      T l;
+      (*spec.lagrange)(t, z, u.data(), p, &l);
+      dz[spec.nx] = h * l;
+    }
+  }
+};
+
+/// One RK step of size dtau from tau: z_new = z + dtau Σ b_i K_i and, for
+/// embedded pairs, the error estimate dtau Σ e_i K_i (values only).
+template <typename T>
+void rk_step(IntervalOde<T>& ode, const Tableau& tb, double tau, double dtau, const std::vector<T>& z,
+             std::vector<std::vector<T>>& K, std::vector<T>& ztmp, std::vector<T>& znew, std::vector<double>* err) {
+  const int nz = ode.nz;
+  for (int i = 0; i < tb.s; ++i) {
+    for (int r = 0; r < nz; ++r) {
+      T acc = z[r];
+      for (int j = 0; j < i; ++j)
+        if (tb.a[i][j] != 0) acc += (dtau * tb.a[i][j]) * K[j][r];
+      ztmp[r] = acc;
+    }
+    ode.rhs(tau + tb.c[i] * dtau, ztmp.data(), K[i].data());
+  }
+  for (int r = 0; r < nz; ++r) {
+    T acc = z[r];
+    for (int i = 0; i < tb.s; ++i)
+      if (tb.b[i] != 0) acc += (dtau * tb.b[i]) * K[i][r];
+    znew[r] = acc;
+    if (err) {
+      double e = 0;
+      for (int i = 0; i < tb.s; ++i) e += dtau * tb.e[i] * scalar_value(K[i][r]);
+      (*err)[r] = e;
+    }
+  }
+}
+
+}  // namespace
+
+std::string IntegratorOptions::validate() const {
+  if (substeps < 1) return "integrator.substeps must be >= 1 (got " + std::to_string(substeps) + ")";
+  if (method == IntegratorMethod::RKF45) {
+    if (!(rtol > 0) || !(atol > 0)) return "integrator.rtol and integrator.atol must be > 0 for RKF45";
+    if (max_steps < 1) return "integrator.max_steps must be >= 1";
+  }
+  return "";
+}
+
+template <typename T>
+bool integrate_interval(const IntervalSpec& spec, const IntegratorOptions& opt, const T* x0, const T* ua,
+                        const T* ub, const T* p, const T& duration, T* x1, T& q) {
+  IntervalOde<T> ode(spec, ua, ub, p, duration);
+  const Tableau& tb = tableau(opt.method);
+  const int nz = ode.nz;
+  std::vector<T> z(nz), znew(nz), ztmp(nz);
+  std::vector<std::vector<T>> K(tb.s, std::vector<T>(nz));
+  for (int i = 0; i < spec.nx; ++i) z[i] = x0[i];
+  if (nz > spec.nx) z[spec.nx] = T(0);
+
+  if (opt.method != IntegratorMethod::RKF45) {
+    const double dtau = 1.0 / opt.substeps;
+    for (int n = 0; n < opt.substeps; ++n) {
+      rk_step(ode, tb, n * dtau, dtau, z, K, ztmp, znew, nullptr);
+      z.swap(znew);
+    }
+  } else {
+    // Standard step-size control (Hairer, Nørsett & Wanner, "Solving ODEs I",
+    // sec. II.4): accept if the scaled max-norm error is <= 1, next step
+    // h·min(5, max(0.2, 0.9·err^(-1/5))).
+    std::vector<double> err(nz);
+    double tau = 0, dtau = 1.0 / opt.substeps;
+    int steps = 0;
+    while (tau < 1.0) {
+      if (++steps > opt.max_steps) return false;
+      const bool last = tau + dtau >= 1.0 - 1e-14;
+      const double step = last ? 1.0 - tau : dtau;
+      rk_step(ode, tb, tau, step, z, K, ztmp, znew, &err);
+      double en = 0;
+      for (int r = 0; r < nz; ++r) {
+        const double sc = opt.atol + opt.rtol * std::max(std::abs(scalar_value(z[r])), std::abs(scalar_value(znew[r])));
+        en = std::max(en, std::abs(err[r]) / sc);
+      }
+      if (!std::isfinite(en)) return false;
+      const double factor = en == 0 ? 5.0 : std::min(5.0, std::max(0.2, 0.9 * std::pow(en, -0.2)));
+      if (en <= 1.0) {
+        z.swap(znew);
+        tau = last ? 1.0 : tau + step;
+      }
+      dtau = step * factor;
+    }
+  }
+  for (int i = 0; i < spec.nx; ++i) {
+    x1[i] = z[i];
+    if (!std::isfinite(scalar_value(z[i]))) return false;
+  }
+  q = nz > spec.nx ? z[spec.nx] : T(0);
+  return std::isfinite(scalar_value(q));
+}
+
+template bool integrate_interval<double>(const IntervalSpec&, const IntegratorOptions&, const double*, const double*,
+                                         const double*, const double*, const double&, double*, double&);
+template bool integrate_interval<Jet>(const IntervalSpec&, const IntegratorOptions&, const Jet*, const Jet*,
+                                      const Jet*, const Jet*, const Jet&, Jet*, Jet&);
+
+bool integrate_with_sensitivities(const IntervalSpec& spec, const IntegratorOptions& opt, const double* x0,
+                                  const double* ua, const double* ub, const double* p, double duration,
+                                  bool with_duration, IntervalResult& out) {
+  const int nx = spec.nx, nu = spec.nu, np = spec.np;
+  const int nub = spec.piecewise_linear ? nu : 0;
+  const int ncols = nx + nu + nub + np + (with_duration ? 1 : 0);
+  out.ncols = ncols;
+  out.x1.assign(nx, 0.0);
+  out.dx1.assign(static_cast<size_t>(nx) * ncols, 0.0);
+  out.dq.assign(ncols, 0.0);
+
+  std::vector<Jet> xj(nx), uaj(nu), ubj(nu), pj(np), x1j(nx);
+  Jet Tj, qj;
+  // Column c of the input vector [x0 | ua | ub | p | T] seeded with direction d.
+  auto seed = [&](int c0) {
+    auto set = [&](Jet& j, double value, int col) {
+      j = Jet(value);
+      if (col >= c0 && col < c0 + kJetSize) j.v[col - c0] = 1.0;
+    };
+    int col = 0;
+    for (int i = 0; i < nx; ++i) set(xj[i], x0[i], col++);
+    for (int i = 0; i < nu; ++i) set(uaj[i], ua[i], col++);
+    for (int i = 0; i < nu; ++i) {
+      if (nub) set(ubj[i], ub[i], col++);
+      else ubj[i] = Jet(ub ? ub[i] : ua[i]);
+    }
+    for (int i = 0; i < np; ++i) set(pj[i], p[i], col++);
+    if (with_duration) set(Tj, duration, col++);
+    else Tj = Jet(duration);
+  };
+  for (int c0 = 0; c0 < ncols; c0 += kJetSize) {
+    seed(c0);
+    if (!integrate_interval<Jet>(spec, opt, xj.data(), uaj.data(), ubj.data(), np ? pj.data() : nullptr, Tj,
+                                 x1j.data(), qj))
+      return false;
+    const int nd = std::min(kJetSize, ncols - c0);
+    for (int r = 0; r < nx; ++r)
+      for (int d = 0; d < nd; ++d) out.dx1[static_cast<size_t>(r) * ncols + c0 + d] = x1j[r].v[d];
+    for (int d = 0; d < nd; ++d) out.dq[c0 + d] = qj.v[d];
+  }
+  for (int r = 0; r < nx; ++r) out.x1[r] = x1j[r].a;
+  out.q = qj.a;
+  return true;
+}
+
+}  // namespace bodytwin::ocp

@@ -1,0 +1,118 @@
+#pragma once
+/// \file
+/// The NLP that direct multiple shooting makes of a Problem: variable layout,
+/// bounds, names, the exact sparse Jacobian structure and evaluation of the
+/// objective, constraints and their derivatives. Used by solve() (ocp/solver.hpp);
+/// public so tests can check derivatives of the whole NLP.
+///
+/// Variables z (in this order):
+///   states   x_{s,k}, k = 0..N_s, per stage      (nx each)
+///   controls u nodes (piecewise linear: per node, the first node of a stage
+///            shared with the previous stage's last when continue_controls;
+///            piecewise constant: one per interval)  (nu each)
+///   parameters p (np), then the free stage durations T_s.
+/// Constraints g, lower <= g <= upper, in this order:
+///   continuity  F(x_{s,k}, u, p, T_s) - x_{s,k+1} = 0    per interval
+///   transition  x_{s+1,0} - Φ_s(T_s, x_{s,N}, u, p) = 0  per stage boundary
+///   path        per stage, per path constraint, per node
+///   point, link constraints as listed in the problem.
+/// Jacobian: dense blocks per constraint block (columns = the variables the
+/// block depends on) plus the ±identity of the continuity/transition targets.
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ocp/integrator.hpp"
+#include "ocp/problem.hpp"
+
+namespace bodytwin::ocp {
+
+class Transcription {
+ public:
+  Transcription(const Problem& problem, const IntegratorOptions& integrator);
+
+  int n() const { return n_; }  ///< number of variables
+  int m() const { return m_; }  ///< number of constraints
+  const Problem& problem() const { return pb_; }
+
+  // --- layout ---
+  int x_index(int stage, int node) const;  ///< first of nx; node -1 = last
+  /// First of nu: the control value used at the node (piecewise constant: the
+  /// value of interval min(node, N-1)).
+  int u_index(int stage, int node) const;
+  int p_index() const { return p0_; }
+  int duration_index(int stage) const { return T_[stage]; }  ///< -1 if fixed
+  double duration(const double* z, int stage) const;
+  int node_count(int stage) const { return pb_.stages[stage].intervals + 1; }
+
+  const std::vector<std::string>& variable_names() const { return var_names_; }
+  const std::vector<std::string>& constraint_names() const { return con_names_; }
+  void bounds(std::vector<double>& zl, std::vector<double>& zu, std::vector<double>& gl,
+              std::vector<double>& gu) const;
+  /// Scale factors in IPOPT's convention (scaled = factor · value).
+  void scaling(std::vector<double>& z_factor, std::vector<double>& g_factor) const;
+
+  // --- evaluation (false: an integration failed or a value was not finite) ---
+  bool eval(const double* z, double& f, double* g);
+  bool eval_derivatives(const double* z, double* grad_f, double* jac_values);
+
+  int nnz_jacobian() const { return nnz_jac_; }
+  void jacobian_structure(int* rows, int* cols) const;
+
+  /// Gauss–Newton Hessian Σ J_rᵀ J_r of the node residuals (lower triangle).
+  int nnz_hessian() const { return static_cast<int>(hess_entries_.size()); }
+  void hessian_structure(int* rows, int* cols) const;
+  bool eval_gauss_newton(const double* z, double factor, double* values);
+
+  /// Controls at node k of stage s as used by the ODE (for results output).
+  std::vector<double> control_at(const double* z, int stage, int node) const;
+
+ private:
+  enum class Kind { Continuity, Transition, Path, Point, Link };
+  struct Block {
+    Block(Kind k, int s, int n, int it) : kind(k), stage(s), node(n), item(it) {}
+    Kind kind;
+    int stage = 0, node = 0, item = 0;  // item: path/point/link index
+    int row0 = 0, dim = 0;
+    std::vector<int> cols;              // dense part columns
+    std::vector<std::pair<int, double>> diag;  // (first column, coefficient) of ±I parts
+    int jac0 = 0;                       // offset of this block's values
+  };
+  struct Residual {
+    int stage, node;
+    std::vector<int> cols;
+    std::vector<int> hess;  // cols² entries: index into hess values or -1
+  };
+
+  std::vector<int> node_cols(int stage, int node) const;
+  double dt_dT(int stage, int node) const;
+  /// f at a node: value (dim) and Jacobian w.r.t. node_cols (dim × cols), row-major.
+  void node_eval(const NodeFunction& fn, const double* z, int stage, int node, double* val,
+                 std::vector<double>* jac) const;
+  IntervalSpec interval_spec(int stage, int k) const;
+  void interval_inputs(const double* z, int stage, int k, const double*& x0, const double*& ua,
+                       const double*& ub) const;
+  bool eval_link(const Block& b, const double* z, double* val, std::vector<double>* jac) const;
+
+  const Problem& pb_;
+  IntegratorOptions integ_;
+  int nx_, nu_, np_;
+  int n_ = 0, m_ = 0, nnz_jac_ = 0, p0_ = 0;
+  std::vector<int> x0_;                 // per stage: index of x_{s,0}
+  std::vector<std::vector<int>> unode_;  // per stage: control index per node (or interval)
+  std::vector<int> T_;
+  std::vector<Block> blocks_;
+  std::vector<Residual> residuals_;
+  std::vector<std::pair<int, int>> hess_entries_;
+  std::vector<std::string> var_names_, con_names_;
+  std::vector<double> zero_;  // nu zeros / padding
+};
+
+struct SolverOptions;
+struct Solution;
+/// Fills sol.stages, parameters, objective, summary.objective and
+/// constraint_violation, and the diagnosis, from sol.z and the multipliers.
+void extract_solution(Transcription& tr, const SolverOptions& opt, Solution& sol);
+
+}  // namespace bodytwin::ocp
