@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "calib/mri/label_map.hpp"
+#include "calib/mri/mri_inertia.hpp"
 #include "calib/mri/nifti.hpp"
 #include "calib/mri/voxel_inertia.hpp"
 
@@ -66,6 +67,39 @@ TEST(MriReal, FemurAndHipMassFromVoxels) {
   EXPECT_EQ(m.voxel_count, 2267u);
   EXPECT_LT((m.com - femur.com).norm(), 1e-12);
   EXPECT_LT((m.inertia_com - femur.inertia_com).norm(), 1e-12);
+}
+
+
+TEST(MriReal, PipelineEndToEndOnTotalSegmentator) {
+  const LabelMap map = parse_label_map(
+      "labels:\n  88: {segment: femur_l, tissue: whole_bone}\n  90: {segment: hip_l, tissue: whole_bone}\n", "ts.yaml");
+  // Without clean-up and outlier removal every labelled voxel counts.
+  LabelVolume raw = read_nifti(kDir + "v1_5de6e4d_example_seg_full.nii.gz");
+  MriInertiaOptions plain;
+  plain.clean = false;
+  plain.cloud.remove_outliers = false;
+  const MriInertiaSummary a = compute_mri_inertia(raw, map, plain);
+  ASSERT_EQ(a.segments.size(), 2u);
+  EXPECT_EQ(a.segments[0].name, "femur_l");
+  EXPECT_EQ(a.segments[0].scanner.voxel_count, 2267u);
+  EXPECT_NEAR(a.segments[0].scanner.volume, 2267 * 27e-9, 1e-12);
+  EXPECT_EQ(a.segments[1].scanner.voxel_count, 13914u);
+  EXPECT_NEAR(a.segments[0].scanner.mass, 2267 * 27e-9 * 1330, 1e-9);
+  EXPECT_TRUE(a.segments[0].pcl.done);
+  EXPECT_LT(a.segments[0].pcl.centroid_distance, 1e-6);  // one tissue: same centroid as the voxel COM
+
+  // With the defaults, the counts change exactly by what clean-up and outlier removal report.
+  LabelVolume v = read_nifti(kDir + "v1_5de6e4d_example_seg_full.nii.gz");
+  const MriInertiaSummary b = compute_mri_inertia(v, map, MriInertiaOptions{});
+  ASSERT_EQ(b.cleanup.labels.size(), 2u);
+  for (int s = 0; s < 2; ++s) {
+    const LabelCleanup& c = b.cleanup.labels[s];
+    const SegmentResult& r = b.segments[s];
+    EXPECT_EQ(r.scanner.voxel_count + c.voxels_removed + r.outliers_removed,
+              a.segments[s].scanner.voxel_count + c.voxels_filled) << r.name;
+    // Clean-up and outliers touch well under 1 % of the bone.
+    EXPECT_LT(std::abs(r.scanner.mass / a.segments[s].scanner.mass - 1), 0.01) << r.name;
+  }
 }
 
 }  // namespace

@@ -1,0 +1,78 @@
+#pragma once
+/// \file
+/// The MRI-inertia pipeline: label volume -> clean-up -> per-segment point
+/// clouds -> outlier removal -> exact voxel mass properties (scanner frame) ->
+/// PCL cross-check -> registration to the model segment frame (when landmarks
+/// are given), plus the JSON and CSV reports.
+///
+/// Frames: "scanner" is the volume's frame (NIfTI world, metres); "segment" is
+/// the model body frame of the segment reached by the landmark fit
+/// p_segment = R·p_scanner + t. Units: kg, m, m³, kg·m².
+
+#include <string>
+#include <vector>
+
+#include "calib/mri/cleanup.hpp"
+#include "calib/mri/label_map.hpp"
+#include "calib/mri/segment_clouds.hpp"
+#include "calib/mri/voxel_inertia.hpp"
+#include "model/model.hpp"
+
+namespace bodytwin::mri {
+
+struct MriInertiaOptions {
+  bool clean = true;        ///< run the slice-wise clean-up first (cleanup.hpp)
+  CleanupOptions cleanup;
+  CloudOptions cloud;       ///< outlier removal and PCL cross-check
+  bool progress = false;    ///< print progress lines on stderr
+  /// Empty if valid, else a message naming the field.
+  std::string validate() const;
+};
+
+struct TissueMass {
+  std::string tissue;
+  std::size_t voxels = 0;
+  double mass = 0;  ///< [kg]
+};
+
+struct SegmentResult {
+  std::string name;
+  std::vector<std::int32_t> labels;
+  std::vector<TissueMass> tissues;
+  InertialProperties scanner;   ///< scanner frame
+  std::size_t outliers_removed = 0;
+  PclCrossCheck pcl;
+  bool registered = false;      ///< landmarks gave a fit
+  RigidFit registration;        ///< scanner -> segment frame
+  InertialProperties segment;   ///< segment frame (valid when registered)
+};
+
+struct MriInertiaSummary {
+  std::vector<SegmentResult> segments;
+  CleanupReport cleanup;
+  std::vector<std::string> warnings;
+  std::string volume_source, map_source;
+  double seconds = 0;  ///< wall time of compute_mri_inertia
+};
+
+/// Runs the pipeline on `volume` (cleaned in place when options.clean).
+/// `model` (optional) resolves landmarks given as marker names: the marker
+/// must sit on the body of the model segment of the same name. Throws
+/// InputError for invalid options, empty segments and bad landmarks.
+MriInertiaSummary compute_mri_inertia(LabelVolume& volume, const LabelMap& map, const MriInertiaOptions& options,
+                                      const Model* model = nullptr);
+
+/// JSON report: {"volume", "label_map", "cleanup": [...], "segments": [{"name",
+/// "labels", "voxels", "volume_m3", "mass_kg", "com_scanner_m",
+/// "inertia_com_scanner_kgm2" (3×3 rows), "principal_moments_kgm2" (ascending),
+/// "principal_axes" (3 unit vectors, one per moment), "tissues", "outliers_removed",
+/// "pcl_cross_check", and when registered "registration" {rms_m, max_m, points,
+/// R, t_m}, "com_segment_m", "inertia_com_segment_kgm2"}], "warnings"}.
+std::string to_json(const MriInertiaSummary& summary);
+
+/// CSV report, one row per segment: segment, voxels, volume_m3, mass_kg, com_x_m,
+/// com_y_m, com_z_m, Ixx..Iyz (scanner, about the COM) [kg·m²], I1..I3
+/// (principal, ascending), registration_rms_m (empty if not registered).
+std::string to_csv(const MriInertiaSummary& summary);
+
+}  // namespace bodytwin::mri

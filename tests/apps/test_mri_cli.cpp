@@ -1,0 +1,105 @@
+// Black-box tests of `bodytwin mri-inertia`: outputs, the model merge and
+// one-line errors with exit code 1.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace {
+
+const std::string kTmp = std::string(BODYTWIN_TEST_TMP) + "/mri_cli";
+const std::string kSeg = std::string(BODYTWIN_DATA_DIR) + "/segmentation/v1_5de6e4d_example_seg_full.nii.gz";
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void put(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+struct CliRun {
+  int code;
+  std::string out, err;
+};
+
+CliRun run(const std::string& args) {
+  std::filesystem::create_directories(kTmp);
+  const std::string out = kTmp + "/stdout.txt", err = kTmp + "/stderr.txt";
+  const int rc = std::system((std::string(BODYTWIN_EXE) + " " + args + " >" + out + " 2>" + err).c_str());
+  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(out), slurp(err)};
+}
+
+TEST(MriCli, WritesJsonCsvAndMergesIntoAModel) {
+  std::filesystem::remove_all(kTmp);
+  ASSERT_EQ(run("model template -o " + kTmp + "/template.urdf").code, 0);
+  // The proximal left femur stands in for thigh_l; three landmarks place it in the body frame.
+  put(kTmp + "/map.yaml", R"(labels:
+  88: {segment: thigh_l, tissue: whole_bone}
+  90: {segment: hip_l, tissue: whole_bone}
+landmarks:
+  thigh_l:
+    - {scanner_m: [-0.10, 0.14, 0.12], model_m: [0, 0, -0.10]}
+    - {scanner_m: [-0.05, 0.14, 0.12], model_m: [0, 0.05, -0.10]}
+    - {scanner_m: [-0.10, 0.19, 0.12], model_m: [0.05, 0, -0.10]}
+)");
+  const CliRun r = run("mri-inertia --labels " + kSeg + " --map " + kTmp + "/map.yaml --model " + kTmp +
+                    "/template.urdf --no-clean --no-outliers -o " + kTmp + "/out");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("thigh_l"), std::string::npos);
+  EXPECT_NE(r.err.find("mri-inertia: ["), std::string::npos);  // progress on stderr
+  const nlohmann::json j = nlohmann::json::parse(slurp(kTmp + "/out/segments.json"));
+  ASSERT_EQ(j["segments"].size(), 2u);
+  const auto& femur = j["segments"][0];
+  EXPECT_EQ(femur["name"], "thigh_l");
+  EXPECT_EQ(femur["voxels"], 2267);
+  EXPECT_NEAR(femur["volume_m3"].get<double>(), 2267 * 27e-9, 1e-12);
+  for (const char* key : {"mass_kg", "com_scanner_m", "inertia_com_scanner_kgm2", "principal_moments_kgm2", "principal_axes",
+                          "registration", "com_segment_m", "inertia_com_segment_kgm2"})
+    EXPECT_TRUE(femur.contains(key)) << key;
+  EXPECT_LT(femur["registration"]["rms_m"].get<double>(), 1e-9);
+  EXPECT_FALSE(j["segments"][1].contains("registration"));
+  EXPECT_EQ(slurp(kTmp + "/out/segments.csv").rfind("segment,voxels,volume_m3,mass_kg,", 0), 0u);
+  const std::string merge = slurp(kTmp + "/out/merge.csv");
+  EXPECT_NE(merge.find("\nthigh_l,mri,"), std::string::npos);
+  EXPECT_NE(merge.find("\nthigh_r,model,"), std::string::npos);
+  // The updated URDF carries the MRI mass on thigh_l.
+  const CliRun info = run("model info " + kTmp + "/out/model.urdf --json");
+  ASSERT_EQ(info.code, 0) << info.err;
+  const nlohmann::json m = nlohmann::json::parse(info.out);
+  bool found = false;
+  for (const auto& s : m["segments"])
+    if (s["name"] == "thigh_l") {
+      EXPECT_NEAR(s["mass_kg"].get<double>(), femur["mass_kg"].get<double>(), 1e-9);
+      found = true;
+    }
+  EXPECT_TRUE(found);
+}
+
+void expect_error(const CliRun& r, const std::string& fragment) {
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.err.find("bodytwin: error: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(fragment), std::string::npos) << r.err;
+  const std::string line = r.err.substr(r.err.find("bodytwin: error: "));
+  EXPECT_EQ(line.find('\n'), line.size() - 1) << "more than one line: " << line;
+}
+
+TEST(MriCli, ErrorsAreOneLineWithExitCode1) {
+  std::filesystem::create_directories(kTmp);
+  put(kTmp + "/absent.yaml", "labels:\n  200: {segment: tail, tissue: muscle}\n");
+  expect_error(run("mri-inertia -q --labels " + kSeg + " --map " + kTmp + "/absent.yaml -o " + kTmp + "/o2"), "none of the 1 labels");
+  put(kTmp + "/ok.yaml", "labels:\n  88: {segment: femur_l, tissue: whole_bone}\n");
+  const std::string gz = slurp(kSeg);
+  put(kTmp + "/cut.nii.gz", gz.substr(0, gz.size() / 3));
+  expect_error(run("mri-inertia -q --labels " + kTmp + "/cut.nii.gz --map " + kTmp + "/ok.yaml -o " + kTmp + "/o3"), "truncated gzip");
+  std::filesystem::create_directories(kTmp + "/slices");
+  expect_error(run("mri-inertia -q --labels " + kTmp + "/slices --map " + kTmp + "/ok.yaml -o " + kTmp + "/o4"), "--spacing-mm");
+  put(kTmp + "/badtissue.yaml", "labels:\n  88: {segment: femur_l, tissue: bone}\n");
+  expect_error(run("mri-inertia -q --labels " + kSeg + " --map " + kTmp + "/badtissue.yaml"), "unknown tissue 'bone'");
+}
+
+}  // namespace
