@@ -8,17 +8,14 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "tests/support/cli_run.hpp"
+
 namespace {
 
 const std::string kTmp = std::string(BODYTWIN_TEST_TMP) + "/mri_cli";
 const std::string kSeg = std::string(BODYTWIN_DATA_DIR) + "/segmentation/v1_5de6e4d_example_seg_full.nii.gz";
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using bodytwin::testing::slurp;
 
 void put(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
 
@@ -28,14 +25,13 @@ struct CliRun {
 };
 
 CliRun run(const std::string& args) {
-  std::filesystem::create_directories(kTmp);
-  const std::string out = kTmp + "/stdout.txt", err = kTmp + "/stderr.txt";
-  const int rc = std::system((std::string(BODYTWIN_EXE) + " " + args + " >" + out + " 2>" + err).c_str());
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, slurp(out), slurp(err)};
+  const bodytwin::testing::CliResult r = bodytwin::testing::run_bodytwin(args);
+  return {r.exit_code, r.out, r.err};
 }
 
 TEST(MriCli, WritesJsonCsvAndMergesIntoAModel) {
   std::filesystem::remove_all(kTmp);
+  std::filesystem::create_directories(kTmp);
   ASSERT_EQ(run("model template -o " + kTmp + "/template.urdf").code, 0);
   // The proximal left femur stands in for thigh_l; three landmarks place it in the body frame.
   put(kTmp + "/map.yaml", R"(labels:
