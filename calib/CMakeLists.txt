@@ -5,6 +5,6 @@
 find_package(ZLIB REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(PCL REQUIRED COMPONENTS common filters features)
-bodytwin_library(bodytwin_calib DEPS bodytwin_model yaml-cpp ZLIB::ZLIB)
+bodytwin_library(bodytwin_calib DEPS bodytwin_model yaml-cpp ZLIB::ZLIB Ceres::ceres)
 target_include_directories(bodytwin_calib SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
 target_link_libraries(bodytwin_calib PRIVATE ${OpenCV_LIBS} ${PCL_LIBRARIES} nlohmann_json::nlohmann_json)
