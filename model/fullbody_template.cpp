@@ -84,7 +84,10 @@ void apply_deleva_inertia(FullBodyDimensions& d) {
     pct_sum += 2 * deleva1996_row(sx, seg).mass_pct;
   const double ms = 100.0 / pct_sum;  // female percentages sum to 99.99 %
   const double M = d.mass;
-  auto row = [&](const char* s) { return deleva1996_row(sx, s); };
+  auto row = [&](const char* s) {
+    auto it = d.deleva_endpoints.find(s);
+    return deleva1996_row(sx, s, it == d.deleva_endpoints.end() ? "" : it->second);
+  };
   const Eigen::Vector3d up = ez(), down = -ez();
   // Trunk segments: frame at the lower end, De Leva's first endpoint is the upper one.
   d.inertial["pelvis"] =
@@ -159,8 +162,8 @@ Model build_fullbody_model(const FullBodyDimensions& d) {
   positive(d.upper_trunk, "upper_trunk");
   positive(d.neck, "neck");
   positive(d.head, "head");
-  positive(d.hip_half_width, "hip_half_width");
-  positive(d.shoulder_half_width, "shoulder_half_width");
+  if (!d.hip_centers) positive(d.hip_half_width, "hip_half_width");
+  if (!d.shoulder_centers) positive(d.shoulder_half_width, "shoulder_half_width");
   for (int s = 0; s < 2; ++s) {
     positive(d.upper_arm[s], "upper_arm");
     positive(d.forearm[s], "forearm");
@@ -177,8 +180,20 @@ Model build_fullbody_model(const FullBodyDimensions& d) {
   const double H = d.stature;
   const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
 
-  // Root: the pelvis origin (MIDH) starts at hip height above the ground.
-  const double hip_height = d.ankle_height[1] + d.shank[1] + d.thigh[1];
+  // Where each hip and shoulder joint centre sits in its parent frame.
+  std::array<Eigen::Vector3d, 2> hip, shoulder;
+  for (int s = 0; s < 2; ++s) {
+    const double side = s == 0 ? 1.0 : -1.0;  // +y is left
+    hip[s] = d.hip_centers ? (*d.hip_centers)[s] : Eigen::Vector3d(0, side * d.hip_half_width, 0);
+    shoulder[s] = d.shoulder_centers
+                      ? (*d.shoulder_centers)[s]
+                      : Eigen::Vector3d(0, side * d.shoulder_half_width, d.upper_trunk - d.shoulder_drop);
+    if (!hip[s].allFinite() || !shoulder[s].allFinite())
+      throw ModelError("full-body model: hip or shoulder joint centre is not finite");
+  }
+
+  // Root: the pelvis origin (MIDH) starts where the right sole touches the ground.
+  const double hip_height = d.ankle_height[1] + d.shank[1] + d.thigh[1] - hip[1].z();
   const int pelvis = add_group(
       m, -1, Eigen::Vector3d(0, 0, hip_height), "root", "pelvis",
       {{"root_tx", ex(), -100, 100, JointType::Prismatic},
@@ -207,11 +222,9 @@ Model build_fullbody_model(const FullBodyDimensions& d) {
 
   const std::string sfx[2] = {"_l", "_r"};
   for (int s = 0; s < 2; ++s) {
-    const double side = s == 0 ? 1.0 : -1.0;  // +y is left
     const double mirror = s == 0 ? -1.0 : 1.0;  // adduction / internal rotation axis sign
     const std::string x = sfx[s];
-    const int ua = add_group(m, upper, Eigen::Vector3d(0, side * d.shoulder_half_width, d.upper_trunk - d.shoulder_drop),
-                             "shoulder" + x, "upper_arm" + x,
+    const int ua = add_group(m, upper, shoulder[s], "shoulder" + x, "upper_arm" + x,
                              {{"shoulder_flexion" + x, -ey(), -60 * kDeg, 180 * kDeg},
                               {"shoulder_adduction" + x, mirror * ex(), -170 * kDeg, 45 * kDeg},
                               {"shoulder_rotation" + x, mirror * ez(), -90 * kDeg, 70 * kDeg}},
@@ -230,10 +243,9 @@ Model build_fullbody_model(const FullBodyDimensions& d) {
               {{"wrist_flexion" + x, -ey(), -70 * kDeg, 80 * kDeg}}, inertia_of(d, "hand" + x), "flexion(-y)");
   }
   for (int s = 0; s < 2; ++s) {
-    const double side = s == 0 ? 1.0 : -1.0;
     const double mirror = s == 0 ? -1.0 : 1.0;
     const std::string x = sfx[s];
-    const int th = add_group(m, pelvis, Eigen::Vector3d(0, side * d.hip_half_width, 0), "hip" + x, "thigh" + x,
+    const int th = add_group(m, pelvis, hip[s], "hip" + x, "thigh" + x,
                              {{"hip_flexion" + x, -ey(), -30 * kDeg, 120 * kDeg},
                               {"hip_adduction" + x, mirror * ex(), -45 * kDeg, 30 * kDeg},
                               {"hip_rotation" + x, mirror * ez(), -45 * kDeg, 45 * kDeg}},

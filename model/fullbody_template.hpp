@@ -24,6 +24,7 @@
 
 #include <array>
 #include <map>
+#include <optional>
 #include <string>
 
 #include "model/deleva1996.hpp"
@@ -57,6 +58,19 @@ struct FullBodyDimensions {
   std::array<double, 2> foot_length{};   ///< HEEL-TTIP
   std::array<double, 2> heel_offset{};   ///< heel behind the ankle joint centre
 
+  /// Measured joint-centre offsets (index 0 left, 1 right). When set they
+  /// replace the symmetric hip_half_width / shoulder_half_width /
+  /// shoulder_drop placement: hip centres in the pelvis frame relative to
+  /// MIDH, shoulder centres in the upper-trunk frame relative to its origin
+  /// (the thoracic joint) [m].
+  std::optional<std::array<Eigen::Vector3d, 2>> hip_centers;
+  std::optional<std::array<Eigen::Vector3d, 2>> shoulder_centers;
+
+  /// De Leva endpoint definition used per segment type when it is not the
+  /// main row (e.g. {"shank", "KJC-AJC"} when the shank is measured between
+  /// joint centres). See deleva1996_row.
+  std::map<std::string, std::string> deleva_endpoints;
+
   /// Keyed by segment name (pelvis, middle_trunk, upper_trunk, head,
   /// upper_arm_l, ..., foot_r).
   std::map<std::string, SegmentInertial> inertial;
@@ -71,7 +85,8 @@ const std::array<const char*, 16>& fullbody_segment_names();
 FullBodyDimensions generic_dimensions(double stature_m = 1.75, double mass_kg = 75.0, Sex sex = Sex::Male);
 
 /// Fills `dims.inertial` from De Leva 1996 for the lengths in `dims` (total
-/// mass exactly dims.mass: the table percentages are normalised to sum to 100).
+/// mass exactly dims.mass: the table percentages are normalised to sum to 100),
+/// using the rows named in dims.deleva_endpoints (main rows otherwise).
 void apply_deleva_inertia(FullBodyDimensions& dims);
 
 /// Builds the 39-DoF model. Throws ModelError if a length is not positive or

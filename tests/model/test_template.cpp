@@ -1,6 +1,7 @@
 // The 39-DoF full-body template: structure, mass, geometry and DoF signs.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 
 #include "model/error.hpp"
@@ -124,4 +125,85 @@ TEST(DeLeva1996, TablesAreCompleteAndConsistent) {
   EXPECT_DOUBLE_EQ(deleva1996_row(Sex::Male, "shank", "KJC-SPHY").length_mm, 427.7);
   EXPECT_THROW(deleva1996_row(Sex::Male, "tail"), InputError);
   EXPECT_THROW(deleva1996_row(Sex::Male, "shank", "KJC-XYZ"), InputError);
+}
+
+// De Leva's reference subjects (male 1.741 m / 73.0 kg, female 1.735 m / 61.9 kg) built with the
+// generic dimensions must reproduce Table 4: every segment's length, mass, CM position and radii.
+TEST(DeLeva1996, ReferenceSubjectsReproduceTable4) {
+  struct Check {
+    const char* segment;   // model segment
+    const char* row;       // De Leva row
+    double first_end_z;    // z of the first-named endpoint in the segment frame, in segment lengths
+    double direction;      // +1: the second endpoint lies above the first, -1 below
+  };
+  // Trunk parts have their frame at the lower end (first endpoint one length above); limbs at the
+  // proximal end (first endpoint = origin).
+  const std::vector<Check> checks = {{"pelvis", "lower_trunk", 1, -1},     {"middle_trunk", "middle_trunk", 1, -1},
+                                     {"upper_trunk", "upper_trunk", 1, -1}, {"upper_arm_l", "upper_arm", 0, -1},
+                                     {"forearm_r", "forearm", 0, -1},       {"hand_l", "hand", 0, -1},
+                                     {"thigh_r", "thigh", 0, -1},           {"shank_l", "shank", 0, -1}};
+  for (Sex sex : {Sex::Male, Sex::Female}) {
+    const auto ref = deleva1996_reference(sex);
+    const auto dims = generic_dimensions(ref.stature_m, ref.mass_kg, sex);
+    const double norm = sex == Sex::Male ? 1.0 : 100.0 / 99.99;  // female percentages sum to 99.99 %
+    const std::map<std::string, double> lengths = {
+        {"pelvis", dims.lower_trunk}, {"middle_trunk", dims.middle_trunk}, {"upper_trunk", dims.upper_trunk},
+        {"upper_arm_l", dims.upper_arm[0]}, {"forearm_r", dims.forearm[1]}, {"hand_l", dims.hand[0]},
+        {"thigh_r", dims.thigh[1]}, {"shank_l", dims.shank[0]}};
+    for (const auto& c : checks) {
+      SCOPED_TRACE(std::string(to_string(sex)) + " " + c.segment);
+      const auto& row = deleva1996_row(sex, c.row);
+      const double L = lengths.at(c.segment);
+      EXPECT_NEAR(L * 1000, row.length_mm, 1e-9);
+      const auto& s = dims.inertial.at(c.segment);
+      EXPECT_NEAR(s.mass, row.mass_pct / 100 * ref.mass_kg * norm, 1e-12);
+      const double com_from_first = (s.com.z() - c.first_end_z * L) * c.direction;
+      EXPECT_NEAR(com_from_first / L * 100, row.com_pct, 1e-9);
+      EXPECT_NEAR(s.com.head<2>().norm(), 0.0, 1e-15);
+      EXPECT_NEAR(std::sqrt(s.inertia_com(0, 0) / s.mass) / L * 100, row.r_sag_pct, 1e-9);
+      EXPECT_NEAR(std::sqrt(s.inertia_com(1, 1) / s.mass) / L * 100, row.r_trans_pct, 1e-9);
+      EXPECT_NEAR(std::sqrt(s.inertia_com(2, 2) / s.mass) / L * 100, row.r_long_pct, 1e-9);
+    }
+    // Foot: HEEL -> TTIP along +x; radii about x (long), y (transverse), z (sagittal).
+    const auto& foot = dims.inertial.at("foot_r");
+    const auto& fr = deleva1996_row(sex, "foot");
+    EXPECT_NEAR(dims.foot_length[1] * 1000, fr.length_mm, 1e-9);
+    EXPECT_NEAR((foot.com.x() + dims.heel_offset[1]) / dims.foot_length[1] * 100, fr.com_pct, 1e-9);
+    EXPECT_NEAR(std::sqrt(foot.inertia_com(0, 0) / foot.mass) / dims.foot_length[1] * 100, fr.r_long_pct, 1e-9);
+    EXPECT_NEAR(std::sqrt(foot.inertia_com(2, 2) / foot.mass) / dims.foot_length[1] * 100, fr.r_sag_pct, 1e-9);
+    // Head: VERT -> MIDG, VERT at neck + head above the neck joint.
+    const auto& head = dims.inertial.at("head");
+    const auto& hr = deleva1996_row(sex, "head");
+    EXPECT_NEAR(((dims.neck + dims.head) - head.com.z()) / dims.head * 100, hr.com_pct, 1e-9);
+    EXPECT_NEAR(dims.head * 1000, hr.length_mm, 1e-9);
+  }
+}
+
+TEST(DeLeva1996, AlternativeEndpointRowsAreUsedWhenNamed) {
+  auto dims = generic_dimensions(1.80, 80.0, Sex::Male);
+  dims.deleva_endpoints["shank"] = "KJC-AJC";
+  apply_deleva_inertia(dims);
+  const auto& row = deleva1996_row(Sex::Male, "shank", "KJC-AJC");
+  const auto& s = dims.inertial.at("shank_r");
+  EXPECT_NEAR(-s.com.z() / dims.shank[1] * 100, row.com_pct, 1e-9);
+  EXPECT_NEAR(std::sqrt(s.inertia_com(0, 0) / s.mass) / dims.shank[1] * 100, row.r_sag_pct, 1e-9);
+  dims.deleva_endpoints["shank"] = "KJC-XYZ";
+  EXPECT_THROW(apply_deleva_inertia(dims), InputError);
+}
+
+TEST(Template, MeasuredHipAndShoulderCentresPlaceTheJoints) {
+  auto dims = generic_dimensions();
+  dims.hip_centers = std::array<Vector3d, 2>{Vector3d(-0.01, 0.09, -0.02), Vector3d(0.005, -0.085, -0.01)};
+  dims.shoulder_centers = std::array<Vector3d, 2>{Vector3d(-0.02, 0.19, 0.15), Vector3d(-0.03, -0.18, 0.14)};
+  const Model m = build_fullbody_model(dims);
+  Data d(m);
+  forward_kinematics(m, d, Eigen::VectorXd::Zero(m.nv()));
+  const Vector3d pelvis = origin_of(m, d, "pelvis"), upper = origin_of(m, d, "upper_trunk");
+  EXPECT_TRUE((origin_of(m, d, "thigh_l") - pelvis).isApprox((*dims.hip_centers)[0], 1e-12));
+  EXPECT_TRUE((origin_of(m, d, "thigh_r") - pelvis).isApprox((*dims.hip_centers)[1], 1e-12));
+  EXPECT_TRUE((origin_of(m, d, "upper_arm_r") - upper).isApprox((*dims.shoulder_centers)[1], 1e-12));
+  // The right sole still touches the ground.
+  EXPECT_NEAR(marker_pos(m, d, "RHEEL_CONTACT").z(), 0.0, 1e-12);
+  dims.hip_centers->at(0).x() = std::nan("");
+  EXPECT_THROW(build_fullbody_model(dims), ModelError);
 }
