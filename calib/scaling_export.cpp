@@ -1,0 +1,128 @@
+#include "calib/scaling_export.hpp"
+
+#include <filesystem>
+#include <iomanip>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "model/atomic_file.hpp"
+#include "model/urdf.hpp"
+
+namespace bodytwin::calib {
+
+namespace {
+
+using nlohmann::json;
+
+/// CSV field: quoted when it holds a comma, quote or newline (RFC 4180).
+std::string csv(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string g(double v) {
+  std::ostringstream s;
+  s << std::setprecision(10) << v;
+  return s.str();
+}
+
+json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+}  // namespace
+
+std::string segments_csv(const ScaledSubject& sc) {
+  std::ostringstream o;
+  o << "segment,length_m,length_measured,length_source,mass_kg,com_x_m,com_y_m,com_z_m,"
+       "ixx_kgm2,iyy_kgm2,izz_kgm2,ixy_kgm2,ixz_kgm2,iyz_kgm2,deleva_row,inertia_source\n";
+  for (const auto& s : sc.segments) {
+    const auto& I = s.inertial.inertia_com;
+    o << s.segment << "," << g(s.length) << "," << (s.length_measured ? "yes" : "no") << "," << csv(s.length_source)
+      << "," << g(s.inertial.mass) << "," << g(s.inertial.com.x()) << "," << g(s.inertial.com.y()) << ","
+      << g(s.inertial.com.z()) << "," << g(I(0, 0)) << "," << g(I(1, 1)) << "," << g(I(2, 2)) << "," << g(I(0, 1))
+      << "," << g(I(0, 2)) << "," << g(I(1, 2)) << "," << csv(s.deleva_row) << "," << csv(s.inertia_source) << "\n";
+  }
+  return o.str();
+}
+
+std::string segments_json(const ScaledSubject& sc) {
+  json segs = json::array();
+  for (const auto& s : sc.segments) {
+    json I = json::array();
+    for (int r = 0; r < 3; ++r) I.push_back(json::array({s.inertial.inertia_com(r, 0), s.inertial.inertia_com(r, 1),
+                                                         s.inertial.inertia_com(r, 2)}));
+    segs.push_back({{"segment", s.segment},
+                    {"length_m", {{"value", s.length}, {"measured", s.length_measured}, {"source", s.length_source}}},
+                    {"mass_kg", {{"value", s.inertial.mass}, {"source", s.inertia_source}}},
+                    {"com_m", {{"value", vec(s.inertial.com)}, {"source", s.inertia_source}}},
+                    {"inertia_com_kgm2", {{"value", I}, {"source", s.inertia_source}}},
+                    {"deleva_row", s.deleva_row}});
+  }
+  json j = {{"units", "m, kg, kg m^2; COM and inertia in the segment frame (model/fullbody_template.hpp)"},
+            {"total_mass_kg", sc.model.total_mass()},
+            {"segments", segs}};
+  return j.dump(2) + "\n";
+}
+
+std::string scaling_json(const SubjectDescription& subject, const ScaledSubject& sc) {
+  const auto ref = deleva1996_reference(subject.sex);
+  json lengths = json::array();
+  for (const auto& l : sc.lengths)
+    lengths.push_back({{"name", l.name},
+                       {"value_m", l.value},
+                       {"reference_m", l.reference},
+                       {"scale_factor", l.value / l.reference},
+                       {"stature_default_m", l.stature_default},
+                       {"measured", l.measured},
+                       {"source", l.source}});
+  json centers = json::array();
+  for (const auto& c : sc.joint_centers) centers.push_back({{"joint", c.joint}, {"lab_m", vec(c.lab)}, {"source", c.source}});
+  json functional = json::array();
+  for (const auto& f : subject.functional_trials)
+    functional.push_back({{"file", f.file}, {"joint", f.joint}, {"method", f.method}});
+  json j = {
+      {"subject",
+       {{"id", subject.id},
+        {"mass_kg", subject.mass_kg},
+        {"stature_m", subject.stature_m},
+        {"sex", to_string(subject.sex)},
+        {"bmi_kg_m2", subject.mass_kg / (subject.stature_m * subject.stature_m)},
+        {"source", subject.source}}},
+      {"factors",
+       {{"stature", {{"value", sc.stature_factor},
+                     {"source", "subject.stature_m / De Leva 1996 reference stature " + std::to_string(ref.stature_m) +
+                                    " m (" + to_string(subject.sex) + ")"}}},
+        {"mass", {{"value", sc.mass_factor},
+                  {"source", "subject.mass_kg / De Leva 1996 reference mass " + std::to_string(ref.mass_kg) +
+                                 " kg; segment masses are the table's percentages of subject.mass_kg"}}}}},
+      {"lengths", lengths},
+      {"joint_centers", centers},
+      {"default_segments", sc.default_segments},
+      {"inputs", {{"static_trial", subject.static_trial.file}, {"functional_trials", functional}}},
+      {"model", {{"dofs", sc.model.nv()}, {"markers", sc.model.markers.size()}, {"total_mass_kg", sc.model.total_mass()}}},
+      {"warnings", sc.warnings}};
+  return j.dump(2) + "\n";
+}
+
+std::string markers_csv(const ScaledSubject& sc) {
+  std::ostringstream o;
+  o << "marker,segment,x_m,y_m,z_m,static_lab_x_m,static_lab_y_m,static_lab_z_m\n";
+  for (const auto& m : sc.markers)
+    o << csv(m.name) << "," << m.segment << "," << g(m.local.x()) << "," << g(m.local.y()) << "," << g(m.local.z())
+      << "," << g(m.lab.x()) << "," << g(m.lab.y()) << "," << g(m.lab.z()) << "\n";
+  return o.str();
+}
+
+void write_scaling_outputs(const SubjectDescription& subject, const ScaledSubject& scaled, const std::string& outdir) {
+  ensure_directory(outdir);
+  const auto inputs = subject.input_files();
+  const std::filesystem::path dir(outdir);
+  save_urdf(scaled.model, (dir / "model.urdf").string(), inputs);
+  write_file_atomic((dir / "segments.csv").string(), segments_csv(scaled), inputs);
+  write_file_atomic((dir / "segments.json").string(), segments_json(scaled), inputs);
+  write_file_atomic((dir / "scaling.json").string(), scaling_json(subject, scaled), inputs);
+  write_file_atomic((dir / "markers.csv").string(), markers_csv(scaled), inputs);
+}
+
+}  // namespace bodytwin::calib

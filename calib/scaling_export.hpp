@@ -1,0 +1,32 @@
+#pragma once
+/// \file
+/// The files `bodytwin scale` writes for a scaled subject (units SI; frames as
+/// in calib/scaling.hpp and model/fullbody_template.hpp):
+/// - model.urdf: the person's 39-DoF model with markers (model/urdf.hpp);
+/// - segments.csv / segments.json: per segment its length [m], mass [kg],
+///   centre of mass [m] and inertia about the centre of mass [kg·m²] in the
+///   segment frame, and the source of each value;
+/// - scaling.json: the subject, every length with its De Leva reference,
+///   scale factor (value / reference) and source, the stature and mass
+///   factors, the joint centres (static-trial lab frame) and how each was
+///   found, the segments that used stature defaults, and the warnings;
+/// - markers.csv: each placed marker, its segment, its position in the
+///   segment frame [m] and its static-trial mean position [m, lab].
+
+#include <string>
+
+#include "calib/scaling.hpp"
+#include "calib/subject.hpp"
+
+namespace bodytwin::calib {
+
+std::string segments_csv(const ScaledSubject& scaled);
+std::string segments_json(const ScaledSubject& scaled);
+std::string scaling_json(const SubjectDescription& subject, const ScaledSubject& scaled);
+std::string markers_csv(const ScaledSubject& scaled);
+
+/// Writes the five files into `outdir` (created if missing) atomically;
+/// refuses to overwrite any of the subject's input files.
+void write_scaling_outputs(const SubjectDescription& subject, const ScaledSubject& scaled, const std::string& outdir);
+
+}  // namespace bodytwin::calib

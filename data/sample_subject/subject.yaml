@@ -1,0 +1,57 @@
+# The sample subject for `bodytwin scale` (format: calib/subject.hpp).
+# Units: kg and metres; frame numbers 0-based, inclusive. Relative paths are
+# relative to this file.
+#
+# The person is the one recorded in data/functional/ (BTKData, BSD-3): a
+# Plug-in-Gait static trial with extra medial knee/ankle markers and 5-marker
+# thigh and shank clusters, and a left-hip "star" functional trial. Mass,
+# stature, knee/ankle widths and marker diameter are the values stored in the
+# static trial's C3D PROCESSING group (Bodymass 60, Height 1680 mm, KneeWidth
+# 99 mm, AnkleWidth 65 mm, Marker Diameter 14 mm). The files do not record the
+# person's sex: the male De Leva table is an assumption; change it if known.
+subject:
+  id: sample01
+  mass_kg: 60.0
+  stature_m: 1.68
+  sex: male
+
+# Optional anthropometry [m]. Without it the scaler uses stature-proportional
+# joint widths (calib/scaling.hpp) and reports that it did.
+measurements:
+  marker_diameter_m: 0.014
+  knee_width_m: 0.099
+  ankle_width_m: 0.065
+
+# Plug-in-Gait plus this lab's extra markers: medial epicondyle/malleolus
+# markers (better knee/ankle centres than the width offsets) and the technical
+# clusters LF01-05 (thigh) and LT01-05 (shank) used by the functional trial.
+marker_set:
+  extends: ../marker_sets/plug_in_gait.yaml
+  landmarks:
+    knee_medial_l: LKNEin
+    knee_medial_r: RKNEin
+    ankle_medial_l: LANKin
+    ankle_medial_r: RANKin
+  segments:
+    upper_trunk: [LBAK]
+    thigh_l: [LKNEin, LF01, LF02, LF03, LF04, LF05]
+    thigh_r: [RKNEin, RF01, RF02, RF03, RF04, RF05]
+    shank_l: [LANKin, LT01, LT02, LT03, LT04, LT05]
+    shank_r: [RANKin, RT01, RT02, RT03, RT04, RT05]
+
+# Marker means over these frames give the static landmark positions.
+static_trial:
+  file: ../functional/FunctionalStatic.c3d
+
+# Functional calibration: the left hip centre from a star movement (SCoRE).
+# The fitted centre replaces the Harrington regression for hip_l.
+functional_trials:
+  - file: ../functional/FunctionalLHip.c3d
+    joint: hip_l
+    method: score
+    parent_markers: [LASI, RASI, LPSI, RPSI]
+    child_markers: [LF01, LF02, LF03, LF04, LF05]
+
+# Optional inputs of other steps (not used by `bodytwin scale`):
+#   mri:          {labels: FILE.nii.gz, label_map: FILE.yaml}
+#   dynamometer:  [{file: FILE.c3d, joint: knee_r, angle_channel: Angle, torque_channel: Torque}]
