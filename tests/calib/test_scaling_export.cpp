@@ -11,7 +11,9 @@
 #include "calib/scaling_export.hpp"
 #include "model/atomic_file.hpp"
 #include "model/error.hpp"
+#include "model/crba.hpp"
 #include "model/kinematics.hpp"
+#include "model/rnea.hpp"
 #include "model/urdf.hpp"
 #include "scaling_fixture.hpp"
 
@@ -61,7 +63,7 @@ std::vector<std::vector<std::string>> read_csv_rows(const std::string& path) {
 }
 }  // namespace
 
-TEST(ScalingExport, UrdfReloadsWithIdenticalKinematicsAndInertia) {
+TEST(ScalingExport, UrdfReloadsWithIdenticalDynamics) {
   const Written w = write_synthetic("scale_export_urdf");
   const Model& a = w.scaled.model;
   const Model b = load_urdf(w.dir + "/model.urdf");
@@ -89,6 +91,13 @@ TEST(ScalingExport, UrdfReloadsWithIdenticalKinematicsAndInertia) {
           << mk.name;
     }
     EXPECT_LT((center_of_mass(a, da) - center_of_mass(b, db)).norm(), 1e-12);
+    // Mass matrix and inverse dynamics (with gravity) agree.
+    Eigen::VectorXd qd(a.nv()), qdd(a.nv());
+    for (int i = 0; i < a.nv(); ++i) qd[i] = 2 * u(rng), qdd[i] = 5 * u(rng);
+    const Eigen::MatrixXd Ma = crba(a, da, q), Mb = crba(b, db, q);
+    EXPECT_LT((Ma - Mb).cwiseAbs().maxCoeff(), 1e-10);
+    const Eigen::VectorXd ta = rnea(a, da, q, qd, qdd), tb = rnea(b, db, q, qd, qdd);
+    EXPECT_LT((ta - tb).cwiseAbs().maxCoeff(), 1e-9);
   }
 }
 
