@@ -2,6 +2,10 @@
 
 #include <cmath>
 
+#include "model/deleva1996.hpp"
+#include "model/rnea.hpp"
+#include "ocp/model_dynamics.hpp"
+
 namespace bodytwin::ocp::examples {
 
 Problem cart_pole_swing_up(int intervals, double duration, double distance, double max_force, double max_travel,
@@ -26,6 +30,105 @@ Problem cart_pole_swing_up(int intervals, double duration, double distance, doub
   pb.fix_state(0, -1, {distance, M_PI, 0, 0});
   // ∫u² is O(100) here; states and forces are O(1..20) and need no scaling.
   pb.objective_scale = 100;
+  return pb;
+}
+
+Model planar_body_model(double body_mass, double stature) {
+  const double ref_stature = deleva1996_reference(Sex::Male).stature_m;
+  Model m;
+  m.name = "planar_body_12dof";
+  const Vec3<double> y(0, 1, 0);
+  // Adds a segment whose joint sits at `at` in the parent frame; `up`: the
+  // segment extends along +z from the joint and its first De Leva endpoint is
+  // the far (upper) one; otherwise it hangs along -z from its first endpoint.
+  auto add = [&](int parent, double at, const std::string& seg, const std::string& ends, double count,
+                 bool up, const std::string& name) {
+    const DeLevaRow& r = deleva1996_row(Sex::Male, seg, ends);
+    const double L = r.length_mm / 1000 * stature / ref_stature, mass = count * r.mass_pct / 100 * body_mass;
+    const double c = (up ? 1 - r.com_pct / 100 : -r.com_pct / 100) * L;
+    auto rg = [&](double pct) { return mass * std::pow(pct / 100 * L, 2); };
+    const Mat3<double> Ic = Vec3<double>(rg(r.r_sag_pct), rg(r.r_trans_pct), rg(r.r_long_pct)).asDiagonal();
+    m.add_body(parent, Transform<double>::translation(Vec3<double>(0, 0, at)), JointType::Revolute, y,
+               SpatialInertia<double>::from_com(mass, Vec3<double>(0, 0, c), Ic), name, name + "_flexion");
+    return up ? L : -L;
+  };
+  const double shank = add(-1, 0, "shank", "KJC-AJC", 2, true, "shanks");
+  const double thigh = add(0, shank, "thigh", "", 2, true, "thighs");
+  const double pelvis = add(1, thigh, "lower_trunk", "", 1, true, "lower_trunk");
+  const double abdomen = add(2, pelvis, "middle_trunk", "", 1, true, "middle_trunk");
+  const double chest = add(3, abdomen, "upper_trunk", "", 1, true, "upper_trunk");
+  add(4, chest, "head", "VERT-CERV", 1, true, "head");
+  for (const std::string side : {"_r", "_l"}) {
+    const int shoulder = m.nv();
+    const double upper = add(4, chest, "upper_arm", "", 1, false, "upper_arm" + side);
+    const double fore = add(shoulder, upper, "forearm", "", 1, false, "forearm" + side);
+    add(shoulder + 1, fore, "hand", "", 1, false, "hand" + side);
+  }
+  m.update_inertias();
+  m.validate();
+  return m;
+}
+
+Problem squat_to_stand(int intervals, double duration, InitialGuess* guess) {
+  ModelDynamics body(planar_body_model());
+  Problem pb;
+  pb.state_names = body.state_names();
+  pb.control_names = body.control_names();
+  const int n = body.nu();
+  Stage st;
+  st.name = "stand_up";
+  st.dynamics = body.function();
+  st.intervals = intervals;
+  st.duration = duration;
+  // Effort normalised by each joint's torque capacity (typical peak values
+  // for an adult, rounded), so light distal segments are not driven hard.
+  const std::vector<double> tau_max = {200, 300, 300, 200, 150, 30, 60, 30, 10, 60, 30, 10};
+  st.lagrange = NodeFunction(1, [tau_max](const auto&, const auto*, const auto* u, const auto*, auto* out) {
+    out[0] = u[0] * u[0] / (tau_max[0] * tau_max[0]);
+    for (size_t i = 1; i < tau_max.size(); ++i) out[0] += u[i] * u[i] / (tau_max[i] * tau_max[i]);
+  });
+  for (double t : tau_max) {
+    st.u_lower.push_back(-t);
+    st.u_upper.push_back(t);
+  }
+  // Joint and speed limits keep the iterates physical (the knee only flexes).
+  st.x_lower.assign(2 * n, -15.0);
+  st.x_upper.assign(2 * n, 15.0);
+  for (int i = 0; i < n; ++i) {
+    st.x_lower[i] = i == 1 ? -2.6 : -2.0;
+    st.x_upper[i] = i == 1 ? 0.1 : 2.0;
+  }
+  pb.stages.push_back(std::move(st));
+  std::vector<double> start(2 * n, 0.0), end(2 * n, 0.0);
+  start[0] = 0.5;
+  start[1] = -1.3;
+  start[2] = 1.1;
+  start[6] = start[9] = 0.3;
+  pb.fix_state(0, 0, start);
+  pb.fix_state(0, -1, end);
+  pb.control_scale = tau_max;
+  pb.objective_scale = 0.01;  // the effort integral is O(0.01) here
+  if (guess) {
+    // Straight line in joint space at constant speed, with the torques that
+    // hold each posture against gravity (inverse dynamics at q̇ = q̈ = 0).
+    *guess = InitialGuess();
+    const Model model = planar_body_model();
+    Data data(model);
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
+    for (int k = 0; k <= 10; ++k) {
+      const double w = k / 10.0;
+      std::vector<double> x(2 * n);
+      Eigen::VectorXd q(n);
+      for (int i = 0; i < n; ++i) {
+        q[i] = x[i] = (1 - w) * start[i] + w * end[i];
+        x[n + i] = (end[i] - start[i]) / duration;
+      }
+      const Eigen::VectorXd tau = rnea(model, data, q, zero, zero);
+      guess->sample_time.push_back(w * duration);
+      guess->sample_states.push_back(x);
+      guess->sample_controls.emplace_back(tau.data(), tau.data() + n);
+    }
+  }
   return pb;
 }
 
