@@ -2,7 +2,11 @@
 // POINT, ANALOG, TRIAL and EVENT groups -> streamed decode of the data section.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
 
 #include "calib/c3d.hpp"
 #include "calib/detail/byte_source.hpp"
@@ -20,7 +24,7 @@ using detail::load_u16;
 using detail::Processor;
 
 constexpr std::size_t kBlock = 512;
-constexpr std::size_t kChunkBytes = 4u << 20;  // decode buffer; bounds memory beyond the decoded data
+constexpr std::size_t kChunkBytes = 256u << 10;  // decode buffer: stays in L2 while each marker's frames are decoded
 
 struct Layout {
   std::size_t points = 0, channels = 0, samples_per_frame = 0;
@@ -29,6 +33,21 @@ struct Layout {
   std::uint64_t data_offset = 0, frame_bytes = 0;
   Eigen::Index frames = 0;
 };
+
+/// Asks for transparent huge pages on a large, not yet touched output array: on
+/// virtual machines first-touch page faults dominate reading a big file
+/// (measured 2x faster for 400 MB here). Only a hint; failure is harmless.
+void advise_huge_pages(void* data, std::size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr std::uintptr_t kHuge = 2u << 20;
+  if (bytes < kHuge) return;
+  const auto begin = (reinterpret_cast<std::uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
+  const auto end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(kHuge - 1);
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#else
+  (void)data, (void)bytes;
+#endif
+}
 
 double first_number(const ParameterSet& ps, const char* g, const char* n, double fallback) {
   const Parameter* p = ps.find(g, n);
@@ -91,6 +110,9 @@ void read_events(Recording& rec, const unsigned char* h, Processor proc) {
   }
 }
 
+// Decodes frames [f0, f0 + n) from `buf`. Loops run marker by marker (then
+// channel by channel) so that the outputs are written sequentially: a
+// frame-by-frame loop would touch 3 x points separate pages per frame.
 template <Processor P, bool Float, bool Unsigned>
 void decode_frames(const unsigned char* buf, Eigen::Index f0, Eigen::Index n, const Layout& L,
                    const std::vector<double*>& pos, const std::vector<double*>& res,
@@ -100,10 +122,13 @@ void decode_frames(const unsigned char* buf, Eigen::Index f0, Eigen::Index n, co
   const double k = Float ? L.unit : L.scale * L.unit;  // file value -> metres
   const double kres = std::abs(L.scale) * L.unit;
   constexpr std::size_t esize = Float ? 4 : 2;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const unsigned char* q = buf + static_cast<std::size_t>(i) * L.frame_bytes;
-    const Eigen::Index f = f0 + i;
-    for (std::size_t m = 0; m < L.points; ++m, q += 4 * esize) {
+  const std::size_t stride = L.frame_bytes;
+  for (std::size_t m = 0; m < L.points; ++m) {
+    const unsigned char* q = buf + m * 4 * esize;
+    double* p = pos[m] + 3 * f0;
+    double* r = res[m] + f0;
+    std::uint8_t* c = cam[m] + f0;
+    for (Eigen::Index i = 0; i < n; ++i, q += stride, p += 3) {
       double x, y, z;
       int word;
       bool valid;
@@ -117,25 +142,29 @@ void decode_frames(const unsigned char* buf, Eigen::Index f0, Eigen::Index n, co
         word = load_i16(q + 6, P);
         valid = word >= 0;
       }
-      double* p = pos[m] + 3 * f;
       if (valid) {
         p[0] = x * k, p[1] = y * k, p[2] = z * k;
-        res[m][f] = (word & 0xFF) * kres;
-        cam[m][f] = static_cast<std::uint8_t>((word >> 8) & 0x7F);
+        r[i] = (word & 0xFF) * kres;
+        c[i] = static_cast<std::uint8_t>((word >> 8) & 0x7F);
       } else {
         p[0] = p[1] = p[2] = nan;
-        res[m][f] = nan;
-        cam[m][f] = 0;
+        r[i] = nan;
+        c[i] = 0;
       }
     }
-    for (std::size_t s = 0; s < L.samples_per_frame; ++s) {
-      const std::size_t j = static_cast<std::size_t>(f) * L.samples_per_frame + s;
-      for (std::size_t c = 0; c < L.channels; ++c, q += esize) {
+  }
+  const std::size_t spf = L.samples_per_frame;
+  for (std::size_t ch = 0; ch < L.channels; ++ch) {
+    double* out = analog[ch] + static_cast<std::size_t>(f0) * spf;
+    const double off = offset[ch], sc = scale[ch];
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const unsigned char* q = buf + static_cast<std::size_t>(i) * stride + (4 * L.points + ch) * esize;
+      for (std::size_t s = 0; s < spf; ++s, q += L.channels * esize) {
         double raw;
         if constexpr (Float) raw = load_f32(q, P);
         else if constexpr (Unsigned) raw = load_u16(q, P);
         else raw = load_i16(q, P);
-        analog[c][j] = (raw - offset[c]) * scale[c];
+        *out++ = (raw - off) * sc;
       }
     }
   }
@@ -288,7 +317,7 @@ Recording read_source(ByteSource& src, const std::string& where, const C3DReadOp
          " points; the others are called POINT<n>");
   for (std::size_t i = labels.size(); i < L.points; ++i) labels.push_back("POINT" + std::to_string(i + 1));
   labels.resize(L.points);
-  rec.allocate_markers(labels, L.frames, true);
+  rec.allocate_markers(labels, L.frames, true, false);  // decode writes every value
   for (std::size_t i = 0; i < L.points && i < descriptions.size(); ++i) rec.markers[i].description = descriptions[i];
 
   auto alabels = string_list(ps, "ANALOG", "LABELS");
@@ -314,12 +343,15 @@ Recording read_source(ByteSource& src, const std::string& where, const C3DReadOp
     offset[c] = a.offset;
     factor[c] = a.scale;
     a.values.resize(nsamples);
+    advise_huge_pages(a.values.data(), static_cast<std::size_t>(nsamples) * sizeof(double));
   }
 
   std::vector<double*> pos, res, analog;
   std::vector<std::uint8_t*> cam;
   for (auto& m : rec.markers) {
-    m.cameras.assign(static_cast<std::size_t>(L.frames), 0);
+    advise_huge_pages(m.position.data(), static_cast<std::size_t>(m.position.size()) * sizeof(double));
+    advise_huge_pages(m.residual.data(), static_cast<std::size_t>(m.residual.size()) * sizeof(double));
+    m.cameras.resize(static_cast<std::size_t>(L.frames));
     pos.push_back(m.position.data());
     res.push_back(m.residual.data());
     cam.push_back(m.cameras.data());

@@ -144,13 +144,18 @@ Eigen::Index Recording::missing_samples() const {
   return n;
 }
 
-void Recording::allocate_markers(const std::vector<std::string>& names, Eigen::Index n, bool with_residuals) {
+void Recording::allocate_markers(const std::vector<std::string>& names, Eigen::Index n, bool with_residuals,
+                                 bool fill_nan) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   markers.assign(names.size(), Marker{});
   for (std::size_t i = 0; i < names.size(); ++i) {
     markers[i].name = names[i];
-    markers[i].position.setConstant(3, n, nan);
-    if (with_residuals) markers[i].residual.setConstant(n, nan);
+    markers[i].position.resize(3, n);
+    if (with_residuals) markers[i].residual.resize(n);
+    if (fill_nan) {
+      markers[i].position.setConstant(nan);
+      markers[i].residual.setConstant(nan);
+    }
   }
   time.resize(n);
   const double t0 = point_rate > 0 ? static_cast<double>(first_frame - 1) / point_rate : 0.0;
@@ -178,6 +183,7 @@ Recording read_recording(const std::string& path) {
 
 void write_recording(const Recording& rec, const std::string& path) {
   const std::string ext = lower_extension(path);
+  if (ext == "c3d") return write_c3d(rec, path);
   if (ext == "trc") return write_trc(rec, path);
   if (ext == "csv") return write_marker_csv(rec, path);
   throw InputError(path + ": unknown recording format '." + ext + "'; write a .c3d, .trc or .csv file");

@@ -161,7 +161,9 @@ struct Recording {
   Eigen::Index missing_samples() const;
   /// Resizes every marker to `frames` frames filled with NaN and fills `time`
   /// uniformly from first_frame and point_rate (for readers and generators).
-  void allocate_markers(const std::vector<std::string>& names, Eigen::Index frames, bool with_residuals);
+  /// `fill_nan` = false leaves positions/residuals uninitialised for a reader that writes them all.
+  void allocate_markers(const std::vector<std::string>& names, Eigen::Index frames, bool with_residuals,
+                        bool fill_nan = true);
 };
 
 /// Length-unit factor to metres for "mm", "cm", "dm", "m" (case-insensitive); 0 if unknown.
