@@ -236,7 +236,7 @@ std::string encode_parameters(const ParameterSet& params) {
             store_i16(b, static_cast<std::int16_t>(static_cast<long>(v)));
             out.append(reinterpret_cast<char*>(b), 2);
           } else {
-            store_f32(b, static_cast<float>(v));
+            store_f32(b, to_float(v));
             out.append(reinterpret_cast<char*>(b), 4);
           }
         }

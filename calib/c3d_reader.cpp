@@ -57,6 +57,15 @@ double first_number(const ParameterSet& ps, const char* g, const char* n, double
 /// C3D stores counts in signed 16-bit words; counts above 32767 wrap negative.
 double as_unsigned16(double v) { return v < 0 && v >= -32768 ? v + 65536 : v; }
 
+/// A count parameter (USED and the like) as a number in [0, 65535], or `fallback`
+/// when the parameter is missing, not finite or out of range (never an unchecked cast).
+std::size_t count_of(const ParameterSet& ps, const char* g, const char* n, std::size_t fallback) {
+  const Parameter* p = ps.find(g, n);
+  if (!p || p->numbers.empty()) return fallback;
+  const double v = as_unsigned16(p->numbers[0]);
+  return v >= 0 && v <= 65535 ? static_cast<std::size_t>(v) : fallback;
+}
+
 /// Strings of GROUP:NAME, GROUP:NAME2, GROUP:NAME3, ... (C3D extends label lists past 255 that way).
 std::vector<std::string> string_list(const ParameterSet& ps, const std::string& g, const std::string& n) {
   std::vector<std::string> out;
@@ -71,13 +80,15 @@ std::vector<std::string> string_list(const ParameterSet& ps, const std::string& 
 /// 32-bit frame number from a TRIAL:ACTUAL_*_FIELD pair of 16-bit words (low word first).
 long field_value(const Parameter* p) {
   if (!p || p->numbers.size() < 2) return -1;
-  return static_cast<long>(as_unsigned16(p->numbers[0])) + 65536L * static_cast<long>(as_unsigned16(p->numbers[1]));
+  const double lo = as_unsigned16(p->numbers[0]), hi = as_unsigned16(p->numbers[1]);
+  if (!(lo >= 0 && lo <= 65535 && hi >= 0 && hi <= 65535)) return -1;
+  return static_cast<long>(lo) + 65536L * static_cast<long>(hi);
 }
 
 void read_events(Recording& rec, const unsigned char* h, Processor proc) {
   const ParameterSet& ps = rec.parameters;
   const Parameter* times = ps.find("EVENT", "TIMES");
-  const std::size_t used = static_cast<std::size_t>(std::max(0.0, as_unsigned16(first_number(ps, "EVENT", "USED", 0))));
+  const std::size_t used = count_of(ps, "EVENT", "USED", 0);
   if (times && used > 0) {
     const auto labels = string_list(ps, "EVENT", "LABELS");
     const auto contexts = string_list(ps, "EVENT", "CONTEXTS");
@@ -222,7 +233,7 @@ Recording read_source(ByteSource& src, const std::string& where, const C3DReadOp
 
   Layout L;
   const double header_points = load_u16(h + 2, proc);
-  L.points = static_cast<std::size_t>(as_unsigned16(first_number(ps, "POINT", "USED", header_points)));
+  L.points = count_of(ps, "POINT", "USED", static_cast<std::size_t>(header_points));
   if (L.points != header_points)
     warn("POINT:USED (" + std::to_string(L.points) + ") differs from the header's point count (" +
          std::to_string(static_cast<long>(header_points)) + "); using POINT:USED");
@@ -254,7 +265,7 @@ Recording read_source(ByteSource& src, const std::string& where, const C3DReadOp
   // Analog layout: ANALOG:USED channels, each sampled (ANALOG:RATE / POINT:RATE) times per frame.
   const std::size_t header_analog = load_u16(h + 4, proc);
   std::size_t header_spf = load_u16(h + 18, proc);
-  L.channels = static_cast<std::size_t>(std::max(0.0, as_unsigned16(first_number(ps, "ANALOG", "USED", 0))));
+  L.channels = count_of(ps, "ANALOG", "USED", 0);
   if (!ps.find("ANALOG", "USED") && header_spf > 0) L.channels = header_analog / header_spf;
   if (L.channels > 0 && header_spf == 0) header_spf = header_analog / L.channels;
   L.samples_per_frame = L.channels > 0 ? header_spf : 0;
@@ -284,7 +295,7 @@ Recording read_source(ByteSource& src, const std::string& where, const C3DReadOp
   } else if (const Parameter* pf = ps.find("POINT", "FRAMES"); pf && !pf->numbers.empty()) {
     const double v = pf->type == Parameter::Type::Int16 ? as_unsigned16(pf->numbers[0]) : pf->numbers[0];
     if (v != declared && !(hlast == 65535 && v > declared))
-      warn("POINT:FRAMES (" + std::to_string(static_cast<long>(v)) + ") differs from the header's frame range " +
+      warn("POINT:FRAMES (" + std::to_string(v) + ") differs from the header's frame range " +
            std::to_string(hfirst) + ".." + std::to_string(hlast) + "; using POINT:FRAMES");
     declared = v;
   }
@@ -298,11 +309,11 @@ Recording read_source(ByteSource& src, const std::string& where, const C3DReadOp
   const std::uint64_t available =
       L.frame_bytes == 0 || L.data_offset >= fsize ? 0 : (fsize - L.data_offset) / L.frame_bytes;
   if (L.frame_bytes == 0) {
-    if (declared > 0) warn("the file declares " + std::to_string(static_cast<long>(declared)) +
+    if (declared > 0) warn("the file declares " + std::to_string(declared) +
                            " frames but no points or analog channels; reading 0 frames");
     declared = 0;
   } else if (declared > static_cast<double>(available)) {
-    warn("the parameters declare " + std::to_string(static_cast<long long>(declared)) + " frames but the file holds " +
+    warn("the parameters declare " + std::to_string(static_cast<std::uint64_t>(std::min(declared, 1e18))) + " frames but the file holds " +
          std::to_string(available) + " after the data start (block " + std::to_string(data_block) +
          "); the file is truncated, reading " + std::to_string(available));
     declared = static_cast<double>(available);
@@ -339,6 +350,7 @@ Recording read_source(ByteSource& src, const std::string& where, const C3DReadOp
     if (c < aunits.size()) a.unit = aunits[c];
     a.offset = aoffset ? aoffset->number(c, 0.0) : 0.0;
     if (L.analog_unsigned) a.offset = as_unsigned16(a.offset);
+    if (!std::isfinite(a.offset)) a.offset = 0.0;
     a.scale = (ascale ? ascale->number(c, 1.0) : 1.0) * gen_scale;
     offset[c] = a.offset;
     factor[c] = a.scale;

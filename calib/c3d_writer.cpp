@@ -16,6 +16,7 @@ namespace {
 
 using detail::store_f32;
 using detail::store_i16;
+using detail::to_float;
 using T = Parameter::Type;
 
 constexpr std::size_t kBlock = 512;
@@ -85,9 +86,9 @@ std::string c3d_bytes(const Recording& rec, const C3DWriteOptions& options) {
       for (Eigen::Index f = 0; f < frames; ++f)
         if (m.visible(f)) biggest = std::max(biggest, m.position.col(f).cwiseAbs().maxCoeff() / unit);
     scale = from_c3d && rec.c3d.point_scale > 0 ? rec.c3d.point_scale : 0.1;
-    if (!is_float && biggest > 0) scale = static_cast<double>(static_cast<float>(biggest / 32000.0));
+    if (!is_float && biggest > 0) scale = static_cast<double>(to_float(biggest / 32000.0));
   }
-  const double scale_f = static_cast<float>(scale);
+  const double scale_f = to_float(scale);
 
   ParameterSet ps;
   for (const auto& g : rec.parameters.groups)
@@ -126,7 +127,7 @@ std::string c3d_bytes(const Recording& rec, const C3DWriteOptions& options) {
   put_numbers(ps, "ANALOG", "GEN_SCALE", T::Float, {keep_gen ? gen : 1.0});
   put_numbers(ps, "ANALOG", "SCALE", T::Float, ascale, {static_cast<int>(channels)});
   std::vector<double> off_words(channels);
-  for (std::size_t c = 0; c < channels; ++c) off_words[c] = analog_unsigned ? word(static_cast<std::size_t>(aoffset[c])) : aoffset[c];
+  for (std::size_t c = 0; c < channels; ++c) off_words[c] = analog_unsigned && aoffset[c] >= 0 && aoffset[c] <= 65535 ? word(static_cast<std::size_t>(aoffset[c])) : aoffset[c];
   put_numbers(ps, "ANALOG", "OFFSET", T::Int16, off_words, {static_cast<int>(channels)});
   put_strings(ps, "ANALOG", "LABELS", alabels);
   put_strings(ps, "ANALOG", "UNITS", aunits);
@@ -171,16 +172,16 @@ std::string c3d_bytes(const Recording& rec, const C3DWriteOptions& options) {
   store_i16(h + 6, static_cast<std::int16_t>(std::min<long>(first, 65535)));
   store_i16(h + 8, static_cast<std::int16_t>(std::min<long>(last, 65535)));
   store_i16(h + 10, 10);
-  store_f32(h + 12, static_cast<float>(is_float ? -scale_f : scale_f));
+  store_f32(h + 12, to_float(is_float ? -scale_f : scale_f));
   store_i16(h + 16, static_cast<std::int16_t>(data_block));
   store_i16(h + 18, static_cast<std::int16_t>(spf));
-  store_f32(h + 20, static_cast<float>(rec.point_rate));
+  store_f32(h + 20, to_float(rec.point_rate));
   const std::size_t header_events = std::min<std::size_t>(rec.events.size(), 18);
   if (header_events > 0) {
     store_i16(h + 298, 12345);
     store_i16(h + 300, static_cast<std::int16_t>(header_events));
     for (std::size_t i = 0; i < header_events; ++i) {
-      store_f32(h + 304 + 4 * i, static_cast<float>(rec.events[i].time));
+      store_f32(h + 304 + 4 * i, to_float(rec.events[i].time));
       std::string l = rec.events[i].label.substr(0, 4);
       l.resize(4, ' ');
       std::copy(l.begin(), l.end(), h + 396 + 4 * i);
@@ -197,7 +198,7 @@ std::string c3d_bytes(const Recording& rec, const C3DWriteOptions& options) {
   const double kres = 1.0 / (scale_f * unit);
   auto put = [&](unsigned char*& q, double v) {
     if (is_float) {
-      store_f32(q, static_cast<float>(v));
+      store_f32(q, to_float(v));
     } else {
       const double r = std::round(v);
       if (!(r >= -32768 && r <= (analog_unsigned ? 65535 : 32767)))
@@ -215,8 +216,9 @@ std::string c3d_bytes(const Recording& rec, const C3DWriteOptions& options) {
         continue;
       }
       for (int a = 0; a < 3; ++a) put(q, m.position(a, f) * kpos);
-      const double res = m.residual.size() == frames && std::isfinite(m.residual[f]) ? m.residual[f] * kres : 0.0;
-      const long byte = std::clamp<long>(std::lround(res), 0, 255);
+      double res = m.residual.size() == frames && std::isfinite(m.residual[f]) ? m.residual[f] * kres : 0.0;
+      if (!std::isfinite(res)) res = 0.0;
+      const long byte = std::lround(std::clamp(res, 0.0, 255.0));  // NaN-free: res is finite here
       const long cams = m.cameras.size() == static_cast<std::size_t>(frames) ? (m.cameras[static_cast<std::size_t>(f)] & 0x7F) : 0;
       put(q, static_cast<double>((cams << 8) | byte));
     }

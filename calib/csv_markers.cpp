@@ -84,7 +84,7 @@ Recording read_marker_csv_text(std::string_view text, const std::string& name) {
   for (auto& mk : rec.markers)
     for (Eigen::Index f = 0; f < mk.position.cols(); ++f)
       if (mk.position.col(f).hasNaN()) mk.position.col(f).setConstant(std::numeric_limits<double>::quiet_NaN());
-  if (!std::isnan(first)) rec.first_frame = static_cast<long>(first);
+  if (std::isfinite(first) && std::abs(first) < 1e12) rec.first_frame = static_cast<long>(first);
   const Eigen::Index n = rec.frames();
   if (rate <= 0 && n >= 2 && rec.time[n - 1] > rec.time[0])
     rec.point_rate = static_cast<double>(n - 1) / (rec.time[n - 1] - rec.time[0]);

@@ -2,6 +2,7 @@
 
 #include <Eigen/Geometry>
 #include <cctype>
+#include <cmath>
 #include <limits>
 
 namespace bodytwin::calib {
@@ -21,6 +22,9 @@ double force_unit_to_newtons(const std::string& unit) {
   return 0.0;
 }
 
+/// An integer-valued parameter entry, or `fallback` if it is not a finite value in [-1e6, 1e6].
+int as_int(double v, int fallback) { return std::isfinite(v) && std::abs(v) <= 1e6 ? static_cast<int>(v) : fallback; }
+
 }  // namespace
 
 double moment_unit_to_newton_metres(const std::string& unit) {
@@ -36,7 +40,7 @@ void compute_force_plates(Recording& rec, const ForcePlateOptions& options, doub
   const ParameterSet& ps = rec.parameters;
   const Parameter* used_p = ps.find("FORCE_PLATFORM", "USED");
   if (!used_p || used_p->numbers.empty() || used_p->numbers[0] <= 0) return;
-  const auto used = static_cast<std::size_t>(used_p->numbers[0]);
+  const auto used = static_cast<std::size_t>(as_int(std::min(used_p->numbers[0], 64.0), 0));
   const Parameter* type_p = ps.find("FORCE_PLATFORM", "TYPE");
   const Parameter* corners_p = ps.find("FORCE_PLATFORM", "CORNERS");
   const Parameter* origin_p = ps.find("FORCE_PLATFORM", "ORIGIN");
@@ -55,7 +59,7 @@ void compute_force_plates(Recording& rec, const ForcePlateOptions& options, doub
 
   for (std::size_t i = 0; i < used && i < 64; ++i) {
     ForcePlate fp;
-    fp.type = static_cast<int>(type_p->number(i, 0));
+    fp.type = as_int(type_p->number(i, 0), 0);
     const std::size_t nch = fp.type == 3 ? 8 : 6;
     if (fp.type < 1 || fp.type > 4) {
       warn(i, "type " + std::to_string(fp.type) + " is not 1-4");
@@ -67,7 +71,7 @@ void compute_force_plates(Recording& rec, const ForcePlateOptions& options, doub
     }
     bool ok = true;
     for (std::size_t k = 0; k < nch; ++k) {
-      const int c = static_cast<int>(channel_p->numbers[i * rows + k]) - 1;  // 1-based in the file
+      const int c = as_int(channel_p->numbers[i * rows + k], 0) - 1;  // 1-based in the file
       if (c < 0 || c >= static_cast<int>(rec.analogs.size())) ok = false;
       fp.channels.push_back(c);
     }

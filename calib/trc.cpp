@@ -91,7 +91,7 @@ Recording read_trc_text(std::string_view text, const std::string& name) {
   }
   const std::size_t data_markers = (max_values + 2) / 3;
   if (declared_markers >= 0 && static_cast<double>(names.size()) != declared_markers)
-    warn("NumMarkers is " + std::to_string(static_cast<long>(declared_markers)) + " but line 4 names " +
+    warn("NumMarkers is " + detail::format_number(declared_markers) + " but line 4 names " +
          std::to_string(names.size()) + " markers; using the names");
   if (data_markers > names.size()) {
     warn("rows hold values for " + std::to_string(data_markers) + " markers but only " + std::to_string(names.size()) +
@@ -100,7 +100,7 @@ Recording read_trc_text(std::string_view text, const std::string& name) {
   }
   const double declared_frames = header_number("NumFrames", -1);
   if (declared_frames >= 0 && static_cast<double>(rows.size()) != declared_frames)
-    warn("NumFrames is " + std::to_string(static_cast<long>(declared_frames)) + " but the file has " +
+    warn("NumFrames is " + detail::format_number(declared_frames) + " but the file has " +
          std::to_string(rows.size()) + " data rows; reading the rows");
 
   // Bound the allocation by the text: a few bytes per stored value at least.

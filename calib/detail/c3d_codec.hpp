@@ -57,6 +57,12 @@ inline void store_i16(unsigned char* p, std::int16_t v) {
   p[1] = static_cast<unsigned char>(u >> 8);
 }
 
+/// `v` as a float, saturated to +-FLT_MAX (a plain cast of a larger double is undefined).
+inline float to_float(double v) {
+  constexpr double kMax = 3.4028234663852886e38;
+  return static_cast<float>(v > kMax ? kMax : v < -kMax ? -kMax : v);
+}
+
 inline void store_f32(unsigned char* p, float f) {
   std::uint32_t bits;
   std::memcpy(&bits, &f, 4);

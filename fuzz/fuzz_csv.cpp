@@ -1,0 +1,19 @@
+// libFuzzer: marker CSV text either parses or throws bodytwin::Error; what parses writes back and re-reads.
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+
+#include "calib/csv_markers.hpp"
+#include "model/error.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace bodytwin;
+  try {
+    const calib::Recording r =
+        calib::read_marker_csv_text(std::string_view(reinterpret_cast<const char*>(data), size), "fuzz.csv");
+    const calib::Recording again = calib::read_marker_csv_text(calib::marker_csv_text(r), "rewritten.csv");
+    if (again.markers.size() != r.markers.size() || again.frames() != r.frames()) __builtin_trap();
+  } catch (const bodytwin::Error&) {
+  }
+  return 0;
+}

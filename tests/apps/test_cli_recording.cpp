@@ -1,0 +1,79 @@
+// Black-box tests of `bodytwin inspect` and `bodytwin convert`.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/support/cli_run.hpp"
+
+using bodytwin::testing::run_bodytwin;
+using bodytwin::testing::scratch_dir;
+
+namespace {
+std::string data(const std::string& rel) { return "'" + std::string(BODYTWIN_DATA_DIR) + "/" + rel + "'"; }
+}  // namespace
+
+TEST(CliRecording, InspectJsonHasTheDocumentedKeys) {
+  const auto r = run_bodytwin("inspect " + data("c3d/sample01_Eb015pi.c3d") + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* k : {"points", "frames", "first_frame", "point_rate", "analog_channels", "analog_rate", "units",
+                        "marker_names", "events", "force_plates", "missing_point_frames", "warnings"})
+    EXPECT_TRUE(j.contains(k)) << k;
+  EXPECT_EQ(j["points"], 26);
+  EXPECT_EQ(j["frames"], 450);
+  EXPECT_EQ(j["first_frame"], 1);
+  EXPECT_DOUBLE_EQ(j["point_rate"].get<double>(), 50.0);
+  EXPECT_EQ(j["analog_channels"], 16);
+  EXPECT_DOUBLE_EQ(j["analog_rate"].get<double>(), 200.0);
+  EXPECT_EQ(j["units"], "mm");
+  EXPECT_EQ(j["marker_names"][0], "RFT1");
+  ASSERT_EQ(j["events"].size(), 3u);
+  EXPECT_EQ(j["events"][0]["label"], "RIC");
+  EXPECT_TRUE(j["events"][0].contains("context"));
+  EXPECT_NEAR(j["events"][0]["time"].get<double>(), 2.72, 1e-4);
+  EXPECT_EQ(j["force_plates"].size(), 2u);
+  EXPECT_EQ(j["force_plates"][0]["type"], 2);
+  EXPECT_GT(j["missing_point_frames"].get<int>(), 0);
+}
+
+TEST(CliRecording, InspectTextAndWarningsOnStderr) {
+  const auto r = run_bodytwin("inspect " + data("c3d/s16_basketball.c3d"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("markers: 22"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("warning"), std::string::npos);
+}
+
+TEST(CliRecording, ConvertC3DToTrcWithFillAndFilter) {
+  const std::string dir = scratch_dir("cli_convert");
+  const auto r = run_bodytwin("convert " + data("c3d/walking5.c3d") + " '" + dir + "/w.trc' --fill-gaps 10 --filter 6");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("filled"), std::string::npos);
+  const auto j = nlohmann::json::parse(run_bodytwin("inspect '" + dir + "/w.trc' --json").out);
+  EXPECT_EQ(j["points"], 40);
+  EXPECT_EQ(j["frames"], 1103);
+  EXPECT_EQ(j["units"], "mm");
+  const auto c = run_bodytwin("convert '" + dir + "/w.trc' '" + dir + "/w.c3d' --resample 100");
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  const auto k = nlohmann::json::parse(run_bodytwin("inspect '" + dir + "/w.c3d' --json").out);
+  EXPECT_EQ(k["frames"], 441);
+  EXPECT_DOUBLE_EQ(k["point_rate"].get<double>(), 100.0);
+  const auto v = run_bodytwin("convert '" + dir + "/w.c3d' '" + dir + "/w.csv'");
+  ASSERT_EQ(v.exit_code, 0) << v.err;
+  EXPECT_EQ(nlohmann::json::parse(run_bodytwin("inspect '" + dir + "/w.csv' --json").out)["points"], 40);
+}
+
+TEST(CliRecording, ErrorsAreOneLineWithExitCode1) {
+  const std::string dir = scratch_dir("cli_convert_err");
+  auto r = run_bodytwin("convert " + data("trc/Knee.trc") + " '" + dir + "/x.xyz'");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err_lines(), 1) << r.err;
+  EXPECT_NE(r.err.find("bodytwin: error:"), std::string::npos);
+  r = run_bodytwin("convert " + data("trc/Knee.trc") + " '" + dir + "/x.trc' --filter 150");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err_lines(), 1) << r.err;
+  r = run_bodytwin("convert " + data("trc/Knee.trc") + " '" + dir + "/x.trc' --cluster A,B");
+  EXPECT_EQ(r.exit_code, 1);
+  r = run_bodytwin("inspect " + data("trc/PROVENANCE.md"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err_lines(), 1) << r.err;
+}
