@@ -1,0 +1,105 @@
+// Black-box tests of `bodytwin muscle eval|plot|set`.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "model/muscle_set.hpp"
+#include "model/torque_muscle_data.hpp"
+
+namespace {
+
+struct CliRun {
+  int code = -1;
+  std::string out;  // stdout and stderr
+};
+
+CliRun run(const std::string& args) {
+  CliRun r;
+  const std::string cmd = std::string(BODYTWIN_EXE) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), n);
+  const int status = pclose(p);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+TEST(CmdMuscle, EvalPrintsTheTorqueAndItsParts) {
+  const CliRun r = run("muscle eval --set anderson2007 --muscle hip_extension --mass 80 --height 1.8 --q 0.9 --qdot -2 "
+                    "--activation 0.5");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  const bodytwin::TorqueMuscle m(bodytwin::muscle_from_data_set("anderson2007", "hip_extension", 80, 1.8));
+  const bodytwin::TorqueMuscleEval e = m.evaluate(0.9, -2, 0.5);
+  EXPECT_NEAR(j["joint_torque"].get<double>(), e.joint_torque, 1e-9);
+  EXPECT_NEAR(j["tau_iso"].get<double>(), 0.161 * 80 * 1.8 * 9.81, 1e-9);
+  EXPECT_NEAR(j["omega_max"].get<double>(), m.params().omega_max, 1e-12);
+  const double tau_iso = j["tau_iso"], ta = j["ta"], tv = j["tv"], tp = j["tp"], wn = j["omega_norm"];
+  EXPECT_NEAR(j["joint_torque"].get<double>(), -tau_iso * (0.5 * ta * tv + tp * (1 - 0.1 * wn)), 1e-9);
+  EXPECT_LT(j["joint_torque"].get<double>(), 0);  // an extensor, in Anderson's flexion-positive angle
+}
+
+TEST(CmdMuscle, EvalHonoursSignsOffsetAndInverse) {
+  const CliRun a = run("muscle eval --muscle knee_flexion --q 0.6 --qdot 1 --activation 0.7");
+  const CliRun b = run("muscle eval --muscle knee_flexion --q -0.4 --qdot -1 --activation 0.7 --offset 0.2 --angle-sign -1 "
+                    "--torque-sign -1 --torque 12");
+  ASSERT_EQ(a.code, 0) << a.out;
+  ASSERT_EQ(b.code, 0) << b.out;
+  const auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
+  // θf = −(−0.4 − 0.2) = 0.6 and ωf = −(−1) = 1: the same fiber state, opposite torque.
+  EXPECT_NEAR(jb["fiber_torque"].get<double>(), ja["fiber_torque"].get<double>(), 1e-9);
+  EXPECT_NEAR(jb["joint_torque"].get<double>(), -ja["joint_torque"].get<double>(), 1e-9);
+  EXPECT_TRUE(jb["inverse"]["valid"].get<bool>());
+  const double act = jb["inverse"]["activation"];
+  const CliRun c = run("muscle eval --muscle knee_flexion --q -0.4 --qdot -1 --offset 0.2 --angle-sign -1 --torque-sign -1 "
+                    "--activation " + std::to_string(act));
+  EXPECT_NEAR(nlohmann::json::parse(c.out)["joint_torque"].get<double>(), 12.0, 1e-4);
+}
+
+TEST(CmdMuscle, BadInputGivesOneLineErrors) {
+  CliRun r = run("muscle eval --set anderson2007 --muscle elbow_flexion --q 0");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("bodytwin: error: --muscle: set 'anderson2007' has no muscle 'elbow_flexion'"), std::string::npos)
+      << r.out;
+  r = run("muscle eval --muscle hip_extension --mass -3 --q 0");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("mass"), std::string::npos) << r.out;
+  r = run("muscle eval --muscle hip_extension --q 0 --torque-sign 2");
+  EXPECT_NE(r.code, 0);
+}
+
+TEST(CmdMuscle, SetWritesTheFullBodySetAndPlotWritesSvg) {
+  const std::string dir = BODYTWIN_TEST_TMP;
+  const std::string json = dir + "/cli.muscles.json";
+  CliRun r = run("muscle set --mass 81.68 --height 1.73 -o " + json);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const bodytwin::MuscleSet set = bodytwin::load_muscle_set(json);
+  EXPECT_EQ(set.size(), 66);
+  EXPECT_DOUBLE_EQ(set.subject_mass, 81.68);
+  r = run("muscle eval --from " + json + " --muscle ankle_flexion_l.extensor --q 0.3");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_LT(nlohmann::json::parse(r.out)["joint_torque"].get<double>(), 0);
+  const std::string svg = dir + "/knee.svg";
+  r = run("muscle plot --set gymnast --muscle knee_extension -o " + svg);
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream in(svg);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_EQ(ss.str().rfind("<svg", 0), 0u);
+  EXPECT_NE(ss.str().find("torque-velocity"), std::string::npos);
+  EXPECT_NE(ss.str().find("</svg>"), std::string::npos);
+  // Next to a URDF: MODEL.muscles.json, DoFs checked against the model.
+  const std::string urdf = dir + "/cli_model.urdf";
+  ASSERT_EQ(run("model template -o " + urdf).code, 0);
+  r = run("muscle set --urdf " + urdf);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(bodytwin::load_muscle_set(dir + "/cli_model.muscles.json").size(), 66);
+}
+
+}  // namespace
