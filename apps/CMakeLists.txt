@@ -1,8 +1,10 @@
 # apps/: the `bodytwin` command-line program. Every apps/*.cpp is one
 # subcommand that registers itself (see command_registry.hpp), so the sources
 # are compiled straight into the executable (no static library that could drop
-# the registrars).
+# the registrars). The engine behind `bodytwin run`/`batch` is the library in
+# pipeline/ (tests link it).
+add_subdirectory(pipeline)
 file(GLOB app_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 add_executable(bodytwin ${app_srcs})
-target_link_libraries(bodytwin PRIVATE bodytwin_model bodytwin_calib bodytwin_identify bodytwin_ocp CLI11::CLI11 Threads::Threads)
+target_link_libraries(bodytwin PRIVATE bodytwin_pipeline bodytwin_model bodytwin_calib bodytwin_identify bodytwin_ocp CLI11::CLI11 Threads::Threads)
 target_compile_definitions(bodytwin PRIVATE BODYTWIN_VERSION="${PROJECT_VERSION}")

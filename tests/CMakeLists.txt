@@ -5,7 +5,7 @@ bodytwin_test_suite(test_model model DEPS bodytwin_model)
 bodytwin_test_suite(test_calib calib DEPS bodytwin_calib)
 bodytwin_test_suite(test_identify identify DEPS bodytwin_identify)
 bodytwin_test_suite(test_ocp ocp DEPS bodytwin_ocp)
-bodytwin_test_suite(test_apps apps DEPS bodytwin_model)
+bodytwin_test_suite(test_apps apps DEPS bodytwin_model bodytwin_pipeline)
 
 # Independent oracle for the dynamics tests: orocos KDL's tree inverse
 # dynamics on the URDF export (Debian liborocos-kdl-dev, libkdl-parser-dev).

@@ -1,0 +1,111 @@
+#include "apps/pipeline/report_sections.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "model/svg_plot.hpp"
+
+namespace bodytwin::pipeline {
+using nlohmann::json;
+
+namespace {
+
+std::string fixed(double v, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+const json* output(const ReportData& d, const std::string& file) {
+  const auto it = d.outputs.find(file);
+  return it == d.outputs.end() || it->second.is_null() ? nullptr : &it->second;
+}
+
+}  // namespace
+
+std::string section_title(const std::string& anchor) {
+  if (anchor == "subject") return "Subject";
+  if (anchor == "joint-centres") return "Functional joint centres";
+  if (anchor == "segments") return "Segments";
+  if (anchor == "muscles") return "Torque muscles";
+  if (anchor == "exoskeleton") return "Exoskeleton";
+  if (anchor == "view") return "3D model";
+  return anchor;
+}
+
+std::string num_cell(const ReportData& d, const std::string& file, const std::string& pointer, int decimals) {
+  const json* j = output(d, file);
+  if (!j) return "<td class=\"num\">&ndash;</td>";
+  const json::json_pointer p(pointer);
+  if (!j->contains(p) || !j->at(p).is_number()) return "<td class=\"num\">&ndash;</td>";
+  const double v = j->at(p).get<double>();
+  char full[64];
+  std::snprintf(full, sizeof full, "%.17g", v);
+  return "<td class=\"num\" data-src=\"" + xml_escape(file + "#" + pointer) + "\" data-value=\"" + full + "\">" +
+         fixed(v, decimals) + "</td>";
+}
+
+std::string subject_section(const ReportData& d) {
+  std::ostringstream h;
+  const json& s = d.subject;
+  h << "<table>";
+  h << "<tr><th>id</th><td>" << xml_escape(d.subject_id) << "</td></tr>";
+  if (s.contains("mass_kg")) h << "<tr><th>mass</th><td class=\"num\">" << fixed(s["mass_kg"], 2) << " kg</td></tr>";
+  if (s.contains("stature_m")) h << "<tr><th>stature</th><td class=\"num\">" << fixed(s["stature_m"], 3) << " m</td></tr>";
+  if (s.contains("mass_kg") && s.contains("stature_m")) {
+    const double bmi = s["mass_kg"].get<double>() / std::pow(s["stature_m"].get<double>(), 2);
+    h << "<tr><th>BMI</th><td class=\"num\">" << fixed(bmi, 1) << " kg/m&sup2;</td></tr>";
+  }
+  if (s.contains("sex")) h << "<tr><th>sex</th><td>" << xml_escape(s["sex"].get<std::string>()) << "</td></tr>";
+  h << "</table>\n<p class=\"note\">Steps in this report: ";
+  for (size_t i = 0; i < d.steps.size(); ++i)
+    h << (i ? "; " : "") << "<b>" << xml_escape(d.steps[i].first) << "</b> (" << xml_escape(d.steps[i].second) << ")";
+  h << ".</p>\n";
+  return h.str();
+}
+
+std::string segment_section(const ReportData& d) {
+  const std::string file = "export/model.json";
+  const json* m = output(d, file);
+  if (!m || !m->contains("segments")) return "";
+  // De Leva values (the scaling step) to show what another source changed.
+  const json* base = output(d, "scaling/segments.json");
+  std::ostringstream h;
+  h << "<p>Total mass ";
+  h << "<span class=\"num\" data-src=\"" << file << "#/total_mass_kg\" data-value=\"" << [&] {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.17g", (*m)["total_mass_kg"].get<double>());
+    return std::string(b);
+  }() << "\">" << fixed((*m)["total_mass_kg"], 3) << "</span> kg over " << (*m)["segments"].size()
+    << " segments. Centre of mass (COM) and inertia about the COM are in the segment frame (x anterior, y left, z up at "
+       "the neutral pose; origin at the proximal joint centre).</p>\n";
+  h << "<table><tr><th>segment</th><th>mass [kg]</th><th>COM x [m]</th><th>COM y [m]</th><th>COM z [m]</th>"
+       "<th>I<sub>xx</sub> [kg&middot;m&sup2;]</th><th>I<sub>yy</sub></th><th>I<sub>zz</sub></th><th>source</th>"
+       "<th>&Delta; mass vs De Leva [kg]</th></tr>\n";
+  const json& segs = (*m)["segments"];
+  for (size_t i = 0; i < segs.size(); ++i) {
+    const std::string p = "/segments/" + std::to_string(i);
+    h << "<tr><td>" << xml_escape(segs[i].value("name", "")) << "</td>" << num_cell(d, file, p + "/mass_kg", 3);
+    for (int k = 0; k < 3; ++k) h << num_cell(d, file, p + "/com_m/" + std::to_string(k), 4);
+    for (int k = 0; k < 3; ++k) h << num_cell(d, file, p + "/inertia_com_kgm2/" + std::to_string(k) + "/" + std::to_string(k), 5);
+    h << "<td>" << xml_escape(segs[i].value("source", "")) << "</td>";
+    std::string delta = "<td class=\"num\">&ndash;</td>";
+    if (base && base->contains("segments"))
+      for (const auto& b : (*base)["segments"])
+        if (b.value("name", "") == segs[i].value("name", "") && b.contains("mass_kg"))
+          delta = "<td class=\"num\">" + fixed(segs[i]["mass_kg"].get<double>() - b["mass_kg"].get<double>(), 3) + "</td>";
+    h << delta << "</tr>\n";
+  }
+  h << "</table>\n";
+  return h.str();
+}
+
+std::string view_section(const ReportData& d) {
+  return "<p class=\"note\">The personalised model at the neutral pose: bones between joint centres, a ball per segment "
+         "at its centre of mass (size grows with mass), joint centres and markers. Check marker and joint-centre "
+         "placement by eye.</p>\n<div id=\"view3d\"></div>\n<p id=\"view3d-status\" class=\"note\">Loading the 3D "
+         "view&hellip;</p>\n";
+}
+
+}  // namespace bodytwin::pipeline

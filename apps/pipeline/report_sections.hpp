@@ -1,0 +1,24 @@
+#pragma once
+/// \file
+/// The sections of the HTML report (report.hpp), each built from the JSON
+/// outputs of one step. A section function returns "" when its step did not
+/// run for this subject.
+
+#include <string>
+
+#include "apps/pipeline/report.hpp"
+
+namespace bodytwin::pipeline {
+
+/// Heading of the section with this anchor.
+std::string section_title(const std::string& anchor);
+
+std::string subject_section(const ReportData& d);
+std::string segment_section(const ReportData& d);
+std::string view_section(const ReportData& d);
+
+/// A table cell with a number from an output: <td class="num" data-src=
+/// "FILE#POINTER" data-value="%.17g">%.<decimals>f</td>; "–" if absent.
+std::string num_cell(const ReportData& d, const std::string& file, const std::string& pointer, int decimals);
+
+}  // namespace bodytwin::pipeline

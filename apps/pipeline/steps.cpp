@@ -1,0 +1,102 @@
+// The standard steps of `bodytwin run` (scaling, export) and their shared
+// JSON summaries; the report step is in report.cpp.
+#include "apps/pipeline/steps.hpp"
+
+#include <Eigen/Core>
+
+#include "model/atomic_file.hpp"
+#include "model/data.hpp"
+#include "model/error.hpp"
+#include "model/fullbody_template.hpp"
+#include "model/kinematics.hpp"
+#include "model/urdf.hpp"
+
+namespace bodytwin::pipeline {
+using nlohmann::json;
+
+namespace {
+
+json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+json mat(const Eigen::Matrix3d& m) {
+  json rows = json::array();
+  for (int r = 0; r < 3; ++r) rows.push_back(json::array({m(r, 0), m(r, 1), m(r, 2)}));
+  return rows;
+}
+
+const char* sex_name(Sex s) { return s == Sex::Male ? "male" : "female"; }
+
+}  // namespace
+
+json segment_table(const Model& model, const std::map<std::string, std::string>& sources,
+                   const std::string& default_source) {
+  json rows = json::array();
+  for (const auto& seg : model.segments) {
+    const auto& I = model.I[seg.body];
+    const auto it = sources.find(seg.name);
+    rows.push_back({{"name", seg.name},
+                    {"link", model.body_name[seg.body]},
+                    {"mass_kg", I.m},
+                    {"com_m", vec(I.com())},
+                    {"inertia_com_kgm2", mat(I.inertia_about_com())},
+                    {"source", it == sources.end() ? default_source : it->second}});
+  }
+  return rows;
+}
+
+json model_summary(const Model& model, const json& segments) {
+  Data data(model);
+  forward_kinematics(model, data, Eigen::VectorXd::Zero(model.nq()));
+  json j = {{"name", model.name}, {"nv", model.nv()}, {"dof_names", model.dof_name},
+            {"total_mass_kg", model.total_mass()}, {"segments", segments}};
+  j["markers"] = json::array();
+  for (const auto& mk : model.markers)
+    j["markers"].push_back({{"name", mk.name}, {"link", model.body_name[mk.body]},
+                            {"world_m", vec(point_position(data, mk.body, mk.position))}});
+  // A joint centre is the origin of the first body of its group at q = 0.
+  j["joint_centres"] = json::array();
+  for (const auto& g : model.groups) {
+    if (g.dofs.empty()) continue;
+    j["joint_centres"].push_back({{"name", g.name}, {"world_m", vec(body_pose(data, g.dofs.front()).p)}});
+  }
+  return j;
+}
+
+Step scaling_step() {
+  Step s;
+  s.name = "scaling";
+  s.title = "scale the 39-DoF body to the subject (De Leva 1996, stature-proportional lengths)";
+  s.declare = [](const SubjectFile& subj) {
+    StepInputs in;
+    in.settings = {{"mass_kg", subj.mass_kg}, {"stature_m", subj.stature_m}, {"sex", sex_name(subj.sex)}};
+    return in;
+  };
+  s.run = [](StepContext& ctx) {
+    const SubjectFile& subj = ctx.subject;
+    const Model m = build_fullbody_model(generic_dimensions(subj.stature_m, subj.mass_kg, subj.sex));
+    ctx.write("model.urdf", to_urdf(m));
+    const json table = {{"total_mass_kg", m.total_mass()},
+                        {"segments", segment_table(m, {}, "De Leva 1996 (stature-proportional lengths)")}};
+    ctx.write("segments.json", table.dump(2) + "\n");
+  };
+  return s;
+}
+
+Step export_step() {
+  Step s;
+  s.name = "export";
+  s.title = "export the personalised model (URDF + summary)";
+  s.after = {"scaling"};
+  s.declare = [](const SubjectFile&) { return StepInputs{}; };
+  s.run = [](StepContext& ctx) {
+    const std::string urdf = ctx.upstream("scaling", "model.urdf");
+    const Model m = load_urdf(urdf);
+    const json seg = json::parse(read_file(ctx.upstream("scaling", "segments.json")));
+    ctx.write("model.urdf", to_urdf(m));
+    ctx.write("model.json", model_summary(m, seg["segments"]).dump(2) + "\n");
+  };
+  return s;
+}
+
+std::vector<Step> standard_steps() { return {scaling_step(), export_step(), report_step()}; }
+
+}  // namespace bodytwin::pipeline

@@ -1,0 +1,37 @@
+#pragma once
+/// \file
+/// The steps of `bodytwin run`, in order, and the JSON summaries they share.
+///
+/// Folders under OUTDIR (one per active step):
+///   scaling/   model.urdf, segments.json (mass [kg], COM [m] and inertia
+///              about the COM [kg·m²] in the segment frame, source per segment)
+///   export/    model.urdf (the final personalised model), model.json
+///              (summary: DoFs, total mass, segments with source, markers and
+///              joint centres in the world frame at q = 0 [m])
+///   report/    report.html (self-contained; see report.hpp)
+/// The subject file decides which steps are active (see each step's `wanted`).
+
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "apps/pipeline/step_graph.hpp"
+#include "model/model.hpp"
+
+namespace bodytwin::pipeline {
+
+/// Every step of `bodytwin run`, in dependency order.
+std::vector<Step> standard_steps();
+
+Step scaling_step();
+Step export_step();
+Step report_step();  ///< report.cpp
+
+/// Segment table of a model: [{"name", "link", "mass_kg", "com_m", "inertia_com_kgm2", "source"}];
+/// `source` is looked up by segment name in `sources` (default `default_source`).
+nlohmann::json segment_table(const Model& model, const std::map<std::string, std::string>& sources,
+                             const std::string& default_source);
+
+/// The model.json summary written by the export step (see file comment).
+nlohmann::json model_summary(const Model& model, const nlohmann::json& segments);
+
+}  // namespace bodytwin::pipeline

@@ -1,0 +1,40 @@
+#pragma once
+/// \file
+/// The subject file as the pipeline sees it: the YAML document, where it lives
+/// (relative paths in it are relative to its folder) and the few fields every
+/// run needs. Steps read their own sections through `node` / `input_path`, so
+/// a step's cache key holds exactly the fields it uses.
+///
+/// Fields read here (units SI): id (string, required), mass_kg (> 0),
+/// stature_m (> 0), sex (male|female).
+
+#include <string>
+#include <yaml-cpp/yaml.h>
+
+#include "model/deleva1996.hpp"
+
+namespace bodytwin::pipeline {
+
+struct SubjectFile {
+  std::string path;   ///< the YAML file as given
+  std::string dir;    ///< its folder (base of relative paths)
+  YAML::Node root;
+  std::string id;
+  double mass_kg = 0, stature_m = 0;
+  Sex sex = Sex::Male;
+
+  /// The node at a dotted key ("mri.labels"); an undefined node if absent.
+  YAML::Node node(const std::string& dotted_key) const;
+  bool has(const std::string& dotted_key) const { return node(dotted_key).IsDefined() && !node(dotted_key).IsNull(); }
+  /// The file named at `dotted_key`, resolved against `dir`. Throws InputError
+  /// "<subject>: <key>: ..." if the key is missing or the file does not exist.
+  std::string input_path(const std::string& dotted_key) const;
+  /// The YAML text of a key's value in canonical (flow) form, for cache keys.
+  std::string canonical(const std::string& dotted_key) const;
+};
+
+/// Reads and checks a subject file. Throws ParseError naming the file, the
+/// key and the line for malformed YAML, missing or non-physical fields.
+SubjectFile load_subject_file(const std::string& path);
+
+}  // namespace bodytwin::pipeline

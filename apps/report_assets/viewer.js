@@ -1,0 +1,120 @@
+// The report's 3D view: the personalised model (from its URDF, through
+// urdf-loader) drawn with simple geometry, since the URDF has no visuals:
+// a bone from each link's origin to each child joint, a ball at each segment's
+// centre of mass (volume proportional to mass), the joint centres and the
+// markers. Rotate with the left mouse button, zoom with the wheel, pan with
+// the right button. Needs window.BodytwinThree (three-urdf.min.js) and the
+// JSON data block #bodytwin-data ({"urdf": text, "model": model.json}).
+// Status for tests and readers: <body data-view3d="rendered|unavailable|error">
+// and data-view3d-pixels (how many canvas pixels differ from the background).
+(function () {
+  'use strict';
+  const T = window.BodytwinThree;
+  const host = document.getElementById('view3d');
+  if (!host) return;
+  const status = (s, detail) => {
+    document.body.dataset.view3d = s;
+    const p = document.getElementById('view3d-status');
+    if (p) p.textContent = detail;
+  };
+  const data = JSON.parse(document.getElementById('bodytwin-data').textContent);
+  if (!data.urdf || !data.model) { status('unavailable', 'No model in this report.'); return; }
+
+  let renderer;
+  try {
+    renderer = new T.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+  } catch (e) {
+    status('unavailable', '3D view unavailable: this browser has no WebGL (' + e.message + ').');
+    return;
+  }
+  const W = host.clientWidth || 800, H = 560;
+  renderer.setPixelRatio(1);
+  renderer.setSize(W, H);
+  host.appendChild(renderer.domElement);
+
+  const background = 0xf4f6f8;
+  const scene = new T.Scene();
+  scene.background = new T.Color(background);
+  scene.add(new T.AmbientLight(0xffffff, 0.6));
+  const sun = new T.DirectionalLight(0xffffff, 1.6);
+  sun.position.set(2, 4, 3);
+  scene.add(sun);
+  // URDF is z-up; three.js is y-up: one rotation about x for the whole model.
+  const world = new T.Group();
+  world.rotation.x = -Math.PI / 2;
+  scene.add(world);
+
+  const loader = new T.URDFLoader();
+  loader.parseVisual = false;
+  loader.parseCollision = false;
+  const robot = loader.parse(data.urdf);
+  world.add(robot);
+
+  const boneMat = new T.MeshStandardMaterial({ color: 0x8a9bb0, roughness: 0.6 });
+  const massMat = new T.MeshStandardMaterial({ color: 0x4f79a8, roughness: 0.5, transparent: true, opacity: 0.55 });
+  const jointMat = new T.MeshStandardMaterial({ color: 0xe3a21a, roughness: 0.4 });
+  const markerMat = new T.MeshStandardMaterial({ color: 0xd1495b, roughness: 0.4 });
+  const up = new T.Vector3(0, 1, 0);
+  let meshes = 0;
+  const add = (parent, mesh) => { parent.add(mesh); meshes++; return mesh; };
+
+  // Bones: a thin cylinder from each (non-marker) link's origin to each child joint.
+  for (const name of Object.keys(robot.joints)) {
+    const joint = robot.joints[name];
+    if (name.startsWith('marker_') || !joint.parent) continue;
+    const d = joint.position.clone();
+    const len = d.length();
+    if (len < 0.01) continue;
+    const bone = new T.Mesh(new T.CylinderGeometry(0.012, 0.012, len, 10), boneMat);
+    bone.position.copy(d.clone().multiplyScalar(0.5));
+    bone.quaternion.setFromUnitVectors(up, d.clone().normalize());
+    add(joint.parent, bone);
+  }
+  // Segment masses: a ball at the COM (radius of a sphere of 1000 kg/m^3 of that mass).
+  for (const seg of data.model.segments) {
+    const link = robot.links[seg.link];
+    if (!link || !(seg.mass_kg > 0)) continue;
+    const r = Math.cbrt((3 * seg.mass_kg / 1000) / (4 * Math.PI)) * 0.6;
+    const ball = new T.Mesh(new T.SphereGeometry(r, 20, 14), massMat);
+    ball.position.set(seg.com_m[0], seg.com_m[1], seg.com_m[2]);
+    add(link, ball);
+  }
+  // Joint centres and markers at q = 0, world frame (model.json).
+  for (const jc of data.model.joint_centres) {
+    const s = new T.Mesh(new T.SphereGeometry(0.018, 16, 12), jointMat);
+    s.position.set(jc.world_m[0], jc.world_m[1], jc.world_m[2]);
+    add(world, s);
+  }
+  for (const mk of data.model.markers) {
+    const s = new T.Mesh(new T.SphereGeometry(0.009, 12, 8), markerMat);
+    s.position.set(mk.world_m[0], mk.world_m[1], mk.world_m[2]);
+    add(world, s);
+  }
+
+  scene.updateMatrixWorld(true);
+  const box = new T.Box3().setFromObject(world);
+  const centre = box.getCenter(new T.Vector3());
+  const size = box.getSize(new T.Vector3());
+  const camera = new T.PerspectiveCamera(35, W / H, 0.01, 100);
+  const dist = 0.85 * Math.max(size.y, size.x, 0.5) / (2 * Math.tan((35 * Math.PI / 180) / 2));
+  camera.position.set(centre.x + dist * 0.55, centre.y + 0.1 * size.y, centre.z + dist * 0.85);
+  const controls = new T.OrbitControls(camera, renderer.domElement);
+  controls.target.copy(centre);
+  controls.update();
+  const render = () => renderer.render(scene, camera);
+  controls.addEventListener('change', render);
+  render();
+
+  // Pixels that differ from the background: lets a headless test see a drawing.
+  const gl = renderer.getContext();
+  const px = new Uint8Array(W * H * 4);
+  gl.readPixels(0, 0, W, H, gl.RGBA, gl.UNSIGNED_BYTE, px);
+  const bg = [(background >> 16) & 255, (background >> 8) & 255, background & 255];
+  let drawn = 0;
+  for (let i = 0; i < px.length; i += 4)
+    if (Math.abs(px[i] - bg[0]) + Math.abs(px[i + 1] - bg[1]) + Math.abs(px[i + 2] - bg[2]) > 30) drawn++;
+  document.body.dataset.view3dPixels = String(drawn);
+  status('rendered', meshes + ' shapes: ' + data.model.segments.length + ' segments, ' +
+    data.model.joint_centres.length + ' joint centres (yellow), ' + data.model.markers.length +
+    ' markers (red). Drag to rotate, wheel to zoom, right-drag to pan.');
+})();

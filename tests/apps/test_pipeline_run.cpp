@@ -1,0 +1,148 @@
+// End-to-end `bodytwin run` on a copy of the sample subject (data/sample_subject):
+// every output exists and parses, a rerun is a cache hit, an edited input
+// reruns exactly the dependent steps, a corrupt input stops with a one-line
+// message and leaves earlier outputs intact, and the report's numbers are the
+// JSON outputs' numbers.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <set>
+
+#include "model/urdf.hpp"
+#include "tests/support/cli_run.hpp"
+#include "tests/support/pipeline_fixture.hpp"
+
+namespace fs = std::filesystem;
+using bodytwin::testing::run_bodytwin;
+using bodytwin::testing::slurp;
+using nlohmann::json;
+
+namespace {
+
+json run_json(const std::string& subject, const std::string& out, const std::string& extra = "") {
+  const auto r = run_bodytwin("run '" + subject + "' -o '" + out + "' --json -q " + extra);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return r.exit_code == 0 ? json::parse(r.out) : json();
+}
+
+std::map<std::string, std::string> status_of(const json& summary) {
+  std::map<std::string, std::string> m;
+  for (const auto& s : summary["steps"]) m[s["name"]] = s["status"];
+  return m;
+}
+
+/// Steps whose status is `want`.
+std::set<std::string> with_status(const json& summary, const std::string& want) {
+  std::set<std::string> out;
+  for (const auto& [name, st] : status_of(summary))
+    if (st == want) out.insert(name);
+  return out;
+}
+
+}  // namespace
+
+TEST(PipelineRun, EveryOutputExistsAndParses) {
+  const auto subj = bodytwin::testing::copy_sample_subject("run_outputs");
+  const json s = run_json(subj.yaml, subj.out);
+  ASSERT_TRUE(s.value("success", false));
+  for (const auto& step : bodytwin::testing::sample_subject_steps()) EXPECT_EQ(status_of(s)[step], "ran") << step;
+  const json manifest = json::parse(slurp(subj.out + "/manifest.json"));
+  int files = 0;
+  for (const auto& [step, entry] : manifest["steps"].items()) {
+    ASSERT_EQ(entry["status"], "ok") << step;
+    ASSERT_FALSE(entry["outputs"].empty()) << step;
+    for (const auto& [name, digest] : entry["outputs"].items()) {
+      const std::string path = subj.out + "/" + step + "/" + name;
+      ASSERT_TRUE(fs::is_regular_file(path)) << path;
+      const std::string text = slurp(path);
+      const std::string ext = fs::path(name).extension().string();
+      ++files;
+      if (ext == ".json") EXPECT_TRUE(json::accept(text)) << path;
+      else if (ext == ".urdf") EXPECT_EQ(bodytwin::load_urdf(path).nv(), 39) << path;
+      else if (ext == ".svg") EXPECT_NE(text.find("</svg>"), std::string::npos) << path;
+      else if (ext == ".html") EXPECT_NE(text.find("</html>"), std::string::npos) << path;
+      else if (ext == ".csv") EXPECT_GT(std::count(text.begin(), text.end(), '\n'), 1) << path;
+      else ADD_FAILURE() << "unexpected output type " << path;
+    }
+  }
+  EXPECT_GE(files, 5);
+  const auto model = bodytwin::load_urdf(subj.out + "/export/model.urdf");
+  EXPECT_EQ(model.nv(), 39);
+}
+
+TEST(PipelineRun, SecondRunIsACacheHitAndForceRedoesAll) {
+  const auto subj = bodytwin::testing::copy_sample_subject("run_cache");
+  const json s1 = run_json(subj.yaml, subj.out);
+  const std::string report = slurp(subj.out + "/report/report.html");
+  const json s2 = run_json(subj.yaml, subj.out);
+  EXPECT_TRUE(with_status(s2, "ran").empty()) << s2.dump();
+  EXPECT_EQ(with_status(s2, "cached"), with_status(s1, "ran"));
+  EXPECT_EQ(slurp(subj.out + "/report/report.html"), report);
+  const json s3 = run_json(subj.yaml, subj.out, "--force");
+  EXPECT_EQ(with_status(s3, "ran"), with_status(s1, "ran"));
+}
+
+TEST(PipelineRun, ChangingOneInputRerunsExactlyTheDependentSteps) {
+  const auto subj = bodytwin::testing::copy_sample_subject("run_dependents");
+  run_json(subj.yaml, subj.out);
+  for (const auto& change : bodytwin::testing::sample_subject_changes()) {
+    change.apply(subj);
+    const json s = run_json(subj.yaml, subj.out);
+    EXPECT_EQ(with_status(s, "ran"), change.reruns) << change.what << ": " << s.dump();
+  }
+}
+
+TEST(PipelineRun, CorruptInputStopsWithAClearMessageAndKeepsEarlierOutputs) {
+  for (const auto& corrupt : bodytwin::testing::sample_subject_corruptions()) {
+    const auto subj = bodytwin::testing::copy_sample_subject("run_corrupt");
+    run_json(subj.yaml, subj.out);
+    std::map<std::string, std::string> before;
+    for (const auto& e : fs::recursive_directory_iterator(subj.out))
+      if (e.is_regular_file() && e.path().filename() != "manifest.json" && e.path().filename() != "run.json")
+        before[e.path().string()] = slurp(e.path().string());
+    corrupt.apply(subj);
+    const auto r = run_bodytwin("run '" + subj.yaml + "' -o '" + subj.out + "' -q");
+    EXPECT_EQ(r.exit_code, 1) << corrupt.what;
+    EXPECT_EQ(r.err_lines(), 1) << corrupt.what << ": " << r.err;
+    EXPECT_NE(r.err.find("bodytwin: error: "), std::string::npos) << r.err;
+    for (const auto& needle : corrupt.message_names) EXPECT_NE(r.err.find(needle), std::string::npos) << corrupt.what << ": " << r.err;
+    for (const auto& [path, text] : before) EXPECT_EQ(slurp(path), text) << corrupt.what << ": " << path << " changed";
+  }
+}
+
+TEST(PipelineRun, ReportNumbersEqualTheJsonOutputs) {
+  const auto subj = bodytwin::testing::copy_sample_subject("run_numbers");
+  run_json(subj.yaml, subj.out);
+  const std::string html = slurp(subj.out + "/report/report.html");
+  const std::regex cell("data-src=\"([^\"#]+)#([^\"]+)\" data-value=\"([^\"]+)\">([^<]+)<");
+  std::map<std::string, json> files;
+  int checked = 0;
+  std::set<std::string> sources;
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), cell); it != std::sregex_iterator(); ++it) {
+    const std::string file = (*it)[1], pointer = (*it)[2], shown = (*it)[4];
+    if (!files.count(file)) files[file] = json::parse(slurp(subj.out + "/" + file));
+    const double truth = files[file].at(json::json_pointer(pointer)).get<double>();
+    EXPECT_EQ(std::stod((*it)[3]), truth) << file << "#" << pointer;
+    // The shown text is the value rounded to the shown decimals.
+    const auto dot = shown.find('.');
+    const int decimals = dot == std::string::npos ? 0 : static_cast<int>(shown.size() - dot - 1);
+    EXPECT_LE(std::abs(std::stod(shown) - truth), 0.5 * std::pow(10.0, -decimals) * (1 + 1e-9)) << file << "#" << pointer;
+    sources.insert(file);
+    ++checked;
+  }
+  EXPECT_GE(checked, 16 * 7);  // the segment table at least
+  for (const auto& f : bodytwin::testing::sample_subject_report_sources()) EXPECT_TRUE(sources.count(f)) << f;
+}
+
+TEST(PipelineRun, HelpAndUsageErrors) {
+  const auto h = run_bodytwin("run --help");
+  EXPECT_EQ(h.exit_code, 0);
+  EXPECT_NE(h.out.find("Example"), std::string::npos);
+  const auto r = run_bodytwin("run '" + std::string(BODYTWIN_DATA_DIR) + "/sample_subject/subject.yaml'");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("--output-dir"), std::string::npos) << r.err;
+}

@@ -1,0 +1,108 @@
+// The sample subject's report in headless Chromium (Debian `chromium`, see
+// scripts/install-deps): it renders without script errors, the 3D view draws
+// the model, a screenshot is not blank, and nothing is fetched from a network.
+#include <gtest/gtest.h>
+
+#include <regex>
+#include <set>
+#include <unistd.h>
+
+#include "tests/support/cli_run.hpp"
+#include "tests/support/pipeline_fixture.hpp"
+#include "tests/support/png_read.hpp"
+
+using bodytwin::testing::run_bodytwin;
+using bodytwin::testing::slurp;
+
+namespace {
+
+std::string chromium_path() {
+  for (const char* p : {"/usr/bin/chromium", "/usr/bin/chromium-browser"})
+    if (::access(p, X_OK) == 0) return p;
+  return "";
+}
+
+/// Runs headless Chromium on `url` with a fresh profile; `mode` is e.g.
+/// "--dump-dom" or "--screenshot=FILE". Bounded by `timeout`. No network:
+/// every host name resolves to nothing.
+int run_chromium(const std::string& mode, const std::string& url, const std::string& work, const std::string& stdout_file) {
+  const std::string profile = work + "/profile_" + std::to_string(std::rand());
+  const std::string cmd =
+      "mkdir -p '" + profile + "' && timeout -k 10 120 '" + chromium_path() +
+      "' --headless --no-sandbox --disable-gpu --enable-unsafe-swiftshader --disable-quic --no-first-run"
+      " --disable-background-networking --disable-component-update --disable-sync --disable-dev-shm-usage"
+      " --host-resolver-rules='MAP * ~NOTFOUND' --user-data-dir='" + profile +
+      "' --window-size=1200,1600 --virtual-time-budget=15000 " + mode + " '" + url + "' >'" + stdout_file + "' 2>'" +
+      work + "/chromium.err'";
+  const int rc = std::system(cmd.c_str());
+  std::system(("rm -rf '" + profile + "'").c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+class ReportInBrowser : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    subj_ = new bodytwin::testing::SubjectCopy(bodytwin::testing::copy_sample_subject("report_browser"));
+    const auto r = run_bodytwin("run '" + subj_->yaml + "' -o '" + subj_->out + "' -q");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  static void TearDownTestSuite() { delete subj_; }
+  void SetUp() override {
+    if (chromium_path().empty()) FAIL() << "chromium not found: install it with scripts/install-deps (Debian package chromium)";
+  }
+  std::string report() const { return subj_->out + "/report/report.html"; }
+  static bodytwin::testing::SubjectCopy* subj_;
+};
+bodytwin::testing::SubjectCopy* ReportInBrowser::subj_ = nullptr;
+
+}  // namespace
+
+TEST_F(ReportInBrowser, RendersWithoutScriptErrorsAndDrawsThe3DView) {
+  const std::string dom_file = subj_->out + "/dom.html";
+  ASSERT_EQ(run_chromium("--dump-dom", "file://" + report(), subj_->out, dom_file), 0)
+      << slurp(subj_->out + "/chromium.err");
+  const std::string dom = slurp(dom_file);
+  ASSERT_NE(dom.find("</html>"), std::string::npos) << "no DOM dumped: " << slurp(subj_->out + "/chromium.err");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(dom, m, std::regex("<html[^>]*data-js-errors=\"(\\d+)\""))) << dom.substr(0, 400);
+  EXPECT_EQ(m[1], "0") << "script errors: "
+                       << (std::regex_search(dom, m, std::regex("id=\"js-errors\">([^<]*)<")) ? m[1].str() : "?");
+  ASSERT_TRUE(std::regex_search(dom, m, std::regex("<body[^>]*data-view3d=\"([a-z]+)\"")));
+  EXPECT_EQ(m[1], "rendered");
+  ASSERT_TRUE(std::regex_search(dom, m, std::regex("data-view3d-pixels=\"(\\d+)\"")));
+  EXPECT_GT(std::stoi(m[1]), 5000) << "the 3D canvas is (almost) empty";
+  EXPECT_NE(dom.find("16 segments"), std::string::npos);
+}
+
+TEST_F(ReportInBrowser, ScreenshotIsNotBlank) {
+  const std::string png = subj_->out + "/shot.png";
+  std::remove(png.c_str());
+  ASSERT_EQ(run_chromium("--screenshot='" + png + "'", "file://" + report(), subj_->out, subj_->out + "/shot.out"), 0)
+      << slurp(subj_->out + "/chromium.err");
+  const auto img = bodytwin::testing::decode_png(slurp(png));
+  ASSERT_EQ(img.width, 1200);
+  ASSERT_EQ(img.height, 1600);
+  size_t non_white = 0;
+  std::set<int> colours;
+  for (size_t i = 0; i < img.rgb.size(); i += 3) {
+    const int r = img.rgb[i], g = img.rgb[i + 1], b = img.rgb[i + 2];
+    non_white += r + g + b < 3 * 245;
+    colours.insert((r >> 4) << 8 | (g >> 4) << 4 | (b >> 4));
+  }
+  EXPECT_GT(non_white, img.rgb.size() / 3 / 10) << "less than 10 % of the page is drawn";
+  EXPECT_GT(colours.size(), 30u) << "too few colours: text, tables and plots are missing";
+  // The header bar (#24415f) spans the top of the page: the stylesheet applied.
+  const size_t top = (10 * img.width + 600) * 3;
+  EXPECT_NEAR(img.rgb[top], 0x24, 8);
+  EXPECT_NEAR(img.rgb[top + 1], 0x41, 8);
+  EXPECT_NEAR(img.rgb[top + 2], 0x5f, 8);
+}
+
+TEST_F(ReportInBrowser, IsSelfContained) {
+  const std::string html = slurp(report());
+  // No resource is loaded from elsewhere: no external src/href, no module imports.
+  EXPECT_FALSE(std::regex_search(html, std::regex("(src|href)\\s*=\\s*[\"']?(https?:)?//", std::regex::icase)));
+  EXPECT_EQ(html.find("<link"), std::string::npos);
+  EXPECT_EQ(html.find("<img"), std::string::npos);
+  EXPECT_NE(html.find("Three.js Authors"), std::string::npos) << "three.js licence notice missing";
+}

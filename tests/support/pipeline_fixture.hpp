@@ -1,0 +1,75 @@
+#pragma once
+// The sample subject (data/sample_subject) as a test fixture for `bodytwin
+// run`: a fresh copy per test, the steps it exercises, and edits of single
+// inputs with the steps each must rerun. Grows with the pipeline's steps.
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "tests/support/cli_run.hpp"
+
+namespace bodytwin::testing {
+
+struct SubjectCopy {
+  std::string dir, yaml, out;
+};
+
+/// A copy of data/sample_subject in a scratch folder, output folder `out/`.
+inline SubjectCopy copy_sample_subject(const std::string& name) {
+  namespace fs = std::filesystem;
+  SubjectCopy c;
+  c.dir = scratch_dir(name) + "/subject";
+  fs::copy(std::string(BODYTWIN_DATA_DIR) + "/sample_subject", c.dir, fs::copy_options::recursive);
+  c.yaml = c.dir + "/subject.yaml";
+  c.out = c.dir + "/../out";
+  return c;
+}
+
+/// Replaces the first `from` in a file by `to` (the text must be there).
+inline void edit_file(const std::string& path, const std::string& from, const std::string& to) {
+  std::string text = slurp(path);
+  const auto at = text.find(from);
+  if (at == std::string::npos) throw std::runtime_error(path + ": '" + from + "' not found");
+  text.replace(at, from.size(), to);
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+/// The steps `bodytwin run` performs for the sample subject.
+inline std::vector<std::string> sample_subject_steps() { return {"scaling", "export", "report"}; }
+
+struct InputChange {
+  std::string what;
+  std::function<void(const SubjectCopy&)> apply;
+  std::set<std::string> reruns;  ///< exactly these steps must run afterwards
+};
+
+/// Applied one after another to the same copy.
+inline std::vector<InputChange> sample_subject_changes() {
+  return {
+      {"mass_kg 75 -> 76", [](const SubjectCopy& c) { edit_file(c.yaml, "mass_kg: 75.0", "mass_kg: 76.0"); },
+       {"scaling", "export", "report"}},
+      {"id only (shown in the report)", [](const SubjectCopy& c) { edit_file(c.yaml, "id: sample01", "id: sample01b"); },
+       {"report"}},
+  };
+}
+
+struct Corruption {
+  std::string what;
+  std::function<void(const SubjectCopy&)> apply;
+  std::vector<std::string> message_names;  ///< the error must contain each
+};
+
+inline std::vector<Corruption> sample_subject_corruptions() {
+  return {
+      {"mass_kg not a number", [](const SubjectCopy& c) { edit_file(c.yaml, "mass_kg: 75.0", "mass_kg: heavy"); },
+       {"subject.yaml", "mass_kg", "'heavy' is not a number"}},
+  };
+}
+
+/// Output files the report must quote numbers from.
+inline std::vector<std::string> sample_subject_report_sources() { return {"export/model.json"}; }
+
+}  // namespace bodytwin::testing
