@@ -90,6 +90,9 @@ struct Step {
   std::function<StepInputs(const SubjectFile&)> declare;
   /// Does the work, writing outputs through ctx.write / ctx.output.
   std::function<void(StepContext&)> run;
+  /// What the step needs on a cluster node (batch --slurm): CPUs, memory
+  /// [MB] and a generous wall-time limit [min].
+  int cpus = 1, mem_mb = 500, minutes = 5;
 };
 
 struct RunOptions {
