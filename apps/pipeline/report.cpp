@@ -74,6 +74,7 @@ std::string render_report(const ReportData& d) {
   std::vector<std::pair<std::string, std::string>> sections;  // (anchor, html)
   sections.push_back({"subject", subject_section(d)});
   if (auto s = segment_section(d); !s.empty()) sections.push_back({"segments", s});
+  if (auto s = mri_section(d); !s.empty()) sections.push_back({"mri", s});
   if (!d.urdf.empty()) sections.push_back({"view", view_section(d)});
 
   h << "<nav>";

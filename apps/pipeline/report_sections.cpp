@@ -28,6 +28,7 @@ std::string section_title(const std::string& anchor) {
   if (anchor == "subject") return "Subject";
   if (anchor == "joint-centres") return "Functional joint centres";
   if (anchor == "segments") return "Segments";
+  if (anchor == "mri") return "Segment inertia from MRI";
   if (anchor == "muscles") return "Torque muscles";
   if (anchor == "exoskeleton") return "Exoskeleton";
   if (anchor == "view") return "3D model";
@@ -98,6 +99,38 @@ std::string segment_section(const ReportData& d) {
     h << delta << "</tr>\n";
   }
   h << "</table>\n";
+  return h.str();
+}
+
+std::string mri_section(const ReportData& d) {
+  const std::string file = "mri_inertia/merge.json", seg_file = "mri_inertia/segments.json";
+  const json* merge = output(d, file);
+  const json* segs = output(d, seg_file);
+  if (!merge || !segs) return "";
+  std::ostringstream h;
+  h << "<p>Segments measured in the scan (" << xml_escape((*segs).value("volume", "")) << ", label map "
+    << xml_escape((*segs).value("label_map", "")) << ") replace the De Leva values of the model segment of the same "
+    << "name when their landmarks registered them into the segment frame.</p>\n";
+  h << "<table><tr><th>scanned segment</th><th>voxels</th><th>volume [m&sup3;]</th><th>mass [kg]</th>"
+       "<th>registration RMS [m]</th></tr>\n";
+  for (size_t i = 0; i < (*segs)["segments"].size(); ++i) {
+    const std::string p = "/segments/" + std::to_string(i);
+    h << "<tr><td>" << xml_escape((*segs)["segments"][i].value("name", "")) << "</td>" << num_cell(d, seg_file, p + "/voxels", 0)
+      << num_cell(d, seg_file, p + "/volume_m3", 6) << num_cell(d, seg_file, p + "/mass_kg", 3)
+      << num_cell(d, seg_file, p + "/registration/rms_m", 4) << "</tr>\n";
+  }
+  h << "</table>\n<table><tr><th>model segment</th><th>source</th><th>mass before [kg]</th><th>mass after [kg]</th>"
+       "<th>COM shift [m]</th><th>inertia change (relative)</th><th>note</th></tr>\n";
+  for (size_t i = 0; i < (*merge)["segments"].size(); ++i) {
+    const json& r = (*merge)["segments"][i];
+    if (r.value("source", "") != "mri") continue;
+    const std::string p = "/segments/" + std::to_string(i);
+    h << "<tr><td>" << xml_escape(r.value("segment", "")) << "</td><td>MRI</td>" << num_cell(d, file, p + "/mass_before_kg", 3)
+      << num_cell(d, file, p + "/mass_after_kg", 3) << num_cell(d, file, p + "/com_shift_m", 4)
+      << num_cell(d, file, p + "/inertia_change_rel", 3) << "<td>" << xml_escape(r.value("note", "")) << "</td></tr>\n";
+  }
+  h << "</table>\n";
+  for (const auto& w : (*segs).value("warnings", json::array())) h << "<p class=\"note\">warning: " << xml_escape(w.get<std::string>()) << "</p>\n";
   return h.str();
 }
 

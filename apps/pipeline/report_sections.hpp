@@ -15,6 +15,7 @@ std::string section_title(const std::string& anchor);
 
 std::string subject_section(const ReportData& d);
 std::string segment_section(const ReportData& d);
+std::string mri_section(const ReportData& d);
 std::string view_section(const ReportData& d);
 
 /// A table cell with a number from an output: <td class="num" data-src=

@@ -85,18 +85,24 @@ Step export_step() {
   Step s;
   s.name = "export";
   s.title = "export the personalised model (URDF + summary)";
-  s.after = {"scaling"};
+  s.after = {"scaling", "mri_inertia"};
   s.declare = [](const SubjectFile&) { return StepInputs{}; };
   s.run = [](StepContext& ctx) {
-    const std::string urdf = ctx.upstream("scaling", "model.urdf");
-    const Model m = load_urdf(urdf);
-    const json seg = json::parse(read_file(ctx.upstream("scaling", "segments.json")));
+    // The latest model: MRI-merged when that step ran, else the scaled one.
+    const bool mri = ctx.has_upstream("mri_inertia");
+    const Model m = load_urdf(ctx.upstream(mri ? "mri_inertia" : "scaling", "model.urdf"));
+    std::map<std::string, std::string> sources;
+    for (const auto& row : json::parse(read_file(ctx.upstream("scaling", "segments.json")))["segments"])
+      sources[row["name"]] = row["source"];
+    if (mri)
+      for (const auto& row : json::parse(read_file(ctx.upstream("mri_inertia", "merge.json")))["segments"])
+        if (row["source"] == "mri") sources[row["segment"]] = "MRI (segmented label volume)";
     ctx.write("model.urdf", to_urdf(m));
-    ctx.write("model.json", model_summary(m, seg["segments"]).dump(2) + "\n");
+    ctx.write("model.json", model_summary(m, segment_table(m, sources, "De Leva 1996")).dump(2) + "\n");
   };
   return s;
 }
 
-std::vector<Step> standard_steps() { return {scaling_step(), export_step(), report_step()}; }
+std::vector<Step> standard_steps() { return {scaling_step(), mri_step(), export_step(), report_step()}; }
 
 }  // namespace bodytwin::pipeline

@@ -5,6 +5,8 @@
 /// Folders under OUTDIR (one per active step):
 ///   scaling/   model.urdf, segments.json (mass [kg], COM [m] and inertia
 ///              about the COM [kg·m²] in the segment frame, source per segment)
+///   mri_inertia/ segments.json/.csv (scanned segments), merge.json/.csv (per
+///              model segment: source, mass before/after, COM shift), model.urdf
 ///   export/    model.urdf (the final personalised model), model.json
 ///              (summary: DoFs, total mass, segments with source, markers and
 ///              joint centres in the world frame at q = 0 [m])
@@ -23,6 +25,7 @@ namespace bodytwin::pipeline {
 std::vector<Step> standard_steps();
 
 Step scaling_step();
+Step mri_step();     ///< step_mri.cpp
 Step export_step();
 Step report_step();  ///< report.cpp
 

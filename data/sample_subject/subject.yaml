@@ -52,6 +52,12 @@ functional_trials:
     parent_markers: [LASI, RASI, LPSI, RPSI]
     child_markers: [LF01, LF02, LF03, LF04, LF05]
 
-# Optional inputs of other steps (not used by `bodytwin scale`):
-#   mri:          {labels: FILE.nii.gz, label_map: FILE.yaml}
+# Segmented scan (`bodytwin run`'s mri_inertia step): replaces the De Leva
+# inertia of the segments it covers (here the pelvis; see mri/label_map.yaml
+# and PROVENANCE.md).
+mri:
+  labels: mri/labels.nii.gz
+  label_map: mri/label_map.yaml
+
+# Optional inputs of other steps:
 #   dynamometer:  [{file: FILE.c3d, joint: knee_r, angle_channel: Angle, torque_channel: Torque}]

@@ -38,7 +38,7 @@ inline void edit_file(const std::string& path, const std::string& from, const st
 }
 
 /// The steps `bodytwin run` performs for the sample subject.
-inline std::vector<std::string> sample_subject_steps() { return {"scaling", "export", "report"}; }
+inline std::vector<std::string> sample_subject_steps() { return {"scaling", "mri_inertia", "export", "report"}; }
 
 struct InputChange {
   std::string what;
@@ -50,7 +50,12 @@ struct InputChange {
 inline std::vector<InputChange> sample_subject_changes() {
   return {
       {"mass_kg 75 -> 76", [](const SubjectCopy& c) { edit_file(c.yaml, "mass_kg: 75.0", "mass_kg: 76.0"); },
-       {"scaling", "export", "report"}},
+       {"scaling", "mri_inertia", "export", "report"}},
+      {"MRI label map: bladder tissue soft_tissue -> water",
+       [](const SubjectCopy& c) {
+         edit_file(c.dir + "/mri/label_map.yaml", "{segment: pelvis, tissue: soft_tissue}", "{segment: pelvis, tissue: water}");
+       },
+       {"mri_inertia", "export", "report"}},
       {"id only (shown in the report)", [](const SubjectCopy& c) { edit_file(c.yaml, "id: sample01", "id: sample01b"); },
        {"report"}},
   };
@@ -66,10 +71,20 @@ inline std::vector<Corruption> sample_subject_corruptions() {
   return {
       {"mass_kg not a number", [](const SubjectCopy& c) { edit_file(c.yaml, "mass_kg: 75.0", "mass_kg: heavy"); },
        {"subject.yaml", "mass_kg", "'heavy' is not a number"}},
+      {"MRI label volume overwritten with text",
+       [](const SubjectCopy& c) { std::ofstream(c.dir + "/mri/labels.nii.gz", std::ios::binary) << "not a scan"; },
+       {"step mri_inertia failed", "fix input mri.labels", "labels.nii.gz"}},
+      {"MRI label map with an unknown tissue",
+       [](const SubjectCopy& c) {
+         edit_file(c.dir + "/mri/label_map.yaml", "tissue: soft_tissue}", "tissue: cheese}");
+       },
+       {"step mri_inertia failed", "fix input mri.map", "cheese"}},
   };
 }
 
 /// Output files the report must quote numbers from.
-inline std::vector<std::string> sample_subject_report_sources() { return {"export/model.json"}; }
+inline std::vector<std::string> sample_subject_report_sources() {
+  return {"export/model.json", "mri_inertia/merge.json", "mri_inertia/segments.json"};
+}
 
 }  // namespace bodytwin::testing
