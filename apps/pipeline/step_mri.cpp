@@ -4,7 +4,7 @@
 // Subject file:
 //   mri:
 //     labels: mri/labels.nii.gz   # NIfTI-1 label volume (.nii / .nii.gz)
-//     map: mri/label_map.yaml     # label -> segment/tissue, densities, landmarks
+//     label_map: mri/label_map.yaml    # label -> segment/tissue, densities, landmarks
 //     clean: true                 # optional: slice-wise clean-up (default true)
 // Outputs (OUTDIR/mri_inertia/): segments.json / segments.csv (calib/mri
 // to_json/to_csv), merge.json + merge.csv (per model segment: source, mass
@@ -48,7 +48,7 @@ Step mri_step() {
   s.wanted = [](const SubjectFile& subj) { return subj.has("mri"); };
   s.declare = [](const SubjectFile& subj) {
     StepInputs in;
-    in.files = {{"mri.labels", subj.input_path("mri.labels")}, {"mri.map", subj.input_path("mri.map")}};
+    in.files = {{"mri.labels", subj.input_path("mri.labels")}, {"mri.label_map", subj.input_path("mri.label_map")}};
     if (!ends_with(in.files[0].path, ".nii") && !ends_with(in.files[0].path, ".nii.gz"))
       throw InputError(subj.path + ": mri.labels: '" + in.files[0].path +
                        "' is not a NIfTI file (.nii/.nii.gz); convert image stacks with bodytwin mri-inertia first");
@@ -59,7 +59,7 @@ Step mri_step() {
   s.run = [](StepContext& ctx) {
     std::vector<std::string> warnings;
     mri::LabelVolume volume = mri::read_nifti(ctx.input("mri.labels"), &warnings);
-    const mri::LabelMap map = mri::load_label_map(ctx.input("mri.map"));
+    const mri::LabelMap map = mri::load_label_map(ctx.input("mri.label_map"));
     Model model = load_urdf(ctx.upstream("scaling", "model.urdf"));
     mri::MriInertiaOptions opt;
     opt.clean = ctx.inputs.settings["clean"];
@@ -70,16 +70,16 @@ Step mri_step() {
     // Outputs name inputs as the subject file does, so a copied subject
     // folder gives byte-identical results.
     sum.volume_source = ctx.subject.node("mri.labels").as<std::string>();
-    sum.map_source = ctx.subject.node("mri.map").as<std::string>();
+    sum.map_source = ctx.subject.node("mri.label_map").as<std::string>();
     for (auto& w : sum.warnings) {
-      for (const auto& [key, rel] : {std::pair{"mri.labels", sum.volume_source}, std::pair{"mri.map", sum.map_source}})
+      for (const auto& [key, rel] : {std::pair{"mri.labels", sum.volume_source}, std::pair{"mri.label_map", sum.map_source}})
         for (auto at = w.find(ctx.input(key)); at != std::string::npos; at = w.find(ctx.input(key)))
           w.replace(at, ctx.input(key).size(), rel);
       ctx.progress("warning: " + w);
     }
     const mri::MergeReport rep = mri::merge_mri_inertia(model, sum.segments);
     if (rep.replaced() == 0)
-      throw InputError(ctx.input("mri.map") +
+      throw InputError(ctx.input("mri.label_map") +
                        ": no scanned segment replaced a model segment (name MRI segments like the model's, e.g. "
                        "pelvis, thigh_r, and give >= 3 landmarks each)");
     ctx.write("segments.json", mri::to_json(sum));

@@ -1,6 +1,5 @@
 #include "apps/pipeline/subject_file.hpp"
 
-#include <cmath>
 #include <filesystem>
 #include <sstream>
 
@@ -44,51 +43,21 @@ std::string SubjectFile::canonical(const std::string& key) const {
   return e.c_str();
 }
 
-namespace {
-
-double positive(const SubjectFile& s, const std::string& key, double lo, double hi, const char* unit) {
-  const YAML::Node n = s.node(key);
-  if (!n.IsDefined()) throw ParseError(s.path, key + ": missing (give it in " + unit + ")");
-  const std::string where = s.path + ": " + key + " (line " + std::to_string(n.Mark().line + 1) + ")";
-  double v = 0;
-  try {
-    v = n.as<double>();
-  } catch (const YAML::Exception&) {
-    throw InputError(where + ": '" + (n.IsScalar() ? n.Scalar() : std::string("?")) + "' is not a number");
-  }
-  if (!std::isfinite(v) || v < lo || v > hi)
-    throw InputError(where + ": " + std::to_string(v) + " is outside " + std::to_string(lo) + " .. " +
-                     std::to_string(hi) + " " + unit);
-  return v;
-}
-
-}  // namespace
-
 SubjectFile load_subject_file(const std::string& path) {
   SubjectFile s;
+  s.description = calib::load_subject(path);
   s.path = path;
   s.dir = fs::path(path).parent_path().string();
   if (s.dir.empty()) s.dir = ".";
-  const std::string text = read_file(path);
   try {
-    s.root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
+    s.root = YAML::Load(read_file(path));
+  } catch (const YAML::Exception& e) {
     throw ParseError(path + " (line " + std::to_string(e.mark.line + 1) + ")", "not valid YAML: " + e.msg);
   }
-  if (!s.root.IsMap()) throw ParseError(path, "expected a YAML mapping with id, mass_kg, stature_m, sex");
-  const YAML::Node id = s.node("id");
-  if (!id.IsDefined() || !id.IsScalar() || id.Scalar().empty())
-    throw ParseError(path, "id: missing (a short name for the subject, used for output folders)");
-  s.id = id.Scalar();
-  s.mass_kg = positive(s, "mass_kg", 5, 400, "kg");
-  s.stature_m = positive(s, "stature_m", 0.4, 2.8, "m");
-  const YAML::Node sex = s.node("sex");
-  if (!sex.IsDefined() || !sex.IsScalar()) throw ParseError(path, "sex: missing (male or female)");
-  try {
-    s.sex = parse_sex(sex.Scalar());
-  } catch (const Error& e) {
-    throw ParseError(path + ": sex (line " + std::to_string(sex.Mark().line + 1) + ")", e.what());
-  }
+  s.id = s.description.id;
+  s.mass_kg = s.description.mass_kg;
+  s.stature_m = s.description.stature_m;
+  s.sex = s.description.sex;
   return s;
 }
 

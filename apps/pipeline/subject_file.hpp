@@ -1,16 +1,15 @@
 #pragma once
 /// \file
-/// The subject file as the pipeline sees it: the YAML document, where it lives
-/// (relative paths in it are relative to its folder) and the few fields every
-/// run needs. Steps read their own sections through `node` / `input_path`, so
-/// a step's cache key holds exactly the fields it uses.
-///
-/// Fields read here (units SI): id (string, required), mass_kg (> 0),
-/// stature_m (> 0), sex (male|female).
+/// The subject file as the pipeline sees it: the parsed description
+/// (calib/subject.hpp: format, checks and messages), the YAML document for
+/// the steps' cache keys, and where it lives (relative paths in it are
+/// relative to its folder). Steps read their sections through `node` /
+/// `input_path`, so a step's cache key holds exactly the fields it uses.
 
 #include <string>
 #include <yaml-cpp/yaml.h>
 
+#include "calib/subject.hpp"
 #include "model/deleva1996.hpp"
 
 namespace bodytwin::pipeline {
@@ -19,6 +18,7 @@ struct SubjectFile {
   std::string path;   ///< the YAML file as given
   std::string dir;    ///< its folder (base of relative paths)
   YAML::Node root;
+  calib::SubjectDescription description;
   std::string id;
   double mass_kg = 0, stature_m = 0;
   Sex sex = Sex::Male;
@@ -33,8 +33,8 @@ struct SubjectFile {
   std::string canonical(const std::string& dotted_key) const;
 };
 
-/// Reads and checks a subject file. Throws ParseError naming the file, the
-/// key and the line for malformed YAML, missing or non-physical fields.
+/// Reads and checks a subject file with calib::load_subject (which throws
+/// InputError/ParseError naming the file and the field).
 SubjectFile load_subject_file(const std::string& path);
 
 }  // namespace bodytwin::pipeline

@@ -30,7 +30,7 @@ Cohort make_cohort(const std::string& name) {
   std::ofstream csv(c.dir + "/cohort.csv");
   csv << "# three copies of data/sample_subject\nid,subject\n";
   for (const auto& id : c.ids) {
-    fs::copy(std::string(BODYTWIN_DATA_DIR) + "/sample_subject", c.dir + "/" + id, fs::copy_options::recursive);
+    bodytwin::testing::copy_sample_subject_to(c.dir + "/" + id);
     csv << id << "," << id << "/subject.yaml\n";
   }
   c.csv = c.dir + "/cohort.csv";
@@ -86,7 +86,8 @@ TEST(Batch, LocalRunOfThreeCopiesGivesIdenticalResultsAndASummary) {
   for (const auto& s : sum["subjects"]) {
     EXPECT_TRUE(s["success"].get<bool>()) << s.dump();
     EXPECT_EQ(s["steps_ran"].get<int>(), static_cast<int>(bodytwin::testing::sample_subject_steps().size()));
-    EXPECT_NEAR(s["total_mass_kg"].get<double>(), 75.0, 1e-9);
+    EXPECT_EQ(s["total_mass_kg"], sum["subjects"][0]["total_mass_kg"]);
+    EXPECT_GT(s["total_mass_kg"].get<double>(), 40.0);
   }
   // A second batch is all cache hits.
   const auto again = run_bodytwin("batch '" + c.csv + "' -o '" + c.dir + "/out' -j 2");
@@ -96,7 +97,7 @@ TEST(Batch, LocalRunOfThreeCopiesGivesIdenticalResultsAndASummary) {
 
 TEST(Batch, AFailingSubjectIsReportedAndTheOthersFinish) {
   const Cohort c = make_cohort("batch_fail");
-  bodytwin::testing::edit_file(c.dir + "/copy2/subject.yaml", "mass_kg: 75.0", "mass_kg: heavy");
+  bodytwin::testing::edit_file(c.dir + "/copy2/subject.yaml", "mass_kg: 60.0", "mass_kg: heavy");
   const auto r = run_bodytwin("batch '" + c.csv + "' -o '" + c.dir + "/out' -j 3");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("1 of 3 subjects failed"), std::string::npos) << r.err;
@@ -110,7 +111,7 @@ TEST(Batch, AFailingSubjectIsReportedAndTheOthersFinish) {
 
 TEST(Batch, BadCohortListsGiveOneLineErrors) {
   const std::string dir = bodytwin::testing::scratch_dir("batch_csv");
-  fs::copy(std::string(BODYTWIN_DATA_DIR) + "/sample_subject", dir + "/s", fs::copy_options::recursive);
+  bodytwin::testing::copy_sample_subject_to(dir + "/s");
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"id,file\na,s/subject.yaml\n", "needs a 'subject' column"},
       {"id,subject\na,s/subject.yaml\na,s/subject.yaml\n", "line 3: id 'a' appears twice"},

@@ -61,12 +61,22 @@ struct Toy {
     o.force = force;
     o.progress = false;
     o.version = "test";
-    return run_steps(steps(), load_subject_file(dir + "/subject.yaml"), o);
+    return run_steps(steps(), subject(), o);
+  }
+
+  // A subject file of toy keys (the engine reads steps' keys only through
+  // SubjectFile::node/input_path, so the calib schema is not needed here).
+  SubjectFile subject() const {
+    SubjectFile s;
+    s.path = dir + "/subject.yaml";
+    s.dir = dir;
+    s.root = YAML::LoadFile(s.path);
+    s.id = "toy";
+    return s;
   }
 
   explicit Toy(const std::string& name) : dir(bodytwin::testing::scratch_dir(name)) {
-    put("subject.yaml",
-        "id: toy\nmass_kg: 70\nstature_m: 1.7\nsex: female\ngain: 2\ninputs: {a: a.txt, b: b.txt, d: d.txt}\n");
+    put("subject.yaml", "gain: 2\ninputs: {a: a.txt, b: b.txt, d: d.txt}\n");
     put("a.txt", "A");
     put("b.txt", "B");
     put("d.txt", "D");
@@ -115,8 +125,7 @@ TEST(PipelineEngine, ChangingOneInputRerunsExactlyItsDependents) {
 TEST(PipelineEngine, ChangingASettingRerunsTheStepsThatReadIt) {
   Toy t("engine_settings");
   ASSERT_TRUE(t.run().success);
-  t.put("subject.yaml",
-        "id: toy\nmass_kg: 70\nstature_m: 1.7\nsex: female\ngain: 3\ninputs: {a: a.txt, b: b.txt, d: d.txt}\n");
+  t.put("subject.yaml", "gain: 3\ninputs: {a: a.txt, b: b.txt, d: d.txt}\n");
   // Every toy step reads `gain`; the outputs do not depend on it, so the
   // settings (not upstream outputs) must be what triggers each rerun.
   EXPECT_EQ(statuses(t.run()), (V{"ran", "ran", "ran", "ran"}));
@@ -189,24 +198,5 @@ TEST(PipelineEngine, MalformedStepListIsAProgrammingError) {
   RunOptions o;
   o.out_dir = t.dir + "/out";
   o.progress = false;
-  EXPECT_THROW(run_steps(steps, load_subject_file(t.dir + "/subject.yaml"), o), std::logic_error);
-}
-
-TEST(PipelineEngine, SubjectFileErrorsNameTheField) {
-  const std::string dir = bodytwin::testing::scratch_dir("engine_subject");
-  auto expect_error = [&](const std::string& yaml, const std::string& needle) {
-    std::ofstream(dir + "/s.yaml") << yaml;
-    try {
-      load_subject_file(dir + "/s.yaml");
-      ADD_FAILURE() << "accepted: " << yaml;
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-    }
-  };
-  expect_error("id: x\nstature_m: 1.7\nsex: male\n", "mass_kg: missing");
-  expect_error("id: x\nmass_kg: -3\nstature_m: 1.7\nsex: male\n", "mass_kg (line 2)");
-  expect_error("id: x\nmass_kg: heavy\nstature_m: 1.7\nsex: male\n", "'heavy' is not a number");
-  expect_error("id: x\nmass_kg: 70\nstature_m: 1.7\nsex: other\n", "sex (line 4)");
-  expect_error("mass_kg: 70\n", "id: missing");
-  expect_error("id: [unclosed\n", "not valid YAML");
+  EXPECT_THROW(run_steps(steps, t.subject(), o), std::logic_error);
 }

@@ -17,14 +17,30 @@ struct SubjectCopy {
   std::string dir, yaml, out;
 };
 
+/// Links every data/ folder except sample_subject into `parent`, so a copy of
+/// the sample subject there finds what its relative paths name (../marker_sets).
+inline void link_shared_data(const std::string& parent) {
+  namespace fs = std::filesystem;
+  for (const auto& e : fs::directory_iterator(BODYTWIN_DATA_DIR))
+    if (e.is_directory() && e.path().filename() != "sample_subject" && !fs::exists(fs::path(parent) / e.path().filename()))
+      fs::create_directory_symlink(e.path(), fs::path(parent) / e.path().filename());
+}
+
+/// Copies data/sample_subject to `dest` (a new folder) and links the shared data beside it.
+inline void copy_sample_subject_to(const std::string& dest) {
+  namespace fs = std::filesystem;
+  fs::copy(std::string(BODYTWIN_DATA_DIR) + "/sample_subject", dest, fs::copy_options::recursive);
+  link_shared_data(fs::path(dest).parent_path().string());
+}
+
 /// A copy of data/sample_subject in a scratch folder, output folder `out/`.
 inline SubjectCopy copy_sample_subject(const std::string& name) {
-  namespace fs = std::filesystem;
   SubjectCopy c;
-  c.dir = scratch_dir(name) + "/subject";
-  fs::copy(std::string(BODYTWIN_DATA_DIR) + "/sample_subject", c.dir, fs::copy_options::recursive);
+  const std::string root = scratch_dir(name);
+  c.dir = root + "/sample_subject";
+  copy_sample_subject_to(c.dir);
   c.yaml = c.dir + "/subject.yaml";
-  c.out = c.dir + "/../out";
+  c.out = root + "/out";
   return c;
 }
 
@@ -49,7 +65,7 @@ struct InputChange {
 /// Applied one after another to the same copy.
 inline std::vector<InputChange> sample_subject_changes() {
   return {
-      {"mass_kg 75 -> 76", [](const SubjectCopy& c) { edit_file(c.yaml, "mass_kg: 75.0", "mass_kg: 76.0"); },
+      {"mass_kg 60 -> 61", [](const SubjectCopy& c) { edit_file(c.yaml, "mass_kg: 60.0", "mass_kg: 61.0"); },
        {"scaling", "mri_inertia", "export", "report"}},
       {"MRI label map: bladder tissue soft_tissue -> water",
        [](const SubjectCopy& c) {
@@ -69,8 +85,8 @@ struct Corruption {
 
 inline std::vector<Corruption> sample_subject_corruptions() {
   return {
-      {"mass_kg not a number", [](const SubjectCopy& c) { edit_file(c.yaml, "mass_kg: 75.0", "mass_kg: heavy"); },
-       {"subject.yaml", "mass_kg", "'heavy' is not a number"}},
+      {"mass_kg not a number", [](const SubjectCopy& c) { edit_file(c.yaml, "mass_kg: 60.0", "mass_kg: heavy"); },
+       {"subject.yaml", "subject.mass_kg"}},
       {"MRI label volume overwritten with text",
        [](const SubjectCopy& c) { std::ofstream(c.dir + "/mri/labels.nii.gz", std::ios::binary) << "not a scan"; },
        {"step mri_inertia failed", "fix input mri.labels", "labels.nii.gz"}},
@@ -78,7 +94,7 @@ inline std::vector<Corruption> sample_subject_corruptions() {
        [](const SubjectCopy& c) {
          edit_file(c.dir + "/mri/label_map.yaml", "tissue: soft_tissue}", "tissue: cheese}");
        },
-       {"step mri_inertia failed", "fix input mri.map", "cheese"}},
+       {"step mri_inertia failed", "fix input mri.label_map", "cheese"}},
   };
 }
 
