@@ -1,11 +1,14 @@
 #include "calib/scaling_export.hpp"
 
+#include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "model/atomic_file.hpp"
+#include "model/kinematics.hpp"
+#include "model/svg_plot.hpp"
 #include "model/urdf.hpp"
 
 namespace bodytwin::calib {
@@ -114,6 +117,37 @@ std::string markers_csv(const ScaledSubject& sc) {
   return o.str();
 }
 
+std::string model_svg(const ScaledSubject& sc) {
+  const Model& m = sc.model;
+  Data d(m);
+  forward_kinematics(m, d, Eigen::VectorXd::Zero(m.nv()));
+  // Segment lines: every massive body's origin joined to its parent segment's origin.
+  std::vector<double> y, z;
+  auto origin = [&](int body) { return body_pose(d, body).p; };
+  for (const auto& s : m.segments) {
+    int p = m.parent[s.body];
+    while (p >= 0 && !(m.I[p].m > 0)) p = m.parent[p];
+    if (p < 0) continue;
+    const Eigen::Vector3d a = origin(p), b = origin(s.body);
+    y.insert(y.end(), {a.y(), b.y(), std::nan("")});
+    z.insert(z.end(), {a.z(), b.z(), std::nan("")});
+  }
+  std::vector<double> my, mz;
+  for (const auto& mk : m.markers) {
+    const Eigen::Vector3d p = point_position(d, mk.body, mk.position);
+    my.push_back(p.y());
+    mz.push_back(p.z());
+  }
+  const double half = 0.35 * sc.dims.stature;  // arms and hands fit at q = 0
+  SvgPlot plot("Scaled model, front view at q = 0 (" + std::to_string(sc.default_segments.size()) +
+                   " segment lengths are defaults)",
+               "y (left) [m]", "z (up) [m]");
+  plot.add_line(y, z, "segments (joint centre to joint centre)");
+  plot.add_points(my, mz, "markers");
+  plot.x_range(-half, half).y_range(0, sc.dims.stature * 1.05).size(520, 720);
+  return plot.to_svg();
+}
+
 void write_scaling_outputs(const SubjectDescription& subject, const ScaledSubject& scaled, const std::string& outdir) {
   ensure_directory(outdir);
   const auto inputs = subject.input_files();
@@ -123,6 +157,7 @@ void write_scaling_outputs(const SubjectDescription& subject, const ScaledSubjec
   write_file_atomic((dir / "segments.json").string(), segments_json(scaled), inputs);
   write_file_atomic((dir / "scaling.json").string(), scaling_json(subject, scaled), inputs);
   write_file_atomic((dir / "markers.csv").string(), markers_csv(scaled), inputs);
+  write_file_atomic((dir / "model.svg").string(), model_svg(scaled), inputs);
 }
 
 }  // namespace bodytwin::calib

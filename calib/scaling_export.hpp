@@ -11,7 +11,9 @@
 ///   factors, the joint centres (static-trial lab frame) and how each was
 ///   found, the segments that used stature defaults, and the warnings;
 /// - markers.csv: each placed marker, its segment, its position in the
-///   segment frame [m] and its static-trial mean position [m, lab].
+///   segment frame [m] and its static-trial mean position [m, lab];
+/// - model.svg: front view (y left, z up) of the model at q = 0: joint
+///   centres joined by segment lines, and the markers.
 
 #include <string>
 
@@ -24,8 +26,9 @@ std::string segments_csv(const ScaledSubject& scaled);
 std::string segments_json(const ScaledSubject& scaled);
 std::string scaling_json(const SubjectDescription& subject, const ScaledSubject& scaled);
 std::string markers_csv(const ScaledSubject& scaled);
+std::string model_svg(const ScaledSubject& scaled);
 
-/// Writes the five files into `outdir` (created if missing) atomically;
+/// Writes the six files into `outdir` (created if missing) atomically;
 /// refuses to overwrite any of the subject's input files.
 void write_scaling_outputs(const SubjectDescription& subject, const ScaledSubject& scaled, const std::string& outdir);
 

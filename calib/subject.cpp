@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "calib/functional_joint.hpp"
 #include "model/atomic_file.hpp"
 #include "model/error.hpp"
 
@@ -213,8 +214,7 @@ SubjectDescription parse_subject(const std::string& yaml_text, const std::string
         }
         f.method = t["method"] ? r.text(t["method"], p + ".method")
                                : (f.joint.rfind("knee", 0) == 0 || f.joint.rfind("elbow", 0) == 0 ? "sara" : "score");
-        if (f.method != "score" && f.method != "sphere" && f.method != "sara")
-          throw InputError(r.field(p + ".method") + ": '" + f.method + "' is not one of score, sphere, sara");
+        parse_joint_method(f.method, r.field(p + ".method"));
         auto cluster = [&](const char* key, const std::string& segment) {
           if (t[key]) return r.names(t[key], p + "." + key);
           auto it = s.marker_set.segments.find(segment);

@@ -78,7 +78,9 @@ TEST(Scaling, RecoversTheModelThatGeneratedTheStaticTrial) {
   EXPECT_GE(sc.model.marker_index("LHEEL_CONTACT"), 0);  // contact points are kept
   // Sources name how each joint centre was found.
   for (const auto& jc : sc.joint_centers)
-    if (jc.joint == "hip_l") EXPECT_NE(jc.source.find("virtual marker LHJC"), std::string::npos);
+    if (jc.joint == "hip_l") {
+      EXPECT_NE(jc.source.find("virtual marker LHJC"), std::string::npos);
+    }
 }
 
 TEST(Scaling, TotalMassIsExactlyTheSubjectsMass) {
@@ -121,7 +123,9 @@ TEST(Scaling, HarringtonHipCentresAndReportedDefaults) {
       EXPECT_LT((jc.lab - want_l).norm(), 1e-12);
       ++found;
     }
-    if (jc.joint.rfind("hip", 0) == 0) EXPECT_NE(jc.source.find("Harrington 2007"), std::string::npos);
+    if (jc.joint.rfind("hip", 0) == 0) {
+      EXPECT_NE(jc.source.find("Harrington 2007"), std::string::npos);
+    }
   }
   EXPECT_EQ(found, 2);
   EXPECT_NEAR(sc.dims.hip_half_width, 0.5 * (want_l - want_r).norm(), 1e-12);

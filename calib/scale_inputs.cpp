@@ -1,0 +1,124 @@
+#include "calib/scale_inputs.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "calib/functional_joint.hpp"
+#include "calib/segment_pose.hpp"
+#include "model/error.hpp"
+
+namespace bodytwin::calib {
+
+namespace {
+
+std::string mm(double metres) {
+  std::ostringstream s;
+  s.precision(3);
+  s << metres * 1000;
+  return s.str();
+}
+
+/// Trajectories (N × 3) of `names` in `rec` over `frames`; a missing marker names `field`.
+std::vector<MarkerTrajectory> trajectories(const Recording& rec, const std::vector<std::string>& names,
+                                           const FrameRange& frames, const std::string& field) {
+  const long n = rec.frames();
+  const long last = frames.last < 0 ? n - 1 : frames.last;
+  if (frames.first >= n || last >= n)
+    throw InputError(field + ".frames: [" + std::to_string(frames.first) + ", " + std::to_string(last) +
+                     "] is outside " + rec.source + " (" + std::to_string(n) + " frames, 0-based)");
+  std::vector<MarkerTrajectory> out;
+  for (const auto& name : names) {
+    const int k = rec.find_marker(name);
+    if (k < 0)
+      throw InputError(field + ": marker '" + name + "' is not in " + rec.source + " (it has " +
+                       std::to_string(rec.markers.size()) + " markers)");
+    out.emplace_back(rec.markers[k].position.middleCols(frames.first, last - frames.first + 1).transpose());
+  }
+  return out;
+}
+
+/// One-row "trajectories" of the static means, for the reference geometry.
+std::vector<MarkerTrajectory> means_of(const StaticMarkers& means, const std::vector<std::string>& names,
+                                       const std::string& field, const std::string& static_file) {
+  std::vector<MarkerTrajectory> out;
+  for (const auto& n : names) {
+    auto it = means.find(n);
+    if (it == means.end() || !it->second.allFinite())
+      throw InputError(field + ": marker '" + n + "' is not visible in the static trial " + static_file +
+                       " (the segment frames come from it)");
+    out.emplace_back(it->second.transpose());
+  }
+  return out;
+}
+
+}  // namespace
+
+StaticMarkers static_marker_means(const Recording& rec, const FrameRange& frames, const std::string& field) {
+  const long n = rec.frames();
+  const long last = frames.last < 0 ? n - 1 : frames.last;
+  if (n == 0 || frames.first >= n || last >= n)
+    throw InputError(field + ": frames [" + std::to_string(frames.first) + ", " + std::to_string(last) +
+                     "] are outside " + rec.source + " (" + std::to_string(n) + " frames, 0-based)");
+  StaticMarkers out;
+  for (const auto& m : rec.markers) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    int count = 0;
+    for (long f = frames.first; f <= last; ++f)
+      if (m.visible(f)) sum += m.position.col(f), ++count;
+    out[m.name] = count ? Eigen::Vector3d(sum / count) : Eigen::Vector3d::Constant(std::nan(""));
+  }
+  return out;
+}
+
+std::map<std::string, KnownJointCenter> functional_joint_centers(
+    const SubjectDescription& subject, const Recording& static_rec, const StaticMarkers& static_means,
+    const std::function<void(const std::string&)>& progress) {
+  std::map<std::string, KnownJointCenter> out;
+  for (const auto& t : subject.functional_trials) {
+    const Recording rec = read_recording(t.file);
+    const auto parent = trajectories(rec, t.parent_markers, t.frames, t.field + ".parent_markers");
+    const auto child = trajectories(rec, t.child_markers, t.frames, t.field + ".child_markers");
+    const SegmentGeometry pg = geometry_from_static(
+        means_of(static_means, t.parent_markers, t.field + ".parent_markers", static_rec.source), t.parent_markers,
+        t.field + ".parent_markers");
+    const SegmentGeometry cg = geometry_from_static(
+        means_of(static_means, t.child_markers, t.field + ".child_markers", static_rec.source), t.child_markers,
+        t.field + ".child_markers");
+    FunctionalJointOptions opt;
+    opt.method = parse_joint_method(t.method, t.field + ".method");
+    const SegmentPoses pp = fit_segment_poses(parent, pg), cp = fit_segment_poses(child, cg);
+    const FunctionalJointResult r = estimate_functional_joint(pp, cp, child, opt);
+    // Parent frame = lab axes at the static trial, origin at the static centroid.
+    Eigen::Vector3d c = pg.origin_lab + r.center_parent;
+    std::string how = "functional " + to_string(r.method) + " from " + t.file + " (" + std::to_string(r.frames_used) +
+                      " frames, RMS residual " + mm(r.rms_residual) + " mm, 95 % radius " + mm(r.ci95.radius) + " mm)";
+    if (r.has_axis) {
+      // A hinge gives an axis: take its point closest to the landmark-based centre
+      // (epicondyle markers), or to the child cluster's centroid without them.
+      const std::string side = t.joint.substr(t.joint.size() - 2), base = t.joint.substr(0, t.joint.size() - 2);
+      Eigen::Vector3d hint = cg.origin_lab;
+      const std::string lat = subject.marker_set.marker_of(base + "_lateral" + side),
+                        med = subject.marker_set.marker_of(base + "_medial" + side);
+      if (!lat.empty() && !med.empty() && static_means.count(lat) && static_means.count(med))
+        hint = 0.5 * (static_means.at(lat) + static_means.at(med));
+      const Eigen::Vector3d a = r.axis_parent.normalized();
+      c += a * a.dot(hint - c);
+      how += "; point of the axis closest to the epicondyle mid-point";
+    }
+    for (const auto& w : r.warnings) how += "; warning: " + w;
+    if (progress) progress(t.joint + ": " + how);
+    out[t.joint] = KnownJointCenter{c, how};
+  }
+  return out;
+}
+
+ScaledSubject scale_subject_files(const SubjectDescription& subject, const ScalingOptions& options,
+                                  const std::function<void(const std::string&)>& progress) {
+  if (progress) progress("reading static trial " + subject.static_trial.file);
+  const Recording st = read_recording(subject.static_trial.file);
+  const StaticMarkers means = static_marker_means(st, subject.static_trial.frames, subject.field("static_trial.frames"));
+  const auto known = functional_joint_centers(subject, st, means, progress);
+  return scale_subject(subject, means, known, options);
+}
+
+}  // namespace bodytwin::calib

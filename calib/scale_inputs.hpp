@@ -1,0 +1,44 @@
+#pragma once
+/// \file
+/// From a subject file to a scaled model: reads the static trial (mean marker
+/// positions over static_trial.frames), runs each functional trial
+/// (calib/functional_joint.hpp) with segment frames defined by the static
+/// trial so that the fitted centre lands in the static trial's lab frame,
+/// and scales (calib/scaling.hpp).
+///
+/// Functional trials: the parent and child marker geometries come from the
+/// static trial, their poses are fitted in every frame of the functional
+/// trial, and the centre (or, for a hinge, the point of the fitted axis
+/// closest to the landmark-based centre) is reported with its method, RMS
+/// residual, range of motion and warnings.
+
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "calib/recording.hpp"
+#include "calib/scaling.hpp"
+#include "calib/subject.hpp"
+
+namespace bodytwin::calib {
+
+/// Mean lab position [m] of every marker of `rec` over `frames` (NaN if it is
+/// never visible there). `field` names the frame range in messages. Throws
+/// InputError if the range lies outside the recording.
+StaticMarkers static_marker_means(const Recording& rec, const FrameRange& frames, const std::string& field);
+
+/// Functional joint centres of every functional trial of `subject`, in the lab
+/// frame of the static trial `static_rec`. `progress` (may be empty) receives
+/// one line per trial. Throws InputError naming the trial's field for markers
+/// missing from a trial; NumericalError if a trial has too little motion.
+std::map<std::string, KnownJointCenter> functional_joint_centers(const SubjectDescription& subject,
+                                                                 const Recording& static_rec,
+                                                                 const StaticMarkers& static_means,
+                                                                 const std::function<void(const std::string&)>& progress = {});
+
+/// Reads every input of `subject` and scales. `progress` as above.
+ScaledSubject scale_subject_files(const SubjectDescription& subject, const ScalingOptions& options = {},
+                                  const std::function<void(const std::string&)>& progress = {});
+
+}  // namespace bodytwin::calib
