@@ -11,6 +11,11 @@ namespace bodytwin::calib {
 
 namespace {
 
+/// Some exporters (e.g. Vicon Nexus for unlabelled or unused markers) write
+/// gaps as exactly (0, 0, 0) instead of a negative residual; such samples
+/// are treated as missing.
+bool present(const Marker& m, long f) { return m.visible(f) && !m.position.col(f).isZero(0.0); }
+
 std::string mm(double metres) {
   std::ostringstream s;
   s.precision(3);
@@ -32,7 +37,10 @@ std::vector<MarkerTrajectory> trajectories(const Recording& rec, const std::vect
     if (k < 0)
       throw InputError(field + ": marker '" + name + "' is not in " + rec.source + " (it has " +
                        std::to_string(rec.markers.size()) + " markers)");
-    out.emplace_back(rec.markers[k].position.middleCols(frames.first, last - frames.first + 1).transpose());
+    MarkerTrajectory t = rec.markers[k].position.middleCols(frames.first, last - frames.first + 1).transpose();
+    for (long f = frames.first; f <= last; ++f)
+      if (!present(rec.markers[k], f)) t.row(f - frames.first).setConstant(std::nan(""));
+    out.push_back(t);
   }
   return out;
 }
@@ -64,7 +72,7 @@ StaticMarkers static_marker_means(const Recording& rec, const FrameRange& frames
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     int count = 0;
     for (long f = frames.first; f <= last; ++f)
-      if (m.visible(f)) sum += m.position.col(f), ++count;
+      if (present(m, f)) sum += m.position.col(f), ++count;
     out[m.name] = count ? Eigen::Vector3d(sum / count) : Eigen::Vector3d::Constant(std::nan(""));
   }
   return out;

@@ -24,7 +24,8 @@
 namespace bodytwin::calib {
 
 /// Mean lab position [m] of every marker of `rec` over `frames` (NaN if it is
-/// never visible there). `field` names the frame range in messages. Throws
+/// never visible there; samples at exactly (0, 0, 0) count as missing, the
+/// way some exporters write gaps). `field` names the frame range in messages. Throws
 /// InputError if the range lies outside the recording.
 StaticMarkers static_marker_means(const Recording& rec, const FrameRange& frames, const std::string& field);
 

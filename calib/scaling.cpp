@@ -378,6 +378,7 @@ ScaledSubject Scaler::run() {
                            }),
             mks.end());
   for (const auto& [seg, list] : ms_.segments) {
+    if (list.empty()) continue;  // every marker excluded
     auto f = frames.find(seg);
     if (f == frames.end()) {
       std::string names;

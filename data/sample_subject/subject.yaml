@@ -3,7 +3,7 @@
 # relative to this file.
 #
 # The person is the one recorded in data/functional/ (BTKData, BSD-3): a
-# Plug-in-Gait static trial with extra medial knee/ankle markers and 5-marker
+# Plug-in-Gait static trial (lower body recorded) with 5-marker
 # thigh and shank clusters, and a left-hip "star" functional trial. Mass,
 # stature, knee/ankle widths and marker diameter are the values stored in the
 # static trial's C3D PROCESSING group (Bodymass 60, Height 1680 mm, KneeWidth
@@ -22,22 +22,20 @@ measurements:
   knee_width_m: 0.099
   ankle_width_m: 0.065
 
-# Plug-in-Gait plus this lab's extra markers: medial epicondyle/malleolus
-# markers (better knee/ankle centres than the width offsets) and the technical
-# clusters LF01-05 (thigh) and LT01-05 (shank) used by the functional trial.
+# Plug-in-Gait lower body plus this lab's technical clusters LF01-05 (thigh)
+# and LT01-05 (shank), used by the functional trial. The static trial holds
+# the upper-body markers, SACR and the medial LKNEin/LANKin only as (0, 0, 0)
+# in every frame (not recorded), so they are excluded; the knee and ankle
+# centres then come from LKNE/LANK and the measured widths above.
 marker_set:
   extends: ../marker_sets/plug_in_gait.yaml
-  landmarks:
-    knee_medial_l: LKNEin
-    knee_medial_r: RKNEin
-    ankle_medial_l: LANKin
-    ankle_medial_r: RANKin
+  exclude: [LFHD, RFHD, LBHD, RBHD, C7, T10, CLAV, STRN, RBAK, LSHO, RSHO, LUPA, LELB, LFRA, LWRA, LWRB, LFIN,
+            RUPA, RELB, RFRA, RWRA, RWRB, RFIN]
   segments:
-    upper_trunk: [LBAK]
-    thigh_l: [LKNEin, LF01, LF02, LF03, LF04, LF05]
-    thigh_r: [RKNEin, RF01, RF02, RF03, RF04, RF05]
-    shank_l: [LANKin, LT01, LT02, LT03, LT04, LT05]
-    shank_r: [RANKin, RT01, RT02, RT03, RT04, RT05]
+    thigh_l: [LF01, LF02, LF03, LF04, LF05]
+    thigh_r: [RF01, RF02, RF03, RF04, RF05]
+    shank_l: [LT01, LT02, LT03, LT04, LT05]
+    shank_r: [RT01, RT02, RT03, RT04, RT05]
 
 # Marker means over these frames give the static landmark positions.
 static_trial:

@@ -4,6 +4,7 @@
 
 #include <cstdio>
 
+#include "calib/recording.hpp"
 #include "calib/scale_inputs.hpp"
 #include "model/deleva1996.hpp"
 
@@ -51,4 +52,45 @@ TEST(ScalingReal, Walking5ThighAndShankArePlausibleForItsStature) {
   // Condyles on either side of the thigh axis: the lateral one on the left (+y).
   EXPECT_GT(lfc.y(), 0.02);
   EXPECT_LT(mfc.y(), -0.02);
+}
+
+// The sample subject: static trial + left-hip star movement (BTKData). The
+// fitted hip centre replaces the regression and lands where independent fits
+// put it; lengths agree with the Plug-in-Gait values stored in the file.
+TEST(ScalingReal, SampleSubjectUsesTheFunctionallyFittedHipCentre) {
+  const auto subject = load_subject(kData + "/sample_subject/subject.yaml");
+  const ScaledSubject sc = scale_subject_files(subject);
+  const auto& hip = joint(sc, "hip_l");
+  EXPECT_EQ(hip.source.rfind("functional score from", 0), 0u) << hip.source;
+  EXPECT_EQ(joint(sc, "hip_r").source.rfind("Harrington 2007", 0), 0u);
+  // Pelvis frame of SOURCES.md: origin mid-ASIS, Y RASI->LASI, Z = X0 x Y (up), X = Y x Z.
+  const Recording st = read_recording(subject.static_trial.file);
+  const auto m = static_marker_means(st, {}, "static");
+  const Vector3d lasi = m.at("LASI"), rasi = m.at("RASI"), mpsi = 0.5 * (m.at("LPSI") + m.at("RPSI"));
+  const Vector3d o = 0.5 * (lasi + rasi), Y = (lasi - rasi).normalized();
+  const Vector3d Z = (o - mpsi).cross(Y).normalized(), X = Y.cross(Z);
+  const Vector3d local = Eigen::Matrix3d((Eigen::Matrix3d() << X, Y, Z).finished()).transpose() * (hip.lab - o) * 1000;
+  const Vector3d gamage(-64.8, 99.8, -87.0), score(-64.1, 92.0, -74.2);
+  std::printf("sample01 left hip in the pelvis frame: (%.1f, %.1f, %.1f) mm; %.1f mm from the independent "
+              "Gamage-Lasenby fit, %.1f mm from the stored SCoRE point\n",
+              local.x(), local.y(), local.z(), (local - gamage).norm(), (local - score).norm());
+  EXPECT_LT((local - gamage).norm(), 15.0);
+  EXPECT_LT((local - score).norm(), 15.0);
+  // Plug-in-Gait's own femur/tibia lengths (PROCESSING group of the static trial) and knee/ankle centres.
+  const double pig_femur = 0.3922906, pig_tibia_l = 0.3987205;
+  std::printf("sample01 left thigh %.1f mm (Plug-in-Gait femur %.1f), shank %.1f mm (Plug-in-Gait tibia %.1f)\n",
+              sc.dims.thigh[0] * 1000, pig_femur * 1000, sc.dims.shank[0] * 1000, pig_tibia_l * 1000);
+  EXPECT_NEAR(sc.dims.thigh[0], pig_femur, 0.05 * pig_femur);
+  EXPECT_NEAR(sc.dims.shank[0], pig_tibia_l, 0.05 * pig_tibia_l);
+  for (const auto& [jc, pig] : std::vector<std::pair<std::string, std::string>>{{"knee_l", "LFEO"}, {"ankle_l", "LTIO"},
+                                                                               {"knee_r", "RFEO"}, {"ankle_r", "RTIO"}}) {
+    const double d = (joint(sc, jc).lab - m.at(pig)).norm();
+    std::printf("sample01 %s: %.1f mm from Plug-in-Gait's %s\n", jc.c_str(), d * 1000, pig.c_str());
+    // Plug-in-Gait places the ankle with its chord function and static tibial
+    // torsion, not along the pelvis medio-lateral axis: allow 2 cm.
+    EXPECT_LT(d, 0.020) << jc;
+  }
+  EXPECT_NEAR(sc.model.total_mass(), 60.0, 1e-12);
+  // The upper body was not recorded: its lengths are defaults, and the report says so.
+  EXPECT_EQ(sc.default_segments.size(), 10u);
 }

@@ -141,8 +141,8 @@ TEST(MarkerSet, TheSampleSubjectExtendsPlugInGait) {
   EXPECT_EQ(s.id, "sample01");
   EXPECT_DOUBLE_EQ(s.mass_kg, 60.0);
   EXPECT_DOUBLE_EQ(s.stature_m, 1.68);
-  EXPECT_EQ(s.marker_set.marker_of("knee_medial_l"), "LKNEin");
   EXPECT_EQ(s.marker_set.marker_of("asis_l"), "LASI");  // from plug_in_gait.yaml
+  EXPECT_EQ(s.marker_set.marker_of("acromion_l"), "");  // excluded: not recorded
   EXPECT_EQ(s.marker_set.segment_of("LF03"), "thigh_l");
   ASSERT_TRUE(s.measurements.knee_width[0].has_value());
   EXPECT_DOUBLE_EQ(*s.measurements.knee_width[1], 0.099);
