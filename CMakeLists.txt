@@ -18,6 +18,13 @@ option(BODYTWIN_FUZZ "Build libFuzzer harnesses (needs clang)" OFF)
 if(BODYTWIN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # Under ASan, Eigen switches to its hand-made aligned allocator (Memory.h
+  # checks __SANITIZE_ADDRESS__), while the uninstrumented Debian PCL/Ceres
+  # libraries use plain malloc: an Eigen buffer allocated inside PCL and freed
+  # in our code then reads a header that is not there. glibc's and ASan's malloc
+  # both return 16-byte aligned memory on x86_64, which is all Eigen needs
+  # without AVX, so every translation unit keeps the system allocator.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
