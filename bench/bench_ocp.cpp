@@ -30,6 +30,19 @@ void BM_CartPoleSwingUp50(benchmark::State& st) {
 }
 BENCHMARK(BM_CartPoleSwingUp50)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
+/// The same with the exact Hessian of the Lagrangian (second-order AD).
+void BM_CartPoleSwingUp50Exact(benchmark::State& st) {
+  const Problem pb = examples::cart_pole_swing_up(50);
+  SolverOptions o;
+  o.progress = false;
+  o.tolerance = 1e-8;
+  o.hessian = HessianApproximation::Exact;
+  Solution sol;
+  for (auto _ : st) sol = solve(pb, o);
+  report(st, sol);
+}
+BENCHMARK(BM_CartPoleSwingUp50Exact)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+
 /// 12-DoF planar body (fixed at the ankles, ABA dynamics), squat to stand in
 /// 1.2 s, 20 intervals, RK4 × 1 sub-step, 24 states, 12 torques, L-BFGS,
 /// IPOPT tol 1e-6, capped at 300 s wall time.

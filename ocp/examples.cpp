@@ -15,12 +15,12 @@ Problem cart_pole_swing_up(int intervals, double duration, double distance, doub
   pb.control_names = {"force"};
   Stage st;
   st.name = "swing_up";
-  st.dynamics = NodeFunction(4, cp);
+  st.dynamics = NodeFunction(4, cp, SecondOrder{});
   st.intervals = intervals;
   st.duration = duration;
-  st.lagrange = NodeFunction(1, [](const auto&, const auto*, const auto* u, const auto*, auto* out) {
-    out[0] = u[0] * u[0];
-  });
+  st.lagrange = NodeFunction(
+      1, [](const auto&, const auto*, const auto* u, const auto*, auto* out) { out[0] = u[0] * u[0]; },
+      SecondOrder{});
   st.x_lower = {-max_travel, -kInf, -kInf, -kInf};
   st.x_upper = {max_travel, kInf, kInf, kInf};
   st.u_lower = {-max_force};
@@ -83,10 +83,13 @@ Problem squat_to_stand(int intervals, double duration, InitialGuess* guess) {
   // Effort normalised by each joint's torque capacity (typical peak values
   // for an adult, rounded), so light distal segments are not driven hard.
   const std::vector<double> tau_max = {200, 300, 300, 200, 150, 30, 60, 30, 10, 60, 30, 10};
-  st.lagrange = NodeFunction(1, [tau_max](const auto&, const auto*, const auto* u, const auto*, auto* out) {
-    out[0] = u[0] * u[0] / (tau_max[0] * tau_max[0]);
-    for (size_t i = 1; i < tau_max.size(); ++i) out[0] += u[i] * u[i] / (tau_max[i] * tau_max[i]);
-  });
+  st.lagrange = NodeFunction(
+      1,
+      [tau_max](const auto&, const auto*, const auto* u, const auto*, auto* out) {
+        out[0] = u[0] * u[0] / (tau_max[0] * tau_max[0]);
+        for (size_t i = 1; i < tau_max.size(); ++i) out[0] += u[i] * u[i] / (tau_max[i] * tau_max[i]);
+      },
+      SecondOrder{});
   for (double t : tau_max) {
     st.u_lower.push_back(-t);
     st.u_upper.push_back(t);

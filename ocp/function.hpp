@@ -35,18 +35,24 @@
 /// calls) and must not throw; they may keep mutable scratch space (e.g. a
 /// DataTpl<T> workspace) because the solver calls them from one thread only.
 
-#include <ceres/jet.h>
-
 #include <functional>
 #include <type_traits>
 #include <utility>
 
+#include "ocp/jet2.hpp"
+
 namespace bodytwin::ocp {
 
-/// Directions propagated per AD pass. Larger problems are differentiated in
-/// several passes of this many directions (chunked forward mode).
-constexpr int kJetSize = 8;
-using Jet = ceres::Jet<double, kJetSize>;
+// kJetSize (directions per AD pass; larger problems are differentiated in
+// several passes: chunked forward mode), Jet and the second-order Jet2 are
+// defined in ocp/jet2.hpp.
+
+/// Tag: the function can also be evaluated with Jet2 (second derivatives), as
+/// HessianApproximation::Exact needs. Opt-in, because a functor with a typed
+/// workspace per scalar (PerScalar) needs a Jet2 workspace too:
+///
+///     NodeFunction ode(4, CartPole{}, SecondOrder{});
+struct SecondOrder {};
 
 template <typename T>
 using NodeSignature = void(const T& t, const T* x, const T* u, const T* p, T* out);
@@ -61,20 +67,29 @@ class NodeFunction {
   /// generic lambda). `dim` is the number of outputs.
   template <typename F>
   NodeFunction(int dim, F f) : dim_(dim), d_(f), j_(std::move(f)) {}
+  /// Also callable with Jet2 (see SecondOrder).
+  template <typename F>
+  NodeFunction(int dim, F f, SecondOrder) : dim_(dim), d_(f), j_(f), h_(std::move(f)) {}
 
   int dim() const { return dim_; }
   bool empty() const { return !d_; }
+  bool second_order() const { return static_cast<bool>(h_); }
   void operator()(const double& t, const double* x, const double* u, const double* p, double* out) const {
     d_(t, x, u, p, out);
   }
   void operator()(const Jet& t, const Jet* x, const Jet* u, const Jet* p, Jet* out) const {
     j_(t, x, u, p, out);
   }
+  /// Only if second_order().
+  void operator()(const Jet2& t, const Jet2* x, const Jet2* u, const Jet2* p, Jet2* out) const {
+    h_(t, x, u, p, out);
+  }
 
  private:
   int dim_ = 0;
   std::function<NodeSignature<double>> d_;
   std::function<NodeSignature<Jet>> j_;
+  std::function<NodeSignature<Jet2>> h_;
 };
 
 /// out (dim values) = g(xa, xb, p), callable with double and Jet.
@@ -83,16 +98,21 @@ class LinkFunction {
   LinkFunction() = default;
   template <typename F>
   LinkFunction(int dim, F f) : dim_(dim), d_(f), j_(std::move(f)) {}
+  template <typename F>
+  LinkFunction(int dim, F f, SecondOrder) : dim_(dim), d_(f), j_(f), h_(std::move(f)) {}
 
   int dim() const { return dim_; }
   bool empty() const { return !d_; }
+  bool second_order() const { return static_cast<bool>(h_); }
   void operator()(const double* xa, const double* xb, const double* p, double* out) const { d_(xa, xb, p, out); }
   void operator()(const Jet* xa, const Jet* xb, const Jet* p, Jet* out) const { j_(xa, xb, p, out); }
+  void operator()(const Jet2* xa, const Jet2* xb, const Jet2* p, Jet2* out) const { h_(xa, xb, p, out); }
 
  private:
   int dim_ = 0;
   std::function<LinkSignature<double>> d_;
   std::function<LinkSignature<Jet>> j_;
+  std::function<LinkSignature<Jet2>> h_;
 };
 
 /// Holds one object per scalar type, for functors that need typed workspace

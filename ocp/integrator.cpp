@@ -96,7 +96,7 @@ struct IntervalOde {
 
   void rhs(double tau, const T* z, T* dz) {
     const T t = h * double(spec.interval + tau);
-    for (int i = 0; i < spec.nu; ++i) u[i] = spec.piecewise_linear ? ua[i] * (1 - tau) + ub[i] * tau : ua[i];
+    for (int i = 0; i < spec.nu; ++i) u[i] = spec.piecewise_linear ? T(ua[i] * (1 - tau) + ub[i] * tau) : ua[i];
     (*spec.dynamics)(t, z, u.data(), p, xdot.data());
     for (int i = 0; i < spec.nx; ++i) dz[i] = h * xdot[i];
     if (nz > spec.nx) {
@@ -199,6 +199,8 @@ bool integrate_interval(const IntervalSpec& spec, const IntegratorOptions& opt, 
 
 template bool integrate_interval<double>(const IntervalSpec&, const IntegratorOptions&, const double*, const double*,
                                          const double*, const double*, const double&, double*, double&);
+template bool integrate_interval<Jet2>(const IntervalSpec&, const IntegratorOptions&, const Jet2*, const Jet2*,
+                                       const Jet2*, const Jet2*, const Jet2&, Jet2*, Jet2&);
 template bool integrate_interval<Jet>(const IntervalSpec&, const IntegratorOptions&, const Jet*, const Jet*,
                                       const Jet*, const Jet*, const Jet&, Jet*, Jet&);
 
@@ -244,6 +246,48 @@ bool integrate_with_sensitivities(const IntervalSpec& spec, const IntegratorOpti
   }
   for (int r = 0; r < nx; ++r) out.x1[r] = x1j[r].a;
   out.q = qj.a;
+  return true;
+}
+
+bool integrate_hessian(const IntervalSpec& spec, const IntegratorOptions& opt, const double* x0, const double* ua,
+                       const double* ub, const double* p, double duration, bool with_duration, const double* wx,
+                       double wq, std::vector<double>& H) {
+  const int nx = spec.nx, nu = spec.nu, np = spec.np;
+  const int nub = spec.piecewise_linear ? nu : 0;
+  const int ncols = nx + nu + nub + np + (with_duration ? 1 : 0);
+  H.assign(static_cast<size_t>(ncols) * ncols, 0.0);
+  // Input values in column order; ub of piecewise-constant controls is ua.
+  std::vector<double> w;
+  w.insert(w.end(), x0, x0 + nx);
+  w.insert(w.end(), ua, ua + nu);
+  w.insert(w.end(), ub, ub + nub);
+  if (np) w.insert(w.end(), p, p + np);
+  w.push_back(duration);
+  std::vector<Jet2> wj(w.size()), x1(nx);
+  Jet2 q;
+  // Inner directions = columns A0.., outer = columns B0..; B0 >= A0 suffices by symmetry.
+  for (int A0 = 0; A0 < ncols; A0 += kJetSize)
+    for (int B0 = A0; B0 < ncols; B0 += kJetSize) {
+      for (int i = 0; i < static_cast<int>(w.size()); ++i) {
+        const int col = i < ncols ? i : -1;  // the last input (T) is a column only if with_duration
+        const int c = (i == static_cast<int>(w.size()) - 1) ? (with_duration ? ncols - 1 : -1) : col;
+        wj[i] = Jet2(w[i]);
+        if (c >= A0 && c < A0 + kJetSize) wj[i].a.v[c - A0] = 1.0;
+        if (c >= B0 && c < B0 + kJetSize) wj[i].v[c - B0] = Jet(1.0);
+      }
+      const Jet2* ubj = nub ? wj.data() + nx + nu : wj.data() + nx;
+      if (!integrate_interval<Jet2>(spec, opt, wj.data(), wj.data() + nx, ubj, np ? wj.data() + nx + nu + nub : nullptr,
+                                    wj.back(), x1.data(), q))
+        return false;
+      const int na = std::min(kJetSize, ncols - A0), nb = std::min(kJetSize, ncols - B0);
+      for (int b = 0; b < nb; ++b)
+        for (int a = 0; a < na; ++a) {
+          double h = wq * q.v[b].v[a];
+          for (int r = 0; r < nx; ++r) h += wx[r] * x1[r].v[b].v[a];
+          H[static_cast<size_t>(A0 + a) * ncols + B0 + b] = h;
+          H[static_cast<size_t>(B0 + b) * ncols + A0 + a] = h;
+        }
+    }
   return true;
 }
 

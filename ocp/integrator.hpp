@@ -80,4 +80,14 @@ bool integrate_with_sensitivities(const IntervalSpec& spec, const IntegratorOpti
                                   const double* ua, const double* ub, const double* p, double duration,
                                   bool with_duration, IntervalResult& out);
 
+/// Exact Hessian of Σ_r wx[r]·x1_r + wq·q (one interval's share of the
+/// Lagrangian) w.r.t. the inputs [x0 | u_a | u_b | p | T] (the columns of
+/// IntervalResult), ncols × ncols row-major, by second-order forward AD (Jet2)
+/// through the same integrator; the dynamics (and the Lagrange integrand if
+/// wq != 0) must be second-order NodeFunctions. For RKF45 the step sequence is
+/// that of the plain run, as for the first derivatives.
+bool integrate_hessian(const IntervalSpec& spec, const IntegratorOptions& opt, const double* x0, const double* ua,
+                       const double* ub, const double* p, double duration, bool with_duration, const double* wx,
+                       double wq, std::vector<double>& hessian);
+
 }  // namespace bodytwin::ocp

@@ -14,6 +14,7 @@ ModelDynamics::ModelDynamics(const Model& model, std::vector<int> actuated)
       throw InputError("ocp model dynamics: actuated DoF index " + std::to_string(i) + " is not in 0.." +
                        std::to_string(nv_ - 1));
   work_ = std::make_shared<PerScalar<Work>>(PerScalar<Work>{Work<double>(model), Work<Jet>(model.cast<Jet>())});
+  work2_ = std::make_shared<Lazy2>(Lazy2{model, nullptr});
 }
 
 std::vector<std::string> ModelDynamics::state_names() const {

@@ -21,6 +21,7 @@
 
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "model/aba.hpp"
@@ -41,11 +42,19 @@ class ModelDynamics {
   const std::vector<int>& actuated() const { return actuated_; }
   std::vector<std::string> state_names() const;
   std::vector<std::string> control_names() const;
-  NodeFunction function() const { return NodeFunction(nx(), *this); }
+  /// Second order (usable with HessianApproximation::Exact).
+  NodeFunction function() const { return NodeFunction(nx(), *this, SecondOrder{}); }
 
   template <typename T>
   void operator()(const T&, const T* x, const T* u, const T*, T* xdot) const {
-    Work<T>& w = work_->template get<T>();
+    Work<T>* wp;
+    if constexpr (std::is_same_v<T, Jet2>) {
+      if (!work2_->model) work2_->model = std::make_unique<Work<Jet2>>(work2_->source.cast<Jet2>());
+      wp = work2_->model.get();
+    } else {
+      wp = &work_->template get<T>();
+    }
+    Work<T>& w = *wp;
     for (int i = 0; i < nv_; ++i) {
       w.q[i] = x[i];
       w.qd[i] = x[nv_ + i];
@@ -72,6 +81,12 @@ class ModelDynamics {
   std::vector<std::string> dof_names_;
   /// Shared by the copies NodeFunction makes; mutable scratch space only.
   std::shared_ptr<PerScalar<Work>> work_;
+  /// The Jet2 workspace, made on first use (only exact Hessians need it).
+  struct Lazy2 {
+    Model source;
+    std::unique_ptr<Work<Jet2>> model;
+  };
+  std::shared_ptr<Lazy2> work2_;
 };
 
 }  // namespace bodytwin::ocp

@@ -129,4 +129,24 @@ bool Problem::least_squares_only() const {
   return any;
 }
 
+std::string Problem::first_without_second_order() const {
+  auto lacks = [](const NodeFunction& f) { return !f.empty() && !f.second_order(); };
+  for (int s = 0; s < static_cast<int>(stages.size()); ++s) {
+    const Stage& st = stages[s];
+    const std::string where = stage_label(*this, s) + " ";
+    if (lacks(st.dynamics)) return where + "dynamics";
+    if (lacks(st.lagrange)) return where + "lagrange";
+    if (lacks(st.mayer)) return where + "mayer";
+    if (lacks(st.residual)) return where + "residual";
+    if (s + 1 < static_cast<int>(stages.size()) && lacks(st.transition)) return where + "transition";
+    for (const PathConstraint& c : st.path)
+      if (lacks(c.g)) return where + "path constraint '" + c.name + "'";
+  }
+  for (const PointConstraint& c : point_constraints)
+    if (lacks(c.g)) return "point constraint '" + c.name + "'";
+  for (const LinkConstraint& c : link_constraints)
+    if (!c.g.empty() && !c.g.second_order()) return "link constraint '" + c.name + "'";
+  return "";
+}
+
 }  // namespace bodytwin::ocp

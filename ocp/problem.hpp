@@ -135,6 +135,10 @@ struct Problem {
   void validate() const;
   /// True if every objective term is a least-squares residual (Gauss–Newton usable).
   bool least_squares_only() const;
+  /// Empty if every user function can be evaluated with Jet2 (built with
+  /// SecondOrder, as HessianApproximation::Exact needs), else the name of the
+  /// first one that cannot, e.g. "stage 0 'move' lagrange".
+  std::string first_without_second_order() const;
 };
 
 }  // namespace bodytwin::ocp

@@ -59,7 +59,9 @@ class ShootingNlp : public Ipopt::TNLP {
     n = tr_.n();
     m = tr_.m();
     nnz_jac = tr_.nnz_jacobian();
-    nnz_h = opt_.hessian == HessianApproximation::GaussNewton ? tr_.nnz_hessian() : 0;
+    nnz_h = opt_.hessian == HessianApproximation::GaussNewton ? tr_.nnz_hessian()
+            : opt_.hessian == HessianApproximation::Exact     ? tr_.nnz_exact_hessian()
+                                                              : 0;
     style = C_STYLE;
     return true;
   }
@@ -121,12 +123,17 @@ class ShootingNlp : public Ipopt::TNLP {
     std::copy(jac_.begin(), jac_.end(), values);
     return true;
   }
-  bool eval_h(Index, const Number* x, bool, Number obj_factor, Index, const Number*, bool, Index, Index* rows,
-              Index* cols, Number* values) override {
+  bool eval_h(Index, const Number* x, bool, Number obj_factor, Index, const Number* lambda, bool, Index,
+              Index* rows, Index* cols, Number* values) override {
+    const bool exact = opt_.hessian == HessianApproximation::Exact;
     if (!values) {
-      tr_.hessian_structure(rows, cols);
+      if (exact)
+        tr_.exact_hessian_structure(rows, cols);
+      else
+        tr_.hessian_structure(rows, cols);
       return true;
     }
+    if (exact) return guarded([&] { return tr_.eval_exact_hessian(x, obj_factor, lambda, values); });
     return guarded([&] { return tr_.eval_gauss_newton(x, obj_factor, values); });
   }
 
@@ -348,6 +355,13 @@ Solution solve(const Problem& pb, const SolverOptions& opt, const InitialGuess& 
   if (opt.hessian == HessianApproximation::GaussNewton && !pb.least_squares_only())
     throw InputError("ocp solver options: hessian = GaussNewton needs an objective made only of Stage::residual "
                      "terms; use LimitedMemory or rewrite the Lagrange/Mayer terms as residuals");
+  if (opt.hessian == HessianApproximation::Exact) {
+    const std::string missing = pb.first_without_second_order();
+    if (!missing.empty())
+      throw InputError("ocp solver options: hessian = Exact needs second derivatives, but the " + missing +
+                       " was built without SecondOrder; construct it as NodeFunction(dim, f, SecondOrder{}) "
+                       "(f must also accept ocp::Jet2) or use LimitedMemory");
+  }
 
   Transcription tr(pb, opt.integrator);
   if (warm && (static_cast<int>(warm->z.size()) != tr.n() || static_cast<int>(warm->lambda.size()) != tr.m()))

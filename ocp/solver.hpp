@@ -25,6 +25,13 @@ namespace bodytwin::ocp {
 enum class HessianApproximation {
   LimitedMemory,  ///< IPOPT's L-BFGS (any objective; default)
   GaussNewton,    ///< Σ J_rᵀ J_r of the node residuals; needs an objective of residuals only
+  /// Exact Hessian of the Lagrangian (objective and constraint curvature) by
+  /// second-order AD through the integrator (ocp/jet2.hpp). Every user function
+  /// must be built with SecondOrder (ModelDynamics and the examples are). Far
+  /// fewer iterations than L-BFGS; each costs about (columns/8)² / 2 · 17 times
+  /// a Jacobian pass per interval (cheap for small problems, the dominant cost
+  /// for a 12-DoF body).
+  Exact,
 };
 
 struct SolverOptions {

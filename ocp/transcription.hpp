@@ -65,6 +65,28 @@ class Transcription {
   void hessian_structure(int* rows, int* cols) const;
   bool eval_gauss_newton(const double* z, double factor, double* values);
 
+  /// Element functions of the Lagrangian σ f + λᵀ g (its partially separable
+  /// structure, Griewank & Toint 1982): every nonlinear constraint block
+  /// (continuity with its Lagrange integral, transition, path, point, link) and
+  /// every Mayer and residual term depends on a few variables only, so the
+  /// Hessian is a sum of small dense blocks. Used by HessianApproximation::BlockBfgs.
+  int element_count() const { return static_cast<int>(elements_.size()); }
+  const std::vector<int>& element_columns(int e) const { return elements_[e].cols; }
+  /// Objective part of element e's gradient w.r.t. its columns at the point of
+  /// the last eval_derivatives() call.
+  const std::vector<double>& element_objective_gradient(int e) const { return obj_grad_[e]; }
+  /// Gradient of element e of σ f + λᵀ g w.r.t. its columns, from Jacobian
+  /// values `jac` (layout of eval_derivatives) and the objective part `obj_grad`.
+  void element_gradient(int e, const double* jac, const std::vector<double>& obj_grad, const double* lambda,
+                        double sigma, double* out) const;
+
+  /// Exact Hessian of σ f + λᵀ g (lower triangle, row >= col) by second-order
+  /// AD (ocp/jet2.hpp) of every element; needs Problem::first_without_second_order()
+  /// to be empty. Pattern: the union of the elements' columns².
+  int nnz_exact_hessian() const { return static_cast<int>(exact_entries_.size()); }
+  void exact_hessian_structure(int* rows, int* cols) const;
+  bool eval_exact_hessian(const double* z, double sigma, const double* lambda, double* values) const;
+
   /// Controls at node k of stage s as used by the ODE (for results output).
   std::vector<double> control_at(const double* z, int stage, int node) const;
 
@@ -78,11 +100,20 @@ class Transcription {
     std::vector<int> cols;              // dense part columns
     std::vector<std::pair<int, double>> diag;  // (first column, coefficient) of ±I parts
     int jac0 = 0;                       // offset of this block's values
+    int element = -1;                   // index in elements_ (-1: linear block)
+  };
+  struct Element {
+    int block = -1;         // constraint block whose rows belong to it, or -1 (objective only)
+    std::vector<int> cols;  // variables it depends on
+    int mayer_stage = -1;   // objective only: Mayer term of this stage, or
+    int residual = -1;      // the residual term residuals_[residual]
+    std::vector<int> entry;  // cols²: index into the exact Hessian values, -1 above the diagonal
   };
   struct Residual {
     int stage, node;
     std::vector<int> cols;
     std::vector<int> hess;  // cols² entries: index into hess values or -1
+    int element = -1;
   };
 
   std::vector<int> node_cols(int stage, int node) const;
@@ -94,6 +125,10 @@ class Transcription {
   void interval_inputs(const double* z, int stage, int k, const double*& x0, const double*& ua,
                        const double*& ub) const;
   bool eval_link(const Block& b, const double* z, double* val, std::vector<double>* jac) const;
+  void build_exact_hessian_pattern();
+  /// Σ_r weights[r] ∇² fn_r at a node, w.r.t. node_cols (nc × nc, row-major).
+  void node_hessian(const NodeFunction& fn, const double* z, int stage, int node, const double* weights,
+                    std::vector<double>& H) const;
 
   const Problem& pb_;
   IntegratorOptions integ_;
@@ -105,6 +140,10 @@ class Transcription {
   std::vector<Block> blocks_;
   std::vector<Residual> residuals_;
   std::vector<std::pair<int, int>> hess_entries_;
+  std::vector<Element> elements_;
+  std::vector<int> mayer_element_;             // per stage, -1 if no Mayer term
+  std::vector<std::vector<double>> obj_grad_;  // per element, last eval_derivatives()
+  std::vector<std::pair<int, int>> exact_entries_;
   std::vector<std::string> var_names_, con_names_;
   std::vector<double> zero_;  // nu zeros / padding
 };

@@ -1,5 +1,6 @@
 // Exact (AD) sensitivities against central finite differences: one interval
-// of each integrator, and the whole NLP (gradient, Jacobian, Gauss–Newton Hessian).
+// of each integrator, and the whole NLP (gradient, Jacobian, Gauss–Newton and
+// exact Hessians).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -114,43 +115,47 @@ Problem full_problem(ControlInterpolation ci) {
   for (int s = 0; s < 2; ++s) {
     Stage st;
     st.name = s ? "second" : "first";
-    st.dynamics = NodeFunction(2, TestOde{});
-    st.lagrange = NodeFunction(1, TestLagrange{});
+    st.dynamics = NodeFunction(2, TestOde{}, SecondOrder{});
+    st.lagrange = NodeFunction(1, TestLagrange{}, SecondOrder{});
     st.intervals = 3 + s;
     st.duration = 0.8;
     st.free_duration = s == 0;
     st.path.push_back({"ring", NodeFunction(1, [](const auto& t, const auto* x, const auto* u, const auto* p, auto* o) {
                          o[0] = x[0] * x[1] + u[1] * p[1] + t * x[0];
-                       }), {-1}, {1}});
+                       }, SecondOrder{}), {-1}, {1}});
     pb.stages.push_back(std::move(st));
   }
   pb.stages[0].transition = NodeFunction(2, [](const auto& t, const auto* x, const auto* u, const auto* p, auto* o) {
     o[0] = x[0] + 0.1 * t;
     o[1] = -p[1] * x[1] + u[0] * x[0];
-  });
+  }, SecondOrder{});
   pb.stages[0].mayer = NodeFunction(1, [](const auto& t, const auto* x, const auto*, const auto* p, auto* o) {
-    o[0] = t * t + x[1] * p[0];
-  });
+    o[0] = t * t * x[0] + x[1] * p[0];
+  }, SecondOrder{});
   pb.stages[1].continue_controls = false;
   pb.point_constraints.push_back({"mid", 0, 2, NodeFunction(2, [](const auto& t, const auto* x, const auto* u,
                                                                   const auto*, auto* o) {
                                     o[0] = x[0] * x[0] + t;
-                                    o[1] = u[0] - x[1];
-                                  }), {0, 0}, {0, 0}});
+                                    o[1] = u[0] * x[1];
+                                  }, SecondOrder{}), {0, 0}, {0, 0}});
   pb.link_constraints.push_back({"periodic", 0, 0, 1, -1, LinkFunction(2, [](const auto* xa, const auto* xb,
                                                                              const auto* p, auto* o) {
                                    o[0] = xb[0] - xa[0] * p[0];
-                                   o[1] = xb[1] - xa[1];
-                                 }), {0, 0}, {0, 0}});
+                                   o[1] = xb[1] - xa[1] * xb[0];
+                                 }, SecondOrder{}), {0, 0}, {0, 0}});
   return pb;
+}
+
+NodeFunction test_residual() {
+  return NodeFunction(2, [](const auto& t, const auto* x, const auto* u, const auto*, auto* o) {
+    o[0] = x[0] * u[1] - t;
+    o[1] = 0.5 * u[0];
+  }, SecondOrder{});
 }
 
 void check_nlp(ControlInterpolation ci) {
   Problem pb = full_problem(ci);
-  pb.stages[0].residual = NodeFunction(2, [](const auto& t, const auto* x, const auto* u, const auto*, auto* o) {
-    o[0] = x[0] * u[1] - t;
-    o[1] = 0.5 * u[0];
-  });
+  pb.stages[0].residual = test_residual();
   pb.validate();
   IntegratorOptions io;
   Transcription tr(pb, io);
@@ -193,6 +198,67 @@ void check_nlp(ControlInterpolation ci) {
 
 TEST(OcpSensitivities, WholeNlpPiecewiseLinear) { check_nlp(ControlInterpolation::PiecewiseLinear); }
 TEST(OcpSensitivities, WholeNlpPiecewiseConstant) { check_nlp(ControlInterpolation::PiecewiseConstant); }
+
+/// The exact Hessian of σ f + λᵀ g against central differences of the exact
+/// gradient σ ∇f + Jᵀλ, on the problem with every block kind.
+void check_exact_hessian(ControlInterpolation ci, IntegratorMethod method) {
+  Problem pb = full_problem(ci);
+  pb.stages[1].residual = test_residual();
+  ASSERT_EQ(pb.first_without_second_order(), "");
+  IntegratorOptions io;
+  io.method = method;
+  io.substeps = 2;
+  Transcription tr(pb, io);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(-0.8, 0.8);
+  std::vector<double> z(tr.n()), lambda(tr.m());
+  for (double& v : z) v = U(rng);
+  for (double& v : lambda) v = 2 * U(rng);
+  z[tr.p_index()] = 2.0;
+  z[tr.duration_index(0)] = 0.9;
+  const double sigma = 0.7;
+  std::vector<double> H(tr.nnz_exact_hessian());
+  ASSERT_TRUE(tr.eval_exact_hessian(z.data(), sigma, lambda.data(), H.data()));
+  std::vector<int> hr(H.size()), hc(H.size());
+  tr.exact_hessian_structure(hr.data(), hc.data());
+  const int n = tr.n();
+  std::vector<double> dense(static_cast<size_t>(n) * n, 0.0), fd(dense.size());
+  for (size_t e = 0; e < H.size(); ++e) {
+    ASSERT_GE(hr[e], hc[e]);  // lower triangle, as IPOPT wants
+    dense[hr[e] * n + hc[e]] = dense[hc[e] * n + hr[e]] = H[e];
+  }
+  std::vector<int> jr(tr.nnz_jacobian()), jc(tr.nnz_jacobian());
+  tr.jacobian_structure(jr.data(), jc.data());
+  auto lagrangian_gradient = [&](const std::vector<double>& at, std::vector<double>& out) {
+    std::vector<double> grad(n), jac(tr.nnz_jacobian());
+    ASSERT_TRUE(tr.eval_derivatives(at.data(), grad.data(), jac.data()));
+    out.assign(n, 0.0);
+    for (int i = 0; i < n; ++i) out[i] = sigma * grad[i];
+    for (int e = 0; e < tr.nnz_jacobian(); ++e) out[jc[e]] += lambda[jr[e]] * jac[e];
+  };
+  std::vector<double> gp, gm;
+  for (int c = 0; c < n; ++c) {
+    std::vector<double> zp = z, zm = z;
+    const double h = 1e-5;
+    zp[c] += h;
+    zm[c] -= h;
+    lagrangian_gradient(zp, gp);
+    lagrangian_gradient(zm, gm);
+    for (int r = 0; r < n; ++r) fd[r * n + c] = (gp[r] - gm[r]) / (2 * h);
+  }
+  EXPECT_LE(rel_error(dense, fd), 1e-6);
+  for (size_t i = 0; i < dense.size(); ++i)
+    if (std::abs(fd[i]) > 1e-6) {
+      EXPECT_NE(dense[i], 0.0) << tr.variable_names()[i / n] << " / " << tr.variable_names()[i % n];
+    }
+}
+
+TEST(OcpSensitivities, ExactHessianPiecewiseLinearRk4) {
+  check_exact_hessian(ControlInterpolation::PiecewiseLinear, IntegratorMethod::RK4);
+}
+TEST(OcpSensitivities, ExactHessianPiecewiseConstantRk2) {
+  check_exact_hessian(ControlInterpolation::PiecewiseConstant, IntegratorMethod::RK2);
+}
 
 TEST(OcpSensitivities, GaussNewtonHessianIsExactForLinearResiduals) {
   // With residuals linear in the variables, J_rᵀ J_r is the exact Hessian of ½|r|².

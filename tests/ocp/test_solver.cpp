@@ -87,6 +87,26 @@ TEST(OcpSolver, GaussNewtonMatchesLimitedMemory) {
   EXPECT_THROW(solve(min_energy(), gn), InputError);
 }
 
+TEST(OcpSolver, ExactHessianMatchesLimitedMemoryInFewerIterations) {
+  const Problem pb = examples::cart_pole_swing_up(20);
+  SolverOptions exact = quiet();
+  exact.hessian = HessianApproximation::Exact;
+  const Solution a = solve(pb, exact);
+  const Solution b = solve(pb, quiet());
+  ASSERT_TRUE(a.summary.converged()) << a.summary.brief();
+  ASSERT_TRUE(b.summary.converged()) << b.summary.brief();
+  EXPECT_NEAR(a.objective, b.objective, 1e-6 * b.objective);
+  EXPECT_LT(a.summary.iterations, b.summary.iterations);
+  // Functions without second derivatives are named in the refusal.
+  try {
+    solve(min_energy(), exact);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("stage 0 'move' dynamics was built without SecondOrder"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(OcpSolver, ScalingDoesNotChangeTheOptimum) {
   Problem pb = min_energy();
   pb.state_scale = {10, 5};
