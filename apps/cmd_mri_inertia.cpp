@@ -10,6 +10,7 @@
 #include "calib/mri/nifti.hpp"
 #include "model/atomic_file.hpp"
 #include "model/error.hpp"
+#include "model/svg_plot.hpp"
 #include "model/urdf.hpp"
 
 namespace bodytwin::app {
@@ -81,6 +82,15 @@ void run(const MriOptions& o) {
   write_file_atomic(base + ".json", mri::to_json(s), inputs);
   write_file_atomic(base + ".csv", mri::to_csv(s), inputs);
 
+  SvgPlot plot("Mass along each segment's long axis (first principal axis)", "position from the COM [mm]",
+               "linear mass density [kg/m]");
+  for (const auto& r : s.segments) {
+    std::vector<double> mm;
+    for (double x : r.profile_position) mm.push_back(x * 1e3);
+    plot.add_line(mm, r.profile_density, r.name);
+  }
+  write_file_atomic((std::filesystem::path(o.outdir) / "mass_profile.svg").string(), plot.to_svg(), inputs);
+
   std::cout << std::left << std::setw(16) << "segment" << std::right << std::setw(9) << "voxels" << std::setw(12) << "volume cm3"
             << std::setw(10) << "mass kg" << std::setw(30) << "COM scanner [mm]" << std::setw(12) << "reg rms mm" << "\n";
   for (const auto& r : s.segments) {
@@ -94,7 +104,7 @@ void run(const MriOptions& o) {
     else std::cout << "-";
     std::cout << "\n";
   }
-  std::cerr << "bodytwin: wrote " << base << ".json, " << base << ".csv (" << s.segments.size() << " segments, "
+  std::cerr << "bodytwin: wrote " << base << ".json, " << base << ".csv, mass_profile.svg (" << s.segments.size() << " segments, "
             << std::setprecision(2) << s.seconds << " s)\n";
 
   if (!o.model.empty()) {
@@ -122,7 +132,7 @@ void setup(CLI::App& app) {
       ->required()->check(CLI::ExistingFile);
   c->add_option("--model", o->model, "URDF model: registered segments replace its inertia; writes OUTDIR/model.urdf and merge.csv")
       ->check(CLI::ExistingFile);
-  c->add_option("-o,--output-dir", o->outdir, "output folder (segments.json, segments.csv)")->capture_default_str();
+  c->add_option("-o,--output-dir", o->outdir, "output folder (segments.json, segments.csv, mass_profile.svg)")->capture_default_str();
   c->add_option("--spacing-mm", o->spacing_mm, "image stacks only: voxel spacing SX,SY,SZ [mm] (column, row, slice)");
   c->add_option("--slice-order", o->slice_order, "image stacks only: ascending (first image = slice 0) or descending")->capture_default_str();
   c->add_flag("--no-clean", o->no_clean, "skip the slice-wise clean-up (island removal, hole filling)");

@@ -167,6 +167,19 @@ LabelMap parse_label_map(const std::string& yaml, const std::string& source) {
   return map;
 }
 
+LabelIndex::LabelIndex(const LabelMap& map) {
+  for (const auto& kv : map.labels) {
+    const std::int32_t label = kv.first;
+    if (label < (1 << 20)) {
+      if (static_cast<std::size_t>(label) >= dense_.size()) dense_.resize(label + 1, -1);
+      dense_[label] = size_;
+    } else {
+      sparse_[label] = size_;
+    }
+    ++size_;
+  }
+}
+
 LabelMap load_label_map(const std::string& path) { return parse_label_map(read_file(path), path); }
 
 }  // namespace bodytwin::mri

@@ -61,6 +61,24 @@ struct LabelMap {
   double density(const std::string& tissue) const;
 };
 
+/// Dense lookup label -> position of the label in LabelMap::labels (ascending
+/// label order), -1 for unmapped labels; for per-voxel loops.
+class LabelIndex {
+ public:
+  explicit LabelIndex(const LabelMap& map);
+  int operator()(std::int32_t label) const {
+    if (label >= 0 && static_cast<std::size_t>(label) < dense_.size()) return dense_[label];
+    const auto it = sparse_.find(label);
+    return it == sparse_.end() ? -1 : it->second;
+  }
+  int size() const { return size_; }
+
+ private:
+  std::vector<int> dense_;
+  std::map<std::int32_t, int> sparse_;
+  int size_ = 0;
+};
+
 /// Literature tissue densities [kg/m³] used unless a map overrides them (sources in label_map.cpp).
 const std::map<std::string, double>& default_tissue_densities();
 

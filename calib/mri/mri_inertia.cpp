@@ -45,6 +45,30 @@ std::map<std::string, Pairs> resolve_landmarks(const LabelMap& map, const Model*
   return out;
 }
 
+void mass_profile(const LabelVolume& vol, const std::vector<std::uint32_t>& voxels, const LabelDensities& density,
+                  SegmentResult& r) {
+  if (voxels.empty() || !(r.scanner.mass > 0)) return;
+  const Eigen::Vector3d a = r.scanner.principal_axes.col(0);
+  const std::size_t nx = vol.dim[0], nxy = nx * vol.dim[1];
+  std::vector<double> s(voxels.size());
+  double lo = 1e300, hi = -1e300;
+  for (std::size_t n = 0; n < voxels.size(); ++n) {
+    const std::uint32_t v = voxels[n];
+    s[n] = (vol.centre(v % nx, (v / nx) % vol.dim[1], v / nxy) - r.scanner.com).dot(a);
+    lo = std::min(lo, s[n]), hi = std::max(hi, s[n]);
+  }
+  const double width = std::max((hi - lo) / 60.0, vol.spacing().maxCoeff());
+  const int bins = static_cast<int>(std::floor((hi - lo) / width)) + 1;
+  std::vector<double> mass(bins, 0.0);
+  const double dv = vol.voxel_volume();
+  for (std::size_t n = 0; n < voxels.size(); ++n)
+    mass[std::min(bins - 1, static_cast<int>((s[n] - lo) / width))] += density(vol.labels[voxels[n]]) * dv;
+  for (int b = 0; b < bins; ++b) {
+    r.profile_position.push_back(lo + (b + 0.5) * width);
+    r.profile_density.push_back(mass[b] / width);
+  }
+}
+
 nlohmann::json mat(const Eigen::Matrix3d& M) {
   nlohmann::json j = nlohmann::json::array();
   for (int r = 0; r < 3; ++r) j.push_back({M(r, 0), M(r, 1), M(r, 2)});
@@ -89,6 +113,7 @@ MriInertiaSummary compute_mri_inertia(LabelVolume& volume, const LabelMap& map, 
   for (const auto& [label, e] : map.labels) rho_of_label[label] = map.density(e.tissue);
   const LabelDensities density(rho_of_label);
   const double dv = volume.voxel_volume();
+  const LabelIndex slot_of(map);
   for (SegmentCloud& c : clouds) {
     SegmentResult r;
     r.name = c.name;
@@ -96,13 +121,16 @@ MriInertiaSummary compute_mri_inertia(LabelVolume& volume, const LabelMap& map, 
     r.outliers_removed = remove_outliers(volume, map, c, o.cloud);
     say(c.name + ": outlier removal done");
     r.scanner = voxel_inertia(volume, c.voxels, density);
+    std::vector<std::size_t> per_slot(slot_of.size(), 0);
+    for (const std::uint32_t v : c.voxels) ++per_slot[slot_of(volume.labels[v])];
     std::map<std::string, std::size_t> per_tissue;
-    std::map<std::int32_t, std::size_t> per_label;
-    for (const std::uint32_t v : c.voxels) ++per_label[volume.labels[v]];
-    for (const auto& [label, n] : per_label) per_tissue[map.labels.at(label).tissue] += n;
+    int slot = 0;
+    for (const auto& kv : map.labels) per_tissue[kv.second.tissue] += per_slot[slot++];
+    for (auto it = per_tissue.begin(); it != per_tissue.end();) it = it->second ? std::next(it) : per_tissue.erase(it);
     for (const auto& [tissue, n] : per_tissue) r.tissues.push_back({tissue, n, n * dv * map.density(tissue)});
+    mass_profile(volume, c.voxels, density, r);
     say(c.name + ": mass properties done");
-    r.pcl = pcl_cross_check(volume, c.voxels, r.scanner, o.cloud);
+    r.pcl = pcl_cross_check(volume, c.voxels, density, r.scanner, o.cloud);
     if (const auto lm = landmarks.find(c.name); lm != landmarks.end()) {
       try {
         r.registration = fit_rigid(lm->second.first, lm->second.second);
@@ -147,6 +175,7 @@ std::string to_json(const MriInertiaSummary& s) {
     g["tissues"] = nlohmann::json::array();
     for (const auto& t : r.tissues) g["tissues"].push_back({{"tissue", t.tissue}, {"voxels", t.voxels}, {"mass_kg", t.mass}});
     g["outliers_removed"] = r.outliers_removed;
+    g["mass_profile"] = {{"position_m", r.profile_position}, {"density_kg_per_m", r.profile_density}};
     if (r.pcl.done) {
       nlohmann::json dev = nlohmann::json::array();
       for (int a = 0; a < 3; ++a) dev.push_back(std::isnan(r.pcl.axis_deviation_deg[a]) ? nlohmann::json() : nlohmann::json(r.pcl.axis_deviation_deg[a]));

@@ -45,6 +45,11 @@ struct SegmentResult {
   bool registered = false;      ///< landmarks gave a fit
   RigidFit registration;        ///< scanner -> segment frame
   InertialProperties segment;   ///< segment frame (valid when registered)
+  /// Linear mass density along the first principal axis (the long axis of a
+  /// limb segment): bin centres measured from the COM along that axis [m] and
+  /// mass per unit length [kg/m]; bins of about 1/60 of the extent (at least
+  /// one voxel edge).
+  std::vector<double> profile_position, profile_density;
 };
 
 struct MriInertiaSummary {
@@ -66,6 +71,7 @@ MriInertiaSummary compute_mri_inertia(LabelVolume& volume, const LabelMap& map, 
 /// "labels", "voxels", "volume_m3", "mass_kg", "com_scanner_m",
 /// "inertia_com_scanner_kgm2" (3×3 rows), "principal_moments_kgm2" (ascending),
 /// "principal_axes" (3 unit vectors, one per moment), "tissues", "outliers_removed",
+/// "mass_profile" {position_m, density_kg_per_m},
 /// "pcl_cross_check", and when registered "registration" {rms_m, max_m, points,
 /// R, t_m}, "com_segment_m", "inertia_com_segment_kgm2"}], "warnings"}.
 std::string to_json(const MriInertiaSummary& summary);

@@ -16,47 +16,49 @@
 namespace bodytwin::mri {
 namespace {
 
-// Dense label -> segment id table (-1: unmapped).
+// Label -> segment id (-1: unmapped), segments numbered in order of their first label.
 struct SegmentOfLabel {
-  std::vector<int> dense;
-  std::map<std::int32_t, int> sparse;
+  LabelIndex index;
+  std::vector<int> segment_of_slot;
+  std::vector<std::string> names;
+  explicit SegmentOfLabel(const LabelMap& map) : index(map) {
+    for (const auto& kv : map.labels) {
+      auto it = std::find(names.begin(), names.end(), kv.second.segment);
+      segment_of_slot.push_back(static_cast<int>(it - names.begin()));
+      if (it == names.end()) names.push_back(kv.second.segment);
+    }
+  }
   int operator()(std::int32_t l) const {
-    if (l >= 0 && static_cast<std::size_t>(l) < dense.size()) return dense[l];
-    const auto it = sparse.find(l);
-    return it == sparse.end() ? -1 : it->second;
+    const int slot = index(l);
+    return slot < 0 ? -1 : segment_of_slot[slot];
   }
 };
 
-SegmentOfLabel segment_table(const LabelMap& map, std::vector<std::string>& names) {
-  SegmentOfLabel t;
-  for (const auto& [label, entry] : map.labels) {
-    auto it = std::find(names.begin(), names.end(), entry.segment);
-    const int id = static_cast<int>(it - names.begin());
-    if (it == names.end()) names.push_back(entry.segment);
-    if (label < (1 << 20)) {
-      if (static_cast<std::size_t>(label) >= t.dense.size()) t.dense.resize(label + 1, -1);
-      t.dense[label] = id;
-    } else {
-      t.sparse[label] = id;
-    }
-  }
-  return t;
-}
-
-pcl::PointCloud<pcl::PointXYZ>::Ptr make_cloud(const LabelVolume& vol, const std::vector<std::uint32_t>& voxels,
-                                               const Eigen::Vector3d& origin) {
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+// A segment's PCL cloud: voxel centres with the voxel mass [kg] as intensity.
+pcl::PointCloud<pcl::PointXYZI>::Ptr make_cloud(const LabelVolume& vol, const std::vector<std::uint32_t>& voxels,
+                                                const Eigen::Vector3d& origin, const LabelDensities& density) {
+  pcl::PointCloud<pcl::PointXYZI>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZI>);
   cloud->points.reserve(voxels.size());
   const std::size_t nx = vol.dim[0], nxy = nx * vol.dim[1];
+  const double dv = vol.voxel_volume();
   for (const std::uint32_t v : voxels) {
     // Coordinates relative to `origin` keep float precision at the sub-micrometre level.
     const Eigen::Vector3d p = vol.centre(v % nx, (v / nx) % vol.dim[1], v / nxy) - origin;
-    cloud->points.emplace_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+    pcl::PointXYZI q;
+    q.x = static_cast<float>(p.x()), q.y = static_cast<float>(p.y()), q.z = static_cast<float>(p.z());
+    q.intensity = static_cast<float>(density(vol.labels[v]) * dv);
+    cloud->points.push_back(q);
   }
   cloud->width = static_cast<std::uint32_t>(cloud->points.size());
   cloud->height = 1;
   cloud->is_dense = true;
   return cloud;
+}
+
+LabelDensities densities_of(const LabelMap& map) {
+  std::map<std::int32_t, double> rho;
+  for (const auto& [label, e] : map.labels) rho[label] = map.density(e.tissue);
+  return LabelDensities(rho);
 }
 
 }  // namespace
@@ -71,20 +73,19 @@ std::string CloudOptions::validate() const {
 std::vector<SegmentCloud> segment_clouds(const LabelVolume& vol, const LabelMap& map, std::vector<std::string>* warnings) {
   if (vol.size() > std::numeric_limits<std::uint32_t>::max())
     throw InputError(vol.source + ": " + std::to_string(vol.size()) + " voxels are more than this tool indexes (2^32); crop the volume");
-  std::vector<std::string> names;
-  const SegmentOfLabel seg = segment_table(map, names);
-  std::vector<SegmentCloud> clouds(names.size());
-  for (std::size_t s = 0; s < names.size(); ++s) clouds[s].name = names[s];
+  const SegmentOfLabel seg(map);
+  std::vector<SegmentCloud> clouds(seg.names.size());
+  for (std::size_t s = 0; s < seg.names.size(); ++s) clouds[s].name = seg.names[s];
   for (const auto& [label, entry] : map.labels) clouds[seg(label)].labels.push_back(label);
-  std::map<std::int32_t, std::size_t> count;
+  std::vector<std::size_t> count(seg.segment_of_slot.size(), 0);  // voxels per label slot
   for (std::size_t v = 0; v < vol.labels.size(); ++v) {
-    const int s = seg(vol.labels[v]);
-    if (s < 0) continue;
-    clouds[s].voxels.push_back(static_cast<std::uint32_t>(v));
-    ++count[vol.labels[v]];
+    const int slot = seg.index(vol.labels[v]);
+    if (slot < 0) continue;
+    clouds[seg.segment_of_slot[slot]].voxels.push_back(static_cast<std::uint32_t>(v));
+    ++count[slot];
   }
   const std::string where = vol.source.empty() ? std::string("label volume") : vol.source;
-  if (count.empty())
+  if (std::all_of(count.begin(), count.end(), [](std::size_t n) { return n == 0; }))
     throw InputError(where + ": none of the " + std::to_string(map.labels.size()) + " labels of " + map.source +
                      " occurs in the volume; check the label numbers against the segmentation");
   for (const auto& c : clouds) {
@@ -94,7 +95,7 @@ std::vector<SegmentCloud> segment_clouds(const LabelVolume& vol, const LabelMap&
       throw InputError(where + ": segment '" + c.name + "' is empty (label " + list + " has no voxels); fix " + map.source +
                        " or remove the segment");
     for (auto l : c.labels)
-      if (!count.count(l) && warnings)
+      if (count[seg.index(l)] == 0 && warnings)
         warnings->push_back(where + ": label " + std::to_string(l) + " of segment '" + c.name + "' has no voxels");
   }
   for (std::size_t ci = 0; ci < map.cuts.size(); ++ci) {
@@ -130,8 +131,7 @@ std::vector<SegmentCloud> segment_clouds(const LabelVolume& vol, const LabelMap&
 
 std::size_t remove_outliers(const LabelVolume& vol, const LabelMap& map, SegmentCloud& cloud, const CloudOptions& o) {
   if (!o.remove_outliers || cloud.voxels.size() <= static_cast<std::size_t>(o.outlier_neighbours) + 1) return 0;
-  std::vector<std::string> names;
-  const SegmentOfLabel seg = segment_table(map, names);
+  const SegmentOfLabel seg(map);
   const int nx = vol.dim[0], ny = vol.dim[1], nz = vol.dim[2];
   const std::size_t nxy = static_cast<std::size_t>(nx) * ny;
   std::vector<std::uint32_t> surface;
@@ -144,12 +144,12 @@ std::size_t remove_outliers(const LabelVolume& vol, const LabelMap& map, Segment
     if (!interior) surface.push_back(v);
   }
   if (surface.size() <= static_cast<std::size_t>(o.outlier_neighbours) + 1) return 0;
-  const auto pc = make_cloud(vol, surface, vol.centre(0, 0, 0));
-  pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor(true);  // true: keep the removed indices
+  const auto pc = make_cloud(vol, surface, vol.centre(0, 0, 0), densities_of(map));
+  pcl::StatisticalOutlierRemoval<pcl::PointXYZI> sor(true);  // true: keep the removed indices
   sor.setInputCloud(pc);
   sor.setMeanK(o.outlier_neighbours);
   sor.setStddevMulThresh(o.outlier_stddev);
-  pcl::PointCloud<pcl::PointXYZ> kept;
+  pcl::PointCloud<pcl::PointXYZI> kept;
   sor.filter(kept);
   const pcl::IndicesConstPtr removed = sor.getRemovedIndices();
   if (removed->empty()) return 0;
@@ -166,7 +166,7 @@ std::size_t remove_outliers(const LabelVolume& vol, const LabelMap& map, Segment
   return n;
 }
 
-PclCrossCheck pcl_cross_check(const LabelVolume& vol, const std::vector<std::uint32_t>& voxels,
+PclCrossCheck pcl_cross_check(const LabelVolume& vol, const std::vector<std::uint32_t>& voxels, const LabelDensities& density,
                               const InertialProperties& ref, const CloudOptions& o) {
   PclCrossCheck c;
   if (!o.pcl_cross_check || voxels.size() < 4) return c;
@@ -174,8 +174,8 @@ PclCrossCheck pcl_cross_check(const LabelVolume& vol, const std::vector<std::uin
   std::vector<std::uint32_t> sample;
   sample.reserve(voxels.size() / stride + 1);
   for (std::size_t v = 0; v < voxels.size(); v += stride) sample.push_back(voxels[v]);
-  const auto pc = make_cloud(vol, sample, ref.com);
-  pcl::MomentOfInertiaEstimation<pcl::PointXYZ> moi;
+  const auto pc = make_cloud(vol, sample, ref.com, density);
+  pcl::MomentOfInertiaEstimation<pcl::PointXYZI> moi;
   moi.setInputCloud(pc);
   // Only the eigen decomposition and mass centre are used: the coarsest angle
   // step keeps PCL's per-angle moment/eccentricity sweep to 10 evaluations.

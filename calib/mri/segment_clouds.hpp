@@ -3,8 +3,9 @@
 /// Per-segment point clouds of a label volume: the voxels of every mapped
 /// label grouped by segment (voxel centres carrying the voxel's mass), optional
 /// cutting planes, statistical outlier removal and a cross-check of the
-/// principal axes with PCL. PCL itself stays inside segment_clouds.cpp: the
-/// clouds are passed around as voxel index lists into the LabelVolume.
+/// principal axes with PCL. PCL itself stays inside segment_clouds.cpp, where
+/// a segment becomes a pcl::PointCloud<PointXYZI> (voxel centres, intensity =
+/// voxel mass in kg); elsewhere clouds are voxel index lists into the volume.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -60,8 +61,9 @@ std::vector<SegmentCloud> segment_clouds(const LabelVolume& volume, const LabelM
 std::size_t remove_outliers(const LabelVolume& volume, const LabelMap& map, SegmentCloud& cloud,
                             const CloudOptions& options);
 
-/// PCL's view of a segment's cloud (unit point masses, so it matches the voxel
-/// result exactly only for one tissue on a cubic grid).
+/// PCL's view of a segment's cloud. MomentOfInertiaEstimation weighs every
+/// point equally (it ignores the mass carried in the intensity), so it matches
+/// the voxel result exactly only for one tissue on a cubic grid.
 struct PclCrossCheck {
   bool done = false;
   std::size_t points = 0;                          ///< points PCL was given
@@ -76,6 +78,7 @@ struct PclCrossCheck {
 };
 
 PclCrossCheck pcl_cross_check(const LabelVolume& volume, const std::vector<std::uint32_t>& voxels,
-                              const InertialProperties& voxel_result, const CloudOptions& options);
+                              const LabelDensities& density, const InertialProperties& voxel_result,
+                              const CloudOptions& options);
 
 }  // namespace bodytwin::mri

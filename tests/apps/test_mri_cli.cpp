@@ -59,6 +59,7 @@ landmarks:
     EXPECT_TRUE(femur.contains(key)) << key;
   EXPECT_LT(femur["registration"]["rms_m"].get<double>(), 1e-9);
   EXPECT_FALSE(j["segments"][1].contains("registration"));
+  EXPECT_NE(slurp(kTmp + "/out/mass_profile.svg").find("<svg"), std::string::npos);
   EXPECT_EQ(slurp(kTmp + "/out/segments.csv").rfind("segment,voxels,volume_m3,mass_kg,", 0), 0u);
   const std::string merge = slurp(kTmp + "/out/merge.csv");
   EXPECT_NE(merge.find("\nthigh_l,mri,"), std::string::npos);

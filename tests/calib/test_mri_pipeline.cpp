@@ -77,7 +77,7 @@ TEST(MriClouds, PclCrossCheckAgreesWithVoxelAxes) {
   const LabelVolume e = test::voxelize(test::ellipsoid(0.04, 0.025, 0.07, 1000), 2e-3);
   const SegmentCloud c = segment_clouds(e, map)[0];
   const InertialProperties p = voxel_inertia(e, c.voxels, LabelDensities({{1, 1050.0}}));
-  const PclCrossCheck x = pcl_cross_check(e, c.voxels, p, CloudOptions{});
+  const PclCrossCheck x = pcl_cross_check(e, c.voxels, LabelDensities({{1, 1050.0}}), p, CloudOptions{});
   ASSERT_TRUE(x.done);
   ASSERT_LT(c.voxels.size(), 50000u);  // below the subsampling limit: PCL sees every voxel
   EXPECT_EQ(x.points, c.voxels.size());
@@ -89,7 +89,7 @@ TEST(MriClouds, PclCrossCheckAgreesWithVoxelAxes) {
   const InertialProperties q = voxel_inertia(cy, cc.voxels, LabelDensities({{1, 1050.0}}));
   CloudOptions few;
   few.cross_check_max_points = 5000;  // subsampled
-  const PclCrossCheck y = pcl_cross_check(cy, cc.voxels, q, few);
+  const PclCrossCheck y = pcl_cross_check(cy, cc.voxels, LabelDensities({{1, 1050.0}}), q, few);
   EXPECT_LE(y.points, 5000u);
   EXPECT_LT(y.axis_deviation_deg[0], 1.0);
   EXPECT_TRUE(std::isnan(y.axis_deviation_deg[1]));
@@ -126,6 +126,15 @@ TEST(MriPipeline, TwoTissueLimbEndToEndWithRegistrationAndMerge) {
   EXPECT_NEAR(r.tissues[0].mass + r.tissues[1].mass, r.scanner.mass, 1e-12);
   EXPECT_NEAR(r.tissues[0].mass, 1920 * M_PI * 0.01 * 0.01 * 0.25, 0.02 * r.tissues[0].mass);
   EXPECT_EQ(r.outliers_removed, 0u);
+  // The mass profile along the long axis integrates to the mass; its largest
+  // value is the proximal cross-section ρ_m π (R1² - rc²) + ρ_b π rc².
+  ASSERT_GE(r.profile_density.size(), 50u);
+  const double width = r.profile_position[1] - r.profile_position[0];
+  double integral = 0;
+  for (double d : r.profile_density) integral += d * width;
+  EXPECT_NEAR(integral, r.scanner.mass, 1e-9 * r.scanner.mass);
+  const double proximal = 1050 * M_PI * (0.05 * 0.05 - 0.01 * 0.01) + 1920 * M_PI * 0.01 * 0.01;
+  EXPECT_NEAR(*std::max_element(r.profile_density.begin(), r.profile_density.end()), proximal, 0.03 * proximal);
   ASSERT_TRUE(r.registered);
   EXPECT_LT(r.registration.rms_residual, 1e-12);
   EXPECT_LT((r.segment.com - (ph.truth.com - Eigen::Vector3d(0, 0, 0.4))).norm(), 0.5e-3);
@@ -134,7 +143,8 @@ TEST(MriPipeline, TwoTissueLimbEndToEndWithRegistrationAndMerge) {
   const nlohmann::json j = nlohmann::json::parse(to_json(s));
   const auto& g = j["segments"][0];
   for (const char* key : {"mass_kg", "volume_m3", "com_scanner_m", "inertia_com_scanner_kgm2", "principal_moments_kgm2",
-                          "principal_axes", "registration", "com_segment_m", "inertia_com_segment_kgm2", "tissues"})
+                          "principal_axes", "registration", "com_segment_m", "inertia_com_segment_kgm2", "tissues",
+                          "mass_profile"})
     EXPECT_TRUE(g.contains(key)) << key;
   EXPECT_DOUBLE_EQ(g["mass_kg"].get<double>(), r.scanner.mass);
   EXPECT_EQ(g["inertia_com_scanner_kgm2"].size(), 3u);
