@@ -2,12 +2,15 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 
 #include "apps/command_registry.hpp"
 #include "calib/mri/image_stack.hpp"
 #include "calib/mri/model_merge.hpp"
 #include "calib/mri/mri_inertia.hpp"
 #include "calib/mri/nifti.hpp"
+#include "calib/scale_inputs.hpp"
+#include "calib/subject.hpp"
 #include "model/atomic_file.hpp"
 #include "model/error.hpp"
 #include "model/svg_plot.hpp"
@@ -17,7 +20,7 @@ namespace bodytwin::app {
 namespace {
 
 struct MriOptions {
-  std::string labels, map, model, outdir = "mri_inertia";
+  std::string labels, map, model, subject, outdir = "mri_inertia";
   std::string spacing_mm, slice_order = "ascending";
   bool no_clean = false, no_outliers = false, no_pcl_check = false, quiet = false;
   // Defaults are the library's (Options structs), shown in --help.
@@ -53,12 +56,46 @@ mri::LabelVolume load_labels(const MriOptions& o, std::vector<std::string>& warn
   return mri::read_label_stack(files, Eigen::Vector3d(sp[0], sp[1], sp[2]) * 1e-3, order);
 }
 
-void run(const MriOptions& o) {
-  std::vector<std::string> warnings;
+// With --subject, the subject file's mri section supplies --labels / --map
+// when they are not given, and the model to update is the subject's scaled
+// model (calib::scale_subject_files: the same code as `bodytwin scale`).
+calib::SubjectDescription subject_inputs(MriOptions& o) {
+  calib::SubjectDescription subject = calib::load_subject(o.subject);
+  if (o.labels.empty() || o.map.empty()) {
+    if (!subject.mri)
+      throw InputError("--subject " + o.subject + ": has no mri section (mri: {labels: FILE, label_map: FILE}); give --labels and --map");
+    if (o.labels.empty()) o.labels = subject.mri->labels;
+    if (o.map.empty()) o.map = subject.mri->label_map;
+  }
+  return subject;
+}
+
+Model scaled_model(const calib::SubjectDescription& subject, const MriOptions& o) {
+  const auto progress = [&o](const std::string& line) {
+    if (!o.quiet) std::cerr << "bodytwin: mri-inertia: " << line << "\n";
+  };
+  progress("scaling subject " + subject.id + " from " + o.subject);
+  calib::ScaledSubject scaled = calib::scale_subject_files(subject, calib::ScalingOptions{}, progress);
+  for (const auto& w : scaled.warnings) std::cerr << "bodytwin: warning: " << o.subject << ": " << w << "\n";
+  return std::move(scaled.model);
+}
+
+void run(MriOptions o) {
+  std::vector<std::string> warnings, inputs;
+  std::optional<calib::SubjectDescription> subject;
+  if (!o.subject.empty()) {
+    subject = subject_inputs(o);
+    inputs = subject->input_files();
+  }
+  if (o.labels.empty() || o.map.empty())
+    throw InputError(std::string(o.labels.empty() ? "--labels" : "--map") + " is required (or --subject with an mri section)");
+  // Volume and map first: their errors come before the slower scaling.
   mri::LabelVolume volume = load_labels(o, warnings);
   const mri::LabelMap map = mri::load_label_map(o.map);
+  const bool has_model = !o.model.empty() || subject;
   Model model;
   if (!o.model.empty()) model = load_urdf(o.model, UrdfOptions{}, &warnings);
+  if (subject) model = scaled_model(*subject, o);
 
   mri::MriInertiaOptions opt;
   opt.clean = !o.no_clean;
@@ -72,11 +109,11 @@ void run(const MriOptions& o) {
   if (!o.quiet)
     std::cerr << "bodytwin: mri-inertia: " << volume.dim[0] << "x" << volume.dim[1] << "x" << volume.dim[2] << " voxels of "
               << std::setprecision(4) << volume.spacing().transpose() * 1e3 << " mm from " << o.labels << "\n";
-  mri::MriInertiaSummary s = mri::compute_mri_inertia(volume, map, opt, o.model.empty() ? nullptr : &model);
+  mri::MriInertiaSummary s = mri::compute_mri_inertia(volume, map, opt, has_model ? &model : nullptr);
   s.warnings.insert(s.warnings.begin(), warnings.begin(), warnings.end());
   for (const auto& w : s.warnings) std::cerr << "bodytwin: warning: " << w << "\n";
 
-  const std::vector<std::string> inputs = {o.labels, o.map, o.model};
+  inputs.insert(inputs.end(), {o.labels, o.map, o.model});
   ensure_directory(o.outdir);
   const std::string base = (std::filesystem::path(o.outdir) / "segments").string();
   write_file_atomic(base + ".json", mri::to_json(s), inputs);
@@ -107,7 +144,7 @@ void run(const MriOptions& o) {
   std::cerr << "bodytwin: wrote " << base << ".json, " << base << ".csv, mass_profile.svg (" << s.segments.size() << " segments, "
             << std::setprecision(2) << s.seconds << " s)\n";
 
-  if (!o.model.empty()) {
+  if (has_model) {
     const mri::MergeReport rep = mri::merge_mri_inertia(model, s.segments);
     const std::string urdf = (std::filesystem::path(o.outdir) / "model.urdf").string();
     const std::string table = (std::filesystem::path(o.outdir) / "merge.csv").string();
@@ -126,12 +163,18 @@ void run(const MriOptions& o) {
 void setup(CLI::App& app) {
   auto o = std::make_shared<MriOptions>();
   CLI::App* c = app.add_subcommand("mri-inertia", "Segment mass, centre of mass and inertia from a segmented MRI/CT label volume");
-  c->add_option("--labels", o->labels, "label volume: .nii/.nii.gz, or PNG/TIFF label images (a folder, one file per slice, or a multi-page TIFF)")
-      ->required()->check(CLI::ExistingPath);
-  c->add_option("--map", o->map, "label map YAML: labels: {LABEL: {segment: NAME, tissue: NAME}}, optional densities [kg/m^3], cuts, landmarks")
-      ->required()->check(CLI::ExistingFile);
-  c->add_option("--model", o->model, "URDF model: registered segments replace its inertia; writes OUTDIR/model.urdf and merge.csv")
+  c->add_option("--labels", o->labels, "label volume: .nii/.nii.gz, or PNG/TIFF label images (a folder, one file per slice, or a multi-page TIFF); "
+                "required unless --subject has an mri section")
+      ->check(CLI::ExistingPath);
+  c->add_option("--map", o->map, "label map YAML: labels: {LABEL: {segment: NAME, tissue: NAME}}, optional densities [kg/m^3], cuts, landmarks; "
+                "required unless --subject has an mri section")
       ->check(CLI::ExistingFile);
+  CLI::Option* model_opt = c->add_option("--model", o->model, "URDF model: registered segments replace its inertia; writes OUTDIR/model.urdf and merge.csv")
+      ->check(CLI::ExistingFile);
+  c->add_option("--subject", o->subject, "subject YAML: the model to update is the subject scaled as by `bodytwin scale` "
+                "(static trial, landmarks, functional trials); its mri section gives --labels/--map when they are omitted; "
+                "writes OUTDIR/model.urdf and merge.csv")
+      ->check(CLI::ExistingFile)->excludes(model_opt);
   c->add_option("-o,--output-dir", o->outdir, "output folder (segments.json, segments.csv, mass_profile.svg)")->capture_default_str();
   c->add_option("--spacing-mm", o->spacing_mm, "image stacks only: voxel spacing SX,SY,SZ [mm] (column, row, slice)");
   c->add_option("--slice-order", o->slice_order, "image stacks only: ascending (first image = slice 0) or descending")->capture_default_str();
@@ -147,7 +190,8 @@ void setup(CLI::App& app) {
       "Units: JSON/CSV in SI (m, m^3, kg, kg*m^2); scanner frame = the NIfTI world frame.\n"
       "Examples:\n"
       "  bodytwin mri-inertia --labels seg.nii.gz --map labels.yaml -o out/mri\n"
-      "  bodytwin mri-inertia --labels slices/ --spacing-mm 0.8,0.8,2 --map labels.yaml --model out/model.urdf -o out/mri");
+      "  bodytwin mri-inertia --labels slices/ --spacing-mm 0.8,0.8,2 --map labels.yaml --model out/model.urdf -o out/mri\n"
+      "  bodytwin mri-inertia --subject data/sample_subject/subject.yaml -o out/mri");
   c->callback([o] { run(*o); });
 }
 

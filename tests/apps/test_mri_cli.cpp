@@ -2,6 +2,7 @@
 // one-line errors with exit code 1.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -77,6 +78,42 @@ landmarks:
   EXPECT_TRUE(found);
 }
 
+double segment_mass(const nlohmann::json& info, const std::string& name) {
+  for (const auto& s : info["segments"])
+    if (s["name"] == name) return s["mass_kg"].get<double>();
+  ADD_FAILURE() << "no segment " << name;
+  return -1;
+}
+
+// --subject: the model updated is the subject scaled exactly as `bodytwin
+// scale` scales it, and the subject's mri section gives the scan and the map.
+TEST(MriCli, SubjectFileGivesTheScanAndTheScaledModelToUpdate) {
+  const std::string dir = kTmp + "_subject";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string subject = std::string(BODYTWIN_DATA_DIR) + "/sample_subject/subject.yaml";
+  ASSERT_EQ(run("scale " + subject + " -o " + dir + "/scale").code, 0);
+  const CliRun r = run("mri-inertia --subject " + subject + " --no-pcl-check -o " + dir + "/mri");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("scaling subject sample01"), std::string::npos) << r.err;
+  EXPECT_NE(slurp(dir + "/mri/merge.csv").find("\npelvis,mri,"), std::string::npos);
+  const nlohmann::json mri = nlohmann::json::parse(slurp(dir + "/mri/segments.json"));
+  ASSERT_EQ(mri["segments"].size(), 1u);
+  const CliRun a = run("model info " + dir + "/scale/model.urdf --json"), b = run("model info " + dir + "/mri/model.urdf --json");
+  ASSERT_EQ(a.code, 0) << a.err;
+  ASSERT_EQ(b.code, 0) << b.err;
+  const nlohmann::json scaled = nlohmann::json::parse(a.out), merged = nlohmann::json::parse(b.out);
+  EXPECT_EQ(merged["markers"], scaled["markers"]);  // the subject's markers, placed by the scaler
+  EXPECT_FALSE(merged["markers"].empty());
+  for (const auto& s : scaled["segments"]) {
+    const std::string name = s["name"];
+    if (name == "pelvis") continue;
+    EXPECT_NEAR(segment_mass(merged, name), s["mass_kg"].get<double>(), 1e-9) << name;
+  }
+  EXPECT_NEAR(segment_mass(merged, "pelvis"), mri["segments"][0]["mass_kg"].get<double>(), 1e-9);
+  EXPECT_GT(std::abs(segment_mass(merged, "pelvis") - segment_mass(scaled, "pelvis")), 0.1);
+}
+
 void expect_error(const CliRun& r, const std::string& fragment) {
   EXPECT_EQ(r.code, 1) << r.err;
   EXPECT_NE(r.err.find("bodytwin: error: "), std::string::npos) << r.err;
@@ -97,6 +134,12 @@ TEST(MriCli, ErrorsAreOneLineWithExitCode1) {
   expect_error(run("mri-inertia -q --labels " + kTmp + "/slices --map " + kTmp + "/ok.yaml -o " + kTmp + "/o4"), "--spacing-mm");
   put(kTmp + "/badtissue.yaml", "labels:\n  88: {segment: femur_l, tissue: bone}\n");
   expect_error(run("mri-inertia -q --labels " + kSeg + " --map " + kTmp + "/badtissue.yaml"), "unknown tissue 'bone'");
+  expect_error(run("mri-inertia -q --labels " + kSeg + " -o " + kTmp + "/o5"), "--map is required");
+  const std::string walking5 = std::string(BODYTWIN_DATA_DIR) + "/subjects/walking5.yaml";
+  expect_error(run("mri-inertia -q --subject " + walking5 + " -o " + kTmp + "/o6"), "has no mri section");
+  const CliRun both = run("mri-inertia -q --subject " + walking5 + " --model " + walking5 + " --labels " + kSeg);
+  EXPECT_NE(both.code, 0);
+  EXPECT_NE(both.err.find("--model"), std::string::npos) << both.err;
 }
 
 }  // namespace
