@@ -1,0 +1,157 @@
+#pragma once
+/// \file
+/// Parametrised exoskeleton models added to a (reduced) human model for
+/// optimal control: every design value is fixed or a global OCP parameter.
+///
+/// Parts (all on the human model's bodies and DoFs; SI units, body frames):
+/// - `ExoSegment`: a rigid exo part (mass, centre of mass, inertia) strapped to
+///   a human body at an attachment position (a design value per axis: the
+///   size parameters). Rigid attachment: its inertia is added to that body.
+/// - `ExoSpring`: a torsional spring–damper across a chain of parallel hinge
+///   DoFs (a back support spans hip and lumbar: thigh to trunk). Its angle is
+///   θ = Σ q_i over the spanned DoFs and it applies
+///       τ = −(preload + k·(θ − θ0)) − d·θ̇        [N·m]
+///   to each spanned DoF (a moment between the first and the last segment of
+///   a planar chain acts on every joint in between with the same value).
+///   preload [N·m] is the torque at the rest angle θ0 [rad], k [N·m/rad] ≥ 0,
+///   d [N·m·s/rad] ≥ 0.
+/// - `ExoActuator`: a motor across spanned DoFs like a spring, driven by one
+///   OCP control u [N·m] with |u| ≤ torque_max and |u·θ̇| ≤ power_max [W]
+///   (a path constraint).
+///
+/// Interaction (the comfort question): with rigid attachment, the wrench the
+/// exo applies to the human at segment s's attachment point is
+///   F = (spring/actuator moments on that body) − (m_s (a_c − g), Ḣ_c)
+/// i.e. the device's own load plus the moments it transmits; see
+/// `interaction_wrenches`, and tests/ocp/test_exoskeleton.cpp, which checks
+/// that the human equations with these wrenches as external forces reproduce
+/// the coupled equations.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "model/data.hpp"
+#include "model/dynamics_common.hpp"
+#include "model/kinematics.hpp"
+#include "model/model.hpp"
+#include "ocp/problem.hpp"
+
+namespace bodytwin::ocp {
+
+/// One design value: fixed at `value`, or an OCP parameter with bounds (and
+/// `value` as the initial guess).
+struct DesignValue {
+  double value = 0;
+  bool optimise = false;
+  double lower = -kInf, upper = kInf;
+  int index = -1;  ///< parameter index once added to a problem (-1 = fixed)
+
+  static DesignValue fixed(double v) { return DesignValue{v, false, -kInf, kInf, -1}; }
+  static DesignValue free(double guess, double lo, double hi) { return DesignValue{guess, true, lo, hi, -1}; }
+  template <typename T>
+  T get(const T* p) const {
+    return index >= 0 ? p[index] : T(value);
+  }
+};
+
+struct ExoSegment {
+  std::string name;
+  int body = -1;                           ///< human body it is strapped to
+  std::array<DesignValue, 3> attachment;   ///< [m] segment origin in the body frame
+  double mass = 0;                         ///< [kg]
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();  ///< [m] in the segment frame (axes = body axes)
+  Eigen::Matrix3d inertia_com = Eigen::Matrix3d::Zero();  ///< [kg·m²] about the com
+};
+
+struct ExoSpring {
+  std::string name;
+  std::vector<int> dofs;  ///< spanned human DoFs (parallel hinges of one chain)
+  DesignValue stiffness = DesignValue::fixed(0);   ///< k [N·m/rad]
+  DesignValue rest_angle = DesignValue::fixed(0);  ///< θ0 [rad]
+  DesignValue preload = DesignValue::fixed(0);     ///< [N·m] at θ0
+  DesignValue damping = DesignValue::fixed(0);     ///< d [N·m·s/rad]
+  int body = -1;  ///< body that receives the moment (the last spanned DoF's), for interaction output
+};
+
+struct ExoActuator {
+  std::string name;
+  std::vector<int> dofs;
+  double torque_max = 0;  ///< [N·m]
+  double power_max = kInf;  ///< [W]
+  int control = -1;       ///< OCP control index once added to a problem
+  int body = -1;
+};
+
+struct Exoskeleton {
+  std::string name;
+  std::vector<ExoSegment> segments;
+  std::vector<ExoSpring> springs;
+  std::vector<ExoActuator> actuators;
+
+  bool empty() const { return segments.empty() && springs.empty() && actuators.empty(); }
+  /// Assigns parameter indices (from np0) to the free design values, appends
+  /// their names ("<part>.<value>") and bounds to the problem, and the actuator
+  /// controls (from nu0) to `problem.control_names`. Returns the parameter count.
+  int add_to_problem(Problem& problem);
+  /// Free design values with names, for reports: {name, DesignValue}.
+  std::vector<std::pair<std::string, const DesignValue*>> design_values() const;
+  /// Throws ModelError naming the part with a bad body/DoF index or negative mass.
+  void validate(const Model& human) const;
+};
+
+/// Spatial inertia of segment s in its body's frame for the parameters p.
+template <typename T>
+SpatialInertia<T> segment_inertia(const ExoSegment& s, const T* p) {
+  const Vec3<T> r(s.attachment[0].get(p), s.attachment[1].get(p), s.attachment[2].get(p));
+  return SpatialInertia<T>::from_com(T(s.mass), r + s.com.cast<T>(), s.inertia_com.cast<T>());
+}
+
+/// Sets model.I = base + exo segment inertias (rigid attachment).
+template <typename T>
+void apply_segment_inertias(const Exoskeleton& exo, const std::vector<SpatialInertia<T>>& base, const T* p,
+                            ModelTpl<T>& model) {
+  model.I = base;
+  for (const auto& s : exo.segments) model.I[s.body] += segment_inertia(s, p);
+}
+
+/// Spring angle θ = Σ q_i and rate over the spanned DoFs.
+template <typename T, typename V>
+T span_sum(const std::vector<int>& dofs, const V& q) {
+  T s(0);
+  for (int i : dofs) s += q[i];
+  return s;
+}
+
+template <typename T>
+T spring_torque(const ExoSpring& sp, const T* p, const T& theta, const T& theta_dot) {
+  return -(sp.preload.get(p) + sp.stiffness.get(p) * (theta - sp.rest_angle.get(p))) - sp.damping.get(p) * theta_dot;
+}
+
+/// Adds the springs' and actuators' generalized forces to tau (size nv).
+/// `u` are the OCP controls (actuator torques at ExoActuator::control).
+template <typename T, typename V>
+void add_exo_torques(const Exoskeleton& exo, const T* p, const T* u, const V& q, const V& qd, VecX<T>& tau) {
+  for (const auto& sp : exo.springs) {
+    const T t = spring_torque(sp, p, span_sum<T>(sp.dofs, q), span_sum<T>(sp.dofs, qd));
+    for (int i : sp.dofs) tau[i] += t;
+  }
+  for (const auto& a : exo.actuators)
+    for (int i : a.dofs) tau[i] += u[a.control];
+}
+
+/// Interaction wrench of each segment on the human body it is strapped to
+/// (rigid attachment): [moment; force] in world coordinates about the world
+/// origin (the f_ext convention of model/dynamics_common.hpp) [N·m; N].
+/// `data` must hold forward_kinematics(human, data, q, qd, qdd) of the human
+/// model (body-frame v and a). The moments of springs and actuators go to the
+/// first segment on their `body` (validate() requires one).
+std::vector<Vec6<double>> interaction_wrenches(const Exoskeleton& exo, const Model& human, const DataTpl<double>& data,
+                                               const double* p, const double* u, const VecX<double>& q,
+                                               const VecX<double>& qd);
+/// The same wrench about the world point `point` [m].
+Vec6<double> wrench_about(const Vec6<double>& w_origin, const Eigen::Vector3d& point);
+/// World position [m] of segment s's attachment point.
+Eigen::Vector3d attachment_position(const ExoSegment& s, const DataTpl<double>& data, const double* p);
+
+}  // namespace bodytwin::ocp
