@@ -1,0 +1,407 @@
+#include "identify/dynamometer_fit.hpp"
+
+#include <ceres/ceres.h>
+
+#include <Eigen/SVD>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include "model/error.hpp"
+
+namespace bodytwin::identify {
+namespace {
+
+using P = TorqueMuscle::Param;
+constexpr int kN = TorqueMuscle::kNumParams;
+
+/// One sample: residual = (τ_model − τ)/sd.
+struct SampleCost {
+  const TorqueMuscle* m0;
+  const TorqueMuscle* m1;
+  double q, qdot, tau, a0, a1, inv_sd;
+  template <typename T>
+  bool operator()(const T* p0, const T* p1, const T* g, T* r) const {
+    const T tq(q), tqd(qdot);
+    T model = m0->joint_torque(p0, tq, tqd, T(a0)) + m1->joint_torque(p1, tq, tqd, T(a1));
+    model += g[0] * std::cos(q) + g[1] * std::sin(q);
+    r[0] = (model - T(tau)) * T(inv_sd);
+    return true;
+  }
+};
+
+/// Prior of one muscle block: r_i = w_i·(p_i − mean_i) (w_i = 0 for no prior).
+class PriorCost : public ceres::SizedCostFunction<kN, kN> {
+ public:
+  PriorCost(const TorqueMuscle::Params& mean, const std::array<double, kN>& w) : mean_(mean), w_(w) {}
+  bool Evaluate(double const* const* x, double* r, double** J) const override {
+    for (int i = 0; i < kN; ++i) r[i] = w_[i] * (x[0][i] - mean_[i]);
+    if (J && J[0]) {
+      for (int i = 0; i < kN * kN; ++i) J[0][i] = 0;
+      for (int i = 0; i < kN; ++i) J[0][i * kN + i] = w_[i];
+    }
+    return true;
+  }
+
+ private:
+  TorqueMuscle::Params mean_;
+  std::array<double, kN> w_;
+};
+
+const char* termination_name(ceres::TerminationType t) { return ceres::TerminationTypeToString(t); }
+
+}  // namespace
+
+std::array<double, 2> limb_gravity(double mass_kg, double com_distance_m, double q_horizontal_rad, int sign) {
+  const double g = sign * mass_kg * 9.81 * com_distance_m;
+  return {g * std::cos(q_horizontal_rad), g * std::sin(q_horizontal_rad)};
+}
+
+const std::array<const char*, kN>& muscle_param_names() {
+  static const std::array<const char*, kN> names = {"tau_iso",        "omega_max",          "angle_offset",
+                                                    "active_angle_scale", "passive_angle_shift", "damping",
+                                                    "active_blend",   "velocity_blend",     "passive_blend"};
+  return names;
+}
+
+std::string DynamometerFitOptions::validate() const {
+  for (int i = 0; i < kN; ++i)
+    if (!(prior_sd[i] >= 0)) return std::string("prior SD of ") + muscle_param_names()[i] + " must be >= 0";
+  if (!(prior_weight >= 0)) return "prior weight must be >= 0";
+  if (!(torque_sd > 0)) return "torque SD must be > 0 N·m";
+  if (!(huber >= 0)) return "Huber threshold must be >= 0";
+  if (max_iterations < 1) return "max iterations must be >= 1";
+  if (!(rank_tolerance > 0 && rank_tolerance < 1)) return "rank tolerance must lie in (0, 1)";
+  const auto& b = bounds;
+  if (!(b.tau_iso_min > 0 && b.tau_iso_max > b.tau_iso_min) ||
+      !(b.omega_max_min > 0 && b.omega_max_max > b.omega_max_min) ||
+      !(b.active_angle_scale_min > 0 && b.active_angle_scale_max > b.active_angle_scale_min) ||
+      !(b.angle_offset_range > 0 && b.passive_shift_range > 0 && b.damping_max > 0))
+    return "parameter bounds must be positive and ordered (min < max)";
+  return segments.validate();
+}
+
+double pair_torque(const std::array<TorqueMuscleParams, 2>& muscles, double q, double qdot,
+                   const std::array<double, 2>& a, double gc, double gs) {
+  return TorqueMuscle(muscles[0]).joint_torque(q, qdot, a[0]) + TorqueMuscle(muscles[1]).joint_torque(q, qdot, a[1]) +
+         gc * std::cos(q) + gs * std::sin(q);
+}
+
+DynamometerFitResult fit_dynamometer(const std::array<TorqueMuscleParams, 2>& start,
+                                     const std::vector<SessionInput>& sessions, const DynamometerFitOptions& o) {
+  if (const std::string m = o.validate(); !m.empty()) throw InputError("dynamometer fit options: " + m);
+  if (sessions.empty()) throw InputError("dynamometer fit: no sessions given");
+  if (start[0].torque_sign == start[1].torque_sign)
+    throw InputError("dynamometer fit: muscles '" + start[0].name + "' and '" + start[1].name +
+                     "' have the same torque sign; a pair needs one of each");
+  const std::array<TorqueMuscle, 2> muscles = {TorqueMuscle(start[0]), TorqueMuscle(start[1])};
+  std::array<TorqueMuscle::Params, 2> x = {muscles[0].param_array(), muscles[1].param_array()};
+  const std::array<TorqueMuscle::Params, 2> x0 = x;
+  std::array<double, 2> g = {o.gravity_cos, o.gravity_sin};
+
+  DynamometerFitResult res;
+  // --- samples
+  struct Sample {
+    double q, qdot, tau;
+    std::array<double, 2> a;
+    int active;
+  };
+  std::vector<Sample> samples;
+  for (std::size_t si = 0; si < sessions.size(); ++si) {
+    const DynamometerSession& s = sessions[si].session;
+    for (const Repetition& rep : segment_repetitions(s, o.segments)) {
+      RepetitionFit rf;
+      rf.session = static_cast<int>(si);
+      rf.rep = rep;
+      const SessionKind kind = sessions[si].kind;
+      if ((kind == SessionKind::Isometric) != (rep.direction == 0)) continue;
+      if (kind != SessionKind::Passive) {
+        std::vector<double> t;
+        for (long k = rep.begin; k < rep.end; ++k) t.push_back(s.tau[k] - g[0] * std::cos(s.q[k]) - g[1] * std::sin(s.q[k]));
+        std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
+        const int sign = t[t.size() / 2] >= 0 ? 1 : -1;
+        rf.active_muscle = start[0].torque_sign == sign ? 0 : 1;
+      }
+      for (long k = rep.begin; k < rep.end; ++k) {
+        Sample smp{s.q[k], s.qdot[k], s.tau[k], {0.0, 0.0}, rf.active_muscle};
+        if (rf.active_muscle >= 0) smp.a[rf.active_muscle] = 1.0;
+        samples.push_back(smp);
+      }
+      res.repetitions.push_back(rf);
+    }
+  }
+  const long n_data = static_cast<long>(samples.size());
+  {  // one isokinetic speed cannot separate τiso from ωmax
+    double lo = 1e300, hi = 0;
+    for (const auto& r : res.repetitions)
+      if (r.active_muscle >= 0 && r.rep.direction != 0) lo = std::min(lo, r.rep.speed), hi = std::max(hi, r.rep.speed);
+    if (o.fit[P::kOmegaMax] && hi > 0 && hi < 1.2 * lo)
+      res.warnings.push_back("all isokinetic repetitions are at one speed (" + std::to_string(lo) + " to " +
+                             std::to_string(hi) + " rad/s): omega_max cannot be separated from tau_iso; fix "
+                             "omega_max or add sessions at other speeds");
+    else if (!o.fit[P::kOmegaMax] && hi > 0 && hi < 1.2 * lo)
+      res.warnings.push_back("all isokinetic repetitions are at one speed: tau_iso is determined given the fixed "
+                             "omega_max");
+  }
+  if (n_data == 0)
+    throw InputError(sessions.front().session.source + ": no samples to fit (no repetition of the session's kind)");
+  // Which parameters each muscle fits: ΔP, β and λP act only through a passive curve.
+  std::array<std::array<bool, kN>, 2> fit;
+  for (int m = 0; m < 2; ++m) {
+    fit[m] = o.fit;
+    if (muscles[m].passive_curve().empty())
+      for (int i : {P::kPassiveAngleShift, P::kDamping, P::kPassiveBlend}) fit[m][i] = false;
+  }
+
+  // --- problem
+  ceres::Problem::Options po;
+  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
+  std::unique_ptr<ceres::LossFunction> loss;
+  if (o.huber > 0) loss = std::make_unique<ceres::HuberLoss>(o.huber);
+  std::vector<ceres::CostFunction*> data_costs;
+  for (const Sample& smp : samples) {
+    auto* c = new ceres::AutoDiffCostFunction<SampleCost, 1, kN, kN, 2>(new SampleCost{
+        &muscles[0], &muscles[1], smp.q, smp.qdot, smp.tau, smp.a[0], smp.a[1], 1.0 / o.torque_sd});
+    data_costs.push_back(c);
+    problem.AddResidualBlock(c, loss.get(), x[0].data(), x[1].data(), g.data());
+  }
+  // Prior weights and scales (for the rank check) of every parameter.
+  std::array<std::array<double, kN>, 2> prior_abs{}, scale{};
+  for (int m = 0; m < 2; ++m) {
+    std::array<double, kN> w{};
+    for (int i = 0; i < kN; ++i) {
+      const bool relative = i == P::kTauIso || i == P::kOmegaMax;
+      prior_abs[m][i] = o.prior_sd[i] * (relative ? std::abs(x0[m][i]) : 1.0);
+      scale[m][i] = prior_abs[m][i] > 0 ? prior_abs[m][i] : (relative ? 0.3 * std::abs(x0[m][i]) : 0.2);
+      if (fit[m][i] && prior_abs[m][i] > 0 && o.prior_weight > 0) w[i] = std::sqrt(o.prior_weight) / prior_abs[m][i];
+    }
+    problem.AddResidualBlock(new PriorCost(x0[m], w), nullptr, x[m].data());
+    std::vector<int> fixed;
+    for (int i = 0; i < kN; ++i)
+      if (!fit[m][i]) fixed.push_back(i);
+    if (static_cast<int>(fixed.size()) == kN) problem.SetParameterBlockConstant(x[m].data());
+    else if (!fixed.empty()) problem.SetManifold(x[m].data(), new ceres::SubsetManifold(kN, fixed));
+    const auto& b = o.bounds;
+    auto bound = [&](int i, double lo, double hi) {
+      if (!fit[m][i]) return;
+      problem.SetParameterLowerBound(x[m].data(), i, lo);
+      problem.SetParameterUpperBound(x[m].data(), i, hi);
+    };
+    bound(P::kTauIso, b.tau_iso_min, b.tau_iso_max);
+    bound(P::kOmegaMax, b.omega_max_min, b.omega_max_max);
+    bound(P::kAngleOffset, x0[m][P::kAngleOffset] - b.angle_offset_range, x0[m][P::kAngleOffset] + b.angle_offset_range);
+    bound(P::kActiveAngleScale, b.active_angle_scale_min, b.active_angle_scale_max);
+    bound(P::kPassiveAngleShift, x0[m][P::kPassiveAngleShift] - b.passive_shift_range,
+          x0[m][P::kPassiveAngleShift] + b.passive_shift_range);
+    bound(P::kDamping, 0.0, b.damping_max);
+    for (int i : {P::kActiveBlend, P::kVelocityBlend, P::kPassiveBlend}) bound(i, 0.0, 1.0);
+  }
+  const bool fit_gravity = o.gravity == GravitySource::Fit;
+  if (!fit_gravity) problem.SetParameterBlockConstant(g.data());
+
+  // --- solve
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = o.max_iterations;
+  so.function_tolerance = o.function_tolerance;
+  so.num_threads = 1;
+  ceres::Solver::Summary cs;
+  const auto t0 = std::chrono::steady_clock::now();
+  ceres::Solve(so, &problem, &cs);
+  res.summary.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  res.summary.status = termination_name(cs.termination_type);
+  res.summary.message = cs.message;
+  res.summary.converged = cs.termination_type == ceres::CONVERGENCE;
+  res.summary.iterations = static_cast<int>(cs.iterations.size()) - 1;
+  res.summary.initial_cost = cs.initial_cost;
+  res.summary.final_cost = cs.final_cost;
+  res.summary.brief = cs.BriefReport();
+  if (cs.termination_type == ceres::FAILURE)
+    throw NumericalError("dynamometer fit of '" + start[0].name + "'/'" + start[1].name + "': Ceres failed (" +
+                         cs.message + ")");
+  if (!res.summary.converged)
+    res.warnings.push_back("Ceres did not report convergence: " + res.summary.status + " (" + cs.message + ")");
+
+  // --- residual statistics
+  double ss = 0;
+  std::array<double, 2> ss_m{}, n_m{};
+  for (long k = 0; k < n_data; ++k) {
+    const Sample& smp = samples[k];
+    const double r = muscles[0].joint_torque(x[0].data(), smp.q, smp.qdot, smp.a[0]) +
+                     muscles[1].joint_torque(x[1].data(), smp.q, smp.qdot, smp.a[1]) + g[0] * std::cos(smp.q) +
+                     g[1] * std::sin(smp.q) - smp.tau;
+    ss += r * r;
+    res.peak_torque_Nm = std::max(res.peak_torque_Nm, std::abs(smp.tau));
+    if (smp.active >= 0) {
+      ss_m[smp.active] += r * r;
+      n_m[smp.active] += 1;
+      res.peak_by_muscle[smp.active] = std::max(res.peak_by_muscle[smp.active], std::abs(smp.tau));
+    }
+  }
+  res.samples = n_data;
+  res.rms_Nm = std::sqrt(ss / static_cast<double>(std::max<long>(n_data, 1)));
+  for (int m = 0; m < 2; ++m) res.rms_by_muscle[m] = n_m[m] > 0 ? std::sqrt(ss_m[m] / n_m[m]) : 0;
+
+  // --- identifiability from the data alone (columns of the free parameters)
+  struct Column {
+    int block, index;
+    double scale;
+  };
+  std::vector<Column> cols;
+  for (int m = 0; m < 2; ++m)
+    for (int i = 0; i < kN; ++i)
+      if (fit[m][i]) cols.push_back({m, i, scale[m][i]});
+  if (fit_gravity)
+    for (int i = 0; i < 2; ++i) cols.push_back({2, i, 10.0});
+  const int nc = static_cast<int>(cols.size());
+  Eigen::MatrixXd J(n_data, nc);
+  {
+    double jb0[kN], jb1[kN], jg[2], r;
+    double* jac[3] = {jb0, jb1, jg};
+    const double* params[3] = {x[0].data(), x[1].data(), g.data()};
+    for (long k = 0; k < n_data; ++k) {
+      data_costs[k]->Evaluate(params, &r, jac);
+      for (int c = 0; c < nc; ++c) J(k, c) = jac[cols[c].block][cols[c].index] * cols[c].scale;
+    }
+  }
+  // Residual spread: the data's own noise if larger than torque_sd; correlated samples inflate it further.
+  const double dof = std::max<double>(1.0, static_cast<double>(n_data - nc));
+  const double chi2_red = ss / (o.torque_sd * o.torque_sd) / dof;
+  double correlation = 1.0;
+  for (const auto& s : sessions)
+    if (s.session.filter_hz > 0) correlation = std::max(correlation, s.session.rate_hz / (2.0 * s.session.filter_hz));
+  const double se_factor = std::sqrt(std::max(1.0, chi2_red) * correlation);
+  std::vector<double> data_se(nc, std::numeric_limits<double>::infinity());
+  std::vector<bool> null(nc, false);
+  if (nc > 0 && n_data > 0) {
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinV);
+    const auto& sv = svd.singularValues();
+    const Eigen::MatrixXd& V = svd.matrixV();
+    const double smax = sv.size() ? sv[0] : 0;
+    for (int k = 0; k < sv.size(); ++k)
+      if (!(sv[k] > o.rank_tolerance * smax))
+        for (int c = 0; c < nc; ++c)
+          if (std::abs(V(c, k)) > 0.1) null[c] = true;
+    for (int c = 0; c < nc; ++c) {
+      if (null[c]) continue;
+      double v = 0;
+      for (int k = 0; k < sv.size(); ++k)
+        if (sv[k] > o.rank_tolerance * smax) v += std::pow(V(c, k) / sv[k], 2);
+      data_se[c] = std::sqrt(v) * cols[c].scale * o.torque_sd * se_factor;
+    }
+  }
+  std::string unidentified_without_prior, from_prior;
+  auto label = [&](int c) {
+    return cols[c].block < 2 ? start[cols[c].block].name + "." + muscle_param_names()[cols[c].index]
+                             : std::string(cols[c].index == 0 ? "gravity_cos" : "gravity_sin");
+  };
+  std::vector<std::string> source(nc, "fit");
+  for (int c = 0; c < nc; ++c) {
+    const double prior = cols[c].block < 2 && o.prior_weight > 0 ? prior_abs[cols[c].block][cols[c].index] /
+                                                                       std::sqrt(o.prior_weight)
+                                                                 : 0.0;
+    // Not determined: in the Jacobian's null space, or the data alone leave an
+    // uncertainty larger than the parameter's scale (prior SD, 30 % or 0.2 rad).
+    const bool undetermined = null[c] || data_se[c] > cols[c].scale;
+    if (undetermined && prior <= 0)
+      unidentified_without_prior += (unidentified_without_prior.empty() ? "" : ", ") + label(c);
+    if (undetermined || (prior > 0 && data_se[c] > prior)) {
+      source[c] = "prior";
+      from_prior += (from_prior.empty() ? "" : ", ") + label(c);
+    }
+  }
+  if (!unidentified_without_prior.empty())
+    throw NumericalError("dynamometer fit: the data do not determine " + unidentified_without_prior +
+                         " (rank-deficient or ill-conditioned Jacobian); fix these parameters or give them a prior" +
+                         (fit_gravity ? " (gravity needs a passive session)" : ""));
+  if (!from_prior.empty())
+    res.warnings.push_back("determined mostly by the priors, not the data: " + from_prior);
+
+  // --- posterior covariance (Ceres)
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.null_space_rank = 0;
+  ceres::Covariance cov(co);
+  std::vector<std::pair<const double*, const double*>> blocks = {{x[0].data(), x[0].data()},
+                                                                  {x[1].data(), x[1].data()}};
+  if (fit_gravity) blocks.push_back({g.data(), g.data()});
+  const bool all_fixed = nc == 0;
+  std::array<Eigen::Matrix<double, kN, kN, Eigen::RowMajor>, 2> C;
+  Eigen::Matrix2d Cg = Eigen::Matrix2d::Zero();
+  C[0].setZero();
+  C[1].setZero();
+  if (!all_fixed) {
+    if (!cov.Compute(blocks, &problem))
+      throw NumericalError("dynamometer fit: Ceres could not compute the parameter covariance (singular); fix "
+                           "poorly determined parameters or increase the prior weight");
+    for (int m = 0; m < 2; ++m)
+      if (!problem.IsParameterBlockConstant(x[m].data())) cov.GetCovarianceBlock(x[m].data(), x[m].data(), C[m].data());
+    if (fit_gravity) {
+      Eigen::Matrix<double, 2, 2, Eigen::RowMajor> cg;
+      cov.GetCovarianceBlock(g.data(), g.data(), cg.data());
+      Cg = cg;
+    }
+  }
+
+  // --- results: move q0's change into θpeak and ΔP so q0 stays the user's convention
+  int c = 0;
+  for (int m = 0; m < 2; ++m) {
+    TorqueMuscleParams p = start[m];
+    const double dq0 = p.angle_sign * (x[m][P::kAngleOffset] - x0[m][P::kAngleOffset]);
+    p.tau_iso = x[m][P::kTauIso];
+    p.omega_max = x[m][P::kOmegaMax];
+    p.theta_peak = start[m].theta_peak + dq0;
+    p.active_angle_scale = x[m][P::kActiveAngleScale];
+    p.passive_angle_shift = x[m][P::kPassiveAngleShift] + dq0;
+    p.damping = x[m][P::kDamping];
+    p.active_blend = x[m][P::kActiveBlend];
+    p.velocity_blend = x[m][P::kVelocityBlend];
+    p.passive_blend = x[m][P::kPassiveBlend];
+    res.muscles[m] = p;
+    for (int i = 0; i < kN; ++i) {
+      FittedValue v;
+      v.muscle = start[m].name;
+      v.name = muscle_param_names()[i];
+      v.start = x0[m][i];
+      v.value = x[m][i];
+      const bool fitted = fit[m][i];
+      v.source = fitted ? source[c] : "fixed";
+      v.se = fitted ? std::sqrt(std::max(0.0, C[m](i, i))) * se_factor : 0.0;
+      v.data_se = fitted ? data_se[c] : 0.0;
+      if (i == P::kAngleOffset) {  // reported as the peak angle
+        v.name = "theta_peak";
+        v.start = start[m].theta_peak;
+        v.value = p.theta_peak;
+      } else if (i == P::kPassiveAngleShift) {
+        v.start = start[m].passive_angle_shift;
+        v.value = p.passive_angle_shift;
+        const double var = C[m](i, i) + C[m](P::kAngleOffset, P::kAngleOffset) +
+                           2 * p.angle_sign * C[m](i, P::kAngleOffset);
+        if (fitted) v.se = std::sqrt(std::max(0.0, var)) * se_factor;
+      }
+      if (fitted) ++c;
+      res.values.push_back(v);
+    }
+  }
+  res.gravity_cos = g[0];
+  res.gravity_sin = g[1];
+  for (int i = 0; i < 2; ++i) {
+    FittedValue v;
+    v.muscle = "gravity";
+    v.name = i == 0 ? "gravity_cos" : "gravity_sin";
+    v.start = i == 0 ? o.gravity_cos : o.gravity_sin;
+    v.value = g[i];
+    v.source = fit_gravity ? source[c] : "fixed";
+    v.se = fit_gravity ? std::sqrt(std::max(0.0, Cg(i, i))) * se_factor : 0.0;
+    v.data_se = fit_gravity ? data_se[c] : 0.0;
+    if (fit_gravity) ++c;
+    res.values.push_back(v);
+  }
+  for (int m = 0; m < 2; ++m) TorqueMuscle check(res.muscles[m]);  // throws ModelError if the fit left the valid set
+  return res;
+}
+
+}  // namespace bodytwin::identify

@@ -1,0 +1,89 @@
+#include "identify/muscle_identification.hpp"
+
+#include <cmath>
+
+#include "model/deleva1996.hpp"
+#include "model/error.hpp"
+
+namespace bodytwin::identify {
+namespace {
+
+using json = nlohmann::json;
+
+std::string json_key(const std::string& name) {
+  if (name == "tau_iso") return "tau_iso_Nm";
+  if (name == "omega_max") return "omega_max_rad_s";
+  if (name == "theta_peak" || name == "passive_angle_shift") return name + "_rad";
+  return name;
+}
+
+json value_json(const FittedValue& v) {
+  json j;
+  j["value"] = v.value;
+  j["start"] = v.start;
+  j["se"] = v.se;
+  j["data_se"] = std::isfinite(v.data_se) ? json(v.data_se) : json(nullptr);
+  j["source"] = v.source;
+  return j;
+}
+
+}  // namespace
+
+void apply_dynamometer_fit(MuscleSet& set, const DynamometerFitResult& fit, const std::string& data_source) {
+  for (const TorqueMuscleParams& p : fit.muscles) {
+    const int i = set.index(p.name);
+    if (i < 0) throw InputError("muscle set has no muscle '" + p.name + "' to replace with the identified one");
+    TorqueMuscleParams q = p;
+    q.source = "identified from " + data_source + " (start and prior: " + set.muscles[i].params().source + ")";
+    set.muscles[i] = TorqueMuscle(q);
+  }
+}
+
+json dynamometer_fit_json(const DynamometerFitResult& fit, const std::string& data_source) {
+  json j;
+  j["method"] = "dynamometer";
+  j["data_source"] = data_source;
+  const FitSummary& s = fit.summary;
+  j["ceres"] = {{"status", s.status},           {"message", s.message},          {"converged", s.converged},
+                {"iterations", s.iterations},   {"initial_cost", s.initial_cost}, {"final_cost", s.final_cost},
+                {"solve_seconds", s.solve_seconds}};
+  j["samples"] = fit.samples;
+  j["repetitions"] = fit.repetitions.size();
+  j["rms_Nm"] = fit.rms_Nm;
+  j["peak_torque_Nm"] = fit.peak_torque_Nm;
+  j["rms_percent_of_peak"] = 100.0 * fit.rms_relative();
+  for (int m = 0; m < 2; ++m)
+    j["muscles"][fit.muscles[m].name] = {
+        {"rms_Nm", fit.rms_by_muscle[m]},
+        {"peak_torque_Nm", fit.peak_by_muscle[m]},
+        {"rms_percent_of_peak", fit.peak_by_muscle[m] > 0 ? 100.0 * fit.rms_by_muscle[m] / fit.peak_by_muscle[m] : 0.0}};
+  for (const FittedValue& v : fit.values)
+    if (v.muscle == "gravity") j["gravity"][v.name + "_Nm"] = value_json(v);
+  j["warnings"] = fit.warnings;
+  return j;
+}
+
+json identified_set_json(const MuscleSet& set, const DynamometerFitResult& fit, const std::string& data_source) {
+  json j = muscle_set_to_json(set);
+  for (json& m : j["muscles"]) {
+    const std::string name = m["name"];
+    if (name != fit.muscles[0].name && name != fit.muscles[1].name) continue;
+    json values;
+    for (const FittedValue& v : fit.values)
+      if (v.muscle == name) values[json_key(v.name)] = value_json(v);
+    m["identification"] = {{"data_source", data_source}, {"values", values}};
+  }
+  j["identification"] = dynamometer_fit_json(fit, data_source);
+  return j;
+}
+
+std::array<double, 2> shank_foot_gravity(const calib::SubjectDescription& subject, double q_horizontal, int sign) {
+  const DeLevaRow& shank = deleva1996_row(subject.sex, "shank");
+  const DeLevaRow& foot = deleva1996_row(subject.sex, "foot");
+  const double length = shank.length_mm * 1e-3 * subject.stature_m / deleva1996_reference(subject.sex).stature_m;
+  const double ms = shank.mass_pct / 100.0 * subject.mass_kg, mf = foot.mass_pct / 100.0 * subject.mass_kg;
+  const double d = (ms * shank.com_pct / 100.0 * length + mf * length) / (ms + mf);
+  return limb_gravity(ms + mf, d, q_horizontal, sign);
+}
+
+}  // namespace bodytwin::identify
