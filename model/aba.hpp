@@ -42,15 +42,13 @@ const VecX<S>& aba(const ModelTpl<S>& model, DataTpl<S>& data, const VecQ& q, co
     const Vec6<S> vJ = data.oS[i] * S(qd[i]);
     data.ov[i] = p < 0 ? vJ : Vec6<S>(data.ov[p] + vJ);
     data.oc[i] = cross_motion<S>(data.ov[i], vJ);
-    if (detail::is_massless(model.I[i])) {
-      data.oI[i] = SpatialInertia<S>();
-      data.oIA[i].setZero();
-      data.opA[i].setZero();
-    } else {
-      detail::update_world_inertia(model, data, i);
+    if (detail::update_world_inertia(model, data, i)) {
       const SpatialInertia<S>& I = data.oI[i];
       data.oIA[i] = I.matrix();
       data.opA[i] = cross_force<S>(data.ov[i], I * data.ov[i]);
+    } else {
+      data.oIA[i].setZero();
+      data.opA[i].setZero();
     }
     if (!f_ext.empty()) data.opA[i] -= f_ext[i];
   }

@@ -15,6 +15,7 @@ namespace bodytwin {
 /// The symmetric positive-definite mass matrix (nv × nv) [kg, kg·m, kg·m²].
 /// \param q joint coordinates (dim nv) [rad | m]
 /// \return data.M (full: both triangles). Also fills data.X_0, oS, oI, oIc.
+/// Copy it before factorising in place.
 template <typename S, typename VecQ>
 const MatX<S>& crba(const ModelTpl<S>& model, DataTpl<S>& data, const VecQ& q) {
   const int n = model.nv();
@@ -29,14 +30,17 @@ const MatX<S>& crba(const ModelTpl<S>& model, DataTpl<S>& data, const VecQ& q) {
     const int p = model.parent[i];
     if (p >= 0) data.oIc[p] += data.oIc[i];
   }
-  data.M.setZero();
+  // Entries of DoF pairs on different branches are never written: they are
+  // zero from the Data's construction (do not write into data.M).
   for (int i = 0; i < n; ++i) {
     const Vec6<S> F = data.oIc[i] * data.oS[i];
-    // Column i from row i up to the root; the row is mirrored afterwards.
+    // Column i from row i up to the root, mirrored into row i.
     S* Mi = &data.M(0, i);
-    for (int j = i; j >= 0; j = model.parent[j]) Mi[j] = data.oS[j].dot(F);
+    for (int j = i; j >= 0; j = model.parent[j]) {
+      Mi[j] = data.oS[j].dot(F);
+      data.M(i, j) = Mi[j];
+    }
   }
-  data.M.template triangularView<Eigen::StrictlyLower>() = data.M.transpose();
   return data.M;
 }
 

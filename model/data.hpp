@@ -11,10 +11,15 @@
 /// parent and child — v_i = v_λ(i) + S_i q̇_i — and only the bodies' poses X_0
 /// are propagated. They update X_J, X_up and X_0 but not the body-frame
 /// velocities `v`/`a` (call forward_kinematics for point velocities).
+///
+/// Like S_, the structural caches below are taken from the model when the
+/// Data is built: build a new Data after changing a model's joint axes or
+/// the rotations of its X_tree (translations and inertias may change freely).
 
 #include <vector>
 
 #include "model/model.hpp"
+#include "model/structure.hpp"
 
 namespace bodytwin {
 
@@ -29,6 +34,11 @@ struct DataTpl {
   std::vector<Vec6<S>> S_;         ///< joint motion subspace S_i in body i's frame
   std::vector<Vec6<S>> v;          ///< body spatial velocity in body frame
   std::vector<Vec6<S>> a;          ///< body spatial acceleration in body frame (without gravity)
+
+  // --- structure caches (see the file comment) ---
+  std::vector<int> axis_index;     ///< k when the joint axis is exactly ±e_k, else -1
+  std::vector<S> axis_sign;        ///< that sign (±1)
+  std::vector<char> tree_rotates;  ///< whether X_T(i) has a rotation (E ≠ 1)
 
   // --- dynamics workspace, world frame at the world origin ---
   std::vector<Vec6<S>> oS;         ///< joint motion subspace S_i (world)
@@ -83,7 +93,12 @@ DataTpl<S>::DataTpl(const ModelTpl<S>& model) {
   M = MatX<S>::Zero(n, n);
   subtree_mass.assign(n, S(0));
   subtree_com.assign(n, Vec3<S>::Zero());
+  axis_index.assign(n, -1);
+  axis_sign.assign(n, S(1));
+  tree_rotates.assign(n, 1);
   for (int i = 0; i < n; ++i) {
+    axis_index[i] = detail::coordinate_axis(model.axis[i], axis_sign[i]);
+    tree_rotates[i] = !detail::is_identity(model.X_tree[i].E);
     S_[i].setZero();
     if (model.joint_type[i] == JointType::Revolute)
       S_[i].template head<3>() = model.axis[i];

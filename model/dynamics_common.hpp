@@ -53,29 +53,35 @@ inline bool is_massless(const SpatialInertia<S>& I) {
 ///   Ī_w = R Ī R^T + (m r·r + 2 r·y) 1 − m r r^T − r y^T − y r^T
 /// (the parallel-axis terms, from −[a]×[b]× = (a·b) 1 − b a^T); only the
 /// six independent entries of the symmetric result are computed.
+/// \return false (and a zero oI[i]) for a massless body, which the callers skip.
 template <typename S>
-inline void update_world_inertia(const ModelTpl<S>& model, DataTpl<S>& data, int i) {
+inline bool update_world_inertia(const ModelTpl<S>& model, DataTpl<S>& data, int i) {
   const SpatialInertia<S>& Ib = model.I[i];
   SpatialInertia<S>& Iw = data.oI[i];
   if (is_massless(Ib)) {
     Iw = SpatialInertia<S>();
-    return;
+    return false;
   }
   const Mat3<S>& E = data.X_0[i].E;
   const Vec3<S>& r = data.X_0[i].r;
-  const Vec3<S> y = E.transpose() * Ib.h;
-  const Mat3<S> T = Ib.I * E;  // Ī R^T
-  const S diag = Ib.m * r.squaredNorm() + S(2) * r.dot(y);
-  Iw.m = Ib.m;
-  Iw.h = Ib.m * r + y;
+  const S m = Ib.m;
+  Vec3<S> y;  // R h
+  for (int a = 0; a < 3; ++a) y[a] = E(0, a) * Ib.h[0] + E(1, a) * Ib.h[1] + E(2, a) * Ib.h[2];
+  Mat3<S> T;  // Ī R^T
+  for (int b = 0; b < 3; ++b)
+    for (int a = 0; a < 3; ++a) T(a, b) = Ib.I(a, 0) * E(0, b) + Ib.I(a, 1) * E(1, b) + Ib.I(a, 2) * E(2, b);
+  const S diag = m * (r[0] * r[0] + r[1] * r[1] + r[2] * r[2]) + S(2) * (r[0] * y[0] + r[1] * y[1] + r[2] * y[2]);
+  Iw.m = m;
+  for (int a = 0; a < 3; ++a) Iw.h[a] = m * r[a] + y[a];
   for (int a = 0; a < 3; ++a) {
     for (int b = a; b < 3; ++b) {
-      S v = E.col(a).dot(T.col(b)) - Ib.m * r[a] * r[b] - r[a] * y[b] - y[a] * r[b];
+      S v = E(0, a) * T(0, b) + E(1, a) * T(1, b) + E(2, a) * T(2, b) - m * r[a] * r[b] - r[a] * y[b] - y[a] * r[b];
       if (a == b) v += diag;
       Iw.I(a, b) = v;
       Iw.I(b, a) = v;
     }
   }
+  return true;
 }
 
 /// Throws InputError unless v has n entries.

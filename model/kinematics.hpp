@@ -9,8 +9,6 @@
 /// of joint j: revolute [a_j; a_j × (p − o_j)], prismatic [0; a_j], with a_j
 /// the joint axis and o_j the joint origin in world coordinates.
 
-#include <type_traits>
-
 #include "model/data.hpp"
 
 namespace bodytwin {
@@ -26,25 +24,30 @@ inline Transform<S> joint_transform(const ModelTpl<S>& model, int i, const S& q)
 
 namespace detail {
 
-/// Index k (0, 1, 2) of the coordinate axis that `a` is exactly (±e_k), with
-/// its sign in `sign`, or -1 for a general axis. Exactness is checked on every
-/// part of an AD scalar, so the fast paths below never drop a derivative.
-template <typename S>
-inline int coordinate_axis(const Vec3<S>& a, S& sign);
-
-/// Whether E is exactly the identity (the template's X_T have no rotation).
-template <typename S>
-inline bool is_identity(const Mat3<S>& E);
-
 /// R^T·B for the rotation R by angle q about the coordinate axis e_k with
 /// c = cos q, s = sin q: only rows k1 = k+1 and k2 = k+2 (mod 3) mix,
 ///   row k1 = c B_k1 + s B_k2,  row k2 = −s B_k1 + c B_k2,  row k = B_k.
 template <typename S>
 inline void rotate_rows(int k, const S& c, const S& s, const Mat3<S>& B, Mat3<S>& out) {
-  const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
-  out.row(k) = B.row(k);
-  out.row(k1) = c * B.row(k1) + s * B.row(k2);
-  out.row(k2) = c * B.row(k2) - s * B.row(k1);
+  const int k1 = k == 2 ? 0 : k + 1, k2 = k == 0 ? 2 : k - 1;
+  for (int col = 0; col < 3; ++col) {
+    const S b1 = B(k1, col), b2 = B(k2, col);
+    out(k, col) = B(k, col);
+    out(k1, col) = c * b1 + s * b2;
+    out(k2, col) = c * b2 - s * b1;
+  }
+}
+
+/// R^T itself (rotate_rows applied to the identity).
+template <typename S>
+inline void rotation_rows(int k, const S& c, const S& s, Mat3<S>& out) {
+  const int k1 = k == 2 ? 0 : k + 1, k2 = k == 0 ? 2 : k - 1;
+  out.setZero();
+  out(k, k) = S(1);
+  out(k1, k1) = c;
+  out(k1, k2) = s;
+  out(k2, k1) = -s;
+  out(k2, k2) = c;
 }
 
 /// Pose of body i from q_i and its parent's pose (which must be current):
@@ -61,16 +64,14 @@ inline void update_body_pose(const ModelTpl<S>& model, DataTpl<S>& data, int i, 
   Transform<S>& X0 = data.X_0[i];
   const int p = model.parent[i];
   const bool root = p < 0;
-  const bool plain_tree = is_identity(XT.E);
+  const bool plain_tree = !data.tree_rotates[i];
   if (model.joint_type[i] == JointType::Revolute) {
     // A revolute X_J has no translation, so λX_i = (E_J E_T, r_T).
-    S sign;
-    const int k = coordinate_axis(model.axis[i], sign);
+    const int k = data.axis_index[i];
     Xup.r = XT.r;
     if (k >= 0) {
-      const S c = cos(qi), s = sign * sin(qi);
-      const Mat3<S> I3 = Mat3<S>::Identity();
-      rotate_rows(k, c, s, I3, XJ.E);
+      const S c = cos(qi), s = data.axis_sign[i] * sin(qi);
+      rotation_rows(k, c, s, XJ.E);
       if (plain_tree) Xup.E = XJ.E;
       else rotate_rows(k, c, s, XT.E, Xup.E);
       if (!root) {
@@ -116,11 +117,10 @@ template <typename S>
 inline void update_world_subspace(const ModelTpl<S>& model, DataTpl<S>& data, int i) {
   const Transform<S>& X0 = data.X_0[i];
   Vec6<S>& s = data.oS[i];
-  S sign;
-  const int k = coordinate_axis(model.axis[i], sign);
+  const int k = data.axis_index[i];
   // a = E^T axis; for axis ±e_k that is ± row k of E.
   Vec3<S> a;
-  if (k >= 0) a = sign * X0.E.row(k).transpose();
+  if (k >= 0) a = data.axis_sign[i] * X0.E.row(k).transpose();
   else a.noalias() = X0.E.transpose() * model.axis[i];
   if (model.joint_type[i] == JointType::Revolute) {
     s.template head<3>() = a;
@@ -129,54 +129,6 @@ inline void update_world_subspace(const ModelTpl<S>& model, DataTpl<S>& data, in
     s.template head<3>().setZero();
     s.template tail<3>() = a;
   }
-}
-
-template <typename S>
-inline bool exact_value(const S& x, double value);
-
-template <typename S>
-inline int coordinate_axis(const Vec3<S>& a, S& sign) {
-  for (int k = 0; k < 3; ++k) {
-    const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
-    if (!exact_value(a[k1], 0.0) || !exact_value(a[k2], 0.0)) continue;
-    if (exact_value(a[k], 1.0)) {
-      sign = S(1);
-      return k;
-    }
-    if (exact_value(a[k], -1.0)) {
-      sign = S(-1);
-      return k;
-    }
-  }
-  return -1;
-}
-
-template <typename S>
-inline bool is_identity(const Mat3<S>& E) {
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c)
-      if (!exact_value(E(r, c), r == c ? 1.0 : 0.0)) return false;
-  return true;
-}
-
-/// x == value exactly; for an AD scalar (a type with members a and v, like
-/// ceres::Jet) also every derivative must be zero.
-template <typename S, typename = void>
-struct ExactValue {
-  static bool get(const S& x, double value) { return x == S(value); }
-};
-template <typename S>
-struct ExactValue<S, std::void_t<decltype(std::declval<S>().v)>> {
-  static bool get(const S& x, double value) {
-    if (!ExactValue<std::decay_t<decltype(x.a)>>::get(x.a, value)) return false;
-    for (int k = 0; k < x.v.size(); ++k)
-      if (!ExactValue<std::decay_t<decltype(x.v[k])>>::get(x.v[k], 0.0)) return false;
-    return true;
-  }
-};
-template <typename S>
-inline bool exact_value(const S& x, double value) {
-  return ExactValue<S>::get(x, value);
 }
 
 }  // namespace detail

@@ -47,12 +47,11 @@ const VecX<S>& rnea(const ModelTpl<S>& model, DataTpl<S>& data, const VecQ& q, c
       data.oa[i] = data.oa[p];
     }
     data.oa[i] += s * S(qdd[i]) + cross_motion<S>(data.ov[i], vJ);
-    detail::update_world_inertia(model, data, i);
-    if (detail::is_massless(model.I[i])) {
-      data.of[i].setZero();
-    } else {
+    if (detail::update_world_inertia(model, data, i)) {
       const SpatialInertia<S>& I = data.oI[i];
       data.of[i] = I * data.oa[i] + cross_force<S>(data.ov[i], I * data.ov[i]);
+    } else {
+      data.of[i].setZero();
     }
     if (!f_ext.empty()) data.of[i] -= f_ext[i];
   }
