@@ -1,0 +1,92 @@
+#pragma once
+/// \file
+/// Jacobian of forward dynamics q̈ = FD(q, q̇, τ) with respect to q, q̇ and τ.
+///
+/// FD is the inverse of inverse dynamics, so at q̈ = FD(q, q̇, τ)
+/// (Carpentier & Mansard, RSS 2018, eq. 7):
+///   ∂q̈/∂q = −M^{-1} ∂ID/∂q,   ∂q̈/∂q̇ = −M^{-1} ∂ID/∂q̇,   ∂q̈/∂τ = M^{-1},
+/// where ID is the RNEA (rnea.hpp) evaluated at that q̈. ∂ID/∂q and ∂ID/∂q̇
+/// come from the same templated RNEA code run with forward-mode automatic
+/// differentiation (ceres::Jet), `N` directions per pass; M from the CRBA and
+/// its Cholesky factor. Everything is preallocated in the workspace.
+///
+/// For derivatives with respect to model parameters (segment masses,
+/// lengths), run any algorithm on `model.cast<ceres::Jet<double, K>>()` with
+/// the parameters' derivative parts seeded (see the tests).
+
+#include <ceres/jet.h>
+
+#include <Eigen/Cholesky>
+
+#include "model/aba.hpp"
+#include "model/crba.hpp"
+#include "model/rnea.hpp"
+
+namespace bodytwin {
+
+/// Workspace and results of forward_dynamics_derivatives; N = AD directions per pass.
+template <int N = 13>
+struct ForwardDynamicsDerivativesTpl {
+  using Jet = ceres::Jet<double, N>;
+  explicit ForwardDynamicsDerivativesTpl(const Model& model)
+      : model_ad(model.template cast<Jet>()), data_ad(model_ad), data(model), n(model.nv()), q_ad(n), qd_ad(n),
+        qdd_ad(n), llt(n), dtau_dq(n, n), dtau_dqd(n, n), dqdd_dq(n, n), dqdd_dqd(n, n), dqdd_dtau(n, n) {}
+
+  ModelTpl<Jet> model_ad;   ///< copy of the model in Jets (rebuild the workspace after editing the model)
+  DataTpl<Jet> data_ad;
+  Data data;
+  int n;
+  VecX<Jet> q_ad, qd_ad, qdd_ad;
+  std::vector<Vec6<Jet>> f_ext_ad;
+  Eigen::LLT<MatX<double>> llt;
+  MatX<double> dtau_dq, dtau_dqd;     ///< ∂ID/∂q, ∂ID/∂q̇ at q̈ = FD
+  MatX<double> dqdd_dq;               ///< ∂q̈/∂q [1/s² | ...] (nv × nv)
+  MatX<double> dqdd_dqd;              ///< ∂q̈/∂q̇ [1/s]
+  MatX<double> dqdd_dtau;             ///< ∂q̈/∂τ = M^{-1}
+  VecX<double> qdd;                   ///< FD(q, q̇, τ)
+};
+using ForwardDynamicsDerivatives = ForwardDynamicsDerivativesTpl<>;
+
+/// Fills w.qdd and the three Jacobians (see the file comment).
+/// q, q̇, τ (dim nv, SI); f_ext as for the RNEA (held fixed in the world).
+template <int N, typename VecQ, typename VecV, typename VecT>
+void forward_dynamics_derivatives(const Model& model, ForwardDynamicsDerivativesTpl<N>& w, const VecQ& q,
+                                  const VecV& qd, const VecT& tau, const std::vector<Vec6<double>>& f_ext = {}) {
+  using Jet = typename ForwardDynamicsDerivativesTpl<N>::Jet;
+  const int n = model.nv();
+  if (w.n != n) throw InputError("forward dynamics derivatives: the workspace was built for another model");
+  w.qdd = aba(model, w.data, q, qd, tau, f_ext);
+  w.llt.compute(crba(model, w.data, q));
+  if (w.llt.info() != Eigen::Success) throw NumericalError("forward dynamics derivatives: mass matrix is not positive definite");
+  w.f_ext_ad.resize(f_ext.size());  // no allocation after the first call with the same size
+  for (size_t b = 0; b < f_ext.size(); ++b)
+    for (int k = 0; k < 6; ++k) w.f_ext_ad[b][k] = Jet(f_ext[b][k]);
+  // Directions 0..n-1 are q, n..2n-1 are q̇, N at a time.
+  for (int start = 0; start < 2 * n; start += N) {
+    for (int i = 0; i < n; ++i) {
+      w.q_ad[i] = Jet(q[i]);
+      w.qd_ad[i] = Jet(qd[i]);
+      w.qdd_ad[i] = Jet(w.qdd[i]);
+    }
+    for (int k = 0; k < N && start + k < 2 * n; ++k) {
+      const int dir = start + k;
+      if (dir < n) w.q_ad[dir].v[k] = 1.0;
+      else w.qd_ad[dir - n].v[k] = 1.0;
+    }
+    const VecX<Jet>& tau_ad = rnea(w.model_ad, w.data_ad, w.q_ad, w.qd_ad, w.qdd_ad, w.f_ext_ad);
+    for (int k = 0; k < N && start + k < 2 * n; ++k) {
+      const int dir = start + k;
+      MatX<double>& J = dir < n ? w.dtau_dq : w.dtau_dqd;
+      const int col = dir < n ? dir : dir - n;
+      for (int i = 0; i < n; ++i) J(i, col) = tau_ad[i].v[k];
+    }
+  }
+  w.dqdd_dq = -w.dtau_dq;
+  w.llt.solveInPlace(w.dqdd_dq);
+  w.dqdd_dqd = -w.dtau_dqd;
+  w.llt.solveInPlace(w.dqdd_dqd);
+  w.dqdd_dtau.setIdentity();
+  w.llt.solveInPlace(w.dqdd_dtau);
+}
+
+}  // namespace bodytwin
