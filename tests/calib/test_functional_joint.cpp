@@ -158,7 +158,7 @@ TEST(FunctionalJoint, MissingMarkersAreSkippedCountedAndTooManyAreAnError) {
   EXPECT_NEAR(r.result.child_skipped / 1000.0, 0.348, 0.05);
   EXPECT_LT(r.result.frames_used, 1000 - r.result.parent_skipped);
   EXPECT_LT((r.result.center_parent - r.sim.center_parent).norm(), 2e-3);
-  EXPECT_TRUE(std::isnan(r.result.residual.maxCoeff()) || r.result.residual.hasNaN());
+  EXPECT_TRUE(r.result.residual.hasNaN());  // unused frames are marked
 
   mo.missing_fraction = 0.97;
   const std::string msg = message_of([&] { run(mo); });

@@ -69,9 +69,9 @@ TEST(JointCenterCli, RealHipTrialGivesJsonWithEveryKey) {
   EXPECT_EQ(j["frames"]["total"], 1577);
   EXPECT_EQ(j["frames"]["used"], 1577);
   EXPECT_FALSE(j.contains("axis_parent"));
-  // The child-frame and parent-frame centres map to the same lab point: the
-  // lab centre lies at the segment-frame centre offset from each frame origin
-  // only if the reference is the trial's first frame, which it is here.
+  // Both segment frames are lab-aligned at the reference (the first frame), so
+  // centre + frame origin is the centre's lab position in that frame, from
+  // either segment; the two must agree to within the joint residual.
   const Eigen::Vector3d lab_from_parent =
       vec(j["center_parent_mm"]) + vec(j["segment_frames"]["parent_origin_lab_mm"]);
   const Eigen::Vector3d lab_from_child = vec(j["center_child_mm"]) + vec(j["segment_frames"]["child_origin_lab_mm"]);
