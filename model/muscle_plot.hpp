@@ -1,29 +1,33 @@
 #pragma once
 /// \file
-/// SVG pictures of a torque muscle's three normalized curves: active
-/// torque–angle tA against the fiber angle [deg], torque–velocity tV against
-/// ωn = ω/ωmax, passive tP against the fiber angle [deg]. Plain SVG text (no
-/// scripts, no external resources), so it opens in any browser.
+/// SVG pictures of a torque muscle's three normalized curves, drawn with the
+/// project's plot writer (model/svg_plot.hpp): active torque–angle tA against
+/// the fiber angle [deg], torque–velocity tV against ωn = ω/ωmax, passive tP
+/// against the fiber angle [deg]; the curves' Bézier knots as markers. Plain
+/// SVG (no scripts, no external resources), so it opens in any browser and
+/// inlines in the HTML report.
 
 #include <string>
-#include <utility>
 #include <vector>
 
+#include "model/svg_plot.hpp"
 #include "model/torque_muscle.hpp"
 
 namespace bodytwin {
 
-/// One panel of a line plot.
-struct PlotPanel {
-  std::string title, x_label, y_label;
-  std::vector<std::pair<double, double>> points;  ///< (x, y), drawn as one polyline
-  std::vector<std::pair<double, double>> marks;   ///< (x, y) dots (e.g. curve knots)
-};
+/// The three panels of `m` (with blending, angle scaling and passive shift
+/// applied), in the order tA, tV, tP.
+std::vector<SvgPlot> muscle_curve_plots(const TorqueMuscle& m);
 
-/// Panels side by side in one SVG document.
-std::string svg_panels(const std::string& title, const std::vector<PlotPanel>& panels);
+/// Joint torque [N·m] of the muscles acting on one DoF against the joint
+/// angle q [deg] at q̇ = 0, from q_lo to q_hi [rad]: each muscle at full
+/// activation (a = 1: active + passive, solid) and relaxed (a = 0: passive
+/// only, dashed), legend by muscle name.
+SvgPlot joint_torque_plot(const std::string& title, const std::vector<const TorqueMuscle*>& muscles, double q_lo,
+                          double q_hi);
 
-/// The three panels of `m` (with blending, angle scaling and passive shift applied).
+/// The three panels side by side in one <svg> element titled with the
+/// muscle's name, τiso [N·m] and ωmax [rad/s].
 std::string muscle_curves_svg(const TorqueMuscle& m);
 
 }  // namespace bodytwin

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <sstream>
 
@@ -64,6 +65,11 @@ SvgPlot& SvgPlot::add_points(const std::vector<double>& x, const std::vector<dou
   series_.push_back(SvgSeries{x, y, label, color, true, false});
   return *this;
 }
+SvgPlot& SvgPlot::add_markers(const std::vector<double>& x, const std::vector<double>& y, const std::string& label,
+                              const std::string& color) {
+  series_.push_back(SvgSeries{x, y, label, color, true, false, true});
+  return *this;
+}
 SvgPlot& SvgPlot::add_vertical(double x, const std::string& label) {
   verticals_.emplace_back(x, label);
   return *this;
@@ -79,6 +85,25 @@ SvgPlot& SvgPlot::y_range(double lo, double hi) {
 SvgPlot& SvgPlot::size(int w, int h) {
   width_ = w, height_ = h;
   return *this;
+}
+
+// FNV-1a (64 bit) over everything drawn: equal ids mean equal plots, whose
+// clip rectangles are equal too, so a page may hold any mix of plots.
+std::string SvgPlot::clip_id() const {
+  std::uint64_t h = 14695981039346656037ull;
+  auto add = [&h](const void* p, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ static_cast<const unsigned char*>(p)[i]) * 1099511628211ull;
+  };
+  auto text = [&](const std::string& s) { add(s.data(), s.size()), add("\0", 1); };
+  auto nums = [&](const std::vector<double>& v) { add(v.data(), v.size() * sizeof(double)), add("\0", 1); };
+  text(title_), text(x_label_), text(y_label_);
+  for (const auto& s : series_) nums(s.x), nums(s.y), text(s.label), text(s.color);
+  for (const auto& v : verticals_) add(&v.first, sizeof v.first), text(v.second);
+  const double box[] = {x_lo_, x_hi_, y_lo_, y_hi_, double(width_), double(height_), double(fixed_x_), double(fixed_y_)};
+  add(box, sizeof box);
+  char buf[24];
+  std::snprintf(buf, sizeof buf, "clip%016llx", static_cast<unsigned long long>(h));
+  return buf;
 }
 
 std::string SvgPlot::to_svg() const { return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n" + to_svg_element(); }
@@ -129,8 +154,9 @@ std::string SvgPlot::to_svg_element() const {
     << xml_escape(x_label_) << "</text>\n";
   o << "<text transform=\"translate(16," << px(T + H / 2) << ") rotate(-90)\" text-anchor=\"middle\">"
     << xml_escape(y_label_) << "</text>\n";
-  o << "<clipPath id=\"plotarea\"><rect x=\"" << px(L) << "\" y=\"" << px(T) << "\" width=\"" << px(W)
-    << "\" height=\"" << px(H) << "\"/></clipPath>\n<g clip-path=\"url(#plotarea)\">\n";
+  const std::string clip = clip_id();
+  o << "<clipPath id=\"" << clip << "\"><rect x=\"" << px(L) << "\" y=\"" << px(T) << "\" width=\"" << px(W)
+    << "\" height=\"" << px(H) << "\"/></clipPath>\n<g clip-path=\"url(#" << clip << ")\">\n";
   for (const auto& v : verticals_) {
     o << "<line x1=\"" << px(sx(v.first)) << "\" y1=\"" << px(T) << "\" x2=\"" << px(sx(v.first)) << "\" y2=\""
       << px(T + H) << "\" stroke=\"#888\" stroke-dasharray=\"4 3\"/>\n";
@@ -144,10 +170,10 @@ std::string SvgPlot::to_svg_element() const {
     const std::string color = s.color.empty() ? kPalette[k++ % 8] : s.color;
     const size_t n = std::min(s.x.size(), s.y.size());
     if (s.points) {
+      const char* style = s.markers ? "\" r=\"3.5\" stroke=\"white\" stroke-width=\"1\" fill=\"" : "\" r=\"2\" fill-opacity=\"0.6\" fill=\"";
       for (size_t i = 0; i < n; ++i)
         if (std::isfinite(s.x[i]) && std::isfinite(s.y[i]))
-          o << "<circle cx=\"" << px(sx(s.x[i])) << "\" cy=\"" << px(sy(s.y[i])) << "\" r=\"2\" fill=\"" << color
-            << "\" fill-opacity=\"0.6\"/>\n";
+          o << "<circle cx=\"" << px(sx(s.x[i])) << "\" cy=\"" << px(sy(s.y[i])) << style << color << "\"/>\n";
     } else {
       std::string d;
       bool pen = false;
@@ -171,6 +197,33 @@ std::string SvgPlot::to_svg_element() const {
       << legend[i].second << "\"/>\n";
     o << "<text x=\"" << px(L + W - 133) << "\" y=\"" << px(y) << "\">" << xml_escape(legend[i].first) << "</text>\n";
   }
+  o << "</svg>\n";
+  return o.str();
+}
+
+std::string svg_figure(const std::string& title, const std::vector<SvgPlot>& panels, int columns) {
+  const std::size_t per_row = columns > 0 ? static_cast<std::size_t>(columns) : std::max<std::size_t>(1, panels.size());
+  const int top = 30;
+  // Panel positions: rows as tall as their tallest panel.
+  std::vector<std::pair<int, int>> at;
+  int width = 0, y = top, row_h = 0, x = 0;
+  for (std::size_t i = 0; i < panels.size(); ++i) {
+    if (i % per_row == 0 && i > 0) y += row_h, x = 0, row_h = 0;
+    at.emplace_back(x, y);
+    x += panels[i].width();
+    width = std::max(width, x);
+    row_h = std::max(row_h, panels[i].height());
+  }
+  const int height = y + row_h;
+  width = std::max(width, 200);
+  std::ostringstream o;
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height << "\" viewBox=\"0 0 "
+    << width << " " << height << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
+  o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  o << "<text x=\"" << width / 2 << "\" y=\"20\" text-anchor=\"middle\" font-size=\"15\" font-weight=\"bold\">"
+    << xml_escape(title) << "</text>\n";
+  for (std::size_t i = 0; i < panels.size(); ++i)
+    o << "<g transform=\"translate(" << at[i].first << "," << at[i].second << ")\">\n" << panels[i].to_svg_element() << "</g>\n";
   o << "</svg>\n";
   return o.str();
 }

@@ -1,9 +1,12 @@
 #pragma once
 /// \file
-/// A small, dependency-free SVG line/scatter plot for reports: one or more
-/// panels sharing a figure, each with axes, ticks, labels, a legend and
-/// optional vertical markers (e.g. stage changes). The output is a standalone
-/// SVG document (also fine to inline in HTML).
+/// A small, dependency-free SVG line/scatter plot for reports: series
+/// (lines, scatter points, emphasised markers such as curve knots), axes,
+/// ticks, labels, a legend and optional vertical lines (e.g. stage changes);
+/// several plots can share one figure side by side (svg_figure). The output
+/// is a standalone SVG document, or just the <svg> element to inline in HTML:
+/// every plot clips to its own clipPath with an id derived from its content,
+/// so many plots can live in one HTML page.
 ///
 /// Example:
 ///   SvgPlot plot("Knee extensor", "angle [deg]", "torque [N·m]");
@@ -22,6 +25,7 @@ struct SvgSeries {
   std::string color;     ///< CSS colour; empty = next from the palette
   bool points = false;   ///< scatter instead of a line
   bool dashed = false;
+  bool markers = false;  ///< with points: larger opaque dots (e.g. curve knots)
 };
 
 class SvgPlot {
@@ -32,6 +36,9 @@ class SvgPlot {
                     const std::string& color = "", bool dashed = false);
   SvgPlot& add_points(const std::vector<double>& x, const std::vector<double>& y, const std::string& label = "",
                       const std::string& color = "");
+  /// Larger opaque dots (with a white rim), e.g. the knots of a curve.
+  SvgPlot& add_markers(const std::vector<double>& x, const std::vector<double>& y, const std::string& label = "",
+                       const std::string& color = "");
   /// A labelled vertical line at x (e.g. a stage boundary or an event).
   SvgPlot& add_vertical(double x, const std::string& label = "");
   /// Fixes an axis range instead of fitting the data.
@@ -45,8 +52,12 @@ class SvgPlot {
   std::string to_svg_element() const;
 
   const std::vector<SvgSeries>& series() const { return series_; }
+  int width() const { return width_; }
+  int height() const { return height_; }
 
  private:
+  std::string clip_id() const;
+
   std::string title_, x_label_, y_label_;
   std::vector<SvgSeries> series_;
   std::vector<std::pair<double, std::string>> verticals_;
@@ -54,6 +65,11 @@ class SvgPlot {
   double x_lo_ = 0, x_hi_ = 1, y_lo_ = 0, y_hi_ = 1;
   int width_ = 640, height_ = 400;
 };
+
+/// Plots side by side under a common title, `columns` per row (0: all in one
+/// row), each at its own size(); one <svg> element (no XML declaration), so it
+/// can be written as a file or inlined in HTML.
+std::string svg_figure(const std::string& title, const std::vector<SvgPlot>& panels, int columns = 0);
 
 /// "Nice" tick positions covering [lo, hi] (about `target` ticks, steps of 1, 2 or 5 × 10^k).
 std::vector<double> nice_ticks(double lo, double hi, int target = 6);
