@@ -19,12 +19,19 @@ struct MuscleChoice {
   std::string set = "anderson2007";
   std::string muscle;
   std::string from;  // muscle JSON file; overrides --set
-  double mass = 75.0, height = 1.75;
+  // The subject, with the full-body set's defaults and checks (one place for both).
+  FullBodyMuscleOptions subject;
   double offset = 0.0;
   int angle_sign = 1, torque_sign = 0;  // 0 = the muscle's own
   CLI::Option* offset_opt = nullptr;
   CLI::Option* angle_sign_opt = nullptr;
 };
+
+/// --mass / --height, shared by `eval`, `plot` and `set`.
+void add_subject_options(CLI::App* c, FullBodyMuscleOptions& o) {
+  c->add_option("--mass", o.mass_kg, "subject mass [kg] (scales anderson2007)")->capture_default_str();
+  c->add_option("--height", o.height_m, "subject height [m] (scales anderson2007)")->capture_default_str();
+}
 
 void add_choice_options(CLI::App* c, MuscleChoice& o) {
   c->add_option("--set", o.set, "data set: anderson2007 (young males), gymnast, lifting2017, unit")->capture_default_str();
@@ -32,8 +39,7 @@ void add_choice_options(CLI::App* c, MuscleChoice& o) {
       ->required();
   c->add_option("--from", o.from, "take the muscle from this muscle-set JSON file instead of --set")
       ->check(CLI::ExistingFile);
-  c->add_option("--mass", o.mass, "subject mass [kg] (scales anderson2007)")->capture_default_str();
-  c->add_option("--height", o.height, "subject height [m] (scales anderson2007)")->capture_default_str();
+  add_subject_options(c, o.subject);
   o.offset_opt = c->add_option("--offset", o.offset, "angle offset q0 [rad]: fiber angle = angle_sign*(q - q0)");
   o.angle_sign_opt = c->add_option("--angle-sign", o.angle_sign, "angle sign +1 or -1")->check(CLI::IsMember({1, -1}));
   c->add_option("--torque-sign", o.torque_sign,
@@ -49,7 +55,8 @@ TorqueMuscle chosen_muscle(const MuscleChoice& o) {
     if (i < 0) throw InputError("--muscle: '" + o.muscle + "' is not in " + o.from + "; see its \"muscles\" names");
     p = set.muscles[i].params();
   } else {
-    p = muscle_from_data_set(o.set, o.muscle, o.mass, o.height);
+    if (const std::string err = o.subject.validate(); !err.empty()) throw InputError(err);
+    p = muscle_from_data_set(o.set, o.muscle, o.subject.mass_kg, o.subject.height_m);
   }
   if (o.offset_opt->count()) p.angle_offset = o.offset;
   if (o.angle_sign_opt->count()) p.angle_sign = o.angle_sign;
@@ -157,8 +164,7 @@ void setup(CLI::App& app) {
 
   auto st = std::make_shared<SetOptions>();
   CLI::App* cs = group.add_subcommand("set", "Write the 66-muscle set of the 39-DoF body as JSON");
-  cs->add_option("--mass", st->full.mass_kg, "subject mass [kg]")->capture_default_str();
-  cs->add_option("--height", st->full.height_m, "subject height [m]")->capture_default_str();
+  add_subject_options(cs, st->full);
   cs->add_option("--leg-set", st->full.leg_set, "hip/knee/ankle data: anderson2007 or gymnast")->capture_default_str();
   cs->add_option("--unit-tau-iso", st->full.unit_tau_iso, "tau_iso of DoFs without data [N*m]")->capture_default_str();
   cs->add_option("--unit-omega-max", st->full.unit_omega_max, "omega_max of DoFs without data [rad/s]")

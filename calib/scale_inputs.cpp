@@ -78,10 +78,10 @@ StaticMarkers static_marker_means(const Recording& rec, const FrameRange& frames
   return out;
 }
 
-std::map<std::string, KnownJointCenter> functional_joint_centers(
-    const SubjectDescription& subject, const Recording& static_rec, const StaticMarkers& static_means,
-    const std::function<void(const std::string&)>& progress) {
-  std::map<std::string, KnownJointCenter> out;
+std::vector<FunctionalTrialFit> fit_functional_trials(const SubjectDescription& subject, const Recording& static_rec,
+                                                      const StaticMarkers& static_means,
+                                                      const std::function<void(const std::string&)>& progress) {
+  std::vector<FunctionalTrialFit> out;
   for (const auto& t : subject.functional_trials) {
     const Recording rec = read_recording(t.file);
     const auto parent = trajectories(rec, t.parent_markers, t.frames, t.field + ".parent_markers");
@@ -115,8 +115,16 @@ std::map<std::string, KnownJointCenter> functional_joint_centers(
     }
     for (const auto& w : r.warnings) how += "; warning: " + w;
     if (progress) progress(t.joint + ": " + how);
-    out[t.joint] = KnownJointCenter{c, how};
+    out.push_back(FunctionalTrialFit{t.joint, t.file, r, KnownJointCenter{c, how}});
   }
+  return out;
+}
+
+std::map<std::string, KnownJointCenter> functional_joint_centers(
+    const SubjectDescription& subject, const Recording& static_rec, const StaticMarkers& static_means,
+    const std::function<void(const std::string&)>& progress) {
+  std::map<std::string, KnownJointCenter> out;
+  for (auto& fit : fit_functional_trials(subject, static_rec, static_means, progress)) out[fit.joint] = fit.center;
   return out;
 }
 

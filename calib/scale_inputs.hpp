@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "calib/functional_joint.hpp"
 #include "calib/recording.hpp"
 #include "calib/scaling.hpp"
 #include "calib/subject.hpp"
@@ -28,6 +29,22 @@ namespace bodytwin::calib {
 /// way some exporters write gaps). `field` names the frame range in messages. Throws
 /// InputError if the range lies outside the recording.
 StaticMarkers static_marker_means(const Recording& rec, const FrameRange& frames, const std::string& field);
+
+/// One functional trial's fit: the estimator's full result (per-frame
+/// residuals, diagnostics; frames as in functional_joint.hpp, parent frame =
+/// lab axes at the static trial, origin at the static centroid of the parent
+/// markers) and the centre it gives in the static trial's lab frame [m].
+struct FunctionalTrialFit {
+  std::string joint;  ///< e.g. "hip_l"
+  std::string file;   ///< the trial (resolved path)
+  FunctionalJointResult result;
+  KnownJointCenter center;
+};
+
+/// Fits every functional trial of `subject` (in order), as below.
+std::vector<FunctionalTrialFit> fit_functional_trials(const SubjectDescription& subject, const Recording& static_rec,
+                                                      const StaticMarkers& static_means,
+                                                      const std::function<void(const std::string&)>& progress = {});
 
 /// Functional joint centres of every functional trial of `subject`, in the lab
 /// frame of the static trial `static_rec`. `progress` (may be empty) receives

@@ -73,8 +73,10 @@ std::string render_report(const ReportData& d) {
 
   std::vector<std::pair<std::string, std::string>> sections;  // (anchor, html)
   sections.push_back({"subject", subject_section(d)});
+  if (auto s = joint_centre_section(d); !s.empty()) sections.push_back({"joint-centres", s});
   if (auto s = segment_section(d); !s.empty()) sections.push_back({"segments", s});
   if (auto s = mri_section(d); !s.empty()) sections.push_back({"mri", s});
+  if (auto s = muscle_section(d); !s.empty()) sections.push_back({"muscles", s});
   if (!d.urdf.empty()) sections.push_back({"view", view_section(d)});
 
   h << "<nav>";

@@ -47,6 +47,75 @@ std::string num_cell(const ReportData& d, const std::string& file, const std::st
          fixed(v, decimals) + "</td>";
 }
 
+std::string inline_plots(const ReportData& d, const std::string& step, const std::string& prefix) {
+  std::string out;
+  const std::string key = step + "/" + prefix;
+  for (auto it = d.svgs.lower_bound(key); it != d.svgs.end() && it->first.compare(0, key.size(), key) == 0; ++it) {
+    std::string svg = it->second;
+    if (svg.rfind("<?xml", 0) == 0) svg.erase(0, svg.find("<svg"));
+    out += "<figure data-src=\"" + xml_escape(it->first) + "\">" + svg + "</figure>\n";
+  }
+  return out.empty() ? out : "<div class=\"plots\">\n" + out + "</div>\n";
+}
+
+std::string joint_centre_section(const ReportData& d) {
+  const std::string file = "joint_centres/joint_centres.json";
+  const json* j = output(d, file);
+  if (!j || !j->contains("trials")) return "";
+  std::ostringstream h;
+  h << "<p>Joint centres fitted to the functional trials (segment frames from the static trial "
+    << xml_escape(j->value("static_trial", "")) << "); the scaling step uses them instead of the landmark "
+    << "regressions. Centres in the static trial's lab frame; the residual is the distance between the centre "
+    << "as seen from the parent and from the child segment in each frame.</p>\n";
+  h << "<table><tr><th>joint</th><th>method</th><th>trial</th><th>frames used</th><th>RMS residual [m]</th>"
+       "<th>95 % radius [m]</th><th>centre x [m]</th><th>centre y [m]</th><th>centre z [m]</th>"
+       "<th>range of motion x, y, z [rad]</th></tr>\n";
+  const json& trials = (*j)["trials"];
+  for (size_t i = 0; i < trials.size(); ++i) {
+    const std::string p = "/trials/" + std::to_string(i);
+    h << "<tr><td>" << xml_escape(trials[i].value("joint", "")) << "</td><td>" << xml_escape(trials[i].value("method", ""))
+      << "</td><td>" << xml_escape(trials[i].value("file", "")) << "</td>" << num_cell(d, file, p + "/frames_used", 0)
+      << num_cell(d, file, p + "/rms_residual_m", 5) << num_cell(d, file, p + "/ci95_radius_m", 5);
+    for (int k = 0; k < 3; ++k) h << num_cell(d, file, p + "/center_lab_m/" + std::to_string(k), 4);
+    h << "<td class=\"num\">";
+    for (int k = 0; k < 3; ++k)
+      h << (k ? ", " : "") << fixed(trials[i]["range_of_motion_rad"][k].get<double>(), 2);
+    h << "</td></tr>\n";
+  }
+  h << "</table>\n";
+  for (const auto& t : trials)
+    for (const auto& w : t.value("warnings", json::array()))
+      h << "<p class=\"note\">" << xml_escape(t.value("joint", "")) << ": warning: " << xml_escape(w.get<std::string>()) << "</p>\n";
+  h << inline_plots(d, "joint_centres", "residuals_");
+  return h.str();
+}
+
+std::string muscle_section(const ReportData& d) {
+  const std::string file = "muscles/muscles.json";
+  const json* j = output(d, file);
+  if (!j || !j->contains("muscles")) return "";
+  std::ostringstream h;
+  h << "<p>Every rotational degree of freedom is driven by an agonist/antagonist pair of torque muscles ("
+    << (*j)["muscles"].size() << " muscles). Muscles with measured parameters are listed; the others are unit "
+    << "curves (see the muscle file). &tau;<sub>iso</sub>: maximum isometric torque; &omega;<sub>max</sub>: maximum "
+    << "concentric velocity.</p>\n<table><tr><th>muscle</th><th>&tau;<sub>iso</sub> [N&middot;m]</th>"
+       "<th>&omega;<sub>max</sub> [rad/s]</th><th>source</th></tr>\n";
+  const json& ms = (*j)["muscles"];
+  for (size_t i = 0; i < ms.size(); ++i) {
+    const std::string source = ms[i].value("source", "");
+    if (source.rfind("unit", 0) == 0) continue;
+    const std::string p = "/muscles/" + std::to_string(i);
+    h << "<tr><td>" << xml_escape(ms[i].value("name", "")) << "</td>" << num_cell(d, file, p + "/tau_iso_Nm", 1)
+      << num_cell(d, file, p + "/omega_max_rad_s", 2) << "<td>" << xml_escape(source) << "</td></tr>\n";
+  }
+  h << "</table>\n" << inline_plots(d, "muscles", "torque_");
+  const std::string curves = inline_plots(d, "muscles", "curves_");
+  if (!curves.empty())
+    h << "<details><summary>Normalized curves of these muscles (active torque-angle, torque-velocity, passive; "
+         "dots are the B&eacute;zier knots)</summary>\n" << curves << "</details>\n";
+  return h.str();
+}
+
 std::string subject_section(const ReportData& d) {
   std::ostringstream h;
   const json& s = d.subject;
@@ -94,11 +163,11 @@ std::string segment_section(const ReportData& d) {
     std::string delta = "<td class=\"num\">&ndash;</td>";
     if (base && base->contains("segments"))
       for (const auto& b : (*base)["segments"])
-        if (b.value("name", "") == segs[i].value("name", "") && b.contains("mass_kg"))
-          delta = "<td class=\"num\">" + fixed(segs[i]["mass_kg"].get<double>() - b["mass_kg"].get<double>(), 3) + "</td>";
+        if (b.value("segment", "") == segs[i].value("name", "") && b.contains("mass_kg") && b["mass_kg"].contains("value"))
+          delta = "<td class=\"num\">" + fixed(segs[i]["mass_kg"].get<double>() - b["mass_kg"]["value"].get<double>(), 3) + "</td>";
     h << delta << "</tr>\n";
   }
-  h << "</table>\n";
+  h << "</table>\n" << inline_plots(d, "scaling", "model");
   return h.str();
 }
 

@@ -14,9 +14,15 @@ namespace bodytwin::pipeline {
 std::string section_title(const std::string& anchor);
 
 std::string subject_section(const ReportData& d);
+std::string joint_centre_section(const ReportData& d);
+std::string muscle_section(const ReportData& d);
 std::string segment_section(const ReportData& d);
 std::string mri_section(const ReportData& d);
 std::string view_section(const ReportData& d);
+
+/// The step SVGs "STEP/PREFIX*.svg" (name order) inlined in a <div class="plots">
+/// (XML declarations removed); "" if there are none.
+std::string inline_plots(const ReportData& d, const std::string& step, const std::string& prefix);
 
 /// A table cell with a number from an output: <td class="num" data-src=
 /// "FILE#POINTER" data-value="%.17g">%.<decimals>f</td>; "–" if absent.

@@ -1,5 +1,5 @@
-// The standard steps of `bodytwin run` (scaling, export) and their shared
-// JSON summaries; the report step is in report.cpp.
+// The export step of `bodytwin run`, the step list and the shared JSON
+// summaries; the other steps are in step_*.cpp and report_step.cpp.
 #include "apps/pipeline/steps.hpp"
 
 #include <Eigen/Core>
@@ -7,7 +7,6 @@
 #include "model/atomic_file.hpp"
 #include "model/data.hpp"
 #include "model/error.hpp"
-#include "model/fullbody_template.hpp"
 #include "model/kinematics.hpp"
 #include "model/urdf.hpp"
 
@@ -22,8 +21,6 @@ json mat(const Eigen::Matrix3d& m) {
   for (int r = 0; r < 3; ++r) rows.push_back(json::array({m(r, 0), m(r, 1), m(r, 2)}));
   return rows;
 }
-
-const char* sex_name(Sex s) { return s == Sex::Male ? "male" : "female"; }
 
 }  // namespace
 
@@ -61,31 +58,11 @@ json model_summary(const Model& model, const json& segments) {
   return j;
 }
 
-Step scaling_step() {
-  Step s;
-  s.name = "scaling";
-  s.title = "scale the 39-DoF body to the subject (De Leva 1996, stature-proportional lengths)";
-  s.declare = [](const SubjectFile& subj) {
-    StepInputs in;
-    in.settings = {{"mass_kg", subj.mass_kg}, {"stature_m", subj.stature_m}, {"sex", sex_name(subj.sex)}};
-    return in;
-  };
-  s.run = [](StepContext& ctx) {
-    const SubjectFile& subj = ctx.subject;
-    const Model m = build_fullbody_model(generic_dimensions(subj.stature_m, subj.mass_kg, subj.sex));
-    ctx.write("model.urdf", to_urdf(m));
-    const json table = {{"total_mass_kg", m.total_mass()},
-                        {"segments", segment_table(m, {}, "De Leva 1996 (stature-proportional lengths)")}};
-    ctx.write("segments.json", table.dump(2) + "\n");
-  };
-  return s;
-}
-
 Step export_step() {
   Step s;
   s.name = "export";
   s.title = "export the personalised model (URDF + summary)";
-  s.after = {"scaling", "mri_inertia"};
+  s.after = {"scaling", "mri_inertia", "muscles"};
   s.declare = [](const SubjectFile&) { return StepInputs{}; };
   s.run = [](StepContext& ctx) {
     // The latest model: MRI-merged when that step ran, else the scaled one.
@@ -93,16 +70,20 @@ Step export_step() {
     const Model m = load_urdf(ctx.upstream(mri ? "mri_inertia" : "scaling", "model.urdf"));
     std::map<std::string, std::string> sources;
     for (const auto& row : json::parse(read_file(ctx.upstream("scaling", "segments.json")))["segments"])
-      sources[row["name"]] = row["source"];
+      sources[row["segment"]] = row["mass_kg"]["source"];
     if (mri)
       for (const auto& row : json::parse(read_file(ctx.upstream("mri_inertia", "merge.json")))["segments"])
         if (row["source"] == "mri") sources[row["segment"]] = "MRI (segmented label volume)";
     ctx.write("model.urdf", to_urdf(m));
+    // The muscle set next to the URDF (muscle_set_path_for_urdf's naming).
+    if (ctx.has_upstream("muscles")) ctx.write("model.muscles.json", read_file(ctx.upstream("muscles", "muscles.json")));
     ctx.write("model.json", model_summary(m, segment_table(m, sources, "De Leva 1996")).dump(2) + "\n");
   };
   return s;
 }
 
-std::vector<Step> standard_steps() { return {scaling_step(), mri_step(), export_step(), report_step()}; }
+std::vector<Step> standard_steps() {
+  return {joint_centres_step(), scaling_step(), mri_step(), muscles_step(), export_step(), report_step()};
+}
 
 }  // namespace bodytwin::pipeline

@@ -1,5 +1,6 @@
 #include "apps/pipeline/subject_file.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <sstream>
 
@@ -41,6 +42,58 @@ std::string SubjectFile::canonical(const std::string& key) const {
   YAML::Emitter e;
   e << YAML::Flow << n;
   return e.c_str();
+}
+
+std::string SubjectFile::existing_input(const std::string& resolved, const std::string& key) const {
+  if (!fs::is_regular_file(resolved))
+    throw InputError(path + ": " + key + ": file '" + resolved + "' does not exist");
+  return resolved;
+}
+
+namespace {
+
+// (resolved, as written) for every path of the description, longest first.
+std::vector<std::pair<std::string, std::string>> written_paths(const SubjectFile& s) {
+  std::vector<std::pair<std::string, std::string>> out;
+  auto add = [&](const std::string& resolved, const YAML::Node& n) {
+    if (n.IsDefined() && n.IsScalar() && !resolved.empty()) out.emplace_back(resolved, n.as<std::string>());
+  };
+  const calib::SubjectDescription& d = s.description;
+  add(d.static_trial.file, s.node("static_trial.file"));
+  const YAML::Node ft = s.node("functional_trials");
+  for (std::size_t i = 0; i < d.functional_trials.size() && ft.IsSequence() && i < ft.size(); ++i)
+    add(d.functional_trials[i].file, ft[i]["file"]);
+  if (d.mri) {
+    add(d.mri->labels, s.node("mri.labels"));
+    add(d.mri->label_map, s.node("mri.label_map"));
+  }
+  const YAML::Node dyn = s.node("dynamometer");
+  for (std::size_t i = 0; i < d.dynamometer.size() && dyn.IsSequence() && i < dyn.size(); ++i)
+    add(d.dynamometer[i].file, dyn[i]["file"]);
+  out.emplace_back(s.path, fs::path(s.path).filename().string());
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.first.size() > b.first.size(); });
+  return out;
+}
+
+}  // namespace
+
+std::string SubjectFile::as_written(std::string text) const {
+  for (const auto& [resolved, written] : written_paths(*this)) {
+    if (resolved == written) continue;
+    for (auto at = text.find(resolved); at != std::string::npos; at = text.find(resolved, at + written.size()))
+      text.replace(at, resolved.size(), written);
+  }
+  return text;
+}
+
+calib::SubjectDescription SubjectFile::as_written_description() const {
+  calib::SubjectDescription d = description;
+  d.source = as_written(d.source);
+  d.static_trial.file = as_written(d.static_trial.file);
+  for (auto& t : d.functional_trials) t.file = as_written(t.file), t.field = as_written(t.field);
+  if (d.mri) d.mri->labels = as_written(d.mri->labels), d.mri->label_map = as_written(d.mri->label_map);
+  for (auto& t : d.dynamometer) t.file = as_written(t.file);
+  return d;
 }
 
 SubjectFile load_subject_file(const std::string& path) {

@@ -31,6 +31,17 @@ struct SubjectFile {
   std::string input_path(const std::string& dotted_key) const;
   /// The YAML text of a key's value in canonical (flow) form, for cache keys.
   std::string canonical(const std::string& dotted_key) const;
+  /// `resolved` (a path from `description`) if that file exists, else
+  /// InputError "<subject>: <key>: file '...' does not exist".
+  std::string existing_input(const std::string& resolved, const std::string& key) const;
+
+  /// `text` with every input path of `description` (resolved against `dir`)
+  /// replaced by its spelling in the subject file, and the subject file's own
+  /// path by its file name: step outputs then do not depend on where the
+  /// subject folder is (a copied folder gives byte-identical results).
+  std::string as_written(std::string text) const;
+  /// `description` with its paths as the subject file spells them (see as_written).
+  calib::SubjectDescription as_written_description() const;
 };
 
 /// Reads and checks a subject file with calib::load_subject (which throws

@@ -69,7 +69,14 @@ TEST(CmdMuscle, BadInputGivesOneLineErrors) {
       << r.out;
   r = run("muscle eval --muscle hip_extension --mass -3 --q 0");
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.out.find("mass"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("bodytwin: error: --mass: subject mass must be positive [kg]"), std::string::npos) << r.out;
+  // The same check as `muscle set` (FullBodyMuscleOptions), also for data sets that ignore the subject.
+  r = run("muscle plot --set gymnast --muscle knee_extension --height 0 -o " + std::string(BODYTWIN_TEST_TMP) + "/no.svg");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("bodytwin: error: --height: subject height must be positive [m]"), std::string::npos) << r.out;
+  r = run("muscle set --mass 0 -o " + std::string(BODYTWIN_TEST_TMP) + "/no.json");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("bodytwin: error: --mass: subject mass must be positive [kg]"), std::string::npos) << r.out;
   r = run("muscle eval --muscle hip_extension --q 0 --torque-sign 2");
   EXPECT_NE(r.code, 0);
 }

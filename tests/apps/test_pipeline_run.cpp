@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -136,6 +137,66 @@ TEST(PipelineRun, ReportNumbersEqualTheJsonOutputs) {
   }
   EXPECT_GE(checked, 16 * 7);  // the segment table at least
   for (const auto& f : bodytwin::testing::sample_subject_report_sources()) EXPECT_TRUE(sources.count(f)) << f;
+}
+
+// The scaling step is `bodytwin scale`'s code path: the same static trial,
+// landmarks and functional centre give the same model and marker placement.
+TEST(PipelineRun, ScalingIsTheSameAsBodytwinScale) {
+  const auto subj = bodytwin::testing::copy_sample_subject("run_vs_scale");
+  run_json(subj.yaml, subj.out);
+  const auto r = run_bodytwin("scale '" + subj.yaml + "' -o '" + subj.out + "/by_scale'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string a = subj.out + "/scaling/", b = subj.out + "/by_scale/";
+  EXPECT_EQ(slurp(a + "markers.csv"), slurp(b + "markers.csv"));
+  EXPECT_EQ(slurp(a + "model.svg"), slurp(b + "model.svg"));
+  // The URDF differs only in the robot's name (the pipeline leaves identity to the report).
+  std::string urdf = slurp(b + "model.urdf");
+  const std::string named = "name=\"bodytwin_sample01\"";
+  ASSERT_NE(urdf.find(named), std::string::npos);
+  urdf.replace(urdf.find(named), named.size(), "name=\"bodytwin_fullbody\"");
+  EXPECT_EQ(slurp(a + "model.urdf"), urdf);
+  const json ja = json::parse(slurp(a + "scaling.json")), jb = json::parse(slurp(b + "scaling.json"));
+  EXPECT_EQ(ja["lengths"], jb["lengths"]);
+  ASSERT_EQ(ja["joint_centers"].size(), jb["joint_centers"].size());
+  for (size_t i = 0; i < ja["joint_centers"].size(); ++i)
+    EXPECT_EQ(ja["joint_centers"][i]["lab_m"], jb["joint_centers"][i]["lab_m"]) << i;
+  // The left hip came from the functional trial, as reported by the joint-centre step.
+  const json jc = json::parse(slurp(subj.out + "/joint_centres/joint_centres.json"));
+  ASSERT_EQ(jc["trials"].size(), 1u);
+  EXPECT_EQ(jc["trials"][0]["joint"], "hip_l");
+  bool hip = false;
+  for (const auto& c : ja["joint_centers"])
+    if (c["joint"] == "hip_l") {
+      hip = true;
+      EXPECT_EQ(c["lab_m"], jc["trials"][0]["center_lab_m"]);
+      EXPECT_NE(c["source"].get<std::string>().find("functional score from ../functional/FunctionalLHip.c3d"), std::string::npos)
+          << c["source"];
+    }
+  EXPECT_TRUE(hip);
+  EXPECT_EQ(jc["trials"][0]["residual_m"].size(), jc["trials"][0]["frames"].get<size_t>());
+  EXPECT_GT(jc["trials"][0]["rms_residual_m"].get<double>(), 0.0);
+  EXPECT_LT(jc["trials"][0]["rms_residual_m"].get<double>(), 0.02);
+}
+
+TEST(PipelineRun, ReportShowsResidualAndTorquePlotsInline) {
+  const auto subj = bodytwin::testing::copy_sample_subject("run_plots");
+  run_json(subj.yaml, subj.out);
+  const std::string html = slurp(subj.out + "/report/report.html");
+  for (const char* fig : {"joint_centres/residuals_0_hip_l.svg", "muscles/torque_knee_flexion_r.svg",
+                          "muscles/curves_knee_flexion_r.extensor.svg", "scaling/model.svg"}) {
+    const auto at = html.find(std::string("<figure data-src=\"") + fig + "\"><svg");
+    EXPECT_NE(at, std::string::npos) << fig;
+    // Inline, not linked: the figure holds the step's SVG itself.
+    std::string svg = slurp(subj.out + "/" + fig);
+    if (svg.rfind("<?xml", 0) == 0) svg.erase(0, svg.find("<svg"));
+    if (at != std::string::npos) {
+      EXPECT_EQ(html.compare(at + std::string("<figure data-src=\"").size() + std::strlen(fig) + 2, svg.size(), svg), 0) << fig;
+    }
+  }
+  EXPECT_EQ(html.find("<?xml"), std::string::npos);
+  EXPECT_EQ(html.find("href=\"http"), std::string::npos);
+  EXPECT_NE(html.find("id=\"joint-centres\""), std::string::npos);
+  EXPECT_NE(html.find("id=\"muscles\""), std::string::npos);
 }
 
 TEST(PipelineRun, HelpAndUsageErrors) {

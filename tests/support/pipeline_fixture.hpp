@@ -54,7 +54,9 @@ inline void edit_file(const std::string& path, const std::string& from, const st
 }
 
 /// The steps `bodytwin run` performs for the sample subject.
-inline std::vector<std::string> sample_subject_steps() { return {"scaling", "mri_inertia", "export", "report"}; }
+inline std::vector<std::string> sample_subject_steps() {
+  return {"joint_centres", "scaling", "mri_inertia", "muscles", "export", "report"};
+}
 
 struct InputChange {
   std::string what;
@@ -66,7 +68,10 @@ struct InputChange {
 inline std::vector<InputChange> sample_subject_changes() {
   return {
       {"mass_kg 60 -> 61", [](const SubjectCopy& c) { edit_file(c.yaml, "mass_kg: 60.0", "mass_kg: 61.0"); },
-       {"scaling", "mri_inertia", "export", "report"}},
+       {"scaling", "mri_inertia", "muscles", "export", "report"}},
+      {"functional trial method score -> sphere",
+       [](const SubjectCopy& c) { edit_file(c.yaml, "method: score", "method: sphere"); },
+       {"joint_centres", "scaling", "mri_inertia", "export", "report"}},
       {"MRI label map: bladder tissue soft_tissue -> water",
        [](const SubjectCopy& c) {
          edit_file(c.dir + "/mri/label_map.yaml", "{segment: pelvis, tissue: soft_tissue}", "{segment: pelvis, tissue: water}");
@@ -95,12 +100,20 @@ inline std::vector<Corruption> sample_subject_corruptions() {
          edit_file(c.dir + "/mri/label_map.yaml", "tissue: soft_tissue}", "tissue: cheese}");
        },
        {"step mri_inertia failed", "fix input mri.label_map", "cheese"}},
+      {"functional trial that is not a C3D file",
+       [](const SubjectCopy& c) {
+         // A file of its own: ../functional is the shared data, linked, not copied.
+         std::ofstream(c.dir + "/broken_hip.c3d", std::ios::binary) << "not a c3d file";
+         edit_file(c.yaml, "file: ../functional/FunctionalLHip.c3d", "file: broken_hip.c3d");
+       },
+       {"step joint_centres failed", "fix input functional_trials[0].file", "broken_hip.c3d"}},
   };
 }
 
 /// Output files the report must quote numbers from.
 inline std::vector<std::string> sample_subject_report_sources() {
-  return {"export/model.json", "mri_inertia/merge.json", "mri_inertia/segments.json"};
+  return {"export/model.json", "mri_inertia/merge.json", "mri_inertia/segments.json", "joint_centres/joint_centres.json",
+          "muscles/muscles.json"};
 }
 
 }  // namespace bodytwin::testing
