@@ -89,6 +89,7 @@ void Problem::validate() const {
       const std::string what = L + " path constraint '" + pc.name + "'";
       if (pc.g.empty() || pc.g.dim() < 1) throw InputError("ocp problem: " + what + " has no function");
       check_bounds(pc.lower, pc.upper, pc.g.dim(), false, what);
+      check_scale(pc.scale, pc.g.dim(), what + " scale");
     }
   }
   check_bounds(p_lower, p_upper, n_p, true, "parameter");
@@ -102,6 +103,7 @@ void Problem::validate() const {
     check_node(*this, pc.stage, pc.node, what);
     if (pc.g.empty() || pc.g.dim() < 1) throw InputError("ocp problem: " + what + " has no function");
     check_bounds(pc.lower, pc.upper, pc.g.dim(), false, what);
+    check_scale(pc.scale, pc.g.dim(), what + " scale");
   }
   for (const LinkConstraint& lc : link_constraints) {
     const std::string what = "link constraint '" + lc.name + "'";
@@ -112,6 +114,7 @@ void Problem::validate() const {
       throw InputError("ocp problem: " + what + " links a node with itself; use a point constraint");
     if (lc.g.empty() || lc.g.dim() < 1) throw InputError("ocp problem: " + what + " has no function");
     check_bounds(lc.lower, lc.upper, lc.g.dim(), false, what);
+    check_scale(lc.scale, lc.g.dim(), what + " scale");
   }
   check_scale(state_scale, n_x, "state_scale");
   check_scale(control_scale, n_u, "control_scale");

@@ -41,6 +41,8 @@ struct PathConstraint {
   std::string name;
   NodeFunction g;
   std::vector<double> lower, upper;  ///< size g.dim()
+  /// Typical magnitude of each component for scaling (empty = 1): IPOPT sees g / scale.
+  std::vector<double> scale = {};
 };
 
 /// A constraint at one node: `stage`, `node` (0..N_s, or -1 for the last).
@@ -51,6 +53,7 @@ struct PointConstraint {
   int node = 0;
   NodeFunction g;
   std::vector<double> lower, upper;
+  std::vector<double> scale = {};  ///< typical magnitudes (empty = 1), as PathConstraint::scale
 };
 
 /// lower <= g(x_a, x_b, p) <= upper between two different nodes, e.g.
@@ -61,6 +64,7 @@ struct LinkConstraint {
   int stage_b = 0, node_b = -1;
   LinkFunction g;
   std::vector<double> lower, upper;
+  std::vector<double> scale = {};  ///< typical magnitudes (empty = 1), as PathConstraint::scale
 };
 
 /// Bounds on the state vector at one node (overrides the stage's x bounds

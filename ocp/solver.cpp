@@ -147,17 +147,20 @@ class ShootingNlp : public Ipopt::TNLP {
   }
 
   bool intermediate_callback(Ipopt::AlgorithmMode mode, Index iter, Number obj, Number inf_pr, Number inf_du,
-                             Number mu, Number d_norm, Number, Number, Number alpha_pr, Index ls,
+                             Number mu, Number d_norm, Number regularization, Number, Number alpha_pr, Index ls,
                              const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     iterations = iter;
     const double t = elapsed();
     if (opt_.progress) {
       if (iter == 0)
-        std::fprintf(stderr, "ocp: iter%s objective      inf_pr    inf_du    lg(mu)  ||step||  alpha_pr ls  time[s]\n",
-                     " ");
-      std::fprintf(stderr, "ocp: %4d%c %13.6e %9.2e %9.2e %6.1f %9.2e %9.2e %2d %8.3f\n", static_cast<int>(iter),
+        std::fprintf(stderr,
+                     "ocp: iter%s objective      inf_pr    inf_du    lg(mu)  ||step||  lg(rg)  alpha_pr ls  time[s]\n", " ");
+      // lg(rg): IPOPT's Hessian regularisation (inertia correction), "-" if none.
+      char rg[8] = "     -";
+      if (regularization > 0) std::snprintf(rg, sizeof rg, "%6.1f", std::log10(regularization));
+      std::fprintf(stderr, "ocp: %4d%c %13.6e %9.2e %9.2e %6.1f %9.2e %s %9.2e %2d %8.3f\n", static_cast<int>(iter),
                    mode == Ipopt::RestorationPhaseMode ? 'r' : ' ', obj, inf_pr, inf_du,
-                   mu > 0 ? std::log10(mu) : -99.0, d_norm, alpha_pr, static_cast<int>(ls), t);
+                   mu > 0 ? std::log10(mu) : -99.0, d_norm, rg, alpha_pr, static_cast<int>(ls), t);
     }
     if (t > opt_.max_wall_time) {
       wall_time_hit = true;

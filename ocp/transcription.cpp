@@ -521,9 +521,18 @@ void Transcription::scaling(std::vector<double>& zf, std::vector<double>& gf) co
       for (int i = 0; i < nu_; ++i) zf[u + i] = inv(pb_.control_scale, i);
   }
   for (int i = 0; i < np_; ++i) zf[p0_ + i] = inv(pb_.parameter_scale, i);
-  for (const Block& b : blocks_)
+  for (const Block& b : blocks_) {
+    const std::vector<double>* scale = nullptr;
     if (b.kind == Kind::Continuity || b.kind == Kind::Transition)
-      for (int i = 0; i < nx_; ++i) gf[b.row0 + i] = inv(pb_.state_scale, i);
+      scale = &pb_.state_scale;
+    else if (b.kind == Kind::Path)
+      scale = &pb_.stages[b.stage].path[b.item].scale;
+    else if (b.kind == Kind::Point)
+      scale = &pb_.point_constraints[b.item].scale;
+    else
+      scale = &pb_.link_constraints[b.item].scale;
+    for (int i = 0; i < b.dim; ++i) gf[b.row0 + i] = inv(*scale, i);
+  }
 }
 
 }  // namespace bodytwin::ocp

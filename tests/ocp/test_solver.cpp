@@ -11,6 +11,7 @@
 #include "model/error.hpp"
 #include "ocp/examples.hpp"
 #include "ocp/solver.hpp"
+#include "ocp/transcription.hpp"
 #include "test_problems.hpp"
 
 namespace bodytwin::ocp {
@@ -120,6 +121,27 @@ TEST(OcpSolver, ScalingDoesNotChangeTheOptimum) {
   const Solution raw = solve(pb, o);
   ASSERT_TRUE(raw.summary.converged());
   EXPECT_NEAR(raw.objective, 12.0, 1e-6);
+}
+
+TEST(OcpSolver, ConstraintScalingDoesNotChangeTheOptimum) {
+  // An active path constraint v <= 1.2 (the free optimum peaks at 1.5 m/s).
+  Problem pb = min_energy();
+  pb.stages[0].path.push_back({"speed_limit", NodeFunction(1, [](const auto&, const auto* x, const auto*, const auto*,
+                                                                 auto* g) { g[0] = x[1]; }),
+                               {-kInf}, {1.2}});
+  const Solution plain = solve(pb, quiet());
+  pb.stages[0].path[0].scale = {1e-3};  // IPOPT sees 1000 · v
+  Transcription tr(pb, IntegratorOptions{});
+  std::vector<double> zf, gf;
+  tr.scaling(zf, gf);
+  EXPECT_EQ(gf.back(), 1e3);
+  const Solution scaled = solve(pb, quiet());
+  ASSERT_TRUE(plain.summary.converged()) << plain.summary.brief();
+  ASSERT_TRUE(scaled.summary.converged()) << scaled.summary.brief();
+  EXPECT_GT(plain.objective, 12.5);  // the limit is active
+  EXPECT_NEAR(scaled.objective, plain.objective, 1e-6 * plain.objective);
+  pb.stages[0].path[0].scale = {0.0};
+  EXPECT_THROW(solve(pb, quiet()), InputError);
 }
 
 TEST(OcpSolver, InterpolatesSamples) {
