@@ -1,6 +1,11 @@
 #pragma once
 /// \file
-/// Jacobian of forward dynamics q̈ = FD(q, q̇, τ) with respect to q, q̇ and τ.
+/// Jacobian of forward dynamics q̈ = FD(q, q̇, τ) with respect to q, q̇ and τ,
+/// two ways with the same results:
+/// - `AbaDerivatives` (analytical, templated on the scalar; the fast one):
+///   ∂ID/∂q, ∂ID/∂q̇ and M from rnea_derivatives.hpp, then M^{-1} once;
+/// - `ForwardDynamicsDerivatives` (Jet AD through the RNEA; the reference the
+///   analytical one is tested against, about 10× slower).
 ///
 /// FD is the inverse of inverse dynamics, so at q̈ = FD(q, q̇, τ)
 /// (Carpentier & Mansard, RSS 2018, eq. 7):
@@ -21,6 +26,7 @@
 #include "model/aba.hpp"
 #include "model/crba.hpp"
 #include "model/rnea.hpp"
+#include "model/rnea_derivatives.hpp"
 
 namespace bodytwin {
 
@@ -87,6 +93,39 @@ void forward_dynamics_derivatives(const Model& model, ForwardDynamicsDerivatives
   w.llt.solveInPlace(w.dqdd_dqd);
   w.dqdd_dtau.setIdentity();
   w.llt.solveInPlace(w.dqdd_dtau);
+}
+
+/// Workspace and results of the analytical forward_dynamics_derivatives.
+template <typename S>
+struct AbaDerivativesTpl {
+  explicit AbaDerivativesTpl(const ModelTpl<S>& model)
+      : data(model), rnea(model), n(model.nv()), llt(n), qdd(n), dqdd_dq(n, n), dqdd_dqd(n, n), dqdd_dtau(n, n) {}
+  DataTpl<S> data;
+  RneaDerivativesTpl<S> rnea;  ///< ∂ID/∂q, ∂ID/∂q̇ at q̈ = FD
+  int n;
+  Eigen::LLT<MatX<S>> llt;     ///< of M(q)
+  VecX<S> qdd;                 ///< FD(q, q̇, τ) [rad/s² | m/s²]
+  MatX<S> dqdd_dq;             ///< ∂q̈/∂q [1/s² | ...] (nv × nv)
+  MatX<S> dqdd_dqd;            ///< ∂q̈/∂q̇ [1/s]
+  MatX<S> dqdd_dtau;           ///< ∂q̈/∂τ = M^{-1}
+};
+using AbaDerivatives = AbaDerivativesTpl<double>;
+
+/// Fills w.qdd and the three Jacobians analytically:
+///   q̈ = ABA(q, q̇, τ),  ∂q̈/∂τ = M^{-1},  ∂q̈/∂(q, q̇) = −M^{-1} ∂ID/∂(q, q̇) at that q̈.
+/// q, q̇, τ (dim nv, SI); f_ext as for the RNEA (held fixed in the world).
+template <typename S, typename VecQ, typename VecV, typename VecT>
+void forward_dynamics_derivatives(const ModelTpl<S>& model, AbaDerivativesTpl<S>& w, const VecQ& q, const VecV& qd,
+                                  const VecT& tau, const std::vector<Vec6<S>>& f_ext = {}) {
+  if (w.n != model.nv()) throw InputError("forward dynamics derivatives: the workspace was built for another model");
+  w.qdd = aba(model, w.data, q, qd, tau, f_ext);
+  rnea_derivatives(model, w.data, w.rnea, q, qd, w.qdd, f_ext);  // also leaves M in w.data.M
+  w.llt.compute(w.data.M);
+  if (w.llt.info() != Eigen::Success) throw NumericalError("forward dynamics derivatives: mass matrix is not positive definite");
+  w.dqdd_dtau.setIdentity();
+  w.llt.solveInPlace(w.dqdd_dtau);
+  w.dqdd_dq.noalias() = -w.dqdd_dtau * w.rnea.dtau_dq;
+  w.dqdd_dqd.noalias() = -w.dqdd_dtau * w.rnea.dtau_dqd;
 }
 
 }  // namespace bodytwin
