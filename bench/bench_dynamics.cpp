@@ -1,12 +1,35 @@
 // Speed of the dynamics algorithms on the 39-DoF full-body template.
+//
+// Every benchmark also reports `allocs`, the heap allocations per call counted
+// by the replaced global operator new below: the algorithms work in their
+// preallocated Data / ConstraintData / derivative workspaces, so it must be 0.
 #include <benchmark/benchmark.h>
 
+#include <atomic>
+#include <cstdlib>
+#include <new>
 #include <random>
 
 #include "model/aba.hpp"
+#include "model/aba_derivatives.hpp"
+#include "model/constrained_dynamics.hpp"
 #include "model/crba.hpp"
 #include "model/fullbody_template.hpp"
 #include "model/rnea.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+// GCC cannot see that this operator new and these deletes belong together.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace {
 
@@ -32,22 +55,76 @@ struct State {
   }
 };
 
+/// Runs `call` in the timing loop and reports the heap allocations per call.
+template <typename F>
+void timed(benchmark::State& st, F&& call) {
+  call();  // warm-up: workspaces that size themselves on first use
+  const long before = g_allocations.load();
+  for (auto _ : st) call();
+  st.counters["allocs"] = benchmark::Counter(double(g_allocations.load() - before) / double(st.iterations()));
+}
+
 void BM_Rnea(benchmark::State& st) {
   State s;
-  for (auto _ : st) benchmark::DoNotOptimize(rnea(s.model, s.data, s.q, s.qd, s.qdd).data());
+  timed(st, [&] { benchmark::DoNotOptimize(rnea(s.model, s.data, s.q, s.qd, s.qdd).data()); });
 }
 BENCHMARK(BM_Rnea);
 
 void BM_Crba(benchmark::State& st) {
   State s;
-  for (auto _ : st) benchmark::DoNotOptimize(crba(s.model, s.data, s.q).data());
+  timed(st, [&] { benchmark::DoNotOptimize(crba(s.model, s.data, s.q).data()); });
 }
 BENCHMARK(BM_Crba);
 
 void BM_Aba(benchmark::State& st) {
   State s;
-  for (auto _ : st) benchmark::DoNotOptimize(aba(s.model, s.data, s.q, s.qd, s.tau).data());
+  timed(st, [&] { benchmark::DoNotOptimize(aba(s.model, s.data, s.q, s.qd, s.tau).data()); });
 }
 BENCHMARK(BM_Aba);
+
+/// Standing on both feet: heel and toe contact points of each foot held in
+/// x, y, z (12 rows, rank 10: the heel–toe distance is held twice per foot).
+void BM_ConstrainedForwardDynamics(benchmark::State& st) {
+  State s;
+  s.q.head(6).setZero();
+  forward_kinematics(s.model, s.data, s.q);
+  std::vector<Constraint> set;
+  const std::vector<Eigen::Vector3d> xyz = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()};
+  for (const char* name : {"LHEEL_CONTACT", "LTOE_CONTACT", "RHEEL_CONTACT", "RTOE_CONTACT"}) {
+    const auto& mk = s.model.markers[s.model.marker_index(name)];
+    set.push_back(point_constraint<double>(name, mk.body, mk.position, point_position(s.data, mk.body, mk.position), xyz));
+  }
+  ConstraintData cd(s.model, set);
+  s.qd.setZero();  // consistent with the redundant rows (G q̇ = 0)
+  ConstrainedDynamicsSummary summary;
+  timed(st, [&] {
+    summary = constrained_forward_dynamics(s.model, s.data, cd, set, s.q, s.qd, s.tau);
+    benchmark::DoNotOptimize(s.data.qdd.data());
+  });
+  if (summary.rows != 12 || summary.rank != 10) st.SkipWithError("unexpected constraint rank");
+}
+BENCHMARK(BM_ConstrainedForwardDynamics);
+
+/// ∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ (three 39 × 39 matrices) by Jet AD through the RNEA.
+void BM_AbaJacobianJetAD(benchmark::State& st) {
+  State s;
+  ForwardDynamicsDerivatives w(s.model);
+  timed(st, [&] {
+    forward_dynamics_derivatives(s.model, w, s.q, s.qd, s.tau);
+    benchmark::DoNotOptimize(w.dqdd_dq.data());
+  });
+}
+BENCHMARK(BM_AbaJacobianJetAD);
+
+/// The same three matrices analytically (rnea_derivatives.hpp, then M^{-1}).
+void BM_AbaJacobianAnalytical(benchmark::State& st) {
+  State s;
+  AbaDerivatives w(s.model);
+  timed(st, [&] {
+    forward_dynamics_derivatives(s.model, w, s.q, s.qd, s.tau);
+    benchmark::DoNotOptimize(w.dqdd_dq.data());
+  });
+}
+BENCHMARK(BM_AbaJacobianAnalytical);
 
 }  // namespace
