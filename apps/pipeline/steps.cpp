@@ -69,11 +69,15 @@ Step export_step() {
     const bool mri = ctx.has_upstream("mri_inertia");
     const Model m = load_urdf(ctx.upstream(mri ? "mri_inertia" : "scaling", "model.urdf"));
     std::map<std::string, std::string> sources;
-    for (const auto& row : json::parse(read_file(ctx.upstream("scaling", "segments.json")))["segments"])
-      sources[row["segment"]] = row["mass_kg"]["source"];
-    if (mri)
-      for (const auto& row : json::parse(read_file(ctx.upstream("mri_inertia", "merge.json")))["segments"])
+    // Named documents: a range-for over parse(...)["segments"] would iterate a
+    // temporary that is already destroyed.
+    const json scaled = json::parse(read_file(ctx.upstream("scaling", "segments.json")));
+    for (const auto& row : scaled["segments"]) sources[row["segment"]] = row["mass_kg"]["source"];
+    if (mri) {
+      const json merged = json::parse(read_file(ctx.upstream("mri_inertia", "merge.json")));
+      for (const auto& row : merged["segments"])
         if (row["source"] == "mri") sources[row["segment"]] = "MRI (segmented label volume)";
+    }
     ctx.write("model.urdf", to_urdf(m));
     // The muscle set next to the URDF (muscle_set_path_for_urdf's naming).
     if (ctx.has_upstream("muscles")) ctx.write("model.muscles.json", read_file(ctx.upstream("muscles", "muscles.json")));
