@@ -92,7 +92,8 @@ TEST(Batch, LocalRunOfThreeCopiesGivesIdenticalResultsAndASummary) {
   // A second batch is all cache hits.
   const auto again = run_bodytwin("batch '" + c.csv + "' -o '" + c.dir + "/out' -j 2");
   ASSERT_EQ(again.exit_code, 0) << again.err;
-  for (const auto& s : json::parse(slurp(c.dir + "/out/batch.json"))["subjects"]) EXPECT_EQ(s["steps_ran"], 0);
+  const json summary = json::parse(slurp(c.dir + "/out/batch.json"));  // named: see steps.cpp's export step
+  for (const auto& s : summary["subjects"]) EXPECT_EQ(s["steps_ran"], 0);
 }
 
 TEST(Batch, AFailingSubjectIsReportedAndTheOthersFinish) {
