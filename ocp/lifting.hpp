@@ -1,0 +1,116 @@
+#pragma once
+/// \file
+/// Task 1 of issue #11: stoop lifting of a box with and without a passive
+/// back-support exoskeleton, after Millard, Sreenivasa & Mombaur (2017),
+/// "Predicting the motions and forces of wearable robotic systems using
+/// optimal control", Front. Robot. AI 4:41 (3 stages bend / pause / lift with
+/// 15 / 12 / 15 shooting intervals, 15 kg box, minimum squared activations).
+///
+/// Model: the subject's 39-DoF model (model/fullbody_template.hpp, from the
+/// scaling step's URDF) reduced to the sagittal plane (ocp/reduced_model.hpp)
+/// with 2 DoFs, hinges about world y (positive = flexion / forward):
+///   lumbar_flexion and thoracic_flexion; the pelvis is held upright (root
+///   locked, legs removed: the bend happens in the spine only).
+/// Both arms are locked reaching forward/down (shoulder and elbow flexion at
+/// the angles given, default 1.45 and 0.1 rad: vertical when the trunk is
+/// bent to the box), the other DoFs at 0 (thoracic and neck straight); the
+/// legs are removed (stoop lifting: feet flat and knees locked, the legs are
+/// static and the foot–ground constraint holds by construction). This is a
+/// simplification of the study's stoop, which bends mostly at the hip: with
+/// the hip free (root_tilt) the light pelvis sits between the strong hip and
+/// lumbar muscles, a fast mode that kept IPOPT's L-BFGS from converging on
+/// coarse grids (600+ iterations, also with free shoulders and elbows); the
+/// lumbar moment only needs the upper body's and the box's levers, which the
+/// spine bend reproduces. Controls are the 4 activations a ∈ [0, 1] of the
+/// lumbar and thoracic extensor/flexor pairs; the objective is ∫ Σ a² dt
+/// over the three stages.
+///
+/// Stages: bend (no load, from upright rest until the hand's grip point is on
+/// the box handle), pause (the grip point stays on the handle), lift (the box
+/// rigidly held: its mass and inertia added to the hand — the hand–box
+/// constraint — until upright rest: lumbar and thoracic at 0, velocities 0).
+/// The box handle is where the grip point is in the `grasp_pose`.
+///
+/// Exoskeleton (`LiftingOptions::exo`): a back-support spring from the thigh
+/// cuff to a chest frame (exo segment on the upper-trunk body), spanning
+/// lumbar_flexion and thoracic_flexion, rigidly attached; stiffness and rest angle
+/// optimised within bounds (defaults below) or fixed.
+///
+/// Results per node (`Stage::outputs`): net human joint moments (muscles) at
+/// the lumbar and thoracic joints [N·m, positive = flexion], lumbar extension moment
+/// (= −lumbar moment), exo spring torque, interaction force/moment of the exo
+/// on the trunk at its attachment (world x, z [N], y [N·m]), grip position.
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "model/model.hpp"
+#include "model/muscle_set.hpp"
+#include "ocp/exoskeleton.hpp"
+#include "ocp/reduced_model.hpp"
+#include "ocp/solver.hpp"
+
+namespace bodytwin::ocp {
+
+/// One muscle driving one reduced DoF with a gain (2 = both body sides).
+struct MuscleDrive {
+  int muscle = -1;  ///< index into the MuscleSet
+  int dof = -1;     ///< reduced-model DoF
+  double gain = 1;
+};
+
+struct SagittalLifter {
+  ReducedModel reduced;
+  MuscleSet muscles;
+  std::vector<MuscleDrive> drives;  ///< one per control, in control order
+  int lumbar = -1, thoracic = -1;                        ///< reduced DoF indices
+  int trunk_body = -1, hand_body = -1;                   ///< reduced bodies
+  Eigen::Vector3d grip = Eigen::Vector3d::Zero();        ///< [m] grip point (right hand's centre of mass) in the body carrying the hand
+};
+
+/// Reduces `subject` (a 39-DoF template model, e.g. the scaling step's URDF)
+/// and picks the muscles of `set` (names `<dof>.extensor` / `<dof>.flexor`).
+/// Throws ModelError naming a missing DoF, body or muscle.
+SagittalLifter make_sagittal_lifter(const Model& subject, const MuscleSet& set, double shoulder_flexion = 1.45,
+                                    double elbow_flexion = 0.1);
+
+struct LiftingOptions {
+  double box_mass = 15.0;    ///< [kg] (the study's box)
+  double box_size = 0.3;     ///< [m] edge of the cube used for the box's inertia
+  std::array<int, 3> intervals{15, 12, 15};           ///< bend, pause, lift (the study's grid)
+  std::array<double, 3> durations{1.0, 0.4, 1.0};     ///< [s] fixed stage durations
+  /// Pose [rad] (root_tilt, lumbar_flexion) whose grip point defines the box handle.
+  std::array<double, 2> grasp_pose{0.9, 0.8};
+  bool exo = false;          ///< add the back-support exoskeleton
+  DesignValue stiffness = DesignValue::free(100.0, 0.0, 400.0);   ///< [N·m/rad]
+  DesignValue rest_angle = DesignValue::free(0.3, -0.5, 2.0);     ///< [rad] of lumbar + thoracic flexion
+  double exo_mass = 2.0;     ///< [kg] of the trunk frame of the device
+  /// [m] trunk frame origin in the trunk body (behind the spine, mid-back).
+  Eigen::Vector3d exo_attachment{-0.15, 0.0, 0.15};
+};
+
+struct LiftingTask {
+  Problem problem;
+  InitialGuess guess;
+  Exoskeleton exo;  ///< with parameter indices assigned (empty without exo)
+  std::vector<std::string> output_names;
+};
+
+/// Builds the 3-stage problem (see the file comment). Throws InputError for
+/// bad options (non-positive intervals/durations, negative box mass).
+LiftingTask lifting_task(const SagittalLifter& body, const LiftingOptions& options);
+
+/// Figures of one solved lifting task.
+struct LiftingReport {
+  double objective = 0;                    ///< ∫ Σ a² dt [s]
+  double peak_lumbar_extension = 0;        ///< max extension moment [N·m]
+  double cumulative_lumbar_extension = 0;  ///< ∫ max(0, extension moment) dt [N·m·s]
+  double peak_thoracic_extension = 0;      ///< [N·m]
+  double peak_interaction_force = 0;       ///< max |F| on the trunk [N] (0 without exo)
+  double peak_interaction_moment = 0;      ///< max |M_y| [N·m]
+  double peak_exo_torque = 0;              ///< max |spring torque| [N·m]
+};
+LiftingReport lifting_report(const LiftingTask& task, const Solution& solution);
+
+}  // namespace bodytwin::ocp
