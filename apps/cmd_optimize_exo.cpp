@@ -58,6 +58,11 @@ void mark_stages(SvgPlot& plot, const ocp::Solution& s) {
 void run(const OptimizeExoOptions& o) {
   const std::vector<double> iv = parse_number_list(o.intervals, "--intervals");
   if (iv.size() != 3) throw InputError("--intervals: give 3 numbers (bend, pause, lift), e.g. 15,12,15");
+  for (double n : iv)
+    if (!(n >= 1) || n != std::floor(n))
+      throw InputError("--intervals: each count must be a whole number >= 1, got '" + o.intervals + "'");
+  if (!(o.box_mass >= 0) || o.box_mass > 100)
+    throw InputError("--box-mass: " + std::to_string(o.box_mass) + " kg is outside [0, 100]; give the box's mass in kg");
   std::vector<std::string> warnings;
   const Model subject = load_urdf(o.model, {}, &warnings);
   for (const auto& w : warnings) std::cerr << "bodytwin: warning: " << w << "\n";
@@ -71,6 +76,8 @@ void run(const OptimizeExoOptions& o) {
   so.constraint_tolerance = o.tolerance;
   so.max_wall_time = o.max_time;
   so.max_iterations = o.max_iterations;
+  if (const std::string bad = so.validate(); !bad.empty())
+    throw InputError("optimize-exo: " + bad + " (--tolerance, --max-time, --max-iterations)");
   ocp::LiftingOptions lo;
   lo.box_mass = o.box_mass;
   for (int k = 0; k < 3; ++k) lo.intervals[k] = static_cast<int>(std::lround(iv[k]));
@@ -92,6 +99,7 @@ void run(const OptimizeExoOptions& o) {
     ocp::write_results_json(task.problem, sol, dir + "solver_" + tag + ".json");
     summary[tag] = report_json(ocp::lifting_report(task, sol));
     summary[tag]["status"] = ocp::to_string(sol.summary.status);
+    summary[tag]["ipopt_status"] = sol.summary.ipopt_status;
     summary[tag]["iterations"] = sol.summary.iterations;
     summary[tag]["wall_time_s"] = sol.summary.wall_time;
     if (with_exo) {
@@ -106,7 +114,9 @@ void run(const OptimizeExoOptions& o) {
                         "damping N·m·s/rad, attachment m in the trunk body frame";
     }
   }
+  // The design is only an optimum if IPOPT reported one for both cases.
   design["status"] = summary["exo"]["status"];
+  design["converged"] = sols[0].summary.converged() && sols[1].summary.converged();
   design["report"] = summary;
   write_file_atomic(dir + "design.json", design.dump(2) + "\n");
 
@@ -157,7 +167,7 @@ void setup(CLI::App& app) {
   c->add_option("--exo", o->exo, "device: back-spring (spring from thigh to trunk, stiffness and rest angle optimised)")
       ->check(CLI::IsMember({"back-spring"}))
       ->capture_default_str();
-  c->add_option("--box-mass", o->box_mass, "box mass [kg]")->check(CLI::Range(0.0, 100.0))->capture_default_str();
+  c->add_option("--box-mass", o->box_mass, "box mass [kg], 0 to 100")->capture_default_str();
   c->add_option("--intervals", o->intervals, "shooting intervals of bend,pause,lift")->capture_default_str();
   c->add_option("--tolerance", o->tolerance, "IPOPT tolerance and constraint tolerance")->capture_default_str();
   c->add_option("--max-time", o->max_time, "wall-time limit per solve [s]")->capture_default_str();

@@ -1,5 +1,8 @@
 #include "ocp/exoskeleton.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "model/error.hpp"
 
 namespace bodytwin::ocp {
@@ -34,6 +37,11 @@ int Exoskeleton::add_to_problem(Problem& problem) {
       problem.p_lower.resize(problem.parameter_names.size(), -kInf);
       problem.p_upper.resize(problem.parameter_names.size(), kInf);
     }
+    // NLP scale: a quarter of the bound range (a stiffness in [0, 400] N·m/rad
+    // and an angle in [-2, 2] rad then both move by O(1) in IPOPT's variables).
+    problem.parameter_scale.resize(problem.parameter_names.size(), 1.0);
+    const double range = v.upper - v.lower;
+    problem.parameter_scale.push_back(std::isfinite(range) && range > 0 ? range / 4 : std::max(1.0, std::abs(v.value)));
     v.index = problem.np();
     problem.parameter_names.push_back(name);
     problem.p_lower.push_back(v.lower);

@@ -297,6 +297,8 @@ LiftingTask lifting_task(const SagittalLifter& body, const LiftingOptions& o) {
     st.output_names = kOutputs;
     st.x_lower = xl;
     st.x_upper = xu;
+    if (k == 1)  // pause: the hands hold the box, which rests on the floor, so the body is still
+      for (int i = kDofs; i < 2 * kDofs; ++i) st.x_lower[i] = st.x_upper[i] = 0.0;
     st.u_lower = ul;
     st.u_upper = uu;
     if (k == 1) st.path.push_back(PathConstraint{"grip on handle", NodeFunction(2, GripOnHandle{shared}), {0, 0}, {0, 0}});

@@ -26,7 +26,10 @@
 /// over the three stages.
 ///
 /// Stages: bend (no load, from upright rest until the hand's grip point is on
-/// the box handle), pause (the grip point stays on the handle), lift (the box
+/// the box handle), pause (the grip point stays on the handle and the body is
+/// still: the box rests on the floor — without the zero velocities the
+/// optimiser swung the trunk between the nodes of the pause to start the lift
+/// with momentum, a 35 % too high lumbar peak on the study's grid), lift (the box
 /// rigidly held: its mass and inertia added to the hand — the hand–box
 /// constraint — until upright rest: lumbar and thoracic at 0, velocities 0).
 /// The box handle is where the grip point is in the `grasp_pose`.
@@ -84,7 +87,7 @@ struct LiftingOptions {
   std::array<double, 2> grasp_pose{0.9, 0.8};
   bool exo = false;          ///< add the back-support exoskeleton
   DesignValue stiffness = DesignValue::free(100.0, 0.0, 400.0);   ///< [N·m/rad]
-  DesignValue rest_angle = DesignValue::free(0.3, -0.5, 2.0);     ///< [rad] of lumbar + thoracic flexion
+  DesignValue rest_angle = DesignValue::free(0.3, -1.0, 2.0);     ///< [rad] of lumbar + thoracic flexion
   double exo_mass = 2.0;     ///< [kg] of the trunk frame of the device
   /// [m] trunk frame origin in the trunk body (behind the spine, mid-back).
   Eigen::Vector3d exo_attachment{-0.15, 0.0, 0.15};

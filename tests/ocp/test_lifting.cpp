@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <fstream>
 #include <memory>
@@ -41,6 +42,10 @@ struct Lifts {
   Solution plain_sol, exo_sol;
 };
 
+/// One solve per case for the whole suite (the solves are what costs; IPOPT
+/// is not thread-safe, so they run one after the other), both from the task's
+/// default guess. (Starting the exo solve from the no-exo optimum took more
+/// iterations, 166 vs 121: the spring changes the activations a lot.)
 class OcpLifting : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -51,12 +56,12 @@ class OcpLifting : public ::testing::Test {
     lifts_ = std::make_unique<Lifts>();
     lifts_->body = make_sagittal_lifter(build_fullbody_model(generic_dimensions(1.73, 81.68)), fullbody_muscle_set(mo));
     LiftingOptions o;
-    o.intervals = {4, 3, 4};
+    o.intervals = kGrid;
     SolverOptions so;
     so.tolerance = 1e-6;
     so.constraint_tolerance = 1e-6;
     so.progress = false;
-    so.max_iterations = 1000;
+    so.max_iterations = 400;
     lifts_->plain = lifting_task(lifts_->body, o);
     lifts_->plain_sol = solve(lifts_->plain.problem, so, lifts_->plain.guess);
     o.exo = true;
@@ -64,6 +69,9 @@ class OcpLifting : public ::testing::Test {
     lifts_->exo_sol = solve(lifts_->exo.problem, so, lifts_->exo.guess);
   }
   static void TearDownTestSuite() { lifts_.reset(); }
+  /// Coarse, but fine enough for the peak: on 4/3/4 the lift's first interval
+  /// is a quarter second and its peak 32 % above the data (215 N·m here, 6/5/6).
+  static constexpr std::array<int, 3> kGrid{6, 5, 6};
   static std::unique_ptr<Lifts> lifts_;
 };
 std::unique_ptr<Lifts> OcpLifting::lifts_;
@@ -135,7 +143,7 @@ TEST_F(OcpLifting, InteractionForcesBalanceTheHumanEquations) {
       ++checked;
     }
   }
-  EXPECT_EQ(checked, 5 + 4 + 5);
+  EXPECT_EQ(checked, (kGrid[0] + 1) + (kGrid[1] + 1) + (kGrid[2] + 1));
 }
 
 }  // namespace

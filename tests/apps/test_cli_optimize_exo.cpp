@@ -1,0 +1,122 @@
+// Black-box tests of `bodytwin optimize-exo` (issue #11, task 1): outputs,
+// the solver's real status, and one-line errors for bad input.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "tests/support/cli_run.hpp"
+
+using bodytwin::testing::run_bodytwin;
+using bodytwin::testing::scratch_dir;
+using bodytwin::testing::slurp;
+
+namespace {
+
+/// A subject folder as the scaling step leaves it: the 39-DoF model of the
+/// lifting2017 subject (1.73 m, 81.68 kg) and its 66-muscle set.
+std::string subject_dir(const std::string& name) {
+  const std::string dir = scratch_dir(name);
+  const auto m = run_bodytwin("model template -o '" + dir + "/model.urdf' --stature 1.73 --mass 81.68");
+  EXPECT_EQ(m.exit_code, 0) << m.err;
+  const auto s = run_bodytwin("muscle set --mass 81.68 --height 1.73 -o '" + dir + "/muscles.json'");
+  EXPECT_EQ(s.exit_code, 0) << s.err;
+  return dir;
+}
+
+std::string base_args(const std::string& dir) {
+  return "optimize-exo --model '" + dir + "/model.urdf' --muscles '" + dir +
+         "/muscles.json' --task lifting --exo back-spring ";
+}
+
+nlohmann::json read_json(const std::string& path) { return nlohmann::json::parse(slurp(path)); }
+
+TEST(CliOptimizeExo, CoarseLiftWritesTheDesignAndReportsIpoptsStatus) {
+  const std::string dir = subject_dir("cli_exo_ok");
+  const auto r = run_bodytwin(base_args(dir) + "--intervals 6,5,6 -o '" + dir + "/out'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f : {"trajectories_no_exo.csv", "trajectories_exo.csv", "solver_no_exo.json", "solver_exo.json",
+                        "design.json", "lumbar_moment.svg", "interaction.svg", "activations_no_exo.svg",
+                        "activations_exo.svg"})
+    EXPECT_TRUE(std::filesystem::exists(dir + "/out/" + f)) << f;
+  // Each solve's line on stderr carries IPOPT's own return status and count.
+  EXPECT_NE(r.err.find("optimal (IPOPT Solve_Succeeded)"), std::string::npos) << r.err;
+  const auto design = read_json(dir + "/out/design.json");
+  EXPECT_EQ(design["status"], "optimal");
+  EXPECT_TRUE(design["converged"].get<bool>());
+  for (const char* tag : {"no_exo", "exo"}) {
+    const auto solver = read_json(dir + "/out/solver_" + std::string(tag) + ".json");
+    EXPECT_EQ(solver["ipopt_status"], "Solve_Succeeded") << tag;
+    EXPECT_EQ(design["report"][tag]["iterations"], solver["iterations"]) << tag;
+    EXPECT_GT(solver["iterations"].get<int>(), 0) << tag;
+  }
+  const auto& v = design["values"];
+  const double k = v["back_spring.stiffness"]["value"];
+  EXPECT_TRUE(v["back_spring.stiffness"]["optimised"].get<bool>());
+  EXPECT_GE(k, 0.0);
+  EXPECT_LE(k, 400.0);
+  EXPECT_LE(design["report"]["exo"]["objective_s"].get<double>(),
+            design["report"]["no_exo"]["objective_s"].get<double>() * (1 + 1e-6));
+  // One header plus one row per node per stage (boundaries twice): 7 + 6 + 7.
+  std::ifstream csv(dir + "/out/trajectories_exo.csv");
+  int rows = 0;
+  for (std::string line; std::getline(csv, line);) rows += !line.empty();
+  EXPECT_EQ(rows, 1 + 7 + 6 + 7);
+}
+
+TEST(CliOptimizeExo, AnUnconvergedSolveIsReportedAsSuchAndExitsOne) {
+  const std::string dir = subject_dir("cli_exo_iter");
+  const auto r = run_bodytwin(base_args(dir) + "--intervals 6,5,6 --max-iterations 2 -o '" + dir + "/out'");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("IPOPT Maximum_Iterations_Exceeded"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("bodytwin: error: optimize-exo: a solve did not converge"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("Solve_Succeeded"), std::string::npos) << r.err;
+  const auto solver = read_json(dir + "/out/solver_no_exo.json");
+  EXPECT_EQ(solver["status"], "max_iterations");
+  EXPECT_EQ(solver["iterations"], 2);
+  const auto design = read_json(dir + "/out/design.json");
+  EXPECT_NE(design["status"], "optimal");
+  EXPECT_FALSE(design["converged"].get<bool>());
+}
+
+TEST(CliOptimizeExo, BadInputIsOneLineAndNonZero) {
+  const std::string dir = subject_dir("cli_exo_err");
+  {
+    const auto r = run_bodytwin("optimize-exo --model '" + dir + "/model.urdf' --muscles '" + dir +
+                                "/missing.json' -o '" + dir + "/out'");
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_NE(r.err.find("--muscles"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("missing.json"), std::string::npos) << r.err;
+  }
+  {
+    const auto r = run_bodytwin(base_args(dir) + "--box-mass -3 -o '" + dir + "/out'");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_EQ(r.err_lines(), 1) << r.err;
+    EXPECT_NE(r.err.find("bodytwin: error: --box-mass"), std::string::npos) << r.err;
+  }
+  {
+    const auto r = run_bodytwin(base_args(dir) + "--intervals 4,0,4 -o '" + dir + "/out'");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_EQ(r.err_lines(), 1) << r.err;
+    EXPECT_NE(r.err.find("bodytwin: error: --intervals"), std::string::npos) << r.err;
+  }
+  {
+    // A muscle set without the lumbar pair the lifter needs.
+    auto j = read_json(dir + "/muscles.json");
+    nlohmann::json kept = nlohmann::json::array();
+    for (const auto& m : j["muscles"])
+      if (m["name"].get<std::string>().rfind("lumbar_flexion.", 0) != 0) kept.push_back(m);
+    j["muscles"] = kept;
+    std::ofstream(dir + "/no_lumbar.json") << j.dump();
+    const auto r = run_bodytwin("optimize-exo --model '" + dir + "/model.urdf' --muscles '" + dir +
+                                "/no_lumbar.json' -o '" + dir + "/out'");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_EQ(r.err_lines(), 1) << r.err;
+    EXPECT_NE(r.err.find("bodytwin: error: "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("lumbar_flexion"), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out/design.json"));
+}
+
+}  // namespace
