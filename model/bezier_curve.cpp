@@ -12,6 +12,14 @@ namespace {
 
 constexpr double kBinom5[6] = {1, 5, 10, 10, 5, 1};
 
+/// A NaN abscissa gives NaN value and derivatives (never a section lookup).
+CurvePoint nan_point() {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  CurvePoint r;
+  r.y = r.dy = r.ddy = nan;
+  return r;
+}
+
 /// Power-basis coefficients of the quintic Bernstein polynomial with control
 /// values b: a_k = C(5,k) Σ_{i≤k} (−1)^(k−i) C(k,i) b_i.
 std::array<double, 6> to_power_basis(const std::array<double, 6>& b) {
@@ -127,17 +135,18 @@ SegmentedQuinticBezier::SegmentedQuinticBezier(const std::vector<BezierKnot>& kn
       s.dday[k] = (k + 1) * s.day[k + 1];
     }
     // Start values for Newton: u(x) and du/dx = 1/X'(u) at kTable equal steps of x (X is increasing).
+    s.x0 = k0.x;
     s.inv_width = kTable / (k1.x - k0.x);
-    s.u_tab[0] = 0;
-    s.u_tab[kTable] = 1;
+    s.table[0][0] = 0;
+    s.table[kTable][0] = 1;
     for (int j = 1; j < kTable; ++j) {
       const double xj = k0.x + (k1.x - k0.x) * j / kTable;
-      s.u_tab[j] = solve_monotone(s.ax, xj, s.u_tab[j - 1], 1.0, 1.0, 0.5 * (s.u_tab[j - 1] + 1.0));
+      s.table[j][0] = solve_monotone(s.ax, xj, s.table[j - 1][0], 1.0, 1.0, 0.5 * (s.table[j - 1][0] + 1.0));
     }
     for (int j = 0; j <= kTable; ++j) {
       double p, d1, d2;
-      poly_derivs(s.ax, s.u_tab[j], p, d1, d2);
-      s.dudx_tab[j] = 1.0 / d1;
+      poly_derivs(s.ax, s.table[j][0], p, d1, d2);
+      s.table[j][1] = 1.0 / d1;
     }
     sections_.push_back(s);
   }
@@ -152,29 +161,31 @@ int SegmentedQuinticBezier::find_section(double x) const {
 
 double SegmentedQuinticBezier::solve_u(int s, double x) const {
   const Section& sec = sections_[s];
-  const double t = (x - sec.px[0]) * sec.inv_width;
-  if (t <= 0) return 0;
+  const double t = (x - sec.x0) * sec.inv_width;
+  // `!(t > 0)` also catches NaN, whose integer conversion below would index
+  // outside the table.
+  if (!(t > 0)) return 0;
   if (t >= kTable) return 1;
   const int j = static_cast<int>(t);
   const double f = t - j, h = 1.0 / sec.inv_width;
-  double lo = sec.u_tab[j], hi = sec.u_tab[j + 1];
+  double lo = sec.table[j][0], hi = sec.table[j + 1][0];
   // Cubic Hermite guess from the tabulated u and du/dx: error O(h^4), so one
   // or two Newton steps reach round-off.
   const double f2 = f * f, f3 = f2 * f;
-  double u = (2 * f3 - 3 * f2 + 1) * lo + (f3 - 2 * f2 + f) * h * sec.dudx_tab[j] + (-2 * f3 + 3 * f2) * hi +
-             (f3 - f2) * h * sec.dudx_tab[j + 1];
+  double u = (2 * f3 - 3 * f2 + 1) * lo + (f3 - 2 * f2 + f) * h * sec.table[j][1] + (-2 * f3 + 3 * f2) * hi +
+             (f3 - f2) * h * sec.table[j + 1][1];
   if (!(u > lo && u < hi)) u = lo + f * (hi - lo);
   const std::array<double, 6>& a = sec.ax;
   for (int it = 0; it < 30; ++it) {
     const double r = bezier_detail::power_poly(a, u) - x;
-    const double d = bezier_detail::power_poly(sec.dax, u);
+    const double inv_d = 1.0 / bezier_detail::power_poly(sec.dax, u);
     if (r > 0) hi = u;
     else lo = u;
-    const double step = r / d;
+    const double step = r * inv_d;
     // A small step s leaves an error ≈ (X''/2X')·s² after Newton; taking that
     // second-order term too (Chebyshev's method) leaves O(s³) ≈ 1e-18.
     if (std::abs(step) < 1e-6) {
-      const double next = u - step - 0.5 * bezier_detail::power_poly(sec.ddax, u) / d * step * step;
+      const double next = u - step - 0.5 * bezier_detail::power_poly(sec.ddax, u) * inv_d * step * step;
       if (next >= lo && next <= hi) return next;
     }
     double next = u - step;
@@ -185,7 +196,9 @@ double SegmentedQuinticBezier::solve_u(int s, double x) const {
   return u;
 }
 
-CurvePoint SegmentedQuinticBezier::eval(double x) const {
+template <bool kCurvature>
+CurvePoint SegmentedQuinticBezier::eval_impl(double x) const {
+  if (std::isnan(x)) return nan_point();
   CurvePoint r;
   if (x <= knots_.front().x || x >= knots_.back().x) {
     const BezierKnot& k = x <= knots_.front().x ? knots_.front() : knots_.back();
@@ -197,15 +210,21 @@ CurvePoint SegmentedQuinticBezier::eval(double x) const {
   const double u = solve_u(s, x);
   const Section& sec = sections_[s];
   using bezier_detail::power_poly;
-  const double Xu = power_poly(sec.dax, u), Xuu = power_poly(sec.ddax, u);
-  const double Yu = power_poly(sec.day, u), Yuu = power_poly(sec.dday, u);
+  const double Xu = power_poly(sec.dax, u), Yu = power_poly(sec.day, u);
   r.y = power_poly(sec.ay, u);
   r.dy = Yu / Xu;
-  r.ddy = (Yuu * Xu - Yu * Xuu) / (Xu * Xu * Xu);
+  if (kCurvature) {
+    const double Xuu = power_poly(sec.ddax, u), Yuu = power_poly(sec.dday, u);
+    r.ddy = (Yuu * Xu - Yu * Xuu) / (Xu * Xu * Xu);
+  }
   return r;
 }
 
+CurvePoint SegmentedQuinticBezier::eval(double x) const { return eval_impl<true>(x); }
+CurvePoint SegmentedQuinticBezier::eval_slope(double x) const { return eval_impl<false>(x); }
+
 double SegmentedQuinticBezier::inverse(double y) const {
+  if (std::isnan(y)) return y;
   const BezierKnot& first = knots_.front();
   const BezierKnot& last = knots_.back();
   // Left linear extension reaches y < y0 when rising, y > y0 when falling.

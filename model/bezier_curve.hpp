@@ -67,8 +67,12 @@ class SegmentedQuinticBezier {
   const std::array<double, 6>& control_x(int s) const { return sections_[s].px; }
   const std::array<double, 6>& control_y(int s) const { return sections_[s].py; }
 
-  /// f(x) with the derivatives, in double.
+  /// f(x) with the derivatives, in double. NaN x gives NaN y, dy, ddy (as do
+  /// eval_slope, value and inverse).
   CurvePoint eval(double x) const;
+  /// f(x) and df/dx only (ddy left 0): the torque muscles' hot path, which
+  /// needs no curvature.
+  CurvePoint eval_slope(double x) const;
   /// f(x) for any scalar (double or ceres::Jet); see the file comment.
   template <typename T>
   T value(const T& x) const;
@@ -81,20 +85,27 @@ class SegmentedQuinticBezier {
 
  private:
   static constexpr int kTable = 32;
+  // Laid out in the order eval touches it (start x, table scale,
+  // polynomials, then one (u, du/dx) pair of the table), so an evaluation
+  // reads about six cache lines of a section.
   struct Section {
-    std::array<double, 6> px{}, py{};  ///< Bézier control points
-    std::array<double, 6> ax{}, ay{};  ///< the same polynomials in the power basis, Σ a_k u^k
+    double x0 = 0;         ///< px[0], where the table starts
+    double inv_width = 0;  ///< kTable/(x5 − x0)
+    std::array<double, 6> ax{}, ay{};  ///< the Bézier polynomials in the power basis, Σ a_k u^k
     std::array<double, 5> dax{}, day{};   ///< coefficients of X'(u), Y'(u)
     std::array<double, 4> ddax{}, dday{};  ///< coefficients of X''(u), Y''(u)
-    /// u and du/dx at kTable equal x-steps: cubic Hermite start values for Newton.
-    std::array<double, kTable + 1> u_tab{}, dudx_tab{};
-    double inv_width = 0;  ///< kTable/(x5 − x0)
+    /// (u, du/dx) at kTable equal x-steps: cubic Hermite start values for Newton.
+    std::array<std::array<double, 2>, kTable + 1> table{};
+    std::array<double, 6> px{}, py{};  ///< Bézier control points
   };
   std::vector<BezierKnot> knots_;
   std::vector<Section> sections_;
   std::string name_;
 
   int find_section(double x) const;
+  /// eval (kCurvature) and eval_slope share this body.
+  template <bool kCurvature>
+  CurvePoint eval_impl(double x) const;
   /// Solves X_s(u) = x for u ∈ [0, 1].
   double solve_u(int s, double x) const;
 };

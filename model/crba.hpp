@@ -32,8 +32,24 @@ const MatX<S>& crba(const ModelTpl<S>& model, DataTpl<S>& data, const VecQ& q) {
   }
   // Entries of DoF pairs on different branches are never written: they are
   // zero from the Data's construction (do not write into data.M).
+  for (int i = 0; i < n; ++i) data.oIcS.col(i) = data.oIc[i] * data.oS[i];
+  if (!data.subtree_end.empty()) {
+    // Depth-first numbering: row j's non-zeros right of the diagonal are the
+    // subtree [j, end_j), so M_j,i = S_j^T (Ic_i S_i) runs over contiguous
+    // columns of oIcS (no walk up the parent chain), mirrored into row j.
+    for (int j = 0; j < n; ++j) {
+      const Vec6<S> Sj = data.oS[j];
+      S* Mj = &data.M(0, j);
+      for (int i = j, end = data.subtree_end[j]; i < end; ++i) {
+        const S Mij = Sj.dot(data.oIcS.col(i));
+        Mj[i] = Mij;
+        data.M(j, i) = Mij;
+      }
+    }
+    return data.M;
+  }
   for (int i = 0; i < n; ++i) {
-    const Vec6<S> F = data.oIc[i] * data.oS[i];
+    const Vec6<S> F = data.oIcS.col(i);
     // Column i from row i up to the root, mirrored into row i.
     S* Mi = &data.M(0, i);
     for (int j = i; j >= 0; j = model.parent[j]) {

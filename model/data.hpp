@@ -39,6 +39,10 @@ struct DataTpl {
   std::vector<int> axis_index;     ///< k when the joint axis is exactly ±e_k, else -1
   std::vector<S> axis_sign;        ///< that sign (±1)
   std::vector<char> tree_rotates;  ///< whether X_T(i) has a rotation (E ≠ 1)
+  /// One past the last body of i's subtree when every subtree is a contiguous
+  /// index range [i, subtree_end[i]) (depth-first numbering, as the template
+  /// and URDF import produce); empty otherwise.
+  std::vector<int> subtree_end;
 
   // --- dynamics workspace, world frame at the world origin ---
   std::vector<Vec6<S>> oS;         ///< joint motion subspace S_i (world)
@@ -47,6 +51,7 @@ struct DataTpl {
   std::vector<Vec6<S>> oc;         ///< velocity-product term c_i = v_i ×m S_i q̇_i (world)
   std::vector<SpatialInertia<S>> oI;   ///< body inertia (with merged frames) in world
   std::vector<SpatialInertia<S>> oIc;  ///< composite inertia of the subtree of i (CRBA), world
+  Eigen::Matrix<S, 6, Eigen::Dynamic> oIcS;  ///< CRBA: column i = Ic_i S_i (world)
   std::vector<Vec6<S>> of;         ///< RNEA: force transmitted by joint i onto its subtree (world)
   std::vector<Mat6<S>> oIA;        ///< ABA: articulated-body inertia (world)
   std::vector<Vec6<S>> opA;        ///< ABA: articulated bias force (world)
@@ -81,6 +86,7 @@ DataTpl<S>::DataTpl(const ModelTpl<S>& model) {
   oc.assign(n, Vec6<S>::Zero());
   oI.resize(n);
   oIc.resize(n);
+  oIcS = Eigen::Matrix<S, 6, Eigen::Dynamic>::Zero(6, n);
   of.assign(n, Vec6<S>::Zero());
   oIA.assign(n, Mat6<S>::Zero());
   opA.assign(n, Vec6<S>::Zero());
@@ -105,6 +111,7 @@ DataTpl<S>::DataTpl(const ModelTpl<S>& model) {
     else
       S_[i].template tail<3>() = model.axis[i];
   }
+  subtree_end = detail::contiguous_subtree_ends(model.parent);
 }
 
 }  // namespace bodytwin

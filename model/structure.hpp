@@ -6,6 +6,7 @@
 /// compares values only), so a fast path never drops a derivative.
 
 #include <type_traits>
+#include <vector>
 
 #include "model/spatial.hpp"
 
@@ -57,6 +58,25 @@ inline bool is_identity(const Mat3<S>& E) {
     for (int c = 0; c < 3; ++c)
       if (!exact_value(E(r, c), r == c ? 1.0 : 0.0)) return false;
   return true;
+}
+
+/// For a tree given by parent indices (parent[i] < i, -1 for roots): one
+/// past the last index of each body's subtree when every subtree is the
+/// contiguous range [i, end[i]) (depth-first numbering); empty when some is
+/// not. CRBA then fills each row of the mass matrix as one dense product.
+inline std::vector<int> contiguous_subtree_ends(const std::vector<int>& parent) {
+  const int n = static_cast<int>(parent.size());
+  std::vector<int> size(n, 1);
+  for (int i = n - 1; i >= 0; --i)
+    if (parent[i] >= 0) size[parent[i]] += size[i];
+  std::vector<int> end(n);
+  for (int i = 0; i < n; ++i) end[i] = i + size[i];
+  // Each range has exactly size[j] slots and holds only members (every body
+  // lies inside the ranges of all its ancestors), so range == subtree.
+  for (int i = 0; i < n; ++i)
+    for (int j = parent[i]; j >= 0; j = parent[j])
+      if (!(j < i && i < end[j])) return {};
+  return end;
 }
 
 }  // namespace bodytwin::detail

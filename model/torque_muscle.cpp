@@ -98,10 +98,11 @@ TorqueMuscleEval TorqueMuscle::evaluate(double q, double qdot, double a) const {
   r.fiber_angle = s_theta * (q - p.angle_offset);
   r.omega_norm = s_tau * qdot / p.omega_max;
   const double theta_a = (r.fiber_angle - p.theta_peak) / p.active_angle_scale + p.theta_peak;
-  const CurvePoint A = active_.eval(theta_a);
-  const CurvePoint V = velocity_.eval(r.omega_norm);
+  // Only values and slopes enter τ and its derivatives (no curvature).
+  const CurvePoint A = active_.eval_slope(theta_a);
+  const CurvePoint V = velocity_.eval_slope(r.omega_norm);
   CurvePoint P;
-  if (!passive_.empty()) P = passive_.eval(r.fiber_angle - p.passive_angle_shift);
+  if (!passive_.empty()) P = passive_.eval_slope(r.fiber_angle - p.passive_angle_shift);
   r.ta = (1 - p.active_blend) * A.y + p.active_blend;
   r.tv = (1 - p.velocity_blend) * V.y + p.velocity_blend * tv_at_minus_one_;
   r.tp = (1 - p.passive_blend) * P.y;

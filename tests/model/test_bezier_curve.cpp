@@ -92,6 +92,32 @@ TEST(BezierCurve, InverseOfForwardIsIdentity) {
   EXPECT_THROW(a.inverse(1.5), NumericalError);
 }
 
+TEST(BezierCurve, SlopeOnlyEvaluationEqualsTheFullOne) {
+  // eval_slope is the torque muscles' hot path; it must give eval's y and dy.
+  for (const auto& c : all_curves()) {
+    const double lo = c.x_min() - 0.2, hi = c.x_max() + 0.2;
+    for (int i = 0; i <= 200; ++i) {
+      const double x = lo + (hi - lo) * i / 200.0;
+      const CurvePoint full = c.eval(x), fast = c.eval_slope(x);
+      EXPECT_EQ(fast.y, full.y) << "x = " << x;
+      EXPECT_EQ(fast.dy, full.dy) << "x = " << x;
+    }
+  }
+}
+
+TEST(BezierCurve, NaNInputGivesNaNInsteadOfAnOutOfRangeLookup) {
+  // A NaN joint angle used to convert to an integer table index (a crash).
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const auto& c : all_curves()) {
+    EXPECT_TRUE(std::isnan(c.eval(nan).y));
+    EXPECT_TRUE(std::isnan(c.eval(nan).dy));
+    EXPECT_TRUE(std::isnan(c.eval_slope(nan).y));
+    EXPECT_TRUE(std::isnan(c.value(nan)));
+    EXPECT_TRUE(std::isnan(c.value(ceres::Jet<double, 1>(nan, 0)).a));
+  }
+  EXPECT_TRUE(std::isnan(torque_velocity_curve(1.2, 0.3).inverse(nan)));
+}
+
 TEST(BezierCurve, RejectsInvalidSections) {
   EXPECT_THROW(SegmentedQuinticBezier({{0, 0, 0}, {0, 1, 0}}, {0.5}), ModelError);            // x not increasing
   EXPECT_THROW(SegmentedQuinticBezier({{0, 0, 0.5}, {1, 1, 0.2}}, {0.5}), ModelError);        // tangents meet at x = 2.67

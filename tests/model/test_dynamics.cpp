@@ -55,6 +55,34 @@ TEST_F(DynamicsTest, MassMatrixIsSymmetricPositiveDefinite) {
   }
 }
 
+TEST_F(DynamicsTest, MassMatrixIsTheSameForAnyBodyNumbering) {
+  // CRBA fills rows over contiguous subtrees when the numbering is depth
+  // first (the template) and walks parent chains otherwise; both must give
+  // M e_k = RNEA(q, 0, e_k) − RNEA(q, 0, 0).
+  EXPECT_FALSE(data.subtree_end.empty());
+  Model tree;
+  const auto body = [](double m, double x) {
+    return SpatialInertia<double>::from_com(m, Eigen::Vector3d(x, 0.1, 0.05),
+                                            Eigen::Matrix3d(Eigen::Vector3d(0.02, 0.03, 0.04).asDiagonal()));
+  };
+  const auto at = [](double x, double z) { return Transform<double>::translation(Eigen::Vector3d(x, 0, z)); };
+  // Bodies 1 and 2 are siblings; 3 is 1's child, so 1's subtree {1, 3} is not contiguous.
+  tree.add_body(-1, at(0, 0), JointType::Revolute, Eigen::Vector3d::UnitY(), body(5, 0.2), "b0", "q0");
+  tree.add_body(0, at(0.4, 0), JointType::Revolute, Eigen::Vector3d::UnitX(), body(3, 0.1), "b1", "q1");
+  tree.add_body(0, at(0, 0.3), JointType::Revolute, Eigen::Vector3d(0.6, 0, 0.8), body(2, 0.3), "b2", "q2");
+  tree.add_body(1, at(0.2, 0.1), JointType::Prismatic, Eigen::Vector3d::UnitZ(), body(1, 0.05), "b3", "q3");
+  tree.add_body(3, at(0.1, 0), JointType::Revolute, Eigen::Vector3d::UnitZ(), body(0.5, 0.1), "b4", "q4");
+  Data d(tree);
+  ASSERT_TRUE(d.subtree_end.empty());
+  const Eigen::VectorXd q = random_vector(5, rng), zero = Eigen::VectorXd::Zero(5);
+  const Eigen::MatrixXd M = crba(tree, d, q);
+  const Eigen::VectorXd g = rnea(tree, d, q, zero, zero);
+  for (int k = 0; k < 5; ++k) {
+    const Eigen::VectorXd Mk = rnea(tree, d, q, zero, Eigen::VectorXd::Unit(5, k)) - g;
+    EXPECT_LT((M.col(k) - Mk).norm(), 1e-12 * M.norm()) << "column " << k;
+  }
+}
+
 TEST_F(DynamicsTest, ExternalForcesEnterAsJacobianTranspose) {
   // τ(f_ext) = τ(0) − J^T f for a force at a point of the right foot.
   const Eigen::VectorXd q = random_q(model, rng), qd = random_vector(39, rng), qdd = random_vector(39, rng);
