@@ -22,9 +22,42 @@ void for_each_value(Exoskeleton& exo, F f) {
     f(sp.name + ".preload", sp.preload);
     f(sp.name + ".damping", sp.damping);
   }
+  for (auto& c : exo.cuffs) {
+    f(c.name + ".stiffness", c.stiffness);
+    f(c.name + ".damping", c.damping);
+    f(c.name + ".rotational_stiffness", c.rotational_stiffness);
+    f(c.name + ".rotational_damping", c.rotational_damping);
+  }
 }
 
+/// Smallest value a design value can take (its value if fixed, else its lower bound).
+double least(const DesignValue& v) { return v.optimise ? v.lower : v.value; }
+
 }  // namespace
+
+int segment_carrier(const Exoskeleton& exo, size_t k) {
+  for (const auto& c : exo.cuffs)
+    if (c.segment == static_cast<int>(k) && c.dofs[2] >= 0) return c.dofs[2];
+  return exo.segments[k].body;
+}
+
+int add_cuff_dofs(Exoskeleton& exo, Model& model) {
+  exo.validate(model);
+  const int before = model.nv();
+  for (auto& c : exo.cuffs) {
+    if (c.dofs[0] >= 0) throw ModelError("exoskeleton '" + exo.name + "': cuff '" + c.name + "' already has its DoFs");
+    const ExoSegment& s = exo.segments[c.segment];
+    const Vec3<double> at(s.attachment[0].value, s.attachment[1].value, s.attachment[2].value);
+    const SpatialInertia<double> none;
+    c.dofs[0] = model.add_body(s.body, Transform<double>::translation(at), JointType::Prismatic, Vec3<double>::UnitX(),
+                               none, c.name + "_dx", c.name + "_dx");
+    c.dofs[1] = model.add_body(c.dofs[0], Transform<double>(), JointType::Prismatic, Vec3<double>::UnitZ(), none,
+                               c.name + "_dz", c.name + "_dz");
+    c.dofs[2] = model.add_body(c.dofs[1], Transform<double>(), JointType::Revolute, Vec3<double>::UnitY(), none,
+                               c.name + "_dtheta", c.name + "_dtheta");
+  }
+  return model.nv() - before;
+}
 
 int Exoskeleton::add_to_problem(Problem& problem) {
   int count = 0;
@@ -92,15 +125,36 @@ void Exoskeleton::validate(const Model& human) const {
     if (!(a.torque_max > 0))
       throw ModelError("exoskeleton '" + name + "': actuator '" + a.name + "' needs torque_max > 0");
   }
+  std::vector<int> cuffed(segments.size(), 0);
+  for (const auto& c : cuffs) {
+    const std::string what = "exoskeleton '" + name + "': cuff '" + c.name + "' ";
+    if (c.segment < 0 || c.segment >= static_cast<int>(segments.size()))
+      throw ModelError(what + "names no segment of the exoskeleton");
+    const ExoSegment& s = segments[c.segment];
+    if (++cuffed[c.segment] > 1) throw ModelError(what + "is the second cuff of segment '" + s.name + "'; give one");
+    for (const auto& a : s.attachment)
+      if (a.optimise) throw ModelError(what + "needs a fixed attachment of segment '" + s.name + "'");
+    // The cuff's bodies carry only the segment: without mass or stiffness its DoFs are singular or drift.
+    if (!(s.mass > 0) || !(s.inertia_com(1, 1) > 0))
+      throw ModelError(what + "needs segment '" + s.name + "' to have mass and inertia about y > 0");
+    if (!(least(c.stiffness) > 0) || !(least(c.rotational_stiffness) > 0))
+      throw ModelError(what + "needs stiffness and rotational_stiffness > 0 (lower bounds too, if optimised)");
+    if (least(c.damping) < 0 || least(c.rotational_damping) < 0)
+      throw ModelError(what + "has a negative damping");
+    for (int i : c.dofs)
+      if (i >= n) throw ModelError(what + "has DoFs outside the model; validate against the extended model");
+  }
 }
 
 std::vector<Vec6<double>> interaction_wrenches(const Exoskeleton& exo, const Model& human, const DataTpl<double>& data,
                                                const double* p, const double* u, const VecX<double>& q,
                                                const VecX<double>& qd) {
   std::vector<Vec6<double>> out;
-  for (const auto& s : exo.segments) {
-    const int b = s.body;
-    const SpatialInertia<double> Is = segment_inertia(s, p);
+  for (size_t k = 0; k < exo.segments.size(); ++k) {
+    const ExoSegment& s = exo.segments[k];
+    const int b = segment_carrier(exo, k);  // the segment moves with this body
+    const SpatialInertia<double> Is =
+        b == s.body ? segment_inertia(s, p) : SpatialInertia<double>::from_com(s.mass, s.com, s.inertia_com);
     const Transform<double>& X = data.X_0[b];  // world -> body
     Vec6<double> g = Vec6<double>::Zero();
     g.tail<3>() = X.E * human.gravity;

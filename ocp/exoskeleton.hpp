@@ -19,13 +19,18 @@
 ///   OCP control u [N·m] with |u| ≤ torque_max and |u·θ̇| ≤ power_max [W]
 ///   (a path constraint).
 ///
-/// Interaction (the comfort question): with rigid attachment, the wrench the
-/// exo applies to the human at segment s's attachment point is
-///   F = (spring/actuator moments on that body) − (m_s (a_c − g), Ḣ_c)
-/// i.e. the device's own load plus the moments it transmits; see
-/// `interaction_wrenches`, and tests/ocp/test_exoskeleton.cpp, which checks
-/// that the human equations with these wrenches as external forces reproduce
-/// the coupled equations.
+/// - `ExoCuff`: makes one segment's attachment compliant (a strap on soft
+///   tissue): three extra DoFs between the human body and the segment (see
+///   the struct) with a spring–damper on each.
+///
+/// Interaction (the comfort question): the wrench the exo applies to the
+/// human at segment s's attachment point is
+///   F = (spring/actuator moments on the segment) − (m_s (a_c − g), Ḣ_c)
+/// i.e. the device's own load plus the moments it transmits, with the
+/// segment's own motion: that of its human body (rigid) or of its cuff's last
+/// DoF (compliant); see `interaction_wrenches`, and
+/// tests/ocp/test_exoskeleton.cpp, which checks that the human equations with
+/// these wrenches as external forces reproduce the coupled equations.
 
 #include <array>
 #include <string>
@@ -83,13 +88,34 @@ struct ExoActuator {
   int body = -1;
 };
 
+/// Compliant cuff (strap) of one segment: instead of rigidly, the segment sits
+/// on its human body through three DoFs that add_cuff_dofs appends to the
+/// model (after the human's, so the human's indices stay): slide δx, δz [m]
+/// along the body's x and z axes from the attachment point, then tilt δθ
+/// [rad] about the body's y axis (the sagittal plane of a hinge-about-y
+/// chain). The strap pushes back on each with
+///     f = −k δ − d δ̇   (k, d translational for δx, δz; rotational for δθ).
+/// The segment's inertia moves to the tilt body (its frame is the attachment
+/// frame when δ = 0); a spring or actuator pushing on the segment must then
+/// span the tilt DoF too, as its last DoF (its moment acts on the segment).
+struct ExoCuff {
+  std::string name;
+  int segment = -1;  ///< index into Exoskeleton::segments (its attachment must be fixed)
+  DesignValue stiffness = DesignValue::fixed(0);             ///< k [N/m] along body x and z, > 0
+  DesignValue damping = DesignValue::fixed(0);               ///< d [N·s/m], >= 0
+  DesignValue rotational_stiffness = DesignValue::fixed(0);  ///< [N·m/rad] about body y, > 0
+  DesignValue rotational_damping = DesignValue::fixed(0);    ///< [N·m·s/rad], >= 0
+  std::array<int, 3> dofs{-1, -1, -1};  ///< δx, δz, δθ in the model (set by add_cuff_dofs)
+};
+
 struct Exoskeleton {
   std::string name;
   std::vector<ExoSegment> segments;
   std::vector<ExoSpring> springs;
   std::vector<ExoActuator> actuators;
+  std::vector<ExoCuff> cuffs;
 
-  bool empty() const { return segments.empty() && springs.empty() && actuators.empty(); }
+  bool empty() const { return segments.empty() && springs.empty() && actuators.empty() && cuffs.empty(); }
   /// Assigns parameter indices (from np0) to the free design values, appends
   /// their names ("<part>.<value>") and bounds to the problem, and the actuator
   /// controls (from nu0) to `problem.control_names`. Returns the parameter count.
@@ -107,12 +133,31 @@ SpatialInertia<T> segment_inertia(const ExoSegment& s, const T* p) {
   return SpatialInertia<T>::from_com(T(s.mass), r + s.com.cast<T>(), s.inertia_com.cast<T>());
 }
 
-/// Sets model.I = base + exo segment inertias (rigid attachment).
+/// The body whose motion segment k follows: its cuff's tilt body if it has a
+/// compliant cuff (once add_cuff_dofs ran), else the human body it is strapped to.
+int segment_carrier(const Exoskeleton& exo, size_t k);
+
+/// Appends the three DoFs of every cuff (bodies and DoFs "<cuff>_dx",
+/// "<cuff>_dz", "<cuff>_dtheta", no inertia of their own) to `model` and
+/// records them in ExoCuff::dofs. Call once, before add_to_problem; base
+/// inertias for apply_segment_inertias are then those of the extended model.
+/// Throws ModelError for a bad cuff (see validate). Returns the DoFs added.
+int add_cuff_dofs(Exoskeleton& exo, Model& model);
+
+/// Sets model.I = base + exo segment inertias (on the human body, or on the
+/// cuff's tilt body for a compliant cuff).
 template <typename T>
 void apply_segment_inertias(const Exoskeleton& exo, const std::vector<SpatialInertia<T>>& base, const T* p,
                             ModelTpl<T>& model) {
   model.I = base;
-  for (const auto& s : exo.segments) model.I[s.body] += segment_inertia(s, p);
+  for (size_t k = 0; k < exo.segments.size(); ++k) {
+    const ExoSegment& s = exo.segments[k];
+    const int carrier = segment_carrier(exo, k);
+    if (carrier == s.body)
+      model.I[s.body] += segment_inertia(s, p);
+    else  // the tilt body's frame is the attachment frame
+      model.I[carrier] += SpatialInertia<T>::from_com(T(s.mass), s.com.cast<T>(), s.inertia_com.cast<T>());
+  }
 }
 
 /// Spring angle θ = Σ q_i and rate over the spanned DoFs.
@@ -138,14 +183,23 @@ void add_exo_torques(const Exoskeleton& exo, const T* p, const T* u, const V& q,
   }
   for (const auto& a : exo.actuators)
     for (int i : a.dofs) tau[i] += u[a.control];
+  for (const auto& c : exo.cuffs) {
+    const T k = c.stiffness.get(p), d = c.damping.get(p);
+    const T kr = c.rotational_stiffness.get(p), dr = c.rotational_damping.get(p);
+    for (int j = 0; j < 3; ++j) {
+      const int i = c.dofs[j];
+      tau[i] -= (j < 2 ? k : kr) * q[i] + (j < 2 ? d : dr) * qd[i];
+    }
+  }
 }
 
-/// Interaction wrench of each segment on the human body it is strapped to
-/// (rigid attachment): [moment; force] in world coordinates about the world
-/// origin (the f_ext convention of model/dynamics_common.hpp) [N·m; N].
-/// `data` must hold forward_kinematics(human, data, q, qd, qdd) of the human
-/// model (body-frame v and a). The moments of springs and actuators go to the
-/// first segment on their `body` (validate() requires one).
+/// Interaction wrench of each segment on the human body it is strapped to:
+/// [moment; force] in world coordinates about the world origin (the f_ext
+/// convention of model/dynamics_common.hpp) [N·m; N]. `data` must hold
+/// forward_kinematics(human, data, q, qd, qdd) of the human model (with the
+/// cuff DoFs if there are cuffs; body-frame v and a). The moments of springs
+/// and actuators go to the first segment on their `body` (validate() requires
+/// one). With a compliant cuff this is the strap's wrench on the human.
 std::vector<Vec6<double>> interaction_wrenches(const Exoskeleton& exo, const Model& human, const DataTpl<double>& data,
                                                const double* p, const double* u, const VecX<double>& q,
                                                const VecX<double>& qd);
