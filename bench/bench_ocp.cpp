@@ -1,6 +1,7 @@
-// Speed of the optimal-control module: whole IPOPT solves, wall time.
-// Counters: ipopt_iterations, converged (1 = IPOPT Solve_Succeeded), objective;
-// the label is the final status.
+// Speed of the optimal-control module: whole IPOPT solves. Google Benchmark
+// reports wall ("Time", UseRealTime) and CPU time of this thread; the machine
+// is shared, so both matter. Counters: ipopt_iterations, converged (1 = IPOPT
+// Solve_Succeeded), objective, solver_wall_s; the label is the final status.
 #include <benchmark/benchmark.h>
 
 #include "ocp/examples.hpp"
@@ -14,6 +15,7 @@ void report(benchmark::State& st, const Solution& sol) {
   st.counters["ipopt_iterations"] = sol.summary.iterations;
   st.counters["converged"] = sol.summary.converged() ? 1 : 0;
   st.counters["objective"] = sol.objective;
+  st.counters["solver_wall_s"] = sol.summary.wall_time;  // of the last solve, as IPOPT's callback saw it
   st.SetLabel(to_string(sol.summary.status));
 }
 
@@ -44,20 +46,35 @@ void BM_CartPoleSwingUp50Exact(benchmark::State& st) {
 BENCHMARK(BM_CartPoleSwingUp50Exact)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
 
 /// 12-DoF planar body (fixed at the ankles, ABA dynamics), squat to stand in
-/// 1.2 s, 20 intervals, RK4 × 1 sub-step, 24 states, 12 torques, L-BFGS,
-/// IPOPT tol 1e-6, capped at 300 s wall time.
-void BM_PlanarBody12SquatToStand(benchmark::State& st) {
+/// 1.2 s, 20 intervals, RK4 × 1 sub-step, 24 states, 12 torques, tol 1e-6,
+/// from the gravity-compensating straight-line guess.
+void solve_squat(benchmark::State& st, bool least_squares, HessianApproximation hessian, double max_wall_time) {
   InitialGuess guess;
-  const Problem pb = examples::squat_to_stand(20, 1.2, &guess);
+  const Problem pb = least_squares ? examples::squat_to_stand_least_squares(20, 1.2, &guess)
+                                   : examples::squat_to_stand(20, 1.2, &guess);
   SolverOptions o;
   o.progress = false;
   o.integrator.substeps = 1;
   o.tolerance = 1e-6;
-  o.max_wall_time = 300;
+  o.hessian = hessian;
+  o.max_wall_time = max_wall_time;
   Solution sol;
   for (auto _ : st) sol = solve(pb, o, guess);
   report(st, sol);
 }
-BENCHMARK(BM_PlanarBody12SquatToStand)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+
+/// Least-squares effort (+ 1e-4 × node velocities²) with the Gauss–Newton
+/// Hessian: each iteration costs one Jacobian (no second derivatives).
+void BM_PlanarBody12SquatToStandGaussNewton(benchmark::State& st) {
+  solve_squat(st, true, HessianApproximation::GaussNewton, 300);
+}
+BENCHMARK(BM_PlanarBody12SquatToStandGaussNewton)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+
+/// The effort-integral formulation with L-BFGS (does not converge: stalls on
+/// dual infeasibility ~1e-2), capped at 60 s wall time for comparison.
+void BM_PlanarBody12SquatToStandLbfgs(benchmark::State& st) {
+  solve_squat(st, false, HessianApproximation::LimitedMemory, 60);
+}
+BENCHMARK(BM_PlanarBody12SquatToStandLbfgs)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
 }  // namespace

@@ -3,10 +3,110 @@
 #include <cmath>
 
 #include "model/deleva1996.hpp"
+#include "model/error.hpp"
 #include "model/rnea.hpp"
 #include "ocp/model_dynamics.hpp"
 
 namespace bodytwin::ocp::examples {
+
+namespace {
+
+NodeFunction effort(double weight) {
+  return NodeFunction(
+      1, [weight](const auto&, const auto*, const auto* u, const auto*, auto* out) { out[0] = weight * u[0] * u[0]; },
+      SecondOrder{});
+}
+
+}  // namespace
+
+Problem double_integrator(int intervals, double duration) {
+  Problem pb;
+  pb.state_names = {"position", "velocity"};
+  pb.control_names = {"acceleration"};
+  Stage st;
+  st.name = "move";
+  st.dynamics = NodeFunction(
+      2,
+      [](const auto&, const auto* x, const auto* u, const auto*, auto* xd) {
+        xd[0] = x[1];
+        xd[1] = u[0];
+      },
+      SecondOrder{});
+  st.intervals = intervals;
+  st.duration = duration;
+  pb.stages.push_back(std::move(st));
+  return pb;
+}
+
+Problem min_energy_double_integrator(int intervals) {
+  Problem pb = double_integrator(intervals, 1.0);
+  pb.stages[0].lagrange = effort(1.0);
+  pb.fix_state(0, 0, {0, 0});
+  pb.fix_state(0, -1, {1, 0});
+  return pb;
+}
+
+Problem bryson_denham(int intervals, double l) {
+  Problem pb = double_integrator(intervals, 1.0);
+  pb.stages[0].lagrange = effort(0.5);
+  pb.stages[0].path.push_back(
+      {"x_max",
+       NodeFunction(
+           1, [](const auto&, const auto* x, const auto*, const auto*, auto* o) { o[0] = x[0]; }, SecondOrder{}),
+       {-kInf},
+       {l}});
+  pb.fix_state(0, 0, {0, 1});
+  pb.fix_state(0, -1, {0, -1});
+  return pb;
+}
+
+Problem spring_pendulum(int intervals, InitialGuess* guess, double I, double P, double A) {
+  if (intervals < 2 || intervals % 2)
+    throw InputError("spring_pendulum: intervals must be even and >= 2 (the half cycle is a node), got " +
+                     std::to_string(intervals));
+  const double w = 2 * M_PI / P, k_star = I * w * w;
+  Problem pb;
+  pb.state_names = {"angle", "angular_velocity"};
+  pb.control_names = {"torque"};
+  pb.parameter_names = {"stiffness"};
+  pb.p_lower = {0};
+  pb.p_upper = {4 * k_star};  // excludes the third harmonic k = 9 I ω²
+  Stage st;
+  st.name = "cycle";
+  st.dynamics = NodeFunction(
+      2,
+      [I](const auto&, const auto* x, const auto* u, const auto* p, auto* xd) {
+        xd[0] = x[1];
+        xd[1] = (u[0] - p[0] * x[0]) / I;
+      },
+      SecondOrder{});
+  st.lagrange = effort(1.0);
+  st.intervals = intervals;
+  st.duration = P;
+  pb.stages.push_back(std::move(st));
+  pb.fix_state(0, 0, {A, 0});
+  pb.point_constraints.push_back(
+      {"half_cycle", 0, intervals / 2,
+       NodeFunction(
+           1, [](const auto&, const auto* x, const auto*, const auto*, auto* o) { o[0] = x[0]; }, SecondOrder{}),
+       {-A},
+       {-A}});
+  pb.link_constraints.push_back({"periodic", 0, 0, 0, -1,
+                                 LinkFunction(
+                                     2,
+                                     [](const auto* xa, const auto* xb, const auto*, auto* o) {
+                                       o[0] = xb[0] - xa[0];
+                                       o[1] = xb[1] - xa[1];
+                                     },
+                                     SecondOrder{}),
+                                 {0, 0},
+                                 {0, 0}});
+  if (guess) {
+    *guess = InitialGuess();
+    guess->parameters = {0.25 * k_star};
+  }
+  return pb;
+}
 
 Problem cart_pole_swing_up(int intervals, double duration, double distance, double max_force, double max_travel,
                            const CartPole& cp) {
@@ -69,6 +169,14 @@ Model planar_body_model(double body_mass, double stature) {
   return m;
 }
 
+namespace {
+
+// Effort of the squat normalised by each joint's torque capacity (typical peak
+// values for an adult, rounded) [N·m], so light distal segments are not driven hard.
+const std::vector<double> kSquatTorqueMax = {200, 300, 300, 200, 150, 30, 60, 30, 10, 60, 30, 10};
+
+}  // namespace
+
 Problem squat_to_stand(int intervals, double duration, InitialGuess* guess) {
   ModelDynamics body(planar_body_model());
   Problem pb;
@@ -80,9 +188,7 @@ Problem squat_to_stand(int intervals, double duration, InitialGuess* guess) {
   st.dynamics = body.function();
   st.intervals = intervals;
   st.duration = duration;
-  // Effort normalised by each joint's torque capacity (typical peak values
-  // for an adult, rounded), so light distal segments are not driven hard.
-  const std::vector<double> tau_max = {200, 300, 300, 200, 150, 30, 60, 30, 10, 60, 30, 10};
+  const std::vector<double>& tau_max = kSquatTorqueMax;
   st.lagrange = NodeFunction(
       1,
       [tau_max](const auto&, const auto*, const auto* u, const auto*, auto* out) {
@@ -132,6 +238,27 @@ Problem squat_to_stand(int intervals, double duration, InitialGuess* guess) {
       guess->sample_controls.emplace_back(tau.data(), tau.data() + n);
     }
   }
+  return pb;
+}
+
+Problem squat_to_stand_least_squares(int intervals, double duration, InitialGuess* guess, double velocity_weight) {
+  Problem pb = squat_to_stand(intervals, duration, guess);
+  Stage& st = pb.stages[0];
+  st.lagrange = NodeFunction();
+  const int n = static_cast<int>(kSquatTorqueMax.size());
+  const double h = duration / intervals, sv = std::sqrt(velocity_weight);
+  // ½|r|² at node k with r = sqrt(2 w_k)·[τ/τ_max; sv·q̇] sums to the trapezoidal
+  // rule (weights w_k = h, h/2 at both ends) of Σ(τ_i/τ_max,i)² + velocity_weight·Σ q̇_i².
+  st.residual = NodeFunction(
+      2 * n,
+      [n, h, duration, sv](const auto& t, const auto* x, const auto* u, const auto*, auto* r) {
+        const double w = std::sqrt(t < 0.5 * h || t > duration - 0.5 * h ? h : 2 * h);
+        for (int i = 0; i < n; ++i) {
+          r[i] = (w / kSquatTorqueMax[i]) * u[i];
+          r[n + i] = (w * sv) * x[n + i];
+        }
+      },
+      SecondOrder{});
   return pb;
 }
 

@@ -9,6 +9,28 @@
 
 namespace bodytwin::ocp::examples {
 
+/// ẍ = u on one stage "move" of `duration` s: states (position [m], velocity
+/// [m/s]), control acceleration [m/s²]; no objective or boundary conditions.
+Problem double_integrator(int intervals, double duration);
+
+/// Rest to rest over 1 m in 1 s minimising ∫u² dt: u*(t) = 6 - 12t, J* = 12
+/// (linear u and the cubic path are exact for piecewise-linear controls and RK4).
+Problem min_energy_double_integrator(int intervals = 20);
+
+/// Bryson & Ho (1975) sec. 3.11: ẍ = u, x(0) = 0, v(0) = 1, x(1) = 0,
+/// v(1) = -1, path constraint x <= l, min ½∫u² dt. For l <= 1/6 the optimum
+/// is J* = 4/(9l), the constraint is active on [3l, 1-3l] and u(0) = -2/(3l).
+Problem bryson_denham(int intervals = 90, double l = 1.0 / 9);
+
+/// Horizontal pendulum I θ'' = τ - k θ with a parallel spring of stiffness k
+/// [N·m/rad] (the global parameter "stiffness", 0 <= k <= 4 k*), forced to
+/// oscillate with period P [s]: θ(0) = A, θ'(0) = 0, θ(P/2) = -A ("half_cycle"
+/// at node intervals/2, so intervals must be even), periodic, min ∫τ² dt.
+/// The free oscillation does it with τ ≡ 0 at k* = I (2π/P)², so the optimum
+/// is k = k*, J* = 0. `guess` (if given) starts the stiffness at k*/4.
+Problem spring_pendulum(int intervals = 40, InitialGuess* guess = nullptr, double inertia = 0.5, double period = 1.0,
+                        double amplitude = 0.5);
+
 /// Cart-pole physical constants (M. Kelly, "An Introduction to Trajectory
 /// Optimization", SIAM Review 59(4), 2017, sec. 6 and appendix E).
 struct CartPole {
@@ -55,5 +77,15 @@ Model planar_body_model(double body_mass = 73.0, double stature = 1.741);
 /// controls as ModelDynamics names them. `guess` receives a straight-line
 /// initial guess in joint space.
 Problem squat_to_stand(int intervals, double duration, InitialGuess* guess = nullptr);
+
+/// The squat to stand as a least-squares problem for
+/// HessianApproximation::GaussNewton (same dynamics, bounds, boundary states
+/// and guess): minimise the trapezoidal rule at the shooting nodes of
+/// Σ (τ_i/τ_max,i)² + velocity_weight·Σ q̇_i² [velocity_weight in (rad/s)⁻²].
+/// The small velocity term gives the node states curvature of their own,
+/// which the Gauss–Newton Hessian (blind to the dynamics' curvature)
+/// otherwise lacks: without it IPOPT's steps oscillate and stall.
+Problem squat_to_stand_least_squares(int intervals, double duration, InitialGuess* guess = nullptr,
+                                     double velocity_weight = 1e-4);
 
 }  // namespace bodytwin::ocp::examples

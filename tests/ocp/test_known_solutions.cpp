@@ -19,11 +19,7 @@ TEST(OcpKnownSolutions, MinimumEnergyDoubleIntegrator) {
   // Rest to rest over 1 m in 1 s minimising ∫u²: u*(t) = 6 - 12t, J* = 12.
   // Linear u is exactly representable and RK4 is exact here, so the discrete
   // optimum equals the analytic one.
-  Problem pb = double_integrator(20, 1.0);
-  pb.stages[0].lagrange = energy(1.0);
-  pb.fix_state(0, 0, {0, 0});
-  pb.fix_state(0, -1, {1, 0});
-  const Solution sol = solve(pb, quiet());
+  const Solution sol = solve(examples::min_energy_double_integrator(20), quiet());
   ASSERT_TRUE(sol.summary.converged()) << sol.summary.brief();
   EXPECT_EQ(sol.summary.ipopt_status, "Solve_Succeeded");
   EXPECT_NEAR(sol.objective, 12.0, 1e-6);
@@ -41,13 +37,7 @@ TEST(OcpKnownSolutions, BrysonDenhamStateConstraint) {
   // min ½∫u². For l = 1/9 <= 1/6 the optimum is J* = 4/(9l) = 4 with the
   // constraint active on [3l, 1-3l] (u = 0 there) and u(0) = -2/(3l) = -6.
   const double l = 1.0 / 9;
-  Problem pb = double_integrator(90, 1.0);
-  pb.stages[0].lagrange = energy(0.5);
-  pb.stages[0].path.push_back({"x_max", NodeFunction(1, [](const auto&, const auto* x, const auto*, const auto*,
-                                                            auto* o) { o[0] = x[0]; }),
-                               {-kInf}, {l}});
-  pb.fix_state(0, 0, {0, 1});
-  pb.fix_state(0, -1, {0, -1});
+  const Problem pb = examples::bryson_denham(90, l);
   const Solution sol = solve(pb, quiet());
   ASSERT_TRUE(sol.summary.converged()) << sol.summary.brief();
   EXPECT_NEAR(sol.objective, 4.0, 0.02);
@@ -191,34 +181,10 @@ TEST(OcpKnownSolutions, SpringStiffnessMakesEffortVanish) {
   // parameter), forced to oscillate with period P: θ(0) = A, θ'(0) = 0,
   // θ(P/2) = -A, periodic. With k = I ω², ω = 2π/P, the free oscillation does
   // it with τ ≡ 0: the minimum of ∫τ² is 0 there.
-  const double I = 0.5, P = 1.0, A = 0.5, w = 2 * M_PI / P, k_star = I * w * w;
-  Problem pb;
-  pb.state_names = {"angle", "angular_velocity"};
-  pb.control_names = {"torque"};
-  pb.parameter_names = {"stiffness"};
-  pb.p_lower = {0};
-  pb.p_upper = {4 * k_star};  // excludes the third harmonic k = 9 I ω²
-  Stage st;
-  st.name = "cycle";
-  st.dynamics = NodeFunction(2, [I](const auto&, const auto* x, const auto* u, const auto* p, auto* xd) {
-    xd[0] = x[1];
-    xd[1] = (u[0] - p[0] * x[0]) / I;
-  });
-  st.lagrange = energy(1.0);
-  st.intervals = 40;
-  st.duration = P;
-  pb.stages.push_back(st);
-  pb.fix_state(0, 0, {A, 0});
-  pb.point_constraints.push_back({"half_cycle", 0, 20, NodeFunction(1, [](const auto&, const auto* x, const auto*,
-                                                                          const auto*, auto* o) { o[0] = x[0]; }),
-                                  {-A}, {-A}});
-  pb.link_constraints.push_back({"periodic", 0, 0, 0, -1, LinkFunction(2, [](const auto* xa, const auto* xb,
-                                                                             const auto*, auto* o) {
-                                   o[0] = xb[0] - xa[0];
-                                   o[1] = xb[1] - xa[1];
-                                 }), {0, 0}, {0, 0}});
+  const double k_star = 0.5 * std::pow(2 * M_PI / 1.0, 2);
   InitialGuess guess;
-  guess.parameters = {0.25 * k_star};
+  const Problem pb = examples::spring_pendulum(40, &guess, 0.5, 1.0, 0.5);
+  EXPECT_NEAR(guess.parameters.at(0), 0.25 * k_star, 1e-12);
   const Solution sol = solve(pb, quiet(), guess);
   ASSERT_TRUE(sol.summary.converged()) << sol.summary.brief();
   EXPECT_NEAR(sol.parameters[0], k_star, 1e-4 * k_star);

@@ -90,5 +90,33 @@ TEST(OcpModelDynamics, SquatToStandGuessHoldsPosturesAgainstGravity) {
   for (int i = 12; i < 24; ++i) EXPECT_NEAR(xd[i], 0.0, 1e-9) << pb.state_names[i];
 }
 
+TEST(OcpModelDynamics, SquatLeastSquaresIsTheTrapezoidalEffort) {
+  // ½Σ|r_k|² over the nodes equals the trapezoidal rule of
+  // Σ(τ_i/τ_max,i)² + w Σ q̇_i², evaluated here by hand at the guess.
+  const int N = 4;
+  const double T = 1.2, w = 1e-4, h = T / N;
+  InitialGuess g;
+  const Problem pb = examples::squat_to_stand_least_squares(N, T, &g, w);
+  pb.validate();
+  EXPECT_TRUE(pb.least_squares_only());
+  const NodeFunction& r = pb.stages[0].residual;
+  ASSERT_EQ(r.dim(), 24);
+  const std::vector<double> tau_max = {200, 300, 300, 200, 150, 30, 60, 30, 10, 60, 30, 10};
+  double half_sq = 0, trapezoid = 0;
+  for (int k = 0; k <= N; ++k) {
+    const double t = k * h;
+    const std::vector<double> x = interpolate_samples(g.sample_time, g.sample_states, t);
+    const std::vector<double> u = interpolate_samples(g.sample_time, g.sample_controls, t);
+    std::vector<double> res(24);
+    r(t, x.data(), u.data(), nullptr, res.data());
+    for (double v : res) half_sq += 0.5 * v * v;
+    double integrand = 0;
+    for (int i = 0; i < 12; ++i) integrand += std::pow(u[i] / tau_max[i], 2) + w * x[12 + i] * x[12 + i];
+    trapezoid += (k == 0 || k == N ? 0.5 : 1.0) * h * integrand;
+  }
+  EXPECT_GT(trapezoid, 1e-3);
+  EXPECT_NEAR(half_sq, trapezoid, 1e-12 * trapezoid);
+}
+
 }  // namespace
 }  // namespace bodytwin::ocp

@@ -1,24 +1,13 @@
 #pragma once
 // Small problems shared by the ocp tests.
+#include "ocp/examples.hpp"
 #include "ocp/solver.hpp"
 
 namespace bodytwin::ocp::testing {
 
 /// ẍ = u: states (position, velocity), control acceleration, one stage "move".
 inline Problem double_integrator(int intervals, double duration) {
-  Problem pb;
-  pb.state_names = {"position", "velocity"};
-  pb.control_names = {"acceleration"};
-  Stage st;
-  st.name = "move";
-  st.dynamics = NodeFunction(2, [](const auto&, const auto* x, const auto* u, const auto*, auto* xd) {
-    xd[0] = x[1];
-    xd[1] = u[0];
-  });
-  st.intervals = intervals;
-  st.duration = duration;
-  pb.stages.push_back(st);
-  return pb;
+  return examples::double_integrator(intervals, duration);
 }
 
 /// Lagrange integrand weight·u².

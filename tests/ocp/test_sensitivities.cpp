@@ -39,12 +39,18 @@ double rel_error(const std::vector<double>& ad, const std::vector<double>& fd) {
   return err;
 }
 
+/// The interval inputs [x0 (2) | ua (2) | ub (2 if pwl) | p (2) | T] the
+/// interval checks differentiate at.
+std::vector<double> interval_point(bool pwl) {
+  std::vector<double> w = {0.7, -0.4, 1.2, -0.8, 0.5, 0.9, 9.81 / 0.6, 0.35, 2.5};
+  if (!pwl) w.erase(w.begin() + 4, w.begin() + 6);
+  return w;
+}
+
 void check_interval(const IntegratorOptions& opt, bool pwl, double h) {
   const NodeFunction f(2, TestOde{}), L(1, TestLagrange{});
   IntervalSpec spec{&f, &L, pwl, 2, 2, 2, 3, 10};
-  // inputs [x0 (2) | ua (2) | ub (2 if pwl) | p (2) | T]
-  std::vector<double> w = {0.7, -0.4, 1.2, -0.8, 0.5, 0.9, 9.81 / 0.6, 0.35, 2.5};
-  if (!pwl) w.erase(w.begin() + 4, w.begin() + 6);
+  const std::vector<double> w = interval_point(pwl);
   const int nw = static_cast<int>(w.size());
   auto run = [&](const std::vector<double>& v, double* x1, double& q) {
     const double* ub = pwl ? &v[4] : &v[2];
@@ -80,20 +86,71 @@ void check_interval(const IntegratorOptions& opt, bool pwl, double h) {
   EXPECT_LE(rel_error(ad, fd), 1e-6);
 }
 
-TEST(OcpSensitivities, Rk4IntervalMatchesCentralDifferences) {
+IntegratorOptions rk4_three_substeps() {
   IntegratorOptions opt;
   opt.method = IntegratorMethod::RK4;
   opt.substeps = 3;
-  check_interval(opt, true, 1e-5);
-  check_interval(opt, false, 1e-5);
+  return opt;
 }
 
-TEST(OcpSensitivities, Rkf45IntervalMatchesCentralDifferences) {
+/// RKF45 with tight tolerances: the step sequence is frozen in the AD runs,
+/// so the neglected derivative of the step-size choice is of the order of rtol.
+IntegratorOptions tight_rkf45() {
   IntegratorOptions opt;
   opt.method = IntegratorMethod::RKF45;
   opt.rtol = 1e-11;
   opt.atol = 1e-13;
-  check_interval(opt, true, 1e-4);
+  return opt;
+}
+
+TEST(OcpSensitivities, Rk4IntervalMatchesCentralDifferences) {
+  check_interval(rk4_three_substeps(), true, 1e-5);
+  check_interval(rk4_three_substeps(), false, 1e-5);
+}
+
+TEST(OcpSensitivities, Rkf45IntervalMatchesCentralDifferences) { check_interval(tight_rkf45(), true, 1e-4); }
+
+/// The exact second-order sensitivities of one interval (integrate_hessian:
+/// ∇² of wxᵀx1 + wq·q w.r.t. [x0 | ua | ub | p | T]) against central
+/// differences of the exact first-order ones (integrate_with_sensitivities).
+void check_interval_hessian(const IntegratorOptions& opt, bool pwl, double h) {
+  const NodeFunction f(2, TestOde{}, SecondOrder{}), L(1, TestLagrange{}, SecondOrder{});
+  IntervalSpec spec{&f, &L, pwl, 2, 2, 2, 3, 10};
+  const std::vector<double> w = interval_point(pwl);
+  const int nw = static_cast<int>(w.size()), p0 = pwl ? 6 : 4;
+  const double wx[2] = {0.8, -1.3}, wq = 0.6;
+  std::vector<double> H;
+  ASSERT_TRUE(integrate_hessian(spec, opt, &w[0], &w[2], pwl ? &w[4] : &w[2], &w[p0], w[nw - 1], true, wx, wq, H));
+  ASSERT_EQ(H.size(), static_cast<size_t>(nw) * nw);
+  // Gradient of the weighted sum from the first-order sensitivities.
+  auto gradient = [&](const std::vector<double>& v, std::vector<double>& g) {
+    IntervalResult r;
+    ASSERT_TRUE(integrate_with_sensitivities(spec, opt, &v[0], &v[2], pwl ? &v[4] : &v[2], &v[p0], v[nw - 1], true, r));
+    g.assign(nw, 0.0);
+    for (int c = 0; c < nw; ++c) g[c] = wq * r.dq[c] + wx[0] * r.dx1[c] + wx[1] * r.dx1[nw + c];
+  };
+  std::vector<double> fd(H.size()), gp, gm;
+  for (int c = 0; c < nw; ++c) {
+    std::vector<double> wp = w, wm = w;
+    const double step = h * std::max(1.0, std::abs(w[c]));
+    wp[c] += step;
+    wm[c] -= step;
+    gradient(wp, gp);
+    gradient(wm, gm);
+    for (int r = 0; r < nw; ++r) fd[r * nw + c] = (gp[r] - gm[r]) / (2 * step);
+  }
+  EXPECT_LE(rel_error(H, fd), 1e-6);
+  for (int r = 0; r < nw; ++r)
+    for (int c = 0; c < nw; ++c) EXPECT_EQ(H[r * nw + c], H[c * nw + r]);
+}
+
+TEST(OcpSensitivities, Rkf45IntervalHessianMatchesDifferencesOfSensitivities) {
+  check_interval_hessian(tight_rkf45(), true, 1e-4);
+  check_interval_hessian(tight_rkf45(), false, 1e-4);
+}
+
+TEST(OcpSensitivities, Rk4IntervalHessianMatchesDifferencesOfSensitivities) {
+  check_interval_hessian(rk4_three_substeps(), true, 1e-5);
 }
 
 TEST(OcpSensitivities, EulerAndMidpointIntervals) {

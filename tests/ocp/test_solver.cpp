@@ -98,12 +98,13 @@ TEST(OcpSolver, ExactHessianMatchesLimitedMemoryInFewerIterations) {
   ASSERT_TRUE(b.summary.converged()) << b.summary.brief();
   EXPECT_NEAR(a.objective, b.objective, 1e-6 * b.objective);
   EXPECT_LT(a.summary.iterations, b.summary.iterations);
-  // Functions without second derivatives are named in the refusal.
+  // Functions without second derivatives are named in the refusal (the
+  // double integrator's dynamics have them, its test energy() integrand not).
   try {
     solve(min_energy(), exact);
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("stage 0 'move' dynamics was built without SecondOrder"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("stage 0 'move' lagrange was built without SecondOrder"), std::string::npos)
         << e.what();
   }
 }
