@@ -2,13 +2,14 @@
 
 #include <ceres/ceres.h>
 
-#include <Eigen/SVD>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <memory>
 
+#include "identify/parameter_uncertainty.hpp"
+#include "identify/prior_cost.hpp"
 #include "model/error.hpp"
 
 namespace bodytwin::identify {
@@ -32,23 +33,7 @@ struct SampleCost {
   }
 };
 
-/// Prior of one muscle block: r_i = w_i·(p_i − mean_i) (w_i = 0 for no prior).
-class PriorCost : public ceres::SizedCostFunction<kN, kN> {
- public:
-  PriorCost(const TorqueMuscle::Params& mean, const std::array<double, kN>& w) : mean_(mean), w_(w) {}
-  bool Evaluate(double const* const* x, double* r, double** J) const override {
-    for (int i = 0; i < kN; ++i) r[i] = w_[i] * (x[0][i] - mean_[i]);
-    if (J && J[0]) {
-      for (int i = 0; i < kN * kN; ++i) J[0][i] = 0;
-      for (int i = 0; i < kN; ++i) J[0][i * kN + i] = w_[i];
-    }
-    return true;
-  }
-
- private:
-  TorqueMuscle::Params mean_;
-  std::array<double, kN> w_;
-};
+using detail::PriorCost;
 
 const char* termination_name(ceres::TerminationType t) { return ceres::TerminationTypeToString(t); }
 
@@ -161,12 +146,11 @@ DynamometerFitResult fit_dynamometer(const std::array<TorqueMuscleParams, 2>& st
   ceres::Problem problem(po);
   std::unique_ptr<ceres::LossFunction> loss;
   if (o.huber > 0) loss = std::make_unique<ceres::HuberLoss>(o.huber);
-  std::vector<ceres::CostFunction*> data_costs;
+  std::vector<ceres::ResidualBlockId> data_ids;
   for (const Sample& smp : samples) {
     auto* c = new ceres::AutoDiffCostFunction<SampleCost, 1, kN, kN, 2>(new SampleCost{
         &muscles[0], &muscles[1], smp.q, smp.qdot, smp.tau, smp.a[0], smp.a[1], 1.0 / o.torque_sd});
-    data_costs.push_back(c);
-    problem.AddResidualBlock(c, loss.get(), x[0].data(), x[1].data(), g.data());
+    data_ids.push_back(problem.AddResidualBlock(c, loss.get(), x[0].data(), x[1].data(), g.data()));
   }
   // Prior weights and scales (for the rank check) of every parameter.
   std::array<std::array<double, kN>, 2> prior_abs{}, scale{};
@@ -245,106 +229,37 @@ DynamometerFitResult fit_dynamometer(const std::array<TorqueMuscleParams, 2>& st
   res.rms_Nm = std::sqrt(ss / static_cast<double>(std::max<long>(n_data, 1)));
   for (int m = 0; m < 2; ++m) res.rms_by_muscle[m] = n_m[m] > 0 ? std::sqrt(ss_m[m] / n_m[m]) : 0;
 
-  // --- identifiability from the data alone (columns of the free parameters)
-  struct Column {
-    int block, index;
-    double scale;
-  };
-  std::vector<Column> cols;
+  // --- identifiability and standard errors (identify/parameter_uncertainty.hpp)
+  // Residual spread: the data's own noise if larger than torque_sd; correlated samples inflate it further.
+  std::vector<detail::FreeParameter> cols;
   for (int m = 0; m < 2; ++m)
     for (int i = 0; i < kN; ++i)
-      if (fit[m][i]) cols.push_back({m, i, scale[m][i]});
+      if (fit[m][i])
+        cols.push_back({x[m].data(), i, scale[m][i], o.prior_weight > 0 ? prior_abs[m][i] / std::sqrt(o.prior_weight) : 0.0,
+                        start[m].name + "." + muscle_param_names()[i]});
   if (fit_gravity)
-    for (int i = 0; i < 2; ++i) cols.push_back({2, i, 10.0});
+    for (int i = 0; i < 2; ++i) cols.push_back({g.data(), i, 10.0, 0.0, i == 0 ? "gravity_cos" : "gravity_sin"});
   const int nc = static_cast<int>(cols.size());
-  Eigen::MatrixXd J(n_data, nc);
-  {
-    double jb0[kN], jb1[kN], jg[2], r;
-    double* jac[3] = {jb0, jb1, jg};
-    const double* params[3] = {x[0].data(), x[1].data(), g.data()};
-    for (long k = 0; k < n_data; ++k) {
-      data_costs[k]->Evaluate(params, &r, jac);
-      for (int c = 0; c < nc; ++c) J(k, c) = jac[cols[c].block][cols[c].index] * cols[c].scale;
-    }
-  }
-  // Residual spread: the data's own noise if larger than torque_sd; correlated samples inflate it further.
   const double dof = std::max<double>(1.0, static_cast<double>(n_data - nc));
   const double chi2_red = ss / (o.torque_sd * o.torque_sd) / dof;
   double correlation = 1.0;
   for (const auto& s : sessions)
     if (s.session.filter_hz > 0) correlation = std::max(correlation, s.session.rate_hz / (2.0 * s.session.filter_hz));
-  const double se_factor = std::sqrt(std::max(1.0, chi2_red) * correlation);
-  std::vector<double> data_se(nc, std::numeric_limits<double>::infinity());
-  std::vector<bool> null(nc, false);
-  if (nc > 0 && n_data > 0) {
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(J, Eigen::ComputeThinV);
-    const auto& sv = svd.singularValues();
-    const Eigen::MatrixXd& V = svd.matrixV();
-    const double smax = sv.size() ? sv[0] : 0;
-    for (int k = 0; k < sv.size(); ++k)
-      if (!(sv[k] > o.rank_tolerance * smax))
-        for (int c = 0; c < nc; ++c)
-          if (std::abs(V(c, k)) > 0.1) null[c] = true;
-    for (int c = 0; c < nc; ++c) {
-      if (null[c]) continue;
-      double v = 0;
-      for (int k = 0; k < sv.size(); ++k)
-        if (sv[k] > o.rank_tolerance * smax) v += std::pow(V(c, k) / sv[k], 2);
-      data_se[c] = std::sqrt(v) * cols[c].scale * o.torque_sd * se_factor;
-    }
-  }
-  std::string unidentified_without_prior, from_prior;
-  auto label = [&](int c) {
-    return cols[c].block < 2 ? start[cols[c].block].name + "." + muscle_param_names()[cols[c].index]
-                             : std::string(cols[c].index == 0 ? "gravity_cos" : "gravity_sin");
-  };
-  std::vector<std::string> source(nc, "fit");
-  for (int c = 0; c < nc; ++c) {
-    const double prior = cols[c].block < 2 && o.prior_weight > 0 ? prior_abs[cols[c].block][cols[c].index] /
-                                                                       std::sqrt(o.prior_weight)
-                                                                 : 0.0;
-    // Not determined: in the Jacobian's null space, or the data alone leave an
-    // uncertainty larger than the parameter's scale (prior SD, 30 % or 0.2 rad).
-    const bool undetermined = null[c] || data_se[c] > cols[c].scale;
-    if (undetermined && prior <= 0)
-      unidentified_without_prior += (unidentified_without_prior.empty() ? "" : ", ") + label(c);
-    if (undetermined || (prior > 0 && data_se[c] > prior)) {
-      source[c] = "prior";
-      from_prior += (from_prior.empty() ? "" : ", ") + label(c);
-    }
-  }
-  if (!unidentified_without_prior.empty())
-    throw NumericalError("dynamometer fit: the data do not determine " + unidentified_without_prior +
+  detail::UncertaintyOptions uo;
+  uo.residual_sd = o.torque_sd;
+  uo.se_factor = std::sqrt(std::max(1.0, chi2_red) * correlation);
+  uo.rank_tolerance = o.rank_tolerance;
+  uo.context = "dynamometer fit";
+  const detail::ParameterUncertainty u = detail::parameter_uncertainty(problem, data_ids, cols, uo);
+  if (!u.undetermined_without_prior.empty())
+    throw NumericalError("dynamometer fit: the data do not determine " + u.undetermined_without_prior +
                          " (rank-deficient or ill-conditioned Jacobian); fix these parameters or give them a prior" +
                          (fit_gravity ? " (gravity needs a passive session)" : ""));
-  if (!from_prior.empty())
-    res.warnings.push_back("determined mostly by the priors, not the data: " + from_prior);
-
-  // --- posterior covariance (Ceres)
-  ceres::Covariance::Options co;
-  co.algorithm_type = ceres::DENSE_SVD;
-  co.null_space_rank = 0;
-  ceres::Covariance cov(co);
-  std::vector<std::pair<const double*, const double*>> blocks = {{x[0].data(), x[0].data()},
-                                                                  {x[1].data(), x[1].data()}};
-  if (fit_gravity) blocks.push_back({g.data(), g.data()});
-  const bool all_fixed = nc == 0;
-  std::array<Eigen::Matrix<double, kN, kN, Eigen::RowMajor>, 2> C;
-  Eigen::Matrix2d Cg = Eigen::Matrix2d::Zero();
-  C[0].setZero();
-  C[1].setZero();
-  if (!all_fixed) {
-    if (!cov.Compute(blocks, &problem))
-      throw NumericalError("dynamometer fit: Ceres could not compute the parameter covariance (singular); fix "
-                           "poorly determined parameters or increase the prior weight");
-    for (int m = 0; m < 2; ++m)
-      if (!problem.IsParameterBlockConstant(x[m].data())) cov.GetCovarianceBlock(x[m].data(), x[m].data(), C[m].data());
-    if (fit_gravity) {
-      Eigen::Matrix<double, 2, 2, Eigen::RowMajor> cg;
-      cov.GetCovarianceBlock(g.data(), g.data(), cg.data());
-      Cg = cg;
-    }
-  }
+  if (!u.from_prior.empty()) res.warnings.push_back("determined mostly by the priors, not the data: " + u.from_prior);
+  auto covariance = [&](const double* block, int i, int j) {
+    const auto it = u.covariance.find(block);
+    return it == u.covariance.end() ? 0.0 : it->second(i, j);
+  };
 
   // --- results: move q0's change into θpeak and ΔP so q0 stays the user's convention
   int c = 0;
@@ -368,9 +283,10 @@ DynamometerFitResult fit_dynamometer(const std::array<TorqueMuscleParams, 2>& st
       v.start = x0[m][i];
       v.value = x[m][i];
       const bool fitted = fit[m][i];
-      v.source = fitted ? source[c] : "fixed";
-      v.se = fitted ? std::sqrt(std::max(0.0, C[m](i, i))) * se_factor : 0.0;
-      v.data_se = fitted ? data_se[c] : 0.0;
+      v.source = fitted ? u.source[c] : "fixed";
+      v.identifiable = !fitted || !u.rank_deficient[c];
+      v.se = fitted ? u.se[c] : 0.0;
+      v.data_se = fitted ? u.data_se[c] : 0.0;
       if (i == P::kAngleOffset) {  // reported as the peak angle
         v.name = "theta_peak";
         v.start = start[m].theta_peak;
@@ -378,9 +294,10 @@ DynamometerFitResult fit_dynamometer(const std::array<TorqueMuscleParams, 2>& st
       } else if (i == P::kPassiveAngleShift) {
         v.start = start[m].passive_angle_shift;
         v.value = p.passive_angle_shift;
-        const double var = C[m](i, i) + C[m](P::kAngleOffset, P::kAngleOffset) +
-                           2 * p.angle_sign * C[m](i, P::kAngleOffset);
-        if (fitted) v.se = std::sqrt(std::max(0.0, var)) * se_factor;
+        const double* b = x[m].data();
+        const double var = covariance(b, i, i) + covariance(b, P::kAngleOffset, P::kAngleOffset) +
+                           2 * p.angle_sign * covariance(b, i, P::kAngleOffset);
+        if (fitted) v.se = std::sqrt(std::max(0.0, var));
       }
       if (fitted) ++c;
       res.values.push_back(v);
@@ -394,9 +311,10 @@ DynamometerFitResult fit_dynamometer(const std::array<TorqueMuscleParams, 2>& st
     v.name = i == 0 ? "gravity_cos" : "gravity_sin";
     v.start = i == 0 ? o.gravity_cos : o.gravity_sin;
     v.value = g[i];
-    v.source = fit_gravity ? source[c] : "fixed";
-    v.se = fit_gravity ? std::sqrt(std::max(0.0, Cg(i, i))) * se_factor : 0.0;
-    v.data_se = fit_gravity ? data_se[c] : 0.0;
+    v.source = fit_gravity ? u.source[c] : "fixed";
+    v.identifiable = !fit_gravity || !u.rank_deficient[c];
+    v.se = fit_gravity ? u.se[c] : 0.0;
+    v.data_se = fit_gravity ? u.data_se[c] : 0.0;
     if (fit_gravity) ++c;
     res.values.push_back(v);
   }

@@ -106,6 +106,7 @@ struct FittedValue {
   double se = 0;       ///< standard error (posterior, data + prior); 0 when fixed
   double data_se = 0;  ///< from the data alone; infinity when not identifiable
   std::string source;  ///< "fit", "prior" (data do not determine it) or "fixed"
+  bool identifiable = true;  ///< false: in the null space of the data Jacobian (rank deficiency)
 };
 
 /// Ceres' report, as Ceres gave it.

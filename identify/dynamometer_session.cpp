@@ -4,9 +4,9 @@
 #include <cctype>
 #include <cmath>
 
-#include "calib/detail/text.hpp"
 #include "calib/filter.hpp"
 #include "calib/recording.hpp"
+#include "identify/csv_table.hpp"
 #include "model/atomic_file.hpp"
 #include "model/error.hpp"
 
@@ -15,19 +15,14 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
 std::string extension(const std::string& path) {
   const auto dot = path.find_last_of('.');
-  return dot == std::string::npos ? "" : lower(path.substr(dot + 1));
+  return dot == std::string::npos ? "" : detail::lower_case(path.substr(dot + 1));
 }
 
 /// Factor to rad (angle), rad/s (velocity) or N·m (torque); 0 if unknown.
 double unit_factor(const std::string& kind, std::string unit) {
-  unit = lower(unit);
+  unit = detail::lower_case(unit);
   unit.erase(std::remove(unit.begin(), unit.end(), ' '), unit.end());
   if (kind == "angle") {
     // "\xB0" and "\xF8" are the degree sign in Latin-1 and code page 437, as
@@ -87,44 +82,17 @@ RawChannels read_c3d_channels(const std::string& path, const DynamometerChannels
 }
 
 RawChannels read_csv_channels(const std::string& path, const DynamometerChannels& ch) {
-  const std::string text = read_file(path);
-  const auto lines = calib::detail::split_lines(text);
-  std::size_t first = 0;
-  while (first < lines.size() && calib::detail::trim(lines[first]).empty()) ++first;
-  if (first == lines.size()) throw InputError(path + ": empty file; expected a header row of column names");
-  const std::string_view header = lines[first];
-  const char sep = header.find(',') != std::string_view::npos   ? ','
-                   : header.find(';') != std::string_view::npos ? ';'
-                                                                : '\t';
-  std::vector<std::string> names;
-  for (auto c : calib::detail::split_cells(header, sep)) names.emplace_back(calib::detail::trim(c));
-  auto column = [&](const std::string& name, const char* option) -> int {
-    for (std::size_t i = 0; i < names.size(); ++i)
-      if (lower(names[i]) == lower(name)) return static_cast<int>(i);
-    if (option == nullptr) return -1;
-    std::string all;
-    for (const auto& n : names) all += (all.empty() ? "" : ", ") + n;
-    throw InputError(path + ": no column '" + name + "' (columns: " + all + "); choose one with " + option);
-  };
-  const int ia = column(ch.angle, "--angle-channel"), it = column(ch.torque, "--torque-channel");
-  const int iv = ch.velocity.empty() ? -1 : column(ch.velocity, "--velocity-channel");
-  const int itime = ch.rate_hz > 0 ? -1 : column(ch.time, "--time-column (or give --rate)");
+  const detail::CsvTable table = detail::read_csv_table(path);
+  const int ia = table.column(ch.angle, "choose one with --angle-channel");
+  const int it = table.column(ch.torque, "choose one with --torque-channel");
+  const int iv = ch.velocity.empty() ? -1 : table.column(ch.velocity, "choose one with --velocity-channel");
+  const int itime = ch.rate_hz > 0 ? -1 : table.column(ch.time, "choose one with --time-column (or give --rate)");
   std::vector<double> a, t, v, time;
-  for (std::size_t l = first + 1; l < lines.size(); ++l) {
-    if (calib::detail::trim(lines[l]).empty()) continue;
-    const auto cells = calib::detail::split_cells(lines[l], sep);
-    auto cell = [&](int i, const std::string& name) {
-      double x = NAN;
-      if (i >= static_cast<int>(cells.size()) ||
-          calib::detail::parse_cell(calib::detail::trim(cells[i]), x) != calib::detail::CellKind::Number)
-        throw InputError(path + ": line " + std::to_string(l + 1) + ": column '" + name +
-                         "' is not a number; every row needs a value in each used column");
-      return x;
-    };
-    a.push_back(cell(ia, ch.angle));
-    t.push_back(cell(it, ch.torque));
-    if (iv >= 0) v.push_back(cell(iv, ch.velocity));
-    if (itime >= 0) time.push_back(cell(itime, ch.time));
+  for (std::size_t r = 0; r < table.rows.size(); ++r) {
+    a.push_back(table.number(r, ia, ch.angle, false));
+    t.push_back(table.number(r, it, ch.torque, false));
+    if (iv >= 0) v.push_back(table.number(r, iv, ch.velocity, false));
+    if (itime >= 0) time.push_back(table.number(r, itime, ch.time, false));
   }
   RawChannels raw;
   raw.angle = Eigen::Map<Eigen::VectorXd>(a.data(), static_cast<Eigen::Index>(a.size()));
@@ -136,7 +104,7 @@ RawChannels read_csv_channels(const std::string& path, const DynamometerChannels
     const double dt = (time.back() - time.front()) / static_cast<double>(time.size() - 1);
     for (std::size_t i = 1; i < time.size(); ++i)
       if (!(std::abs(time[i] - time[i - 1] - dt) <= 0.01 * dt))
-        throw InputError(path + ": column '" + ch.time + "' line " + std::to_string(first + i + 2) +
+        throw InputError(path + ": column '" + ch.time + "' line " + std::to_string(table.line_numbers[i]) +
                          ": samples are not uniformly spaced; resample the file or give --rate");
     raw.rate = 1.0 / dt;
   }

@@ -21,16 +21,18 @@ json value_json(const FittedValue& v) {
   json j;
   j["value"] = v.value;
   j["start"] = v.start;
-  j["se"] = v.se;
+  j["se"] = std::isfinite(v.se) ? json(v.se) : json(nullptr);
   j["data_se"] = std::isfinite(v.data_se) ? json(v.data_se) : json(nullptr);
   j["source"] = v.source;
+  j["identifiable"] = v.identifiable;
   return j;
 }
 
 }  // namespace
 
-void apply_dynamometer_fit(MuscleSet& set, const DynamometerFitResult& fit, const std::string& data_source) {
-  for (const TorqueMuscleParams& p : fit.muscles) {
+void apply_identified_muscles(MuscleSet& set, const std::array<TorqueMuscleParams, 2>& muscles,
+                              const std::string& data_source) {
+  for (const TorqueMuscleParams& p : muscles) {
     const int i = set.index(p.name);
     if (i < 0) throw InputError("muscle set has no muscle '" + p.name + "' to replace with the identified one");
     TorqueMuscleParams q = p;
@@ -39,14 +41,17 @@ void apply_dynamometer_fit(MuscleSet& set, const DynamometerFitResult& fit, cons
   }
 }
 
+/// Ceres' report without its timing: the same inputs give the same file bytes.
+json ceres_json(const FitSummary& s) {
+  return {{"status", s.status},         {"message", s.message},           {"converged", s.converged},
+          {"iterations", s.iterations}, {"initial_cost", s.initial_cost}, {"final_cost", s.final_cost}};
+}
+
 json dynamometer_fit_json(const DynamometerFitResult& fit, const std::string& data_source) {
   json j;
   j["method"] = "dynamometer";
   j["data_source"] = data_source;
-  const FitSummary& s = fit.summary;
-  j["ceres"] = {{"status", s.status},           {"message", s.message},          {"converged", s.converged},
-                {"iterations", s.iterations},   {"initial_cost", s.initial_cost}, {"final_cost", s.final_cost},
-                {"solve_seconds", s.solve_seconds}};
+  j["ceres"] = ceres_json(fit.summary);
   j["samples"] = fit.samples;
   j["repetitions"] = fit.repetitions.size();
   j["rms_Nm"] = fit.rms_Nm;
@@ -63,17 +68,33 @@ json dynamometer_fit_json(const DynamometerFitResult& fit, const std::string& da
   return j;
 }
 
-json identified_set_json(const MuscleSet& set, const DynamometerFitResult& fit, const std::string& data_source) {
+json inverse_dynamics_fit_json(const InverseDynamicsFitResult& fit, const std::string& data_source) {
+  json j;
+  j["method"] = "inverse_dynamics";
+  j["data_source"] = data_source;
+  j["ceres"] = ceres_json(fit.summary);
+  j["penalty_rounds"] = fit.rounds;
+  j["samples"] = fit.samples;
+  j["binding_samples"] = fit.binding_samples;
+  j["unreachable_samples"] = fit.unreachable;
+  j["max_activation"] = fit.max_activation;
+  j["min_activation"] = fit.min_activation;
+  j["tau_iso_raised"] = fit.tau_iso_raised;
+  j["warnings"] = fit.warnings;
+  return j;
+}
+
+json identified_set_json(const MuscleSet& set, const std::vector<FittedValue>& values, const json& summary) {
   json j = muscle_set_to_json(set);
   for (json& m : j["muscles"]) {
     const std::string name = m["name"];
-    if (name != fit.muscles[0].name && name != fit.muscles[1].name) continue;
-    json values;
-    for (const FittedValue& v : fit.values)
-      if (v.muscle == name) values[json_key(v.name)] = value_json(v);
-    m["identification"] = {{"data_source", data_source}, {"values", values}};
+    json record;
+    for (const FittedValue& v : values)
+      if (v.muscle == name) record[json_key(v.name)] = value_json(v);
+    if (record.is_null()) continue;
+    m["identification"] = {{"data_source", summary.at("data_source")}, {"values", record}};
   }
-  j["identification"] = dynamometer_fit_json(fit, data_source);
+  j["identification"] = summary;
   return j;
 }
 

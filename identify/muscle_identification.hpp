@@ -3,10 +3,12 @@
 /// Putting identified muscles into a person's muscle set and its JSON file
 /// (model/muscle_set.hpp, "bodytwin-muscles" v1). Every identified muscle gets
 ///   "identification": {"data_source": "...",
-///       "values": {"tau_iso_Nm": {"value", "start", "se", "data_se", "source"}, ...}}
-/// (units as in the key; "se" is the posterior standard error, "data_se" the
-/// data-only one or null when the data do not determine it; "source" is
-/// "fit", "prior" or "fixed"), and the file gets a top-level
+///       "values": {"tau_iso_Nm": {"value", "start", "se", "data_se", "source", "identifiable"}, ...}}
+/// (units as in the key; "se" is the posterior standard error, or null for a
+/// value the motion data do not identify; "data_se" the data-only one or null
+/// when the data do not determine it; "source" is "fit", "prior" or "fixed";
+/// "identifiable" false when the data leave it undetermined — rank
+/// deficiency — so its value is the prior's), and the file gets a top-level
 /// "identification" object with the Ceres summary, RMS error and warnings.
 /// Readers of the muscle-set format ignore these extra keys.
 
@@ -15,20 +17,28 @@
 
 #include "calib/subject.hpp"
 #include "identify/dynamometer_fit.hpp"
+#include "identify/inverse_dynamics_fit.hpp"
 #include "model/muscle_set.hpp"
 
 namespace bodytwin::identify {
 
 /// Replaces the muscles of `set` named like the fitted pair (throws
 /// InputError if one is missing) and sets their `source`.
-void apply_dynamometer_fit(MuscleSet& set, const DynamometerFitResult& fit, const std::string& data_source);
+void apply_identified_muscles(MuscleSet& set, const std::array<TorqueMuscleParams, 2>& muscles,
+                              const std::string& data_source);
 
-/// The set's JSON with the identification records described above.
-nlohmann::json identified_set_json(const MuscleSet& set, const DynamometerFitResult& fit,
-                                   const std::string& data_source);
+/// The set's JSON with the identification records described above; `summary`
+/// (dynamometer_fit_json or inverse_dynamics_fit_json) becomes the top-level
+/// "identification" and must have "data_source".
+nlohmann::json identified_set_json(const MuscleSet& set, const std::vector<FittedValue>& values,
+                                   const nlohmann::json& summary);
 
-/// The fit's summary object (also the top-level "identification").
+/// A dynamometer fit's summary: method, Ceres report, RMS error vs peak, gravity, warnings.
 nlohmann::json dynamometer_fit_json(const DynamometerFitResult& fit, const std::string& data_source);
+
+/// An inverse-dynamics fit's summary: method, Ceres report, samples (binding =
+/// within the capacity band), activation range after the fit, warnings.
+nlohmann::json inverse_dynamics_fit_json(const InverseDynamicsFitResult& fit, const std::string& data_source);
 
 /// Gravity coefficients {A, B} [N·m] of the shank + foot of a subject (De
 /// Leva 1996 shank and foot, lengths scaled by stature, the foot's centre of

@@ -1,0 +1,60 @@
+#include "identify/csv_table.hpp"
+
+#include <cctype>
+#include <cmath>
+
+#include "calib/detail/text.hpp"
+#include "model/atomic_file.hpp"
+#include "model/error.hpp"
+
+namespace bodytwin::identify::detail {
+std::string lower_case(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+CsvTable read_csv_table(const std::string& path) {
+  const std::string text = read_file(path);
+  const auto lines = calib::detail::split_lines(text);
+  std::size_t first = 0;
+  while (first < lines.size() && calib::detail::trim(lines[first]).empty()) ++first;
+  if (first == lines.size()) throw InputError(path + ": empty file; expected a header row of column names");
+  CsvTable t;
+  t.path = path;
+  const std::string_view header = lines[first];
+  t.sep = header.find(',') != std::string_view::npos   ? ','
+          : header.find(';') != std::string_view::npos ? ';'
+                                                       : '\t';
+  for (auto c : calib::detail::split_cells(header, t.sep)) t.names.emplace_back(calib::detail::trim(c));
+  for (std::size_t l = first + 1; l < lines.size(); ++l) {
+    if (calib::detail::trim(lines[l]).empty()) continue;
+    t.rows.emplace_back(lines[l]);
+    t.line_numbers.push_back(static_cast<long>(l + 1));
+  }
+  return t;
+}
+
+int CsvTable::column(const std::string& name, const char* option) const {
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (lower_case(names[i]) == lower_case(name)) return static_cast<int>(i);
+  if (option == nullptr) return -1;
+  std::string all;
+  for (const auto& n : names) all += (all.empty() ? "" : ", ") + n;
+  throw InputError(path + ": no column '" + name + "' (columns: " + all + "); " + option);
+}
+
+double CsvTable::number(std::size_t r, int column, const std::string& name, bool finite) const {
+  const auto cells = calib::detail::split_cells(rows[r], sep);
+  double x = NAN;
+  const bool ok = column >= 0 && column < static_cast<int>(cells.size()) &&
+                  calib::detail::parse_cell(calib::detail::trim(cells[column]), x) == calib::detail::CellKind::Number;
+  if (!ok)
+    throw InputError(path + ": line " + std::to_string(line_numbers[r]) + ": column '" + name +
+                     "' is not a number; every row needs a value in each used column");
+  if (finite && !std::isfinite(x))
+    throw InputError(path + ": line " + std::to_string(line_numbers[r]) + ": column '" + name + "' is " +
+                     std::string(calib::detail::trim(cells[column])) + "; every sample must be a finite number");
+  return x;
+}
+
+}  // namespace bodytwin::identify::detail
