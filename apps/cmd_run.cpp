@@ -55,8 +55,8 @@ void setup(CLI::App& app) {
   c->add_flag("-q,--quiet", o->quiet, "no progress on stderr");
   c->add_flag("--json", o->json, "print the run summary as JSON (as in OUTDIR/run.json)");
   c->footer(
-      "Steps: joint_centres (with functional_trials) -> scaling -> mri_inertia (with mri) -> muscles -> export\n"
-      "-> report.\n"
+      "Steps: joint_centres (with functional_trials) -> scaling -> mri_inertia (with mri) -> muscles\n"
+      "-> muscle_identification (with muscle_identification) -> export -> report.\n"
       "A rerun redoes only steps whose inputs, settings or upstream outputs changed.\n"
       "Example:\n  bodytwin run data/sample_subject/subject.yaml -o out/sample\n"
       "  bodytwin run subject.yaml -o out/s01 --force --json");

@@ -145,7 +145,8 @@ SubjectDescription parse_subject(const std::string& yaml_text, const std::string
   s.base_dir = base_dir;
   try {
     r.only_keys(root, "",
-                {"subject", "measurements", "marker_set", "static_trial", "functional_trials", "mri", "dynamometer"});
+                {"subject", "measurements", "marker_set", "static_trial", "functional_trials", "mri", "dynamometer",
+                 "muscle_identification"});
 
     const YAML::Node subj = r.require(root, "subject", "");
     r.only_keys(subj, "subject", {"id", "mass_kg", "stature_m", "sex"});

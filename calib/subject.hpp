@@ -33,6 +33,7 @@
 ///         joint: knee_r
 ///         angle_channel: Angle
 ///         torque_channel: Torque
+///     muscle_identification: {...}        # optional: read by `bodytwin run` (apps/pipeline/step_identify.cpp)
 ///
 /// Every error names the file and the field: "subject.yaml: subject.mass_kg:
 /// -3 is not a physical mass (kg, between 1 and 500)". Unknown keys are

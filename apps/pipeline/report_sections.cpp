@@ -30,6 +30,7 @@ std::string section_title(const std::string& anchor) {
   if (anchor == "segments") return "Segments";
   if (anchor == "mri") return "Segment inertia from MRI";
   if (anchor == "muscles") return "Torque muscles";
+  if (anchor == "identification") return "Identified torque muscles";
   if (anchor == "exoskeleton") return "Exoskeleton";
   if (anchor == "view") return "3D model";
   return anchor;
@@ -113,6 +114,53 @@ std::string muscle_section(const ReportData& d) {
   if (!curves.empty())
     h << "<details><summary>Normalized curves of these muscles (active torque-angle, torque-velocity, passive; "
          "dots are the B&eacute;zier knots)</summary>\n" << curves << "</details>\n";
+  return h.str();
+}
+
+std::string identification_section(const ReportData& d) {
+  const std::string file = "muscle_identification/muscles.json";
+  const json* j = output(d, file);
+  if (!j || !j->contains("identification") || !j->contains("muscles")) return "";
+  const json& id = (*j)["identification"];
+  const bool motion = id.value("method", "") == "inverse_dynamics";
+  std::ostringstream h;
+  h << "<p>Fitted to " << xml_escape(id.value("data_source", "")) << " (Ceres: "
+    << xml_escape(id["ceres"].value("status", "")) << ", " << id["ceres"].value("iterations", 0) << " iterations). ";
+  if (motion)
+    h << "The smallest strength that produces every required torque with activation &le; 1; required activation "
+      << "after the fit:</p>\n<table><tr><th>samples</th><th>near capacity</th><th>min activation</th>"
+         "<th>max activation</th></tr><tr>"
+      << num_cell(d, file, "/identification/samples", 0) << num_cell(d, file, "/identification/binding_samples", 0)
+      << num_cell(d, file, "/identification/min_activation", 3) << num_cell(d, file, "/identification/max_activation", 3)
+      << "</tr></table>\n";
+  else
+    h << "Error of the fitted torque against the data:</p>\n<table><tr><th>samples</th><th>RMS [N&middot;m]</th>"
+         "<th>peak [N&middot;m]</th><th>RMS / peak [%]</th></tr><tr>"
+      << num_cell(d, file, "/identification/samples", 0) << num_cell(d, file, "/identification/rms_Nm", 2)
+      << num_cell(d, file, "/identification/peak_torque_Nm", 1)
+      << num_cell(d, file, "/identification/rms_percent_of_peak", 1) << "</tr></table>\n";
+  h << "<table><tr><th>muscle</th><th>parameter</th><th>start</th><th>fitted</th><th>&plusmn; SE</th><th>source</th>"
+       "</tr>\n";
+  const json& ms = (*j)["muscles"];
+  for (size_t i = 0; i < ms.size(); ++i) {
+    if (!ms[i].contains("identification")) continue;
+    for (const auto& [key, v] : ms[i]["identification"]["values"].items()) {
+      if (v.value("source", "") == "fixed") continue;
+      const std::string p = "/muscles/" + std::to_string(i) + "/identification/values/" + key;
+      const bool identifiable = v.value("identifiable", true);
+      h << "<tr><td>" << xml_escape(ms[i].value("name", "")) << "</td><td>" << xml_escape(key) << "</td>"
+        << num_cell(d, file, p + "/start", 3) << num_cell(d, file, p + "/value", 3) << num_cell(d, file, p + "/se", 3)
+        << "<td>" << xml_escape(v.value("source", "")) << (identifiable ? "" : " (not identifiable from these data)")
+        << "</td></tr>\n";
+    }
+  }
+  h << "</table>\n";
+  if (id.contains("warnings") && !id["warnings"].empty()) {
+    h << "<ul class=\"note\">";
+    for (const auto& w : id["warnings"]) h << "<li>" << xml_escape(w.get<std::string>()) << "</li>";
+    h << "</ul>\n";
+  }
+  h << inline_plots(d, "muscle_identification", "");
   return h.str();
 }
 

@@ -16,6 +16,7 @@ std::string section_title(const std::string& anchor);
 std::string subject_section(const ReportData& d);
 std::string joint_centre_section(const ReportData& d);
 std::string muscle_section(const ReportData& d);
+std::string identification_section(const ReportData& d);  ///< fitted pair: values ± SE, fit plots
 std::string segment_section(const ReportData& d);
 std::string mri_section(const ReportData& d);
 std::string view_section(const ReportData& d);

@@ -34,7 +34,13 @@ const std::string& StepContext::input(const std::string& key) const {
   throw std::logic_error("step " + step_name + " reads undeclared input " + key);
 }
 
-void StepContext::progress(const std::string& msg) const { std::cerr << "bodytwin: [" << step_name << "] " << msg << "\n"; }
+void StepContext::progress(const std::string& msg) const {
+  if (!quiet) std::cerr << "bodytwin: [" << step_name << "] " << msg << "\n";
+}
+
+void StepContext::warning(const std::string& msg) const {
+  std::cerr << "bodytwin: [" << step_name << "] warning: " << msg << "\n";
+}
 
 std::string RunOptions::validate() const {
   if (out_dir.empty()) return "-o/--output-dir: missing (the subject's output folder)";
@@ -225,6 +231,7 @@ RunSummary run_steps(const std::vector<Step>& steps, const SubjectFile& subject,
       StepContext ctx(subject, root.string(), partial.string(), in);
       ctx.step_name = step.name;
       ctx.version = options.version;
+      ctx.quiet = !options.progress;
       for (const auto& t : steps) ctx.titles[t.name] = t.title;
       for (const auto& a : step.after)
         if (output_digest.count(a)) ctx.active_upstream.insert(a);

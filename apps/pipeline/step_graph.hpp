@@ -62,8 +62,10 @@ class StepContext {
   std::string upstream(const std::string& step, const std::string& name) const;
   /// The declared input with this key; throws std::logic_error if undeclared.
   const std::string& input(const std::string& key) const;
-  /// Prints "bodytwin: [<step>] <msg>" on stderr.
+  /// Prints "bodytwin: [<step>] <msg>" on stderr unless the run is quiet.
   void progress(const std::string& msg) const;
+  /// Prints "bodytwin: [<step>] warning: <msg>" on stderr (also when quiet).
+  void warning(const std::string& msg) const;
   /// True if upstream step `step` is active for this subject (its outputs exist).
   bool has_upstream(const std::string& step) const { return active_upstream.count(step) > 0; }
   /// One-line title of a step of this run (for reports).
@@ -73,6 +75,7 @@ class StepContext {
   }
   std::string step_name;
   std::string version;  ///< bodytwin version of this run
+  bool quiet = false;   ///< RunOptions::progress off: progress() prints nothing
   std::set<std::string> active_upstream;
   std::map<std::string, std::string> titles;
 

@@ -75,7 +75,7 @@ Step mri_step() {
       for (const auto& [key, rel] : {std::pair{"mri.labels", sum.volume_source}, std::pair{"mri.label_map", sum.map_source}})
         for (auto at = w.find(ctx.input(key)); at != std::string::npos; at = w.find(ctx.input(key)))
           w.replace(at, ctx.input(key).size(), rel);
-      ctx.progress("warning: " + w);
+      ctx.warning(w);
     }
     const mri::MergeReport rep = mri::merge_mri_inertia(model, sum.segments);
     if (rep.replaced() == 0)

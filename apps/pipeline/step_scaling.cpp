@@ -77,7 +77,7 @@ Step scaling_step() {
                            ? known_centres(ctx.upstream("joint_centres", "joint_centres.json"))
                            : std::map<std::string, calib::KnownJointCenter>{};
     calib::ScaledSubject sc = calib::scale_subject(d, means, known);
-    for (const auto& w : sc.warnings) ctx.progress("warning: " + subj.as_written(w));
+    for (const auto& w : sc.warnings) ctx.warning(subj.as_written(w));
     sc.model.name = "bodytwin_fullbody";
     // Paths as the subject file writes them; identity left to the report.
     d = subj.as_written_description();

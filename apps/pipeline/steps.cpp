@@ -62,7 +62,7 @@ Step export_step() {
   Step s;
   s.name = "export";
   s.title = "export the personalised model (URDF + summary)";
-  s.after = {"scaling", "mri_inertia", "muscles"};
+  s.after = {"scaling", "mri_inertia", "muscles", "muscle_identification"};
   s.declare = [](const SubjectFile&) { return StepInputs{}; };
   s.run = [](StepContext& ctx) {
     // The latest model: MRI-merged when that step ran, else the scaled one.
@@ -80,14 +80,20 @@ Step export_step() {
     }
     ctx.write("model.urdf", to_urdf(m));
     // The muscle set next to the URDF (muscle_set_path_for_urdf's naming).
-    if (ctx.has_upstream("muscles")) ctx.write("model.muscles.json", read_file(ctx.upstream("muscles", "muscles.json")));
+    // The identified set when that step ran (it holds the population muscles too).
+    for (const char* step : {"muscle_identification", "muscles"})
+      if (ctx.has_upstream(step)) {
+        ctx.write("model.muscles.json", read_file(ctx.upstream(step, "muscles.json")));
+        break;
+      }
     ctx.write("model.json", model_summary(m, segment_table(m, sources, "De Leva 1996")).dump(2) + "\n");
   };
   return s;
 }
 
 std::vector<Step> standard_steps() {
-  return {joint_centres_step(), scaling_step(), mri_step(), muscles_step(), export_step(), report_step()};
+  return {joint_centres_step(), scaling_step(), mri_step(),   muscles_step(),
+          identify_step(),      export_step(),  report_step()};
 }
 
 }  // namespace bodytwin::pipeline

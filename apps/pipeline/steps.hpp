@@ -13,8 +13,11 @@
 ///              model segment: source, mass before/after, COM shift), model.urdf
 ///   muscles/   muscles.json (the 66 torque muscles), torque_<dof>.svg and
 ///              curves_<muscle>.svg (step_muscles.cpp)
+///   muscle_identification/ muscles.json (the muscle set with the pair fitted
+///              to the subject's dynamometer or motion data, SEs and sources),
+///              the fit's SVGs (step_identify.cpp; with muscle_identification)
 ///   export/    model.urdf (the final personalised model), model.muscles.json
-///              (its muscle set), model.json
+///              (its muscle set: the identified one when that step ran), model.json
 ///              (summary: DoFs, total mass, segments with source, markers and
 ///              joint centres in the world frame at q = 0 [m])
 ///   report/    report.html (self-contained; see report.hpp)
@@ -35,6 +38,7 @@ Step joint_centres_step();  ///< step_joint_centres.cpp
 Step scaling_step();        ///< step_scaling.cpp
 Step mri_step();            ///< step_mri.cpp
 Step muscles_step();        ///< step_muscles.cpp
+Step identify_step();       ///< step_identify.cpp
 Step export_step();
 Step report_step();  ///< report.cpp
 

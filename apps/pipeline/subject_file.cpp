@@ -15,9 +15,11 @@ YAML::Node SubjectFile::node(const std::string& dotted_key) const {
   cur.reset(root);
   std::stringstream ss(dotted_key);
   for (std::string part; std::getline(ss, part, '.');) {
-    if (!cur.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
     const YAML::Node& c = cur;  // const access never inserts the key
-    YAML::Node next = c[part];
+    const bool index = cur.IsSequence() && !part.empty() && part.size() < 10 && part.find_first_not_of("0123456789") == std::string::npos;
+    if (!index && !cur.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+    if (index && std::stoul(part) >= cur.size()) return YAML::Node(YAML::NodeType::Undefined);
+    YAML::Node next = index ? c[std::stoul(part)] : c[part];
     if (!next.IsDefined()) return YAML::Node(YAML::NodeType::Undefined);
     cur.reset(next);
   }

@@ -23,7 +23,8 @@ struct SubjectFile {
   double mass_kg = 0, stature_m = 0;
   Sex sex = Sex::Male;
 
-  /// The node at a dotted key ("mri.labels"); an undefined node if absent.
+  /// The node at a dotted key ("mri.labels"; a number indexes a list:
+  /// "functional_trials.0.file"); an undefined node if absent.
   YAML::Node node(const std::string& dotted_key) const;
   bool has(const std::string& dotted_key) const { return node(dotted_key).IsDefined() && !node(dotted_key).IsNull(); }
   /// The file named at `dotted_key`, resolved against `dir`. Throws InputError

@@ -57,5 +57,26 @@ mri:
   labels: mri/labels.nii.gz
   label_map: mri/label_map.yaml
 
+# Muscle identification (`bodytwin run`'s muscle_identification step,
+# apps/pipeline/step_identify.cpp): the right knee extensor/flexor pair fitted
+# to an isokinetic dynamometer test. DEMONSTRATION ONLY: this person was not
+# tested on a dynamometer; the session is c3d.org's sample 35 of another,
+# unrecorded person (../dynamometer/PROVENANCE.md, which also explains the
+# angle/torque signs and offset). With motion data instead:
+#   inverse_dynamics: [lift.csv]   # columns time, q_knee_flexion_r, qdot_..., tau_... (s, rad, rad/s, N*m)
+muscle_identification:
+  joint: knee
+  side: right
+  dynamometer:
+    - file: ../dynamometer/s35_MegaIsokinetic_EMG_Angle_Torque.c3d
+      kind: isokinetic
+  angle_channel: Angle
+  torque_channel: Torque
+  angle_unit: deg
+  angle_sign: -1
+  angle_offset_deg: -90
+  torque_sign: -1
+  fix: [omega_max]
+
 # Optional inputs of other steps:
 #   dynamometer:  [{file: FILE.c3d, joint: knee_r, angle_channel: Angle, torque_channel: Torque}]

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "calib/recording.hpp"
 #include "tests/support/cli_run.hpp"
 
 namespace bodytwin::testing {
@@ -53,9 +54,21 @@ inline void edit_file(const std::string& path, const std::string& from, const st
   std::ofstream(path, std::ios::binary) << text;
 }
 
+/// The C3D dynamometer session `c3d` as a CSV (time [s], Angle, Torque as stored)
+/// keeping every `step`-th sample: the same test, other file bytes.
+inline void write_dynamometer_csv(const std::string& c3d, const std::string& csv, int step) {
+  const calib::Recording rec = calib::read_recording(c3d);
+  const auto& angle = rec.analogs[rec.find_analog("Angle")].values;
+  const auto& torque = rec.analogs[rec.find_analog("Torque")].values;
+  std::ofstream f(csv);
+  f.precision(10);
+  f << "time,Angle,Torque\n";
+  for (Eigen::Index k = 0; k < angle.size(); k += step) f << k / rec.analog_rate << "," << angle[k] << "," << torque[k] << "\n";
+}
+
 /// The steps `bodytwin run` performs for the sample subject.
 inline std::vector<std::string> sample_subject_steps() {
-  return {"joint_centres", "scaling", "mri_inertia", "muscles", "export", "report"};
+  return {"joint_centres", "scaling", "mri_inertia", "muscles", "muscle_identification", "export", "report"};
 }
 
 struct InputChange {
@@ -68,7 +81,7 @@ struct InputChange {
 inline std::vector<InputChange> sample_subject_changes() {
   return {
       {"mass_kg 60 -> 61", [](const SubjectCopy& c) { edit_file(c.yaml, "mass_kg: 60.0", "mass_kg: 61.0"); },
-       {"scaling", "mri_inertia", "muscles", "export", "report"}},
+       {"scaling", "mri_inertia", "muscles", "muscle_identification", "export", "report"}},
       {"functional trial method score -> sphere",
        [](const SubjectCopy& c) { edit_file(c.yaml, "method: score", "method: sphere"); },
        {"joint_centres", "scaling", "mri_inertia", "export", "report"}},
@@ -77,6 +90,12 @@ inline std::vector<InputChange> sample_subject_changes() {
          edit_file(c.dir + "/mri/label_map.yaml", "{segment: pelvis, tissue: soft_tissue}", "{segment: pelvis, tissue: water}");
        },
        {"mri_inertia", "export", "report"}},
+      {"dynamometer session replaced by its CSV export at 250 Hz",
+       [](const SubjectCopy& c) {
+         write_dynamometer_csv(c.dir + "/../dynamometer/s35_MegaIsokinetic_EMG_Angle_Torque.c3d", c.dir + "/knee_r.csv", 5);
+         edit_file(c.yaml, "file: ../dynamometer/s35_MegaIsokinetic_EMG_Angle_Torque.c3d", "file: knee_r.csv");
+       },
+       {"muscle_identification", "export", "report"}},
       {"id only (shown in the report)", [](const SubjectCopy& c) { edit_file(c.yaml, "id: sample01", "id: sample01b"); },
        {"report"}},
   };
@@ -100,6 +119,13 @@ inline std::vector<Corruption> sample_subject_corruptions() {
          edit_file(c.dir + "/mri/label_map.yaml", "tissue: soft_tissue}", "tissue: cheese}");
        },
        {"step mri_inertia failed", "fix input mri.label_map", "cheese"}},
+      {"dynamometer session without the torque channel",
+       [](const SubjectCopy& c) {
+         std::ofstream(c.dir + "/knee_bad.csv") << "time,Angle,Moment\n0,10,1\n0.01,11,2\n";
+         edit_file(c.yaml, "file: ../dynamometer/s35_MegaIsokinetic_EMG_Angle_Torque.c3d", "file: knee_bad.csv");
+       },
+       {"step muscle_identification failed", "fix input muscle_identification.dynamometer.0.file", "knee_bad.csv",
+        "no column 'Torque'"}},
       {"functional trial that is not a C3D file",
        [](const SubjectCopy& c) {
          // A file of its own: ../functional is the shared data, linked, not copied.
@@ -113,7 +139,7 @@ inline std::vector<Corruption> sample_subject_corruptions() {
 /// Output files the report must quote numbers from.
 inline std::vector<std::string> sample_subject_report_sources() {
   return {"export/model.json", "mri_inertia/merge.json", "mri_inertia/segments.json", "joint_centres/joint_centres.json",
-          "muscles/muscles.json"};
+          "muscles/muscles.json", "muscle_identification/muscles.json"};
 }
 
 }  // namespace bodytwin::testing
