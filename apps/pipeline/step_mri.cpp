@@ -73,7 +73,9 @@ Step mri_step() {
     sum.map_source = ctx.subject.node("mri.label_map").as<std::string>();
     for (auto& w : sum.warnings) {
       for (const auto& [key, rel] : {std::pair{"mri.labels", sum.volume_source}, std::pair{"mri.label_map", sum.map_source}})
-        for (auto at = w.find(ctx.input(key)); at != std::string::npos; at = w.find(ctx.input(key)))
+        // Search on after the replacement: an absolute path in the subject file
+        // is its own spelling and would otherwise be found again forever.
+        for (auto at = w.find(ctx.input(key)); at != std::string::npos; at = w.find(ctx.input(key), at + rel.size()))
           w.replace(at, ctx.input(key).size(), rel);
       ctx.warning(w);
     }

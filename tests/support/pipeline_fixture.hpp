@@ -85,9 +85,10 @@ inline std::vector<InputChange> sample_subject_changes() {
       {"functional trial method score -> sphere",
        [](const SubjectCopy& c) { edit_file(c.yaml, "method: score", "method: sphere"); },
        {"joint_centres", "scaling", "mri_inertia", "export", "report"}},
-      {"MRI label map: bladder tissue soft_tissue -> water",
+      {"MRI label map: bladder tissue soft_tissue -> water (and the scan's path written absolute)",
        [](const SubjectCopy& c) {
          edit_file(c.dir + "/mri/label_map.yaml", "{segment: pelvis, tissue: soft_tissue}", "{segment: pelvis, tissue: water}");
+         edit_file(c.yaml, "labels: mri/labels.nii.gz", "labels: " + c.dir + "/mri/labels.nii.gz");
        },
        {"mri_inertia", "export", "report"}},
       {"dynamometer session replaced by its CSV export at 250 Hz",
