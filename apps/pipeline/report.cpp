@@ -78,6 +78,7 @@ std::string render_report(const ReportData& d) {
   if (auto s = mri_section(d); !s.empty()) sections.push_back({"mri", s});
   if (auto s = muscle_section(d); !s.empty()) sections.push_back({"muscles", s});
   if (auto s = identification_section(d); !s.empty()) sections.push_back({"identification", s});
+  if (auto s = exoskeleton_section(d); !s.empty()) sections.push_back({"exoskeleton", s});
   if (!d.urdf.empty()) sections.push_back({"view", view_section(d)});
 
   h << "<nav>";

@@ -21,7 +21,7 @@ Step report_step() {
   Step s;
   s.name = "report";
   s.title = "write the HTML report";
-  s.after = {"joint_centres", "scaling", "mri_inertia", "muscles", "muscle_identification", "export"};
+  s.after = {"joint_centres", "scaling", "mri_inertia", "muscles", "muscle_identification", "export", "exoskeleton"};
   s.declare = [](const SubjectFile& subj) {
     StepInputs in;
     in.settings = {{"id", subj.id}, {"mass_kg", subj.mass_kg}, {"stature_m", subj.stature_m},

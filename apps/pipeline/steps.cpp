@@ -92,8 +92,8 @@ Step export_step() {
 }
 
 std::vector<Step> standard_steps() {
-  return {joint_centres_step(), scaling_step(), mri_step(),   muscles_step(),
-          identify_step(),      export_step(),  report_step()};
+  return {joint_centres_step(), scaling_step(), mri_step(),        muscles_step(),
+          identify_step(),      export_step(),  exoskeleton_step(), report_step()};
 }
 
 }  // namespace bodytwin::pipeline

@@ -20,6 +20,9 @@
 ///              (its muscle set: the identified one when that step ran), model.json
 ///              (summary: DoFs, total mass, segments with source, markers and
 ///              joint centres in the world frame at q = 0 [m])
+///   exoskeleton/ trajectories_{no_exo,exo}.csv, solver_*.json, design.json and
+///              SVG plots of the lifting study (ocp/lifting_study.hpp), when
+///              the subject file has an `exoskeleton:` section
 ///   report/    report.html (self-contained; see report.hpp)
 /// The subject file decides which steps are active (see each step's `wanted`).
 
@@ -40,6 +43,7 @@ Step mri_step();            ///< step_mri.cpp
 Step muscles_step();        ///< step_muscles.cpp
 Step identify_step();       ///< step_identify.cpp
 Step export_step();
+Step exoskeleton_step();  ///< step_exoskeleton.cpp
 Step report_step();  ///< report.cpp
 
 /// Segment table of a model: [{"name", "link", "mass_kg", "com_m", "inertia_com_kgm2", "source"}];

@@ -78,5 +78,16 @@ muscle_identification:
   torque_sign: -1
   fix: [omega_max]
 
+# Exoskeleton design (`bodytwin run`'s exoskeleton step, ocp/lifting_study.hpp):
+# a stoop lift of a 15 kg box predicted on the exported model without and
+# with a back-support spring whose stiffness and rest angle are optimised for
+# this person. A coarse grid so the demo takes seconds; the published study
+# used [15, 12, 15] (bend, pause, lift).
+exoskeleton:
+  task: lifting
+  device: back-spring
+  box_mass_kg: 15
+  intervals: [6, 5, 6]
+
 # Optional inputs of other steps:
 #   dynamometer:  [{file: FILE.c3d, joint: knee_r, angle_channel: Angle, torque_channel: Torque}]

@@ -31,6 +31,9 @@ Cohort make_cohort(const std::string& name) {
   csv << "# three copies of data/sample_subject\nid,subject\n";
   for (const auto& id : c.ids) {
     bodytwin::testing::copy_sample_subject_to(c.dir + "/" + id);
+    // Without the exoskeleton study: its outputs hold the solvers' wall
+    // times (never identical between runs) and it would cost 12 IPOPT solves.
+    bodytwin::testing::remove_yaml_section(c.dir + "/" + id + "/subject.yaml", "exoskeleton");
     csv << id << "," << id << "/subject.yaml\n";
   }
   c.csv = c.dir + "/cohort.csv";

@@ -47,10 +47,10 @@ std::set<std::string> with_status(const json& summary, const std::string& want) 
 }  // namespace
 
 TEST(PipelineRun, EveryOutputExistsAndParses) {
-  const auto subj = bodytwin::testing::copy_sample_subject("run_outputs");
+  const auto subj = bodytwin::testing::copy_sample_subject("run_outputs", true);
   const json s = run_json(subj.yaml, subj.out);
   ASSERT_TRUE(s.value("success", false));
-  for (const auto& step : bodytwin::testing::sample_subject_steps()) EXPECT_EQ(status_of(s)[step], "ran") << step;
+  for (const auto& step : bodytwin::testing::sample_subject_steps(true)) EXPECT_EQ(status_of(s)[step], "ran") << step;
   const json manifest = json::parse(slurp(subj.out + "/manifest.json"));
   int files = 0;
   for (const auto& [step, entry] : manifest["steps"].items()) {
@@ -76,7 +76,7 @@ TEST(PipelineRun, EveryOutputExistsAndParses) {
 }
 
 TEST(PipelineRun, SecondRunIsACacheHitAndForceRedoesAll) {
-  const auto subj = bodytwin::testing::copy_sample_subject("run_cache");
+  const auto subj = bodytwin::testing::copy_sample_subject("run_cache", true);
   const json s1 = run_json(subj.yaml, subj.out);
   const std::string report = slurp(subj.out + "/report/report.html");
   const json s2 = run_json(subj.yaml, subj.out);
@@ -116,7 +116,7 @@ TEST(PipelineRun, CorruptInputStopsWithAClearMessageAndKeepsEarlierOutputs) {
 }
 
 TEST(PipelineRun, ReportNumbersEqualTheJsonOutputs) {
-  const auto subj = bodytwin::testing::copy_sample_subject("run_numbers");
+  const auto subj = bodytwin::testing::copy_sample_subject("run_numbers", true);
   run_json(subj.yaml, subj.out);
   const std::string html = slurp(subj.out + "/report/report.html");
   const std::regex cell("data-src=\"([^\"#]+)#([^\"]+)\" data-value=\"([^\"]+)\">([^<]+)<");
@@ -136,7 +136,7 @@ TEST(PipelineRun, ReportNumbersEqualTheJsonOutputs) {
     ++checked;
   }
   EXPECT_GE(checked, 16 * 7);  // the segment table at least
-  for (const auto& f : bodytwin::testing::sample_subject_report_sources()) EXPECT_TRUE(sources.count(f)) << f;
+  for (const auto& f : bodytwin::testing::sample_subject_report_sources(true)) EXPECT_TRUE(sources.count(f)) << f;
 }
 
 // The scaling step is `bodytwin scale`'s code path: the same static trial,

@@ -34,14 +34,34 @@ inline void copy_sample_subject_to(const std::string& dest) {
   link_shared_data(fs::path(dest).parent_path().string());
 }
 
+/// Removes the top-level `key:` section (its line and the indented lines
+/// after it) from a YAML file.
+inline void remove_yaml_section(const std::string& path, const std::string& key) {
+  const std::string text = slurp(path);
+  std::string out;
+  bool inside = false;
+  for (size_t at = 0; at < text.size();) {
+    const size_t end = std::min(text.find('\n', at), text.size());
+    const std::string line = text.substr(at, end - at);
+    if (line.rfind(key + ":", 0) == 0) inside = true;
+    else if (inside && !line.empty() && line[0] != ' ') inside = false;
+    if (!inside) out += line + "\n";
+    at = end + 1;
+  }
+  std::ofstream(path, std::ios::binary) << out;
+}
+
 /// A copy of data/sample_subject in a scratch folder, output folder `out/`.
-inline SubjectCopy copy_sample_subject(const std::string& name) {
+/// Without `exoskeleton` its exoskeleton section is removed: the step's two
+/// IPOPT solves are only paid for by the tests about it.
+inline SubjectCopy copy_sample_subject(const std::string& name, bool exoskeleton = false) {
   SubjectCopy c;
   const std::string root = scratch_dir(name);
   c.dir = root + "/sample_subject";
   copy_sample_subject_to(c.dir);
   c.yaml = c.dir + "/subject.yaml";
   c.out = root + "/out";
+  if (!exoskeleton) remove_yaml_section(c.yaml, "exoskeleton");
   return c;
 }
 
@@ -67,8 +87,11 @@ inline void write_dynamometer_csv(const std::string& c3d, const std::string& csv
 }
 
 /// The steps `bodytwin run` performs for the sample subject.
-inline std::vector<std::string> sample_subject_steps() {
-  return {"joint_centres", "scaling", "mri_inertia", "muscles", "muscle_identification", "export", "report"};
+inline std::vector<std::string> sample_subject_steps(bool exoskeleton = false) {
+  std::vector<std::string> s = {"joint_centres", "scaling", "mri_inertia", "muscles", "muscle_identification",
+                                "export", "report"};
+  if (exoskeleton) s.insert(s.end() - 1, "exoskeleton");
+  return s;
 }
 
 struct InputChange {
@@ -138,9 +161,12 @@ inline std::vector<Corruption> sample_subject_corruptions() {
 }
 
 /// Output files the report must quote numbers from.
-inline std::vector<std::string> sample_subject_report_sources() {
-  return {"export/model.json", "mri_inertia/merge.json", "mri_inertia/segments.json", "joint_centres/joint_centres.json",
-          "muscles/muscles.json", "muscle_identification/muscles.json"};
+inline std::vector<std::string> sample_subject_report_sources(bool exoskeleton = false) {
+  std::vector<std::string> s = {"export/model.json", "mri_inertia/merge.json", "mri_inertia/segments.json",
+                                "joint_centres/joint_centres.json", "muscles/muscles.json",
+                                "muscle_identification/muscles.json"};
+  if (exoskeleton) s.push_back("exoskeleton/design.json");
+  return s;
 }
 
 }  // namespace bodytwin::testing

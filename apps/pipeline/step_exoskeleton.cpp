@@ -1,0 +1,128 @@
+// The exoskeleton step: the stoop-lifting study (ocp/lifting_study.hpp) on the
+// exported personalised model and its muscle set — the lifting motion
+// predicted without and with a back-support spring, the spring optimised for
+// this person. The same code path as `bodytwin optimize-exo`.
+//
+// Subject file (all keys but `task` optional):
+//   exoskeleton:
+//     task: lifting            # stoop lift of a box (the only task so far)
+//     device: back-spring      # spring from thigh cuff to trunk frame
+//     box_mass_kg: 15          # [kg], 0 to 100
+//     intervals: [15, 12, 15]  # shooting intervals of bend, pause, lift
+//     tolerance: 1.0e-6        # IPOPT tolerance and constraint tolerance
+//     max_time_s: 600          # wall-time limit per solve [s]
+// Outputs (OUTDIR/exoskeleton/): the files of run_lifting_study —
+// trajectories_{no_exo,exo}.csv, solver_{no_exo,exo}.json, design.json,
+// lumbar_moment.svg, interaction.svg, activations_{no_exo,exo}.svg.
+// A solve IPOPT does not report as converged fails the step (no design is
+// presented as optimal that the solver did not find).
+#include <cmath>
+#include <filesystem>
+
+#include "apps/pipeline/steps.hpp"
+#include "model/error.hpp"
+#include "model/muscle_set.hpp"
+#include "model/urdf.hpp"
+#include "ocp/lifting_study.hpp"
+
+namespace bodytwin::pipeline {
+using nlohmann::json;
+
+namespace {
+
+/// The value at `key` (dotted, under exoskeleton.) or `fallback`; InputError
+/// naming the subject file and key when it is not a number in [lo, hi].
+double number_at(const SubjectFile& subj, const std::string& key, double fallback, double lo, double hi,
+                 const std::string& unit) {
+  const YAML::Node n = subj.node(key);
+  if (!n.IsDefined() || n.IsNull()) return fallback;
+  double v = NAN;
+  try {
+    v = n.as<double>();
+  } catch (const YAML::Exception&) {
+  }
+  if (!(v >= lo && v <= hi))
+    throw InputError(subj.path + ": " + key + ": '" + subj.canonical(key) + "' is not a number in [" +
+                     std::to_string(lo) + ", " + std::to_string(hi) + "]" + unit);
+  return v;
+}
+
+std::string text_at(const SubjectFile& subj, const std::string& key, const std::string& fallback,
+                    const std::vector<std::string>& allowed) {
+  const YAML::Node n = subj.node(key);
+  if (!n.IsDefined() || n.IsNull()) return fallback;
+  const std::string v = n.IsScalar() ? n.as<std::string>() : "";
+  for (const auto& a : allowed)
+    if (v == a) return v;
+  std::string list;
+  for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+  throw InputError(subj.path + ": " + key + ": '" + subj.canonical(key) + "' is not available; use one of: " + list);
+}
+
+}  // namespace
+
+Step exoskeleton_step() {
+  Step s;
+  s.name = "exoskeleton";
+  s.title = "predict lifting with and without a back-support exoskeleton and optimise its spring";
+  s.after = {"export"};
+  s.mem_mb = 1000;
+  s.minutes = 30;
+  s.wanted = [](const SubjectFile& subj) { return subj.has("exoskeleton"); };
+  s.declare = [](const SubjectFile& subj) {
+    if (!subj.node("exoskeleton").IsMap())
+      throw InputError(subj.path + ": exoskeleton: give a map with at least 'task: lifting'");
+    StepInputs in;
+    in.settings["task"] = text_at(subj, "exoskeleton.task", "lifting", {"lifting"});
+    in.settings["device"] = text_at(subj, "exoskeleton.device", "back-spring", {"back-spring"});
+    in.settings["box_mass_kg"] = number_at(subj, "exoskeleton.box_mass_kg", 15.0, 0.0, 100.0, " kg");
+    in.settings["tolerance"] = number_at(subj, "exoskeleton.tolerance", 1e-6, 1e-12, 1e-2, "");
+    in.settings["max_time_s"] = number_at(subj, "exoskeleton.max_time_s", 600.0, 1.0, 86400.0, " s");
+    std::vector<int> intervals = {15, 12, 15};
+    if (const YAML::Node n = subj.node("exoskeleton.intervals"); n.IsDefined() && !n.IsNull()) {
+      const std::string bad = subj.path + ": exoskeleton.intervals: '" + subj.canonical("exoskeleton.intervals") +
+                              "' must be 3 whole numbers >= 1 (bend, pause, lift), e.g. [15, 12, 15]";
+      if (!n.IsSequence() || n.size() != 3) throw InputError(bad);
+      for (int k = 0; k < 3; ++k) {
+        double v = NAN;
+        try {
+          v = n[k].as<double>();
+        } catch (const YAML::Exception&) {
+        }
+        if (!(v >= 1 && v <= 1000) || v != std::floor(v)) throw InputError(bad);
+        intervals[k] = static_cast<int>(v);
+      }
+    }
+    in.settings["intervals"] = intervals;
+    return in;
+  };
+  s.run = [](StepContext& ctx) {
+    const json& set = ctx.inputs.settings;
+    const Model model = load_urdf(ctx.upstream("export", "model.urdf"));
+    const std::string muscle_file = ctx.upstream("export", "model.muscles.json");
+    if (!std::filesystem::exists(muscle_file))
+      throw InputError(ctx.subject.path + ": exoskeleton: needs the muscles step's muscle set (" + muscle_file + ")");
+    const MuscleSet muscles = load_muscle_set(muscle_file);
+    ocp::LiftingStudyOptions o;
+    o.lifting.box_mass = set["box_mass_kg"];
+    for (int k = 0; k < 3; ++k) o.lifting.intervals[k] = set["intervals"][k];
+    o.solver.tolerance = o.solver.constraint_tolerance = set["tolerance"];
+    o.solver.max_wall_time = set["max_time_s"];
+    o.exo_name = set["device"];
+    const ocp::LiftingStudyResult r = ocp::run_lifting_study(model, muscles, o, ctx.output(""), [&](const std::string& text) {
+      // One progress line per line of the solver's report.
+      for (size_t at = 0; at < text.size();) {
+        const size_t end = text.find('\n', at);
+        const std::string line = text.substr(at, end == std::string::npos ? std::string::npos : end - at);
+        if (!line.empty()) ctx.progress(line);
+        at = end == std::string::npos ? text.size() : end + 1;
+      }
+    });
+    if (!r.converged)
+      throw NumericalError("exoskeleton: a lifting solve did not converge (" + r.failure + "); in " +
+                           ctx.subject.path + " try coarser exoskeleton.intervals or a larger exoskeleton.max_time_s");
+  };
+  return s;
+}
+
+}  // namespace bodytwin::pipeline

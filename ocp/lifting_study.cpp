@@ -1,0 +1,117 @@
+#include "ocp/lifting_study.hpp"
+
+#include <cmath>
+
+#include "model/atomic_file.hpp"
+#include "model/svg_plot.hpp"
+
+namespace bodytwin::ocp {
+namespace {
+
+nlohmann::json report_json(const LiftingReport& r) {
+  return {{"objective_s", r.objective},
+          {"peak_lumbar_extension_Nm", r.peak_lumbar_extension},
+          {"cumulative_lumbar_extension_Nms", r.cumulative_lumbar_extension},
+          {"peak_thoracic_extension_Nm", r.peak_thoracic_extension},
+          {"peak_interaction_force_N", r.peak_interaction_force},
+          {"peak_interaction_moment_Nm", r.peak_interaction_moment},
+          {"peak_exo_torque_Nm", r.peak_exo_torque}};
+}
+
+/// One column of a stage-concatenated trajectory (outputs or controls).
+struct Series {
+  std::vector<double> t, y;
+};
+Series column(const Solution& s, int index, bool control) {
+  Series out;
+  for (const auto& st : s.stages)
+    for (size_t k = 0; k < st.time.size(); ++k) {
+      out.t.push_back(st.time[k]);
+      out.y.push_back(control ? st.controls[k][index] : st.outputs[k][index]);
+    }
+  return out;
+}
+
+void mark_stages(SvgPlot& plot, const Solution& s) {
+  for (size_t k = 1; k < s.stages.size(); ++k) plot.add_vertical(s.stages[k].start_time, s.stages[k].name);
+}
+
+}  // namespace
+
+LiftingStudyResult run_lifting_study(const Model& subject, const MuscleSet& muscles, const LiftingStudyOptions& o,
+                                     const std::string& dir_in,
+                                     const std::function<void(const std::string&)>& log) {
+  const SagittalLifter body = make_sagittal_lifter(subject, muscles);
+  const std::string dir = dir_in.empty() || dir_in.back() == '/' ? dir_in : dir_in + "/";
+  LiftingOptions lo = o.lifting;
+  nlohmann::json design, summary;
+  std::vector<Solution> sols;
+  std::vector<LiftingTask> tasks;
+  for (bool with_exo : {false, true}) {
+    lo.exo = with_exo;
+    const std::string tag = with_exo ? "exo" : "no_exo";
+    log("solving lifting " + (with_exo ? "with the " + o.exo_name : std::string("without exo")) + "\n");
+    tasks.push_back(lifting_task(body, lo));
+    const LiftingTask& task = tasks.back();
+    sols.push_back(solve(task.problem, o.solver, task.guess));
+    const Solution& sol = sols.back();
+    log(sol.summary.brief() + "\n" + sol.diagnosis.report());
+    write_results_csv(task.problem, sol, dir + "trajectories_" + tag + ".csv");
+    write_results_json(task.problem, sol, dir + "solver_" + tag + ".json");
+    summary[tag] = report_json(lifting_report(task, sol));
+    summary[tag]["status"] = to_string(sol.summary.status);
+    summary[tag]["ipopt_status"] = sol.summary.ipopt_status;
+    summary[tag]["iterations"] = sol.summary.iterations;
+    summary[tag]["wall_time_s"] = sol.summary.wall_time;
+    if (with_exo) {
+      int k = 0;
+      for (const auto& [name, v] : task.exo.design_values()) {
+        const double value = v->optimise ? sol.parameters[k++] : v->value;
+        design["values"][name] = {{"value", value}, {"optimised", v->optimise}};
+        if (v->optimise) design["values"][name]["bounds"] = {v->lower, v->upper};
+      }
+      design["exoskeleton"] = o.exo_name;
+      design["units"] = "SI: stiffness N·m/rad, rest_angle rad (lumbar + thoracic flexion), preload N·m, "
+                        "damping N·m·s/rad, attachment m in the trunk body frame";
+    }
+  }
+  LiftingStudyResult result;
+  // The design is only an optimum if IPOPT reported one for both cases.
+  result.converged = sols[0].summary.converged() && sols[1].summary.converged();
+  for (const auto& s : sols)
+    if (!s.summary.converged() && result.failure.empty()) result.failure = s.summary.brief();
+  design["status"] = summary["exo"]["status"];
+  design["converged"] = result.converged;
+  design["report"] = summary;
+  write_file_atomic(dir + "design.json", design.dump(2) + "\n");
+
+  const int ext = 2, fx = 4, fz = 5;
+  SvgPlot lumbar("Lumbar extension moment (" + std::to_string(static_cast<int>(std::lround(lo.box_mass))) +
+                     " kg box)",
+                 "time [s]", "moment [N·m]");
+  for (size_t k = 0; k < sols.size(); ++k) {
+    const Series s = column(sols[k], ext, false);
+    lumbar.add_line(s.t, s.y, k == 0 ? "without exo" : "with " + o.exo_name, "", k == 0);
+  }
+  mark_stages(lumbar, sols[0]);
+  write_file_atomic(dir + "lumbar_moment.svg", lumbar.to_svg());
+  SvgPlot inter("Exo–trunk interaction force", "time [s]", "force [N]");
+  inter.add_line(column(sols[1], fx, false).t, column(sols[1], fx, false).y, "Fx (anterior)");
+  inter.add_line(column(sols[1], fz, false).t, column(sols[1], fz, false).y, "Fz (up)");
+  mark_stages(inter, sols[1]);
+  write_file_atomic(dir + "interaction.svg", inter.to_svg());
+  for (size_t k = 0; k < sols.size(); ++k) {
+    SvgPlot act(std::string("Muscle activations ") + (k == 0 ? "without exo" : "with exo"), "time [s]",
+                "activation [-]");
+    for (int m = 0; m < tasks[k].problem.nu(); ++m) {
+      const Series s = column(sols[k], m, true);
+      act.add_line(s.t, s.y, tasks[k].problem.control_names[m]);
+    }
+    mark_stages(act, sols[k]);
+    write_file_atomic(dir + (k == 0 ? "activations_no_exo.svg" : "activations_exo.svg"), act.to_svg());
+  }
+  result.design = design;
+  return result;
+}
+
+}  // namespace bodytwin::ocp

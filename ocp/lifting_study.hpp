@@ -1,0 +1,51 @@
+#pragma once
+/// \file
+/// The stoop-lifting study of ocp/lifting.hpp as people run it: the lifting
+/// task solved without and with the back-support exoskeleton, and the files
+/// they look at. One code path for `bodytwin optimize-exo` and the
+/// `exoskeleton` step of `bodytwin run`.
+///
+/// Files written into `dir` (atomically):
+///   trajectories_{no_exo,exo}.csv  stage, time, states [rad, rad/s],
+///                                  activations, outputs (moments [N·m],
+///                                  interaction force [N]) per node
+///   solver_{no_exo,exo}.json       IPOPT status, iterations, diagnosis
+///   design.json                    exo design values (optimised or fixed,
+///                                  bounds), "status"/"converged" and the
+///                                  report of both solves (peak/cumulative
+///                                  lumbar moments, interaction, wall time)
+///   lumbar_moment.svg, interaction.svg, activations_{no_exo,exo}.svg
+
+#include <nlohmann/json.hpp>
+#include <functional>
+#include <string>
+
+#include "model/model.hpp"
+#include "model/muscle_set.hpp"
+#include "ocp/lifting.hpp"
+#include "ocp/solver.hpp"
+
+namespace bodytwin::ocp {
+
+struct LiftingStudyOptions {
+  LiftingOptions lifting;             ///< `exo` is ignored: both cases are solved
+  SolverOptions solver;               ///< per solve
+  std::string exo_name = "back-spring";  ///< device name in files and plots
+};
+
+struct LiftingStudyResult {
+  nlohmann::json design;   ///< the content of design.json
+  bool converged = false;  ///< IPOPT reported success for both solves
+  std::string failure;     ///< the first solve that did not converge (its summary), else empty
+};
+
+/// Solves both cases (progress lines and IPOPT's reports go to `log`, each
+/// call one or more whole lines) and writes the
+/// files above into `dir` (which must exist). Throws ModelError/InputError
+/// for a subject model or muscle set the task cannot use; a solve that does
+/// not converge is reported in the result (its files are still written).
+LiftingStudyResult run_lifting_study(const Model& subject, const MuscleSet& muscles, const LiftingStudyOptions& options,
+                                     const std::string& dir,
+                                     const std::function<void(const std::string&)>& log);
+
+}  // namespace bodytwin::ocp
