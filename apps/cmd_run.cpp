@@ -17,10 +17,10 @@ struct RunCliOptions {
 };
 
 void print_summary(const pipeline::RunSummary& s, std::ostream& out) {
-  out << std::left << std::setw(14) << "step" << std::setw(9) << "status" << std::right << std::setw(9)
+  out << std::left << std::setw(22) << "step" << std::setw(9) << "status" << std::right << std::setw(9)
       << "seconds" << "\n";
   for (const auto& r : s.steps) {
-    out << std::left << std::setw(14) << r.name << std::setw(9) << pipeline::to_string(r.status) << std::right
+    out << std::left << std::setw(22) << r.name << std::setw(9) << pipeline::to_string(r.status) << std::right
         << std::setw(9) << std::fixed << std::setprecision(2) << r.seconds;
     if (r.status == pipeline::StepStatus::Skipped) out << "  (" << r.message << ")";
     out << "\n";

@@ -109,6 +109,7 @@ Step exoskeleton_step() {
     o.solver.tolerance = o.solver.constraint_tolerance = set["tolerance"];
     o.solver.max_wall_time = set["max_time_s"];
     o.exo_name = set["device"];
+    o.solver.progress = !ctx.quiet;  // IPOPT's iteration lines follow `bodytwin run -q`
     const ocp::LiftingStudyResult r = ocp::run_lifting_study(model, muscles, o, ctx.output(""), [&](const std::string& text) {
       // One progress line per line of the solver's report.
       for (size_t at = 0; at < text.size();) {

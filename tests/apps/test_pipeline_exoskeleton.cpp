@@ -35,7 +35,11 @@ std::set<std::string> ran(const json& summary) {
 
 TEST(PipelineExoskeleton, IsOptimizeExoOnTheExportedModelAndRerunsOnlyForItsSettings) {
   const auto subj = bodytwin::testing::copy_sample_subject("exo_step", true);
-  const json s1 = run_json(subj.yaml, subj.out);
+  const auto first = run_bodytwin("run '" + subj.yaml + "' -o '" + subj.out + "' --json -q");
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  // -q: no progress (IPOPT's iteration lines included), only warnings.
+  EXPECT_EQ(first.err.find("ocp:"), std::string::npos) << first.err;
+  const json s1 = json::parse(first.out);
   ASSERT_TRUE(ran(s1).count("exoskeleton")) << s1.dump();
   const json design = json::parse(slurp(subj.out + "/exoskeleton/design.json"));
   EXPECT_TRUE(design.value("converged", false)) << design.dump();
