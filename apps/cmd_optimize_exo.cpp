@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/command_registry.hpp"
+#include "apps/solver_flags.hpp"
 #include "model/atomic_file.hpp"
 #include "model/error.hpp"
 #include "model/muscle_set.hpp"
@@ -26,22 +27,10 @@ struct OptimizeExoOptions {
   ocp::LiftingOptions cuff;  // only the cuff_* values: the documented defaults
   bool cuff_given = false;   // a --cuff-* flag was given
   std::string intervals = "15,12,15";
-  double tolerance = 1e-6;
-  double max_time = 600;  // [s] per solve
-  int max_iterations = 3000;
+  SolverFlags solver;  // per solve
   double speed = 1.2;             // [m/s] walking only
   bool intervals_given = false;   // --intervals on the command line (else the task's default)
 };
-
-/// Applies the solver flags shared by both tasks.
-void set_solver(const OptimizeExoOptions& o, ocp::SolverOptions& so) {
-  so.tolerance = o.tolerance;
-  so.constraint_tolerance = o.tolerance;
-  so.max_wall_time = o.max_time;
-  so.max_iterations = o.max_iterations;
-  if (const std::string bad = so.validate(); !bad.empty())
-    throw InputError("optimize-exo: " + bad + " (--tolerance, --max-time, --max-iterations)");
-}
 
 /// `--task walking --exo ankle-spring`: ocp/walking_study.hpp.
 void run_walking(const OptimizeExoOptions& o) {
@@ -58,7 +47,7 @@ void run_walking(const OptimizeExoOptions& o) {
   if (!(o.speed >= 0.3 && o.speed <= 2.5))
     throw InputError("--speed: " + std::to_string(o.speed) + " m/s is outside [0.3, 2.5]; give the walking speed in m/s");
   study.walking.speed = o.speed;
-  set_solver(o, study.solver);
+  apply_solver_flags(o.solver, "optimize-exo", study.solver);
   std::vector<std::string> warnings;
   const Model subject = load_urdf(o.model, {}, &warnings);
   for (const auto& w : warnings) std::cerr << "bodytwin: warning: " << w << "\n";
@@ -104,7 +93,7 @@ void run(const OptimizeExoOptions& o) {
   const Model subject = load_urdf(o.model, {}, &warnings);
   for (const auto& w : warnings) std::cerr << "bodytwin: warning: " << w << "\n";
   const MuscleSet set = load_muscle_set(o.muscles);
-  set_solver(o, study.solver);
+  apply_solver_flags(o.solver, "optimize-exo", study.solver);
   study.exo_name = o.exo;
   std::filesystem::create_directories(o.out);
   const ocp::LiftingStudyResult r = ocp::run_lifting_study(subject, set, study, o.out,
@@ -153,9 +142,7 @@ void setup(CLI::App& app) {
                 "shooting intervals of bend,pause,lift (lifting) or single,double support (walking, default 20,6)")
       ->capture_default_str();
   c->add_option("--speed", o->speed, "walking: average forward speed [m/s], 0.3 to 2.5")->capture_default_str();
-  c->add_option("--tolerance", o->tolerance, "IPOPT tolerance and constraint tolerance")->capture_default_str();
-  c->add_option("--max-time", o->max_time, "wall-time limit per solve [s]")->capture_default_str();
-  c->add_option("--max-iterations", o->max_iterations, "IPOPT iteration limit per solve")->capture_default_str();
+  add_solver_flags(*c, o->solver, " per solve");
   c->add_option("-o,--output", o->out, "output folder")->required();
   c->footer(
       "Writes OUT/trajectories_{no_exo,exo}.csv (stage,time,states [rad, rad/s], activations,\n"

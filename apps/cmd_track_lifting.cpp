@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/command_registry.hpp"
+#include "apps/solver_flags.hpp"
 #include "model/atomic_file.hpp"
 #include "model/error.hpp"
 #include "model/muscle_set.hpp"
@@ -22,8 +23,8 @@ constexpr double kDeg = 180.0 / M_PI;
 struct TrackLiftingOptions {
   std::string model, muscles, motion, exo = "none", strength = "free", out;
   std::string intervals = "15,12,15", phases;
-  double box_mass = 15.0, angle_sd_deg = 1.0, effort_weight = 1.0, tolerance = 1e-8, max_time = 600;
-  int max_iterations = 1000;
+  double box_mass = 15.0, angle_sd_deg = 1.0, effort_weight = 1.0;
+  SolverFlags solver{1e-8, 600, 1000};
 };
 
 nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
@@ -112,12 +113,7 @@ void run(const TrackLiftingOptions& o) {
   if (const std::string bad = to.validate(); !bad.empty()) throw InputError("track-lifting: " + bad);
   ocp::SolverOptions so;
   so.hessian = ocp::HessianApproximation::GaussNewton;
-  so.tolerance = o.tolerance;
-  so.constraint_tolerance = o.tolerance;
-  so.max_wall_time = o.max_time;
-  so.max_iterations = o.max_iterations;
-  if (const std::string bad = so.validate(); !bad.empty())
-    throw InputError("track-lifting: " + bad + " (--tolerance, --max-time, --max-iterations)");
+  apply_solver_flags(o.solver, "track-lifting", so);
 
   const ocp::MeasuredLift motion = ocp::read_lifting_ik(o.motion);
   std::vector<std::string> warnings;
@@ -171,9 +167,7 @@ void setup(CLI::App& app) {
   c->add_option("--box-mass", o->box_mass, "box mass [kg], 0 to 100")->capture_default_str();
   c->add_option("--angle-sd", o->angle_sd_deg, "tracking residual unit [deg]")->capture_default_str();
   c->add_option("--effort-weight", o->effort_weight, "weight of the effort term ∫Σa² dt [1/s]")->capture_default_str();
-  c->add_option("--tolerance", o->tolerance, "IPOPT tolerance and constraint tolerance")->capture_default_str();
-  c->add_option("--max-time", o->max_time, "wall-time limit [s]")->capture_default_str();
-  c->add_option("--max-iterations", o->max_iterations, "IPOPT iteration limit")->capture_default_str();
+  add_solver_flags(*c, o->solver);
   c->add_option("-o,--output", o->out, "output folder")->required();
   c->footer(
       "Writes OUT/identified.json (parameter values, standard errors or null, determined flags and\n"

@@ -8,22 +8,11 @@
 
 #include "tests/support/cli_run.hpp"
 
+using bodytwin::testing::lifting2017_subject_dir;
 using bodytwin::testing::run_bodytwin;
-using bodytwin::testing::scratch_dir;
 using bodytwin::testing::slurp;
 
 namespace {
-
-/// A subject folder as the scaling step leaves it: the 39-DoF model of the
-/// lifting2017 subject (1.73 m, 81.68 kg) and its 66-muscle set.
-std::string subject_dir(const std::string& name) {
-  const std::string dir = scratch_dir(name);
-  const auto m = run_bodytwin("model template -o '" + dir + "/model.urdf' --stature 1.73 --mass 81.68");
-  EXPECT_EQ(m.exit_code, 0) << m.err;
-  const auto s = run_bodytwin("muscle set --mass 81.68 --height 1.73 -o '" + dir + "/muscles.json'");
-  EXPECT_EQ(s.exit_code, 0) << s.err;
-  return dir;
-}
 
 std::string base_args(const std::string& dir) {
   return "optimize-exo --model '" + dir + "/model.urdf' --muscles '" + dir +
@@ -33,7 +22,7 @@ std::string base_args(const std::string& dir) {
 nlohmann::json read_json(const std::string& path) { return nlohmann::json::parse(slurp(path)); }
 
 TEST(CliOptimizeExo, CoarseLiftWritesTheDesignAndReportsIpoptsStatus) {
-  const std::string dir = subject_dir("cli_exo_ok");
+  const std::string dir = lifting2017_subject_dir("cli_exo_ok");
   const auto r = run_bodytwin(base_args(dir) + "--intervals 6,5,6 -o '" + dir + "/out'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* f : {"trajectories_no_exo.csv", "trajectories_exo.csv", "solver_no_exo.json", "solver_exo.json",
@@ -66,7 +55,7 @@ TEST(CliOptimizeExo, CoarseLiftWritesTheDesignAndReportsIpoptsStatus) {
 }
 
 TEST(CliOptimizeExo, AnUnconvergedSolveIsReportedAsSuchAndExitsOne) {
-  const std::string dir = subject_dir("cli_exo_iter");
+  const std::string dir = lifting2017_subject_dir("cli_exo_iter");
   const auto r = run_bodytwin(base_args(dir) + "--intervals 6,5,6 --max-iterations 2 -o '" + dir + "/out'");
   EXPECT_EQ(r.exit_code, 1) << r.err;
   EXPECT_NE(r.err.find("IPOPT Maximum_Iterations_Exceeded"), std::string::npos) << r.err;
@@ -81,7 +70,7 @@ TEST(CliOptimizeExo, AnUnconvergedSolveIsReportedAsSuchAndExitsOne) {
 }
 
 TEST(CliOptimizeExo, BadInputIsOneLineAndNonZero) {
-  const std::string dir = subject_dir("cli_exo_err");
+  const std::string dir = lifting2017_subject_dir("cli_exo_err");
   {
     const auto r = run_bodytwin("optimize-exo --model '" + dir + "/model.urdf' --muscles '" + dir +
                                 "/missing.json' -o '" + dir + "/out'");
@@ -129,7 +118,7 @@ TEST(CliOptimizeExo, BadInputIsOneLineAndNonZero) {
 }
 
 TEST(CliOptimizeExo, CoarseWalkWritesTheFigureTwoSvgAndTheAnkleSpringDesign) {
-  const std::string dir = subject_dir("cli_exo_walk");
+  const std::string dir = lifting2017_subject_dir("cli_exo_walk");
   const std::string args = "optimize-exo --model '" + dir + "/model.urdf' --muscles '" + dir + "/muscles.json' ";
   {
     // Task and device must match: one line, exit 1, nothing solved.

@@ -9,30 +9,20 @@
 
 #include "tests/support/cli_run.hpp"
 
+using bodytwin::testing::lifting2017_subject_dir;
 using bodytwin::testing::run_bodytwin;
-using bodytwin::testing::scratch_dir;
 using bodytwin::testing::slurp;
 
 namespace {
 
 const std::string kMotion = std::string(BODYTWIN_DATA_DIR) + "/lifting2017/ik/qIK_stoop1_2D.csv";
 
-/// The lifting2017 subject (1.73 m, 81.68 kg) as the scaling step leaves it.
-std::string subject_dir(const std::string& name) {
-  const std::string dir = scratch_dir(name);
-  const auto m = run_bodytwin("model template -o '" + dir + "/model.urdf' --stature 1.73 --mass 81.68");
-  EXPECT_EQ(m.exit_code, 0) << m.err;
-  const auto s = run_bodytwin("muscle set --mass 81.68 --height 1.73 -o '" + dir + "/muscles.json'");
-  EXPECT_EQ(s.exit_code, 0) << s.err;
-  return dir;
-}
-
 std::string base_args(const std::string& dir) {
   return "track-lifting --model '" + dir + "/model.urdf' --muscles '" + dir + "/muscles.json' ";
 }
 
 TEST(CliTrackLifting, TracksStoop1WithTheSpringAndWritesTheIdentification) {
-  const std::string dir = subject_dir("cli_track_ok");
+  const std::string dir = lifting2017_subject_dir("cli_track_ok");
   const auto r = run_bodytwin(base_args(dir) + "--motion '" + kMotion +
                               "' --exo back-spring --strength fixed --intervals 6,5,6 -o '" + dir + "/out'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -62,7 +52,7 @@ TEST(CliTrackLifting, TracksStoop1WithTheSpringAndWritesTheIdentification) {
 }
 
 TEST(CliTrackLifting, BadInputIsOneLineAndNonZero) {
-  const std::string dir = subject_dir("cli_track_err");
+  const std::string dir = lifting2017_subject_dir("cli_track_err");
   {
     std::ofstream(dir + "/short.csv") << "0,1,2,3\n0.02,1,2,3\n";
     const auto r = run_bodytwin(base_args(dir) + "--motion '" + dir + "/short.csv' -o '" + dir + "/out'");

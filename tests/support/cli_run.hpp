@@ -1,6 +1,7 @@
 #pragma once
 // Black-box runs of the `bodytwin` program for CLI tests: exit code, stdout
 // and stderr captured separately.
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <cstdlib>
@@ -52,6 +53,19 @@ inline std::string scratch_dir(const std::string& name) {
   const std::string d = std::string(BODYTWIN_TEST_TMP) + "/" + name + "_" + std::to_string(::getpid());
   std::system(("rm -rf '" + d + "' && mkdir -p '" + d + "'").c_str());
   return d;
+}
+
+/// A scratch subject folder as the scaling step leaves it for the lifting2017
+/// subject (1.73 m, 81.68 kg; data/lifting2017): model.urdf (the 39-DoF
+/// template) and muscles.json (its 66 torque muscles). Failures of the two
+/// commands are reported as test failures.
+inline std::string lifting2017_subject_dir(const std::string& name) {
+  const std::string dir = scratch_dir(name);
+  const CliResult m = run_bodytwin("model template -o '" + dir + "/model.urdf' --stature 1.73 --mass 81.68");
+  EXPECT_EQ(m.exit_code, 0) << m.err;
+  const CliResult s = run_bodytwin("muscle set --mass 81.68 --height 1.73 -o '" + dir + "/muscles.json'");
+  EXPECT_EQ(s.exit_code, 0) << s.err;
+  return dir;
 }
 
 }  // namespace bodytwin::testing

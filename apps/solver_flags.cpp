@@ -1,0 +1,22 @@
+#include "apps/solver_flags.hpp"
+
+#include "model/error.hpp"
+
+namespace bodytwin::app {
+
+void add_solver_flags(CLI::App& command, SolverFlags& flags, const std::string& scope) {
+  command.add_option("--tolerance", flags.tolerance, "IPOPT tolerance and constraint tolerance")->capture_default_str();
+  command.add_option("--max-time", flags.max_time, "wall-time limit" + scope + " [s]")->capture_default_str();
+  command.add_option("--max-iterations", flags.max_iterations, "IPOPT iteration limit" + scope)->capture_default_str();
+}
+
+void apply_solver_flags(const SolverFlags& flags, const std::string& command, ocp::SolverOptions& so) {
+  so.tolerance = flags.tolerance;
+  so.constraint_tolerance = flags.tolerance;
+  so.max_wall_time = flags.max_time;
+  so.max_iterations = flags.max_iterations;
+  if (const std::string bad = so.validate(); !bad.empty())
+    throw InputError(command + ": " + bad + " (--tolerance, --max-time, --max-iterations)");
+}
+
+}  // namespace bodytwin::app
