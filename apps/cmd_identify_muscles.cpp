@@ -46,6 +46,7 @@ void run(IdentifyOptions o) {
   o.channels.angle_offset = o.angle_offset_deg * kDegToRad;
   job.motion.angle_sign = o.channels.angle_sign;
   job.motion.torque_sign = o.channels.torque_sign;
+  job.motion.angle_offset = o.channels.angle_offset;
   for (const auto& f : o.isokinetic) job.sessions.push_back({f, identify::SessionKind::Isokinetic, o.channels});
   for (const auto& f : o.isometric) job.sessions.push_back({f, identify::SessionKind::Isometric, o.channels});
   for (const auto& f : o.passive) job.sessions.push_back({f, identify::SessionKind::Passive, o.channels});
@@ -147,8 +148,9 @@ void setup(CLI::App& app) {
       "      --angle-sign -1 --angle-offset-deg -90 --torque-sign -1 --fix omega_max \\\n"
       "      --joint knee --side right -o out/identify\n"
       "Motion (--inverse-dynamics FILE...): DoF = JOINT_flexion_r or _l (--joint, --side); the CSV needs columns\n"
-      "time [s], q_DOF [rad], qdot_DOF [rad/s], tau_DOF [N*m] (header row; other columns ignored; --angle-sign and\n"
-      "--torque-sign map the file's directions onto flexion-positive q). The pair DOF.extensor / DOF.flexor (start and\n"
+      "time [s], q_DOF [rad], qdot_DOF [rad/s], tau_DOF [N*m] (header row; other columns ignored; --angle-sign,\n"
+      "--angle-offset-deg and --torque-sign map the file's angles onto flexion-positive q). The pair DOF.extensor /\n"
+      "DOF.flexor (start and "
       "prior: --set's JOINT_extension / JOINT_flexion) gets the smallest strength that produces every torque with\n"
       "activation <= 1 and passive <= required torque; writes muscles.json (SE null where the motion does not\n"
       "identify a value) and inverse_dynamics.svg (required vs producible torque, activation over time). Example:\n"

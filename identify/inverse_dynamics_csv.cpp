@@ -13,6 +13,7 @@ namespace bodytwin::identify {
 MotionTrial read_inverse_dynamics_csv(const std::string& path, const std::string& dof, const MotionColumns& mc) {
   if (std::abs(mc.angle_sign) != 1 || std::abs(mc.torque_sign) != 1)
     throw InputError(path + ": angle and torque signs must be +1 or -1");
+  if (!std::isfinite(mc.angle_offset)) throw InputError(path + ": the angle offset must be a finite number [rad]");
   const detail::CsvTable table = detail::read_csv_table(path);
   const std::string hint = "expected time [s], q_" + dof + " [rad], qdot_" + dof + " [rad/s] and tau_" + dof +
                            " [N*m] for DoF '" + dof + "'";
@@ -32,7 +33,7 @@ MotionTrial read_inverse_dynamics_csv(const std::string& path, const std::string
   for (Eigen::Index r = 0; r < n; ++r) {
     const auto row = static_cast<std::size_t>(r);
     t.time[r] = table.number(row, col[0], names[0], true);
-    t.q(r, 0) = mc.angle_sign * table.number(row, col[1], names[1], true);
+    t.q(r, 0) = mc.angle_sign * table.number(row, col[1], names[1], true) - mc.angle_offset;
     t.qdot(r, 0) = mc.angle_sign * table.number(row, col[2], names[2], true);
     t.tau(r, 0) = mc.torque_sign * table.number(row, col[3], names[3], true);
     if (r > 0 && !(t.time[r] > t.time[r - 1]))

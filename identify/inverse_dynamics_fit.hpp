@@ -53,6 +53,9 @@ MotionTrial read_lifting2017_trial(const std::string& dir, const std::string& na
 struct MotionColumns {
   int angle_sign = 1;   ///< +1/−1: the file's angle (and velocity) direction relative to q
   int torque_sign = 1;  ///< +1/−1: the file's torque direction relative to q
+  /// [rad] subtracted after the sign, as for a dynamometer channel
+  /// (identify/dynamometer_session.hpp): q = angle_sign·angle − angle_offset.
+  double angle_offset = 0.0;
   int min_samples = 20;        ///< fewer rows are rejected. Default 20.
   double min_range_rad = 0.05;  ///< a smaller range of q is "constant angle" and rejected. Default 0.05 rad.
 };

@@ -18,7 +18,7 @@
 //     velocity_channel: ""     # empty: differentiate the angle
 //     angle_unit: deg          # deg | rad; velocity_unit deg/s | rad/s; torque_unit Nm | Nmm | kNm
 //     angle_sign: 1            # +1/-1: file angle direction vs flexion-positive q (also motion CSVs)
-//     angle_offset_deg: 0      # subtracted from the signed angle [deg]
+//     angle_offset_deg: 0      # subtracted from the signed angle [deg] (also motion CSVs)
 //     torque_sign: 1           # +1/-1: file torque direction vs q (also motion CSVs)
 //     filter_hz: 10            # zero-lag low-pass [Hz] (0 = none)
 //     resample_hz: 100         # samples kept for the fit [Hz] (0 = all)
@@ -97,6 +97,7 @@ identify::IdentificationJob job_of(const SubjectFile& subj, std::vector<StepInpu
   ch.angle_offset = angle_offset_deg * 3.14159265358979323846 / 180.0;
   job.motion.angle_sign = ch.angle_sign;
   job.motion.torque_sign = ch.torque_sign;
+  job.motion.angle_offset = ch.angle_offset;
 
   const YAML::Node dyn = sec["dynamometer"], mot = sec["inverse_dynamics"];
   if (dyn.IsDefined() == mot.IsDefined())
