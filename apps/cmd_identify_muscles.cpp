@@ -42,7 +42,7 @@ void print_values(const std::vector<identify::FittedValue>& values) {
 void run(IdentifyOptions o) {
   const calib::SubjectDescription subject = calib::load_subject(o.subject);
   identify::IdentificationJob& job = o.job;
-  const std::string joint_id = job.joint + (job.side == "right" ? "_r" : "_l");
+  const std::string joint_id = job.joint == "lumbar" ? job.joint : job.joint + (job.side == "right" ? "_r" : "_l");
   o.channels.angle_offset = o.angle_offset_deg * kDegToRad;
   job.motion.angle_sign = o.channels.angle_sign;
   job.motion.torque_sign = o.channels.torque_sign;
@@ -95,9 +95,9 @@ void setup(CLI::App& app) {
   c->add_option("--inverse-dynamics", o->job.inverse_dynamics,
                 "motion trials instead of dynamometer sessions: CSV with header time,q_DOF,qdot_DOF,tau_DOF (see below)")
       ->check(CLI::ExistingFile);
-  c->add_option("--joint", o->job.joint, "joint: knee, hip or ankle")
+  c->add_option("--joint", o->job.joint, "joint: knee, hip, ankle or lumbar (the trunk's lumbar_flexion; --side does not apply)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"knee", "hip", "ankle"}));
+      ->check(CLI::IsMember({"knee", "hip", "ankle", "lumbar"}));
   c->add_option("--side", o->job.side, "right or left")->capture_default_str()->check(CLI::IsMember({"right", "left"}));
   c->add_option("-o,--output", o->outdir, "output directory (created if missing)")->required();
   c->add_option("--set", o->job.set, "population start values and priors: anderson2007 or gymnast")
@@ -147,7 +147,8 @@ void setup(CLI::App& app) {
       "      --dynamometer data/dynamometer/s35_MegaIsokinetic_EMG_Angle_Torque.c3d \\\n"
       "      --angle-sign -1 --angle-offset-deg -90 --torque-sign -1 --fix omega_max \\\n"
       "      --joint knee --side right -o out/identify\n"
-      "Motion (--inverse-dynamics FILE...): DoF = JOINT_flexion_r or _l (--joint, --side); the CSV needs columns\n"
+      "Motion (--inverse-dynamics FILE...): DoF = JOINT_flexion_r or _l (--joint, --side), or lumbar_flexion (--joint\n"
+      "lumbar: start values and priors from the Gymnast set, whatever --set); the CSV needs columns\n"
       "time [s], q_DOF [rad], qdot_DOF [rad/s], tau_DOF [N*m] (header row; other columns ignored; --angle-sign,\n"
       "--angle-offset-deg and --torque-sign map the file's angles onto flexion-positive q). The pair DOF.extensor /\n"
       "DOF.flexor (start and "

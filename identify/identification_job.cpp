@@ -18,8 +18,8 @@ constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
 std::array<TorqueMuscleParams, 2> population_pair(const IdentificationJob& job, const calib::SubjectDescription& s) {
   std::array<TorqueMuscleParams, 2> p = {
-      muscle_from_data_set(job.set, job.joint + "_extension", s.mass_kg, s.stature_m),
-      muscle_from_data_set(job.set, job.joint + "_flexion", s.mass_kg, s.stature_m)};
+      muscle_from_data_set(job.population_set(), job.joint + "_extension", s.mass_kg, s.stature_m),
+      muscle_from_data_set(job.population_set(), job.joint + "_flexion", s.mass_kg, s.stature_m)};
   p[0].name = job.dof() + ".extensor";
   p[1].name = job.dof() + ".flexor";
   for (auto& m : p) m.dof = job.dof();
@@ -137,7 +137,8 @@ void motion(const calib::SubjectDescription& subject, const IdentificationJob& j
 }  // namespace
 
 std::string IdentificationJob::validate() const {
-  if (joint != "knee" && joint != "hip" && joint != "ankle") return "joint '" + joint + "': choose knee, hip or ankle";
+  if (joint != "knee" && joint != "hip" && joint != "ankle" && joint != "lumbar")
+    return "joint '" + joint + "': choose knee, hip, ankle or lumbar";
   if (side != "right" && side != "left") return "side '" + side + "': choose right or left";
   if (set != "anderson2007" && set != "gymnast") return "set '" + set + "': choose anderson2007 or gymnast";
   if (gravity != "limb" && gravity != "fit" && gravity != "none") return "gravity '" + gravity + "': choose limb, fit or none";

@@ -3,9 +3,11 @@
 /// One identification of a torque-muscle pair as `bodytwin identify-muscles`
 /// and the pipeline's muscle_identification step ask for it: read the
 /// sessions (dynamometer) or trials (inverse dynamics), fit the pair of DoF
-/// `<joint>_flexion_<r|l>` (muscles `<dof>.extensor` / `<dof>.flexor`, start
-/// values and priors from `set`'s `<joint>_extension` / `<joint>_flexion`
-/// scaled to the subject), and produce the subject's muscle-set JSON
+/// `<joint>_flexion_<r|l>` (the trunk's `lumbar_flexion` has no side; muscles
+/// `<dof>.extensor` / `<dof>.flexor`, start values and priors from `set`'s
+/// `<joint>_extension` / `<joint>_flexion` scaled to the subject — for the
+/// lumbar pair always the Gymnast set, the full-body set's own source
+/// (model/muscle_set.hpp), as Anderson 2007 measured no trunk), and produce the subject's muscle-set JSON
 /// (identify/muscle_identification.hpp) and SVG plots. Files are returned, not
 /// written, so each caller puts them where it keeps outputs.
 
@@ -28,8 +30,8 @@ struct SessionFile {
 };
 
 struct IdentificationJob {
-  std::string joint = "knee";   ///< knee, hip or ankle
-  std::string side = "right";   ///< right or left
+  std::string joint = "knee";   ///< knee, hip, ankle or lumbar
+  std::string side = "right";   ///< right or left (ignored for lumbar)
   std::string set = "anderson2007";  ///< population start values and priors: anderson2007 or gymnast
   std::vector<SessionFile> sessions;          ///< dynamometer sessions, or
   std::vector<std::string> inverse_dynamics;  ///< motion CSVs (read_inverse_dynamics_csv), not both
@@ -42,7 +44,11 @@ struct IdentificationJob {
   std::vector<std::string> fix;  ///< parameter names kept at the population value (dynamometer)
   int max_iterations = 200;
 
-  std::string dof() const { return joint + "_flexion" + (side == "right" ? "_r" : "_l"); }
+  std::string dof() const {
+    return joint == "lumbar" ? "lumbar_flexion" : joint + "_flexion" + (side == "right" ? "_r" : "_l");
+  }
+  /// The data set the start values and priors come from (see the file comment).
+  std::string population_set() const { return joint == "lumbar" ? "gymnast" : set; }
   /// Empty if valid, else a message naming the field.
   std::string validate() const;
 };

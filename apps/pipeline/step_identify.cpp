@@ -6,7 +6,7 @@
 // Subject file (relative paths relative to it; every key but one of
 // dynamometer / inverse_dynamics is optional, defaults as the CLI's):
 //   muscle_identification:
-//     joint: knee              # knee | hip | ankle
+//     joint: knee              # knee | hip | ankle | lumbar (no side)
 //     side: right              # right | left
 //     set: anderson2007        # population start values and priors: anderson2007 | gymnast
 //     dynamometer:             # sessions (C3D analog channels or CSV): FILE or {file: FILE, kind: K}

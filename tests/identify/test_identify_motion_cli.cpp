@@ -1,7 +1,8 @@
 // Black-box tests of `bodytwin identify-muscles --inverse-dynamics`: the
 // documented CSV built from the real lifting2017 stoop lifts
 // (data/lifting2017/PROVENANCE.md: column 6 = right hip, extension positive,
-// so read with --angle-sign -1 --torque-sign -1; column 7 = right knee).
+// so read with --angle-sign -1 --torque-sign -1; column 7 = right knee;
+// column 12 = lumbar, flexion positive).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -23,7 +24,7 @@ using testing::slurp;
 
 const std::string kData = BODYTWIN_DATA_DIR;
 const std::string kSubject = kData + "/sample_subject/subject.yaml";
-constexpr int kHip = 6, kKnee = 7;
+constexpr int kHip = 6, kKnee = 7, kLumbar = 12;
 
 /// Writes column `col` of trial `name` as the documented CSV for DoF `dof`
 /// (as stored, no sign change); `edit(row, cells)` may change a row's text cells.
@@ -109,6 +110,47 @@ TEST(IdentifyMotionCli, StoopLiftsGiveActivationsWithinBoundsAndStandardErrors) 
   const std::string svg = slurp(dir + "/out/inverse_dynamics.svg");
   EXPECT_NE(svg.find("<svg"), std::string::npos);
   EXPECT_NE(svg.find("a_max"), std::string::npos);
+}
+
+// The trunk: the lumbar pair (no side) from the same lifts, start values and
+// priors from the Gymnast set. The lifts need about 200 N·m of lumbar
+// extension (PROVENANCE.md) from an extensor of ≈ 690 N·m: no sample is near
+// capacity, so motion data (a lower bound on strength) identify nothing and
+// the command must say so rather than report fitted values.
+TEST(IdentifyMotionCli, LumbarPairFromTheStoopLifts) {
+  const std::string dir = scratch_dir("identify_motion_lumbar");
+  std::string files;
+  for (const char* n : {"stoop1", "stoop2", "stoop3"}) files += " '" + write_csv(dir, n, "lumbar_flexion", kLumbar) + "'";
+  const auto r = run_bodytwin("identify-muscles --subject '" + kSubject + "' --joint lumbar --inverse-dynamics " + files +
+                              " -o '" + dir + "/out'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(slurp(dir + "/out/muscles.json"));
+  EXPECT_EQ(j["identification"]["samples"].get<long>(), 181 + 196 + 200);
+  EXPECT_LE(j["identification"]["max_activation"].get<double>(), 1.0 + 1e-9);
+  int identified = 0;
+  for (const auto& m : j["muscles"])
+    if (m.contains("identification")) {
+      ++identified;
+      EXPECT_EQ(m["dof"], "lumbar_flexion");
+      for (const auto& [key, v] : m["identification"]["values"].items()) {
+        EXPECT_FALSE(v["identifiable"].get<bool>()) << m["name"] << "." << key;
+        EXPECT_TRUE(v["se"].is_null()) << m["name"] << "." << key;
+      }
+    }
+  EXPECT_EQ(identified, 2);
+  EXPECT_EQ(j["identification"]["binding_samples"].get<long>(), 0);
+  EXPECT_NE(r.err.find("warning: not identifiable from the motion data"), std::string::npos) << r.err;
+  const MuscleSet set = load_muscle_set(dir + "/out/muscles.json");
+  const std::array<TorqueMuscle, 2> pair = {set.muscles[set.index("lumbar_flexion.extensor")],
+                                            set.muscles[set.index("lumbar_flexion.flexor")]};
+  double worst = -1;
+  for (const char* n : {"stoop1", "stoop2", "stoop3"}) {
+    const auto t = identify::read_lifting2017_trial(kData + "/lifting2017/id", n);
+    for (Eigen::Index k = 0; k < t.q.rows(); ++k)
+      worst = std::max(worst, identify::required_activation(pair, t.q(k, kLumbar), t.qdot(k, kLumbar), t.tau(k, kLumbar)));
+  }
+  EXPECT_LE(worst, 1.0 + 1e-6);
+  EXPECT_GT(worst, 0.2);  // the lifts do load the extensor (≈ 200 of ≈ 690 N·m)
 }
 
 struct BadCase {
