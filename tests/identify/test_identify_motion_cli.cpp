@@ -54,6 +54,23 @@ std::string motion_args(const std::string& joint, const std::string& files, cons
          " -o '" + out + "'";
 }
 
+/// The largest activation the pair `dof` of the written muscle set needs over
+/// the three stoops' column `col` (sign: the column's direction vs flexion-
+/// positive q), recomputed independently of the fit's bookkeeping.
+double worst_activation(const std::string& muscles_json, const std::string& dof, int col, int sign) {
+  const MuscleSet set = load_muscle_set(muscles_json);
+  const std::array<TorqueMuscle, 2> pair = {set.muscles[set.index(dof + ".extensor")],
+                                            set.muscles[set.index(dof + ".flexor")]};
+  double worst = -1;
+  for (const char* n : {"stoop1", "stoop2", "stoop3"}) {
+    const auto t = identify::read_lifting2017_trial(kData + "/lifting2017/id", n);
+    for (Eigen::Index k = 0; k < t.q.rows(); ++k)
+      worst = std::max(worst, identify::required_activation(pair, sign * t.q(k, col), sign * t.qdot(k, col),
+                                                            sign * t.tau(k, col)));
+  }
+  return worst;
+}
+
 TEST(IdentifyMotionCli, StoopLiftsGiveActivationsWithinBoundsAndStandardErrors) {
   const std::string dir = scratch_dir("identify_motion");
   std::string files;
@@ -95,16 +112,7 @@ TEST(IdentifyMotionCli, StoopLiftsGiveActivationsWithinBoundsAndStandardErrors) 
       EXPECT_LT(tau["se"].get<double>(), 0.3 * tau["start"].get<double>());  // the data narrowed the 30 % prior
     }
 
-  // Recomputed from the written muscle set, independently of the fit's bookkeeping.
-  const MuscleSet set = load_muscle_set(dir + "/out/muscles.json");
-  const std::array<TorqueMuscle, 2> pair = {set.muscles[set.index("hip_flexion_r.extensor")],
-                                            set.muscles[set.index("hip_flexion_r.flexor")]};
-  double worst = -1;
-  for (const char* n : {"stoop1", "stoop2", "stoop3"}) {
-    const auto t = identify::read_lifting2017_trial(kData + "/lifting2017/id", n);
-    for (Eigen::Index k = 0; k < t.q.rows(); ++k)
-      worst = std::max(worst, identify::required_activation(pair, -t.q(k, kHip), -t.qdot(k, kHip), -t.tau(k, kHip)));
-  }
+  const double worst = worst_activation(dir + "/out/muscles.json", "hip_flexion_r", kHip, -1);
   EXPECT_LE(worst, 1.0 + 1e-6);
   EXPECT_GT(worst, 0.9);  // the smallest strength that suffices: some sample works near capacity
   const std::string svg = slurp(dir + "/out/inverse_dynamics.svg");
@@ -140,15 +148,7 @@ TEST(IdentifyMotionCli, LumbarPairFromTheStoopLifts) {
   EXPECT_EQ(identified, 2);
   EXPECT_EQ(j["identification"]["binding_samples"].get<long>(), 0);
   EXPECT_NE(r.err.find("warning: not identifiable from the motion data"), std::string::npos) << r.err;
-  const MuscleSet set = load_muscle_set(dir + "/out/muscles.json");
-  const std::array<TorqueMuscle, 2> pair = {set.muscles[set.index("lumbar_flexion.extensor")],
-                                            set.muscles[set.index("lumbar_flexion.flexor")]};
-  double worst = -1;
-  for (const char* n : {"stoop1", "stoop2", "stoop3"}) {
-    const auto t = identify::read_lifting2017_trial(kData + "/lifting2017/id", n);
-    for (Eigen::Index k = 0; k < t.q.rows(); ++k)
-      worst = std::max(worst, identify::required_activation(pair, t.q(k, kLumbar), t.qdot(k, kLumbar), t.tau(k, kLumbar)));
-  }
+  const double worst = worst_activation(dir + "/out/muscles.json", "lumbar_flexion", kLumbar, 1);
   EXPECT_LE(worst, 1.0 + 1e-6);
   EXPECT_GT(worst, 0.2);  // the lifts do load the extensor (≈ 200 of ≈ 690 N·m)
 }
