@@ -123,7 +123,7 @@ void setup(CLI::App& app) {
   c->add_option("--filter-hz", ch.filter_hz, "zero-lag low-pass of angle and torque [Hz] (0 = none)")
       ->capture_default_str();
   c->add_option("--gravity", o->job.gravity,
-                "limb (shank+foot from the subject, knee only), fit (needs --passive), none (already corrected)")
+                "limb (the leg below the knee or hip, from the subject), fit (needs --passive), none (already corrected)")
       ->capture_default_str()
       ->check(CLI::IsMember({"limb", "fit", "none"}));
   c->add_option("--limb-horizontal-deg", o->job.limb_horizontal_deg, "joint angle at which the limb is horizontal [deg]")

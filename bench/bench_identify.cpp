@@ -32,7 +32,7 @@ DynamometerFitOptions options() {
   subject.mass_kg = 75;
   subject.stature_m = 1.75;
   DynamometerFitOptions o;
-  const auto g = shank_foot_gravity(subject, 0.0, +1);
+  const auto g = leg_gravity(subject, "knee", 0.0, +1);
   o.gravity_cos = g[0];
   o.gravity_sin = g[1];
   return o;

@@ -45,10 +45,7 @@ DynamometerFitOptions fit_options(const IdentificationJob& job, const calib::Sub
     f.fit[found] = false;
   }
   if (job.gravity == "limb") {
-    if (job.joint != "knee")
-      throw InputError("--gravity limb: the limb model covers the knee (shank + foot) only; use --gravity fit "
-                       "(with a --passive session) or none for the " + job.joint);
-    const auto g = shank_foot_gravity(s, job.limb_horizontal_deg * kDegToRad, job.gravity_sign);
+    const auto g = leg_gravity(s, job.joint, job.limb_horizontal_deg * kDegToRad, job.gravity_sign);
     f.gravity_cos = g[0];
     f.gravity_sin = g[1];
   } else if (job.gravity == "fit") {

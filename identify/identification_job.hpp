@@ -36,7 +36,7 @@ struct IdentificationJob {
   std::vector<SessionFile> sessions;          ///< dynamometer sessions, or
   std::vector<std::string> inverse_dynamics;  ///< motion CSVs (read_inverse_dynamics_csv), not both
   MotionColumns motion;                       ///< signs of the motion CSVs
-  std::string gravity = "limb";  ///< limb (shank + foot, knee only), fit (needs a passive session), none
+  std::string gravity = "limb";  ///< limb (the leg below the knee or hip: identify/muscle_identification.hpp leg_gravity), fit (needs a passive session), none
   double limb_horizontal_deg = 0;  ///< joint angle at which the limb is horizontal [deg]
   int gravity_sign = 1;
   double prior_weight = 1.0;  ///< ≥ 0. Default 1.

@@ -98,13 +98,25 @@ json identified_set_json(const MuscleSet& set, const std::vector<FittedValue>& v
   return j;
 }
 
-std::array<double, 2> shank_foot_gravity(const calib::SubjectDescription& subject, double q_horizontal, int sign) {
-  const DeLevaRow& shank = deleva1996_row(subject.sex, "shank");
-  const DeLevaRow& foot = deleva1996_row(subject.sex, "foot");
-  const double length = shank.length_mm * 1e-3 * subject.stature_m / deleva1996_reference(subject.sex).stature_m;
-  const double ms = shank.mass_pct / 100.0 * subject.mass_kg, mf = foot.mass_pct / 100.0 * subject.mass_kg;
-  const double d = (ms * shank.com_pct / 100.0 * length + mf * length) / (ms + mf);
-  return limb_gravity(ms + mf, d, q_horizontal, sign);
+std::array<double, 2> leg_gravity(const calib::SubjectDescription& subject, const std::string& joint,
+                                  double q_horizontal, int sign) {
+  std::vector<const char*> chain;
+  if (joint == "hip") chain = {"thigh", "shank"};
+  else if (joint == "knee") chain = {"shank"};
+  else
+    throw InputError("--gravity limb: the limb model covers the knee (shank + foot) and the hip (whole leg); use "
+                     "--gravity fit (with a --passive session) or none for the " + joint);
+  const double scale = subject.stature_m / deleva1996_reference(subject.sex).stature_m;
+  double mass = 0, moment = 0, along = 0;  // [kg], [kg·m], [m] from the joint to the current segment's start
+  for (const char* name : chain) {
+    const DeLevaRow& seg = deleva1996_row(subject.sex, name);
+    const double m = seg.mass_pct / 100.0 * subject.mass_kg, length = seg.length_mm * 1e-3 * scale;
+    mass += m;
+    moment += m * (along + seg.com_pct / 100.0 * length);
+    along += length;
+  }
+  const double foot = deleva1996_row(subject.sex, "foot").mass_pct / 100.0 * subject.mass_kg;
+  return limb_gravity(mass + foot, (moment + foot * along) / (mass + foot), q_horizontal, sign);
 }
 
 }  // namespace bodytwin::identify

@@ -40,10 +40,15 @@ nlohmann::json dynamometer_fit_json(const DynamometerFitResult& fit, const std::
 /// within the capacity band), activation range after the fit, warnings.
 nlohmann::json inverse_dynamics_fit_json(const InverseDynamicsFitResult& fit, const std::string& data_source);
 
-/// Gravity coefficients {A, B} [N·m] of the shank + foot of a subject (De
-/// Leva 1996 shank and foot, lengths scaled by stature, the foot's centre of
-/// mass taken at the ankle) for a knee whose shank is horizontal at
-/// `q_horizontal` [rad], gravity turning it towards `sign`·q.
-std::array<double, 2> shank_foot_gravity(const calib::SubjectDescription& subject, double q_horizontal, int sign);
+/// Gravity coefficients {A, B} [N·m] (identify/dynamometer_fit.hpp
+/// limb_gravity) of the leg distal to `joint` of a subject: "knee" = shank +
+/// foot, "hip" = thigh + shank + foot, as a straight chain of De Leva 1996
+/// segments (lengths scaled by stature, the foot's centre of mass taken at the
+/// ankle: it sits ≈ 5 cm in front of it, a ≲ 4 % change of the lever),
+/// horizontal at joint angle `q_horizontal` [rad], gravity turning it towards
+/// `sign`·q. Throws InputError for another joint (the foot alone — ankle —
+/// weighs ≈ 1 kg at ≈ 5 cm, ≈ 0.5 N·m: use "none" or a passive session's fit).
+std::array<double, 2> leg_gravity(const calib::SubjectDescription& subject, const std::string& joint,
+                                  double q_horizontal, int sign);
 
 }  // namespace bodytwin::identify

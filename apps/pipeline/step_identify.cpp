@@ -22,7 +22,7 @@
 //     torque_sign: 1           # +1/-1: file torque direction vs q (also motion CSVs)
 //     filter_hz: 10            # zero-lag low-pass [Hz] (0 = none)
 //     resample_hz: 100         # samples kept for the fit [Hz] (0 = all)
-//     gravity: limb            # limb (knee only) | fit (needs a passive session) | none
+//     gravity: limb            # limb (knee, hip) | fit (needs a passive session) | none
 //     limb_horizontal_deg: 0
 //     gravity_sign: 1
 //     prior_weight: 1

@@ -54,7 +54,7 @@ TEST(DynamometerReal, S35ExtensorAndFlexorIdentified) {
   // One test speed (≈ 64 °/s) cannot separate τiso from ωmax (τ ∝ τiso·tV(ω/ωmax)):
   // ωmax stays at the population value, and τiso is the fit given it.
   o.fit[TorqueMuscle::kOmegaMax] = false;
-  const auto g = shank_foot_gravity(subject, 0.0, +1);
+  const auto g = leg_gravity(subject, "knee", 0.0, +1);
   o.gravity_cos = g[0];
   o.gravity_sin = g[1];
   const DynamometerFitResult r = fit_dynamometer(start, sessions, o);
