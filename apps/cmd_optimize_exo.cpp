@@ -79,14 +79,10 @@ void run(const OptimizeExoOptions& o) {
     throw InputError("--cuff-*: the strap's values need --attachment compliant");
   lo.cuff_stiffness = o.cuff.cuff_stiffness;
   lo.cuff_rotational_stiffness = o.cuff.cuff_rotational_stiffness;
-  lo.cuff_damping = o.cuff.cuff_damping;
-  lo.cuff_rotational_damping = o.cuff.cuff_rotational_damping;
   if (const std::string bad = lo.validate({{"box_mass", "--box-mass"},
                                            {"intervals", "--intervals"},
                                            {"cuff_stiffness", "--cuff-stiffness"},
-                                           {"cuff_rotational_stiffness", "--cuff-rotational-stiffness"},
-                                           {"cuff_damping", "--cuff-damping"},
-                                           {"cuff_rotational_damping", "--cuff-rotational-damping"}});
+                                           {"cuff_rotational_stiffness", "--cuff-rotational-stiffness"}});
       !bad.empty())
     throw InputError(bad);
   std::vector<std::string> warnings;
@@ -126,16 +122,14 @@ void setup(CLI::App& app) {
       ->capture_default_str();
   c->add_option("--box-mass", o->box_mass, "box mass [kg], 0 to 100")->capture_default_str();
   c->add_option("--attachment", o->attachment,
-                "how the device's trunk frame sits on the trunk: rigid, or compliant (a strap: spring-damper, "
-                "its force and moment on the trunk are outputs)")
+                "how the device's trunk frame sits on the trunk: rigid, or compliant (a quasi-static strap: "
+                "springs in series with the back spring, its force, moment and deflection are outputs)")
       ->capture_default_str();
   const std::vector<std::tuple<const char*, double*, const char*>> cuff_flags = {
-      {"--cuff-stiffness", &o->cuff.cuff_stiffness, "compliant strap stiffness along the trunk's x and z [N/m]"},
+      {"--cuff-stiffness", &o->cuff.cuff_stiffness,
+       "compliant strap stiffness along the trunk's x and z [N/m] (sets the reported slides)"},
       {"--cuff-rotational-stiffness", &o->cuff.cuff_rotational_stiffness,
-       "compliant strap stiffness about the trunk's y [N·m/rad]"},
-      {"--cuff-damping", &o->cuff.cuff_damping, "compliant strap damping along x and z [N·s/m], 0 = none"},
-      {"--cuff-rotational-damping", &o->cuff.cuff_rotational_damping,
-       "compliant strap damping about y [N·m·s/rad], 0 = none"}};
+       "compliant strap stiffness about the trunk's y [N·m/rad] (in series with the back spring)"}};
   for (const auto& [flag, value, help] : cuff_flags)
     c->add_option(flag, *value, help)->capture_default_str()->each([o](const std::string&) { o->cuff_given = true; });
   c->add_option("--intervals", o->intervals,
@@ -149,9 +143,9 @@ void setup(CLI::App& app) {
       "outputs: moments [N·m], interaction force [N]), OUT/solver_{no_exo,exo}.json (IPOPT status,\n"
       "iterations, diagnosis), OUT/design.json (exo design values, peak/cumulative lumbar moments),\n"
       "OUT/lumbar_moment.svg, interaction.svg, activations_{no_exo,exo}.svg. Exits 1 if a solve fails.\n"
-      "--attachment compliant puts the trunk frame on a strap (defaults: 3000 N/m, 240 N·m/rad, 30 N·s/m,\n"
-      "1.3 N·m·s/rad; sources in ocp/lifting.hpp): its force and moment on the trunk are the trunk_cuff_*\n"
-      "columns and the peak_strap_* figures of design.json.\n"
+      "--attachment compliant puts the trunk frame on a quasi-static strap (defaults 3000 N/m, 240 N·m/rad;\n"
+      "sources in ocp/lifting.hpp; no damping: it has no effect on a quasi-static strap): its force [N],\n"
+      "moment [N·m] and deflection [m, rad] are the trunk_cuff_* columns, peak_strap_* in design.json.\n"
       "Example:\n"
       "  bodytwin optimize-exo --model out/model.urdf --muscles out/model.muscles.json \\\n"
       "      --task lifting --exo back-spring --box-mass 15 -o out/exo\n"

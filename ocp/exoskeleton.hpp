@@ -21,7 +21,9 @@
 ///
 /// - `ExoCuff`: makes one segment's attachment compliant (a strap on soft
 ///   tissue): three extra DoFs between the human body and the segment (see
-///   the struct) with a spring–damper on each.
+///   the struct) with a spring–damper on each (dynamic, after add_cuff_dofs),
+///   or — without those DoFs — a quasi-static strap whose deflection the task
+///   computes from the segment's equilibrium (ocp/lifting.hpp).
 ///
 /// Interaction (the comfort question): the wrench the exo applies to the
 /// human at segment s's attachment point is
@@ -98,6 +100,12 @@ struct ExoActuator {
 /// The segment's inertia moves to the tilt body (its frame is the attachment
 /// frame when δ = 0); a spring or actuator pushing on the segment must then
 /// span the tilt DoF too, as its last DoF (its moment acts on the segment).
+/// A cuff whose DoFs were not added (dofs = -1) is quasi-static: the segment
+/// rides on its body (segment_carrier is the body, its inertia there),
+/// add_exo_torques skips it, and the task that made it supplies the strap's
+/// deflection and the spring torque in series with it (interaction_wrenches
+/// would credit the spring as if rigid: ocp/lifting.cpp uses the frame alone).
+/// Damping has no effect on a quasi-static cuff (no deflection rates).
 struct ExoCuff {
   std::string name;
   int segment = -1;  ///< index into Exoskeleton::segments (its attachment must be fixed)
@@ -184,6 +192,7 @@ void add_exo_torques(const Exoskeleton& exo, const T* p, const T* u, const V& q,
   for (const auto& a : exo.actuators)
     for (int i : a.dofs) tau[i] += u[a.control];
   for (const auto& c : exo.cuffs) {
+    if (c.dofs[0] < 0) continue;  // quasi-static: no DoFs to load
     const T k = c.stiffness.get(p), d = c.damping.get(p);
     const T kr = c.rotational_stiffness.get(p), dr = c.rotational_damping.get(p);
     for (int j = 0; j < 3; ++j) {

@@ -14,7 +14,7 @@ namespace bodytwin::ocp {
 
 namespace {
 
-constexpr int kHuman = 2;  ///< human DoFs (lumbar, thoracic); cuff DoFs follow
+constexpr int kHuman = 2;  ///< human DoFs (lumbar, thoracic)
 
 template <typename T>
 struct LiftWork {
@@ -23,7 +23,7 @@ struct LiftWork {
   ModelTpl<T> model;
   DataTpl<T> data;
   VecX<T> q, qd, tau;
-  std::array<std::vector<SpatialInertia<T>>, 2> base;  ///< human (+ cuff bodies) inertias without / with the box
+  std::array<std::vector<SpatialInertia<T>>, 2> base;  ///< human inertias without / with the box
 };
 
 template <typename T>
@@ -39,7 +39,12 @@ struct LiftShared {
   Exoskeleton exo;
   Eigen::Vector3d handle;  ///< [m, world] box handle
   PerScalar<LiftWork> work;
-  int nv = kHuman;  ///< DoFs of the state model (human + cuffs)
+  /// Quasi-static strap (compliant attachment): the device's frame alone (no
+  /// springs: its Newton–Euler load on the trunk), and the DoFs from the fixed
+  /// pelvis to the trunk (their accelerations sum to the trunk's about y).
+  bool strap = false;
+  Exoskeleton frame;
+  std::vector<int> trunk_chain;
 };
 
 /// Loads q, q̇ and the muscle generalized forces into the workspace. Returns
@@ -48,15 +53,14 @@ struct LiftShared {
 /// evaluation as failed).
 template <typename T>
 bool load_state(LiftShared& s, LiftWork<T>& w, int box, const T* x, const T* u, const T* p) {
-  const int nv = s.nv;
-  for (int i = 0; i < 2 * nv; ++i)
+  for (int i = 0; i < 2 * kHuman; ++i)
     if (!std::isfinite(scalar_value(x[i]))) return false;
   for (size_t m = 0; m < s.body.drives.size(); ++m)
     if (!std::isfinite(scalar_value(u[m]))) return false;
   apply_segment_inertias(s.exo, w.base[box], p, w.model);
-  for (int i = 0; i < nv; ++i) {
+  for (int i = 0; i < kHuman; ++i) {
     w.q[i] = x[i];
-    w.qd[i] = x[nv + i];
+    w.qd[i] = x[kHuman + i];
     w.tau[i] = T(0);
   }
   for (size_t m = 0; m < s.body.drives.size(); ++m) {
@@ -67,48 +71,69 @@ bool load_state(LiftShared& s, LiftWork<T>& w, int box, const T* x, const T* u, 
   return true;
 }
 
+/// The back spring's torque and the strap's tilt δθ with a quasi-static strap
+/// (see lifting.hpp): the frame's moment balance −k_r δθ + τ = I α with the
+/// spring's torque τ = b − k δθ (b: its torque at δθ = 0, as if rigid) and
+/// the trunk's angular acceleration α = α0 + c τ (α0 without the spring, c its
+/// response to a unit spring torque): a 2×2 linear system, solved in closed
+/// form. Statics: α0 = c = 0, τ = k_r b / (k_r + k), the series spring.
+template <typename T>
+std::array<T, 2> strap_tilt(const T& b, const T& k, const T& kr, double inertia, const T& alpha0, const T& c) {
+  const T soft = T(1) - inertia * c;
+  const T den = kr + k * soft;
+  return {(kr * b + k * inertia * alpha0) / den, (soft * b - inertia * alpha0) / den};
+}
+
+/// Joint accelerations of the state in `w` (muscle torques in w.tau), adding
+/// the device's spring torque to w.tau; `spring` and `tilt` receive τ [N·m]
+/// and, with a quasi-static strap, δθ [rad] (else 0).
+template <typename T>
+VecX<T> joint_accelerations(const LiftShared& s, LiftWork<T>& w, const T* p, T& spring, T& tilt) {
+  spring = tilt = T(0);
+  if (!s.strap) {
+    for (const auto& sp : s.exo.springs) {
+      const T t = spring_torque(sp, p, span_sum<T>(sp.dofs, w.q), span_sum<T>(sp.dofs, w.qd));
+      for (int i : sp.dofs) w.tau[i] += t;
+      spring += t;
+    }
+    return aba(w.model, w.data, w.q, w.qd, w.tau);
+  }
+  const ExoSpring& sp = s.exo.springs[0];
+  const ExoCuff& c = s.exo.cuffs[0];
+  const T b = spring_torque(sp, p, span_sum<T>(sp.dofs, w.q), span_sum<T>(sp.dofs, w.qd));
+  const VecX<T> qdd0 = aba(w.model, w.data, w.q, w.qd, w.tau);
+  VecX<T> unit = w.tau;
+  for (int i : sp.dofs) unit[i] += T(1);
+  const VecX<T> response = aba(w.model, w.data, w.q, w.qd, unit) - qdd0;  // M⁻¹ s: q̈ per N·m of spring torque
+  T alpha0(0), gain(0);
+  for (int i : s.trunk_chain) {
+    alpha0 += qdd0[i];
+    gain += response[i];
+  }
+  const double inertia = s.exo.segments[c.segment].inertia_com(1, 1);
+  const auto st = strap_tilt(b, sp.stiffness.get(p), c.rotational_stiffness.get(p), inertia, alpha0, gain);
+  spring = st[0];
+  tilt = st[1];
+  for (int i : sp.dofs) w.tau[i] += spring;
+  return qdd0 + response * spring;
+}
+
 struct LiftOde {
   std::shared_ptr<LiftShared> s;
   int box = 0;
   template <typename T>
   void operator()(const T&, const T* x, const T* u, const T* p, T* xdot) const {
     LiftWork<T>& w = s->work.template get<T>();
-    const int nv = s->nv;
     if (!load_state(*s, w, box, x, u, p)) {
-      for (int i = 0; i < 2 * nv; ++i) xdot[i] = T(std::numeric_limits<double>::quiet_NaN());
+      for (int i = 0; i < 2 * kHuman; ++i) xdot[i] = T(std::numeric_limits<double>::quiet_NaN());
       return;
     }
-    add_exo_torques(s->exo, p, u, w.q, w.qd, w.tau);
-    const VecX<T>& qdd = aba(w.model, w.data, w.q, w.qd, w.tau);
-    for (int i = 0; i < nv; ++i) {
-      xdot[i] = x[nv + i];
-      xdot[nv + i] = qdd[i];
+    T spring, tilt;
+    const VecX<T> qdd = joint_accelerations(*s, w, p, spring, tilt);
+    for (int i = 0; i < kHuman; ++i) {
+      xdot[i] = x[kHuman + i];
+      xdot[kHuman + i] = qdd[i];
     }
-  }
-};
-
-/// Static residual of the cuff DoFs [N, N, N·m]: what the strap and the spring
-/// supply minus what holds the frame still (RNEA at q̇ = q̈ = 0). Zero: the
-/// frame rests on the strap in equilibrium (pose q of the state x, any q̇).
-template <typename T>
-void cuff_residual(LiftShared& s, int box, const T* x, const T* u, const T* p, T* g) {
-  LiftWork<T>& w = s.work.template get<T>();
-  const int nv = s.nv;
-  apply_segment_inertias(s.exo, w.base[box], p, w.model);
-  const VecX<T> zero = VecX<T>::Zero(nv);
-  VecX<T> tau = VecX<T>::Zero(nv);
-  for (int i = 0; i < nv; ++i) w.q[i] = x[i];
-  add_exo_torques(s.exo, p, u, w.q, zero, tau);
-  const VecX<T>& need = rnea(w.model, w.data, w.q, zero, zero);
-  for (int i = kHuman; i < nv; ++i) g[i - kHuman] = tau[i] - need[i];
-}
-
-struct CuffAtRest {
-  std::shared_ptr<LiftShared> s;
-  int box = 0;
-  template <typename T>
-  void operator()(const T&, const T* x, const T* u, const T* p, T* g) const {
-    cuff_residual(*s, box, x, u, p, g);
   }
 };
 
@@ -118,7 +143,7 @@ struct GripOnHandle {
   template <typename T>
   void operator()(const T&, const T* x, const T*, const T*, T* g) const {
     LiftWork<T>& w = s->work.template get<T>();
-    for (int i = 0; i < s->nv; ++i) w.q[i] = x[i];
+    for (int i = 0; i < kHuman; ++i) w.q[i] = x[i];
     forward_kinematics(w.model, w.data, w.q);
     const Vec3<T> pos = point_position(w.data, s->body.hand_body, Vec3<T>(s->body.grip.cast<T>()));
     g[0] = pos.x() - s->handle.x();
@@ -130,35 +155,34 @@ const std::vector<std::string> kOutputs = {
     "lumbar_moment_Nm",    "thoracic_moment_Nm",         "lumbar_extension_moment_Nm", "exo_torque_Nm",
     "interaction_fx_N",    "interaction_fz_N",         "interaction_my_Nm",          "grip_x_m",
     "grip_z_m"};
+/// Per cuff: its load on the human (world x, z [N], y [N·m] about the
+/// attachment) and its deflection (slides along the trunk's x, z [m], tilt [rad]).
+const char* const kCuffParts[] = {"_fx_N", "_fz_N", "_my_Nm", "_dx_m", "_dz_m", "_dtheta_rad"};
 
-/// Output names: kOutputs, then world x, z force [N] and y moment [N·m] of each cuff's strap.
 std::vector<std::string> output_names(const Exoskeleton& exo) {
   std::vector<std::string> out = kOutputs;
   for (const auto& c : exo.cuffs)
-    for (const char* part : {"_fx_N", "_fz_N", "_my_Nm"}) out.push_back(c.name + part);
+    for (const char* part : kCuffParts) out.push_back(c.name + part);
   return out;
 }
 
-/// The strap's wrench on the human at cuff c from its spring–damper law:
-/// world force (x, z) [N] and y moment about the attachment point [N·m].
-/// The cuff chain's bodies are massless, so the wrench it passes from the
-/// frame to the human is fixed by its joint forces: f = −k δ − d δ̇ on the
-/// chain along the trunk's x and z (the prismatic joints' axes), and the tilt
-/// joint's moment about y at the tilt axis P = attachment + (δx, 0, δz); the
-/// human feels the opposite. (The spring's moment acts on the frame itself, not
-/// through the joint, so it is not part of the strap's load.)
-std::array<double, 3> strap_wrench(const Exoskeleton& exo, const ExoCuff& c, const DataTpl<double>& data,
-                                   const double* p, const VecX<double>& q, const VecX<double>& qd) {
-  const ExoSegment& seg = exo.segments[c.segment];
-  const double k = c.stiffness.get(p), d = c.damping.get(p);
-  const double kr = c.rotational_stiffness.get(p), dr = c.rotational_damping.get(p);
-  const int ix = c.dofs[0], iz = c.dofs[1], it = c.dofs[2];
-  const Transform<double>& X = data.X_0[seg.body];  // world -> trunk
+/// The quasi-static strap's load on the human and its deflection, from its
+/// spring law: the slides from the frame's translational balance
+/// k δ = m (g − a_A) in trunk axes (a_A: the attachment point's acceleration),
+/// the tilt δθ from joint_accelerations; the human feels k δ at A and k_r δθ
+/// about y. `data` holds the forward kinematics with q̈.
+std::array<double, 6> strap_load(const LiftShared& s, const DataTpl<double>& data, const Model& model,
+                                 const double* p, double tilt) {
+  const ExoCuff& c = s.exo.cuffs[0];
+  const ExoSegment& seg = s.exo.segments[c.segment];
+  const double k = c.stiffness.get(p), kr = c.rotational_stiffness.get(p);
   const Eigen::Vector3d at(seg.attachment[0].value, seg.attachment[1].value, seg.attachment[2].value);
-  const Eigen::Vector3d F = X.E.transpose() * Eigen::Vector3d(k * q[ix] + d * qd[ix], 0, k * q[iz] + d * qd[iz]);
-  const Eigen::Vector3d A = X.point_from_local(at), P = X.point_from_local(at + Eigen::Vector3d(q[ix], 0, q[iz]));
-  const Eigen::Vector3d M = X.E.transpose() * Eigen::Vector3d(0, kr * q[it] + dr * qd[it], 0) + (P - A).cross(F);
-  return {F.x(), F.z(), M.y()};
+  const Mat3<double>& E = data.X_0[seg.body].E;  // world -> trunk axes
+  const Eigen::Vector3d a = point_acceleration(data, seg.body, at);
+  const Eigen::Vector3d slide = E * (seg.mass * (model.gravity - a)) / k;
+  const Eigen::Vector3d F = E.transpose() * (k * Eigen::Vector3d(slide.x(), 0, slide.z()));
+  const double M = (E.transpose() * Eigen::Vector3d(0, kr * tilt, 0)).y();
+  return {F.x(), F.z(), M, slide.x(), slide.z(), tilt};
 }
 
 struct LiftOutputs {
@@ -176,19 +200,23 @@ struct LiftOutputs {
         return;
       }
       const VecX<double> tau_human = w.tau;
-      add_exo_torques(s->exo, p, u, w.q, w.qd, w.tau);
-      const VecX<double> qdd = aba(w.model, w.data, w.q, w.qd, w.tau);
+      double spring = 0, tilt = 0;
+      const VecX<double> qdd = joint_accelerations(*s, w, p, spring, tilt);
       // Interaction wrenches need the human alone (body-frame velocities and accelerations).
       forward_kinematics(w.model, w.data, w.q, w.qd, qdd);
       out[0] = tau_human[s->body.lumbar];
       out[1] = tau_human[s->body.thoracic];
       out[2] = -tau_human[s->body.lumbar];
-      out[3] = 0;
-      for (const auto& sp : s->exo.springs)
-        out[3] += spring_torque(sp, p, span_sum<double>(sp.dofs, w.q), span_sum<double>(sp.dofs, w.qd));
+      out[3] = spring;
       out[4] = out[5] = out[6] = 0;
       if (!s->exo.segments.empty()) {
-        const auto wr = interaction_wrenches(s->exo, w.model, w.data, p, u, w.q, w.qd);
+        // The frame's Newton–Euler load on the trunk plus the spring's moment it passes on.
+        const Exoskeleton& ne = s->strap ? s->frame : s->exo;
+        auto wr = interaction_wrenches(ne, w.model, w.data, p, u, w.q, w.qd);
+        if (s->strap) {
+          const int last = s->exo.springs[0].dofs.back();
+          wr[0].template head<3>() += spring * (w.data.X_0[last].E.transpose() * w.model.axis[last]);
+        }
         const Vec6<double> at = wrench_about(wr[0], attachment_position(s->exo.segments[0], w.data, p));
         out[4] = at[3];
         out[5] = at[5];
@@ -197,54 +225,41 @@ struct LiftOutputs {
       const Eigen::Vector3d g = point_position(w.data, s->body.hand_body, s->body.grip);
       out[7] = g.x();
       out[8] = g.z();
-      int o = static_cast<int>(kOutputs.size());
-      for (const auto& c : s->exo.cuffs)
-        for (double v : strap_wrench(s->exo, c, w.data, p, w.q, w.qd)) out[o++] = v;
+      if (s->strap) {
+        int o = static_cast<int>(kOutputs.size());
+        for (double v : strap_load(*s, w.data, w.model, p, tilt)) out[o++] = v;
+      }
     }
   }
 };
 
-/// Cuff DoFs at the static equilibrium of the frame in the human pose of `x`
-/// (a few Newton-like sweeps: each residual over the strap's plus the
-/// spanning springs' stiffness; the frame's weight moves little with δ).
-void settle_cuffs(LiftShared& s, int box, std::vector<double>& x, const std::vector<double>& u, const double* p) {
-  if (s.exo.cuffs.empty()) return;
-  std::vector<double> stiff(s.nv, 0.0), g(s.nv - kHuman);
-  for (const auto& c : s.exo.cuffs)
-    for (int j = 0; j < 3; ++j) stiff[c.dofs[j]] = j < 2 ? c.stiffness.get(p) : c.rotational_stiffness.get(p);
-  for (const auto& sp : s.exo.springs)
-    for (int i : sp.dofs) stiff[i] += sp.stiffness.get(p);
-  for (int it = 0; it < 30; ++it) {
-    cuff_residual(s, box, x.data(), u.data(), p, g.data());
-    for (int i = kHuman; i < s.nv; ++i) x[i] += g[i - kHuman] / stiff[i];
-  }
-}
-
 /// Initial guess: a smooth joint-space path upright -> grasp pose (bend),
 /// held (pause), back to upright (lift), with the activations that hold each
 /// sampled pose statically (gravity compensation by RNEA, split into the
-/// agonist of each pair; the exo spring at its initial design included), the
-/// frame at rest on its strap.
+/// agonist of each pair; the exo spring at its initial design included, in
+/// series with the strap's tilt for a compliant attachment).
 void static_guess(LiftShared& s, const LiftingOptions& o, InitialGuess& guess) {
   const int per_stage = 8;
   double t0 = 0;
   LiftWork<double>& w = s.work.d;
   std::vector<double> p = guess.parameters;
   const double* pp = p.empty() ? nullptr : p.data();
-  const int nv = s.nv;
   for (int k = 0; k < 3; ++k) {
     const int box = k == 2 ? 1 : 0;
     for (int j = k == 0 ? 0 : 1; j <= per_stage; ++j) {  // stage boundaries once
       const double r = static_cast<double>(j) / per_stage;
       // Fraction of the way from upright to the grasp pose (smoothstep: rest at both ends).
       const double f = k == 0 ? r * r * (3 - 2 * r) : k == 1 ? 1.0 : 1 - r * r * (3 - 2 * r);
-      std::vector<double> x(2 * nv, 0.0), u(s.body.drives.size(), 0.0);
+      std::vector<double> x(2 * kHuman, 0.0), u(s.body.drives.size(), 0.0);
       for (int i = 0; i < kHuman; ++i) x[i] = f * o.grasp_pose[i];
-      settle_cuffs(s, box, x, u, pp);
       load_state(s, w, box, x.data(), u.data(), pp);  // muscle torques at zero activation
-      VecX<double> tau_exo = VecX<double>::Zero(nv);
-      add_exo_torques(s.exo, pp, u.data(), w.q, w.qd, tau_exo);
-      const VecX<double> zero = VecX<double>::Zero(nv);
+      VecX<double> tau_exo = VecX<double>::Zero(kHuman);
+      for (const auto& sp : s.exo.springs) {
+        double t = spring_torque(sp, pp, span_sum<double>(sp.dofs, w.q), 0.0);
+        if (s.strap) t = strap_tilt(t, sp.stiffness.get(pp), s.exo.cuffs[0].rotational_stiffness.get(pp), 0.0, 0.0, 0.0)[0];
+        for (int i : sp.dofs) tau_exo[i] += t;
+      }
+      const VecX<double> zero = VecX<double>::Zero(kHuman);
       const VecX<double> need = rnea(w.model, w.data, w.q, zero, zero) - tau_exo - w.tau;
       for (size_t m = 0; m < s.body.drives.size(); ++m) {
         const MuscleDrive& d = s.body.drives[m];
@@ -330,35 +345,30 @@ LiftingTask lifting_task(const SagittalLifter& body, const LiftingOptions& o) {
     spring.stiffness = o.stiffness;
     spring.rest_angle = o.rest_angle;
     if (compliant) {
+      // Quasi-static strap: no DoFs of its own (the frame's inertia rides on
+      // the trunk); its deflection is algebraic (joint_accelerations, strap_load).
       ExoCuff cuff;
       cuff.name = "trunk_cuff";
       cuff.segment = 0;
       cuff.stiffness = DesignValue::fixed(o.cuff_stiffness);
-      cuff.damping = DesignValue::fixed(o.cuff_damping);
       cuff.rotational_stiffness = DesignValue::fixed(o.cuff_rotational_stiffness);
-      cuff.rotational_damping = DesignValue::fixed(o.cuff_rotational_damping);
       exo.cuffs.push_back(cuff);
-      add_cuff_dofs(exo, m);
-      spring.dofs.push_back(exo.cuffs[0].dofs[2]);  // the spring pushes on the frame, which tilts on the strap
-      // Fastest strap mode of the frame with the trunk held: translation √(k/m),
-      // tilt √((k_r + the stiffest spring)/I_yy); RK4 sub-steps for ω·h ≤ 1.5.
-      const double k_tilt = o.cuff_rotational_stiffness + (o.stiffness.optimise ? o.stiffness.upper : o.stiffness.value);
-      const double omega = std::max(std::sqrt(o.cuff_stiffness / frame.mass), std::sqrt(k_tilt / frame.inertia_com(1, 1)));
-      for (int k = 0; k < 3; ++k)
-        task.min_substeps =
-            std::max(task.min_substeps, static_cast<int>(std::ceil(omega * o.durations[k] / o.intervals[k] / 1.5)));
     }
     exo.springs.push_back(spring);
     exo.validate(m);
     exo.add_to_problem(pb);
   }
-  const int nv = m.nv();
-  for (int i = 0; i < nv; ++i) pb.state_names.push_back(m.dof_name[i]);
-  for (int i = 0; i < nv; ++i) pb.state_names.push_back(m.dof_name[i] + "_dot");
+  for (int i = 0; i < kHuman; ++i) pb.state_names.push_back(m.dof_name[i]);
+  for (int i = 0; i < kHuman; ++i) pb.state_names.push_back(m.dof_name[i] + "_dot");
 
   auto shared = std::make_shared<LiftShared>(LiftShared{
       body, task.exo, Eigen::Vector3d::Zero(),
-      PerScalar<LiftWork>{LiftWork<double>(m, {}), LiftWork<Jet>(m.cast<Jet>(), {})}, nv});
+      PerScalar<LiftWork>{LiftWork<double>(m, {}), LiftWork<Jet>(m.cast<Jet>(), {})}, compliant, task.exo, {}});
+  if (compliant) {
+    shared->frame.springs.clear();
+    shared->frame.cuffs.clear();
+    for (int b = body.trunk_body; b >= 0; b = m.parent[b]) shared->trunk_chain.push_back(b);  // body i = DoF i
+  }
   std::array<std::vector<SpatialInertia<double>>, 2> base{m.I, m.I};
   const double s = o.box_size;
   base[1][body.hand_body] += SpatialInertia<double>::from_com(o.box_mass, body.grip,
@@ -367,26 +377,20 @@ LiftingTask lifting_task(const SagittalLifter& body, const LiftingOptions& o) {
   shared->work.j.base = cast_bases<Jet>(base);
   {
     LiftWork<double>& w = shared->work.d;
-    w.q.setZero();
     for (int i = 0; i < kHuman; ++i) w.q[i] = o.grasp_pose[i];
     forward_kinematics(w.model, w.data, w.q);
     shared->handle = point_position(w.data, body.hand_body, body.grip);
   }
 
-  // Bounds: human angles [rad] and rates [rad/s]; the strap's slides [m] and
-  // tilt [rad] several times what the heaviest load deflects it by, so they
-  // only bound trial points.
-  std::vector<double> xl(2 * nv), xu(2 * nv);
-  pb.state_scale.assign(2 * nv, 1.0);
-  for (int i = 0; i < nv; ++i) {
-    const bool human = i < kHuman, slide = !human && m.joint_type[i] == JointType::Prismatic;
-    xu[i] = human ? 1.5 : slide ? 0.1 : 1.0;
-    xl[i] = human ? -0.5 : -xu[i];
-    xu[nv + i] = human ? 8.0 : slide ? 3.0 : 30.0;
-    xl[nv + i] = -xu[nv + i];
-    pb.state_scale[i] = human ? 1 : slide ? 0.01 : 0.1;
-    pb.state_scale[nv + i] = human ? 3 : slide ? 0.1 : 1;
+  // Bounds: angles [rad] and rates [rad/s].
+  std::vector<double> xl(2 * kHuman), xu(2 * kHuman);
+  for (int i = 0; i < kHuman; ++i) {
+    xl[i] = -0.5;
+    xu[i] = 1.5;
+    xl[kHuman + i] = -8.0;
+    xu[kHuman + i] = 8.0;
   }
+  pb.state_scale = {1, 1, 3, 3};
   const int nu = pb.nu();
   std::vector<double> ul(nu, 0.0), uu(nu, 1.0);
   const std::vector<std::string> outputs = output_names(task.exo);
@@ -397,7 +401,7 @@ LiftingTask lifting_task(const SagittalLifter& body, const LiftingOptions& o) {
     st.intervals = o.intervals[k];
     st.duration = o.durations[k];
     const int box = k == 2 ? 1 : 0;
-    st.dynamics = NodeFunction(2 * nv, LiftOde{shared, box});
+    st.dynamics = NodeFunction(2 * kHuman, LiftOde{shared, box});
     st.lagrange = NodeFunction(1, [](const auto&, const auto*, const auto* u, const auto*, auto* l) {
       l[0] = u[0] * u[0];
       for (int j = 1; j < 4; ++j) l[0] += u[j] * u[j];
@@ -408,7 +412,7 @@ LiftingTask lifting_task(const SagittalLifter& body, const LiftingOptions& o) {
     st.x_lower = xl;
     st.x_upper = xu;
     if (k == 1)  // pause: the hands hold the box, which rests on the floor, so the body is still
-      for (int i = nv; i < nv + kHuman; ++i) st.x_lower[i] = st.x_upper[i] = 0.0;
+      for (int i = kHuman; i < 2 * kHuman; ++i) st.x_lower[i] = st.x_upper[i] = 0.0;
     st.u_lower = ul;
     st.u_upper = uu;
     if (k == 1) st.path.push_back(PathConstraint{"grip on handle", NodeFunction(2, GripOnHandle{shared}), {0, 0}, {0, 0}});
@@ -416,22 +420,10 @@ LiftingTask lifting_task(const SagittalLifter& body, const LiftingOptions& o) {
   }
   pb.point_constraints.push_back(
       PointConstraint{"grip on handle at the end of bend", 0, -1, NodeFunction(2, GripOnHandle{shared}), {0, 0}, {0, 0}});
-  // Upright rest at both ends (the lift's end with the box); the frame at rest
-  // on its strap, in equilibrium (its slides and tilt free but for that).
-  for (int end = 0; end < 2; ++end) {
-    std::vector<double> lo = xl, hi = xu;
-    for (int i = 0; i < kHuman; ++i) lo[i] = hi[i] = 0;
-    for (int i = nv; i < 2 * nv; ++i) lo[i] = hi[i] = 0;
-    pb.bound_state(end == 0 ? 0 : 2, end == 0 ? 0 : -1, lo, hi);
-    if (compliant) {
-      const std::vector<double> zero(nv - kHuman, 0.0), scale(nv - kHuman, 10.0);
-      pb.point_constraints.push_back(PointConstraint{end == 0 ? "frame at rest on the strap at the start"
-                                                              : "frame at rest on the strap at the end",
-                                                     end == 0 ? 0 : 2, end == 0 ? 0 : -1,
-                                                     NodeFunction(nv - kHuman, CuffAtRest{shared, end == 0 ? 0 : 1}),
-                                                     zero, zero, scale});
-    }
-  }
+  // Upright rest at both ends (the lift's end with the box).
+  const std::vector<double> rest(2 * kHuman, 0.0);
+  pb.bound_state(0, 0, rest, rest);
+  pb.bound_state(2, -1, rest, rest);
 
   for (const auto& [name, v] : task.exo.design_values())
     if (v->optimise) task.guess.parameters.push_back(v->value);

@@ -43,21 +43,44 @@
 /// - `Attachment::Rigid` (default, as the study's loop constraints): the
 ///   frame is welded to the trunk.
 /// - `Attachment::Compliant`: the frame sits on the trunk through a strap
-///   (ocp::ExoCuff "trunk_cuff": slides δx, δz [m] along the trunk's x and z
-///   and tilt δθ [rad] about y, each a spring–damper). These 3 DoFs are extra
-///   states (after the human's, no controls); the spring then spans δθ too
-///   (it pushes on the frame, the frame on the strap). The frame starts and
-///   ends at rest in its static equilibrium on the strap.
+///   (ocp::ExoCuff "trunk_cuff": linear springs along the trunk's x and z,
+///   k [N/m], and about y, k_r [N·m/rad]), modelled quasi-statically: the
+///   frame moves with the trunk (its 2 kg and inertia ride on the trunk body,
+///   as with the rigid attachment) and the strap's deflection is algebraic —
+///   at every instant the frame is in equilibrium between the strap's spring
+///   law, the back spring's moment and the frame's weight and inertial load
+///   (d'Alembert, from the trunk's acceleration):
+///     tilt:   k_r δθ = τ − I_yy α,  τ = b − k δθ   (b: the spring's torque at
+///             δθ = 0; α: the trunk's angular acceleration, itself linear in τ)
+///     slides: k (δx, δz) = m (g − a_A) in trunk axes (a_A: the attachment
+///             point's acceleration),
+///   a 2×2 linear solve per evaluation (closed form, no extra states). In
+///   statics τ = k_r/(k_r + k)·b: the strap's tilt is a spring in series with
+///   the back spring (k_eff = k k_r/(k + k_r)); the slides (mm) only move the
+///   frame's weight by < 1 % of its lever and are neglected in the dynamics,
+///   so k only sets the reported slides. The spring torque output is τ.
+///   Why quasi-static is valid: the strap's modes with the trunk held are
+///   √(k/m) = √(3000/2) = 39 rad/s (6.2 Hz) in translation and
+///   √((k_r + k)/I_yy) ≥ √(240/0.042) = 76 rad/s (12 Hz) in tilt, while the
+///   lift's motion (stages of 1.0 / 0.4 / 1.0 s) has its content below
+///   ~1–2 Hz: a base-excited oscillator at a frequency ratio r lags its
+///   static deflection by a factor 1/(1 − r²), < 3 % for r ≤ 1/6. The
+///   dynamic frame (3 states on stiff springs) made a fast mode that IPOPT's
+///   L-BFGS on the coarse shooting grid did not converge on (see ocp/README).
+///   Damping of the strap has no effect in this model (no deflection rates),
+///   so there is no damping option.
 ///
 /// Results per node (`Stage::outputs`): net human joint moments (muscles) at
 /// the lumbar and thoracic joints [N·m, positive = flexion], lumbar extension moment
 /// (= −lumbar moment), exo spring torque, interaction force/moment of the exo
 /// on the trunk at its attachment (world x, z [N], y [N·m]; Newton–Euler of
-/// the frame), grip position; with a compliant cuff also the strap's force and
-/// moment on the human at the cuff from its spring–damper law,
-/// `trunk_cuff_fx_N`, `trunk_cuff_fz_N` (world x, z) and `trunk_cuff_my_Nm`
-/// (world y, about the attachment point) — the same wrench by a second route,
-/// so the two agree where the equations are consistent.
+/// the frame), grip position; with a compliant cuff also the strap's force
+/// and moment on the human from its spring law and the equilibrium
+/// deflection, `trunk_cuff_fx_N`, `trunk_cuff_fz_N` (world x, z) and
+/// `trunk_cuff_my_Nm` (world y, about the attachment point), and the
+/// deflection itself, `trunk_cuff_dx_m`, `trunk_cuff_dz_m` (along the trunk's
+/// x, z) and `trunk_cuff_dtheta_rad` — the same wrench as `interaction_*` by
+/// a second route (tests/ocp/test_lifting_cuff.cpp checks they agree).
 
 #include <array>
 #include <map>
@@ -123,26 +146,22 @@ struct LiftingOptions {
   /// Strap of a compliant attachment, along the trunk's x and z [N/m]: the
   /// middle of the linear interface stiffnesses Schiebl et al. (2025,
   /// Sensors 25:4605) measured on an upper-arm exoskeleton cuff on 21
-  /// subjects, medians 2.1–4.5 N/mm by direction.
+  /// subjects, medians 2.1–4.5 N/mm by direction. Quasi-static: sets only
+  /// the reported slides.
   double cuff_stiffness = 3000;
-  /// [N·m/rad] about y: the frame passes the spring's moment on as a couple of
-  /// its two pads d = 0.4 m apart (the frame's height), each as stiff as the
-  /// strap: k·d²/2. (The same rule gives Schiebl's ≈ 0.2 N·m/° ≈ 11 N·m/rad
-  /// about the cuff's transverse axes for pads ≈ 9 cm apart, a cuff's width.)
+  /// [N·m/rad] about y, in series with the back spring: the frame passes the
+  /// spring's moment on as a couple of its two pads d = 0.4 m apart (the
+  /// frame's height), each as stiff as the strap: k·d²/2. (The same rule gives
+  /// Schiebl's ≈ 0.2 N·m/° ≈ 11 N·m/rad about the cuff's transverse axes for
+  /// pads ≈ 9 cm apart, a cuff's width.)
   double cuff_rotational_stiffness = 240;
-  /// [N·s/m] and [N·m·s/rad]: a damping ratio ζ = 0.2 for the 2 kg frame
-  /// (2ζ√(k·m), 2ζ√(k_r·I_yy)); lightly damped as Yandell et al. (2017,
-  /// J. NeuroEng. Rehabil. 14:40) found for an exosuit interface, which
-  /// returned most of the energy it absorbed. 0 = undamped.
-  double cuff_damping = 30;
-  double cuff_rotational_damping = 1.3;
 
   /// "" if the options can be used, else one line naming the bad option and
   /// what to do. `names` maps field names ("box_mass", "box_size",
   /// "intervals", "durations", "exo_mass", "stiffness", "rest_angle") to what
   /// the user typed them as (a CLI flag, a subject-file key); a field not in
   /// the map is named as such. With a compliant attachment also "cuff_stiffness",
-  /// "cuff_rotational_stiffness", "cuff_damping", "cuff_rotational_damping".
+  /// "cuff_rotational_stiffness".
   std::string validate(const std::map<std::string, std::string>& names = {}) const;
 };
 
@@ -157,13 +176,9 @@ struct LiftingTask {
   InitialGuess guess;
   Exoskeleton exo;  ///< with parameter indices assigned (empty without exo)
   std::vector<std::string> output_names;
-  /// The model of the states: the reduced human, plus the cuff's DoFs with a
-  /// compliant attachment (no exo inertia: apply_segment_inertias adds it).
+  /// The model of the states: the reduced human (no exo inertia: the task
+  /// adds the frame's to the trunk body).
   Model model;
-  /// RK4 sub-steps per shooting interval that resolve the strap's fastest
-  /// mode (ω·h ≤ 1.5, where RK4 damps it by less than the strap's own ζ does);
-  /// 0 without cuffs. Solve with at least this many (run_lifting_study does).
-  int min_substeps = 0;
 };
 
 /// Builds the 3-stage problem (see the file comment). Throws InputError with

@@ -3,6 +3,7 @@
 // option as its user typed it.
 #include <cmath>
 #include <cstdio>
+#include <tuple>
 
 #include "ocp/lifting.hpp"
 
@@ -61,23 +62,14 @@ std::string LiftingOptions::validate(const std::map<std::string, std::string>& n
     return name("stiffness") + ": the spring stiffness must be >= 0 N·m/rad (its lower bound too, if optimised)";
   if (attachment == Attachment::Rigid) return "";
   if (!(exo_mass > 0)) return name("exo_mass") + ": a compliant attachment needs a device frame with mass > 0 kg";
-  // Upper limits: far stiffer than any strap (the RK4 sub-steps the task needs grow with √k).
-  struct Check {
-    const char* field;
-    double value, lo, hi;
-    const char* unit;
-  };
-  for (const Check& c : {Check{"cuff_stiffness", cuff_stiffness, 0, 1e6, "N/m"},
-                         Check{"cuff_rotational_stiffness", cuff_rotational_stiffness, 0, 1e5, "N·m/rad"},
-                         Check{"cuff_damping", cuff_damping, 0, 1e4, "N·s/m"},
-                         Check{"cuff_rotational_damping", cuff_rotational_damping, 0, 1e3, "N·m·s/rad"}}) {
-    const bool stiffness_value = std::string(c.field).find("stiffness") != std::string::npos;
-    const bool ok = stiffness_value ? c.value > c.lo && c.value <= c.hi : c.value >= c.lo && c.value <= c.hi;
-    if (!ok)
-      return name(c.field) + ": " + number(c.value) + " " + c.unit + " is outside " + (stiffness_value ? "(" : "[") +
-             number(c.lo) + ", " + number(c.hi) + "]; give the strap's " +
-             (stiffness_value ? "stiffness (> 0)" : "damping (0 = none)") + " in " + c.unit;
-  }
+  // Upper limits: far stiffer than any strap (a typo, not a study); beyond them the attachment is rigid.
+  for (const auto& [field, value, hi, unit] :
+       {std::tuple<const char*, double, double, const char*>{"cuff_stiffness", cuff_stiffness, 1e6, "N/m"},
+        std::tuple<const char*, double, double, const char*>{"cuff_rotational_stiffness", cuff_rotational_stiffness,
+                                                             1e5, "N·m/rad"}})
+    if (!(value > 0 && value <= hi))
+      return name(field) + ": " + number(value) + " " + unit + " is outside (0, " + number(hi) +
+             "]; give the strap's stiffness (> 0) in " + unit;
   return "";
 }
 

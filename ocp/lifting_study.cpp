@@ -56,9 +56,7 @@ LiftingStudyResult run_lifting_study(const Model& subject, const MuscleSet& musc
     log("solving lifting " + (with_exo ? "with the " + o.exo_name : std::string("without exo")) + "\n");
     tasks.push_back(lifting_task(body, lo));
     const LiftingTask& task = tasks.back();
-    SolverOptions so = o.solver;
-    so.integrator.substeps = std::max(so.integrator.substeps, task.min_substeps);  // resolve the strap's mode
-    sols.push_back(solve(task.problem, so, task.guess));
+    sols.push_back(solve(task.problem, o.solver, task.guess));
     const Solution& sol = sols.back();
     log(sol.summary.brief() + "\n" + sol.diagnosis.report());
     write_results_csv(task.problem, sol, dir + "trajectories_" + tag + ".csv");
@@ -77,12 +75,14 @@ LiftingStudyResult run_lifting_study(const Model& subject, const MuscleSet& musc
       }
       design["exoskeleton"] = o.exo_name;
       design["attachment"] = to_string(lo.attachment);
-      if (lo.attachment == Attachment::Compliant)
-        design["cuff"] = {{"stiffness_N_per_m", lo.cuff_stiffness},
-                          {"rotational_stiffness_Nm_per_rad", lo.cuff_rotational_stiffness},
-                          {"damping_Ns_per_m", lo.cuff_damping},
-                          {"rotational_damping_Nms_per_rad", lo.cuff_rotational_damping},
-                          {"rk4_substeps", so.integrator.substeps}};
+      if (lo.attachment == Attachment::Compliant) {
+        // The back spring's stiffness in series with the strap's tilt (what the trunk feels in statics).
+        const double k = design["values"]["back_spring.stiffness"]["value"], kr = lo.cuff_rotational_stiffness;
+        design["cuff"] = {{"model", "quasi-static"},
+                          {"stiffness_N_per_m", lo.cuff_stiffness},
+                          {"rotational_stiffness_Nm_per_rad", kr},
+                          {"series_stiffness_Nm_per_rad", k * kr / (k + kr)}};
+      }
       design["units"] = "SI: stiffness N·m/rad, rest_angle rad (lumbar + thoracic flexion), preload N·m, "
                         "damping N·m·s/rad, attachment m in the trunk body frame";
     }

@@ -6,22 +6,21 @@
 /// `exoskeleton` step of `bodytwin run`.
 ///
 /// Files written into `dir` (atomically):
-///   trajectories_{no_exo,exo}.csv  stage, time, states [rad, rad/s; a
-///                                  compliant cuff's slides m, m/s], activations,
-///                                  outputs (moments [N·m], interaction and
-///                                  strap forces [N], moments [N·m]) per node
+///   trajectories_{no_exo,exo}.csv  stage, time, states [rad, rad/s],
+///                                  activations, outputs (moments [N·m],
+///                                  interaction and strap forces [N], moments
+///                                  [N·m], strap deflections [m, rad]) per node
 ///   solver_{no_exo,exo}.json       IPOPT status, iterations, diagnosis
 ///   design.json                    exo design values (optimised or fixed,
 ///                                  bounds), the attachment ("rigid" /
-///                                  "compliant" and the strap's values),
+///                                  "compliant" and the strap's values:
+///                                  model "quasi-static", stiffnesses, the
+///                                  series stiffness k·k_r/(k + k_r)),
 ///                                  "status"/"converged" and the report of both
 ///                                  solves (peak/cumulative lumbar moments,
 ///                                  peak interaction and strap loads, wall time)
 ///   lumbar_moment.svg, interaction.svg (the exo's force and moment on the
 ///   trunk: the strap's with a compliant cuff), activations_{no_exo,exo}.svg
-///
-/// A compliant attachment is solved with at least LiftingTask::min_substeps
-/// RK4 sub-steps per interval.
 
 #include <nlohmann/json.hpp>
 #include <functional>

@@ -14,8 +14,7 @@
 //     attachment: rigid        # or compliant: the trunk frame on a strap
 //     cuff_stiffness_N_per_m: 3000              # compliant only; defaults and
 //     cuff_rotational_stiffness_Nm_per_rad: 240 # their sources in ocp/lifting.hpp
-//     cuff_damping_Ns_per_m: 30
-//     cuff_rotational_damping_Nms_per_rad: 1.3
+//   (the strap is quasi-static: no damping keys, its damping would have no effect)
 // Outputs (OUTDIR/exoskeleton/): the files of run_lifting_study —
 // trajectories_{no_exo,exo}.csv, solver_{no_exo,exo}.json, design.json,
 // lumbar_moment.svg, interaction.svg, activations_{no_exo,exo}.svg.
@@ -69,9 +68,7 @@ std::string text_at(const SubjectFile& subj, const std::string& key, const std::
 /// Subject-file keys (under exoskeleton.) of the strap's values, with LiftingOptions' defaults.
 std::vector<std::pair<std::string, double>> cuff_keys(const ocp::LiftingOptions& o) {
   return {{"cuff_stiffness_N_per_m", o.cuff_stiffness},
-          {"cuff_rotational_stiffness_Nm_per_rad", o.cuff_rotational_stiffness},
-          {"cuff_damping_Ns_per_m", o.cuff_damping},
-          {"cuff_rotational_damping_Nms_per_rad", o.cuff_rotational_damping}};
+          {"cuff_rotational_stiffness_Nm_per_rad", o.cuff_rotational_stiffness}};
 }
 
 /// The lifting task's options from the step's settings (declare's output).
@@ -83,8 +80,6 @@ ocp::LiftingOptions lifting_options(const json& settings) {
   ocp::parse_attachment(settings["attachment"].get<std::string>(), lo.attachment);
   lo.cuff_stiffness = settings["cuff_stiffness_N_per_m"];
   lo.cuff_rotational_stiffness = settings["cuff_rotational_stiffness_Nm_per_rad"];
-  lo.cuff_damping = settings["cuff_damping_Ns_per_m"];
-  lo.cuff_rotational_damping = settings["cuff_rotational_damping_Nms_per_rad"];
   return lo;
 }
 
@@ -127,6 +122,10 @@ Step exoskeleton_step() {
     const bool compliant = text_at(subj, "exoskeleton.attachment", "rigid", {"rigid", "compliant"}) == "compliant";
     const ocp::LiftingOptions defaults;
     if (compliant) in.settings["attachment"] = "compliant";
+    for (const char* key : {"cuff_damping_Ns_per_m", "cuff_rotational_damping_Nms_per_rad"})
+      if (subj.has(std::string("exoskeleton.") + key))
+        throw InputError(subj.path + ": exoskeleton." + key +
+                         ": the strap is quasi-static (ocp/lifting.hpp), damping has no effect; remove the key");
     for (const auto& [key, fallback] : cuff_keys(defaults)) {
       if (!compliant && subj.has("exoskeleton." + key))
         throw InputError(subj.path + ": exoskeleton." + key + ": the strap's values need 'attachment: compliant'");

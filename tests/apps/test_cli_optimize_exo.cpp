@@ -54,6 +54,38 @@ TEST(CliOptimizeExo, CoarseLiftWritesTheDesignAndReportsIpoptsStatus) {
   EXPECT_EQ(rows, 1 + 7 + 6 + 7);
 }
 
+TEST(CliOptimizeExo, CompliantStrapConvergesAndWritesTheStrapLoads) {
+  const std::string dir = subject_dir("cli_exo_strap");
+  const auto r = run_bodytwin(base_args(dir) + "--attachment compliant --intervals 6,5,6 -o '" + dir + "/out'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* tag : {"no_exo", "exo"}) {
+    const auto solver = read_json(dir + "/out/solver_" + std::string(tag) + ".json");
+    EXPECT_EQ(solver["ipopt_status"], "Solve_Succeeded") << tag;
+  }
+  const auto design = read_json(dir + "/out/design.json");
+  EXPECT_TRUE(design["converged"].get<bool>());
+  EXPECT_EQ(design["attachment"], "compliant");
+  EXPECT_EQ(design["cuff"]["model"], "quasi-static");
+  EXPECT_EQ(design["cuff"]["rotational_stiffness_Nm_per_rad"].get<double>(), 240.0);
+  // The series stiffness of spring and strap tilt is what the rigid optimum's spring is (≈ 35 N·m/rad on 6/5/6).
+  const double k = design["values"]["back_spring.stiffness"]["value"];
+  EXPECT_NEAR(design["cuff"]["series_stiffness_Nm_per_rad"].get<double>(), k * 240 / (k + 240), 1e-9 * k);
+  const auto& exo = design["report"]["exo"];
+  for (const char* key : {"peak_strap_force_N", "peak_strap_moment_Nm"}) {
+    const double v = exo[key];
+    EXPECT_GT(v, 10.0) << key;
+    EXPECT_LT(v, 400.0) << key;
+  }
+  EXPECT_LE(exo["objective_s"].get<double>(), design["report"]["no_exo"]["objective_s"].get<double>());
+  std::ifstream csv(dir + "/out/trajectories_exo.csv");
+  std::string header;
+  std::getline(csv, header);
+  for (const char* c : {"trunk_cuff_fx_N", "trunk_cuff_fz_N", "trunk_cuff_my_Nm", "trunk_cuff_dx_m",
+                        "trunk_cuff_dz_m", "trunk_cuff_dtheta_rad"})
+    EXPECT_NE(header.find(c), std::string::npos) << c;
+  EXPECT_NE(slurp(dir + "/out/interaction.svg").find("Strap load on the trunk"), std::string::npos);
+}
+
 TEST(CliOptimizeExo, AnUnconvergedSolveIsReportedAsSuchAndExitsOne) {
   const std::string dir = lifting2017_subject_dir("cli_exo_iter");
   const auto r = run_bodytwin(base_args(dir) + "--intervals 6,5,6 --max-iterations 2 -o '" + dir + "/out'");
@@ -92,12 +124,18 @@ TEST(CliOptimizeExo, BadInputIsOneLineAndNonZero) {
            {"--attachment soft", "--attachment: 'soft' is not available; use rigid or compliant"},
            {"--cuff-stiffness 5000", "--cuff-*: the strap's values need --attachment compliant"},
            {"--attachment compliant --cuff-stiffness -1", "--cuff-stiffness: -1 N/m is outside (0, 1e+06]"},
-           {"--attachment compliant --cuff-rotational-damping -2",
-            "--cuff-rotational-damping: -2 N·m·s/rad is outside [0, 1000]"}}) {
+           {"--attachment compliant --cuff-rotational-stiffness 0",
+            "--cuff-rotational-stiffness: 0 N·m/rad is outside (0, 100000]"}}) {
     const auto r = run_bodytwin(base_args(dir) + args + " -o '" + dir + "/out'");
     EXPECT_EQ(r.exit_code, 1) << args;
     EXPECT_EQ(r.err_lines(), 1) << r.err;
     EXPECT_NE(r.err.find("bodytwin: error: " + message), std::string::npos) << r.err;
+  }
+  {
+    // The strap is quasi-static: a damping flag would do nothing, so there is none.
+    const auto r = run_bodytwin(base_args(dir) + "--attachment compliant --cuff-damping 30 -o '" + dir + "/out'");
+    EXPECT_NE(r.exit_code, 0);
+    EXPECT_NE(r.err.find("--cuff-damping"), std::string::npos) << r.err;
   }
   {
     // A muscle set without the lumbar pair the lifter needs.

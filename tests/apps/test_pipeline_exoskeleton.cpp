@@ -90,8 +90,10 @@ TEST(PipelineExoskeleton, BadSettingsNameTheKeyAndKeepEarlierOutputs) {
            {"exoskeleton:\n  task: lifting\n  intervals: [6, x, 6]\n", "exoskeleton.intervals", "entry 2 is not a number"},
            {"exoskeleton:\n  task: lifting\n  box_mass_kg: -2\n", "exoskeleton.box_mass_kg", "-2 kg is outside [0, 100]"},
            {"exoskeleton:\n  task: lifting\n  attachment: soft\n", "exoskeleton.attachment", "rigid, compliant"},
-           {"exoskeleton:\n  task: lifting\n  cuff_damping_Ns_per_m: 5\n", "exoskeleton.cuff_damping_Ns_per_m",
+           {"exoskeleton:\n  task: lifting\n  cuff_stiffness_N_per_m: 5000\n", "exoskeleton.cuff_stiffness_N_per_m",
             "need 'attachment: compliant'"},
+           {"exoskeleton:\n  task: lifting\n  attachment: compliant\n  cuff_damping_Ns_per_m: 5\n",
+            "exoskeleton.cuff_damping_Ns_per_m", "damping has no effect; remove the key"},
            {"exoskeleton:\n  task: lifting\n  attachment: compliant\n  cuff_stiffness_N_per_m: -1\n",
             "exoskeleton.cuff_stiffness_N_per_m", "-1 N/m is outside (0, 1e+06]"},
            {"exoskeleton: yes\n", "exoskeleton", "give a map"}}) {

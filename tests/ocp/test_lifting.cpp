@@ -113,11 +113,11 @@ TEST(OcpLiftingOptions, ValidateNamesTheOptionAsTheCallerCallsItAndWhatToDo) {
   o = LiftingOptions();
   o.exo = true;
   o.attachment = Attachment::Compliant;
-  o.cuff_rotational_damping = -1;
+  o.cuff_rotational_stiffness = 2e5;
   EXPECT_EQ(o.validate(),
-            "cuff_rotational_damping: -1 N·m·s/rad is outside [0, 1000]; give the strap's damping (0 = none) in "
-            "N·m·s/rad");
-  o.cuff_rotational_damping = 0;  // undamped is allowed
+            "cuff_rotational_stiffness: 200000 N·m/rad is outside (0, 100000]; give the strap's stiffness (> 0) in "
+            "N·m/rad");
+  o.cuff_rotational_stiffness = 1e5;  // the upper limit itself is allowed
   EXPECT_EQ(o.validate(), "");
   Attachment a = Attachment::Rigid;
   EXPECT_TRUE(parse_attachment("compliant", a));
