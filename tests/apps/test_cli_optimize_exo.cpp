@@ -55,7 +55,7 @@ TEST(CliOptimizeExo, CoarseLiftWritesTheDesignAndReportsIpoptsStatus) {
 }
 
 TEST(CliOptimizeExo, CompliantStrapConvergesAndWritesTheStrapLoads) {
-  const std::string dir = subject_dir("cli_exo_strap");
+  const std::string dir = lifting2017_subject_dir("cli_exo_strap");
   const auto r = run_bodytwin(base_args(dir) + "--attachment compliant --intervals 6,5,6 -o '" + dir + "/out'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* tag : {"no_exo", "exo"}) {
