@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/command_registry.hpp"
-#include "apps/solver_flags.hpp"
+#include "apps/task_flags.hpp"
 #include "model/atomic_file.hpp"
 #include "model/error.hpp"
 #include "model/muscle_set.hpp"
@@ -104,12 +104,7 @@ void setup(CLI::App& app) {
   auto o = std::make_shared<OptimizeExoOptions>();
   CLI::App* c = app.add_subcommand("optimize-exo",
                                    "Predict lifting with and without a back-support exoskeleton and optimise its spring");
-  c->add_option("--model", o->model, "subject URDF (39-DoF template, e.g. OUTDIR/model.urdf)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  c->add_option("--muscles", o->muscles, "muscle set JSON (bodytwin-muscles, e.g. OUTDIR/model.muscles.json)")
-      ->required()
-      ->check(CLI::ExistingFile);
+  add_subject_flags(*c, o->model, o->muscles);
   c->add_option("--task", o->task,
                 "task: lifting (stoop lift, 3 stages bend/pause/lift) or walking (one periodic step: single "
                 "support, heel strike, double support)")

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/command_registry.hpp"
-#include "apps/solver_flags.hpp"
+#include "apps/task_flags.hpp"
 #include "model/atomic_file.hpp"
 #include "model/error.hpp"
 #include "model/muscle_set.hpp"
@@ -147,12 +147,7 @@ void setup(CLI::App& app) {
   auto o = std::make_shared<TrackLiftingOptions>();
   CLI::App* c = app.add_subcommand(
       "track-lifting", "Track a measured stoop lift and identify strength scales and back-spring parameters");
-  c->add_option("--model", o->model, "subject URDF (39-DoF template, e.g. OUTDIR/model.urdf)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  c->add_option("--muscles", o->muscles, "muscle set JSON (bodytwin-muscles, e.g. OUTDIR/model.muscles.json)")
-      ->required()
-      ->check(CLI::ExistingFile);
+  add_subject_flags(*c, o->model, o->muscles);
   c->add_option("--motion", o->motion, "measured lift: the lifting2017 ik CSV (time [s], 18 coordinates [m, rad])")
       ->required()
       ->check(CLI::ExistingFile);

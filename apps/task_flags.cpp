@@ -1,8 +1,17 @@
-#include "apps/solver_flags.hpp"
+#include "apps/task_flags.hpp"
 
 #include "model/error.hpp"
 
 namespace bodytwin::app {
+
+void add_subject_flags(CLI::App& command, std::string& model, std::string& muscles) {
+  command.add_option("--model", model, "subject URDF (39-DoF template, e.g. OUTDIR/model.urdf)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  command.add_option("--muscles", muscles, "muscle set JSON (bodytwin-muscles, e.g. OUTDIR/model.muscles.json)")
+      ->required()
+      ->check(CLI::ExistingFile);
+}
 
 void add_solver_flags(CLI::App& command, SolverFlags& flags, const std::string& scope) {
   command.add_option("--tolerance", flags.tolerance, "IPOPT tolerance and constraint tolerance")->capture_default_str();

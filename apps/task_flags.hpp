@@ -1,9 +1,10 @@
 #pragma once
 /// \file
-/// The IPOPT flags of the commands that solve a task end to end
-/// (optimize-exo, track-lifting): `--tolerance`, `--max-time`,
-/// `--max-iterations`, registered and checked in one place so their names,
-/// units and error messages agree. (`ocp example` keeps its own: its default
+/// The flags of the commands that solve a task on a subject's model end to
+/// end (optimize-exo, track-lifting): the subject's `--model` and
+/// `--muscles`, and IPOPT's `--tolerance`, `--max-time`, `--max-iterations`,
+/// registered and checked in one place so their names, units and error
+/// messages agree. (`ocp example` keeps its own solver flags: its default
 /// tolerance depends on the example.)
 
 #include <CLI/CLI.hpp>
@@ -12,6 +13,10 @@
 #include "ocp/solver.hpp"
 
 namespace bodytwin::app {
+
+/// Adds the required `--model` (the scaling step's 39-DoF URDF) and
+/// `--muscles` (its bodytwin-muscles JSON), both existing files.
+void add_subject_flags(CLI::App& command, std::string& model, std::string& muscles);
 
 struct SolverFlags {
   double tolerance = 1e-6;  ///< IPOPT tol and constr_viol_tol (scaled optimality / constraint error)
