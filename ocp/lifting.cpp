@@ -63,11 +63,7 @@ bool load_state(LiftShared& s, LiftWork<T>& w, int box, const T* x, const T* u, 
     w.qd[i] = x[kHuman + i];
     w.tau[i] = T(0);
   }
-  for (size_t m = 0; m < s.body.drives.size(); ++m) {
-    const MuscleDrive& d = s.body.drives[m];
-    w.tau[d.dof] += d.strength.get(p) * d.gain *
-                    s.body.muscles.muscles[d.muscle].joint_torque(w.q[d.dof], w.qd[d.dof], u[m]);
-  }
+  add_drive_torques(s.body.drives, s.body.muscles, p, [u](size_t m) { return u[m]; }, w.q, w.qd, w.tau);
   return true;
 }
 
@@ -296,16 +292,7 @@ SagittalLifter make_sagittal_lifter(const Model& subject, const MuscleSet& set, 
   const int hand = subject.require_body("hand_r");
   out.hand_body = out.reduced.anchor[hand];
   out.grip = out.reduced.point_in_anchor(hand, subject.I[hand].com());
-  // Passive torques off (λP = 1): the set's trunk and arm passive curves are
-  // unit placeholders reaching τiso at 1 rad of flexion, and stoop lifting
-  // flexes the spine beyond that (the hip extensors' Anderson 2007
-  // passive curve, fit with the knee flexed, gives -500 N·m at 1.25 rad).
-  out.muscles = set;
-  for (auto& mu : out.muscles.muscles) {
-    TorqueMuscleParams mp = mu.params();
-    mp.passive_blend = 1.0;
-    mu = TorqueMuscle(mp);
-  }
+  out.muscles = without_passive_torques(set);  // why: ocp/muscle_drive.hpp
   const std::vector<std::pair<std::string, double>> muscle_dofs = {{"lumbar_flexion", 1.0}, {"thoracic_flexion", 1.0}};
   const std::array<int, 2> dofs{out.lumbar, out.thoracic};
   for (int k = 0; k < 2; ++k)

@@ -90,22 +90,11 @@
 #include "model/model.hpp"
 #include "model/muscle_set.hpp"
 #include "ocp/exoskeleton.hpp"
+#include "ocp/muscle_drive.hpp"
 #include "ocp/reduced_model.hpp"
 #include "ocp/solver.hpp"
 
 namespace bodytwin::ocp {
-
-/// One muscle driving one reduced DoF with a gain (2 = both body sides).
-struct MuscleDrive {
-  int muscle = -1;  ///< index into the MuscleSet
-  int dof = -1;     ///< reduced-model DoF
-  double gain = 1;
-  /// Strength scale multiplying the muscle's torque (its τiso: passive torques
-  /// are off in the lifter, so the torque is τiso·a·tA·tV). Fixed at 1 unless
-  /// a caller makes it a global parameter (ocp/lifting_tracking.hpp sets
-  /// `index` and adds the parameter to the problem).
-  DesignValue strength = DesignValue::fixed(1.0);
-};
 
 struct SagittalLifter {
   ReducedModel reduced;

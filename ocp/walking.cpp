@@ -77,11 +77,8 @@ bool load_state(WalkShared& s, WalkWork<T>& w, int set, const T* x, const T* u, 
     w.qd[i] = x[kDofs + i];
     w.tau[i] = T(0);
   }
-  for (size_t m = 0; m < s.body.drives.size(); ++m) {
-    const MuscleDrive& d = s.body.drives[m];
-    const T a = s.act[m] >= 0 ? x[s.act[m]] : u[m];
-    w.tau[d.dof] += d.gain * s.body.muscles.muscles[d.muscle].joint_torque(w.q[d.dof], w.qd[d.dof], a);
-  }
+  add_drive_torques(s.body.drives, s.body.muscles, p, [&](size_t m) { return s.act[m] >= 0 ? x[s.act[m]] : u[m]; },
+                    w.q, w.qd, w.tau);
   if (with_exo) add_exo_torques(s.exo[set], p, u, w.q, w.qd, w.tau);
   return true;
 }
@@ -235,8 +232,8 @@ struct WalkOutputs {
         for (size_t m = 0; m < b.drives.size(); ++m) {
           if (b.drives[m].dof != b.ankle[side]) continue;
           const double a = s->act[m] >= 0 ? x[s->act[m]] : u[m];
-          const TorqueMuscle& mu = b.muscles.muscles[b.drives[m].muscle];
-          o[mu.params().torque_sign < 0 ? 1 : 2] += b.drives[m].gain * mu.joint_torque(w.q[b.ankle[side]], w.qd[b.ankle[side]], a);
+          const bool extensor = b.muscles.muscles[b.drives[m].muscle].params().torque_sign < 0;
+          o[extensor ? 1 : 2] += drive_torque(b.drives[m], b.muscles, p, w.q[b.ankle[side]], w.qd[b.ankle[side]], a);
         }
         for (const auto& sp : s->exo[set].springs)
           if (sp.dofs[0] == b.ankle[side]) o[3] += spring_torque(sp, p, w.q[b.ankle[side]], w.qd[b.ankle[side]]);
@@ -372,13 +369,7 @@ SagittalWalker make_sagittal_walker(const Model& subject, const MuscleSet& set) 
       (pt[0] == 'H' ? out.heel : out.toe)[s] = out.reduced.point_in_anchor(mk.body, mk.position);
     }
   }
-  // Passive torques off (λP = 1), as in make_sagittal_lifter.
-  out.muscles = set;
-  for (auto& mu : out.muscles.muscles) {
-    TorqueMuscleParams mp = mu.params();
-    mp.passive_blend = 1.0;
-    mu = TorqueMuscle(mp);
-  }
+  out.muscles = without_passive_torques(set);  // why: ocp/muscle_drive.hpp
   for (int s = 0; s < 2; ++s)
     for (const char* j : {"hip_flexion", "knee_flexion", "ankle_flexion"})
       for (const char* role : {".extensor", ".flexor"}) {

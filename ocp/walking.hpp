@@ -70,7 +70,7 @@
 #include "model/model.hpp"
 #include "model/muscle_set.hpp"
 #include "ocp/exoskeleton.hpp"
-#include "ocp/lifting.hpp"
+#include "ocp/muscle_drive.hpp"
 #include "ocp/reduced_model.hpp"
 #include "ocp/solver.hpp"
 

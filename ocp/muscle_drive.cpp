@@ -1,0 +1,14 @@
+#include "ocp/muscle_drive.hpp"
+
+namespace bodytwin::ocp {
+
+MuscleSet without_passive_torques(MuscleSet set) {
+  for (auto& mu : set.muscles) {
+    TorqueMuscleParams mp = mu.params();
+    mp.passive_blend = 1.0;
+    mu = TorqueMuscle(mp);
+  }
+  return set;
+}
+
+}  // namespace bodytwin::ocp
