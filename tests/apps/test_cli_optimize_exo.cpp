@@ -171,7 +171,12 @@ TEST(CliOptimizeExo, CoarseWalkWritesTheFigureTwoSvgAndTheAnkleSpringDesign) {
     EXPECT_NE(l.err.find("--task lifting needs --exo back-spring"), std::string::npos) << l.err;
     EXPECT_FALSE(std::filesystem::exists(dir + "/bad/design.json"));
   }
-  const auto r = run_bodytwin(args + "--task walking --exo ankle-spring --intervals 6,2 -o '" + dir + "/out'");
+  // IPOPT tolerance 1e-4 (the default 1e-6 is for results people use): a
+  // third fewer iterations (113 + 35 instead of 126 + 61 on 6/2), the same
+  // statuses, files and design checks; the solve is minutes under ASan.
+  // (Coarser grids take more iterations: 3/1 212 + 202, 4/2 390 + 452.)
+  const auto r = run_bodytwin(args + "--task walking --exo ankle-spring --intervals 6,2 --tolerance 1e-4 -o '" + dir +
+                              "/out'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* f : {"trajectories_no_exo.csv", "trajectories_exo.csv", "solver_no_exo.json", "solver_exo.json",
                         "design.json", "ankle_figure2_no_exo.svg", "ankle_figure2_exo.svg", "ankle_moment.svg"})
