@@ -8,3 +8,13 @@ file(GLOB app_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 add_executable(bodytwin ${app_srcs})
 target_link_libraries(bodytwin PRIVATE bodytwin_pipeline bodytwin_model bodytwin_calib bodytwin_identify bodytwin_ocp CLI11::CLI11 Threads::Threads)
 target_compile_definitions(bodytwin PRIVATE BODYTWIN_VERSION="${PROJECT_VERSION}")
+
+# bodytwin-mri: the MRI helper program beside `bodytwin` (apps/mri/), the only
+# program linking OpenCV and PCL; `bodytwin mri-inertia` and the pipeline's MRI
+# step run it (apps/pipeline/helper_program.hpp). Same main, its own commands.
+file(GLOB mri_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/mri/*.cpp")
+add_executable(bodytwin-mri ${mri_srcs} main.cpp command_registry.cpp)
+target_link_libraries(bodytwin-mri PRIVATE bodytwin_mri bodytwin_calib bodytwin_model CLI11::CLI11)
+target_compile_definitions(bodytwin-mri PRIVATE BODYTWIN_VERSION="${PROJECT_VERSION}")
+# `bodytwin` cannot run without its helper: building it builds both.
+add_dependencies(bodytwin bodytwin-mri)

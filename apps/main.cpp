@@ -8,7 +8,10 @@
 int main(int argc, char** argv) {
   CLI::App app{
       "bodytwin: personalised neuromuscular multibody models from one person's measurements.\n"
-      "Units: SI everywhere (m, kg, s, rad, N*m) unless a flag says otherwise."};
+      "Units: SI everywhere (m, kg, s, rad, N*m) unless a flag says otherwise.",
+      // Named, not argv[0]: the MRI helper (apps/mri/) runs with its own path
+      // as argv[0] but prints the help of `bodytwin mri-inertia`.
+      "bodytwin"};
   app.set_version_flag("--version", std::string("bodytwin ") + BODYTWIN_VERSION);
   app.require_subcommand(1);
   app.footer("Run 'bodytwin COMMAND --help' for a command's options and an example.");

@@ -1,17 +1,7 @@
 # calib/: recordings (C3D/TRC/CSV), marker processing, joint centres, subject
-# files, MRI inertia. OpenCV and PCL are linked PRIVATE: nothing outside the MRI
-# translation units of this folder includes them (calib/mri/*.cpp; PCL only in
-# calib/mri/segment_clouds.cpp, because its headers compile slowly).
+# files. The MRI code (calib/mri/) is a library of its own, the only one that
+# links OpenCV and PCL, so that nothing else loads them.
 find_package(ZLIB REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
-find_package(PCL REQUIRED COMPONENTS common filters features)
-bodytwin_library(bodytwin_calib DEPS bodytwin_model yaml-cpp ZLIB::ZLIB Ceres::ceres)
-target_include_directories(bodytwin_calib SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
-target_link_libraries(bodytwin_calib PRIVATE ${OpenCV_LIBS} ${PCL_LIBRARIES} nlohmann_json::nlohmann_json)
-# Debian's PCL 1.13 is compiled as C++14, where Eigen gives PCL's point clouds a
-# class operator new/delete (aligned_malloc); compiled as C++17 our copy of the
-# same inline templates would use the global operator delete instead, and a
-# cloud created inside libpcl_features but destroyed in our code mixes the two
-# (ASan: alloc-dealloc-mismatch). Eigen's pre-C++17 over-alignment handling in
-# this one file keeps both sides of the PCL boundary identical.
-set_source_files_properties(mri/segment_clouds.cpp PROPERTIES COMPILE_DEFINITIONS EIGEN_HAS_CXX17_OVERALIGN=0)
+bodytwin_library(bodytwin_calib DEPS bodytwin_model yaml-cpp ZLIB::ZLIB Ceres::ceres EXCLUDE "/calib/mri/")
+target_link_libraries(bodytwin_calib PRIVATE nlohmann_json::nlohmann_json)
+add_subdirectory(mri)

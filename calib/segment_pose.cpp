@@ -1,8 +1,10 @@
 // Segment poses from skin markers: reference geometry and per-frame rigid fits.
 #include "calib/segment_pose.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -18,11 +20,13 @@ std::string marker_label(const std::vector<std::string>& names, size_t k) {
 bool visible(const MarkerTrajectory& m, Eigen::Index i) { return m.row(i).allFinite(); }
 
 // Second singular value of the centred columns: ~0 when the points lie on a line.
+// Taken as the square root of the middle eigenvalue of the 3x3 scatter matrix
+// c·cᵀ (the same number; a dynamic-size SVD compiles far slower).
 double spread(const Eigen::Matrix3Xd& p) {
   if (p.cols() < 3) return 0.0;
   const Eigen::Matrix3Xd c = p.colwise() - p.rowwise().mean();
-  Eigen::JacobiSVD<Eigen::Matrix3Xd> svd(c);
-  return svd.singularValues()(1);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(c * c.transpose(), Eigen::EigenvaluesOnly);
+  return std::sqrt(std::max(eig.eigenvalues()(1), 0.0));  // eigenvalues ascending
 }
 
 SegmentGeometry make_geometry(const Eigen::Matrix3Xd& lab, const std::vector<std::string>& names,

@@ -36,5 +36,8 @@ function(bodytwin_test_suite name dir)
     BODYTWIN_EXE="$<TARGET_FILE:bodytwin>"
     BODYTWIN_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
   add_dependencies(${name} bodytwin)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900)
+  # The pipeline's MRI step runs the helper program beside `bodytwin`
+  # (apps/pipeline/helper_program.hpp); a test binary lives elsewhere.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 900
+    ENVIRONMENT "BODYTWIN_HELPER_DIR=${CMAKE_BINARY_DIR}/apps")
 endfunction()

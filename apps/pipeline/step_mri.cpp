@@ -9,17 +9,18 @@
 // Outputs (OUTDIR/mri_inertia/): segments.json / segments.csv (calib/mri
 // to_json/to_csv), merge.json + merge.csv (per model segment: source, mass
 // before/after, COM shift, relative inertia change), model.urdf.
+// The scan is read and processed by the MRI helper program (apps/mri/, the only
+// one linking OpenCV and PCL): this step runs its hidden pipeline-mri-step
+// command, which writes the outputs straight into the step's folder, and passes
+// its progress and warnings on.
 #include <filesystem>
 
+#include "apps/mri/mri_command.hpp"
+#include "apps/pipeline/helper_program.hpp"
 #include "apps/pipeline/steps.hpp"
-#include "calib/mri/model_merge.hpp"
-#include "calib/mri/mri_inertia.hpp"
-#include "calib/mri/nifti.hpp"
 #include "model/error.hpp"
-#include "model/urdf.hpp"
 
 namespace bodytwin::pipeline {
-using nlohmann::json;
 
 namespace {
 
@@ -27,13 +28,34 @@ bool ends_with(const std::string& s, const std::string& e) {
   return s.size() >= e.size() && s.compare(s.size() - e.size(), e.size(), e) == 0;
 }
 
-json merge_json(const mri::MergeReport& rep) {
-  json rows = json::array();
-  for (const auto& r : rep.segments)
-    rows.push_back({{"segment", r.segment}, {"source", r.source}, {"note", r.note}, {"mass_before_kg", r.mass_before},
-                    {"mass_after_kg", r.mass_after}, {"mass_change_kg", r.mass_change()}, {"com_shift_m", r.com_shift()},
-                    {"inertia_change_rel", r.inertia_change()}});
-  return {{"segments", rows}, {"unmatched", rep.unmatched}, {"replaced", rep.replaced()}};
+/// Runs the helper's step command; throws its error line as InputError.
+void run_mri_helper(StepContext& ctx) {
+  const std::vector<std::string> args = {app::kMriStepName,
+                                         "--labels", ctx.input("mri.labels"),
+                                         "--map", ctx.input("mri.label_map"),
+                                         "--model", ctx.upstream("scaling", "model.urdf"),
+                                         "--labels-name", ctx.subject.node("mri.labels").as<std::string>(),
+                                         "--map-name", ctx.subject.node("mri.label_map").as<std::string>(),
+                                         "--clean", ctx.inputs.settings["clean"].get<bool>() ? "1" : "0",
+                                         "-o", std::filesystem::path(ctx.output("x")).parent_path().string()};
+  std::vector<std::string> other;
+  const auto on_line = [&](const std::string& line) {
+    const auto strip = [&](const std::string& prefix) {
+      return line.rfind(prefix, 0) == 0 ? line.substr(prefix.size()) : std::string();
+    };
+    if (const std::string p = strip("progress: "); !p.empty()) ctx.progress(p);
+    else if (const std::string w = strip("warning: "); !w.empty()) ctx.warning(w);
+    else if (!line.empty()) other.push_back(line);
+  };
+  const int status = run_helper(kMriHelper, args, on_line);
+  if (status == 0) return;
+  std::string error = other.empty() ? "exit status " + std::to_string(status) : other.back();
+  for (const char* prefix : {"bodytwin: error: ", "bodytwin: "})
+    if (error.rfind(prefix, 0) == 0) {
+      error = error.substr(std::string(prefix).size());
+      break;
+    }
+  throw InputError(error);
 }
 
 }  // namespace
@@ -56,40 +78,7 @@ Step mri_step() {
     in.settings = {{"clean", clean.IsDefined() ? clean.as<bool>() : true}};
     return in;
   };
-  s.run = [](StepContext& ctx) {
-    std::vector<std::string> warnings;
-    mri::LabelVolume volume = mri::read_nifti(ctx.input("mri.labels"), &warnings);
-    const mri::LabelMap map = mri::load_label_map(ctx.input("mri.label_map"));
-    Model model = load_urdf(ctx.upstream("scaling", "model.urdf"));
-    mri::MriInertiaOptions opt;
-    opt.clean = ctx.inputs.settings["clean"];
-    ctx.progress(std::to_string(volume.dim[0]) + "x" + std::to_string(volume.dim[1]) + "x" +
-                 std::to_string(volume.dim[2]) + " voxels");
-    mri::MriInertiaSummary sum = mri::compute_mri_inertia(volume, map, opt, &model);
-    sum.warnings.insert(sum.warnings.begin(), warnings.begin(), warnings.end());
-    // Outputs name inputs as the subject file does, so a copied subject
-    // folder gives byte-identical results.
-    sum.volume_source = ctx.subject.node("mri.labels").as<std::string>();
-    sum.map_source = ctx.subject.node("mri.label_map").as<std::string>();
-    for (auto& w : sum.warnings) {
-      for (const auto& [key, rel] : {std::pair{"mri.labels", sum.volume_source}, std::pair{"mri.label_map", sum.map_source}})
-        // Search on after the replacement: an absolute path in the subject file
-        // is its own spelling and would otherwise be found again forever.
-        for (auto at = w.find(ctx.input(key)); at != std::string::npos; at = w.find(ctx.input(key), at + rel.size()))
-          w.replace(at, ctx.input(key).size(), rel);
-      ctx.warning(w);
-    }
-    const mri::MergeReport rep = mri::merge_mri_inertia(model, sum.segments);
-    if (rep.replaced() == 0)
-      throw InputError(ctx.input("mri.label_map") +
-                       ": no scanned segment replaced a model segment (name MRI segments like the model's, e.g. "
-                       "pelvis, thigh_r, and give >= 3 landmarks each)");
-    ctx.write("segments.json", mri::to_json(sum));
-    ctx.write("segments.csv", mri::to_csv(sum));
-    ctx.write("merge.json", merge_json(rep).dump(2) + "\n");
-    ctx.write("merge.csv", mri::merge_csv(rep));
-    ctx.write("model.urdf", to_urdf(model));
-  };
+  s.run = [](StepContext& ctx) { run_mri_helper(ctx); };
   return s;
 }
 

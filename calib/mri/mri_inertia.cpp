@@ -105,9 +105,11 @@ MriInertiaSummary compute_mri_inertia(LabelVolume& volume, const LabelMap& map, 
         std::to_string(s.cleanup.voxels_filled()) + " hole voxels");
   }
   std::vector<SegmentCloud> clouds = segment_clouds(volume, map, &s.warnings);
-  for (const auto& [segment, pairs] : landmarks)
+  for (const auto& landmark : landmarks) {
+    const std::string& segment = landmark.first;  // a named copy: C++17 lambdas cannot capture structured bindings
     if (std::none_of(clouds.begin(), clouds.end(), [&](const SegmentCloud& c) { return c.name == segment; }))
       s.warnings.push_back(map.source + ": landmarks for '" + segment + "', which is not a segment of the scan; ignored");
+  }
   say("grouped voxels into " + std::to_string(clouds.size()) + " segments");
   std::map<std::int32_t, double> rho_of_label;
   for (const auto& [label, e] : map.labels) rho_of_label[label] = map.density(e.tissue);

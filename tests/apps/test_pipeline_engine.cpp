@@ -33,7 +33,7 @@ struct Toy {
     s.name = name;
     s.title = "toy " + name;
     s.after = after;
-    s.declare = [this, input](const SubjectFile& subj) {
+    s.declare = [input](const SubjectFile& subj) {
       StepInputs in;
       if (!input.empty()) in.files.push_back({"inputs." + input, subj.input_path("inputs." + input)});
       in.settings = {{"gain", subj.node("gain").as<double>(1.0)}};

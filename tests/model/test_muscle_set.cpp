@@ -19,9 +19,16 @@
 namespace bodytwin {
 namespace {
 
+FullBodyMuscleOptions person(double mass_kg, double height_m) {
+  FullBodyMuscleOptions o;
+  o.mass_kg = mass_kg;
+  o.height_m = height_m;
+  return o;
+}
+
 TEST(MuscleSet, FullBodySetHasOneDocumentedPairPerRotationalDof) {
   const Model model = fullbody_template();
-  const MuscleSet set = fullbody_muscle_set({80, 1.8});
+  const MuscleSet set = fullbody_muscle_set(person(80, 1.8));
   ASSERT_EQ(set.size(), 66);
   const std::vector<int> dofs = muscle_dofs(set, model.dof_name);
   std::map<int, std::vector<int>> signs;
@@ -48,7 +55,7 @@ TEST(MuscleSet, FullBodySetHasOneDocumentedPairPerRotationalDof) {
 
 TEST(MuscleSet, TemplateSignConventionsMatchAnatomy) {
   const Model model = fullbody_template();
-  const MuscleSet set = fullbody_muscle_set({75, 1.75});
+  const MuscleSet set = fullbody_muscle_set(person(75, 1.75));
   auto torque = [&](const std::string& name, double q, double qd, double a) {
     return set.muscles[set.index(name)].evaluate(q, qd, a).joint_torque;
   };
@@ -74,7 +81,7 @@ TEST(MuscleSet, TemplateSignConventionsMatchAnatomy) {
 }
 
 TEST(MuscleSet, JsonRoundTripKeepsEveryParameter) {
-  FullBodyMuscleOptions o{68, 1.69};
+  FullBodyMuscleOptions o = person(68, 1.69);
   o.leg_set = "gymnast";
   o.activation.tca = 0.015;
   MuscleSet set = fullbody_muscle_set(o);

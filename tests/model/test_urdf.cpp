@@ -66,7 +66,7 @@ TEST(Urdf, TemplateRoundTripReproducesEverything) {
 }
 
 TEST(Urdf, RpyConversionIsExactAwayFromAndAtGimbalLock) {
-  for (const Eigen::Vector3d rpy : {Eigen::Vector3d(0.3, -0.4, 2.9), Eigen::Vector3d(-2.0, 1.2, -0.1),
+  for (const Eigen::Vector3d& rpy : {Eigen::Vector3d(0.3, -0.4, 2.9), Eigen::Vector3d(-2.0, 1.2, -0.1),
                                     Eigen::Vector3d(0.0, M_PI / 2, 0.4)}) {
     const Eigen::Matrix3d R = rotation_from_rpy(rpy);
     EXPECT_LE((rotation_from_rpy(rpy_from_rotation(R)) - R).norm(), 1e-12);
