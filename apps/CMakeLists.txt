@@ -18,3 +18,5 @@ target_link_libraries(bodytwin-mri PRIVATE bodytwin_mri bodytwin_calib bodytwin_
 target_compile_definitions(bodytwin-mri PRIVATE BODYTWIN_VERSION="${PROJECT_VERSION}")
 # `bodytwin` cannot run without its helper: building it builds both.
 add_dependencies(bodytwin bodytwin-mri)
+bodytwin_glue_target(bodytwin)
+bodytwin_glue_target(bodytwin-mri)

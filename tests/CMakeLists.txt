@@ -4,8 +4,12 @@ file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp)
 bodytwin_test_suite(test_model model DEPS bodytwin_model)
 bodytwin_test_suite(test_calib calib DEPS bodytwin_calib bodytwin_mri)
 bodytwin_test_suite(test_identify identify DEPS bodytwin_identify)
-bodytwin_test_suite(test_ocp ocp DEPS bodytwin_ocp)
-bodytwin_test_suite(test_apps apps DEPS bodytwin_model bodytwin_pipeline)
+bodytwin_test_suite(test_ocp ocp DEPS bodytwin_ocp
+  ONE_PROCESS OcpLifting LiftingTracking
+  FIRST OcpWalking.NoExoWalk* OcpLiftingCuff.*Converges*)
+bodytwin_test_suite(test_apps apps DEPS bodytwin_model bodytwin_pipeline
+  ONE_PROCESS ReportInBrowser
+  FIRST CliOptimizeExo.CoarseWalk* PipelineExoskeleton.IsOptimizeExo* Batch.Slurm*)
 
 # Independent oracle for the dynamics tests: orocos KDL's tree inverse
 # dynamics on the URDF export (Debian liborocos-kdl-dev, libkdl-parser-dev).

@@ -42,9 +42,16 @@ inline float load_f32(const unsigned char* p, Processor proc) {
     bits = std::uint32_t(p[2]) | std::uint32_t(p[3]) << 8 | std::uint32_t(p[0]) << 16 | std::uint32_t(p[1]) << 24;
     const std::uint32_t exponent = (bits >> 23) & 0xFFu;
     if (exponent == 0) return 0.0f;  // VAX: zero (or a reserved operand); never a denormal
-    const double mantissa = 1.0 + static_cast<double>(bits & 0x7FFFFFu) / 8388608.0;
-    const double v = std::ldexp(mantissa, static_cast<int>(exponent) - 129);
-    return static_cast<float>((bits >> 31) ? -v : v);
+    if (exponent > 2) {
+      // A quarter of the IEEE value of the same bits: the exponent field less 2
+      // (exact, and the whole cost of a DEC file's decode).
+      bits -= 2u << 23;
+    } else {
+      // 1.f x 2^-128 or 2^-127: an IEEE denormal.
+      const double mantissa = 1.0 + static_cast<double>(bits & 0x7FFFFFu) / 8388608.0;
+      const double v = std::ldexp(mantissa, static_cast<int>(exponent) - 129);
+      return static_cast<float>((bits >> 31) ? -v : v);
+    }
   }
   float f;
   std::memcpy(&f, &bits, 4);
