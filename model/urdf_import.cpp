@@ -135,6 +135,12 @@ struct Importer {
       ready.pop();
       auto child = urdf.getLink(j.child_link_name);
       if (!child) throw ParseError(source, "joint '" + j.name + "' names a missing child link '" + j.child_link_name + "'");
+      // A link reached a second time has two parent joints or closes a loop;
+      // the walk would go round it forever.
+      if (link_body.count(child->name))
+        throw ParseError(source, "joint '" + j.name + "' makes link '" + child->name +
+                                     "' a child again (joints form a loop, or the link has two parents); a URDF is a "
+                                     "tree: give each link exactly one parent joint");
       const int pb = link_body.at(j.parent_link_name);
       const Transform<double> X = transform_of(j.parent_to_joint_origin_transform) * link_frame.at(j.parent_link_name);
       const SpatialInertia<double> I = inertia_of(*child, source);
@@ -254,6 +260,18 @@ Model parse_urdf(const std::string& xml, const std::string& source, const UrdfOp
       if (c == '\n') c = ' ';
     throw ParseError(source, "invalid URDF: " + why);
   }
+  // urdfdom links hold their children by shared_ptr, so a loop in the file
+  // (rejected below) would keep its links alive: cut every link's child lists
+  // when leaving, whatever happens.
+  struct CutChildLists {
+    urdf::ModelInterface& model;
+    ~CutChildLists() {
+      for (auto& [name, link] : model.links_) {
+        link->child_links.clear();
+        link->child_joints.clear();
+      }
+    }
+  } cut{*urdf_model};
   Importer imp{*urdf_model, source, {}, warnings, Model(), {}, {}};
   int k = 0;
   for (const TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint"))

@@ -145,3 +145,20 @@ TEST(Urdf, MalformedFilesAreRejectedWithAClearMessage) {
   EXPECT_NE(bad_inertia.find("triangle"), std::string::npos) << bad_inertia;
   EXPECT_THROW(load_urdf(kData + "/urdf/does-not-exist.urdf"), InputError);
 }
+
+// Joints a->b, b->c, c->b: b has two parents and b, c form a loop. The loader
+// used to walk the loop forever while its memory grew.
+TEST(Urdf, JointLoopsAndTwoParentsAreRejectedNotWalkedForever) {
+  const auto joint = [](const char* name, const char* parent, const char* child) {
+    return std::string("<joint name='") + name + "' type='continuous'><parent link='" + parent + "'/><child link='" +
+           child + "'/><axis xyz='0 0 1'/></joint>";
+  };
+  const std::string links = "<link name='a'/><link name='b'/><link name='c'/>";
+  const std::string loop = error_of(std::string(kHeader) + "<robot name='r'>" + links + joint("ab", "a", "b") +
+                                    joint("bc", "b", "c") + joint("cb", "c", "b") + "</robot>");
+  EXPECT_NE(loop.find("broken.urdf"), std::string::npos) << loop;
+  EXPECT_NE(loop.find("exactly one parent"), std::string::npos) << loop;
+  const std::string two_parents = error_of(std::string(kHeader) + "<robot name='r'>" + links + joint("ab", "a", "b") +
+                                           joint("ac", "a", "c") + joint("bc", "b", "c") + "</robot>");
+  EXPECT_FALSE(two_parents.empty());
+}
