@@ -16,7 +16,9 @@ file(GLOB mri_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/mri/*.cpp")
 add_executable(bodytwin-mri ${mri_srcs} main.cpp command_registry.cpp)
 target_link_libraries(bodytwin-mri PRIVATE bodytwin_mri bodytwin_calib bodytwin_model CLI11::CLI11)
 target_compile_definitions(bodytwin-mri PRIVATE BODYTWIN_VERSION="${PROJECT_VERSION}")
-# `bodytwin` cannot run without its helper: building it builds both.
+# `bodytwin mri-inertia` and the MRI step need the helper: building bodytwin builds both.
 add_dependencies(bodytwin bodytwin-mri)
 bodytwin_glue_target(bodytwin)
 bodytwin_glue_target(bodytwin-mri)
+# `cmake --install` puts both programs in one folder, where bodytwin finds its helper.
+install(TARGETS bodytwin bodytwin-mri RUNTIME DESTINATION bin)

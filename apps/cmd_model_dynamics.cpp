@@ -27,6 +27,15 @@ Eigen::VectorXd state_vector(const std::string& text, const char* option, const 
   return Eigen::Map<const Eigen::VectorXd>(v.data(), m.nv());
 }
 
+/// `v` as a list for the JSON output; InputError when it overflowed (a finite
+/// but huge state such as --q 1e308 gives inf/NaN rather than an error).
+std::vector<double> finite_result(const Eigen::VectorXd& v, const std::string& what, const std::string& file) {
+  if (!v.allFinite())
+    throw InputError(file + ": " + what + " is not finite at this state (inf or NaN); give a physical --q/--qdot" +
+                     " (SI: rad or m, rad/s or m/s)");
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
+
 void run_dynamics(const DynamicsOptions& o) {
   UrdfOptions uo;
   if (o.base == "auto") uo.base = UrdfOptions::Base::Auto;
@@ -43,10 +52,10 @@ void run_dynamics(const DynamicsOptions& o) {
   j["dof_names"] = m.dof_name;
   if (!o.qddot.empty()) {
     const Eigen::VectorXd tau = rnea(m, data, q, qd, state_vector(o.qddot, "--qddot", m, o.file));
-    j["tau"] = std::vector<double>(tau.data(), tau.data() + tau.size());
+    j["tau"] = finite_result(tau, "the inverse dynamics (tau)", o.file);
   } else {
     const Eigen::VectorXd qdd = aba(m, data, q, qd, state_vector(o.tau, "--tau", m, o.file));
-    j["qddot"] = std::vector<double>(qdd.data(), qdd.data() + qdd.size());
+    j["qddot"] = finite_result(qdd, "the forward dynamics (qddot)", o.file);
   }
   std::cout << j.dump(2) << "\n";
 }

@@ -1,4 +1,5 @@
 // `bodytwin muscle eval`, `bodytwin muscle plot` and `bodytwin muscle set`.
+#include <cmath>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -72,6 +73,15 @@ struct EvalOptions {
 };
 
 void run_eval(const EvalOptions& o) {
+  // CLI11 reads "nan" and "inf" as numbers: refuse them here, with the unit.
+  const auto finite = [](const char* flag, double value, const char* unit) {
+    if (!std::isfinite(value)) throw InputError(std::string(flag) + ": give a finite number [" + unit + "]");
+  };
+  finite("--q", o.q, "rad");
+  finite("--qdot", o.qdot, "rad/s");
+  finite("--torque", o.torque, "N*m");
+  if (!(o.activation >= 0 && o.activation <= 1))
+    throw InputError("--activation: " + std::to_string(o.activation) + " is outside [0, 1]");
   const TorqueMuscle m = chosen_muscle(o.choice);
   const TorqueMuscleEval e = m.evaluate(o.q, o.qdot, o.activation);
   nlohmann::json j;

@@ -20,6 +20,7 @@
 // lumbar_moment.svg, interaction.svg, activations_{no_exo,exo}.svg.
 // A solve IPOPT does not report as converged fails the step (no design is
 // presented as optimal that the solver did not find).
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -71,6 +72,27 @@ std::vector<std::pair<std::string, double>> cuff_keys(const ocp::LiftingOptions&
           {"cuff_rotational_stiffness_Nm_per_rad", o.cuff_rotational_stiffness}};
 }
 
+/// Strap damping keys of earlier versions, refused with their own message: the
+/// strap is quasi-static (ocp/lifting.hpp), so damping would have no effect.
+const std::vector<std::string> kRemovedCuffKeys = {"cuff_damping_Ns_per_m", "cuff_rotational_damping_Nms_per_rad"};
+
+/// Refuses a key of the exoskeleton section that no setting reads: a typo such
+/// as `box_mass: 40` would otherwise leave the 15 kg default in silence.
+void refuse_unknown_keys(const SubjectFile& subj, const ocp::LiftingOptions& defaults) {
+  std::vector<std::string> known = {"task", "device", "box_mass_kg", "intervals", "tolerance", "max_time_s", "attachment"};
+  for (const auto& kv : cuff_keys(defaults)) known.push_back(kv.first);
+  for (const auto& kv : subj.node("exoskeleton")) {
+    const std::string key = kv.first.as<std::string>();
+    const auto listed = [&](const std::vector<std::string>& keys) {
+      return std::find(keys.begin(), keys.end(), key) != keys.end();
+    };
+    if (listed(known) || listed(kRemovedCuffKeys)) continue;
+    std::string all;
+    for (const auto& k : known) all += (all.empty() ? "" : ", ") + k;
+    throw InputError(subj.path + ": exoskeleton." + key + ": unknown key (use " + all + ")");
+  }
+}
+
 /// The lifting task's options from the step's settings (declare's output).
 ocp::LiftingOptions lifting_options(const json& settings) {
   ocp::LiftingOptions lo;
@@ -96,6 +118,7 @@ Step exoskeleton_step() {
   s.declare = [](const SubjectFile& subj) {
     if (!subj.node("exoskeleton").IsMap())
       throw InputError(subj.path + ": exoskeleton: give a map with at least 'task: lifting'");
+    refuse_unknown_keys(subj, ocp::LiftingOptions{});
     StepInputs in;
     in.settings["task"] = text_at(subj, "exoskeleton.task", "lifting", {"lifting"});
     in.settings["device"] = text_at(subj, "exoskeleton.device", "back-spring", {"back-spring"});
@@ -122,8 +145,8 @@ Step exoskeleton_step() {
     const bool compliant = text_at(subj, "exoskeleton.attachment", "rigid", {"rigid", "compliant"}) == "compliant";
     const ocp::LiftingOptions defaults;
     if (compliant) in.settings["attachment"] = "compliant";
-    for (const char* key : {"cuff_damping_Ns_per_m", "cuff_rotational_damping_Nms_per_rad"})
-      if (subj.has(std::string("exoskeleton.") + key))
+    for (const std::string& key : kRemovedCuffKeys)
+      if (subj.has("exoskeleton." + key))
         throw InputError(subj.path + ": exoskeleton." + key +
                          ": the strap is quasi-static (ocp/lifting.hpp), damping has no effect; remove the key");
     for (const auto& [key, fallback] : cuff_keys(defaults)) {

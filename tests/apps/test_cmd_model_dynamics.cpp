@@ -80,5 +80,19 @@ TEST_F(CmdModelDynamics, NeedsExactlyOneOfQddotAndTau) {
   EXPECT_NE(bad.err.find("--tau: 'x' is not a finite number"), std::string::npos) << bad.err;
 }
 
+// A finite but huge state overflowed to an all-null tau with exit 0.
+TEST_F(CmdModelDynamics, AStateWhoseDynamicsOverflowIsAnError) {
+  const Eigen::VectorXd huge = Eigen::VectorXd::Constant(39, 1e308);  // finite, as parse_number_list requires
+  for (const std::string& last : {" --qddot " + csv(qdd), " --tau " + csv(qdd)}) {
+    const auto r = run_bodytwin("model dynamics " + path + " --q " + csv(huge) + " --qdot " + csv(qd) + last);
+    EXPECT_EQ(r.exit_code, 1) << last;
+    EXPECT_EQ(r.err_lines(), 1) << r.err;
+    // Forward dynamics stops earlier, at ABA's singularity check (NaN articulated inertia).
+    if (last.find("--qddot") != std::string::npos)
+      EXPECT_NE(r.err.find("is not finite at this state"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
+}
+
 }  // namespace
 }  // namespace bodytwin

@@ -48,7 +48,7 @@ TEST(CmdMuscle, EvalPrintsTheTorqueAndItsParts) {
 TEST(CmdMuscle, EvalHonoursSignsOffsetAndInverse) {
   const CliRun a = run("muscle eval --muscle knee_flexion --q 0.6 --qdot 1 --activation 0.7");
   const CliRun b = run("muscle eval --muscle knee_flexion --q -0.4 --qdot -1 --activation 0.7 --offset 0.2 --angle-sign -1 "
-                    "--torque-sign -1 --torque 12");
+                    "--torque-sign -1 --torque -12");
   ASSERT_EQ(a.code, 0) << a.out;
   ASSERT_EQ(b.code, 0) << b.out;
   const auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
@@ -56,10 +56,12 @@ TEST(CmdMuscle, EvalHonoursSignsOffsetAndInverse) {
   EXPECT_NEAR(jb["fiber_torque"].get<double>(), ja["fiber_torque"].get<double>(), 1e-9);
   EXPECT_NEAR(jb["joint_torque"].get<double>(), -ja["joint_torque"].get<double>(), 1e-9);
   EXPECT_TRUE(jb["inverse"]["valid"].get<bool>());
+  EXPECT_TRUE(jb["inverse"]["feasible"].get<bool>());  // an activation in [0, 1], which --activation accepts
   const double act = jb["inverse"]["activation"];
   const CliRun c = run("muscle eval --muscle knee_flexion --q -0.4 --qdot -1 --offset 0.2 --angle-sign -1 --torque-sign -1 "
                     "--activation " + std::to_string(act));
-  EXPECT_NEAR(nlohmann::json::parse(c.out)["joint_torque"].get<double>(), 12.0, 1e-4);
+  ASSERT_EQ(c.code, 0) << c.out;
+  EXPECT_NEAR(nlohmann::json::parse(c.out)["joint_torque"].get<double>(), -12.0, 1e-4);
 }
 
 TEST(CmdMuscle, BadInputGivesOneLineErrors) {
@@ -79,6 +81,18 @@ TEST(CmdMuscle, BadInputGivesOneLineErrors) {
   EXPECT_NE(r.out.find("bodytwin: error: --mass: subject mass must be positive [kg]"), std::string::npos) << r.out;
   r = run("muscle eval --muscle hip_extension --q 0 --torque-sign 2");
   EXPECT_NE(r.code, 0);
+  // Not-a-number states and activations outside [0, 1] gave null or nonsense torques with exit 0.
+  for (const char* args : {"--q nan", "--q 0 --qdot inf", "--q 0 --torque nan"}) {
+    r = run(std::string("muscle eval --muscle hip_extension ") + args);
+    EXPECT_EQ(r.code, 1) << args;
+    EXPECT_NE(r.out.find("give a finite number"), std::string::npos) << args << ": " << r.out;
+  }
+  for (const char* a : {"2", "-1"}) {
+    r = run(std::string("muscle eval --muscle hip_extension --q 0 --activation ") + a);
+    EXPECT_EQ(r.code, 1) << a;
+    EXPECT_NE(r.out.find("bodytwin: error: --activation: "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("is outside [0, 1]"), std::string::npos) << r.out;
+  }
 }
 
 TEST(CmdMuscle, SetWritesTheFullBodySetAndPlotWritesSvg) {

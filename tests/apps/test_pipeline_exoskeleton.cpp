@@ -96,6 +96,8 @@ TEST(PipelineExoskeleton, BadSettingsNameTheKeyAndKeepEarlierOutputs) {
             "exoskeleton.cuff_damping_Ns_per_m", "damping has no effect; remove the key"},
            {"exoskeleton:\n  task: lifting\n  attachment: compliant\n  cuff_stiffness_N_per_m: -1\n",
             "exoskeleton.cuff_stiffness_N_per_m", "-1 N/m is outside (0, 1e+06]"},
+           {"exoskeleton:\n  task: lifting\n  box_mass: 40\n", "exoskeleton.box_mass",
+            "unknown key (use task, device, box_mass_kg"},
            {"exoskeleton: yes\n", "exoskeleton", "give a map"}}) {
     std::ofstream(subj.yaml, std::ios::binary) << plain << c.section;
     const auto r = run_bodytwin("run '" + subj.yaml + "' -o '" + subj.out + "' -q");
