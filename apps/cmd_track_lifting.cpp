@@ -1,5 +1,5 @@
-// `bodytwin track-lifting`: identification through optimal control (issue #11,
-// task 3): track a measured stoop lift with the lifting task's dynamics and
+// `bodytwin track-lifting`: identification through optimal control: track a
+// measured stoop lift with the lifting task's dynamics and
 // identify strength scales and back-spring parameters (ocp/lifting_tracking.hpp).
 #include <cmath>
 #include <filesystem>

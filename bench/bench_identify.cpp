@@ -1,6 +1,6 @@
 // Fitting one torque-muscle pair (knee extensor + flexor) to a 10-repetition
 // isokinetic session: the real c3d.org sample 35 (9 extension and 10 flexion
-// repetitions, 29 s at 1250 Hz, kept at ≈ 100 Hz). Goal (issue 9): ≤ 0.5 s per fit.
+// repetitions, 29 s at 1250 Hz, kept at ≈ 100 Hz). Goal: ≤ 0.5 s per fit.
 #include <benchmark/benchmark.h>
 
 #include "identify/dynamometer_fit.hpp"

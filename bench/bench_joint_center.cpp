@@ -1,5 +1,5 @@
 // Speed of the functional joint estimators on a 10 000-frame synthetic star
-// trial (issue 5 goals: SCoRE <= 5 ms, Ceres refinement <= 100 ms).
+// trial (goals: SCoRE <= 5 ms, Ceres refinement <= 100 ms).
 #include <benchmark/benchmark.h>
 
 #include "calib/functional_joint.hpp"

@@ -1,6 +1,6 @@
 // Evaluating the 66 torque muscles of the full-body set with their
 // derivatives (∂τ/∂q, ∂τ/∂q̇, ∂τ/∂a), as the optimal-control code does at
-// every shooting node. Goal (issue 8): <= 5 µs per evaluation of the set.
+// every shooting node. Goal: <= 5 µs per evaluation of the set.
 #include <benchmark/benchmark.h>
 
 #include "model/activation_dynamics.hpp"

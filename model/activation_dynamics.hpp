@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// Excitation → activation dynamics of the torque muscles (Thelen 2003 form
-/// as used by the seed model; /work/shared/reference/torque-muscles.md):
+/// as used by the seed model; Thelen 2003, J Biomech Eng 125:70-77):
 ///
 ///   ȧ = (e − a)·[e/tca + (1 − e)/tcd]   if e ≥ a  (activation)
 ///   ȧ = (e − a)/tcd                      if e < a  (deactivation)

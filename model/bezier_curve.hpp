@@ -6,7 +6,7 @@
 /// curves (torque_muscle_curves.hpp) are built from them.
 ///
 /// Construction of one section from (x0, y0, slope s0) to (x1, y1, slope s1)
-/// with a shape parameter c ∈ (0, 1) (see /work/shared/reference/torque-muscles.md):
+/// with a shape parameter c ∈ (0, 1) (Millard et al. 2013, J Biomech Eng 135:021005):
 ///   C  = intersection of the two end tangents (midpoint in x if the slopes
 ///        are equal), P0 = (x0, y0), P5 = (x1, y1),
 ///   P1 = P0 + c·(C − P0), P4 = P5 + c·(C − P5),

@@ -4,8 +4,8 @@
 /// one direction, as a function of joint angle q [rad], joint velocity q̇
 /// [rad/s] and activation a ∈ [0, 1]. Formulation of Millard's torque muscle
 /// (RBDL `Millard2016TorqueMuscle`) on Anderson et al. (2007) data, so that
-/// parameter sets move between bodytwin and RBDL-based work
-/// (/work/shared/reference/torque-muscles.md):
+/// parameter sets move between bodytwin and RBDL-based work (Millard et al.
+/// 2013, J Biomech Eng 135:021005; Anderson et al. 2007, J Biomech 40:3105-3113):
 ///
 ///   fiber angle      θf = sθ·(q − q0)
 ///   fiber velocity   ωf = sτ·q̇  (positive = concentric),  ωn = ωf/ωmax

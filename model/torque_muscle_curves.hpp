@@ -4,8 +4,8 @@
 /// chains (bezier_curve.hpp) from the published parameters. All curves are
 /// normalized: torque / τiso against angle [rad] or normalized velocity
 /// ωn = ω/ωmax (positive = concentric). Facts and constructions:
-/// /work/shared/reference/torque-muscles.md (Millard's formulation of the
-/// Anderson et al. 2007 data, as in RBDL's Millard2016TorqueMuscle).
+/// Millard et al. 2013 (J Biomech Eng 135:021005): Millard's formulation of the
+/// Anderson et al. 2007 data, as in RBDL's Millard2016TorqueMuscle.
 
 #include <string>
 

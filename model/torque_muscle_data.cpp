@@ -13,7 +13,7 @@ namespace {
 constexpr double kGravity = 9.81;  // [m/s²], as in Anderson's normalization
 
 // Anderson et al. (2007) J Biomech 40:3105, Table 3, young males
-// (c1 c2 c3 c4 c5 c6 b1 k1 b2 k2); from /work/shared/reference/torque-muscles.md.
+// (c1 c2 c3 c4 c5 c6 b1 k1 b2 k2).
 const std::vector<Anderson2007Row> kYoungMales = {
     {"hip_extension", 0.161, 0.958, 0.932, 1.578, 3.19, 0.242, -1.21, -6.351, 0.476, 5.91},
     {"hip_flexion", 0.113, 0.738, -0.214, 2.095, 4.267, 0.218, 1.21, -6.351, -0.476, 5.91},

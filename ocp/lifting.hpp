@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Task 1 of issue #11: stoop lifting of a box with and without a passive
+/// Stoop lifting of a box with and without a passive
 /// back-support exoskeleton, after Millard, Sreenivasa & Mombaur (2017),
 /// "Predicting the motions and forces of wearable robotic systems using
 /// optimal control", Front. Robot. AI 4:41 (3 stages bend / pause / lift with

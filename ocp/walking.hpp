@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Task 2 of issue #11: walking with and without a passive ankle exoskeleton
+/// Walking with and without a passive ankle exoskeleton
 /// (after the seed study's walking example, Millard, Sreenivasa & Mombaur
 /// 2017, Front. Robot. AI 4:41, Figure 2: excitations, activations and muscle
 /// torques at the ankle over a stride with the stage changes marked).

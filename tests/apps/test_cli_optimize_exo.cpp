@@ -1,4 +1,4 @@
-// Black-box tests of `bodytwin optimize-exo` (issue #11, task 1): outputs,
+// Black-box tests of `bodytwin optimize-exo`: outputs,
 // the solver's real status, and one-line errors for bad input.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Black-box test of `bodytwin track-lifting` (issue #11, task 3): the real
+// Black-box test of `bodytwin track-lifting`: the real
 // stoop1 lift tracked on a coarse grid, its files, IPOPT's own status, and
 // one-line errors for bad input.
 #include <gtest/gtest.h>

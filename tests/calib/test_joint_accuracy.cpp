@@ -1,7 +1,6 @@
 // Accuracy of the joint-centre and axis estimators on 100 seeded synthetic
 // trials with known truth (calib/joint_motion_sim.hpp: 4 markers per segment,
 // 1 mm noise per coordinate, 1000 frames, the parent moving as well).
-// Thresholds are those of issue 5.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// Issue #6: the scaled subject's URDF export loads in orocos KDL and its
+// The scaled subject's URDF export loads in orocos KDL and its
 // fixed-base inverse dynamics agree with bodytwin's RNEA on the scaled model;
 // walking5 has no head landmarks, so head and neck must get sensible defaults.
 #include <gtest/gtest.h>

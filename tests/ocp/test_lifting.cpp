@@ -1,4 +1,4 @@
-// Task 1 of issue #11: stoop lifting of a 15 kg box with and without a
+// Stoop lifting of a 15 kg box with and without a
 // back-support exoskeleton, on a coarse grid (the study's is 15/12/15).
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Task 3 of issue #11: identification through optimal control — tracking a
+// Identification through optimal control — tracking a
 // lift with strength scales and back-spring parameters as global parameters.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Task 2 of issue #11: one periodic walking step (single support, heel
+// One periodic walking step (single support, heel
 // strike, double support; left/right mirrored) of the lifting2017 subject
 // with and without ankle springs, on a coarse grid.
 #include <gtest/gtest.h>
