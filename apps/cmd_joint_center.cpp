@@ -53,7 +53,7 @@ std::vector<calib::MarkerTrajectory> trajectories(const calib::Recording& rec, c
       throw InputError(what + ": marker '" + n + "' is not in " + rec.source + " (it has " +
                        std::to_string(rec.markers.size()) + " markers: " + have + "); check --parent/--child");
     }
-    out.emplace_back(rec.markers[k].position.transpose());
+    out.emplace_back(rec.markers[k].position.transpose().cast<double>());
   }
   return out;
 }

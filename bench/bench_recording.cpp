@@ -1,7 +1,7 @@
 // Reading large C3D files: a generated 100-marker x 100 000-frame recording
 // stored as float (160 MB) and as integer (80 MB). Reports decode throughput
 // (file MB/s) and the peak resident memory added by a read relative to the
-// decoded data (positions + residuals + camera masks).
+// decoded data (float positions + residuals, camera masks) and to the file size.
 //
 // "cold" runs allocate fresh memory each time, as a program reading one file
 // does; on virtual machines first-touch page faults then dominate. "warm" runs
@@ -45,7 +45,7 @@ const std::string& generated(bool is_float) {
     Eigen::Vector3d x(0.5, 0.2, 1.0);
     for (Eigen::Index f = 0; f < kFrames; ++f) {
       x += Eigen::Vector3d(step(rng), step(rng), step(rng));
-      m.position.col(f) = x;
+      m.position.col(f) = x.cast<float>();
       m.residual[f] = 0.001;
     }
     for (Eigen::Index f = 1000; f < 1010; ++f) m.position.col(f).setConstant(NAN);
@@ -74,7 +74,7 @@ void read_bench(benchmark::State& state, bool is_float, bool warm) {
     mallopt(M_TRIM_THRESHOLD, -1);       // which is never trimmed, so the next read reuses touched pages
   }
   const auto bytes = static_cast<double>(std::filesystem::file_size(p));
-  double decoded = 0, peak_ratio = 0;
+  double decoded = 0, peak_ratio = 0, peak_over_file = 0;
   for (auto _ : state) {
     state.PauseTiming();
     reset_peak();
@@ -86,14 +86,16 @@ void read_bench(benchmark::State& state, bool is_float, bool warm) {
     const long peak = status_kb("VmHWM:");
     decoded = 0;
     for (const auto& m : r.markers)
-      decoded += static_cast<double>(m.position.size() + m.residual.size()) * sizeof(double) + static_cast<double>(m.cameras.size());
+      decoded += static_cast<double>(m.position.size() + m.residual.size()) * sizeof(float) + static_cast<double>(m.cameras.size());
     peak_ratio = static_cast<double>(peak - base) * 1024.0 / decoded;
+    peak_over_file = static_cast<double>(peak - base) * 1024.0 / bytes;
     state.ResumeTiming();
   }
   state.SetBytesProcessed(static_cast<int64_t>(bytes) * state.iterations());
   state.counters["file_MB"] = bytes / 1e6;
   state.counters["decoded_MB"] = decoded / 1e6;
   state.counters["peak_over_decoded"] = peak_ratio;
+  state.counters["peak_over_file"] = peak_over_file;
 }
 
 void BM_ReadC3D_Float_Cold(benchmark::State& s) { read_bench(s, true, false); }

@@ -21,6 +21,7 @@ using detail::ByteSource;
 using detail::load_f32;
 using detail::load_i16;
 using detail::load_u16;
+using detail::to_float;
 using detail::Processor;
 
 constexpr std::size_t kBlock = 512;
@@ -126,18 +127,18 @@ void read_events(Recording& rec, const unsigned char* h, Processor proc) {
 // frame-by-frame loop would touch 3 x points separate pages per frame.
 template <Processor P, bool Float, bool Unsigned>
 void decode_frames(const unsigned char* buf, Eigen::Index f0, Eigen::Index n, const Layout& L,
-                   const std::vector<double*>& pos, const std::vector<double*>& res,
-                   const std::vector<std::uint8_t*>& cam, const std::vector<double*>& analog,
+                   const std::vector<float*>& pos, const std::vector<float*>& res,
+                   const std::vector<std::uint8_t*>& cam, const std::vector<float*>& analog,
                    const std::vector<double>& offset, const std::vector<double>& scale) {
-  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
   const double k = Float ? L.unit : L.scale * L.unit;  // file value -> metres
   const double kres = std::abs(L.scale) * L.unit;
   constexpr std::size_t esize = Float ? 4 : 2;
   const std::size_t stride = L.frame_bytes;
   for (std::size_t m = 0; m < L.points; ++m) {
     const unsigned char* q = buf + m * 4 * esize;
-    double* p = pos[m] + 3 * f0;
-    double* r = res[m] + f0;
+    float* p = pos[m] + 3 * f0;
+    float* r = res[m] + f0;
     std::uint8_t* c = cam[m] + f0;
     for (Eigen::Index i = 0; i < n; ++i, q += stride, p += 3) {
       double x, y, z;
@@ -154,8 +155,9 @@ void decode_frames(const unsigned char* buf, Eigen::Index f0, Eigen::Index n, co
         valid = word >= 0;
       }
       if (valid) {
-        p[0] = x * k, p[1] = y * k, p[2] = z * k;
-        r[i] = (word & 0xFF) * kres;
+        // to_float: an integer file's POINT:SCALE may be absurd; saturate instead of overflowing.
+        p[0] = to_float(x * k), p[1] = to_float(y * k), p[2] = to_float(z * k);
+        r[i] = to_float((word & 0xFF) * kres);
         c[i] = static_cast<std::uint8_t>((word >> 8) & 0x7F);
       } else {
         p[0] = p[1] = p[2] = nan;
@@ -166,7 +168,7 @@ void decode_frames(const unsigned char* buf, Eigen::Index f0, Eigen::Index n, co
   }
   const std::size_t spf = L.samples_per_frame;
   for (std::size_t ch = 0; ch < L.channels; ++ch) {
-    double* out = analog[ch] + static_cast<std::size_t>(f0) * spf;
+    float* out = analog[ch] + static_cast<std::size_t>(f0) * spf;
     const double off = offset[ch], sc = scale[ch];
     for (Eigen::Index i = 0; i < n; ++i) {
       const unsigned char* q = buf + static_cast<std::size_t>(i) * stride + (4 * L.points + ch) * esize;
@@ -175,7 +177,7 @@ void decode_frames(const unsigned char* buf, Eigen::Index f0, Eigen::Index n, co
         if constexpr (Float) raw = load_f32(q, P);
         else if constexpr (Unsigned) raw = load_u16(q, P);
         else raw = load_i16(q, P);
-        *out++ = (raw - off) * sc;
+        *out++ = to_float((raw - off) * sc);
       }
     }
   }
@@ -355,14 +357,14 @@ Recording read_source(ByteSource& src, const std::string& where, const C3DReadOp
     offset[c] = a.offset;
     factor[c] = a.scale;
     a.values.resize(nsamples);
-    advise_huge_pages(a.values.data(), static_cast<std::size_t>(nsamples) * sizeof(double));
+    advise_huge_pages(a.values.data(), static_cast<std::size_t>(nsamples) * sizeof(float));
   }
 
-  std::vector<double*> pos, res, analog;
+  std::vector<float*> pos, res, analog;
   std::vector<std::uint8_t*> cam;
   for (auto& m : rec.markers) {
-    advise_huge_pages(m.position.data(), static_cast<std::size_t>(m.position.size()) * sizeof(double));
-    advise_huge_pages(m.residual.data(), static_cast<std::size_t>(m.residual.size()) * sizeof(double));
+    advise_huge_pages(m.position.data(), static_cast<std::size_t>(m.position.size()) * sizeof(float));
+    advise_huge_pages(m.residual.data(), static_cast<std::size_t>(m.residual.size()) * sizeof(float));
     m.cameras.resize(static_cast<std::size_t>(L.frames));
     pos.push_back(m.position.data());
     res.push_back(m.residual.data());

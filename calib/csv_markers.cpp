@@ -83,7 +83,7 @@ Recording read_marker_csv_text(std::string_view text, const std::string& name) {
   }
   for (auto& mk : rec.markers)
     for (Eigen::Index f = 0; f < mk.position.cols(); ++f)
-      if (mk.position.col(f).hasNaN()) mk.position.col(f).setConstant(std::numeric_limits<double>::quiet_NaN());
+      if (mk.position.col(f).hasNaN()) mk.position.col(f).setConstant(std::numeric_limits<float>::quiet_NaN());
   if (std::isfinite(first) && std::abs(first) < 1e12) rec.first_frame = static_cast<long>(first);
   const Eigen::Index n = rec.frames();
   if (rate <= 0 && n >= 2 && rec.time[n - 1] > rec.time[0])
@@ -103,7 +103,7 @@ std::string marker_csv_text(const Recording& rec) {
     for (const auto& m : rec.markers)
       for (int a = 0; a < 3; ++a) {
         out += ',';
-        if (!std::isnan(m.position(a, f))) out += detail::format_number(m.position(a, f));
+        if (!std::isnan(m.position(a, f))) out += detail::format_sample(m.position(a, f), 1.0);
       }
     out += "\n";
   }

@@ -103,16 +103,20 @@ void filter_recording(Recording& rec, const ButterworthOptions& o) {
     for (const Gap& run_frames : visible_runs(m)) {
       if (run_frames.length < 3) continue;
       for (int a = 0; a < 3; ++a) {
-        Eigen::VectorXd v = m.position.row(a).segment(run_frames.first, run_frames.length).transpose();
+        Eigen::VectorXd v = m.position.row(a).segment(run_frames.first, run_frames.length).transpose().cast<double>();
         butterworth_zero_lag(v, rec.point_rate, o);
-        m.position.row(a).segment(run_frames.first, run_frames.length) = v.transpose();
+        m.position.row(a).segment(run_frames.first, run_frames.length) = v.transpose().cast<float>();
       }
     }
   }
   if (o.analogs && rec.analog_rate > 0) {
     if (const std::string m = o.validate(rec.analog_rate); !m.empty()) throw InputError("--filter (analog): " + m);
     for (auto& a : rec.analogs)
-      if (a.values.size() >= 3 && a.values.allFinite()) butterworth_zero_lag(a.values, rec.analog_rate, o);
+      if (a.values.size() >= 3 && a.values.allFinite()) {
+        Eigen::VectorXd v = a.values.cast<double>();
+        butterworth_zero_lag(v, rec.analog_rate, o);
+        a.values = v.cast<float>();
+      }
   }
 }
 
@@ -126,12 +130,12 @@ Recording resample(const Recording& rec, double rate_hz) {
   out.first_frame = static_cast<long>(std::lround(t0 * rate_hz)) + 1;
   out.time.resize(m);
   for (Eigen::Index i = 0; i < m; ++i) out.time[i] = t0 + static_cast<double>(i) / rate_hz;
-  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
   for (std::size_t k = 0; k < rec.markers.size(); ++k) {
     const Marker& src = rec.markers[k];
     Marker& dst = out.markers[k];
     dst.position.setConstant(3, m, nan);
-    dst.residual = src.residual.size() ? Eigen::VectorXd::Constant(m, nan) : Eigen::VectorXd();
+    dst.residual = src.residual.size() ? Eigen::VectorXf::Constant(m, nan) : Eigen::VectorXf();
     dst.cameras.assign(src.cameras.empty() ? 0 : static_cast<std::size_t>(m), 0);
     for (const Gap& r : visible_runs(src)) {
       std::vector<double> t(static_cast<std::size_t>(r.length));
@@ -145,7 +149,7 @@ Recording resample(const Recording& rec, double rate_hz) {
           const double ti = out.time[i];
           if (ti > t.back() + 1e-9) break;
           if (ti < t.front() - 1e-9) continue;
-          dst.position(a, i) = sp(ti);
+          dst.position(a, i) = static_cast<float>(sp(ti));
           if (dst.residual.size()) dst.residual[i] = 0.0;
         }
       }
@@ -155,7 +159,7 @@ Recording resample(const Recording& rec, double rate_hz) {
   const Eigen::Index spf = n > 0 ? rec.analog_samples() / n : 0;
   out.analog_rate = rate_hz * static_cast<double>(spf);
   const Eigen::Index ms = m * spf;
-  auto lin = [&](const Eigen::VectorXd& v) {
+  auto lin = [&](const auto& v) {
     Eigen::VectorXd r(ms);
     for (Eigen::Index i = 0; i < ms; ++i) {
       const double u = (static_cast<double>(i) / out.analog_rate) * rec.analog_rate;
@@ -166,11 +170,12 @@ Recording resample(const Recording& rec, double rate_hz) {
     }
     return r;
   };
-  for (auto& a : out.analogs) a.values = spf > 0 ? lin(a.values) : Eigen::VectorXd();
+  for (auto& a : out.analogs) a.values = spf > 0 ? lin(a.values).cast<float>() : Eigen::VectorXf();
   for (auto& p : out.force_plates)
     for (Eigen::Matrix3Xd* mat : {&p.force, &p.moment, &p.cop}) {
       Eigen::Matrix3Xd r(3, ms);
-      for (int a = 0; a < 3; ++a) r.row(a) = spf > 0 ? lin(mat->row(a).transpose()).transpose() : Eigen::RowVectorXd();
+      for (int a = 0; a < 3; ++a)
+        r.row(a) = spf > 0 ? lin(Eigen::VectorXd(mat->row(a).transpose())).transpose() : Eigen::RowVectorXd();
       *mat = r;
     }
   return out;

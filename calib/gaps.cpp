@@ -53,13 +53,13 @@ Eigen::Index rigid_fill(Recording& rec, const std::vector<int>& cluster, Eigen::
         if (ref < 0) continue;
         Eigen::Matrix3Xd src(3, static_cast<Eigen::Index>(seen.size())), dst(3, static_cast<Eigen::Index>(seen.size()));
         for (std::size_t k = 0; k < seen.size(); ++k) {
-          src.col(static_cast<Eigen::Index>(k)) = rec.markers[static_cast<std::size_t>(seen[k])].position.col(ref);
-          dst.col(static_cast<Eigen::Index>(k)) = rec.markers[static_cast<std::size_t>(seen[k])].position.col(f);
+          src.col(static_cast<Eigen::Index>(k)) = rec.markers[static_cast<std::size_t>(seen[k])].at(ref);
+          dst.col(static_cast<Eigen::Index>(k)) = rec.markers[static_cast<std::size_t>(seen[k])].at(f);
         }
         Eigen::Matrix3d R;
         Eigen::Vector3d t;
         kabsch(src, dst, R, t);
-        tm.position.col(f) = R * tm.position.col(ref) + t;
+        tm.position.col(f) = (R * tm.at(ref) + t).cast<float>();
         mark_filled(tm, f);
         ++filled;
       }
@@ -129,11 +129,11 @@ GapFillSummary fill_gaps(Recording& rec, const GapFillOptions& options) {
         std::vector<Eigen::Vector3d> y;
         for (Eigen::Index f = g.first - 1, k = 0; f >= 0 && k < options.support && m.visible(f); --f, ++k) {
           t.insert(t.begin(), static_cast<double>(f));
-          y.insert(y.begin(), m.position.col(f));
+          y.insert(y.begin(), m.at(f));
         }
         for (Eigen::Index f = g.first + g.length, k = 0; f < n && k < options.support && m.visible(f); ++f, ++k) {
           t.push_back(static_cast<double>(f));
-          y.push_back(m.position.col(f));
+          y.push_back(m.at(f));
         }
         for (int a = 0; a < 3; ++a) {
           std::vector<double> ya(y.size());

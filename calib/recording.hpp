@@ -75,22 +75,32 @@ struct ParameterSet {
 };
 
 /// One marker (C3D "point") trajectory.
+///
+/// Samples are single precision: that is what the files hold (C3D float32, or
+/// int16 counts times POINT:SCALE; TRC/CSV text with ~0.01 mm resolution), float
+/// keeps 0.1 um at 1 m from the origin, and it halves the memory of a long
+/// recording (a C3D read takes about its file size). Computations cast a
+/// sample to double (`at`) and store results back.
 struct Marker {
   std::string name;
   std::string description;
-  Eigen::Matrix3Xd position;  ///< m, lab frame, column f = frame f; NaN where missing
-  Eigen::VectorXd residual;   ///< m per frame (C3D residual word); NaN where missing; empty if the file has none
+  Eigen::Matrix3Xf position;  ///< m, lab frame, column f = frame f; NaN where missing
+  Eigen::VectorXf residual;   ///< m per frame (C3D residual word); NaN where missing; empty if the file has none
   std::vector<std::uint8_t> cameras;  ///< C3D camera-contribution mask per frame; empty if none
 
   bool visible(Eigen::Index frame) const { return !std::isnan(position(0, frame)); }
+  /// Position at `frame` in double precision, m (NaN where missing).
+  Eigen::Vector3d at(Eigen::Index frame) const { return position.col(frame).cast<double>(); }
 };
 
-/// One analog channel, sampled at Recording::analog_rate.
+/// One analog channel, sampled at Recording::analog_rate. Single precision, as
+/// the files store it (C3D int16 or float32 counts; 24 significant bits are more
+/// than any lab amplifier resolves).
 struct AnalogChannel {
   std::string label;
   std::string description;
   std::string unit;        ///< as in the file (ANALOG:UNITS), e.g. "V", "N", "Nmm"
-  Eigen::VectorXd values;  ///< in `unit`: (raw - offset) * scale
+  Eigen::VectorXf values;  ///< in `unit`: (raw - offset) * scale
   double scale = 1.0;      ///< unit per raw count: C3D ANALOG:SCALE x ANALOG:GEN_SCALE
   double offset = 0.0;     ///< raw counts subtracted first: C3D ANALOG:OFFSET
 };

@@ -37,7 +37,7 @@ std::vector<MarkerTrajectory> trajectories(const Recording& rec, const std::vect
     if (k < 0)
       throw InputError(field + ": marker '" + name + "' is not in " + rec.source + " (it has " +
                        std::to_string(rec.markers.size()) + " markers)");
-    MarkerTrajectory t = rec.markers[k].position.middleCols(frames.first, last - frames.first + 1).transpose();
+    MarkerTrajectory t = rec.markers[k].position.middleCols(frames.first, last - frames.first + 1).transpose().cast<double>();
     for (long f = frames.first; f <= last; ++f)
       if (!present(rec.markers[k], f)) t.row(f - frames.first).setConstant(std::nan(""));
     out.push_back(t);
@@ -72,7 +72,7 @@ StaticMarkers static_marker_means(const Recording& rec, const FrameRange& frames
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     int count = 0;
     for (long f = frames.first; f <= last; ++f)
-      if (present(m, f)) sum += m.position.col(f), ++count;
+      if (present(m, f)) sum += m.at(f), ++count;
     out[m.name] = count ? Eigen::Vector3d(sum / count) : Eigen::Vector3d::Constant(std::nan(""));
   }
   return out;

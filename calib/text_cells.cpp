@@ -75,4 +75,15 @@ std::string format_number(double v) {
   return std::string(buf, r.ptr);
 }
 
+std::string format_sample(float value, double metres_per_unit) {
+  const double in_unit = static_cast<double>(value) / metres_per_unit;
+  if (!std::isfinite(in_unit) || std::abs(in_unit) > std::numeric_limits<float>::max()) return format_number(in_unit);
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, static_cast<float>(in_unit));
+  double back = 0;
+  std::from_chars(buf, r.ptr, back);
+  if (static_cast<float>(back * metres_per_unit) == value) return std::string(buf, r.ptr);
+  return format_number(in_unit);
+}
+
 }  // namespace bodytwin::calib::detail

@@ -138,7 +138,7 @@ Recording read_trc_text(std::string_view text, const std::string& name) {
   // A marker is missing when any coordinate is: keep the three consistent.
   for (auto& mk : rec.markers)
     for (Eigen::Index f = 0; f < nframes; ++f)
-      if (mk.position.col(f).hasNaN()) mk.position.col(f).setConstant(std::numeric_limits<double>::quiet_NaN());
+      if (mk.position.col(f).hasNaN()) mk.position.col(f).setConstant(std::numeric_limits<float>::quiet_NaN());
 
   if (!time_ok) {
     if (rec.point_rate <= 0) throw ParseError(name, "neither DataRate nor the Time column gives the sampling times");
@@ -165,7 +165,7 @@ std::string trc_text(const Recording& rec, const std::string& file_name, const T
   if (const std::string m = options.validate(); !m.empty()) throw InputError("TRC output: " + m);
   std::string units = options.units;
   if (units.empty()) units = rec.source_units == "m" ? "m" : "mm";
-  const double k = units == "m" ? 1.0 : 1000.0;
+  const double metres_per_unit = unit_to_metres(units);
   const char* eol = options.crlf ? "\r\n" : "\n";
   const auto fmt = [](double v) { return detail::format_number(v); };
   const Eigen::Index n = rec.frames();
@@ -193,8 +193,8 @@ std::string trc_text(const Recording& rec, const std::string& file_name, const T
     for (const auto& m : rec.markers) {
       for (int a = 0; a < 3; ++a) {
         out += '\t';
-        const double v = m.position(a, f);
-        out += std::isnan(v) ? options.missing : fmt(v * k);
+        const float v = m.position(a, f);
+        out += std::isnan(v) ? options.missing : detail::format_sample(v, metres_per_unit);
       }
     }
     out += eol;

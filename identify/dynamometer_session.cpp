@@ -70,7 +70,7 @@ RawChannels read_c3d_channels(const std::string& path, const DynamometerChannels
     if (i < 0)
       throw InputError(path + ": no analog channel '" + label + "' (channels: " + list() + "); choose one with " +
                        option);
-    out = rec.analogs[i].values;
+    out = rec.analogs[i].values.cast<double>();
     unit = rec.analogs[i].unit;
   };
   RawChannels raw;

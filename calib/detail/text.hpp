@@ -29,4 +29,11 @@ CellKind parse_cell(std::string_view cell, double& value);
 /// Shortest text that reads back to exactly `v` ("NaN" for NaN).
 std::string format_number(double v);
 
+/// A single-precision sample `value` (in metres, as stored) as text in the
+/// file's unit, `metres_per_unit` per unit: the shortest text from which a
+/// reader (parse as double, times metres_per_unit, round to float) gets back
+/// exactly `value`. Usually the float's own shortest text ("123.4567" mm, not
+/// "123.45670318603516"); the double's when that one would not read back.
+std::string format_sample(float value, double metres_per_unit);
+
 }  // namespace bodytwin::calib::detail

@@ -83,7 +83,7 @@ TEST(C3DRead, Sample01EncodingsHoldIdenticalData) {
       for (Eigen::Index f = 0; f < 450; ++f) {
         ASSERT_EQ(r.markers[m].visible(f), ref.markers[m].visible(f)) << "marker " << m << " frame " << f;
         if (ref.markers[m].visible(f))
-          worst = std::max(worst, (r.markers[m].position.col(f) - ref.markers[m].position.col(f)).cwiseAbs().maxCoeff());
+          worst = std::max(worst, (r.markers[m].at(f) - ref.markers[m].at(f)).cwiseAbs().maxCoeff());
       }
     }
     EXPECT_LT(worst * 1000, 1e-3) << "mm";

@@ -16,10 +16,12 @@ namespace {
 std::string c3d(const std::string& name) { return std::string(BODYTWIN_DATA_DIR) + "/c3d/" + name; }
 
 // Bitwise-equal values, with NaN equal to NaN.
-bool same(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+// Bitwise-equal values (NaN equal to NaN), in the storage precision of the arrays.
+template <typename A, typename B>
+bool same(const A& a, const B& b) {
   if (a.rows() != b.rows() || a.cols() != b.cols()) return false;
   for (Eigen::Index i = 0; i < a.size(); ++i) {
-    const double x = a.data()[i], y = b.data()[i];
+    const auto x = a.data()[i], y = b.data()[i];
     if (!(x == y || (std::isnan(x) && std::isnan(y)))) return false;
   }
   return true;

@@ -37,7 +37,7 @@ Frame pelvis_frame(const Eigen::Vector3d& lasi, const Eigen::Vector3d& rasi, con
 
 std::vector<bc::MarkerTrajectory> trajectories(const bc::Recording& r, const std::vector<std::string>& names) {
   std::vector<bc::MarkerTrajectory> out;
-  for (const auto& n : names) out.emplace_back(r.marker(n).position.transpose());
+  for (const auto& n : names) out.emplace_back(r.marker(n).position.transpose().cast<double>());
   return out;
 }
 
@@ -46,8 +46,8 @@ Eigen::Vector3d stored_in_pelvis(const bc::Recording& walk, const std::string& n
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   int n = 0;
   for (Eigen::Index i = 0; i < walk.frames(); ++i) {
-    const auto P = [&](const char* m) { return Eigen::Vector3d(walk.marker(m).position.col(i)); };
-    const Eigen::Vector3d v = walk.marker(name).position.col(i);
+    const auto P = [&](const char* m) { return walk.marker(m).at(i); };
+    const Eigen::Vector3d v = walk.marker(name).at(i);
     if (!v.allFinite() || !(P("LASI").allFinite() && P("RASI").allFinite() && P("LPSI").allFinite() && P("RPSI").allFinite()))
       continue;
     const Frame f = pelvis_frame(P("LASI"), P("RASI"), P("LPSI"), P("RPSI"));

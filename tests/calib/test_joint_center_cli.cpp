@@ -44,11 +44,13 @@ Eigen::Vector3d write_synthetic(const std::string& path, const bc::JointMotionOp
   for (int k = 0; k < 4; ++k)
     for (Eigen::Index i = 0; i < n; ++i) {
       rec.markers[k].position.col(i) =
-          static_pose ? Eigen::Vector3d(s.parent_geometry.local.col(k) + s.parent_geometry.origin_lab)
-                      : Eigen::Vector3d(s.parent_markers[k].row(i).transpose());
+          (static_pose ? Eigen::Vector3d(s.parent_geometry.local.col(k) + s.parent_geometry.origin_lab)
+                       : Eigen::Vector3d(s.parent_markers[k].row(i).transpose()))
+              .cast<float>();
       rec.markers[4 + k].position.col(i) =
-          static_pose ? Eigen::Vector3d(s.child_geometry.local.col(k) + s.child_geometry.origin_lab)
-                      : Eigen::Vector3d(s.child_markers[k].row(i).transpose());
+          (static_pose ? Eigen::Vector3d(s.child_geometry.local.col(k) + s.child_geometry.origin_lab)
+                       : Eigen::Vector3d(s.child_markers[k].row(i).transpose()))
+              .cast<float>();
     }
   bc::write_recording(rec, path);
   Eigen::Vector3d m = Eigen::Vector3d::Zero();

@@ -27,7 +27,7 @@ Recording rigid_body(Eigen::Index frames) {
     const Eigen::Matrix3d R = Eigen::AngleAxisd(1.5 * t, Eigen::Vector3d(0.2, 0.3, 1).normalized()).toRotationMatrix();
     const Eigen::Vector3d p(0.5 * t, 0.1 * std::sin(3 * t), 0.9);
     for (int k = 0; k < 4; ++k) {
-      r.markers[static_cast<std::size_t>(k)].position.col(f) = R * local[k] + p;
+      r.markers[static_cast<std::size_t>(k)].position.col(f) = (R * local[k] + p).cast<float>();
       r.markers[static_cast<std::size_t>(k)].residual[f] = 0.001;
     }
   }
@@ -69,7 +69,9 @@ TEST(Gaps, RigidClusterFillIsExactForARigidBody) {
   EXPECT_EQ(s.filled_rigid, 100);
   EXPECT_EQ(s.filled_spline, 0);
   EXPECT_EQ(s.still_missing, 0);
-  EXPECT_LT((r.markers[0].position - truth.markers[0].position).cwiseAbs().maxCoeff(), 1e-12);
+  // 1 um: samples are floats (0.06 um steps near 1 m), so the cluster is rigid only to
+  // that; the fit from four markers a few cm apart amplifies it about tenfold.
+  EXPECT_LT((r.markers[0].position - truth.markers[0].position).cwiseAbs().maxCoeff(), 1e-6);
   EXPECT_EQ(r.markers[0].residual[50], 0.0) << "filled samples are flagged as interpolated";
 }
 
@@ -162,9 +164,9 @@ TEST(Butterworth, FilteringWalking5KeepsGapsAndSmooths) {
   double diff = 0, rough_a = 0, rough_b = 0;
   for (Eigen::Index f = 1; f + 1 < raw.frames(); ++f) {
     if (!a.visible(f - 1) || !a.visible(f) || !a.visible(f + 1)) continue;
-    diff = std::max(diff, (a.position.col(f) - b.position.col(f)).norm());
-    rough_a += (a.position.col(f + 1) - 2 * a.position.col(f) + a.position.col(f - 1)).squaredNorm();
-    rough_b += (b.position.col(f + 1) - 2 * b.position.col(f) + b.position.col(f - 1)).squaredNorm();
+    diff = std::max(diff, (a.at(f) - b.at(f)).norm());
+    rough_a += (a.at(f + 1) - 2 * a.at(f) + a.at(f - 1)).squaredNorm();
+    rough_b += (b.at(f + 1) - 2 * b.at(f) + b.at(f - 1)).squaredNorm();
   }
   EXPECT_LT(diff, 0.005) << "m: 6 Hz keeps the gait signal";
   EXPECT_LT(rough_b, rough_a) << "second differences (noise) shrink";

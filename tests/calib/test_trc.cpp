@@ -15,9 +15,6 @@ using namespace bodytwin::calib;
 namespace {
 
 std::string trc(const std::string& name) { return std::string(BODYTWIN_DATA_DIR) + "/trc/" + name; }
-double mm(const Recording& r, int marker, int frame, int axis) {
-  return r.markers[static_cast<std::size_t>(marker)].position(axis, frame) * 1000.0;
-}
 
 }  // namespace
 
@@ -28,7 +25,7 @@ TEST(TRCRead, KneeCrlfWithBlankCells) {
   ASSERT_EQ(r.markers.size(), 71u);
   ASSERT_EQ(r.frames(), 200);
   EXPECT_DOUBLE_EQ(r.point_rate, 200.0);
-  EXPECT_NEAR(mm(r, 1, 83, 0), 301.65476, 1e-9);
+  EXPECT_FLOAT_EQ(r.markers[1].position(0, 83), 301.65476e-3f) << "the file's value in metres, in the float storage";
   EXPECT_FALSE(r.markers[70].visible(82));
   EXPECT_TRUE(r.markers[70].position.col(82).array().isNaN().all());
   EXPECT_EQ(r.markers[3].name, "genou1_NewMarker3") << "names are trimmed";
@@ -42,7 +39,7 @@ TEST(TRCRead, MotekMillimetres) {
   EXPECT_DOUBLE_EQ(r.point_rate, 30.0);
   EXPECT_EQ(r.source_units, "mm");
   EXPECT_EQ(r.markers[1].name, "LBHD");
-  EXPECT_NEAR(r.marker("LBHD").position(0, 3), -0.17103949, 1e-12) << "metres";
+  EXPECT_FLOAT_EQ(r.marker("LBHD").position(0, 3), -0.17103949f) << "metres";
 }
 
 TEST(TRCRead, ExampleFormatMetresBlankAndNaNSpellings) {
@@ -53,7 +50,7 @@ TEST(TRCRead, ExampleFormatMetresBlankAndNaNSpellings) {
   EXPECT_EQ(r.source_units, "m");
   EXPECT_FALSE(r.markers[0].visible(0)) << "blank cells";
   EXPECT_FALSE(r.markers[1].visible(2)) << "Nan nan NAN";
-  EXPECT_DOUBLE_EQ(r.markers[0].position(0, 1), -0.273);
+  EXPECT_FLOAT_EQ(r.markers[0].position(0, 1), -0.273f);
   EXPECT_DOUBLE_EQ(r.time[0], 0.01);
   EXPECT_EQ(r.missing_samples(), 2);
 }
@@ -64,7 +61,7 @@ TEST(TRCRead, NaNsOfDifferentCases) {
   ASSERT_EQ(r.frames(), 5);
   EXPECT_EQ(r.missing_samples(), 5) << "thigh is NaN (NaN, naN, NAN, Nan, nan) in all 5 frames";
   for (Eigen::Index f = 0; f < 5; ++f) EXPECT_FALSE(r.marker("thigh").visible(f));
-  EXPECT_NEAR(r.marker("toe").position(0, 0), 0.175798014, 1e-12);
+  EXPECT_FLOAT_EQ(r.marker("toe").position(0, 0), 0.175798014f);
 }
 
 TEST(TRCRead, ExponentNotation) {
@@ -72,8 +69,8 @@ TEST(TRCRead, ExponentNotation) {
   ASSERT_EQ(r.markers.size(), 14u);
   ASSERT_EQ(r.frames(), 5);
   EXPECT_NEAR(r.point_rate, 119.88012, 1e-9);
-  EXPECT_DOUBLE_EQ(r.markers[0].position(0, 0), -0.273);
-  EXPECT_DOUBLE_EQ(r.markers[0].position(2, 0), -1.57);
+  EXPECT_FLOAT_EQ(r.markers[0].position(0, 0), -0.273f);
+  EXPECT_FLOAT_EQ(r.markers[0].position(2, 0), -1.57f);
   EXPECT_EQ(r.missing_samples(), 0);
 }
 
@@ -83,7 +80,7 @@ TEST(TRCRead, CrlfLineEndings) {
   ASSERT_EQ(r.frames(), 10);
   EXPECT_DOUBLE_EQ(r.point_rate, 60.0);
   EXPECT_EQ(r.markers[0].name, "R.ASIS");
-  EXPECT_NEAR(mm(r, 0, 0, 0), 617.24762, 1e-9);
+  EXPECT_FLOAT_EQ(r.markers[0].position(0, 0), 617.24762e-3f);
   EXPECT_TRUE(r.warnings.empty());
 }
 
