@@ -72,6 +72,7 @@ struct FunctionalTrialSpec {
 struct MriSpec {
   std::string labels;     ///< resolved path of the label volume (NIfTI)
   std::string label_map;  ///< resolved path of the label-map YAML
+  bool clean = true;      ///< slice-wise clean-up of the labels (mri-inertia's --no-clean turns it off)
 };
 
 struct DynamometerSpec {

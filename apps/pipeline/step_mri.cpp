@@ -74,8 +74,7 @@ Step mri_step() {
     if (!ends_with(in.files[0].path, ".nii") && !ends_with(in.files[0].path, ".nii.gz"))
       throw InputError(subj.path + ": mri.labels: '" + in.files[0].path +
                        "' is not a NIfTI file (.nii/.nii.gz); convert image stacks with bodytwin mri-inertia first");
-    const YAML::Node clean = subj.node("mri.clean");
-    in.settings = {{"clean", clean.IsDefined() ? clean.as<bool>() : true}};
+    in.settings = {{"clean", subj.description.mri->clean}};
     return in;
   };
   s.run = [](StepContext& ctx) { run_mri_helper(ctx); };

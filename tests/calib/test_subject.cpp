@@ -120,6 +120,13 @@ TEST(Subject, OptionalMriAndDynamometerInputs) {
   EXPECT_EQ(s.input_files().size(), 5u);
   EXPECT_NE(error_of(std::string(kMinimal) + "mri: {labels: seg.nii.gz}\n").find("mri.label_map: missing"),
             std::string::npos);
+  EXPECT_TRUE(s.mri->clean) << "clean-up is on unless the file says otherwise";
+  const auto raw = parse_subject(std::string(kMinimal) + "mri: {labels: seg.nii.gz, label_map: labels.yaml, clean: false}\n",
+                                 "subject.yaml", "/base");
+  EXPECT_FALSE(raw.mri->clean);
+  EXPECT_NE(error_of(std::string(kMinimal) + "mri: {labels: s.nii, label_map: l.yaml, clean: maybe}\n")
+                .find("mri.clean: expected true or false"),
+            std::string::npos);
 }
 
 TEST(MarkerSet, PlugInGaitFileIsComplete) {
