@@ -169,35 +169,16 @@ Transcription::Transcription(const Problem& pb, const IntegratorOptions& integ)
 
   for (size_t i = 0; i < blocks_.size(); ++i) {
     if (blocks_[i].cols.empty()) continue;
-    blocks_[i].element = static_cast<int>(elements_.size());
     elements_.push_back({static_cast<int>(i), blocks_[i].cols, -1, -1, {}});
   }
-  mayer_element_.assign(S, -1);
   for (int s = 0; s < S; ++s) {
     if (pb.stages[s].mayer.empty()) continue;
-    mayer_element_[s] = static_cast<int>(elements_.size());
     elements_.push_back({-1, node_cols(s, pb.stages[s].intervals), s, -1, {}});
   }
   for (size_t i = 0; i < residuals_.size(); ++i) {
-    residuals_[i].element = static_cast<int>(elements_.size());
     elements_.push_back({-1, residuals_[i].cols, -1, static_cast<int>(i), {}});
   }
-  for (const Element& e : elements_) obj_grad_.emplace_back(e.cols.size(), 0.0);
   build_exact_hessian_pattern();
-}
-
-void Transcription::element_gradient(int e, const double* jac, const std::vector<double>& obj_grad,
-                                     const double* lambda, double sigma, double* out) const {
-  const Element& el = elements_[e];
-  const int nc = static_cast<int>(el.cols.size());
-  for (int c = 0; c < nc; ++c) out[c] = sigma * obj_grad[c];
-  if (el.block < 0) return;
-  const Block& b = blocks_[el.block];
-  for (int r = 0; r < b.dim; ++r) {
-    const double l = lambda[b.row0 + r];
-    const double* row = jac + b.jac0 + static_cast<size_t>(r) * nc;
-    for (int c = 0; c < nc; ++c) out[c] += l * row[c];
-  }
 }
 
 int Transcription::x_index(int s, int k) const {
@@ -365,7 +346,6 @@ bool Transcription::eval_derivatives(const double* z, double* grad, double* jac)
         std::copy(ir.dx1.begin(), ir.dx1.end(), jb);
         if (!st.lagrange.empty())
           for (size_t c = 0; c < b.cols.size(); ++c) grad[b.cols[c]] += ir.dq[c];
-        obj_grad_[b.element].assign(ir.dq.begin(), ir.dq.end());
         break;
       }
       case Kind::Transition:
@@ -399,18 +379,14 @@ bool Transcription::eval_derivatives(const double* z, double* grad, double* jac)
     double m = 0;
     node_eval(st.mayer, z, s, st.intervals, &m, &J);
     for (size_t c = 0; c < cols.size(); ++c) grad[cols[c]] += J[c];
-    obj_grad_[mayer_element_[s]].assign(J.begin(), J.begin() + cols.size());
   }
   for (const Residual& r : residuals_) {
     const NodeFunction& fn = pb_.stages[r.stage].residual;
     const int dim = fn.dim(), nc = static_cast<int>(r.cols.size());
     val.resize(dim);
     node_eval(fn, z, r.stage, r.node, val.data(), &J);
-    std::vector<double>& og = obj_grad_[r.element];
-    std::fill(og.begin(), og.end(), 0.0);
-    for (int i = 0; i < dim; ++i)
-      for (int c = 0; c < nc; ++c) og[c] += val[i] * J[i * nc + c];
-    for (int c = 0; c < nc; ++c) grad[r.cols[c]] += og[c];
+    for (int i = 0; i < dim; ++i)  // gradient of 1/2 |r|^2: J^T r
+      for (int c = 0; c < nc; ++c) grad[r.cols[c]] += val[i] * J[i * nc + c];
   }
   return all_finite(grad, n_) && all_finite(jac, nnz_jac_);
 }

@@ -69,16 +69,9 @@ class Transcription {
   /// structure, Griewank & Toint 1982): every nonlinear constraint block
   /// (continuity with its Lagrange integral, transition, path, point, link) and
   /// every Mayer and residual term depends on a few variables only, so the
-  /// Hessian is a sum of small dense blocks. Used by HessianApproximation::BlockBfgs.
+  /// Hessian is a sum of small dense blocks, which eval_exact_hessian fills one by one.
   int element_count() const { return static_cast<int>(elements_.size()); }
   const std::vector<int>& element_columns(int e) const { return elements_[e].cols; }
-  /// Objective part of element e's gradient w.r.t. its columns at the point of
-  /// the last eval_derivatives() call.
-  const std::vector<double>& element_objective_gradient(int e) const { return obj_grad_[e]; }
-  /// Gradient of element e of σ f + λᵀ g w.r.t. its columns, from Jacobian
-  /// values `jac` (layout of eval_derivatives) and the objective part `obj_grad`.
-  void element_gradient(int e, const double* jac, const std::vector<double>& obj_grad, const double* lambda,
-                        double sigma, double* out) const;
 
   /// Exact Hessian of σ f + λᵀ g (lower triangle, row >= col) by second-order
   /// AD (ocp/jet2.hpp) of every element; needs Problem::first_without_second_order()
@@ -100,7 +93,6 @@ class Transcription {
     std::vector<int> cols;              // dense part columns
     std::vector<std::pair<int, double>> diag;  // (first column, coefficient) of ±I parts
     int jac0 = 0;                       // offset of this block's values
-    int element = -1;                   // index in elements_ (-1: linear block)
   };
   struct Element {
     int block = -1;         // constraint block whose rows belong to it, or -1 (objective only)
@@ -113,7 +105,6 @@ class Transcription {
     int stage, node;
     std::vector<int> cols;
     std::vector<int> hess;  // cols² entries: index into hess values or -1
-    int element = -1;
   };
 
   std::vector<int> node_cols(int stage, int node) const;
@@ -141,8 +132,6 @@ class Transcription {
   std::vector<Residual> residuals_;
   std::vector<std::pair<int, int>> hess_entries_;
   std::vector<Element> elements_;
-  std::vector<int> mayer_element_;             // per stage, -1 if no Mayer term
-  std::vector<std::vector<double>> obj_grad_;  // per element, last eval_derivatives()
   std::vector<std::pair<int, int>> exact_entries_;
   std::vector<std::string> var_names_, con_names_;
   std::vector<double> zero_;  // nu zeros / padding
