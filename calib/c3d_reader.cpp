@@ -314,6 +314,10 @@ Recording read_source(ByteSource& src, const std::string& where, const C3DReadOp
     if (declared > 0) warn("the file declares " + std::to_string(declared) +
                            " frames but no points or analog channels; reading 0 frames");
     declared = 0;
+  } else if (declared > 0 && available == 0) {
+    throw ParseError(where + ": byte 16", "the parameters declare " + std::to_string(static_cast<std::uint64_t>(std::min(declared, 1e18))) +
+                                              " frames but the data section (block " + std::to_string(data_block) +
+                                              ") holds none: the file is truncated or its data pointer is wrong");
   } else if (declared > static_cast<double>(available)) {
     warn("the parameters declare " + std::to_string(static_cast<std::uint64_t>(std::min(declared, 1e18))) + " frames but the file holds " +
          std::to_string(available) + " after the data start (block " + std::to_string(data_block) +

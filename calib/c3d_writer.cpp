@@ -66,6 +66,7 @@ std::string c3d_bytes(const Recording& rec, const C3DWriteOptions& options) {
   double unit = unit_to_metres(units);
   if (unit == 0) units = "mm", unit = 1e-3;
   const Eigen::Index frames = rec.frames();
+  if (frames == 0) throw InputError("C3D output: the recording has no frames; a C3D file cannot hold an empty trial");
   const std::size_t points = rec.markers.size(), channels = rec.analogs.size();
   if (points > 65535) throw InputError("C3D output: more than 65535 markers");
   if (channels > 255) throw InputError("C3D output: more than 255 analog channels are not supported");

@@ -1,5 +1,6 @@
 #include "calib/csv_markers.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -38,7 +39,9 @@ Recording read_marker_csv_text(std::string_view text, const std::string& name) {
   for (; li < lines.size() && (trim(lines[li]).empty() || trim(lines[li]).front() == '#'); ++li) {
     const auto l = lines[li];
     if (const auto u = comment_value(l, "units"); !u.empty()) rec.source_units = u;
-    if (const auto r = comment_value(l, "rate_hz"); !r.empty()) parse_cell(r, rate);
+    if (const auto r = comment_value(l, "rate_hz"); !r.empty() && (parse_cell(r, rate) != CellKind::Number || !(rate > 0) || !std::isfinite(rate)))
+      throw ParseError(name + ": line " + std::to_string(li + 1), "rate_hz=" + std::string(r.substr(0, 40)) +
+                                                                  " is not a positive number of Hz; correct it, or remove it to take the rate from the time column");
     if (const auto f = comment_value(l, "first_frame"); !f.empty()) parse_cell(f, first);
   }
   const double unit = unit_to_metres(rec.source_units);
@@ -56,6 +59,9 @@ Recording read_marker_csv_text(std::string_view text, const std::string& name) {
     if (base.empty() || x != base + "_x" || y != base + "_y" || z != base + "_z")
       throw ParseError(name + ": line " + std::to_string(header_line) + ", column " + std::to_string(j + 1),
                        "expected <marker>_x,<marker>_y,<marker>_z, got " + x + "," + y + "," + z);
+    if (std::find(names.begin(), names.end(), base) != names.end())
+      throw ParseError(name + ": line " + std::to_string(header_line) + ", column " + std::to_string(j + 1),
+                       "marker '" + base + "' appears twice; rename one of them");
     names.push_back(base);
   }
   std::vector<std::string_view> rows;
@@ -78,7 +84,10 @@ Recording read_marker_csv_text(std::string_view text, const std::string& name) {
       double v;
       if (parse_cell(cells[j], v) == CellKind::Invalid)
         throw ParseError(where + ", column " + std::to_string(j + 1), "'" + std::string(trim(cells[j]).substr(0, 40)) + "' is not a number");
-      rec.markers[(j - 2) / 3].position(static_cast<Eigen::Index>((j - 2) % 3), static_cast<Eigen::Index>(r)) = v * unit;
+      if (!detail::plausible_coordinate(v * unit))
+        throw ParseError(where + ", column " + std::to_string(j + 1),
+                         "'" + std::string(trim(cells[j]).substr(0, 40)) + "' is not a lab coordinate; leave the cell blank or NaN for a missing sample");
+      rec.markers[(j - 2) / 3].position(static_cast<Eigen::Index>((j - 2) % 3), static_cast<Eigen::Index>(r)) = static_cast<float>(v * unit);
     }
   }
   for (auto& mk : rec.markers)

@@ -23,13 +23,16 @@ std::string mm(double metres) {
   return s.str();
 }
 
-/// Trajectories (N × 3) of `names` in `rec` over `frames`; a missing marker names `field`.
+/// Trajectories (N × 3) of `names` in `rec` over `frames`. Errors name the
+/// trial's field (`trial`.frames) or its marker list (`trial`.`list_key`).
 std::vector<MarkerTrajectory> trajectories(const Recording& rec, const std::vector<std::string>& names,
-                                           const FrameRange& frames, const std::string& field) {
+                                           const FrameRange& frames, const std::string& trial,
+                                           const std::string& list_key) {
+  const std::string field = trial + "." + list_key;
   const long n = rec.frames();
   const long last = frames.last < 0 ? n - 1 : frames.last;
   if (frames.first >= n || last >= n)
-    throw InputError(field + ".frames: [" + std::to_string(frames.first) + ", " + std::to_string(last) +
+    throw InputError(trial + ".frames: [" + std::to_string(frames.first) + ", " + std::to_string(last) +
                      "] is outside " + rec.source + " (" + std::to_string(n) + " frames, 0-based)");
   std::vector<MarkerTrajectory> out;
   for (const auto& name : names) {
@@ -84,8 +87,8 @@ std::vector<FunctionalTrialFit> fit_functional_trials(const SubjectDescription& 
   std::vector<FunctionalTrialFit> out;
   for (const auto& t : subject.functional_trials) {
     const Recording rec = read_recording(t.file);
-    const auto parent = trajectories(rec, t.parent_markers, t.frames, t.field + ".parent_markers");
-    const auto child = trajectories(rec, t.child_markers, t.frames, t.field + ".child_markers");
+    const auto parent = trajectories(rec, t.parent_markers, t.frames, t.field, "parent_markers");
+    const auto child = trajectories(rec, t.child_markers, t.frames, t.field, "child_markers");
     const SegmentGeometry pg = geometry_from_static(
         means_of(static_means, t.parent_markers, t.field + ".parent_markers", static_rec.source), t.parent_markers,
         t.field + ".parent_markers");

@@ -86,6 +86,11 @@ Recording read_trc_text(std::string_view text, const std::string& name) {
     cells[r] = split_cells(rows[r], dsep);
     std::size_t n = cells[r].size();
     while (n > 2 && trim(cells[r][n - 1]).empty()) --n;
+    // A row that lost or gained one cell would read every later marker shifted by a coordinate.
+    if (n > 2 && (n - 2) % 3 != 0)
+      throw ParseError(name + ": data row " + std::to_string(r + 1) + " (line " + std::to_string(r + 7) + ")",
+                       "has " + std::to_string(n - 2) + " values after Frame# and Time, not 3 per marker: a column is "
+                       "missing or extra (line 4 names " + std::to_string(names.size()) + " markers)");
     cells[r].resize(n);
     max_values = std::max(max_values, n > 2 ? n - 2 : 0);
   }
@@ -131,8 +136,12 @@ Recording read_trc_text(std::string_view text, const std::string& name) {
         throw ParseError(name + ": data row " + std::to_string(r + 1) + " (line " + std::to_string(r + 7) + "), column " +
                              std::to_string(j + 1),
                          "'" + std::string(trim(c[j]).substr(0, 40)) + "' is not a number");
+      if (!detail::plausible_coordinate(v * unit))
+        throw ParseError(name + ": data row " + std::to_string(r + 1) + " (line " + std::to_string(r + 7) + "), column " +
+                             std::to_string(j + 1),
+                         "'" + std::string(trim(c[j]).substr(0, 40)) + "' is not a lab coordinate; leave the cell blank or NaN for a missing sample");
       const std::size_t m = (j - 2) / 3, axis = (j - 2) % 3;
-      rec.markers[m].position(static_cast<Eigen::Index>(axis), static_cast<Eigen::Index>(r)) = v * unit;
+      rec.markers[m].position(static_cast<Eigen::Index>(axis), static_cast<Eigen::Index>(r)) = static_cast<float>(v * unit);
     }
   }
   // A marker is missing when any coordinate is: keep the three consistent.

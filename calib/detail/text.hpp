@@ -5,6 +5,7 @@
 /// number parsing that accepts every NaN spelling (NaN, nan, NAN, -nan) and
 /// exponent notation.
 
+#include <cmath>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -28,6 +29,11 @@ CellKind parse_cell(std::string_view cell, double& value);
 
 /// Shortest text that reads back to exactly `v` ("NaN" for NaN).
 std::string format_number(double v);
+
+/// False for +-inf and for coordinates beyond 100 km, which no motion lab
+/// records (a damaged cell such as 1e308 would otherwise smear through filters);
+/// NaN (a missing sample) is plausible.
+inline bool plausible_coordinate(double metres) { return std::isnan(metres) || std::abs(metres) <= 1e5; }
 
 /// A single-precision sample `value` (in metres, as stored) as text in the
 /// file's unit, `metres_per_unit` per unit: the shortest text from which a

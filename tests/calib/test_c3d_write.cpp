@@ -158,3 +158,28 @@ TEST(C3DWrite, RefusesToOverwriteItsSource) {
   const Recording again = read_c3d(tmp);
   EXPECT_THROW(write_c3d(again, tmp), InputError);
 }
+
+TEST(C3DWrite, AnEmptyTrialIsRefusedAndADataPointerPastTheEndIsAnError) {
+  Recording empty;
+  empty.point_rate = 100;
+  empty.allocate_markers({"A"}, 0, false);
+  EXPECT_THROW(c3d_bytes(empty), InputError) << "a C3D cannot say 0 frames: it would declare 1 and hold none";
+
+  Recording r;
+  r.point_rate = 100;
+  r.allocate_markers({"A", "B"}, 20, false);
+  for (auto& m : r.markers) m.position.setConstant(0.25f);
+  std::string bytes = c3d_bytes(r);
+  // Header word 9 (bytes 16-17, Intel order): the data section's 512-byte block, 1-based.
+  const auto past_end = static_cast<unsigned>(bytes.size() / 512 + 3);
+  bytes[16] = static_cast<char>(past_end & 0xFF);
+  bytes[17] = static_cast<char>(past_end >> 8);
+  try {
+    read_c3d_memory(bytes.data(), bytes.size(), "pointer.c3d");
+    FAIL() << "20 declared frames and none in the file must not read as an empty trial";
+  } catch (const ParseError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("pointer.c3d"), std::string::npos) << m;
+    EXPECT_NE(m.find("declare 20 frames but the data section"), std::string::npos) << m;
+  }
+}

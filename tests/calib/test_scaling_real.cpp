@@ -94,3 +94,17 @@ TEST(ScalingReal, SampleSubjectUsesTheFunctionallyFittedHipCentre) {
   // The upper body was not recorded: its lengths are defaults, and the report says so.
   EXPECT_EQ(sc.default_segments.size(), 10u);
 }
+
+TEST(ScalingReal, AFunctionalTrialFrameRangePastTheFileNamesTheTrialsFramesKey) {
+  auto subject = load_subject(kData + "/sample_subject/subject.yaml");
+  ASSERT_FALSE(subject.functional_trials.empty());
+  subject.functional_trials[0].frames.last = 99999;
+  try {
+    scale_subject_files(subject);
+    FAIL() << "a range past the end of the trial must be refused";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("functional_trials[0].frames: ["), std::string::npos) << m;
+    EXPECT_EQ(m.find("markers.frames"), std::string::npos) << "the key is the trial's, not its marker list's: " << m;
+  }
+}

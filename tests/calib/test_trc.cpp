@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "calib/c3d.hpp"
+#include "calib/csv_markers.hpp"
 #include "calib/trc.hpp"
 #include "model/atomic_file.hpp"
 #include "model/error.hpp"
@@ -176,4 +177,55 @@ TEST(TRCWrite, Walking5C3DToTrcMatchesOpenSimReference) {
   // A handful may sit on a rounding tie (the C3D holds floats; Mokka rounded them differently).
   EXPECT_GE(same_text, compared - compared / 1000) << "values that differ at 5 significant digits";
   std::printf("walking5 vs OpenSim reference: %d values, worst relative difference %.2e\n", compared, worst_rel);
+}
+
+namespace {
+// A two-marker TRC (mm) whose second data row is `row2`; the error read_trc_text gives, or "".
+std::string trc_error(const std::string& row2) {
+  const std::string text =
+      "PathFileType\t4\t(X/Y/Z)\tx.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\n100\t100\t2\t2\tmm\n"
+      "Frame#\tTime\tA\t\t\tB\t\t\nX1\tY1\tZ1\tX2\tY2\tZ2\n\n1\t0\t1\t2\t3\t4\t5\t6\n" + row2 + "\n";
+  try {
+    read_trc_text(text, "x.trc");
+  } catch (const ParseError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(TRCRead, ARowWithAMissingColumnOrAnExtremeCellIsAnErrorNotAShift) {
+  EXPECT_EQ(trc_error("2\t0.01\t1\t2\t3\t4\t5\t6"), "") << "the well-formed file reads";
+  EXPECT_EQ(trc_error("2\t0.01\t1\t2\t3\t\t\t"), "") << "a blank trailing marker is a missing sample";
+  const std::string shifted = trc_error("2\t0.01\t1\t2\t4\t5\t6");
+  EXPECT_NE(shifted.find("data row 2"), std::string::npos) << shifted;
+  EXPECT_NE(shifted.find("has 5 values after Frame# and Time, not 3 per marker"), std::string::npos) << shifted;
+  for (const char* cell : {"inf", "-inf", "1e308"}) {
+    const std::string e = trc_error(std::string("2\t0.01\t1\t2\t3\t4\t") + cell + "\t6");
+    EXPECT_NE(e.find("column 7"), std::string::npos) << cell << ": " << e;
+    EXPECT_NE(e.find("is not a lab coordinate"), std::string::npos) << cell << ": " << e;
+  }
+}
+
+TEST(MarkerCsvRead, BadRateDuplicateMarkersAndExtremeCellsAreErrors) {
+  const auto error_of = [](const std::string& text) -> std::string {
+    try {
+      read_marker_csv_text(text, "m.csv");
+    } catch (const ParseError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  const std::string head = "frame,time,A_x,A_y,A_z,B_x,B_y,B_z\n";
+  EXPECT_EQ(error_of("# bodytwin markers: units=m rate_hz=100\n" + head + "1,0,1,2,3,4,5,6\n"), "");
+  for (const char* rate : {"nan", "0", "-5", "fast"})
+    EXPECT_NE(error_of(std::string("# bodytwin markers: units=m rate_hz=") + rate + "\n" + head + "1,0,1,2,3,4,5,6\n")
+                  .find("is not a positive number of Hz"),
+              std::string::npos)
+        << rate;
+  EXPECT_NE(error_of("frame,time,A_x,A_y,A_z,A_x,A_y,A_z\n1,0,1,2,3,4,5,6\n").find("marker 'A' appears twice"),
+            std::string::npos);
+  const std::string e = error_of(head + "1,0,1,2,3,inf,5,6\n");
+  EXPECT_NE(e.find("column 6"), std::string::npos) << e;
+  EXPECT_NE(e.find("is not a lab coordinate"), std::string::npos) << e;
 }
