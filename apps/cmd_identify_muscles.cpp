@@ -84,7 +84,7 @@ void run(IdentifyOptions o) {
 void setup(CLI::App& app) {
   auto o = std::make_shared<IdentifyOptions>();
   CLI::App* c = app.add_subcommand("identify-muscles",
-                                   "Fit a person's torque-muscle pair to dynamometer sessions (Ceres)");
+                                   "Fit a person's torque-muscle pair to dynamometer sessions or inverse-dynamics motion trials (Ceres)");
   c->add_option("--subject", o->subject, "subject YAML (mass, stature, sex; optional dynamometer list)")
       ->required()
       ->check(CLI::ExistingFile);

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "apps/command_registry.hpp"
 #include "model/atomic_file.hpp"
@@ -128,22 +129,44 @@ struct SetOptions {
   FullBodyMuscleOptions full;
   std::string output;
   std::string urdf;
+  bool mass_given = false, height_given = false;  // --mass / --height on the command line
 };
 
-void run_set(const SetOptions& o) {
-  const MuscleSet set = fullbody_muscle_set(o.full);
+/// `v` as a help text or message shows it: 75, 1.75, 81.68.
+std::string number_text(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+/// The subject of a set made for `model`: its total mass unless --mass is
+/// given; the height only from --height, since a URDF does not record stature.
+void take_subject_from_model(const Model& model, SetOptions& o) {
+  if (!o.height_given)
+    throw InputError("muscle set: --urdf " + o.urdf + " does not record the subject's height; pass --height M" +
+                     " (the mass is the model's total mass, " + number_text(model.total_mass()) +
+                     " kg, unless --mass KG)");
+  if (!o.mass_given) o.full.mass_kg = model.total_mass();
+}
+
+void run_set(SetOptions o) {
   std::string out = o.output;
   std::vector<std::string> inputs;
+  std::vector<std::string> dofs;
   if (!o.urdf.empty()) {
     const Model model = load_urdf(o.urdf);
-    muscle_dofs(set, model.dof_name);  // every muscle's DoF must exist in the model
+    take_subject_from_model(model, o);
+    dofs = model.dof_name;
     if (out.empty()) out = muscle_set_path_for_urdf(o.urdf);
     inputs.push_back(o.urdf);
   }
   if (out.empty()) throw InputError("muscle set: give -o FILE.json or --urdf MODEL.urdf (writes MODEL.muscles.json)");
+  const MuscleSet set = fullbody_muscle_set(o.full);
+  if (!o.urdf.empty()) muscle_dofs(set, dofs);  // every muscle's DoF must exist in the model
   save_muscle_set(set, out, inputs);
   std::cerr << "bodytwin: wrote " << out << " (" << set.size() << " torque muscles, leg data " << o.full.leg_set
-            << ", subject " << o.full.mass_kg << " kg, " << o.full.height_m << " m)\n";
+            << ", subject " << o.full.mass_kg << " kg" << (o.urdf.empty() || o.mass_given ? "" : " (the model's)")
+            << ", " << o.full.height_m << " m)\n";
 }
 
 void setup(CLI::App& app) {
@@ -174,7 +197,12 @@ void setup(CLI::App& app) {
 
   auto st = std::make_shared<SetOptions>();
   CLI::App* cs = group.add_subcommand("set", "Write the 66-muscle set of the 39-DoF body as JSON");
-  add_subject_options(cs, st->full);
+  cs->add_option("--mass", st->full.mass_kg,
+                 "subject mass [kg] (scales anderson2007; default: the --urdf model's total mass, else " +
+                     number_text(st->full.mass_kg) + ")");
+  cs->add_option("--height", st->full.height_m,
+                 "subject height [m] (scales anderson2007; required with --urdf, else default " +
+                     number_text(st->full.height_m) + ")");
   cs->add_option("--leg-set", st->full.leg_set, "hip/knee/ankle data: anderson2007 or gymnast")->capture_default_str();
   cs->add_option("--unit-tau-iso", st->full.unit_tau_iso, "tau_iso of DoFs without data [N*m]")->capture_default_str();
   cs->add_option("--unit-omega-max", st->full.unit_omega_max, "omega_max of DoFs without data [rad/s]")
@@ -185,9 +213,15 @@ void setup(CLI::App& app) {
   cs->add_option("--urdf", st->urdf, "check the DoF names against this model and write next to it")
       ->check(CLI::ExistingFile);
   cs->footer(
+      "With --urdf the subject's mass is the model's total mass (--mass overrides it); a URDF does not\n"
+      "record stature, so give --height.\n"
       "Example:\n  bodytwin muscle set --mass 80 --height 1.8 -o out/muscles.json\n"
-      "  bodytwin muscle set --mass 80 --height 1.8 --urdf out/model.urdf   # writes out/model.muscles.json");
-  cs->callback([st] { run_set(*st); });
+      "  bodytwin muscle set --height 1.8 --urdf out/model.urdf   # writes out/model.muscles.json");
+  cs->callback([st, cs] {
+    st->mass_given = cs->count("--mass") > 0;
+    st->height_given = cs->count("--height") > 0;
+    run_set(*st);
+  });
 }
 
 const bool registered = register_command(&setup, 40);

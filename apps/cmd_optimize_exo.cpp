@@ -1,6 +1,8 @@
-// `bodytwin optimize-exo`: predict a lifting motion of the subject with and
-// without a back-support exoskeleton and optimise the exoskeleton's spring
-// (ocp/lifting.hpp), writing trajectories, the design, plots and solver reports.
+// `bodytwin optimize-exo`: predict a lifting motion (ocp/lifting_study.hpp) or a
+// walking step (ocp/walking_study.hpp) of the subject with and without an
+// exoskeleton (back spring / ankle springs) and optimise the device's spring,
+// writing trajectories, the design, plots and solver reports.
+#include <array>
 #include <cmath>
 #include <iostream>
 #include <tuple>
@@ -20,13 +22,24 @@
 namespace bodytwin::app {
 namespace {
 
+/// The device of a task when --exo is not given.
+const char* default_exo(const std::string& task) { return task == "walking" ? "ankle-spring" : "back-spring"; }
+
+/// "15,12,15": a task's default shooting intervals as --intervals takes them.
+template <std::size_t N>
+std::string intervals_text(const std::array<int, N>& intervals) {
+  std::string s;
+  for (const int n : intervals) s += (s.empty() ? "" : ",") + std::to_string(n);
+  return s;
+}
+
 struct OptimizeExoOptions {
-  std::string model, muscles, task = "lifting", exo = "back-spring", out;
+  std::string model, muscles, task = "lifting", exo = default_exo("lifting"), out;
   double box_mass = 15.0;
   std::string attachment = "rigid";
   ocp::LiftingOptions cuff;  // only the cuff_* values: the documented defaults
   bool cuff_given = false;   // a --cuff-* flag was given
-  std::string intervals = "15,12,15";
+  std::string intervals = intervals_text(ocp::LiftingOptions{}.intervals);  // lifting; walking reads it only when given
   SolverFlags solver;  // per solve
   double speed = 1.2;             // [m/s] walking only
   bool intervals_given = false;   // --intervals on the command line (else the task's default)
@@ -102,8 +115,9 @@ void run(const OptimizeExoOptions& o) {
 
 void setup(CLI::App& app) {
   auto o = std::make_shared<OptimizeExoOptions>();
-  CLI::App* c = app.add_subcommand("optimize-exo",
-                                   "Predict lifting with and without a back-support exoskeleton and optimise its spring");
+  CLI::App* c = app.add_subcommand(
+      "optimize-exo",
+      "Predict lifting or walking with and without an exoskeleton (back spring or ankle springs) and optimise its spring");
   add_subject_flags(*c, o->model, o->muscles);
   c->add_option("--task", o->task,
                 "task: lifting (stoop lift, 3 stages bend/pause/lift) or walking (one periodic step: single "
@@ -112,9 +126,9 @@ void setup(CLI::App& app) {
       ->capture_default_str();
   c->add_option("--exo", o->exo,
                 "device: back-spring (lifting: spring from thigh to trunk) or ankle-spring (walking: a spring at "
-                "each ankle); stiffness and rest angle optimised")
-      ->check(CLI::IsMember({"back-spring", "ankle-spring"}))
-      ->capture_default_str();
+                "each ankle); stiffness and rest angle optimised (default: " +
+                    std::string(default_exo("lifting")) + " for lifting, " + default_exo("walking") + " for walking)")
+      ->check(CLI::IsMember({"back-spring", "ankle-spring"}));
   c->add_option("--box-mass", o->box_mass, "box mass [kg], 0 to 100")->capture_default_str();
   c->add_option("--attachment", o->attachment,
                 "how the device's trunk frame sits on the trunk: rigid, or compliant (a quasi-static strap: "
@@ -128,8 +142,9 @@ void setup(CLI::App& app) {
   for (const auto& [flag, value, help] : cuff_flags)
     c->add_option(flag, *value, help)->capture_default_str()->each([o](const std::string&) { o->cuff_given = true; });
   c->add_option("--intervals", o->intervals,
-                "shooting intervals of bend,pause,lift (lifting) or single,double support (walking, default 20,6)")
-      ->capture_default_str();
+                "shooting intervals: bend,pause,lift for lifting, single,double support for walking (default: " +
+                    intervals_text(ocp::LiftingOptions{}.intervals) + " for lifting, " +
+                    intervals_text(ocp::WalkingOptions{}.intervals) + " for walking)");
   c->add_option("--speed", o->speed, "walking: average forward speed [m/s], 0.3 to 2.5")->capture_default_str();
   add_solver_flags(*c, o->solver, " per solve");
   c->add_option("-o,--output", o->out, "output folder")->required();
@@ -153,7 +168,7 @@ void setup(CLI::App& app) {
       "      --task walking --exo ankle-spring --speed 1.2 -o out/walk");
   c->callback([o, c] {
     o->intervals_given = c->count("--intervals") > 0;
-    if (o->task == "walking" && c->count("--exo") == 0) o->exo = "ankle-spring";
+    if (c->count("--exo") == 0) o->exo = default_exo(o->task);
     run(*o);
   });
 }

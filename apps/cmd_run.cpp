@@ -44,6 +44,26 @@ void run(const RunCliOptions& o) {
                           << "/report/report.html\n";
 }
 
+/// A step as the help names it: "mri_inertia (with mri)".
+std::string step_label(const pipeline::Step& step) {
+  return step.wanted_key.empty() ? step.name : step.name + " (with " + step.wanted_key + ")";
+}
+
+/// "Steps: a (with KEY) -> b -> ... -> z." from the step list itself, so the
+/// help names every step; lines break before an arrow at `width` columns.
+std::string steps_text(const std::vector<pipeline::Step>& steps, std::size_t width = 96) {
+  std::string text = "Steps:";
+  std::size_t line = text.size();
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const std::string item = step_label(steps[i]) + (i + 1 < steps.size() ? "" : ".");
+    const std::string sep = i == 0 ? " " : " -> ";
+    const bool wrap = i > 0 && line + sep.size() + item.size() > width;
+    text += (wrap ? "\n-> " : sep) + item;
+    line = (wrap ? 3 : line + sep.size()) + item.size();
+  }
+  return text;
+}
+
 void setup(CLI::App& app) {
   auto o = std::make_shared<RunCliOptions>();
   CLI::App* c = app.add_subcommand("run", "Run every step the subject file asks for (cached) and write the report");
@@ -55,8 +75,8 @@ void setup(CLI::App& app) {
   c->add_flag("-q,--quiet", o->quiet, "no progress on stderr");
   c->add_flag("--json", o->json, "print the run summary as JSON (as in OUTDIR/run.json)");
   c->footer(
-      "Steps: joint_centres (with functional_trials) -> scaling -> mri_inertia (with mri) -> muscles\n"
-      "-> muscle_identification (with muscle_identification) -> export -> report.\n"
+      steps_text(pipeline::standard_steps()) +
+      "\nA step marked (with KEY) runs only when the subject file has KEY.\n"
       "A rerun redoes only steps whose inputs, settings or upstream outputs changed.\n"
       "Example:\n  bodytwin run data/sample_subject/subject.yaml -o out/sample\n"
       "  bodytwin run subject.yaml -o out/s01 --force --json");

@@ -5,6 +5,37 @@
 #include "apps/command_registry.hpp"
 #include "model/error.hpp"
 
+namespace {
+
+/// The command the command line selected, e.g. "bodytwin model info".
+std::string selected_command(const CLI::App& app) {
+  std::string name = app.get_name();
+  for (const CLI::App* a = &app; !a->get_subcommands().empty();) {
+    a = a->get_subcommands().front();
+    name += " " + a->get_name();
+  }
+  return name;
+}
+
+/// `text` on one line: line breaks become spaces, trailing ones are dropped.
+std::string one_line(std::string text) {
+  for (char& ch : text)
+    if (ch == '\n' || ch == '\r') ch = ' ';
+  text.erase(text.find_last_not_of(' ') + 1);
+  return text;
+}
+
+/// --help and --version: CLI11 prints them and the exit code is 0. Every other
+/// parse error (unknown or missing option, bad value, missing file) is one
+/// line "bodytwin: error: ..." naming the command's help, exit code 1.
+int report_parse_error(const CLI::App& app, const CLI::ParseError& e) {
+  if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);
+  std::cerr << "bodytwin: error: " << one_line(e.what()) << " (see '" << selected_command(app) << " --help')\n";
+  return 1;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{
       "bodytwin: personalised neuromuscular multibody models from one person's measurements.\n"
@@ -19,7 +50,7 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    return report_parse_error(app, e);
   } catch (const bodytwin::Error& e) {
     std::cerr << "bodytwin: error: " << e.what() << "\n";
     return 1;

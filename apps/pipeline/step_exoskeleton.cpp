@@ -115,6 +115,7 @@ Step exoskeleton_step() {
   s.mem_mb = 1000;
   s.minutes = 30;
   s.wanted = [](const SubjectFile& subj) { return subj.has("exoskeleton"); };
+  s.wanted_key = "exoskeleton";
   s.declare = [](const SubjectFile& subj) {
     if (!subj.node("exoskeleton").IsMap())
       throw InputError(subj.path + ": exoskeleton: give a map with at least 'task: lifting'");

@@ -87,8 +87,11 @@ struct Step {
   std::string name;               ///< output folder name, [a-z0-9_]
   std::string title;              ///< one line for progress and the report
   std::vector<std::string> after; ///< upstream steps whose outputs this one reads (when they are active)
-  /// True when the subject file asks for this step.
+  /// True when the subject file asks for this step (unset: always).
   std::function<bool(const SubjectFile&)> wanted;
+  /// The subject-file key `wanted` looks for, for help texts (e.g. "mri");
+  /// empty exactly when `wanted` is unset.
+  std::string wanted_key;
   /// The files and settings the step reads; may throw InputError for a missing key.
   std::function<StepInputs(const SubjectFile&)> declare;
   /// Does the work, writing outputs through ctx.write / ctx.output.

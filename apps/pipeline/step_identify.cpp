@@ -155,6 +155,7 @@ Step identify_step() {
   s.name = "muscle_identification";
   s.title = "identify the subject's torque-muscle pair (Ceres fit to dynamometer or inverse-dynamics data)";
   s.wanted = [](const SubjectFile& subj) { return subj.has(kSection); };
+  s.wanted_key = kSection;
   s.declare = declare;
   s.run = [](StepContext& ctx) {
     const identify::IdentificationJob job = job_of(ctx.subject, nullptr);

@@ -81,6 +81,7 @@ Step joint_centres_step() {
   s.title = "functional joint centres from the movement trials (calib/functional_joint, as bodytwin scale)";
   s.mem_mb = 1000;
   s.wanted = [](const SubjectFile& subj) { return !subj.description.functional_trials.empty(); };
+  s.wanted_key = "functional_trials";
   s.declare = [](const SubjectFile& subj) {
     StepInputs in;
     in.files.push_back({"static_trial.file", subj.input_path("static_trial.file")});

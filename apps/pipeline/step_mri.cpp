@@ -68,6 +68,7 @@ Step mri_step() {
   s.mem_mb = 2000;
   s.minutes = 10;
   s.wanted = [](const SubjectFile& subj) { return subj.has("mri"); };
+  s.wanted_key = "mri";
   s.declare = [](const SubjectFile& subj) {
     StepInputs in;
     in.files = {{"mri.labels", subj.input_path("mri.labels")}, {"mri.label_map", subj.input_path("mri.label_map")}};

@@ -43,12 +43,14 @@ TEST(CliModel, ErrorsAreOneLineAndNonZero) {
   }
   {
     const auto r = run_bodytwin("model info '" + dir + "/missing.urdf'");
-    EXPECT_NE(r.exit_code, 0);
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_EQ(r.err_lines(), 1) << r.err;
     EXPECT_NE(r.err.find("missing.urdf"), std::string::npos) << r.err;
   }
   {
     const auto r = run_bodytwin("model template -o '" + dir + "/x.urdf' --frobnicate");
-    EXPECT_NE(r.exit_code, 0);
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_EQ(r.err_lines(), 1) << r.err;
     EXPECT_NE(r.err.find("frobnicate"), std::string::npos) << r.err;
   }
   {

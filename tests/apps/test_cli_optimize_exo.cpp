@@ -2,10 +2,13 @@
 // the solver's real status, and one-line errors for bad input.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "ocp/lifting.hpp"
+#include "ocp/walking.hpp"
 #include "tests/support/cli_run.hpp"
 
 using bodytwin::testing::lifting2017_subject_dir;
@@ -101,12 +104,46 @@ TEST(CliOptimizeExo, AnUnconvergedSolveIsReportedAsSuchAndExitsOne) {
   EXPECT_FALSE(design["converged"].get<bool>());
 }
 
+/// "15,12,15": intervals as --intervals takes them.
+template <std::size_t N>
+std::string comma_list(const std::array<int, N>& v) {
+  std::string s;
+  for (const int n : v) s += (s.empty() ? "" : ",") + std::to_string(n);
+  return s;
+}
+
+TEST(CliOptimizeExo, HelpShowsTheDefaultsOfEachTask) {
+  const auto r = run_bodytwin("optimize-exo --help");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("(default: back-spring for lifting, ankle-spring for walking)"), std::string::npos) << r.out;
+  const std::string intervals = "(default: " + comma_list(bodytwin::ocp::LiftingOptions{}.intervals) +
+                                " for lifting, " + comma_list(bodytwin::ocp::WalkingOptions{}.intervals) +
+                                " for walking)";
+  EXPECT_NE(r.out.find(intervals), std::string::npos) << intervals << " not in\n" << r.out;
+  // No single default for the two tasks in CLI11's "=VALUE" form.
+  EXPECT_EQ(r.out.find("=back-spring"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("TEXT=15,12,15"), std::string::npos) << r.out;
+  // The listed defaults are the ones used: without --exo each task passes its
+  // device check (walking needs ankle-spring, lifting back-spring) and stops
+  // at a bad value of its own, before any solve.
+  const std::string dir = lifting2017_subject_dir("cli_exo_defaults");
+  const std::string subject =
+      "optimize-exo --model '" + dir + "/model.urdf' --muscles '" + dir + "/muscles.json' -o '" + dir + "/out' ";
+  const auto walk = run_bodytwin(subject + "--task walking --speed 9");
+  EXPECT_EQ(walk.exit_code, 1);
+  EXPECT_NE(walk.err.find("bodytwin: error: --speed: "), std::string::npos) << walk.err;
+  const auto lift = run_bodytwin(subject + "--task lifting --box-mass 150");
+  EXPECT_EQ(lift.exit_code, 1);
+  EXPECT_NE(lift.err.find("bodytwin: error: --box-mass: "), std::string::npos) << lift.err;
+}
+
 TEST(CliOptimizeExo, BadInputIsOneLineAndNonZero) {
   const std::string dir = lifting2017_subject_dir("cli_exo_err");
   {
     const auto r = run_bodytwin("optimize-exo --model '" + dir + "/model.urdf' --muscles '" + dir +
                                 "/missing.json' -o '" + dir + "/out'");
-    EXPECT_NE(r.exit_code, 0);
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_EQ(r.err_lines(), 1) << r.err;
     EXPECT_NE(r.err.find("--muscles"), std::string::npos) << r.err;
     EXPECT_NE(r.err.find("missing.json"), std::string::npos) << r.err;
   }
@@ -134,7 +171,8 @@ TEST(CliOptimizeExo, BadInputIsOneLineAndNonZero) {
   {
     // The strap is quasi-static: a damping flag would do nothing, so there is none.
     const auto r = run_bodytwin(base_args(dir) + "--attachment compliant --cuff-damping 30 -o '" + dir + "/out'");
-    EXPECT_NE(r.exit_code, 0);
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_EQ(r.err_lines(), 1) << r.err;
     EXPECT_NE(r.err.find("--cuff-damping"), std::string::npos) << r.err;
   }
   {

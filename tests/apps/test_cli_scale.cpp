@@ -80,7 +80,8 @@ TEST(CliScale, BadSubjectFilesGiveOneLineErrorsNamingTheField) {
     EXPECT_NE(r.err.find("bodytwin: error: " + dir + "/subject.yaml: " + c.expect), std::string::npos) << r.err;
   }
   const auto missing = run_bodytwin("scale '" + dir + "/nope.yaml' -o '" + dir + "/out'");
-  EXPECT_NE(missing.exit_code, 0);
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_EQ(missing.err_lines(), 1) << missing.err;
   const auto help = run_bodytwin("scale --help");
   EXPECT_EQ(help.exit_code, 0);
   EXPECT_NE(help.out.find("Example:"), std::string::npos);

@@ -74,7 +74,8 @@ TEST_F(CmdModelDynamics, NeedsExactlyOneOfQddotAndTau) {
   EXPECT_NE(none.err.find("exactly one of --qddot"), std::string::npos) << none.err;
   const auto both = run_bodytwin("model dynamics " + path + " --q " + csv(q) + " --qdot " + csv(qd) + " --qddot " + csv(qdd) +
                        " --tau " + csv(qdd));
-  EXPECT_NE(both.exit_code, 0);
+  EXPECT_EQ(both.exit_code, 1);
+  EXPECT_EQ(both.err_lines(), 1) << both.err;
   const auto bad = run_bodytwin("model dynamics " + path + " --q " + csv(q) + " --qdot " + csv(qd) + " --tau 1,x");
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_NE(bad.err.find("--tau: 'x' is not a finite number"), std::string::npos) << bad.err;

@@ -10,6 +10,7 @@
 
 #include "model/muscle_set.hpp"
 #include "model/torque_muscle_data.hpp"
+#include "model/urdf.hpp"
 
 namespace {
 
@@ -118,9 +119,40 @@ TEST(CmdMuscle, SetWritesTheFullBodySetAndPlotWritesSvg) {
   // Next to a URDF: MODEL.muscles.json, DoFs checked against the model.
   const std::string urdf = dir + "/cli_model.urdf";
   ASSERT_EQ(run("model template -o " + urdf).code, 0);
-  r = run("muscle set --urdf " + urdf);
+  r = run("muscle set --height 1.75 --urdf " + urdf);
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_EQ(bodytwin::load_muscle_set(dir + "/cli_model.muscles.json").size(), 66);
+}
+
+TEST(CmdMuscle, SetForAUrdfTakesTheModelsMassAndNeedsTheHeight) {
+  const std::string dir = BODYTWIN_TEST_TMP;
+  const std::string urdf = dir + "/cli_heavy.urdf", json = dir + "/cli_heavy.muscles.json";
+  ASSERT_EQ(run("model template --mass 92.5 --stature 1.9 -o " + urdf).code, 0);
+  const double model_mass = bodytwin::load_urdf(urdf).total_mass();
+  ASSERT_NEAR(model_mass, 92.5, 1e-6);
+  // A URDF does not record stature: refused, saying what to pass.
+  CliRun r = run("muscle set --urdf " + urdf);
+  EXPECT_EQ(r.code, 1) << r.out;
+  EXPECT_EQ(r.out.find('\n'), r.out.size() - 1) << "one line: " << r.out;
+  EXPECT_EQ(r.out.rfind("bodytwin: error: muscle set: --urdf " + urdf, 0), 0u) << r.out;
+  EXPECT_NE(r.out.find("pass --height M"), std::string::npos) << r.out;
+  // The mass is the model's, and the muscles are scaled to it (not to 75 kg).
+  r = run("muscle set --height 1.9 --urdf " + urdf);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const bodytwin::MuscleSet set = bodytwin::load_muscle_set(json);
+  EXPECT_DOUBLE_EQ(set.subject_mass, model_mass);
+  EXPECT_DOUBLE_EQ(set.subject_height, 1.9);
+  bodytwin::FullBodyMuscleOptions expected_subject;
+  expected_subject.mass_kg = model_mass;
+  expected_subject.height_m = 1.9;
+  const bodytwin::MuscleSet expected = bodytwin::fullbody_muscle_set(expected_subject);
+  ASSERT_EQ(set.size(), expected.size());
+  for (int i = 0; i < set.size(); ++i)
+    EXPECT_DOUBLE_EQ(set.muscles[i].params().tau_iso, expected.muscles[i].params().tau_iso) << set.muscles[i].name();
+  // --mass overrides the model's.
+  r = run("muscle set --mass 70 --height 1.9 --urdf " + urdf);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_DOUBLE_EQ(bodytwin::load_muscle_set(json).subject_mass, 70);
 }
 
 }  // namespace

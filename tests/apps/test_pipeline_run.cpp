@@ -13,6 +13,7 @@
 #include <regex>
 #include <set>
 
+#include "apps/pipeline/steps.hpp"
 #include "model/urdf.hpp"
 #include "tests/support/cli_run.hpp"
 #include "tests/support/pipeline_fixture.hpp"
@@ -204,6 +205,29 @@ TEST(PipelineRun, HelpAndUsageErrors) {
   EXPECT_EQ(h.exit_code, 0);
   EXPECT_NE(h.out.find("Example"), std::string::npos);
   const auto r = run_bodytwin("run '" + std::string(BODYTWIN_DATA_DIR) + "/sample_subject/subject.yaml'");
-  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.err_lines(), 1) << r.err;
   EXPECT_NE(r.err.find("--output-dir"), std::string::npos) << r.err;
 }
+
+namespace {
+
+TEST(PipelineRun, HelpListsEveryStepInOrderWithWhatTurnsItOn) {
+  const auto h = run_bodytwin("run --help");
+  ASSERT_EQ(h.exit_code, 0) << h.err;
+  const std::size_t begin = h.out.find("Steps: ");
+  ASSERT_NE(begin, std::string::npos) << h.out;
+  const std::string steps = h.out.substr(begin, h.out.find('.', begin) - begin);
+  std::size_t at = 0;
+  for (const auto& step : bodytwin::pipeline::standard_steps()) {
+    // A step the subject file turns on says which key does; the others run always.
+    EXPECT_EQ(step.wanted_key.empty(), !step.wanted) << step.name;
+    const std::string label = step.wanted_key.empty() ? step.name : step.name + " (with " + step.wanted_key + ")";
+    const std::size_t found = steps.find(label, at);
+    EXPECT_NE(found, std::string::npos) << label << " missing or out of order in:\n" << steps;
+    if (found != std::string::npos) at = found + label.size();
+  }
+  EXPECT_NE(steps.find("exoskeleton (with exoskeleton)"), std::string::npos) << steps;
+}
+
+}  // namespace
