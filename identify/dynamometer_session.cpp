@@ -102,6 +102,10 @@ RawChannels read_csv_channels(const std::string& path, const DynamometerChannels
     raw.rate = ch.rate_hz;
   } else if (time.size() >= 2) {
     const double dt = (time.back() - time.front()) / static_cast<double>(time.size() - 1);
+    if (!(dt > 0) || !std::isfinite(dt))  // a constant column passes the spacing check with dt = 0
+      throw InputError(path + ": column '" + ch.time + "' does not increase (from " + std::to_string(time.front()) +
+                       " to " + std::to_string(time.back()) +
+                       " s); give the sampling rate instead (--rate, or rate_hz in the subject file)");
     for (std::size_t i = 1; i < time.size(); ++i)
       if (!(std::abs(time[i] - time[i - 1] - dt) <= 0.01 * dt))
         throw InputError(path + ": column '" + ch.time + "' line " + std::to_string(table.line_numbers[i]) +

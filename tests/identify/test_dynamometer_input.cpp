@@ -94,6 +94,14 @@ TEST(DynamometerInput, ConstantAngleIsRejected) {
   EXPECT_NE(m.find("'Angle' is constant"), std::string::npos) << m;
 }
 
+TEST(DynamometerInput, ATimeColumnThatDoesNotIncreaseIsRejected) {
+  // rate = inf writes t = 0 on every row: the fit used to loop forever on an infinite rate.
+  const std::string path = write_csv("dyn_time0.csv", "time,Angle,Torque", 300, sweep_deg, torque_nm, INFINITY);
+  const std::string m = message_of([&] { read_dynamometer_session(path); });
+  EXPECT_NE(m.find("dyn_time0.csv"), std::string::npos) << m;
+  EXPECT_NE(m.find("column 'time' does not increase"), std::string::npos) << m;
+}
+
 TEST(DynamometerInput, TooFewSamplesIsRejected) {
   const std::string path = write_csv("dyn_short.csv", "time,Angle,Torque", 20, sweep_deg, torque_nm);
   const std::string m = message_of([&] { read_dynamometer_session(path); });
