@@ -44,6 +44,7 @@ find_package(Threads REQUIRED)
 
 include(cmake/bodytwin_helpers.cmake)
 
+add_subdirectory(core)
 add_subdirectory(model)
 add_subdirectory(calib)
 add_subdirectory(identify)

@@ -6,7 +6,7 @@
 #include "apps/command_registry.hpp"
 #include "apps/pipeline/batch.hpp"
 #include "apps/pipeline/steps.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::app {
 namespace {
@@ -67,7 +67,7 @@ void setup(CLI::App& app) {
   c->callback([o] { run(*o); });
 }
 
-const bool registered = register_command(&setup, 51);
+const bool registered = register_command("batch", &setup);
 
 }  // namespace
 }  // namespace bodytwin::app

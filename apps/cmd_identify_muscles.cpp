@@ -11,8 +11,8 @@
 #include "apps/command_registry.hpp"
 #include "calib/subject.hpp"
 #include "identify/identification_job.hpp"
-#include "model/atomic_file.hpp"
-#include "model/error.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::app {
 namespace {
@@ -160,7 +160,7 @@ void setup(CLI::App& app) {
   c->callback([o] { run(*o); });
 }
 
-const bool registered = register_command(&setup, 60);
+const bool registered = register_command("identify-muscles", &setup);
 
 }  // namespace
 }  // namespace bodytwin::app

@@ -6,7 +6,7 @@
 #include <sstream>
 
 #include "apps/command_registry.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 #include "model/fullbody_template.hpp"
 #include "model/urdf.hpp"
 
@@ -129,7 +129,7 @@ void setup(CLI::App& app) {
   ct->callback([tpl] { run_template(*tpl); });
 }
 
-const bool registered = register_command(&setup, 10);
+const bool registered = register_command("model", &setup);
 
 }  // namespace
 }  // namespace bodytwin::app

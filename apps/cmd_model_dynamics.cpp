@@ -5,7 +5,7 @@
 
 #include "apps/command_registry.hpp"
 #include "model/aba.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 #include "model/rnea.hpp"
 #include "model/urdf.hpp"
 
@@ -87,7 +87,7 @@ void setup(CLI::App& app) {
   });
 }
 
-const bool registered = register_command(&setup, 12);
+const bool registered = register_command("model dynamics", &setup);
 
 }  // namespace
 }  // namespace bodytwin::app

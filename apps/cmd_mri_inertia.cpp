@@ -19,7 +19,7 @@ void setup(CLI::App& app) {
   });
 }
 
-const bool registered = register_command(&setup, kMriInertiaOrder);
+const bool registered = register_command(kMriInertiaName, &setup);
 
 }  // namespace
 }  // namespace bodytwin::app

@@ -5,8 +5,9 @@
 #include <sstream>
 
 #include "apps/command_registry.hpp"
-#include "model/atomic_file.hpp"
-#include "model/error.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/format.hpp"
 #include "model/muscle_plot.hpp"
 #include "model/muscle_set.hpp"
 #include "model/torque_muscle_data.hpp"
@@ -133,11 +134,7 @@ struct SetOptions {
 };
 
 /// `v` as a help text or message shows it: 75, 1.75, 81.68.
-std::string number_text(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
+std::string number_text(double v) { return format_significant(v, 6); }
 
 /// The subject of a set made for `model`: its total mass unless --mass is
 /// given; the height only from --height, since a URDF does not record stature.
@@ -224,7 +221,7 @@ void setup(CLI::App& app) {
   });
 }
 
-const bool registered = register_command(&setup, 40);
+const bool registered = register_command("muscle", &setup);
 
 }  // namespace
 }  // namespace bodytwin::app

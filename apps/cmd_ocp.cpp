@@ -7,8 +7,8 @@
 #include <map>
 
 #include "apps/command_registry.hpp"
-#include "model/atomic_file.hpp"
-#include "model/error.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
 #include "ocp/examples.hpp"
 #include "ocp/results_plot.hpp"
 
@@ -73,7 +73,7 @@ void run_example(const OcpExampleOptions& o) {
   so.max_iterations = o.max_iterations;
   so.tolerance = o.tolerance > 0 ? o.tolerance : ex.tolerance;
   so.integrator.substeps = ex.substeps;
-  so.progress = !o.quiet;
+  so.progress = stderr_progress(o.quiet);
   if (const std::string msg = so.validate(); !msg.empty()) throw InputError("ocp example: " + msg);
   const int intervals = o.intervals > 0 ? o.intervals : ex.default_intervals;
   ocp::InitialGuess guess;
@@ -131,7 +131,7 @@ void setup(CLI::App& app) {
   c->callback([o] { run_example(*o); });
 }
 
-const bool registered = register_command(&setup, 70);
+const bool registered = register_command("ocp", &setup);
 
 }  // namespace
 }  // namespace bodytwin::app

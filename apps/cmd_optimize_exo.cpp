@@ -10,8 +10,8 @@
 
 #include "apps/command_registry.hpp"
 #include "apps/task_flags.hpp"
-#include "model/atomic_file.hpp"
-#include "model/error.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
 #include "model/muscle_set.hpp"
 #include "model/urdf.hpp"
 #include "ocp/lifting_study.hpp"
@@ -46,6 +46,11 @@ struct OptimizeExoOptions {
 };
 
 /// `--task walking --exo ankle-spring`: ocp/walking_study.hpp.
+/// The studies' lines ("solving ...", each solve's summary) on stderr.
+Progress study_progress() {
+  return [](const std::string& line) { std::cerr << "optimize-exo: " << line << "\n"; };
+}
+
 void run_walking(const OptimizeExoOptions& o) {
   if (o.exo != "ankle-spring")
     throw InputError("optimize-exo: --task walking needs --exo ankle-spring, got --exo " + o.exo);
@@ -67,8 +72,7 @@ void run_walking(const OptimizeExoOptions& o) {
   const MuscleSet set = load_muscle_set(o.muscles);
   study.exo_name = o.exo;
   std::filesystem::create_directories(o.out);
-  const ocp::WalkingStudyResult r = ocp::run_walking_study(subject, set, study, o.out,
-                                                             [](const std::string& s) { std::cerr << "optimize-exo: " << s; });
+  const ocp::WalkingStudySummary r = ocp::run_walking_study(subject, set, study, o.out, study_progress());
   std::cout << r.design["report"].dump(2) << "\n";
   if (!r.converged)
     throw NumericalError("optimize-exo: a solve did not converge (" + r.failure + "); see " + o.out +
@@ -105,8 +109,7 @@ void run(const OptimizeExoOptions& o) {
   apply_solver_flags(o.solver, "optimize-exo", study.solver);
   study.exo_name = o.exo;
   std::filesystem::create_directories(o.out);
-  const ocp::LiftingStudyResult r = ocp::run_lifting_study(subject, set, study, o.out,
-                                                             [](const std::string& s) { std::cerr << "optimize-exo: " << s; });
+  const ocp::LiftingStudySummary r = ocp::run_lifting_study(subject, set, study, o.out, study_progress());
   std::cout << r.design["report"].dump(2) << "\n";
   if (!r.converged)
     throw NumericalError("optimize-exo: a solve did not converge (" + r.failure + "); see " + o.out +
@@ -173,7 +176,7 @@ void setup(CLI::App& app) {
   });
 }
 
-const bool registered = register_command(&setup, 80);
+const bool registered = register_command("optimize-exo", &setup);
 
 }  // namespace
 }  // namespace bodytwin::app

@@ -11,7 +11,7 @@
 #include "calib/gaps.hpp"
 #include "calib/recording.hpp"
 #include "calib/trc.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::app {
 namespace {
@@ -184,7 +184,7 @@ void setup(CLI::App& app) {
   cc->callback([cv] { run_convert(*cv); });
 }
 
-const bool registered = register_command(&setup, 30);
+const bool registered = register_command("inspect", &setup);  // adds inspect and convert
 
 }  // namespace
 }  // namespace bodytwin::app

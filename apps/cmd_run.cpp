@@ -5,8 +5,8 @@
 
 #include "apps/command_registry.hpp"
 #include "apps/pipeline/steps.hpp"
-#include "model/atomic_file.hpp"
-#include "model/error.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::app {
 namespace {
@@ -83,7 +83,7 @@ void setup(CLI::App& app) {
   c->callback([o] { run(*o); });
 }
 
-const bool registered = register_command(&setup, 50);
+const bool registered = register_command("run", &setup);
 
 }  // namespace
 }  // namespace bodytwin::app

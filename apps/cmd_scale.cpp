@@ -6,7 +6,7 @@
 #include "apps/command_registry.hpp"
 #include "calib/scale_inputs.hpp"
 #include "calib/scaling_export.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::app {
 namespace {
@@ -34,7 +34,7 @@ void run(const ScaleOptions& o) {
     std::cout << "  " << std::left << std::setw(14) << s.segment << std::right << std::setw(10) << std::setprecision(3)
               << s.length << std::setw(11) << s.inertial.mass << "  " << s.length_source << "\n";
   std::cout << "  joint centres:\n";
-  for (const auto& j : sc.joint_centers) std::cout << "    " << std::left << std::setw(11) << j.joint << std::right << j.source << "\n";
+  for (const auto& j : sc.joint_centres) std::cout << "    " << std::left << std::setw(11) << j.joint << std::right << j.source << "\n";
   std::cout << "  total mass " << std::setprecision(3) << sc.model.total_mass() << " kg; " << sc.markers.size()
             << " markers placed; " << sc.default_segments.size() << " of 16 segment lengths are stature defaults\n";
   std::cout << "wrote " << o.outdir << "/{model.urdf, segments.csv, segments.json, scaling.json, markers.csv, model.svg}\n";
@@ -64,7 +64,7 @@ void setup(CLI::App& app) {
   cmd->callback([o] { run(*o); });
 }
 
-const bool registered = register_command(&setup, 20);
+const bool registered = register_command("scale", &setup);
 
 }  // namespace
 }  // namespace bodytwin::app

@@ -8,10 +8,10 @@
 
 #include "apps/command_registry.hpp"
 #include "apps/task_flags.hpp"
-#include "model/atomic_file.hpp"
-#include "model/error.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
 #include "model/muscle_set.hpp"
-#include "model/svg_plot.hpp"
+#include "core/svg_plot.hpp"
 #include "model/urdf.hpp"
 #include "ocp/lifting_tracking.hpp"
 
@@ -29,7 +29,7 @@ struct TrackLiftingOptions {
 
 nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
-nlohmann::json identified_json(const ocp::LiftingTrackingTask& task, const ocp::TrackingFit& fit,
+nlohmann::json identified_json(const ocp::LiftingTrackingTask& task, const ocp::TrackingSummary& fit,
                                const TrackLiftingOptions& o) {
   const ocp::Solution& s = fit.solution;
   const ocp::Summary& sum = s.summary;
@@ -124,7 +124,7 @@ void run(const TrackLiftingOptions& o) {
   std::cerr << "track-lifting: " << motion.time.size() << " frames, stages bend/pause/lift " << task.durations[0]
             << " / " << task.durations[1] << " / " << task.durations[2] << " s, " << task.problem.np()
             << " parameters\n";
-  const ocp::TrackingFit fit = ocp::fit_lifting_tracking(task, so);
+  const ocp::TrackingSummary fit = ocp::fit_lifting_tracking(task, so);
   std::cerr << "track-lifting: " << fit.solution.summary.brief() << "\n" << fit.solution.diagnosis.report();
   std::filesystem::create_directories(o.out);
   const nlohmann::json j = identified_json(task, fit, o);
@@ -176,7 +176,7 @@ void setup(CLI::App& app) {
   c->callback([o] { run(*o); });
 }
 
-const bool registered = register_command(&setup, 81);
+const bool registered = register_command("track-lifting", &setup);
 
 }  // namespace
 }  // namespace bodytwin::app

@@ -2,29 +2,50 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::app {
 
 namespace {
-std::vector<std::pair<int, CommandSetup>>& registry() {
-  static std::vector<std::pair<int, CommandSetup>> r;
+
+// The help listing, in this order: the model, the subject's measurements, the
+// pipeline over them, then the MRI, optimal-control and exoskeleton commands.
+// The MRI helper program registers only mri-inertia and its hidden
+// pipeline-mri-step; names that a program does not register are skipped.
+const char* const kCommandOrder[] = {
+    "model",     "model dynamics",   "scale",       "inspect", "joint-centre", "muscle",        "run",
+    "batch",     "identify-muscles", "mri-inertia", "ocp",     "optimize-exo", "track-lifting", "pipeline-mri-step"};
+
+std::vector<std::pair<std::string, CommandSetup>>& registry() {
+  static std::vector<std::pair<std::string, CommandSetup>> r;
   return r;
 }
+
 }  // namespace
 
-bool register_command(CommandSetup setup, int order) {
-  registry().emplace_back(order, std::move(setup));
+bool register_command(const std::string& name, CommandSetup setup) {
+  registry().emplace_back(name, std::move(setup));
   return true;
 }
 
 void setup_all_commands(CLI::App& app) {
-  auto& r = registry();
-  std::stable_sort(r.begin(), r.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  for (auto& [order, setup] : r) setup(app);
+  const auto& r = registry();
+  for (const auto& [name, setup] : r)
+    if (std::find(std::begin(kCommandOrder), std::end(kCommandOrder), name) == std::end(kCommandOrder))
+      throw std::logic_error("command '" + name + "' is registered but not listed in kCommandOrder");
+  for (const char* name : kCommandOrder)
+    for (const auto& [registered, setup] : r)
+      if (registered == name) setup(app);
+}
+
+Progress stderr_progress(bool quiet) {
+  if (quiet) return {};
+  return [](const std::string& line) { std::cerr << line << "\n"; };
 }
 
 CLI::App& command_group(CLI::App& app, const std::string& name, const std::string& description) {

@@ -3,7 +3,7 @@
 #include <iostream>
 
 #include "apps/command_registry.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace {
 

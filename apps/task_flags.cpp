@@ -1,6 +1,7 @@
 #include "apps/task_flags.hpp"
 
-#include "model/error.hpp"
+#include "apps/command_registry.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::app {
 
@@ -24,6 +25,7 @@ void apply_solver_flags(const SolverFlags& flags, const std::string& command, oc
   so.constraint_tolerance = flags.tolerance;
   so.max_wall_time = flags.max_time;
   so.max_iterations = flags.max_iterations;
+  so.progress = stderr_progress();  // one line per IPOPT iteration
   if (const std::string bad = so.validate(); !bad.empty())
     throw InputError(command + ": " + bad + " (--tolerance, --max-time, --max-iterations)");
 }

@@ -43,7 +43,7 @@ void BM_FitKneePairS35(benchmark::State& state) {
   const auto start = anderson_knee();
   const auto o = options();
   for (auto _ : state) {
-    const DynamometerFitResult r = fit_dynamometer(start, sessions, o);
+    const DynamometerFitSummary r = fit_dynamometer(start, sessions, o);
     benchmark::DoNotOptimize(r.rms_Nm);
     state.counters["iterations"] = r.summary.iterations;
     state.counters["samples"] = static_cast<double>(r.samples);
@@ -57,7 +57,7 @@ void BM_ReadSegmentFitS35(benchmark::State& state) {
   for (auto _ : state) {
     const std::vector<SessionInput> sessions = {
         {read_dynamometer_session(kS35, s35_channels()), SessionKind::Isokinetic}};
-    const DynamometerFitResult r = fit_dynamometer(start, sessions, o);
+    const DynamometerFitSummary r = fit_dynamometer(start, sessions, o);
     benchmark::DoNotOptimize(r.rms_Nm);
   }
 }

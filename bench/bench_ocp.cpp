@@ -24,7 +24,6 @@ void report(benchmark::State& st, const Solution& sol) {
 void BM_CartPoleSwingUp50(benchmark::State& st) {
   const Problem pb = examples::cart_pole_swing_up(50);
   SolverOptions o;
-  o.progress = false;
   o.tolerance = 1e-8;
   Solution sol;
   for (auto _ : st) sol = solve(pb, o);
@@ -36,7 +35,6 @@ BENCHMARK(BM_CartPoleSwingUp50)->Unit(benchmark::kMillisecond)->UseRealTime()->M
 void BM_CartPoleSwingUp50Exact(benchmark::State& st) {
   const Problem pb = examples::cart_pole_swing_up(50);
   SolverOptions o;
-  o.progress = false;
   o.tolerance = 1e-8;
   o.hessian = HessianApproximation::Exact;
   Solution sol;
@@ -53,7 +51,6 @@ void solve_squat(benchmark::State& st, bool least_squares, HessianApproximation 
   const Problem pb = least_squares ? examples::squat_to_stand_least_squares(20, 1.2, &guess)
                                    : examples::squat_to_stand(20, 1.2, &guess);
   SolverOptions o;
-  o.progress = false;
   o.integrator.substeps = 1;
   o.tolerance = 1e-6;
   o.hessian = hessian;

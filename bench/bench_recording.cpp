@@ -17,7 +17,7 @@
 #include <string>
 
 #include "calib/c3d.hpp"
-#include "model/atomic_file.hpp"
+#include "core/atomic_file.hpp"
 
 using namespace bodytwin::calib;
 

@@ -1,7 +1,7 @@
 #include <cerrno>
 
 #include "calib/detail/byte_source.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::calib::detail {
 

@@ -5,7 +5,7 @@
 #include <map>
 
 #include "calib/detail/c3d_codec.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::calib::detail {
 namespace {

@@ -12,7 +12,7 @@
 #include "calib/detail/byte_source.hpp"
 #include "calib/detail/c3d_codec.hpp"
 #include "calib/force_plate.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::calib {
 namespace {
@@ -189,61 +189,73 @@ auto pick_decoder(bool is_float, bool is_unsigned) {
   return is_unsigned ? &decode_frames<P, false, true> : &decode_frames<P, false, false>;
 }
 
-Recording read_source(ByteSource& src, const std::string& where, const C3DReadOptions& options) {
-  if (const std::string msg = options.validate(); !msg.empty()) throw InputError("C3D read options: " + msg);
-  Recording rec;
-  rec.source = where;
-  rec.format = "c3d";
-  auto warn = [&](const std::string& w) { rec.warnings.push_back(where + ": " + w); };
-  const std::uint64_t fsize = src.size();
-  if (fsize < kBlock)
-    throw ParseError(where, "file has " + std::to_string(fsize) +
-                                " bytes, less than the 512-byte C3D header; not a C3D file");
-  unsigned char h[kBlock];
-  src.read(0, kBlock, h);
-  if (h[1] != 0x50)
-    throw ParseError(where, "byte 1 of the header is " + std::to_string(h[1]) + ", not 80 (0x50); not a C3D file");
+// What the reader knows of one file while it reads it.
+struct Reading {
+  ByteSource& src;
+  const std::string& where;
+  Recording& rec;
+  std::uint64_t fsize = 0;
+  unsigned char h[kBlock] = {};  // the header block
+  Processor proc = Processor::Intel;
+  std::size_t data_block = 0;    // header word 9: first block of the data section (1-based)
 
-  // Parameter section: follow the header pointer (byte 0); its byte 3 names the processor.
-  std::size_t pblock = h[0];
-  if (pblock == 0 || (pblock - 1) * kBlock + kBlock > fsize) {
-    if (fsize < 2 * kBlock)
-      throw ParseError(where, "header byte 0 points the parameter section to block " + std::to_string(pblock) +
-                                  ", outside the file");
-    warn("header points the parameter section to block " + std::to_string(pblock) +
-         ", outside the file; trying block 2");
+  void warn(const std::string& w) { rec.warnings.push_back(where + ": " + w); }
+};
+
+// The 512-byte header, checked to be a C3D header.
+void read_header(Reading& r) {
+  r.fsize = r.src.size();
+  if (r.fsize < kBlock)
+    throw ParseError(r.where, "file has " + std::to_string(r.fsize) +
+                                  " bytes, less than the 512-byte C3D header; not a C3D file");
+  r.src.read(0, kBlock, r.h);
+  if (r.h[1] != 0x50)
+    throw ParseError(r.where, "byte 1 of the header is " + std::to_string(r.h[1]) + ", not 80 (0x50); not a C3D file");
+}
+
+// The parameter section: follow the header pointer (byte 0); its byte 3 names the processor.
+void read_parameter_section(Reading& r) {
+  std::size_t pblock = r.h[0];
+  if (pblock == 0 || (pblock - 1) * kBlock + kBlock > r.fsize) {
+    if (r.fsize < 2 * kBlock)
+      throw ParseError(r.where, "header byte 0 points the parameter section to block " + std::to_string(pblock) +
+                                    ", outside the file");
+    r.warn("header points the parameter section to block " + std::to_string(pblock) +
+           ", outside the file; trying block 2");
     pblock = 2;
   }
   const std::uint64_t poffset = (pblock - 1) * kBlock;
   unsigned char ph[4];
-  src.read(poffset, 4, ph);
-  Processor proc = Processor::Intel;
-  if (ph[3] >= 84 && ph[3] <= 86) proc = static_cast<Processor>(ph[3]);
-  else warn("unknown processor type " + std::to_string(ph[3]) + " at byte " + std::to_string(poffset + 3) +
-            " (84 Intel, 85 DEC, 86 MIPS expected); assuming Intel");
-  rec.c3d.processor = proc;
+  r.src.read(poffset, 4, ph);
+  if (ph[3] >= 84 && ph[3] <= 86) r.proc = static_cast<Processor>(ph[3]);
+  else r.warn("unknown processor type " + std::to_string(ph[3]) + " at byte " + std::to_string(poffset + 3) +
+              " (84 Intel, 85 DEC, 86 MIPS expected); assuming Intel");
+  r.rec.c3d.processor = r.proc;
 
-  const std::size_t data_block = load_u16(h + 16, proc);
-  std::uint64_t pend = data_block > pblock ? (data_block - 1) * kBlock : fsize;
-  pend = std::min<std::uint64_t>({pend, fsize, poffset + 255 * kBlock * 16});
+  r.data_block = load_u16(r.h + 16, r.proc);
+  std::uint64_t pend = r.data_block > pblock ? (r.data_block - 1) * kBlock : r.fsize;
+  pend = std::min<std::uint64_t>({pend, r.fsize, poffset + 255 * kBlock * 16});
   std::vector<unsigned char> pbuf(pend - poffset);
-  src.read(poffset, pbuf.size(), pbuf.data());
-  rec.parameters = detail::parse_parameters(pbuf.data(), pbuf.size(), proc, poffset, where, rec.warnings);
-  pbuf = {};
-  const ParameterSet& ps = rec.parameters;
-  if (ps.groups.empty()) throw ParseError(where + ": byte " + std::to_string(poffset), "no parameter groups could be read");
+  r.src.read(poffset, pbuf.size(), pbuf.data());
+  r.rec.parameters = detail::parse_parameters(pbuf.data(), pbuf.size(), r.proc, poffset, r.where, r.rec.warnings);
+  if (r.rec.parameters.groups.empty())
+    throw ParseError(r.where + ": byte " + std::to_string(poffset), "no parameter groups could be read");
+}
 
-  Layout L;
-  const double header_points = load_u16(h + 2, proc);
+// Points: count, storage (float or scaled integers), length unit and rate.
+void point_layout(Reading& r, Layout& L) {
+  Recording& rec = r.rec;
+  const ParameterSet& ps = rec.parameters;
+  const double header_points = load_u16(r.h + 2, r.proc);
   L.points = count_of(ps, "POINT", "USED", static_cast<std::size_t>(header_points));
   if (L.points != header_points)
-    warn("POINT:USED (" + std::to_string(L.points) + ") differs from the header's point count (" +
-         std::to_string(static_cast<long>(header_points)) + "); using POINT:USED");
-  const double header_scale = load_f32(h + 12, proc);
+    r.warn("POINT:USED (" + std::to_string(L.points) + ") differs from the header's point count (" +
+           std::to_string(static_cast<long>(header_points)) + "); using POINT:USED");
+  const double header_scale = load_f32(r.h + 12, r.proc);
   const double scale = first_number(ps, "POINT", "SCALE", header_scale);
   L.is_float = scale < 0 || (scale == 0 && header_scale < 0);
   L.scale = std::isfinite(scale) ? std::abs(scale) : 0.0;
-  if (!L.is_float && L.scale == 0 && L.points > 0) warn("POINT:SCALE is 0 for integer data; all coordinates read as 0");
+  if (!L.is_float && L.scale == 0 && L.points > 0) r.warn("POINT:SCALE is 0 for integer data; all coordinates read as 0");
   rec.c3d.is_float = L.is_float;
   rec.c3d.point_scale = L.scale;
 
@@ -251,39 +263,48 @@ Recording read_source(ByteSource& src, const std::string& where, const C3DReadOp
   rec.source_units = units && !units->strings().empty() ? units->strings()[0] : "";
   L.unit = unit_to_metres(rec.source_units);
   if (L.unit == 0) {
-    warn("POINT:UNITS is " + (units ? "'" + rec.source_units + "'" : std::string("missing")) +
-         "; assuming mm (the C3D default)");
+    r.warn("POINT:UNITS is " + (units ? "'" + rec.source_units + "'" : std::string("missing")) +
+           "; assuming mm (the C3D default)");
     rec.source_units = "mm";
     L.unit = 1e-3;
   }
 
-  const double header_rate = load_f32(h + 20, proc);
+  const double header_rate = load_f32(r.h + 20, r.proc);
   rec.point_rate = first_number(ps, "POINT", "RATE", header_rate);
   if (!(rec.point_rate > 0) || !std::isfinite(rec.point_rate)) {
-    warn("the point rate is " + std::to_string(rec.point_rate) + " Hz; times are given as frame numbers (rate 1 Hz)");
+    r.warn("the point rate is " + std::to_string(rec.point_rate) + " Hz; times are given as frame numbers (rate 1 Hz)");
     rec.point_rate = 1.0;
   }
+}
 
-  // Analog layout: ANALOG:USED channels, each sampled (ANALOG:RATE / POINT:RATE) times per frame.
-  const std::size_t header_analog = load_u16(h + 4, proc);
-  std::size_t header_spf = load_u16(h + 18, proc);
+// Analog: ANALOG:USED channels, each sampled (ANALOG:RATE / POINT:RATE) times per frame.
+void analog_layout(Reading& r, Layout& L) {
+  Recording& rec = r.rec;
+  const ParameterSet& ps = rec.parameters;
+  const std::size_t header_analog = load_u16(r.h + 4, r.proc);
+  std::size_t header_spf = load_u16(r.h + 18, r.proc);
   L.channels = count_of(ps, "ANALOG", "USED", 0);
   if (!ps.find("ANALOG", "USED") && header_spf > 0) L.channels = header_analog / header_spf;
   if (L.channels > 0 && header_spf == 0) header_spf = header_analog / L.channels;
   L.samples_per_frame = L.channels > 0 ? header_spf : 0;
   if (L.channels > 0 && L.samples_per_frame * L.channels != header_analog)
-    warn("header says " + std::to_string(header_analog) + " analog values per frame but ANALOG:USED x samples is " +
-         std::to_string(L.samples_per_frame * L.channels) + "; using the latter");
+    r.warn("header says " + std::to_string(header_analog) + " analog values per frame but ANALOG:USED x samples is " +
+           std::to_string(L.samples_per_frame * L.channels) + "; using the latter");
   const double analog_rate_param = first_number(ps, "ANALOG", "RATE", 0);
   rec.analog_rate = rec.point_rate * static_cast<double>(L.samples_per_frame);
   if (L.channels > 0 && analog_rate_param > 0 && std::abs(analog_rate_param - rec.analog_rate) > 1e-3 * rec.analog_rate)
-    warn("ANALOG:RATE (" + std::to_string(analog_rate_param) + " Hz) is not samples per frame x POINT:RATE (" +
-         std::to_string(rec.analog_rate) + " Hz); using the latter, which the data layout implies");
+    r.warn("ANALOG:RATE (" + std::to_string(analog_rate_param) + " Hz) is not samples per frame x POINT:RATE (" +
+           std::to_string(rec.analog_rate) + " Hz); using the latter, which the data layout implies");
   const Parameter* fmt = ps.find("ANALOG", "FORMAT");
   L.analog_unsigned = fmt && !fmt->strings().empty() && fmt->strings()[0].rfind("UNSIGNED", 0) == 0;
+}
 
-  // Frames: TRIAL fields (32-bit) > POINT:LONG_FRAMES / POINT:FRAMES > header words 4-5.
-  const long hfirst = load_u16(h + 6, proc), hlast = load_u16(h + 8, proc);
+// Frames: TRIAL fields (32-bit) > POINT:LONG_FRAMES / POINT:FRAMES > header words 4-5,
+// bounded by what the data section holds.
+void frame_range(Reading& r, Layout& L) {
+  Recording& rec = r.rec;
+  const ParameterSet& ps = rec.parameters;
+  const long hfirst = load_u16(r.h + 6, r.proc), hlast = load_u16(r.h + 8, r.proc);
   long first = hfirst, last = hlast;
   const long tstart = field_value(ps.find("TRIAL", "ACTUAL_START_FIELD"));
   const long tend = field_value(ps.find("TRIAL", "ACTUAL_END_FIELD"));
@@ -297,40 +318,47 @@ Recording read_source(ByteSource& src, const std::string& where, const C3DReadOp
   } else if (const Parameter* pf = ps.find("POINT", "FRAMES"); pf && !pf->numbers.empty()) {
     const double v = pf->type == Parameter::Type::Int16 ? as_unsigned16(pf->numbers[0]) : pf->numbers[0];
     if (v != declared && !(hlast == 65535 && v > declared))
-      warn("POINT:FRAMES (" + std::to_string(v) + ") differs from the header's frame range " +
+      r.warn("POINT:FRAMES (" + std::to_string(v) + ") differs from the header's frame range " +
            std::to_string(hfirst) + ".." + std::to_string(hlast) + "; using POINT:FRAMES");
     declared = v;
   }
   rec.first_frame = first;
   if (!(declared >= 0) || !std::isfinite(declared)) declared = 0;
 
-  if (data_block == 0) throw ParseError(where + ": byte 16", "the header's data-section pointer is 0");
-  L.data_offset = (data_block - 1) * static_cast<std::uint64_t>(kBlock);
+  if (r.data_block == 0) throw ParseError(r.where + ": byte 16", "the header's data-section pointer is 0");
+  L.data_offset = (r.data_block - 1) * static_cast<std::uint64_t>(kBlock);
   const std::size_t esize = L.is_float ? 4 : 2;
   L.frame_bytes = (4 * L.points + L.samples_per_frame * L.channels) * esize;
   const std::uint64_t available =
-      L.frame_bytes == 0 || L.data_offset >= fsize ? 0 : (fsize - L.data_offset) / L.frame_bytes;
+      L.frame_bytes == 0 || L.data_offset >= r.fsize ? 0 : (r.fsize - L.data_offset) / L.frame_bytes;
   if (L.frame_bytes == 0) {
-    if (declared > 0) warn("the file declares " + std::to_string(declared) +
+    if (declared > 0) r.warn("the file declares " + std::to_string(declared) +
                            " frames but no points or analog channels; reading 0 frames");
     declared = 0;
   } else if (declared > 0 && available == 0) {
-    throw ParseError(where + ": byte 16", "the parameters declare " + std::to_string(static_cast<std::uint64_t>(std::min(declared, 1e18))) +
-                                              " frames but the data section (block " + std::to_string(data_block) +
+    throw ParseError(r.where + ": byte 16", "the parameters declare " + std::to_string(static_cast<std::uint64_t>(std::min(declared, 1e18))) +
+                                              " frames but the data section (block " + std::to_string(r.data_block) +
                                               ") holds none: the file is truncated or its data pointer is wrong");
   } else if (declared > static_cast<double>(available)) {
-    warn("the parameters declare " + std::to_string(static_cast<std::uint64_t>(std::min(declared, 1e18))) + " frames but the file holds " +
-         std::to_string(available) + " after the data start (block " + std::to_string(data_block) +
+    r.warn("the parameters declare " + std::to_string(static_cast<std::uint64_t>(std::min(declared, 1e18))) + " frames but the file holds " +
+         std::to_string(available) + " after the data start (block " + std::to_string(r.data_block) +
          "); the file is truncated, reading " + std::to_string(available));
     declared = static_cast<double>(available);
   }
   L.frames = static_cast<Eigen::Index>(declared);
 
-  // Allocate, bounded by the file: frames * frame_bytes <= file size.
+}
+
+// Markers and analog channels sized to the frames (bounded by the file:
+// frames * frame_bytes <= file size), with their names, units and scales;
+// `offset` and `factor` receive each channel's raw-count conversion.
+void allocate_outputs(Reading& r, const Layout& L, std::vector<double>& offset, std::vector<double>& factor) {
+  Recording& rec = r.rec;
+  const ParameterSet& ps = rec.parameters;
   auto labels = string_list(ps, "POINT", "LABELS");
   const auto descriptions = string_list(ps, "POINT", "DESCRIPTIONS");
   if (labels.size() < L.points && L.points > 0)
-    warn("POINT:LABELS names " + std::to_string(labels.size()) + " of " + std::to_string(L.points) +
+    r.warn("POINT:LABELS names " + std::to_string(labels.size()) + " of " + std::to_string(L.points) +
          " points; the others are called POINT<n>");
   for (std::size_t i = labels.size(); i < L.points; ++i) labels.push_back("POINT" + std::to_string(i + 1));
   labels.resize(L.points);
@@ -344,9 +372,10 @@ Recording read_source(ByteSource& src, const std::string& where, const C3DReadOp
   const Parameter* aoffset = ps.find("ANALOG", "OFFSET");
   const double gen_scale = first_number(ps, "ANALOG", "GEN_SCALE", 1.0);
   if (L.channels > 0 && (!ascale || ascale->numbers.size() < L.channels || !aoffset || aoffset->numbers.size() < L.channels))
-    warn("ANALOG:SCALE or ANALOG:OFFSET has fewer than " + std::to_string(L.channels) +
+    r.warn("ANALOG:SCALE or ANALOG:OFFSET has fewer than " + std::to_string(L.channels) +
          " values; missing scales are 1 and missing offsets 0");
-  std::vector<double> offset(L.channels), factor(L.channels);
+  offset.assign(L.channels, 0.0);
+  factor.assign(L.channels, 1.0);
   rec.analogs.resize(L.channels);
   const Eigen::Index nsamples = L.frames * static_cast<Eigen::Index>(L.samples_per_frame);
   for (std::size_t c = 0; c < L.channels; ++c) {
@@ -364,6 +393,12 @@ Recording read_source(ByteSource& src, const std::string& where, const C3DReadOp
     advise_huge_pages(a.values.data(), static_cast<std::size_t>(nsamples) * sizeof(float));
   }
 
+}
+
+// The data section, streamed in chunks that stay in cache.
+void decode_data(Reading& r, const Layout& L, const std::vector<double>& offset, const std::vector<double>& factor) {
+  Recording& rec = r.rec;
+  const Processor proc = r.proc;
   std::vector<float*> pos, res, analog;
   std::vector<std::uint8_t*> cam;
   for (auto& m : rec.markers) {
@@ -383,12 +418,29 @@ Recording read_source(ByteSource& src, const std::string& where, const C3DReadOp
   std::vector<unsigned char> buf(L.frames > 0 ? static_cast<std::size_t>(std::min(chunk, L.frames) * L.frame_bytes) : 0);
   for (Eigen::Index f0 = 0; f0 < L.frames; f0 += chunk) {
     const Eigen::Index n = std::min(chunk, L.frames - f0);
-    src.read(L.data_offset + static_cast<std::uint64_t>(f0) * L.frame_bytes, static_cast<std::size_t>(n * L.frame_bytes),
+    r.src.read(L.data_offset + static_cast<std::uint64_t>(f0) * L.frame_bytes, static_cast<std::size_t>(n * L.frame_bytes),
              buf.data());
     decode(buf.data(), f0, n, L, pos, res, cam, analog, offset, factor);
   }
 
-  read_events(rec, h, proc);
+}
+
+Recording read_source(ByteSource& src, const std::string& where, const C3DReadOptions& options) {
+  if (const std::string msg = options.validate(); !msg.empty()) throw InputError("C3D read options: " + msg);
+  Recording rec;
+  rec.source = where;
+  rec.format = "c3d";
+  Reading r{src, where, rec};
+  read_header(r);
+  read_parameter_section(r);
+  Layout L;
+  point_layout(r, L);
+  analog_layout(r, L);
+  frame_range(r, L);
+  std::vector<double> offset, factor;
+  allocate_outputs(r, L, offset, factor);
+  decode_data(r, L, offset, factor);
+  read_events(rec, r.h, r.proc);
   compute_force_plates(rec, options.plates, L.unit);
   return rec;
 }

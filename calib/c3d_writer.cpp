@@ -8,8 +8,8 @@
 
 #include "calib/c3d.hpp"
 #include "calib/detail/c3d_codec.hpp"
-#include "model/atomic_file.hpp"
-#include "model/error.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::calib {
 namespace {
@@ -57,88 +57,108 @@ std::string C3DWriteOptions::validate() const {
   return "";
 }
 
-std::string c3d_bytes(const Recording& rec, const C3DWriteOptions& options) {
-  if (const std::string m = options.validate(); !m.empty()) throw InputError("C3D output: " + m);
-  const bool from_c3d = rec.format == "c3d";
-  const bool is_float = options.storage == C3DWriteOptions::Storage::Float ||
-                        (options.storage == C3DWriteOptions::Storage::Source && (!from_c3d || rec.c3d.is_float));
-  std::string units = rec.source_units;
-  double unit = unit_to_metres(units);
-  if (unit == 0) units = "mm", unit = 1e-3;
-  const Eigen::Index frames = rec.frames();
-  if (frames == 0) throw InputError("C3D output: the recording has no frames; a C3D file cannot hold an empty trial");
-  const std::size_t points = rec.markers.size(), channels = rec.analogs.size();
-  if (points > 65535) throw InputError("C3D output: more than 65535 markers");
-  if (channels > 255) throw InputError("C3D output: more than 255 analog channels are not supported");
+namespace {
+
+// How the file will store the recording: decided once, used by every part.
+struct Plan {
+  bool from_c3d = false, is_float = true, analog_unsigned = false;
+  std::string units;  // POINT:UNITS
+  double unit = 1e-3; // metres per unit
+  Eigen::Index frames = 0;
+  std::size_t points = 0, channels = 0, spf = 0;  // spf: analog samples per frame
+  double scale_f = 0.1;                           // |POINT:SCALE| as the file's float holds it
+  long first = 1, last = 1;                       // frame numbers
+};
+
+// Checks what C3D can hold and chooses storage, unit and integer scale.
+Plan plan_file(const Recording& rec, const C3DWriteOptions& options) {
+  Plan p;
+  p.from_c3d = rec.format == "c3d";
+  p.is_float = options.storage == C3DWriteOptions::Storage::Float ||
+               (options.storage == C3DWriteOptions::Storage::Source && (!p.from_c3d || rec.c3d.is_float));
+  p.units = rec.source_units;
+  p.unit = unit_to_metres(p.units);
+  if (p.unit == 0) p.units = "mm", p.unit = 1e-3;
+  p.frames = rec.frames();
+  if (p.frames == 0) throw InputError("C3D output: the recording has no frames; a C3D file cannot hold an empty trial");
+  p.points = rec.markers.size(), p.channels = rec.analogs.size();
+  if (p.points > 65535) throw InputError("C3D output: more than 65535 markers");
+  if (p.channels > 255) throw InputError("C3D output: more than 255 analog channels are not supported");
   for (const auto& m : rec.markers)
-    if (m.position.cols() != frames) throw InputError("C3D output: marker " + m.name + " has a different frame count");
-  const Eigen::Index spf_index = channels > 0 && frames > 0 ? rec.analog_samples() / frames : 0;
-  const auto spf = static_cast<std::size_t>(spf_index);
+    if (m.position.cols() != p.frames) throw InputError("C3D output: marker " + m.name + " has a different frame count");
+  const Eigen::Index spf = p.channels > 0 ? rec.analog_samples() / p.frames : 0;
+  p.spf = static_cast<std::size_t>(spf);
   for (const auto& a : rec.analogs)
-    if (a.values.size() != spf_index * frames)
+    if (a.values.size() != spf * p.frames)
       throw InputError("C3D output: analog channel " + a.label + " is not a whole number of samples per frame");
   if (!(rec.point_rate > 0)) throw InputError("C3D output: the point rate must be positive");
 
   // Integer scale: the source's, the option's, or the finest that fits the largest coordinate.
-  double scale = options.point_scale > 0 ? options.point_scale : (from_c3d && !rec.c3d.is_float ? rec.c3d.point_scale : 0.0);
+  double scale = options.point_scale > 0 ? options.point_scale : (p.from_c3d && !rec.c3d.is_float ? rec.c3d.point_scale : 0.0);
   if (scale <= 0) {
     double biggest = 0;
     for (const auto& m : rec.markers)
-      for (Eigen::Index f = 0; f < frames; ++f)
-        if (m.visible(f)) biggest = std::max(biggest, m.position.col(f).cwiseAbs().maxCoeff() / unit);
-    scale = from_c3d && rec.c3d.point_scale > 0 ? rec.c3d.point_scale : 0.1;
-    if (!is_float && biggest > 0) scale = static_cast<double>(to_float(biggest / 32000.0));
+      for (Eigen::Index f = 0; f < p.frames; ++f)
+        if (m.visible(f)) biggest = std::max(biggest, m.position.col(f).cwiseAbs().maxCoeff() / p.unit);
+    scale = p.from_c3d && rec.c3d.point_scale > 0 ? rec.c3d.point_scale : 0.1;
+    if (!p.is_float && biggest > 0) scale = static_cast<double>(to_float(biggest / 32000.0));
   }
-  const double scale_f = to_float(scale);
+  p.scale_f = to_float(scale);
+  const Parameter* fmt = rec.parameters.find("ANALOG", "FORMAT");
+  p.analog_unsigned = !p.is_float && fmt && !fmt->strings().empty() && fmt->strings()[0].rfind("UNSIGNED", 0) == 0;
+  p.first = std::max<long>(rec.first_frame, 1);
+  p.last = p.first + static_cast<long>(p.frames) - 1;
+  return p;
+}
 
-  ParameterSet ps;
-  for (const auto& g : rec.parameters.groups)
-    if (g.name != "TRC") ps.groups.push_back(g);
+void point_parameters(ParameterSet& ps, const Recording& rec, const Plan& p) {
   std::vector<std::string> labels, descriptions;
   for (const auto& m : rec.markers) labels.push_back(m.name), descriptions.push_back(m.description);
-  put_numbers(ps, "POINT", "USED", T::Int16, {word(points)});
-  put_numbers(ps, "POINT", "FRAMES", T::Int16, {word(static_cast<std::size_t>(std::min<Eigen::Index>(frames, 65535)))});
+  put_numbers(ps, "POINT", "USED", T::Int16, {word(p.points)});
+  put_numbers(ps, "POINT", "FRAMES", T::Int16, {word(static_cast<std::size_t>(std::min<Eigen::Index>(p.frames, 65535)))});
   ps.erase("POINT", "LONG_FRAMES");
-  if (frames > 65535) put_numbers(ps, "POINT", "LONG_FRAMES", T::Float, {static_cast<double>(frames)});
-  put_numbers(ps, "POINT", "SCALE", T::Float, {is_float ? -scale_f : scale_f});
+  if (p.frames > 65535) put_numbers(ps, "POINT", "LONG_FRAMES", T::Float, {static_cast<double>(p.frames)});
+  put_numbers(ps, "POINT", "SCALE", T::Float, {p.is_float ? -p.scale_f : p.scale_f});
   put_numbers(ps, "POINT", "RATE", T::Float, {rec.point_rate});
   put_numbers(ps, "POINT", "DATA_START", T::Int16, {0});
-  put_strings(ps, "POINT", "UNITS", {units});
+  put_strings(ps, "POINT", "UNITS", {p.units});
   put_strings(ps, "POINT", "LABELS", labels);
   put_strings(ps, "POINT", "DESCRIPTIONS", descriptions);
+}
 
+void analog_parameters(ParameterSet& ps, const Recording& rec, const Plan& p) {
   // Analog: keep SCALE x GEN_SCALE of the source when it reproduces each channel's factor.
   const Parameter* src_scale = rec.parameters.find("ANALOG", "SCALE");
-  const double gen = from_c3d && rec.parameters.find("ANALOG", "GEN_SCALE") ? rec.parameters.find("ANALOG", "GEN_SCALE")->number(0, 1) : 1.0;
-  std::vector<double> ascale(channels), aoffset(channels);
+  const double gen = p.from_c3d && rec.parameters.find("ANALOG", "GEN_SCALE") ? rec.parameters.find("ANALOG", "GEN_SCALE")->number(0, 1) : 1.0;
+  std::vector<double> ascale(p.channels), aoffset(p.channels);
   std::vector<std::string> alabels, aunits, adesc;
-  bool keep_gen = from_c3d && src_scale && src_scale->numbers.size() >= channels;
-  for (std::size_t c = 0; c < channels && keep_gen; ++c)
+  bool keep_gen = p.from_c3d && src_scale && src_scale->numbers.size() >= p.channels;
+  for (std::size_t c = 0; c < p.channels && keep_gen; ++c)
     keep_gen = src_scale->numbers[c] * gen == rec.analogs[c].scale;
-  for (std::size_t c = 0; c < channels; ++c) {
+  for (std::size_t c = 0; c < p.channels; ++c) {
     const AnalogChannel& a = rec.analogs[c];
     ascale[c] = keep_gen ? src_scale->numbers[c] : a.scale;
     aoffset[c] = a.offset;
     alabels.push_back(a.label), aunits.push_back(a.unit), adesc.push_back(a.description);
   }
-  const Parameter* fmt = rec.parameters.find("ANALOG", "FORMAT");
-  const bool analog_unsigned = !is_float && fmt && !fmt->strings().empty() && fmt->strings()[0].rfind("UNSIGNED", 0) == 0;
-  put_numbers(ps, "ANALOG", "USED", T::Int16, {word(channels)});
-  put_numbers(ps, "ANALOG", "RATE", T::Float, {rec.point_rate * static_cast<double>(spf)});
+  put_numbers(ps, "ANALOG", "USED", T::Int16, {word(p.channels)});
+  put_numbers(ps, "ANALOG", "RATE", T::Float, {rec.point_rate * static_cast<double>(p.spf)});
   put_numbers(ps, "ANALOG", "GEN_SCALE", T::Float, {keep_gen ? gen : 1.0});
-  put_numbers(ps, "ANALOG", "SCALE", T::Float, ascale, {static_cast<int>(channels)});
-  std::vector<double> off_words(channels);
-  for (std::size_t c = 0; c < channels; ++c) off_words[c] = analog_unsigned && aoffset[c] >= 0 && aoffset[c] <= 65535 ? word(static_cast<std::size_t>(aoffset[c])) : aoffset[c];
-  put_numbers(ps, "ANALOG", "OFFSET", T::Int16, off_words, {static_cast<int>(channels)});
+  put_numbers(ps, "ANALOG", "SCALE", T::Float, ascale, {static_cast<int>(p.channels)});
+  std::vector<double> off_words(p.channels);
+  for (std::size_t c = 0; c < p.channels; ++c) off_words[c] = p.analog_unsigned && aoffset[c] >= 0 && aoffset[c] <= 65535 ? word(static_cast<std::size_t>(aoffset[c])) : aoffset[c];
+  put_numbers(ps, "ANALOG", "OFFSET", T::Int16, off_words, {static_cast<int>(p.channels)});
   put_strings(ps, "ANALOG", "LABELS", alabels);
   put_strings(ps, "ANALOG", "UNITS", aunits);
   put_strings(ps, "ANALOG", "DESCRIPTIONS", adesc);
 
+}
+
+void trial_and_event_parameters(ParameterSet& ps, const Recording& rec, const Plan& p) {
   // TRIAL fields carry 32-bit frame numbers (the header's 16-bit words cannot).
-  const long first = std::max<long>(rec.first_frame, 1), last = first + static_cast<long>(frames) - 1;
   auto field = [](long v) { return std::vector<double>{word(static_cast<std::size_t>(v & 0xFFFF)), word(static_cast<std::size_t>((v >> 16) & 0xFFFF))}; };
-  put_numbers(ps, "TRIAL", "ACTUAL_START_FIELD", T::Int16, field(first), {2});
-  put_numbers(ps, "TRIAL", "ACTUAL_END_FIELD", T::Int16, field(std::max(last, first)), {2});
+  put_numbers(ps, "TRIAL", "ACTUAL_START_FIELD", T::Int16, field(p.first), {2});
+  put_numbers(ps, "TRIAL", "ACTUAL_END_FIELD", T::Int16, field(std::max(p.last, p.first)), {2});
 
   if (!rec.events.empty()) {
     std::vector<std::string> el, ec, ed, es;
@@ -158,24 +178,22 @@ std::string c3d_bytes(const Recording& rec, const C3DWriteOptions& options) {
     put_strings(ps, "EVENT", "SUBJECTS", es);
   }
 
-  std::string params = detail::encode_parameters(ps);
-  const std::size_t data_block = 2 + params.size() / kBlock;
-  put_numbers(ps, "POINT", "DATA_START", T::Int16, {word(data_block)});
-  params = detail::encode_parameters(ps);
+}
 
-  // Header (block 1).
+// The header block: pointers, counts, frame range, rate and the first 18 events.
+std::string header_block(const Recording& rec, const Plan& p, std::size_t data_block) {
   std::string out(kBlock, '\0');
   auto* h = reinterpret_cast<unsigned char*>(out.data());
   h[0] = 2;
   h[1] = 0x50;
-  store_i16(h + 2, static_cast<std::int16_t>(points));
-  store_i16(h + 4, static_cast<std::int16_t>(channels * spf));
-  store_i16(h + 6, static_cast<std::int16_t>(std::min<long>(first, 65535)));
-  store_i16(h + 8, static_cast<std::int16_t>(std::min<long>(last, 65535)));
+  store_i16(h + 2, static_cast<std::int16_t>(p.points));
+  store_i16(h + 4, static_cast<std::int16_t>(p.channels * p.spf));
+  store_i16(h + 6, static_cast<std::int16_t>(std::min<long>(p.first, 65535)));
+  store_i16(h + 8, static_cast<std::int16_t>(std::min<long>(p.last, 65535)));
   store_i16(h + 10, 10);
-  store_f32(h + 12, to_float(is_float ? -scale_f : scale_f));
+  store_f32(h + 12, to_float(p.is_float ? -p.scale_f : p.scale_f));
   store_i16(h + 16, static_cast<std::int16_t>(data_block));
-  store_i16(h + 18, static_cast<std::int16_t>(spf));
+  store_i16(h + 18, static_cast<std::int16_t>(p.spf));
   store_f32(h + 20, to_float(rec.point_rate));
   const std::size_t header_events = std::min<std::size_t>(rec.events.size(), 18);
   if (header_events > 0) {
@@ -188,28 +206,30 @@ std::string c3d_bytes(const Recording& rec, const C3DWriteOptions& options) {
       std::copy(l.begin(), l.end(), h + 396 + 4 * i);
     }
   }
-  out += params;
+  return out;
+}
 
-  // Data: per frame, points (x, y, z, residual word) then analog samples.
-  const std::size_t esize = is_float ? 4 : 2;
-  const std::size_t frame_bytes = (4 * points + spf * channels) * esize;
+// The data section appended to `out`: per frame, points (x, y, z, residual word) then analog samples.
+void append_data(std::string& out, const Recording& rec, const Plan& p) {
+  const std::size_t esize = p.is_float ? 4 : 2;
+  const std::size_t frame_bytes = (4 * p.points + p.spf * p.channels) * esize;
   const std::size_t data_at = out.size();
-  out.resize(data_at + frame_bytes * static_cast<std::size_t>(frames));
-  const double kpos = is_float ? 1.0 / unit : 1.0 / (scale_f * unit);
-  const double kres = 1.0 / (scale_f * unit);
+  out.resize(data_at + frame_bytes * static_cast<std::size_t>(p.frames));
+  const double kpos = p.is_float ? 1.0 / p.unit : 1.0 / (p.scale_f * p.unit);
+  const double kres = 1.0 / (p.scale_f * p.unit);
   auto put = [&](unsigned char*& q, double v) {
-    if (is_float) {
+    if (p.is_float) {
       store_f32(q, to_float(v));
     } else {
       const double r = std::round(v);
-      if (!(r >= -32768 && r <= (analog_unsigned ? 65535 : 32767)))
+      if (!(r >= -32768 && r <= (p.analog_unsigned ? 65535 : 32767)))
         throw InputError("C3D output: value " + std::to_string(v) +
                          " does not fit 16-bit integer storage; write float storage or choose a larger scale");
       store_i16(q, static_cast<std::int16_t>(static_cast<long>(r) > 32767 ? static_cast<long>(r) - 65536 : static_cast<long>(r)));
     }
     q += esize;
   };
-  for (Eigen::Index f = 0; f < frames; ++f) {
+  for (Eigen::Index f = 0; f < p.frames; ++f) {
     auto* q = reinterpret_cast<unsigned char*>(out.data()) + data_at + static_cast<std::size_t>(f) * frame_bytes;
     for (const auto& m : rec.markers) {
       if (!m.visible(f) || m.position.col(f).hasNaN()) {
@@ -217,20 +237,40 @@ std::string c3d_bytes(const Recording& rec, const C3DWriteOptions& options) {
         continue;
       }
       for (int a = 0; a < 3; ++a) put(q, m.position(a, f) * kpos);
-      double res = m.residual.size() == frames && std::isfinite(m.residual[f]) ? m.residual[f] * kres : 0.0;
+      double res = m.residual.size() == p.frames && std::isfinite(m.residual[f]) ? m.residual[f] * kres : 0.0;
       if (!std::isfinite(res)) res = 0.0;
       const long byte = std::lround(std::clamp(res, 0.0, 255.0));  // NaN-free: res is finite here
-      const long cams = m.cameras.size() == static_cast<std::size_t>(frames) ? (m.cameras[static_cast<std::size_t>(f)] & 0x7F) : 0;
+      const long cams = m.cameras.size() == static_cast<std::size_t>(p.frames) ? (m.cameras[static_cast<std::size_t>(f)] & 0x7F) : 0;
       put(q, static_cast<double>((cams << 8) | byte));
     }
-    for (std::size_t s = 0; s < spf; ++s) {
-      const Eigen::Index j = f * spf_index + static_cast<Eigen::Index>(s);
-      for (std::size_t c = 0; c < channels; ++c) {
+    for (std::size_t s = 0; s < p.spf; ++s) {
+      const Eigen::Index j = f * static_cast<Eigen::Index>(p.spf) + static_cast<Eigen::Index>(s);
+      for (std::size_t c = 0; c < p.channels; ++c) {
         const AnalogChannel& a = rec.analogs[c];
         put(q, a.scale != 0 ? a.values[j] / a.scale + a.offset : a.offset);
       }
     }
   }
+}
+
+}  // namespace
+
+std::string c3d_bytes(const Recording& rec, const C3DWriteOptions& options) {
+  if (const std::string m = options.validate(); !m.empty()) throw InputError("C3D output: " + m);
+  const Plan p = plan_file(rec, options);
+  ParameterSet ps;
+  for (const auto& g : rec.parameters.groups)
+    if (g.name != "TRC") ps.groups.push_back(g);
+  point_parameters(ps, rec, p);
+  analog_parameters(ps, rec, p);
+  trial_and_event_parameters(ps, rec, p);
+  // DATA_START depends on the size of the parameter section it is part of: encode twice.
+  std::string params = detail::encode_parameters(ps);
+  const std::size_t data_block = 2 + params.size() / kBlock;
+  put_numbers(ps, "POINT", "DATA_START", T::Int16, {word(data_block)});
+  params = detail::encode_parameters(ps);
+  std::string out = header_block(rec, p, data_block) + params;
+  append_data(out, rec, p);
   out.resize((out.size() + kBlock - 1) / kBlock * kBlock, '\0');
   return out;
 }

@@ -4,16 +4,17 @@
 #include <cmath>
 #include <limits>
 
-#include "calib/detail/text.hpp"
-#include "model/atomic_file.hpp"
-#include "model/error.hpp"
+#include "core/format.hpp"
+#include "core/text.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::calib {
 namespace {
 
-using detail::CellKind;
-using detail::parse_cell;
-using detail::trim;
+using textio::CellKind;
+using textio::parse_cell;
+using textio::trim;
 
 /// Value of `key=` in a comment line, or "".
 std::string comment_value(std::string_view line, const std::string& key) {
@@ -33,7 +34,7 @@ Recording read_marker_csv_text(std::string_view text, const std::string& name) {
   rec.source = name;
   rec.format = "csv";
   rec.source_units = "m";
-  const auto lines = detail::split_lines(text);
+  const auto lines = textio::split_lines(text);
   std::size_t li = 0;
   double rate = 0, first = std::numeric_limits<double>::quiet_NaN();
   for (; li < lines.size() && (trim(lines[li]).empty() || trim(lines[li]).front() == '#'); ++li) {
@@ -47,7 +48,7 @@ Recording read_marker_csv_text(std::string_view text, const std::string& name) {
   const double unit = unit_to_metres(rec.source_units);
   if (unit == 0) throw ParseError(name, "units=" + rec.source_units + " is not m, cm or mm");
   if (li >= lines.size()) throw ParseError(name, "has no header row (frame,time,<marker>_x,...)");
-  const auto head = detail::split_cells(lines[li], ',');
+  const auto head = textio::split_cells(lines[li], ',');
   const std::size_t header_line = li + 1;
   if (head.size() < 2 || trim(head[0]) != "frame" || trim(head[1]) != "time" || (head.size() - 2) % 3 != 0)
     throw ParseError(name + ": line " + std::to_string(header_line),
@@ -70,7 +71,7 @@ Recording read_marker_csv_text(std::string_view text, const std::string& name) {
   rec.point_rate = rate > 0 ? rate : 1.0;
   rec.allocate_markers(names, static_cast<Eigen::Index>(rows.size()), false);
   for (std::size_t r = 0; r < rows.size(); ++r) {
-    const auto cells = detail::split_cells(rows[r], ',');
+    const auto cells = textio::split_cells(rows[r], ',');
     const std::string where = name + ": data row " + std::to_string(r + 1);
     if (cells.size() != head.size())
       throw ParseError(where, "has " + std::to_string(cells.size()) + " cells, the header " + std::to_string(head.size()));
@@ -84,7 +85,7 @@ Recording read_marker_csv_text(std::string_view text, const std::string& name) {
       double v;
       if (parse_cell(cells[j], v) == CellKind::Invalid)
         throw ParseError(where + ", column " + std::to_string(j + 1), "'" + std::string(trim(cells[j]).substr(0, 40)) + "' is not a number");
-      if (!detail::plausible_coordinate(v * unit))
+      if (!textio::plausible_coordinate(v * unit))
         throw ParseError(where + ", column " + std::to_string(j + 1),
                          "'" + std::string(trim(cells[j]).substr(0, 40)) + "' is not a lab coordinate; leave the cell blank or NaN for a missing sample");
       rec.markers[(j - 2) / 3].position(static_cast<Eigen::Index>((j - 2) % 3), static_cast<Eigen::Index>(r)) = static_cast<float>(v * unit);
@@ -103,16 +104,16 @@ Recording read_marker_csv_text(std::string_view text, const std::string& name) {
 }
 
 std::string marker_csv_text(const Recording& rec) {
-  std::string out = "# bodytwin markers: units=m rate_hz=" + detail::format_number(rec.point_rate) +
+  std::string out = "# bodytwin markers: units=m rate_hz=" + format_number(rec.point_rate) +
                     " first_frame=" + std::to_string(rec.first_frame) + "\nframe,time";
   for (const auto& m : rec.markers) out += "," + m.name + "_x," + m.name + "_y," + m.name + "_z";
   out += "\n";
   for (Eigen::Index f = 0; f < rec.frames(); ++f) {
-    out += std::to_string(rec.first_frame + f) + "," + detail::format_number(rec.time[f]);
+    out += std::to_string(rec.first_frame + f) + "," + format_number(rec.time[f]);
     for (const auto& m : rec.markers)
       for (int a = 0; a < 3; ++a) {
         out += ',';
-        if (!std::isnan(m.position(a, f))) out += detail::format_sample(m.position(a, f), 1.0);
+        if (!std::isnan(m.position(a, f))) out += textio::format_sample(m.position(a, f), 1.0);
       }
     out += "\n";
   }

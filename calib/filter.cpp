@@ -7,7 +7,7 @@
 
 #include "calib/detail/spline.hpp"
 #include "calib/gaps.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::calib {
 namespace {

@@ -12,7 +12,8 @@
 #include <sstream>
 
 #include "calib/joint_axis.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
+#include "core/format.hpp"
 
 namespace bodytwin::calib {
 namespace {
@@ -21,16 +22,12 @@ constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 // χ²(3 dof) 95 % quantile: the 95 % ellipsoid of a 3-D Gaussian.
 constexpr double kChi2_3_95 = 7.814728;
 
-std::string deg(double rad) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(1) << rad * kRadToDeg;
-  return s.str();
-}
+std::string deg(double rad) { return format_fixed(rad * kRadToDeg, 1); }
 
 // One closed-form estimate with frame weights w; used for the point estimate
 // and inside the bootstrap.
 struct Estimate {
-  Eigen::Vector3d center_parent, center_child;
+  Eigen::Vector3d centre_parent, centre_child;
   Eigen::Vector3d axis_parent = Eigen::Vector3d::Zero(), axis_child = Eigen::Vector3d::Zero();
   Eigen::VectorXd radius;  // sphere only
 };
@@ -40,17 +37,17 @@ Estimate closed_form(JointMethod m, const SegmentPoses& p, const SegmentPoses& c
   Estimate e;
   if (m == JointMethod::Score) {
     const ScoreFit f = score_fit(p, c, w);
-    e.center_parent = f.center_parent;
-    e.center_child = f.center_child;
+    e.centre_parent = f.centre_parent;
+    e.centre_child = f.centre_child;
   } else if (m == JointMethod::Sphere) {
     const SphereFit f = sphere_fit(pts, w, so);
-    e.center_parent = f.center;
-    e.center_child = parent_point_in_child(p, c, f.center, w);
+    e.centre_parent = f.center;
+    e.centre_child = parent_point_in_child(p, c, f.center, w);
     e.radius = f.radius;
   } else {
     const SaraFit f = sara_fit(p, c, w);
-    e.center_parent = f.point_parent;
-    e.center_child = f.point_child;
+    e.centre_parent = f.point_parent;
+    e.centre_child = f.point_child;
     e.axis_parent = f.axis_parent;
     e.axis_child = f.axis_child;
   }
@@ -89,7 +86,7 @@ ConfidenceRegion bootstrap(JointMethod m, const SegmentPoses& p, const SegmentPo
     } catch (const NumericalError&) {
       continue;  // a degenerate resample; the region uses the others
     }
-    Eigen::Vector3d d = e.center_parent - ref.center_parent;
+    Eigen::Vector3d d = e.centre_parent - ref.centre_parent;
     if (m == JointMethod::Sara) {
       // Where on the axis the point lies is a convention: measure across it.
       d -= ref.axis_parent * ref.axis_parent.dot(d);
@@ -179,13 +176,13 @@ Eigen::Vector3d range_of_motion(const SegmentPoses& parent, const SegmentPoses& 
   return hi - lo;
 }
 
-FunctionalJointResult estimate_functional_joint(const SegmentPoses& parent, const SegmentPoses& child,
+FunctionalJointSummary estimate_functional_joint(const SegmentPoses& parent, const SegmentPoses& child,
                                                 const std::vector<MarkerTrajectory>& child_markers,
                                                 const FunctionalJointOptions& o) {
   if (const std::string why = o.validate(); !why.empty()) throw InputError("joint calibration options: " + why);
   if (parent.frames() != child.frames())
     throw InputError("joint centre: parent and child have different frame counts");
-  FunctionalJointResult r;
+  FunctionalJointSummary r;
   r.method = o.method;
   r.frames = parent.frames();
   r.parent_skipped = parent.skipped;
@@ -233,18 +230,18 @@ FunctionalJointResult estimate_functional_joint(const SegmentPoses& parent, cons
   Eigen::VectorXd w_robust = w;
   if (o.refine) {
     if (o.method == JointMethod::Score) {
-      r.refinement = refine_score(parent, child, e.center_parent, e.center_child, o.refine_options);
+      r.refinement = refine_score(parent, child, e.centre_parent, e.centre_child, o.refine_options);
     } else if (o.method == JointMethod::Sphere) {
-      r.refinement = refine_sphere(pts, e.center_parent, e.radius, o.refine_options);
+      r.refinement = refine_sphere(pts, e.centre_parent, e.radius, o.refine_options);
     } else {
       SaraFit f;
-      f.point_parent = e.center_parent;
-      f.point_child = e.center_child;
+      f.point_parent = e.centre_parent;
+      f.point_child = e.centre_child;
       f.axis_parent = e.axis_parent;
       f.axis_child = e.axis_child;
       r.refinement = refine_sara(parent, child, f, o.refine_options);
-      e.center_parent = f.point_parent;
-      e.center_child = f.point_child;
+      e.centre_parent = f.point_parent;
+      e.centre_child = f.point_child;
       e.axis_parent = f.axis_parent;
       e.axis_child = f.axis_child;
     }
@@ -258,24 +255,24 @@ FunctionalJointResult estimate_functional_joint(const SegmentPoses& parent, cons
     if (o.method == JointMethod::Score && r.refinement.usable())
       e = closed_form(o.method, parent, child, pts, w_robust, o.sphere_options);
   }
-  if (o.method == JointMethod::Sphere) e.center_child = parent_point_in_child(parent, child, e.center_parent, w_robust);
+  if (o.method == JointMethod::Sphere) e.centre_child = parent_point_in_child(parent, child, e.centre_parent, w_robust);
 
-  r.center_parent = e.center_parent;
-  r.center_child = e.center_child;
+  r.centre_parent = e.centre_parent;
+  r.centre_child = e.centre_child;
   r.has_axis = axis;
   r.axis_parent = e.axis_parent;
   r.axis_child = e.axis_child;
   if (o.method == JointMethod::Sphere) {
-    r.residual = sphere_residuals(pts, e.center_parent, e.radius);
+    r.residual = sphere_residuals(pts, e.centre_parent, e.radius);
   } else if (axis) {
     SaraFit f;
-    f.point_parent = e.center_parent;
-    f.point_child = e.center_child;
+    f.point_parent = e.centre_parent;
+    f.point_child = e.centre_child;
     f.axis_parent = e.axis_parent;
     f.axis_child = e.axis_child;
     r.residual = sara_residuals(parent, child, f);
   } else {
-    r.residual = score_residuals(parent, child, e.center_parent, e.center_child);
+    r.residual = score_residuals(parent, child, e.centre_parent, e.centre_child);
   }
   for (int i = 0; i < r.frames; ++i)
     if (!(w(i) > 0)) r.residual(i) = std::numeric_limits<double>::quiet_NaN();
@@ -283,10 +280,10 @@ FunctionalJointResult estimate_functional_joint(const SegmentPoses& parent, cons
   Eigen::Vector3d lab = Eigen::Vector3d::Zero(), axis_lab = Eigen::Vector3d::Zero();
   for (int i = 0; i < r.frames; ++i) {
     if (!(w(i) > 0)) continue;
-    lab += 0.5 * (parent.R[i] * e.center_parent + parent.t[i] + child.R[i] * e.center_child + child.t[i]);
+    lab += 0.5 * (parent.R[i] * e.centre_parent + parent.t[i] + child.R[i] * e.centre_child + child.t[i]);
     axis_lab += 0.5 * (parent.R[i] * e.axis_parent + child.R[i] * e.axis_child);
   }
-  r.center_lab = lab / r.frames_used;
+  r.centre_lab = lab / r.frames_used;
   if (axis) r.axis_lab = axis_lab.normalized();
 
   // The region is centred on the closed form with the final weights, which the

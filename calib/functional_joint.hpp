@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "calib/joint_center.hpp"
-#include "calib/joint_center_refine.hpp"
+#include "calib/joint_centre.hpp"
+#include "calib/joint_centre_refine.hpp"
 #include "calib/segment_pose.hpp"
 
 namespace bodytwin::calib {
@@ -35,7 +35,7 @@ JointMethod parse_joint_method(const std::string& text, const std::string& what)
 /// Options of estimate_functional_joint.
 struct FunctionalJointOptions {
   JointMethod method = JointMethod::Score;
-  /// Robust Ceres refinement after the closed form (joint_center_refine.hpp).
+  /// Robust Ceres refinement after the closed form (joint_centre_refine.hpp).
   bool refine = true;
   RefineOptions refine_options;
   /// Sphere fit settings (bias compensation on by default).
@@ -73,11 +73,11 @@ struct ConfidenceRegion {
 };
 
 /// Result of a functional calibration.
-struct FunctionalJointResult {
+struct FunctionalJointSummary {
   JointMethod method = JointMethod::Score;
-  Eigen::Vector3d center_parent = Eigen::Vector3d::Zero();  ///< centre (SARA: axis point), parent frame, m
-  Eigen::Vector3d center_child = Eigen::Vector3d::Zero();   ///< the same point, child frame, m
-  Eigen::Vector3d center_lab = Eigen::Vector3d::Zero();     ///< mean lab position over the used frames, m
+  Eigen::Vector3d centre_parent = Eigen::Vector3d::Zero();  ///< centre (SARA: axis point), parent frame, m
+  Eigen::Vector3d centre_child = Eigen::Vector3d::Zero();   ///< the same point, child frame, m
+  Eigen::Vector3d centre_lab = Eigen::Vector3d::Zero();     ///< mean lab position over the used frames, m
   bool has_axis = false;                                    ///< true for SARA
   Eigen::Vector3d axis_parent = Eigen::Vector3d::Zero();    ///< unit axis, parent frame (SARA)
   Eigen::Vector3d axis_child = Eigen::Vector3d::Zero();     ///< unit axis, child frame (SARA)
@@ -106,7 +106,7 @@ Eigen::Vector3d range_of_motion(const SegmentPoses& parent, const SegmentPoses& 
 /// marker trajectories, lab, metres) are needed by the sphere fit only.
 /// Throws InputError if fewer than options.min_frames frames have poses of
 /// both segments, NumericalError if the motion is singular or too small.
-FunctionalJointResult estimate_functional_joint(const SegmentPoses& parent, const SegmentPoses& child,
+FunctionalJointSummary estimate_functional_joint(const SegmentPoses& parent, const SegmentPoses& child,
                                                 const std::vector<MarkerTrajectory>& child_markers,
                                                 const FunctionalJointOptions& options = {});
 

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "calib/detail/spline.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::calib {
 namespace {

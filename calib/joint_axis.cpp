@@ -4,7 +4,7 @@
 #include <Eigen/Eigenvalues>
 #include <limits>
 
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::calib {
 

@@ -3,7 +3,7 @@
 /// Axis of rotation of a hinge between a parent and a child segment: SARA
 /// (symmetrical axis of rotation approach, Ehrig et al. 2007, J. Biomech.
 /// 40:2150-2157). It uses the same stacked pose system as SCoRE
-/// (joint_center.hpp): [R_p  −R_d]·[c_p; c_d] = t_d − t_p. For a hinge every
+/// (joint_centre.hpp): [R_p  −R_d]·[c_p; c_d] = t_d − t_p. For a hinge every
 /// point on the axis solves it, so the system has a 1-D null space: the axis
 /// direction (a_p; a_d) is the right singular vector of the smallest singular
 /// value, a point on the axis the minimum-norm solution over the other five.
@@ -13,7 +13,7 @@
 
 #include <Eigen/Core>
 
-#include "calib/joint_center.hpp"
+#include "calib/joint_centre.hpp"
 #include "calib/segment_pose.hpp"
 
 namespace bodytwin::calib {

@@ -44,8 +44,8 @@ SimulatedJointTrial simulate_joint_trial(const JointMotionOptions& o) {
   SimulatedJointTrial s;
   s.parent_geometry = geometry(pelvis, {"LASI", "RASI", "LPSI", "RPSI"});
   s.child_geometry = geometry(thigh, {"LF01", "LF02", "LF03", "LF04"});
-  s.center_parent = hip - s.parent_geometry.origin_lab;
-  s.center_child = hip - s.child_geometry.origin_lab;
+  s.centre_parent = hip - s.parent_geometry.origin_lab;
+  s.centre_child = hip - s.child_geometry.origin_lab;
   const Eigen::Vector3d axis = o.hinge_axis.normalized();
   s.axis_parent = o.hinge ? axis : Eigen::Vector3d::Zero();
   s.axis_child = s.axis_parent;
@@ -60,7 +60,7 @@ SimulatedJointTrial simulate_joint_trial(const JointMotionOptions& o) {
 
   s.parent_markers.assign(4, MarkerTrajectory(n, 3));
   s.child_markers.assign(4, MarkerTrajectory(n, 3));
-  s.center_lab.resize(n);
+  s.centre_lab.resize(n);
   s.joint_angle.resize(n);
   for (int i = 0; i < n; ++i) {
     const double u = static_cast<double>(i) / n;  // 0 .. 1 over the trial
@@ -88,8 +88,8 @@ SimulatedJointTrial simulate_joint_trial(const JointMotionOptions& o) {
     s.joint_angle(i) = angle;
     // Child pose: x_lab = R_p (c_p + R_rel (x_d − c_d)) + t_p.
     const Eigen::Matrix3d Rd = Rp * Rrel;
-    const Eigen::Vector3d td = Rp * s.center_parent + tp - Rd * s.center_child;
-    s.center_lab[i] = Rp * s.center_parent + tp;
+    const Eigen::Vector3d td = Rp * s.centre_parent + tp - Rd * s.centre_child;
+    s.centre_lab[i] = Rp * s.centre_parent + tp;
     const Eigen::Vector3d sta = (o.amplitude > 0 ? o.soft_tissue * angle / o.amplitude : 0.0) * sta_dir;
     for (int k = 0; k < 4; ++k) {
       Eigen::Vector3d p = Rp * s.parent_geometry.local.col(k) + tp;

@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <set>
 
-#include "model/atomic_file.hpp"
-#include "model/error.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
 #include "model/fullbody_template.hpp"
 
 namespace bodytwin::calib {

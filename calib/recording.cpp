@@ -7,7 +7,7 @@
 #include "calib/c3d.hpp"
 #include "calib/csv_markers.hpp"
 #include "calib/trc.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::calib {
 namespace {

@@ -5,7 +5,8 @@
 
 #include "calib/functional_joint.hpp"
 #include "calib/segment_pose.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
+#include "core/format.hpp"
 
 namespace bodytwin::calib {
 
@@ -16,12 +17,7 @@ namespace {
 /// are treated as missing.
 bool present(const Marker& m, long f) { return m.visible(f) && !m.position.col(f).isZero(0.0); }
 
-std::string mm(double metres) {
-  std::ostringstream s;
-  s.precision(3);
-  s << metres * 1000;
-  return s.str();
-}
+std::string mm(double metres) { return format_significant(metres * 1000, 3); }
 
 /// Trajectories (N × 3) of `names` in `rec` over `frames`. Errors name the
 /// trial's field (`trial`.frames) or its marker list (`trial`.`list_key`).
@@ -83,7 +79,7 @@ StaticMarkers static_marker_means(const Recording& rec, const FrameRange& frames
 
 std::vector<FunctionalTrialFit> fit_functional_trials(const SubjectDescription& subject, const Recording& static_rec,
                                                       const StaticMarkers& static_means,
-                                                      const std::function<void(const std::string&)>& progress) {
+                                                      const Progress& progress) {
   std::vector<FunctionalTrialFit> out;
   for (const auto& t : subject.functional_trials) {
     const Recording rec = read_recording(t.file);
@@ -98,9 +94,9 @@ std::vector<FunctionalTrialFit> fit_functional_trials(const SubjectDescription& 
     FunctionalJointOptions opt;
     opt.method = parse_joint_method(t.method, t.field + ".method");
     const SegmentPoses pp = fit_segment_poses(parent, pg), cp = fit_segment_poses(child, cg);
-    const FunctionalJointResult r = estimate_functional_joint(pp, cp, child, opt);
+    const FunctionalJointSummary r = estimate_functional_joint(pp, cp, child, opt);
     // Parent frame = lab axes at the static trial, origin at the static centroid.
-    Eigen::Vector3d c = pg.origin_lab + r.center_parent;
+    Eigen::Vector3d c = pg.origin_lab + r.centre_parent;
     std::string how = "functional " + to_string(r.method) + " from " + t.file + " (" + std::to_string(r.frames_used) +
                       " frames, RMS residual " + mm(r.rms_residual) + " mm, 95 % radius " + mm(r.ci95.radius) + " mm)";
     if (r.has_axis) {
@@ -118,25 +114,25 @@ std::vector<FunctionalTrialFit> fit_functional_trials(const SubjectDescription& 
     }
     for (const auto& w : r.warnings) how += "; warning: " + w;
     if (progress) progress(t.joint + ": " + how);
-    out.push_back(FunctionalTrialFit{t.joint, t.file, r, KnownJointCenter{c, how}});
+    out.push_back(FunctionalTrialFit{t.joint, t.file, r, KnownJointCentre{c, how}});
   }
   return out;
 }
 
-std::map<std::string, KnownJointCenter> functional_joint_centers(
+std::map<std::string, KnownJointCentre> functional_joint_centres(
     const SubjectDescription& subject, const Recording& static_rec, const StaticMarkers& static_means,
-    const std::function<void(const std::string&)>& progress) {
-  std::map<std::string, KnownJointCenter> out;
+    const Progress& progress) {
+  std::map<std::string, KnownJointCentre> out;
   for (auto& fit : fit_functional_trials(subject, static_rec, static_means, progress)) out[fit.joint] = fit.center;
   return out;
 }
 
 ScaledSubject scale_subject_files(const SubjectDescription& subject, const ScalingOptions& options,
-                                  const std::function<void(const std::string&)>& progress) {
+                                  const Progress& progress) {
   if (progress) progress("reading static trial " + subject.static_trial.file);
   const Recording st = read_recording(subject.static_trial.file);
   const StaticMarkers means = static_marker_means(st, subject.static_trial.frames, subject.field("static_trial.frames"));
-  const auto known = functional_joint_centers(subject, st, means, progress);
+  const auto known = functional_joint_centres(subject, st, means, progress);
   return scale_subject(subject, means, known, options);
 }
 

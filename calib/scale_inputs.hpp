@@ -21,6 +21,7 @@
 #include "calib/recording.hpp"
 #include "calib/scaling.hpp"
 #include "calib/subject.hpp"
+#include "core/progress.hpp"
 
 namespace bodytwin::calib {
 
@@ -37,26 +38,26 @@ StaticMarkers static_marker_means(const Recording& rec, const FrameRange& frames
 struct FunctionalTrialFit {
   std::string joint;  ///< e.g. "hip_l"
   std::string file;   ///< the trial (resolved path)
-  FunctionalJointResult result;
-  KnownJointCenter center;
+  FunctionalJointSummary result;
+  KnownJointCentre center;
 };
 
 /// Fits every functional trial of `subject` (in order), as below.
 std::vector<FunctionalTrialFit> fit_functional_trials(const SubjectDescription& subject, const Recording& static_rec,
                                                       const StaticMarkers& static_means,
-                                                      const std::function<void(const std::string&)>& progress = {});
+                                                      const Progress& progress = {});
 
 /// Functional joint centres of every functional trial of `subject`, in the lab
 /// frame of the static trial `static_rec`. `progress` (may be empty) receives
 /// one line per trial. Throws InputError naming the trial's field for markers
 /// missing from a trial; NumericalError if a trial has too little motion.
-std::map<std::string, KnownJointCenter> functional_joint_centers(const SubjectDescription& subject,
+std::map<std::string, KnownJointCentre> functional_joint_centres(const SubjectDescription& subject,
                                                                  const Recording& static_rec,
                                                                  const StaticMarkers& static_means,
-                                                                 const std::function<void(const std::string&)>& progress = {});
+                                                                 const Progress& progress = {});
 
 /// Reads every input of `subject` and scales. `progress` as above.
 ScaledSubject scale_subject_files(const SubjectDescription& subject, const ScalingOptions& options = {},
-                                  const std::function<void(const std::string&)>& progress = {});
+                                  const Progress& progress = {});
 
 }  // namespace bodytwin::calib

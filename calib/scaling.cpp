@@ -5,7 +5,8 @@
 #include <optional>
 #include <sstream>
 
-#include "model/error.hpp"
+#include "core/error.hpp"
+#include "core/format.hpp"
 
 namespace bodytwin::calib {
 
@@ -14,12 +15,7 @@ namespace {
 using V3 = Eigen::Vector3d;
 const char* const kSfx[2] = {"_l", "_r"};
 
-std::string num(double v, int precision = 4) {
-  std::ostringstream s;
-  s.precision(precision);
-  s << v;
-  return s.str();
-}
+std::string num(double v, int precision = 4) { return format_significant(v, precision); }
 
 V3 unit(const V3& v) { return v / v.norm(); }
 /// The part of v orthogonal to the unit vector u.
@@ -44,7 +40,7 @@ StaticFrame limb_frame(const V3& origin, const V3& proximal, const V3& distal, c
 
 class Scaler {
  public:
-  Scaler(const SubjectDescription& s, const StaticMarkers& mk, const std::map<std::string, KnownJointCenter>& known,
+  Scaler(const SubjectDescription& s, const StaticMarkers& mk, const std::map<std::string, KnownJointCentre>& known,
          const ScalingOptions& o)
       : s_(s), mk_(mk), known_(known), o_(o), ms_(s.marker_set), H_(s.stature_m) {
     generic_ = generic_dimensions(s.stature_m, s.mass_kg, s.sex);
@@ -57,6 +53,17 @@ class Scaler {
   ScaledSubject run();
 
  private:
+  // The steps of run(), in order; each reads what the earlier ones set.
+  void collect_landmarks();
+  void pelvis_and_hips();
+  void trunk();
+  void head();
+  void arms();
+  void legs();
+  void neck_and_model();
+  void place_markers();
+  void need(const std::string& id, const std::string& why) const;
+
   V3 marker(const std::string& name, const std::string& field) const {
     auto it = mk_.find(name);
     if (it == mk_.end()) {
@@ -101,7 +108,7 @@ class Scaler {
   std::optional<V3> center(const std::string& joint, std::optional<V3> estimate, const std::string& estimate_source) {
     const std::string side = joint.substr(joint.size() - 2), base = joint.substr(0, joint.size() - 2);
     const std::string virt = base + "_center" + side;
-    JointCenterReport r{joint, V3::Zero(), ""};
+    JointCentreReport r{joint, V3::Zero(), ""};
     if (auto it = known_.find(joint); it != known_.end()) {
       r.lab = it->second.lab;
       r.source = it->second.source;
@@ -114,7 +121,7 @@ class Scaler {
     } else {
       return std::nullopt;
     }
-    out_.joint_centers.push_back(r);
+    out_.joint_centres.push_back(r);
     return r.lab;
   }
 
@@ -153,7 +160,7 @@ class Scaler {
 
   const SubjectDescription& s_;
   const StaticMarkers& mk_;
-  const std::map<std::string, KnownJointCenter>& known_;
+  const std::map<std::string, KnownJointCentre>& known_;
   const ScalingOptions& o_;
   const MarkerSet& ms_;
   const double H_;
@@ -161,21 +168,38 @@ class Scaler {
   FullBodyDimensions generic_;
   std::map<std::string, V3> lm_;  // landmark id -> static position
   V3 y_ = V3::UnitY();            // pelvis right-to-left axis (lab)
+  V3 zh_ = V3::UnitZ();           // pelvis up axis (lab), from the ASIS/PSIS markers
   ScaledSubject out_;
+
+  // Set by the steps, in this order (lab frame, m).
+  std::array<V3, 2> hjc_;                            // hip joint centres
+  V3 midh_ = V3::Zero();                             // mid-hip
+  V3 z_ = V3::UnitZ();                               // trunk axis
+  StaticFrame pelvis_{V3::Zero(), Eigen::Matrix3d::Identity()};
+  FullBodyDimensions d_;                             // the dimensions being measured
+  double supr_level_ = 0;                            // suprasternale level above mid-hip along z_
+  std::optional<double> neck_;                       // measured neck length
+  StaticFrame upper_frame_{V3::Zero(), Eigen::Matrix3d::Identity()};
+  std::array<std::optional<V3>, 2> sjc_, ejc_, wjc_, kjc_, ajc_;  // shoulder ... ankle centres
+  std::array<V3, 2> hip_local_;                      // hip centres in the pelvis frame
 };
 
-ScaledSubject Scaler::run() {
-  // 1. Every marker the set names must be in the static trial.
+void Scaler::need(const std::string& id, const std::string& why) const {
+  if (!has(id))
+    throw InputError(ms_.where + ".landmarks: missing landmark '" + id + "' (" + why + "); add '" + id +
+                     ": <marker name>'");
+}
+
+// Every marker the set names must be in the static trial.
+void Scaler::collect_landmarks() {
   for (const auto& [id, m] : ms_.landmarks) lm_[id] = marker(m, ms_.landmark_field(id));
   for (const auto& [seg, list] : ms_.segments)
     for (size_t i = 0; i < list.size(); ++i) marker(list[i], ms_.segment_field(seg) + "[" + std::to_string(i) + "]");
-  auto need = [&](const std::string& id, const std::string& why) {
-    if (!has(id))
-      throw InputError(ms_.where + ".landmarks: missing landmark '" + id + "' (" + why + "); add '" + id +
-                       ": <marker name>'");
-  };
 
-  // 2. Pelvis frame and hip centres.
+}
+
+// Pelvis frame and hip centres (Harrington et al. 2007).
+void Scaler::pelvis_and_hips() {
   need("asis_l", "the pelvis frame needs both ASIS");
   need("asis_r", "the pelvis frame needs both ASIS");
   V3 mid_psis = V3::Zero();
@@ -188,119 +212,129 @@ ScaledSubject Scaler::run() {
     throw InputError(ms_.where + ".landmarks: the ASIS/PSIS markers are " + num(PW) + " m apart / " + num(PD) +
                      " m deep, not a pelvis (check the asis_l, asis_r, psis_l, psis_r marker names)");
   y_ = unit(at("asis_l") - at("asis_r"));
-  const V3 xh = unit(reject(mid_asis - mid_psis, y_)), zh = xh.cross(y_);
-  std::array<V3, 2> hjc;
+  const V3 xh = unit(reject(mid_asis - mid_psis, y_));
+  zh_ = xh.cross(y_);
   for (int s = 0; s < 2; ++s) {
     const double side = s == 0 ? 1.0 : -1.0;
     // Harrington et al. 2007, single-variable equations, mm -> m.
-    const V3 est = mid_asis + xh * (-0.24 * PD - 0.0099) + zh * (-0.30 * PW - 0.0109) + y_ * side * (0.33 * PW + 0.0073);
-    hjc[s] = *center(std::string("hip") + kSfx[s], est,
+    const V3 est = mid_asis + xh * (-0.24 * PD - 0.0099) + zh_ * (-0.30 * PW - 0.0109) + y_ * side * (0.33 * PW + 0.0073);
+    hjc_[s] = *center(std::string("hip") + kSfx[s], est,
                      "Harrington 2007 regression (PW " + num(PW) + " m, PD " + num(PD) + " m)");
   }
-  const V3 midh = 0.5 * (hjc[0] + hjc[1]);
+  midh_ = 0.5 * (hjc_[0] + hjc_[1]);
 
-  // 3. Trunk axis and pelvis segment frame.
+}
+
+// Trunk axis, pelvis segment frame and the three trunk segments.
+void Scaler::trunk() {
   std::optional<V3> top;
   if (has("c7") && has("suprasternale")) top = 0.5 * (at("c7") + at("suprasternale"));
   else if (has("suprasternale")) top = at("suprasternale");
   else if (has("c7")) top = at("c7");
-  const V3 z = top ? unit(reject(*top - midh, y_)) : zh;
-  StaticFrame pelvis{midh, Eigen::Matrix3d::Identity()};
-  pelvis.R.col(0) = y_.cross(z);
-  pelvis.R.col(1) = y_;
-  pelvis.R.col(2) = z;
+  z_ = top ? unit(reject(*top - midh_, y_)) : zh_;
+  pelvis_ = {midh_, Eigen::Matrix3d::Identity()};
+  pelvis_.R.col(0) = y_.cross(z_);
+  pelvis_.R.col(1) = y_;
+  pelvis_.R.col(2) = z_;
 
-  FullBodyDimensions d = generic_;
-  d.deleva_endpoints["shank"] = "KJC-AJC";  // the model's shank runs between joint centres
+  d_ = generic_;
+  d_.deleva_endpoints["shank"] = "KJC-AJC";  // the model's shank runs between joint centres
   const double Lt = deleva_length("trunk"), Lu = deleva_length("upper_trunk"), Lm = deleva_length("middle_trunk"),
                Ll = deleva_length("lower_trunk");
   std::optional<double> trunk, upper;
   std::string trunk_src;
   if (has("suprasternale")) {
-    trunk = (at("suprasternale") - midh).dot(z);
+    trunk = (at("suprasternale") - midh_).dot(z_);
     trunk_src = "suprasternale (" + ms_.marker_of("suprasternale") + ") to mid-hip along the trunk axis";
   } else if (has("c7")) {
-    trunk = (at("c7") - midh).dot(z) * Lt / deleva_length("trunk", "CERV-MIDH");
+    trunk = (at("c7") - midh_).dot(z_) * Lt / deleva_length("trunk", "CERV-MIDH");
     trunk_src = "C7 (" + ms_.marker_of("c7") + ") to mid-hip along the trunk axis x De Leva SUPR-MIDH/CERV-MIDH";
   }
   const double trunk_len = trunk ? *trunk : (Lu + Lm + Ll) * k_;
   if (trunk && has("suprasternale") && has("xiphoid"))
-    upper = (at("suprasternale") - at("xiphoid")).dot(z);
-  d.upper_trunk = length("upper_trunk", upper ? upper : (trunk ? std::optional<double>(trunk_len * Lu / Lt) : std::nullopt),
+    upper = (at("suprasternale") - at("xiphoid")).dot(z_);
+  d_.upper_trunk = length("upper_trunk", upper ? upper : (trunk ? std::optional<double>(trunk_len * Lu / Lt) : std::nullopt),
                          upper ? "suprasternale to xiphoid along the trunk axis"
                                : "measured trunk x De Leva SUPR-XYPH share",
                          Lu, Lu * k_);
-  const double rest = trunk_len - d.upper_trunk;
+  const double rest = trunk_len - d_.upper_trunk;
   const std::string split = trunk_src + ", remainder split in De Leva's XYPH-OMPH : OMPH-MIDH ratio";
-  d.middle_trunk = length("middle_trunk", trunk ? std::optional<double>(rest * Lm / (Lm + Ll)) : std::nullopt, split,
+  d_.middle_trunk = length("middle_trunk", trunk ? std::optional<double>(rest * Lm / (Lm + Ll)) : std::nullopt, split,
                           Lm, Lm * k_);
-  d.lower_trunk = length("lower_trunk", trunk ? std::optional<double>(rest * Ll / (Lm + Ll)) : std::nullopt, split,
+  d_.lower_trunk = length("lower_trunk", trunk ? std::optional<double>(rest * Ll / (Lm + Ll)) : std::nullopt, split,
                          Ll, Ll * k_);
-  const double supr_level = d.lower_trunk + d.middle_trunk + d.upper_trunk;  // along z from MIDH
+  supr_level_ = d_.lower_trunk + d_.middle_trunk + d_.upper_trunk;  // along z_ from MIDH
 
-  // 4. Head and neck (the neck closes the stature unless the head landmarks are there).
-  std::optional<double> head, neck;
+}
+
+// Head (the neck closes the stature unless the head landmarks are there).
+void Scaler::head() {
+  std::optional<double> head;
   if (has("vertex") && has("mid_gonion")) {
-    head = (at("vertex") - at("mid_gonion")).dot(z);
-    neck = (at("mid_gonion") - midh).dot(z) - supr_level;
+    head = (at("vertex") - at("mid_gonion")).dot(z_);
+    neck_ = (at("mid_gonion") - midh_).dot(z_) - supr_level_;
   }
-  d.head = length("head", head, "vertex to mid-gonion along the trunk axis", deleva_length("head"),
+  d_.head = length("head", head, "vertex to mid-gonion along the trunk axis", deleva_length("head"),
                   deleva_length("head") * k_);
 
-  // 5. Shoulders, elbows, wrists.
-  const StaticFrame upper_frame{midh + z * (d.lower_trunk + d.middle_trunk), pelvis.R};
-  std::array<std::optional<V3>, 2> sjc, ejc, wjc;
+}
+
+// Shoulders, elbows, wrists and the arm segments.
+void Scaler::arms() {
+  upper_frame_ = {midh_ + z_ * (d_.lower_trunk + d_.middle_trunk), pelvis_.R};
   const double biacromial = has("acromion_l") && has("acromion_r") ? (at("acromion_l") - at("acromion_r")).norm()
                                                                      : 0.259 * H_;  // Winter's shoulder width
   for (int s = 0; s < 2; ++s) {
     const std::string x = kSfx[s], acr = "acromion" + x;
-    sjc[s] = center("shoulder" + x, has(acr) ? std::optional<V3>(at(acr) - z * 0.17 * biacromial) : std::nullopt,
+    sjc_[s] = center("shoulder" + x, has(acr) ? std::optional<V3>(at(acr) - z_ * 0.17 * biacromial) : std::nullopt,
                     "Rab 2002: " + (has(acr) ? ms_.marker_of(acr) : std::string()) + " lowered by 0.17 x bi-acromial " +
                         num(biacromial) + " m");
     std::string wsrc;
     const double ew = joint_width(s_.measurements.elbow_width, s, o_.elbow_width_ratio, "elbow width", wsrc);
-    ejc[s] = condyle_center("elbow" + x, "elbow", s, sjc[s], ew, wsrc);
+    ejc_[s] = condyle_center("elbow" + x, "elbow", s, sjc_[s], ew, wsrc);
     if (has("wrist_radial" + x) && has("wrist_ulnar" + x))
-      wjc[s] = center("wrist" + x, 0.5 * (at("wrist_radial" + x) + at("wrist_ulnar" + x)),
+      wjc_[s] = center("wrist" + x, 0.5 * (at("wrist_radial" + x) + at("wrist_ulnar" + x)),
                       "mid-point of " + ms_.marker_of("wrist_radial" + x) + " and " + ms_.marker_of("wrist_ulnar" + x));
     else
-      wjc[s] = center("wrist" + x, std::nullopt, "");
+      wjc_[s] = center("wrist" + x, std::nullopt, "");
     auto dist = [](const std::optional<V3>& a, const std::optional<V3>& b) {
       return a && b ? std::optional<double>((*a - *b).norm()) : std::nullopt;
     };
-    d.upper_arm[s] = length("upper_arm" + x, dist(sjc[s], ejc[s]), "shoulder to elbow joint centre",
+    d_.upper_arm[s] = length("upper_arm" + x, dist(sjc_[s], ejc_[s]), "shoulder to elbow joint centre",
                             deleva_length("upper_arm"), generic_.upper_arm[s]);
-    d.forearm[s] = length("forearm" + x, dist(ejc[s], wjc[s]), "elbow to wrist joint centre", deleva_length("forearm"),
+    d_.forearm[s] = length("forearm" + x, dist(ejc_[s], wjc_[s]), "elbow to wrist joint centre", deleva_length("forearm"),
                           generic_.forearm[s]);
     std::optional<double> hand_len;
-    if (wjc[s] && has("hand_end" + x)) hand_len = (*wjc[s] - at("hand_end" + x)).norm();
-    d.hand[s] = length("hand" + x, hand_len, "wrist joint centre to metacarpal head",
+    if (wjc_[s] && has("hand_end" + x)) hand_len = (*wjc_[s] - at("hand_end" + x)).norm();
+    d_.hand[s] = length("hand" + x, hand_len, "wrist joint centre to metacarpal head",
                        deleva_length("hand"), generic_.hand[s]);
   }
-  if (sjc[0] || sjc[1]) {
+  if (sjc_[0] || sjc_[1]) {
     std::array<V3, 2> c;
     for (int s = 0; s < 2; ++s)
-      if (sjc[s]) c[s] = upper_frame.R.transpose() * (*sjc[s] - upper_frame.o);
+      if (sjc_[s]) c[s] = upper_frame_.R.transpose() * (*sjc_[s] - upper_frame_.o);
     for (int s = 0; s < 2; ++s)
-      if (!sjc[s]) {
+      if (!sjc_[s]) {
         c[s] = c[1 - s].cwiseProduct(V3(1, -1, 1));
         out_.warnings.push_back(std::string("shoulder") + kSfx[s] + ": no landmark; mirrored from the other side");
       }
-    d.shoulder_centers = c;
+    d_.shoulder_centres = c;
   }
 
-  // 6. Knees, ankles, feet.
-  std::array<std::optional<V3>, 2> kjc, ajc;
+}
+
+// Knees, ankles, feet and the leg segments.
+void Scaler::legs() {
   for (int s = 0; s < 2; ++s) {
     const std::string x = kSfx[s];
     std::string wsrc;
     const double kw = joint_width(s_.measurements.knee_width, s, o_.knee_width_ratio, "knee width", wsrc);
-    kjc[s] = condyle_center("knee" + x, "knee", s, hjc[s], kw, wsrc);
+    kjc_[s] = condyle_center("knee" + x, "knee", s, hjc_[s], kw, wsrc);
     const double aw = joint_width(s_.measurements.ankle_width, s, o_.ankle_width_ratio, "ankle width", wsrc);
-    ajc[s] = condyle_center("ankle" + x, "ankle", s, kjc[s], aw, wsrc);
-    d.thigh[s] = length("thigh" + x, kjc[s] ? std::optional<double>((hjc[s] - *kjc[s]).norm()) : std::nullopt,
+    ajc_[s] = condyle_center("ankle" + x, "ankle", s, kjc_[s], aw, wsrc);
+    d_.thigh[s] = length("thigh" + x, kjc_[s] ? std::optional<double>((hjc_[s] - *kjc_[s]).norm()) : std::nullopt,
                         "hip to knee joint centre", deleva_length("thigh"), generic_.thigh[s]);
-    d.shank[s] = length("shank" + x, kjc[s] && ajc[s] ? std::optional<double>((*kjc[s] - *ajc[s]).norm()) : std::nullopt,
+    d_.shank[s] = length("shank" + x, kjc_[s] && ajc_[s] ? std::optional<double>((*kjc_[s] - *ajc_[s]).norm()) : std::nullopt,
                         "knee to ankle joint centre", deleva_length("shank", "KJC-AJC"),
                         deleva_length("shank", "KJC-AJC") * k_);
     // Foot: heel and toe markers at one height above the sole (Plug-in-Gait
@@ -318,55 +352,60 @@ ScaledSubject Scaler::run() {
         foot_len = (toe - heel).dot(xf) / 0.75;
         fsrc = "heel to 2nd metatarsal head / 0.75";
       }
-      if (ajc[s]) {
-        heel_off = (*ajc[s] - heel).dot(xf);
-        ankle_h = (*ajc[s] - heel).dot(zf) / 0.6;
+      if (ajc_[s]) {
+        heel_off = (*ajc_[s] - heel).dot(xf);
+        ankle_h = (*ajc_[s] - heel).dot(zf) / 0.6;
       }
     }
-    d.foot_length[s] = length("foot" + x, foot_len, fsrc, deleva_length("foot"), generic_.foot_length[s]);
-    d.heel_offset[s] = length("heel_offset" + x, heel_off, "ankle joint centre ahead of the heel marker",
+    d_.foot_length[s] = length("foot" + x, foot_len, fsrc, deleva_length("foot"), generic_.foot_length[s]);
+    d_.heel_offset[s] = length("heel_offset" + x, heel_off, "ankle joint centre ahead of the heel marker",
                               0.19 * deleva_length("foot"), generic_.heel_offset[s]);
-    d.ankle_height[s] = length("ankle_height" + x, ankle_h, "ankle joint centre above the heel-toe line / 0.6",
+    d_.ankle_height[s] = length("ankle_height" + x, ankle_h, "ankle joint centre above the heel-toe line / 0.6",
                                0.039 * deleva1996_reference(s_.sex).stature_m, generic_.ankle_height[s]);
   }
-  std::array<V3, 2> hip_local;
-  for (int s = 0; s < 2; ++s) hip_local[s] = pelvis.R.transpose() * (hjc[s] - midh);
-  d.hip_centers = hip_local;
-  d.hip_half_width = 0.5 * (hjc[0] - hjc[1]).norm();
+  for (int s = 0; s < 2; ++s) hip_local_[s] = pelvis_.R.transpose() * (hjc_[s] - midh_);
+  d_.hip_centres = hip_local_;
+  d_.hip_half_width = 0.5 * (hjc_[0] - hjc_[1]).norm();
 
-  // The neck closes the stature standing on the right leg, as the model stands.
-  const double below_neck = d.ankle_height[1] + d.shank[1] + d.thigh[1] - hip_local[1].z() + supr_level;
-  const double closing = H_ - below_neck - d.head;
+}
+
+// The neck closes the stature standing on the right leg, as the model stands.
+void Scaler::neck_and_model() {
+  const double below_neck = d_.ankle_height[1] + d_.shank[1] + d_.thigh[1] - hip_local_[1].z() + supr_level_;
+  const double closing = H_ - below_neck - d_.head;
   const bool closes = closing > 0.3 * generic_.neck && closing < 3 * generic_.neck;
-  if (!neck && !closes)
+  if (!neck_ && !closes)
     out_.warnings.push_back("neck: closing the stature would give " + num(closing) +
                             " m; using the default (the model's stature will differ from subject.stature_m)");
-  d.neck = length("neck", neck ? neck : (closes ? std::optional<double>(closing) : std::nullopt),
-                  neck ? "suprasternale level to mid-gonion along the trunk axis"
+  d_.neck = length("neck", neck_ ? neck_ : (closes ? std::optional<double>(closing) : std::nullopt),
+                  neck_ ? "suprasternale level to mid-gonion along the trunk axis"
                        : "closes the stature (subject.stature_m minus the measured chain)",
                   generic_.neck / k_, generic_.neck);
 
-  apply_deleva_inertia(d);
-  out_.model = build_fullbody_model(d);
+  apply_deleva_inertia(d_);
+  out_.model = build_fullbody_model(d_);
   out_.model.name = "bodytwin_" + s_.id;
 
-  // 7. Static segment frames and markers.
+}
+
+// Static segment frames, and every marker placed on its segment.
+void Scaler::place_markers() {
   std::map<std::string, StaticFrame> frames;
-  frames["pelvis"] = pelvis;
-  frames["middle_trunk"] = {midh + z * d.lower_trunk, pelvis.R};
-  frames["upper_trunk"] = upper_frame;
-  frames["head"] = {midh + z * supr_level, pelvis.R};
+  frames["pelvis"] = pelvis_;
+  frames["middle_trunk"] = {midh_ + z_ * d_.lower_trunk, pelvis_.R};
+  frames["upper_trunk"] = upper_frame_;
+  frames["head"] = {midh_ + z_ * supr_level_, pelvis_.R};
   for (int s = 0; s < 2; ++s) {
     const std::string x = kSfx[s];
-    if (sjc[s] && ejc[s]) frames["upper_arm" + x] = limb_frame(*sjc[s], *sjc[s], *ejc[s], y_);
-    if (ejc[s] && wjc[s]) frames["forearm" + x] = limb_frame(*ejc[s], *ejc[s], *wjc[s], y_);
-    if (wjc[s] && has("hand_end" + x)) frames["hand" + x] = limb_frame(*wjc[s], *wjc[s], at("hand_end" + x), y_);
-    if (kjc[s]) frames["thigh" + x] = limb_frame(hjc[s], hjc[s], *kjc[s], y_);
-    if (kjc[s] && ajc[s]) frames["shank" + x] = limb_frame(*kjc[s], *kjc[s], *ajc[s], y_);
-    if (ajc[s] && has("heel" + x) && has("toe" + x)) {
+    if (sjc_[s] && ejc_[s]) frames["upper_arm" + x] = limb_frame(*sjc_[s], *sjc_[s], *ejc_[s], y_);
+    if (ejc_[s] && wjc_[s]) frames["forearm" + x] = limb_frame(*ejc_[s], *ejc_[s], *wjc_[s], y_);
+    if (wjc_[s] && has("hand_end" + x)) frames["hand" + x] = limb_frame(*wjc_[s], *wjc_[s], at("hand_end" + x), y_);
+    if (kjc_[s]) frames["thigh" + x] = limb_frame(hjc_[s], hjc_[s], *kjc_[s], y_);
+    if (kjc_[s] && ajc_[s]) frames["shank" + x] = limb_frame(*kjc_[s], *kjc_[s], *ajc_[s], y_);
+    if (ajc_[s] && has("heel" + x) && has("toe" + x)) {
       StaticFrame f;
       const V3 xf = unit(reject(at("toe" + x) - at("heel" + x), y_)), yf = unit(reject(y_, xf));
-      f.o = *ajc[s];
+      f.o = *ajc_[s];
       f.R << xf, yf, xf.cross(yf);
       frames["foot" + x] = f;
     }
@@ -394,8 +433,19 @@ ScaledSubject Scaler::run() {
       out_.markers.push_back({m, seg, local, p});
     }
   }
+}
+
+ScaledSubject Scaler::run() {
+  collect_landmarks();
+  pelvis_and_hips();
+  trunk();
+  head();
+  arms();
+  legs();
+  neck_and_model();
+  place_markers();
   out_.model.validate();
-  out_.dims = d;
+  out_.dims = d_;
   return out_;
 }
 
@@ -456,7 +506,7 @@ std::string ScalingOptions::validate() const {
 }
 
 ScaledSubject scale_subject(const SubjectDescription& subject, const StaticMarkers& markers,
-                            const std::map<std::string, KnownJointCenter>& known, const ScalingOptions& options) {
+                            const std::map<std::string, KnownJointCentre>& known, const ScalingOptions& options) {
   if (const std::string e = options.validate(); !e.empty()) throw InputError("scaling options: " + e);
   ScaledSubject out = Scaler(subject, markers, known, options).run();
   finish_report(subject, options, out);

@@ -51,7 +51,7 @@ using StaticMarkers = std::map<std::string, Eigen::Vector3d>;
 
 /// A joint centre found by other means (functional calibration), lab frame of
 /// the static trial [m], with a one-line description of how.
-struct KnownJointCenter {
+struct KnownJointCentre {
   Eigen::Vector3d lab = Eigen::Vector3d::Zero();
   std::string source;  ///< e.g. "functional SCoRE, FunctionalLHip.c3d, RMS 2.1 mm"
 };
@@ -91,7 +91,7 @@ struct SegmentReport {
   std::string inertia_source;
 };
 
-struct JointCenterReport {
+struct JointCentreReport {
   std::string joint;  ///< e.g. "hip_l"
   Eigen::Vector3d lab = Eigen::Vector3d::Zero();  ///< [m] static-trial lab frame
   std::string source;
@@ -108,7 +108,7 @@ struct ScaledSubject {
   Model model;
   std::vector<LengthReport> lengths;
   std::vector<SegmentReport> segments;
-  std::vector<JointCenterReport> joint_centers;
+  std::vector<JointCentreReport> joint_centres;
   std::vector<PlacedMarker> markers;
   std::vector<std::string> default_segments;  ///< segments whose length is a stature default
   double stature_factor = 1, mass_factor = 1;  ///< relative to De Leva's reference subject of that sex
@@ -121,7 +121,7 @@ struct ScaledSubject {
 /// marker set is not in `markers` or never visible, or when the landmarks the
 /// pelvis frame needs (asis_l, asis_r and psis_l+psis_r or sacrum) are missing.
 ScaledSubject scale_subject(const SubjectDescription& subject, const StaticMarkers& markers,
-                            const std::map<std::string, KnownJointCenter>& known = {},
+                            const std::map<std::string, KnownJointCentre>& known = {},
                             const ScalingOptions& options = {});
 
 }  // namespace bodytwin::calib

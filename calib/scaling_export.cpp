@@ -6,9 +6,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "model/atomic_file.hpp"
+#include "core/atomic_file.hpp"
+#include "core/format.hpp"
 #include "model/kinematics.hpp"
-#include "model/svg_plot.hpp"
+#include "core/svg_plot.hpp"
 #include "model/urdf.hpp"
 
 namespace bodytwin::calib {
@@ -25,11 +26,7 @@ std::string csv(const std::string& s) {
   return q + "\"";
 }
 
-std::string g(double v) {
-  std::ostringstream s;
-  s << std::setprecision(10) << v;
-  return s.str();
-}
+std::string g(double v) { return format_significant(v, 10); }
 
 json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 
@@ -80,7 +77,7 @@ std::string scaling_json(const SubjectDescription& subject, const ScaledSubject&
                        {"measured", l.measured},
                        {"source", l.source}});
   json centers = json::array();
-  for (const auto& c : sc.joint_centers) centers.push_back({{"joint", c.joint}, {"lab_m", vec(c.lab)}, {"source", c.source}});
+  for (const auto& c : sc.joint_centres) centers.push_back({{"joint", c.joint}, {"lab_m", vec(c.lab)}, {"source", c.source}});
   json functional = json::array();
   for (const auto& f : subject.functional_trials)
     functional.push_back({{"file", f.file}, {"joint", f.joint}, {"method", f.method}});
@@ -100,7 +97,7 @@ std::string scaling_json(const SubjectDescription& subject, const ScaledSubject&
                   {"source", "subject.mass_kg / De Leva 1996 reference mass " + std::to_string(ref.mass_kg) +
                                  " kg; segment masses are the table's percentages of subject.mass_kg"}}}}},
       {"lengths", lengths},
-      {"joint_centers", centers},
+      {"joint_centres", centers},
       {"default_segments", sc.default_segments},
       {"inputs", {{"static_trial", subject.static_trial.file}, {"functional_trials", functional}}},
       {"model", {{"dofs", sc.model.nv()}, {"markers", sc.model.markers.size()}, {"total_mass_kg", sc.model.total_mass()}}},

@@ -8,7 +8,7 @@
 #include <cmath>
 #include <limits>
 
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::calib {
 namespace {

@@ -8,8 +8,9 @@
 #include <sstream>
 
 #include "calib/functional_joint.hpp"
-#include "model/atomic_file.hpp"
-#include "model/error.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/format.hpp"
 
 namespace bodytwin::calib {
 
@@ -17,11 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
+std::string num(double v) { return format_significant(v, 6); }
 
 /// Reads one part of the file with the field path at hand for messages.
 class Reader {

@@ -4,18 +4,19 @@
 #include <cmath>
 #include <map>
 
-#include "calib/detail/text.hpp"
-#include "model/atomic_file.hpp"
-#include "model/error.hpp"
+#include "core/format.hpp"
+#include "core/text.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::calib {
 namespace {
 
-using detail::CellKind;
-using detail::parse_cell;
-using detail::split_cells;
-using detail::split_lines;
-using detail::trim;
+using textio::CellKind;
+using textio::parse_cell;
+using textio::split_cells;
+using textio::split_lines;
+using textio::trim;
 
 std::string base_name(const std::string& path) {
   const auto s = path.find_last_of("/\\");
@@ -96,7 +97,7 @@ Recording read_trc_text(std::string_view text, const std::string& name) {
   }
   const std::size_t data_markers = (max_values + 2) / 3;
   if (declared_markers >= 0 && static_cast<double>(names.size()) != declared_markers)
-    warn("NumMarkers is " + detail::format_number(declared_markers) + " but line 4 names " +
+    warn("NumMarkers is " + format_number(declared_markers) + " but line 4 names " +
          std::to_string(names.size()) + " markers; using the names");
   if (data_markers > names.size()) {
     warn("rows hold values for " + std::to_string(data_markers) + " markers but only " + std::to_string(names.size()) +
@@ -105,7 +106,7 @@ Recording read_trc_text(std::string_view text, const std::string& name) {
   }
   const double declared_frames = header_number("NumFrames", -1);
   if (declared_frames >= 0 && static_cast<double>(rows.size()) != declared_frames)
-    warn("NumFrames is " + detail::format_number(declared_frames) + " but the file has " +
+    warn("NumFrames is " + format_number(declared_frames) + " but the file has " +
          std::to_string(rows.size()) + " data rows; reading the rows");
 
   // Bound the allocation by the text: a few bytes per stored value at least.
@@ -136,7 +137,7 @@ Recording read_trc_text(std::string_view text, const std::string& name) {
         throw ParseError(name + ": data row " + std::to_string(r + 1) + " (line " + std::to_string(r + 7) + "), column " +
                              std::to_string(j + 1),
                          "'" + std::string(trim(c[j]).substr(0, 40)) + "' is not a number");
-      if (!detail::plausible_coordinate(v * unit))
+      if (!textio::plausible_coordinate(v * unit))
         throw ParseError(name + ": data row " + std::to_string(r + 1) + " (line " + std::to_string(r + 7) + "), column " +
                              std::to_string(j + 1),
                          "'" + std::string(trim(c[j]).substr(0, 40)) + "' is not a lab coordinate; leave the cell blank or NaN for a missing sample");
@@ -158,8 +159,8 @@ Recording read_trc_text(std::string_view text, const std::string& name) {
     const double dt = (rec.time[nframes - 1] - rec.time[0]) / static_cast<double>(nframes - 1);
     if (rec.point_rate <= 0 && dt > 0) rec.point_rate = 1.0 / dt;
     else if (rec.point_rate > 0 && std::abs(dt * rec.point_rate - 1.0) > 1e-3)
-      warn("the Time column advances " + detail::format_number(dt) + " s per row but DataRate is " +
-           detail::format_number(rec.point_rate) + " Hz; keeping the Time column (frames are not uniformly at DataRate)");
+      warn("the Time column advances " + format_number(dt) + " s per row but DataRate is " +
+           format_number(rec.point_rate) + " Hz; keeping the Time column (frames are not uniformly at DataRate)");
   }
   if (rec.point_rate <= 0) rec.point_rate = 1.0;
   return rec;
@@ -176,7 +177,7 @@ std::string trc_text(const Recording& rec, const std::string& file_name, const T
   if (units.empty()) units = rec.source_units == "m" ? "m" : "mm";
   const double metres_per_unit = unit_to_metres(units);
   const char* eol = options.crlf ? "\r\n" : "\n";
-  const auto fmt = [](double v) { return detail::format_number(v); };
+  const auto fmt = [](double v) { return format_number(v); };
   const Eigen::Index n = rec.frames();
   const std::string nf = std::to_string(n), nm = std::to_string(rec.markers.size());
   std::string out;
@@ -203,7 +204,7 @@ std::string trc_text(const Recording& rec, const std::string& file_name, const T
       for (int a = 0; a < 3; ++a) {
         out += '\t';
         const float v = m.position(a, f);
-        out += std::isnan(v) ? options.missing : detail::format_sample(v, metres_per_unit);
+        out += std::isnan(v) ? options.missing : textio::format_sample(v, metres_per_unit);
       }
     }
     out += eol;

@@ -11,8 +11,8 @@ set(ROOT ${CMAKE_CURRENT_SOURCE_DIR}/..)
 set(RECORDING_SOURCES
   ${ROOT}/calib/recording.cpp ${ROOT}/calib/byte_source.cpp ${ROOT}/calib/c3d_params.cpp
   ${ROOT}/calib/c3d_reader.cpp ${ROOT}/calib/c3d_writer.cpp ${ROOT}/calib/force_plate.cpp
-  ${ROOT}/calib/text_cells.cpp ${ROOT}/calib/trc.cpp ${ROOT}/calib/csv_markers.cpp
-  ${ROOT}/calib/gaps.cpp ${ROOT}/calib/filter.cpp ${ROOT}/model/atomic_file.cpp)
+  ${ROOT}/core/text.cpp ${ROOT}/core/format.cpp ${ROOT}/calib/trc.cpp ${ROOT}/calib/csv_markers.cpp
+  ${ROOT}/calib/gaps.cpp ${ROOT}/calib/filter.cpp ${ROOT}/core/atomic_file.cpp)
 set(SAN -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
 
 add_library(recording_fuzz STATIC ${RECORDING_SOURCES})

@@ -5,7 +5,7 @@
 #include <cstdint>
 
 #include "calib/c3d.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace bodytwin;

@@ -4,7 +4,7 @@
 #include <string_view>
 
 #include "calib/trc.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace bodytwin;

@@ -3,9 +3,9 @@
 #include <cctype>
 #include <cmath>
 
-#include "calib/detail/text.hpp"
-#include "model/atomic_file.hpp"
-#include "model/error.hpp"
+#include "core/text.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::identify::detail {
 std::string lower_case(std::string s) {
@@ -15,9 +15,9 @@ std::string lower_case(std::string s) {
 
 CsvTable read_csv_table(const std::string& path) {
   const std::string text = read_file(path);
-  const auto lines = calib::detail::split_lines(text);
+  const auto lines = textio::split_lines(text);
   std::size_t first = 0;
-  while (first < lines.size() && calib::detail::trim(lines[first]).empty()) ++first;
+  while (first < lines.size() && textio::trim(lines[first]).empty()) ++first;
   if (first == lines.size()) throw InputError(path + ": empty file; expected a header row of column names");
   CsvTable t;
   t.path = path;
@@ -25,9 +25,9 @@ CsvTable read_csv_table(const std::string& path) {
   t.sep = header.find(',') != std::string_view::npos   ? ','
           : header.find(';') != std::string_view::npos ? ';'
                                                        : '\t';
-  for (auto c : calib::detail::split_cells(header, t.sep)) t.names.emplace_back(calib::detail::trim(c));
+  for (auto c : textio::split_cells(header, t.sep)) t.names.emplace_back(textio::trim(c));
   for (std::size_t l = first + 1; l < lines.size(); ++l) {
-    if (calib::detail::trim(lines[l]).empty()) continue;
+    if (textio::trim(lines[l]).empty()) continue;
     t.rows.emplace_back(lines[l]);
     t.line_numbers.push_back(static_cast<long>(l + 1));
   }
@@ -44,16 +44,16 @@ int CsvTable::column(const std::string& name, const char* option) const {
 }
 
 double CsvTable::number(std::size_t r, int column, const std::string& name, bool finite) const {
-  const auto cells = calib::detail::split_cells(rows[r], sep);
+  const auto cells = textio::split_cells(rows[r], sep);
   double x = NAN;
   const bool ok = column >= 0 && column < static_cast<int>(cells.size()) &&
-                  calib::detail::parse_cell(calib::detail::trim(cells[column]), x) == calib::detail::CellKind::Number;
+                  textio::parse_cell(textio::trim(cells[column]), x) == textio::CellKind::Number;
   if (!ok)
     throw InputError(path + ": line " + std::to_string(line_numbers[r]) + ": column '" + name +
                      "' is not a number; every row needs a value in each used column");
   if (finite && !std::isfinite(x))
     throw InputError(path + ": line " + std::to_string(line_numbers[r]) + ": column '" + name + "' is " +
-                     std::string(calib::detail::trim(cells[column])) + "; every sample must be a finite number");
+                     std::string(textio::trim(cells[column])) + "; every sample must be a finite number");
   return x;
 }
 

@@ -10,7 +10,7 @@
 
 #include "identify/parameter_uncertainty.hpp"
 #include "identify/prior_cost.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::identify {
 namespace {
@@ -74,7 +74,7 @@ double pair_torque(const std::array<TorqueMuscleParams, 2>& muscles, double q, d
          gc * std::cos(q) + gs * std::sin(q);
 }
 
-DynamometerFitResult fit_dynamometer(const std::array<TorqueMuscleParams, 2>& start,
+DynamometerFitSummary fit_dynamometer(const std::array<TorqueMuscleParams, 2>& start,
                                      const std::vector<SessionInput>& sessions, const DynamometerFitOptions& o) {
   if (const std::string m = o.validate(); !m.empty()) throw InputError("dynamometer fit options: " + m);
   if (sessions.empty()) throw InputError("dynamometer fit: no sessions given");
@@ -86,7 +86,7 @@ DynamometerFitResult fit_dynamometer(const std::array<TorqueMuscleParams, 2>& st
   const std::array<TorqueMuscle::Params, 2> x0 = x;
   std::array<double, 2> g = {o.gravity_cos, o.gravity_sin};
 
-  DynamometerFitResult res;
+  DynamometerFitSummary res;
   // --- samples
   struct Sample {
     double q, qdot, tau;

@@ -126,7 +126,7 @@ struct RepetitionFit {
   int active_muscle = -1;  ///< 0 extensor/first, 1 second, -1 passive
 };
 
-struct DynamometerFitResult {
+struct DynamometerFitSummary {
   std::array<TorqueMuscleParams, 2> muscles;  ///< fitted (q0 restored; θpeak and ΔP moved instead)
   std::vector<FittedValue> values;            ///< every parameter of both muscles, then gravity A, B
   FitSummary summary;
@@ -145,7 +145,7 @@ struct DynamometerFitResult {
 /// The two must have opposite torque signs. Throws InputError for bad options
 /// or sessions without repetitions, NumericalError for non-identifiable
 /// parameters without a prior or a failed covariance.
-DynamometerFitResult fit_dynamometer(const std::array<TorqueMuscleParams, 2>& start,
+DynamometerFitSummary fit_dynamometer(const std::array<TorqueMuscleParams, 2>& start,
                                      const std::vector<SessionInput>& sessions,
                                      const DynamometerFitOptions& options = {});
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <limits>
 
-#include "model/svg_plot.hpp"
+#include "core/svg_plot.hpp"
 
 namespace bodytwin::identify {
 namespace {
@@ -12,7 +12,7 @@ constexpr double kDeg = 180.0 / 3.14159265358979323846;
 const double kNaN = std::numeric_limits<double>::quiet_NaN();
 const char* kColors[2] = {"#1f77b4", "#d62728"};
 
-double gravity(const DynamometerFitResult& f, double q) {
+double gravity(const DynamometerFitSummary& f, double q) {
   return f.gravity_cos * std::cos(q) + f.gravity_sin * std::sin(q);
 }
 
@@ -28,13 +28,13 @@ double model(const std::array<TorqueMuscle, 2>& m, double q, double qdot, int ac
   return m[0].joint_torque(q, qdot, a[0]) + m[1].joint_torque(q, qdot, a[1]);
 }
 
-std::string label_of(const DynamometerFitResult& f, int active) {
+std::string label_of(const DynamometerFitSummary& f, int active) {
   return active < 0 ? std::string("passive") : f.muscles[active].name;
 }
 
 }  // namespace
 
-std::string torque_angle_svg(const DynamometerFitResult& f, const std::vector<SessionInput>& sessions) {
+std::string torque_angle_svg(const DynamometerFitSummary& f, const std::vector<SessionInput>& sessions) {
   const std::array<TorqueMuscle, 2> m = {TorqueMuscle(f.muscles[0]), TorqueMuscle(f.muscles[1])};
   SvgPlot plot("Torque-angle: data and fit", "joint angle [deg]", "torque - gravity [N m]");
   for (int active : {0, 1, -1}) {
@@ -59,7 +59,7 @@ std::string torque_angle_svg(const DynamometerFitResult& f, const std::vector<Se
   return plot.to_svg();
 }
 
-std::string torque_velocity_svg(const DynamometerFitResult& f, const std::vector<SessionInput>& sessions) {
+std::string torque_velocity_svg(const DynamometerFitSummary& f, const std::vector<SessionInput>& sessions) {
   const std::array<TorqueMuscle, 2> m = {TorqueMuscle(f.muscles[0]), TorqueMuscle(f.muscles[1])};
   SvgPlot plot("Torque-velocity at the peak angle: data and fit", "concentric velocity [deg/s]",
                "|torque - gravity| [N m]");
@@ -93,7 +93,7 @@ std::string torque_velocity_svg(const DynamometerFitResult& f, const std::vector
   return plot.to_svg();
 }
 
-std::string fit_trace_svg(const DynamometerFitResult& f, const std::vector<SessionInput>& sessions) {
+std::string fit_trace_svg(const DynamometerFitSummary& f, const std::vector<SessionInput>& sessions) {
   const std::array<TorqueMuscle, 2> m = {TorqueMuscle(f.muscles[0]), TorqueMuscle(f.muscles[1])};
   SvgPlot plot("Data and fit over the used samples", "sample (recording order)", "torque [N m]");
   std::vector<double> x, yd, yf;

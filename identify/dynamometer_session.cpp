@@ -7,8 +7,8 @@
 #include "calib/filter.hpp"
 #include "calib/recording.hpp"
 #include "identify/csv_table.hpp"
-#include "model/atomic_file.hpp"
-#include "model/error.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::identify {
 namespace {

@@ -7,7 +7,7 @@
 #include "identify/dynamometer_plots.hpp"
 #include "identify/inverse_dynamics_plots.hpp"
 #include "identify/muscle_identification.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 #include "model/muscle_set.hpp"
 #include "model/torque_muscle_data.hpp"
 
@@ -71,7 +71,7 @@ std::string ceres_line(const FitSummary& s) {
 }
 
 void dynamometer(const calib::SubjectDescription& subject, const IdentificationJob& job,
-                 const std::function<void(const std::string&)>& progress, IdentificationOutput& out) {
+                 const Progress& progress, IdentificationOutput& out) {
   std::vector<SessionInput> sessions;
   std::string data_source = "dynamometer:";
   for (const SessionFile& f : job.sessions) {
@@ -82,7 +82,7 @@ void dynamometer(const calib::SubjectDescription& subject, const IdentificationJ
   }
   const auto start = population_pair(job, subject);
   progress("fitting " + start[0].name + " and " + start[1].name + " (Ceres)");
-  const DynamometerFitResult fit = fit_dynamometer(start, sessions, fit_options(job, subject));
+  const DynamometerFitSummary fit = fit_dynamometer(start, sessions, fit_options(job, subject));
   out.warnings.insert(out.warnings.end(), fit.warnings.begin(), fit.warnings.end());
   MuscleSet set = subject_muscle_set(job, subject);
   apply_identified_muscles(set, fit.muscles, data_source);
@@ -101,7 +101,7 @@ void dynamometer(const calib::SubjectDescription& subject, const IdentificationJ
 }
 
 void motion(const calib::SubjectDescription& subject, const IdentificationJob& job,
-            const std::function<void(const std::string&)>& progress, IdentificationOutput& out) {
+            const Progress& progress, IdentificationOutput& out) {
   std::vector<MotionTrial> trials;
   std::string data_source = "inverse dynamics:";
   for (const auto& f : job.inverse_dynamics) {
@@ -115,7 +115,7 @@ void motion(const calib::SubjectDescription& subject, const IdentificationJob& j
   fo.torque_sd = job.torque_sd;
   progress("fitting " + start[0].name + " and " + start[1].name + " to " + std::to_string(trials.size()) +
            " motion trial(s) (Ceres)");
-  const InverseDynamicsFitResult fit = fit_inverse_dynamics(start, trials, 0, fo);
+  const InverseDynamicsFitSummary fit = fit_inverse_dynamics(start, trials, 0, fo);
   out.warnings.insert(out.warnings.end(), fit.warnings.begin(), fit.warnings.end());
   MuscleSet set = subject_muscle_set(job, subject);
   apply_identified_muscles(set, fit.muscles, data_source);
@@ -149,7 +149,7 @@ std::string IdentificationJob::validate() const {
 }
 
 IdentificationOutput run_identification(const calib::SubjectDescription& subject, const IdentificationJob& job,
-                                        const std::function<void(const std::string&)>& progress) {
+                                        const Progress& progress) {
   if (const std::string m = job.validate(); !m.empty()) throw InputError("muscle identification: " + m);
   const auto say = [&](const std::string& line) {
     if (progress) progress(line);

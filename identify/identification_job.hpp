@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "calib/subject.hpp"
+#include "core/progress.hpp"
 #include "identify/dynamometer_fit.hpp"
 #include "identify/inverse_dynamics_fit.hpp"
 
@@ -65,6 +66,6 @@ struct IdentificationOutput {
 /// Runs the job for `subject` (mass, stature). `progress` gets one line per
 /// stage. Throws InputError / NumericalError as the readers and fits do.
 IdentificationOutput run_identification(const calib::SubjectDescription& subject, const IdentificationJob& job,
-                                        const std::function<void(const std::string&)>& progress = {});
+                                        const Progress& progress = {});
 
 }  // namespace bodytwin::identify

@@ -6,7 +6,7 @@
 
 #include "identify/csv_table.hpp"
 #include "identify/inverse_dynamics_fit.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::identify {
 

@@ -7,11 +7,11 @@
 #include <cmath>
 #include <limits>
 
-#include "calib/detail/text.hpp"
-#include "model/atomic_file.hpp"
+#include "core/text.hpp"
+#include "core/atomic_file.hpp"
 #include "identify/parameter_uncertainty.hpp"
 #include "identify/prior_cost.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::identify {
 namespace {
@@ -70,14 +70,14 @@ double activation_of(const std::array<TorqueMuscle, 2>& m, const Sample& s, doub
 Eigen::MatrixXd read_numeric_csv(const std::string& path) {
   const std::string text = read_file(path);
   std::vector<std::vector<double>> rows;
-  const auto lines = calib::detail::split_lines(text);
+  const auto lines = textio::split_lines(text);
   for (std::size_t l = 0; l < lines.size(); ++l) {
-    if (calib::detail::trim(lines[l]).empty()) continue;
+    if (textio::trim(lines[l]).empty()) continue;
     std::vector<double> row;
-    for (auto cell : calib::detail::split_cells(lines[l], ',')) {
+    for (auto cell : textio::split_cells(lines[l], ',')) {
       double v = 0;
-      if (calib::detail::parse_cell(calib::detail::trim(cell), v) != calib::detail::CellKind::Number || !std::isfinite(v))
-        throw InputError(path + ": line " + std::to_string(l + 1) + ": '" + std::string(calib::detail::trim(cell)) +
+      if (textio::parse_cell(textio::trim(cell), v) != textio::CellKind::Number || !std::isfinite(v))
+        throw InputError(path + ": line " + std::to_string(l + 1) + ": '" + std::string(textio::trim(cell)) +
                          "' is not a finite number");
       row.push_back(v);
     }
@@ -125,7 +125,7 @@ double required_activation(const std::array<TorqueMuscle, 2>& m, double q, doubl
   return activation_of(m, s, 1e-3);
 }
 
-InverseDynamicsFitResult fit_inverse_dynamics(const std::array<TorqueMuscleParams, 2>& start,
+InverseDynamicsFitSummary fit_inverse_dynamics(const std::array<TorqueMuscleParams, 2>& start,
                                               const std::vector<MotionTrial>& trials, int dof,
                                               const InverseDynamicsFitOptions& o) {
   if (const std::string m = o.validate(); !m.empty()) throw InputError("inverse-dynamics fit options: " + m);
@@ -135,7 +135,7 @@ InverseDynamicsFitResult fit_inverse_dynamics(const std::array<TorqueMuscleParam
   std::array<TorqueMuscle, 2> muscles = {TorqueMuscle(start[0]), TorqueMuscle(start[1])};
   std::array<TorqueMuscle::Params, 2> x = {muscles[0].param_array(), muscles[1].param_array()};
   const auto x0 = x;
-  InverseDynamicsFitResult res;
+  InverseDynamicsFitSummary res;
   std::vector<Sample> samples;
   for (const MotionTrial& t : trials) {
     if (dof < 0 || dof >= t.q.cols())

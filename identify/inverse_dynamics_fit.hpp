@@ -87,7 +87,7 @@ struct InverseDynamicsFitOptions {
   std::string validate() const;
 };
 
-struct InverseDynamicsFitResult {
+struct InverseDynamicsFitSummary {
   std::array<TorqueMuscleParams, 2> muscles;
   std::vector<FittedValue> values;  ///< τiso, sA, ΔP of both muscles
   FitSummary summary;               ///< the last Ceres round
@@ -102,7 +102,7 @@ struct InverseDynamicsFitResult {
 };
 
 /// Fits the pair to column `dof` of every trial. The muscles must have opposite torque signs.
-InverseDynamicsFitResult fit_inverse_dynamics(const std::array<TorqueMuscleParams, 2>& start,
+InverseDynamicsFitSummary fit_inverse_dynamics(const std::array<TorqueMuscleParams, 2>& start,
                                               const std::vector<MotionTrial>& trials, int dof,
                                               const InverseDynamicsFitOptions& options = {});
 

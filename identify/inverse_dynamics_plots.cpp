@@ -3,11 +3,11 @@
 #include <cmath>
 #include <limits>
 
-#include "model/svg_plot.hpp"
+#include "core/svg_plot.hpp"
 
 namespace bodytwin::identify {
 
-std::string inverse_dynamics_svg(const InverseDynamicsFitResult& fit, const std::vector<MotionTrial>& trials, int dof,
+std::string inverse_dynamics_svg(const InverseDynamicsFitSummary& fit, const std::vector<MotionTrial>& trials, int dof,
                                  double a_max) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const std::array<TorqueMuscle, 2> m = {TorqueMuscle(fit.muscles[0]), TorqueMuscle(fit.muscles[1])};

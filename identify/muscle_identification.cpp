@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "model/deleva1996.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::identify {
 namespace {
@@ -47,7 +47,7 @@ json ceres_json(const FitSummary& s) {
           {"iterations", s.iterations}, {"initial_cost", s.initial_cost}, {"final_cost", s.final_cost}};
 }
 
-json dynamometer_fit_json(const DynamometerFitResult& fit, const std::string& data_source) {
+json dynamometer_fit_json(const DynamometerFitSummary& fit, const std::string& data_source) {
   json j;
   j["method"] = "dynamometer";
   j["data_source"] = data_source;
@@ -68,7 +68,7 @@ json dynamometer_fit_json(const DynamometerFitResult& fit, const std::string& da
   return j;
 }
 
-json inverse_dynamics_fit_json(const InverseDynamicsFitResult& fit, const std::string& data_source) {
+json inverse_dynamics_fit_json(const InverseDynamicsFitSummary& fit, const std::string& data_source) {
   json j;
   j["method"] = "inverse_dynamics";
   j["data_source"] = data_source;

@@ -34,11 +34,11 @@ nlohmann::json identified_set_json(const MuscleSet& set, const std::vector<Fitte
                                    const nlohmann::json& summary);
 
 /// A dynamometer fit's summary: method, Ceres report, RMS error vs peak, gravity, warnings.
-nlohmann::json dynamometer_fit_json(const DynamometerFitResult& fit, const std::string& data_source);
+nlohmann::json dynamometer_fit_json(const DynamometerFitSummary& fit, const std::string& data_source);
 
 /// An inverse-dynamics fit's summary: method, Ceres report, samples (binding =
 /// within the capacity band), activation range after the fit, warnings.
-nlohmann::json inverse_dynamics_fit_json(const InverseDynamicsFitResult& fit, const std::string& data_source);
+nlohmann::json inverse_dynamics_fit_json(const InverseDynamicsFitSummary& fit, const std::string& data_source);
 
 /// Gravity coefficients {A, B} [N·m] (identify/dynamometer_fit.hpp
 /// limb_gravity) of the leg distal to `joint` of a subject: "knee" = shank +

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::identify::detail {
 

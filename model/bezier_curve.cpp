@@ -4,7 +4,8 @@
 #include <limits>
 #include <sstream>
 
-#include "model/error.hpp"
+#include "core/error.hpp"
+#include "core/format.hpp"
 
 namespace bodytwin {
 
@@ -46,12 +47,7 @@ void poly_derivs(const std::array<double, 6>& a, double u, double& p, double& d1
   }
 }
 
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
+std::string fmt(double v) { return format_significant(v, 6); }
 
 /// Root of the increasing polynomial a(u) = target in [lo, hi] (a(lo) ≤ target ≤ a(hi)):
 /// safeguarded Newton (a bisection step whenever Newton leaves the bracket).

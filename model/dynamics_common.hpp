@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "model/error.hpp"
+#include "core/error.hpp"
 #include "model/kinematics.hpp"
 
 namespace bodytwin {

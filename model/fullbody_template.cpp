@@ -3,7 +3,7 @@
 #include <cmath>
 #include <vector>
 
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin {
 
@@ -162,8 +162,8 @@ Model build_fullbody_model(const FullBodyDimensions& d) {
   positive(d.upper_trunk, "upper_trunk");
   positive(d.neck, "neck");
   positive(d.head, "head");
-  if (!d.hip_centers) positive(d.hip_half_width, "hip_half_width");
-  if (!d.shoulder_centers) positive(d.shoulder_half_width, "shoulder_half_width");
+  if (!d.hip_centres) positive(d.hip_half_width, "hip_half_width");
+  if (!d.shoulder_centres) positive(d.shoulder_half_width, "shoulder_half_width");
   for (int s = 0; s < 2; ++s) {
     positive(d.upper_arm[s], "upper_arm");
     positive(d.forearm[s], "forearm");
@@ -184,9 +184,9 @@ Model build_fullbody_model(const FullBodyDimensions& d) {
   std::array<Eigen::Vector3d, 2> hip, shoulder;
   for (int s = 0; s < 2; ++s) {
     const double side = s == 0 ? 1.0 : -1.0;  // +y is left
-    hip[s] = d.hip_centers ? (*d.hip_centers)[s] : Eigen::Vector3d(0, side * d.hip_half_width, 0);
-    shoulder[s] = d.shoulder_centers
-                      ? (*d.shoulder_centers)[s]
+    hip[s] = d.hip_centres ? (*d.hip_centres)[s] : Eigen::Vector3d(0, side * d.hip_half_width, 0);
+    shoulder[s] = d.shoulder_centres
+                      ? (*d.shoulder_centres)[s]
                       : Eigen::Vector3d(0, side * d.shoulder_half_width, d.upper_trunk - d.shoulder_drop);
     if (!hip[s].allFinite() || !shoulder[s].allFinite())
       throw ModelError("full-body model: hip or shoulder joint centre is not finite");

@@ -63,8 +63,8 @@ struct FullBodyDimensions {
   /// shoulder_drop placement: hip centres in the pelvis frame relative to
   /// MIDH, shoulder centres in the upper-trunk frame relative to its origin
   /// (the thoracic joint) [m].
-  std::optional<std::array<Eigen::Vector3d, 2>> hip_centers;
-  std::optional<std::array<Eigen::Vector3d, 2>> shoulder_centers;
+  std::optional<std::array<Eigen::Vector3d, 2>> hip_centres;
+  std::optional<std::array<Eigen::Vector3d, 2>> shoulder_centres;
 
   /// De Leva endpoint definition used per segment type when it is not the
   /// main row (e.g. {"shank", "KJC-AJC"} when the shank is measured between

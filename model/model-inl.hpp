@@ -5,7 +5,7 @@
 #include <cmath>
 #include <sstream>
 
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin {
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/format.hpp"
+
 namespace bodytwin {
 
 namespace {
@@ -12,11 +14,7 @@ constexpr double kDeg = 180.0 / M_PI;
 constexpr int kSamples = 200;
 constexpr int kPanelW = 360, kPanelH = 280;
 
-std::string num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
-  return b;
-}
+std::string num(double v) { return format_significant(v, 4); }
 
 /// A panel with y from 0 to just above the curve's maximum (the curves are normalized).
 SvgPlot panel(const std::string& title, const std::string& x_label, const std::string& y_label,

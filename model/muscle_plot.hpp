@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// SVG pictures of a torque muscle's three normalized curves, drawn with the
-/// project's plot writer (model/svg_plot.hpp): active torque–angle tA against
+/// project's plot writer (core/svg_plot.hpp): active torque–angle tA against
 /// the fiber angle [deg], torque–velocity tV against ωn = ω/ωmax, passive tP
 /// against the fiber angle [deg]; the curves' Bézier knots as markers. Plain
 /// SVG (no scripts, no external resources), so it opens in any browser and
@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "model/svg_plot.hpp"
+#include "core/svg_plot.hpp"
 #include "model/torque_muscle.hpp"
 
 namespace bodytwin {

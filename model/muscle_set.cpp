@@ -3,8 +3,8 @@
 #include <cmath>
 #include <set>
 
-#include "model/atomic_file.hpp"
-#include "model/error.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
 #include "model/torque_muscle_data.hpp"
 
 namespace bodytwin {

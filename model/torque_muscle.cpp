@@ -3,19 +3,15 @@
 #include <cmath>
 #include <sstream>
 
-#include "model/error.hpp"
+#include "core/error.hpp"
+#include "core/format.hpp"
 #include "model/torque_muscle_curves.hpp"
 
 namespace bodytwin {
 
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s.precision(6);
-  s << v;
-  return s.str();
-}
+std::string num(double v) { return format_significant(v, 6); }
 
 }  // namespace
 

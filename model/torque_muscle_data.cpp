@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin {
 

@@ -5,8 +5,9 @@
 #include <cstdio>
 #include <set>
 
-#include "model/atomic_file.hpp"
-#include "model/error.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/format.hpp"
 #include "model/urdf.hpp"
 
 namespace bodytwin {
@@ -35,11 +36,7 @@ Eigen::Matrix3d rotation_from_rpy(const Eigen::Vector3d& rpy) {
 
 namespace {
 
-std::string num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v == 0.0 ? 0.0 : v);  // no "-0"
-  return buf;
-}
+std::string num(double v) { return format_significant(v == 0.0 ? 0.0 : v, 17); }  // exact; no "-0"
 std::string vec3(const Eigen::Vector3d& v) { return num(v.x()) + " " + num(v.y()) + " " + num(v.z()); }
 
 void add_origin(TiXmlElement* parent, const Transform<double>& X) {

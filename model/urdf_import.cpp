@@ -10,8 +10,8 @@
 #include <set>
 #include <sstream>
 
-#include "model/atomic_file.hpp"
-#include "model/error.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
 #include "model/urdf.hpp"
 
 namespace bodytwin {

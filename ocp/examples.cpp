@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "model/deleva1996.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 #include "model/rnea.hpp"
 #include "ocp/model_dynamics.hpp"
 

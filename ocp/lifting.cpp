@@ -6,7 +6,7 @@
 #include <memory>
 
 #include "model/aba.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 #include "model/kinematics.hpp"
 #include "model/rnea.hpp"
 

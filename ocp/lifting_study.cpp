@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "model/atomic_file.hpp"
-#include "model/svg_plot.hpp"
+#include "core/atomic_file.hpp"
+#include "core/svg_plot.hpp"
 
 namespace bodytwin::ocp {
 namespace {
@@ -41,9 +41,9 @@ void mark_stages(SvgPlot& plot, const Solution& s) {
 
 }  // namespace
 
-LiftingStudyResult run_lifting_study(const Model& subject, const MuscleSet& muscles, const LiftingStudyOptions& o,
+LiftingStudySummary run_lifting_study(const Model& subject, const MuscleSet& muscles, const LiftingStudyOptions& o,
                                      const std::string& dir_in,
-                                     const std::function<void(const std::string&)>& log) {
+                                     const Progress& log) {
   const SagittalLifter body = make_sagittal_lifter(subject, muscles);
   const std::string dir = dir_in.empty() || dir_in.back() == '/' ? dir_in : dir_in + "/";
   LiftingOptions lo = o.lifting;
@@ -53,12 +53,12 @@ LiftingStudyResult run_lifting_study(const Model& subject, const MuscleSet& musc
   for (bool with_exo : {false, true}) {
     lo.exo = with_exo;
     const std::string tag = with_exo ? "exo" : "no_exo";
-    log("solving lifting " + (with_exo ? "with the " + o.exo_name : std::string("without exo")) + "\n");
+    report(log, "solving lifting " + (with_exo ? "with the " + o.exo_name : std::string("without exo")));
     tasks.push_back(lifting_task(body, lo));
     const LiftingTask& task = tasks.back();
     sols.push_back(solve(task.problem, o.solver, task.guess));
     const Solution& sol = sols.back();
-    log(sol.summary.brief() + "\n" + sol.diagnosis.report());
+    report_lines(log, sol.summary.brief() + "\n" + sol.diagnosis.report());
     write_results_csv(task.problem, sol, dir + "trajectories_" + tag + ".csv");
     write_results_json(task.problem, sol, dir + "solver_" + tag + ".json");
     summary[tag] = report_json(lifting_report(task, sol));
@@ -87,7 +87,7 @@ LiftingStudyResult run_lifting_study(const Model& subject, const MuscleSet& musc
                         "damping N·m·s/rad, attachment m in the trunk body frame";
     }
   }
-  LiftingStudyResult result;
+  LiftingStudySummary result;
   // The design is only an optimum if IPOPT reported one for both cases.
   result.converged = sols[0].summary.converged() && sols[1].summary.converged();
   for (const auto& s : sols)

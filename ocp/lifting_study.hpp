@@ -26,6 +26,7 @@
 #include <functional>
 #include <string>
 
+#include "core/progress.hpp"
 #include "model/model.hpp"
 #include "model/muscle_set.hpp"
 #include "ocp/lifting.hpp"
@@ -39,19 +40,19 @@ struct LiftingStudyOptions {
   std::string exo_name = "back-spring";  ///< device name in files and plots
 };
 
-struct LiftingStudyResult {
+struct LiftingStudySummary {
   nlohmann::json design;   ///< the content of design.json
   bool converged = false;  ///< IPOPT reported success for both solves
   std::string failure;     ///< the first solve that did not converge (its summary), else empty
 };
 
-/// Solves both cases (progress lines and IPOPT's reports go to `log`, each
-/// call one or more whole lines) and writes the
+/// Solves both cases (progress lines and IPOPT's reports go to `log`, one
+/// line per call) and writes the
 /// files above into `dir` (which must exist). Throws ModelError/InputError
 /// for a subject model or muscle set the task cannot use; a solve that does
 /// not converge is reported in the result (its files are still written).
-LiftingStudyResult run_lifting_study(const Model& subject, const MuscleSet& muscles, const LiftingStudyOptions& options,
+LiftingStudySummary run_lifting_study(const Model& subject, const MuscleSet& muscles, const LiftingStudyOptions& options,
                                      const std::string& dir,
-                                     const std::function<void(const std::string&)>& log);
+                                     const Progress& log);
 
 }  // namespace bodytwin::ocp

@@ -6,8 +6,8 @@
 #include <memory>
 #include <sstream>
 
-#include "model/atomic_file.hpp"
-#include "model/error.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
 #include "model/scalar.hpp"
 
 namespace bodytwin::ocp {
@@ -288,8 +288,8 @@ std::array<double, 2> tracking_rms(const LiftingTrackingTask& task, const Soluti
   return {std::sqrt(sum[0] / std::max(1, count)), std::sqrt(sum[1] / std::max(1, count))};
 }
 
-TrackingFit fit_lifting_tracking(const LiftingTrackingTask& task, const SolverOptions& options) {
-  TrackingFit fit;
+TrackingSummary fit_lifting_tracking(const LiftingTrackingTask& task, const SolverOptions& options) {
+  TrackingSummary fit;
   fit.solution = solve(task.problem, options, task.guess);
   fit.rms = tracking_rms(task, fit.solution);
   if (fit.solution.summary.converged())

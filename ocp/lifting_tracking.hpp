@@ -117,7 +117,7 @@ struct LiftingTrackingTask {
 LiftingTrackingTask lifting_tracking_task(const SagittalLifter& body, const MeasuredLift& motion,
                                           const LiftingTrackingOptions& options);
 
-struct TrackingFit {
+struct TrackingSummary {
   Solution solution;
   ParameterUncertainty uncertainty;   ///< empty unless IPOPT reported success
   std::array<double, 2> rms{};        ///< [rad] RMS of q − q_meas over the nodes (lumbar, thoracic)
@@ -125,7 +125,7 @@ struct TrackingFit {
 
 /// Solves the task (SolverOptions as given; Gauss–Newton recommended) and, if
 /// IPOPT reported success, computes the parameters' standard errors.
-TrackingFit fit_lifting_tracking(const LiftingTrackingTask& task, const SolverOptions& options);
+TrackingSummary fit_lifting_tracking(const LiftingTrackingTask& task, const SolverOptions& options);
 
 /// RMS of q − q_meas over the nodes of a solution [rad] (lumbar, thoracic).
 std::array<double, 2> tracking_rms(const LiftingTrackingTask& task, const Solution& solution);

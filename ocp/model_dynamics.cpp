@@ -1,6 +1,6 @@
 #include "ocp/model_dynamics.hpp"
 
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::ocp {
 

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "model/error.hpp"
+#include "core/error.hpp"
 #include "ocp/transcription.hpp"
 
 namespace bodytwin::ocp {

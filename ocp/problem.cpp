@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::ocp {
 namespace {

@@ -2,7 +2,7 @@
 
 #include <set>
 
-#include "model/error.hpp"
+#include "core/error.hpp"
 #include "model/kinematics.hpp"
 
 namespace bodytwin::ocp {

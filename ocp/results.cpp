@@ -6,18 +6,15 @@
 #include <cstdio>
 #include <sstream>
 
-#include "model/atomic_file.hpp"
+#include "core/atomic_file.hpp"
+#include "core/format.hpp"
 #include "ocp/solver.hpp"
 #include "ocp/transcription.hpp"
 
 namespace bodytwin::ocp {
 namespace {
 
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
+std::string fmt(double v) { return format_significant(v, 10); }
 
 /// Distance of g from [lo, hi] (0 inside).
 double violation(double g, double lo, double hi) { return std::max({lo - g, g - hi, 0.0}); }

@@ -1,7 +1,7 @@
 #include "ocp/results_plot.hpp"
 
-#include "model/atomic_file.hpp"
-#include "model/svg_plot.hpp"
+#include "core/atomic_file.hpp"
+#include "core/svg_plot.hpp"
 
 namespace bodytwin::ocp {
 namespace {

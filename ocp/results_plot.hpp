@@ -10,7 +10,7 @@
 
 namespace bodytwin::ocp {
 
-/// The figure as a standalone SVG document (model/svg_plot.hpp); `title` heads it.
+/// The figure as a standalone SVG document (core/svg_plot.hpp); `title` heads it.
 std::string results_svg(const Problem& problem, const Solution& solution, const std::string& title);
 
 /// results_svg written with write_file_atomic.

@@ -10,7 +10,7 @@
 #include <cstring>
 #include <sstream>
 
-#include "model/error.hpp"
+#include "core/error.hpp"
 #include "ocp/transcription.hpp"
 
 namespace bodytwin::ocp {
@@ -153,14 +153,15 @@ class ShootingNlp : public Ipopt::TNLP {
     const double t = elapsed();
     if (opt_.progress) {
       if (iter == 0)
-        std::fprintf(stderr,
-                     "ocp: iter%s objective      inf_pr    inf_du    lg(mu)  ||step||  lg(rg)  alpha_pr ls  time[s]\n", " ");
+        opt_.progress("ocp: iter  objective      inf_pr    inf_du    lg(mu)  ||step||  lg(rg)  alpha_pr ls  time[s]");
       // lg(rg): IPOPT's Hessian regularisation (inertia correction), "-" if none.
       char rg[8] = "     -";
       if (regularization > 0) std::snprintf(rg, sizeof rg, "%6.1f", std::log10(regularization));
-      std::fprintf(stderr, "ocp: %4d%c %13.6e %9.2e %9.2e %6.1f %9.2e %s %9.2e %2d %8.3f\n", static_cast<int>(iter),
-                   mode == Ipopt::RestorationPhaseMode ? 'r' : ' ', obj, inf_pr, inf_du,
-                   mu > 0 ? std::log10(mu) : -99.0, d_norm, rg, alpha_pr, static_cast<int>(ls), t);
+      char line[160];
+      std::snprintf(line, sizeof line, "ocp: %4d%c %13.6e %9.2e %9.2e %6.1f %9.2e %s %9.2e %2d %8.3f",
+                    static_cast<int>(iter), mode == Ipopt::RestorationPhaseMode ? 'r' : ' ', obj, inf_pr, inf_du,
+                    mu > 0 ? std::log10(mu) : -99.0, d_norm, rg, alpha_pr, static_cast<int>(ls), t);
+      opt_.progress(line);
     }
     if (t > opt_.max_wall_time) {
       wall_time_hit = true;

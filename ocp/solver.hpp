@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/progress.hpp"
 #include "ocp/integrator.hpp"
 #include "ocp/problem.hpp"
 
@@ -46,7 +47,9 @@ struct SolverOptions {
   bool allow_acceptable = false;
   double max_wall_time = kInf;    ///< [s] stop after this wall time (checked once per iteration)
   bool use_scaling = true;        ///< use the problem's scales; false: IPOPT without scaling
-  bool progress = true;           ///< one line per iteration on stderr
+  /// One line per IPOPT iteration ("ocp:  12  1.234567e+00 ..." after a header
+  /// line); empty (the default): none.
+  Progress progress;
   int ipopt_print_level = 0;      ///< IPOPT's own output (0 = silent, 5 = IPOPT default)
   std::string linear_solver = "mumps";
   /// Extra IPOPT options by name, e.g. {"mu_strategy", "adaptive"}. Values are

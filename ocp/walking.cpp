@@ -7,7 +7,7 @@
 
 #include "model/activation_dynamics.hpp"
 #include "model/constrained_dynamics.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 #include "model/impact.hpp"
 #include "model/kinematics.hpp"
 

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "model/atomic_file.hpp"
-#include "model/svg_plot.hpp"
+#include "core/atomic_file.hpp"
+#include "core/svg_plot.hpp"
 
 namespace bodytwin::ocp {
 namespace {
@@ -100,8 +100,8 @@ std::string figure2(const WalkingTask& task, const Solution& s, const std::strin
 
 }  // namespace
 
-WalkingStudyResult run_walking_study(const Model& subject, const MuscleSet& muscles, const WalkingStudyOptions& o,
-                                     const std::string& dir_in, const std::function<void(const std::string&)>& log) {
+WalkingStudySummary run_walking_study(const Model& subject, const MuscleSet& muscles, const WalkingStudyOptions& o,
+                                     const std::string& dir_in, const Progress& log) {
   const SagittalWalker body = make_sagittal_walker(subject, muscles);
   const std::string dir = dir_in.empty() || dir_in.back() == '/' ? dir_in : dir_in + "/";
   WalkingOptions wo = o.walking;
@@ -111,7 +111,7 @@ WalkingStudyResult run_walking_study(const Model& subject, const MuscleSet& musc
   for (bool with_exo : {false, true}) {
     wo.exo = with_exo;
     const std::string tag = with_exo ? "exo" : "no_exo";
-    log("solving walking " + (with_exo ? "with the " + o.exo_name : std::string("without exo")) + "\n");
+    report(log, "solving walking " + (with_exo ? "with the " + o.exo_name : std::string("without exo")));
     tasks.push_back(walking_task(body, wo));
     const WalkingTask& task = tasks.back();
     if (with_exo && sols[0].summary.usable()) {
@@ -124,7 +124,7 @@ WalkingStudyResult run_walking_study(const Model& subject, const MuscleSet& musc
       sols.push_back(solve(task.problem, o.solver, task.guess));
     }
     const Solution& sol = sols.back();
-    log(sol.summary.brief() + "\n" + sol.diagnosis.report());
+    report_lines(log, sol.summary.brief() + "\n" + sol.diagnosis.report());
     write_results_csv(task.problem, sol, dir + "trajectories_" + tag + ".csv");
     write_results_json(task.problem, sol, dir + "solver_" + tag + ".json");
     summary[tag] = report_json(walking_report(task, sol));
@@ -145,7 +145,7 @@ WalkingStudyResult run_walking_study(const Model& subject, const MuscleSet& musc
                         "both with these values";
     }
   }
-  WalkingStudyResult result;
+  WalkingStudySummary result;
   result.converged = sols[0].summary.converged() && sols[1].summary.converged();
   for (const auto& s : sols)
     if (!s.summary.converged() && result.failure.empty()) result.failure = s.summary.brief();

@@ -31,6 +31,7 @@
 #include <functional>
 #include <string>
 
+#include "core/progress.hpp"
 #include "model/model.hpp"
 #include "model/muscle_set.hpp"
 #include "ocp/solver.hpp"
@@ -44,18 +45,18 @@ struct WalkingStudyOptions {
   std::string exo_name = "ankle-spring";  ///< device name in files and plots
 };
 
-struct WalkingStudyResult {
+struct WalkingStudySummary {
   nlohmann::json design;   ///< the content of design.json
   bool converged = false;  ///< IPOPT reported success for both solves
   std::string failure;     ///< the first solve that did not converge (its summary), else empty
 };
 
-/// Solves both cases (progress and IPOPT's reports go to `log`, whole lines)
+/// Solves both cases (progress and IPOPT's reports go to `log`, one line per call)
 /// and writes the files above into `dir` (which must exist). Throws
 /// ModelError/InputError for a subject model or muscle set the task cannot
 /// use; a solve that does not converge is reported in the result (its files
 /// are still written).
-WalkingStudyResult run_walking_study(const Model& subject, const MuscleSet& muscles, const WalkingStudyOptions& options,
-                                     const std::string& dir, const std::function<void(const std::string&)>& log);
+WalkingStudySummary run_walking_study(const Model& subject, const MuscleSet& muscles, const WalkingStudyOptions& options,
+                                     const std::string& dir, const Progress& log);
 
 }  // namespace bodytwin::ocp

@@ -13,9 +13,9 @@
 #include "calib/mri/nifti.hpp"
 #include "calib/scale_inputs.hpp"
 #include "calib/subject.hpp"
-#include "model/atomic_file.hpp"
-#include "model/error.hpp"
-#include "model/svg_plot.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/svg_plot.hpp"
 #include "model/urdf.hpp"
 
 namespace bodytwin::app {
@@ -107,7 +107,7 @@ void run(MriOptions o) {
   opt.cloud.outlier_neighbours = o.outlier_k;
   opt.cloud.outlier_stddev = o.outlier_std;
   opt.cloud.pcl_cross_check = !o.no_pcl_check;
-  opt.progress = !o.quiet;
+  if (!o.quiet) opt.progress = [](const std::string& line) { std::cerr << "bodytwin: mri-inertia: " << line << "\n"; };
   if (!o.quiet)
     std::cerr << "bodytwin: mri-inertia: " << volume.dim[0] << "x" << volume.dim[1] << "x" << volume.dim[2] << " voxels of "
               << std::setprecision(4) << volume.spacing().transpose() * 1e3 << " mm from " << o.labels << "\n";
@@ -197,7 +197,7 @@ void setup(CLI::App& app) {
   c->callback([o] { run(*o); });
 }
 
-const bool registered = register_command(&setup, kMriInertiaOrder);
+const bool registered = register_command(kMriInertiaName, &setup);
 
 }  // namespace
 }  // namespace bodytwin::app

@@ -13,8 +13,8 @@
 #include "calib/mri/model_merge.hpp"
 #include "calib/mri/mri_inertia.hpp"
 #include "calib/mri/nifti.hpp"
-#include "model/atomic_file.hpp"
-#include "model/error.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
 #include "model/urdf.hpp"
 
 namespace bodytwin::app {
@@ -51,6 +51,7 @@ void run(const StepOptions& o) {
   Model model = load_urdf(o.model);
   mri::MriInertiaOptions opt;
   opt.clean = o.clean;
+  opt.progress = [](const std::string& line) { std::cerr << "progress: " << line << std::endl; };
   std::cerr << "progress: " << volume.dim[0] << "x" << volume.dim[1] << "x" << volume.dim[2] << " voxels" << std::endl;
   mri::MriInertiaSummary sum = mri::compute_mri_inertia(volume, map, opt, &model);
   sum.warnings.insert(sum.warnings.begin(), warnings.begin(), warnings.end());
@@ -91,7 +92,7 @@ void setup(CLI::App& app) {
   c->callback([o] { run(*o); });
 }
 
-const bool registered = register_command(&setup, 1000);
+const bool registered = register_command(kMriStepName, &setup);
 
 }  // namespace
 }  // namespace bodytwin::app

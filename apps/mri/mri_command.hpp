@@ -9,7 +9,6 @@ namespace bodytwin::app {
 inline constexpr const char* kMriInertiaName = "mri-inertia";
 inline constexpr const char* kMriInertiaSummary =
     "Segment mass, centre of mass and inertia from a segmented MRI/CT label volume";
-inline constexpr int kMriInertiaOrder = 60;  ///< place in the help listing (command_registry.hpp)
 
 /// The pipeline's MRI step in the helper (hidden from the listing; apps/mri/cmd_mri_step.cpp).
 inline constexpr const char* kMriStepName = "pipeline-mri-step";

@@ -15,8 +15,8 @@
 #include <set>
 #include <sstream>
 
-#include "model/atomic_file.hpp"
-#include "model/error.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
 
 extern char** environ;
 

@@ -4,7 +4,7 @@
 #include <fstream>
 #include <vector>
 
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::pipeline {
 

@@ -12,7 +12,7 @@
 #include <filesystem>
 #include <iostream>
 
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 extern char** environ;
 

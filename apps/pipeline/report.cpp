@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "apps/pipeline/report_sections.hpp"
-#include "model/svg_plot.hpp"
+#include "core/svg_plot.hpp"
 
 namespace bodytwin::pipeline {
 using nlohmann::json;

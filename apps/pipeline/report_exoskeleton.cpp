@@ -4,7 +4,7 @@
 
 #include <sstream>
 
-#include "model/svg_plot.hpp"
+#include "core/svg_plot.hpp"
 
 namespace bodytwin::pipeline {
 using nlohmann::json;

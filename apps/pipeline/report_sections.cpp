@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "model/svg_plot.hpp"
+#include "core/svg_plot.hpp"
 
 namespace bodytwin::pipeline {
 using nlohmann::json;
@@ -77,7 +77,7 @@ std::string joint_centre_section(const ReportData& d) {
     h << "<tr><td>" << xml_escape(trials[i].value("joint", "")) << "</td><td>" << xml_escape(trials[i].value("method", ""))
       << "</td><td>" << xml_escape(trials[i].value("file", "")) << "</td>" << num_cell(d, file, p + "/frames_used", 0)
       << num_cell(d, file, p + "/rms_residual_m", 5) << num_cell(d, file, p + "/ci95_radius_m", 5);
-    for (int k = 0; k < 3; ++k) h << num_cell(d, file, p + "/center_lab_m/" + std::to_string(k), 4);
+    for (int k = 0; k < 3; ++k) h << num_cell(d, file, p + "/centre_lab_m/" + std::to_string(k), 4);
     h << "<td class=\"num\">";
     for (int k = 0; k < 3; ++k)
       h << (k ? ", " : "") << fixed(trials[i]["range_of_motion_rad"][k].get<double>(), 2);

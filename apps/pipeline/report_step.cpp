@@ -4,8 +4,8 @@
 
 #include "apps/pipeline/report.hpp"
 #include "apps/pipeline/steps.hpp"
-#include "model/atomic_file.hpp"
-#include "model/error.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::pipeline {
 namespace fs = std::filesystem;

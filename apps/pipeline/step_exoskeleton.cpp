@@ -27,7 +27,7 @@
 #include <map>
 
 #include "apps/pipeline/steps.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 #include "model/muscle_set.hpp"
 #include "model/urdf.hpp"
 #include "ocp/lifting_study.hpp"
@@ -177,16 +177,9 @@ Step exoskeleton_step() {
     o.solver.tolerance = o.solver.constraint_tolerance = set["tolerance"];
     o.solver.max_wall_time = set["max_time_s"];
     o.exo_name = set["device"];
-    o.solver.progress = !ctx.quiet;  // IPOPT's iteration lines follow `bodytwin run -q`
-    const ocp::LiftingStudyResult r = ocp::run_lifting_study(model, muscles, o, ctx.output(""), [&](const std::string& text) {
-      // One progress line per line of the solver's report.
-      for (size_t at = 0; at < text.size();) {
-        const size_t end = text.find('\n', at);
-        const std::string line = text.substr(at, end == std::string::npos ? std::string::npos : end - at);
-        if (!line.empty()) ctx.progress(line);
-        at = end == std::string::npos ? text.size() : end + 1;
-      }
-    });
+    // No per-iteration lines: `bodytwin run` shows one line per solve and its summary.
+    const ocp::LiftingStudySummary r = ocp::run_lifting_study(model, muscles, o, ctx.output(""),
+                                                             [&](const std::string& line) { ctx.progress(line); });
     if (!r.converged)
       throw NumericalError("exoskeleton: a lifting solve did not converge (" + r.failure + "); in " +
                            ctx.subject.path + " try coarser exoskeleton.intervals or a larger exoskeleton.max_time_s");

@@ -10,8 +10,8 @@
 #include <unistd.h>
 
 #include "apps/pipeline/digest.hpp"
-#include "model/atomic_file.hpp"
-#include "model/error.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::pipeline {
 namespace fs = std::filesystem;

@@ -38,7 +38,7 @@
 
 #include "apps/pipeline/steps.hpp"
 #include "identify/identification_job.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::pipeline {
 using nlohmann::json;

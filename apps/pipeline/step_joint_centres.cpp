@@ -1,12 +1,12 @@
 // The functional joint-centre step: every functional trial of the subject
 // file fitted with the same code as `bodytwin scale` (calib/scale_inputs.hpp
 // fit_functional_trials, i.e. calib/functional_joint.hpp as in `bodytwin
-// joint-center`), with segment frames from the static trial so the centres
+// joint-centre`), with segment frames from the static trial so the centres
 // are in the static trial's lab frame, where the scaling step uses them.
 //
 // Outputs (OUTDIR/joint_centres/):
 //   joint_centres.json  {"units", "static_trial", "trials": [{"joint", "file",
-//       "method", "center_lab_m" (static-trial lab frame [m]), "source" (how it
+//       "method", "centre_lab_m" (static-trial lab frame [m]), "source" (how it
 //       was found, as the scaler reports it), "rms_residual_m", "ci95_radius_m",
 //       "frames", "frames_used", "range_of_motion_rad" (about the parent x, y,
 //       z axes), "conditioning", "has_axis", "axis_lab" (hinges), "residual_m"
@@ -19,7 +19,7 @@
 
 #include "apps/pipeline/steps.hpp"
 #include "calib/scale_inputs.hpp"
-#include "model/svg_plot.hpp"
+#include "core/svg_plot.hpp"
 
 namespace bodytwin::pipeline {
 using nlohmann::json;
@@ -29,14 +29,14 @@ namespace {
 json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 
 json trial_json(const SubjectFile& subj, const calib::FunctionalTrialFit& f) {
-  const calib::FunctionalJointResult& r = f.result;
+  const calib::FunctionalJointSummary& r = f.result;
   json residual = json::array();
   for (Eigen::Index i = 0; i < r.residual.size(); ++i)
     residual.push_back(std::isfinite(r.residual[i]) ? json(r.residual[i]) : json());
   json t = {{"joint", f.joint},
             {"file", subj.as_written(f.file)},
             {"method", calib::to_string(r.method)},
-            {"center_lab_m", vec(f.center.lab)},
+            {"centre_lab_m", vec(f.center.lab)},
             {"source", subj.as_written(f.center.source)},
             {"rms_residual_m", r.rms_residual},
             {"ci95_radius_m", r.ci95.radius},
@@ -52,7 +52,7 @@ json trial_json(const SubjectFile& subj, const calib::FunctionalTrialFit& f) {
 }
 
 std::string residual_svg(const SubjectFile& subj, const calib::FunctionalTrialFit& f) {
-  const calib::FunctionalJointResult& r = f.result;
+  const calib::FunctionalJointSummary& r = f.result;
   std::vector<double> frame, mm;
   for (Eigen::Index i = 0; i < r.residual.size(); ++i) {
     frame.push_back(static_cast<double>(i));

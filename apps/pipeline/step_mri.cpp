@@ -18,7 +18,7 @@
 #include "apps/mri/mri_command.hpp"
 #include "apps/pipeline/helper_program.hpp"
 #include "apps/pipeline/steps.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::pipeline {
 

@@ -14,8 +14,8 @@
 #include "apps/pipeline/steps.hpp"
 #include "calib/scale_inputs.hpp"
 #include "calib/scaling_export.hpp"
-#include "model/atomic_file.hpp"
-#include "model/error.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
 #include "model/urdf.hpp"
 
 namespace bodytwin::pipeline {
@@ -34,14 +34,14 @@ json measurements_json(const calib::Measurements& m) {
 }
 
 /// Functional centres written by the joint_centres step (trial order; a later
-/// trial of the same joint wins, as in calib::functional_joint_centers).
-std::map<std::string, calib::KnownJointCenter> known_centres(const std::string& file) {
-  std::map<std::string, calib::KnownJointCenter> known;
+/// trial of the same joint wins, as in calib::functional_joint_centres).
+std::map<std::string, calib::KnownJointCentre> known_centres(const std::string& file) {
+  std::map<std::string, calib::KnownJointCentre> known;
   const json j = json::parse(read_file(file));
   for (const auto& t : j.at("trials")) {
-    const auto& c = t.at("center_lab_m");
+    const auto& c = t.at("centre_lab_m");
     known[t.at("joint").get<std::string>()] =
-        calib::KnownJointCenter{Eigen::Vector3d(c[0].get<double>(), c[1].get<double>(), c[2].get<double>()),
+        calib::KnownJointCentre{Eigen::Vector3d(c[0].get<double>(), c[1].get<double>(), c[2].get<double>()),
                                 t.at("source").get<std::string>()};
   }
   return known;
@@ -75,7 +75,7 @@ Step scaling_step() {
     const calib::StaticMarkers means = calib::static_marker_means(st, d.static_trial.frames, d.field("static_trial.frames"));
     const auto known = ctx.has_upstream("joint_centres")
                            ? known_centres(ctx.upstream("joint_centres", "joint_centres.json"))
-                           : std::map<std::string, calib::KnownJointCenter>{};
+                           : std::map<std::string, calib::KnownJointCentre>{};
     calib::ScaledSubject sc = calib::scale_subject(d, means, known);
     for (const auto& w : sc.warnings) ctx.warning(subj.as_written(w));
     sc.model.name = "bodytwin_fullbody";

@@ -4,9 +4,9 @@
 
 #include <Eigen/Core>
 
-#include "model/atomic_file.hpp"
+#include "core/atomic_file.hpp"
 #include "model/data.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 #include "model/kinematics.hpp"
 #include "model/urdf.hpp"
 

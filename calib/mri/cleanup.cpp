@@ -8,7 +8,7 @@
 #include <cmath>
 #include <map>
 
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::mri {
 

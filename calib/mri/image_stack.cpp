@@ -7,8 +7,8 @@
 #include <cmath>
 #include <filesystem>
 
-#include "model/atomic_file.hpp"
-#include "model/error.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::mri {
 namespace {

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "model/atomic_file.hpp"
-#include "model/error.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::mri {
 namespace {

@@ -4,7 +4,7 @@
 #include <iomanip>
 #include <sstream>
 
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::mri {
 

@@ -4,12 +4,12 @@
 #include <chrono>
 #include <cstdio>
 #include <iomanip>
-#include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "model/error.hpp"
+#include "core/error.hpp"
+#include "core/format.hpp"
 
 namespace bodytwin::mri {
 namespace {
@@ -94,7 +94,7 @@ MriInertiaSummary compute_mri_inertia(LabelVolume& volume, const LabelMap& map, 
   const auto say = [&](const std::string& msg) {
     if (!o.progress) return;
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::cerr << "bodytwin: mri-inertia: [" << std::fixed << std::setprecision(2) << t << " s] " << msg << "\n";
+    o.progress("[" + format_fixed(t, 2) + " s] " + msg);
   };
   const std::map<std::string, Pairs> landmarks = resolve_landmarks(map, model);
   if (o.clean) {

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "core/progress.hpp"
 #include "calib/mri/cleanup.hpp"
 #include "calib/mri/label_map.hpp"
 #include "calib/mri/segment_clouds.hpp"
@@ -24,7 +25,7 @@ struct MriInertiaOptions {
   bool clean = true;        ///< run the slice-wise clean-up first (cleanup.hpp)
   CleanupOptions cleanup;
   CloudOptions cloud;       ///< outlier removal and PCL cross-check
-  bool progress = false;    ///< print progress lines on stderr
+  Progress progress;        ///< one line per stage ("[0.42 s] clean-up removed ..."); empty: none
   /// Empty if valid, else a message naming the field.
   std::string validate() const;
 };

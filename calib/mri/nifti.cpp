@@ -12,8 +12,8 @@
 #include <limits>
 #include <type_traits>
 
-#include "model/atomic_file.hpp"
-#include "model/error.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::mri {
 namespace {

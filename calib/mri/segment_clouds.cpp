@@ -11,7 +11,7 @@
 #include <limits>
 #include <map>
 
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::mri {
 namespace {

@@ -5,7 +5,7 @@
 #include <Eigen/SVD>
 #include <cmath>
 
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::mri {
 

@@ -34,6 +34,21 @@ TEST(CliUsage, CommandListDescribesEveryTaskAndDataSource) {
   EXPECT_NE(identify.find("inverse-dynamics"), std::string::npos) << identify;
 }
 
+TEST(CliUsage, CommandListFollowsTheOneOrderWithoutTheHiddenHelperStep) {
+  const auto r = run_bodytwin("--help");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::size_t previous = 0;
+  for (const char* command : {"model", "scale", "inspect", "convert", "joint-centre", "muscle", "run", "batch",
+                              "identify-muscles", "mri-inertia", "ocp", "optimize-exo", "track-lifting"}) {
+    std::size_t at = r.out.find("\n  " + std::string(command) + " ");
+    if (at == std::string::npos) at = r.out.find("\n  " + std::string(command) + ",");  // listed with its aliases
+    ASSERT_NE(at, std::string::npos) << command << " is not listed:\n" << r.out;
+    EXPECT_GT(at, previous) << command << " is out of order:\n" << r.out;
+    previous = at;
+  }
+  EXPECT_EQ(r.out.find("pipeline-mri-step"), std::string::npos) << "the helper's hidden step is not a bodytwin command";
+}
+
 TEST(CliUsage, HelpAndVersionGoToStdoutWithExitCodeZero) {
   for (const std::string& args : {"--help", "run --help", "model --help", "model info --help", "muscle set -h"}) {
     const auto r = run_bodytwin(args);

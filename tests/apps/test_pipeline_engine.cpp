@@ -11,8 +11,8 @@
 #include <map>
 
 #include "apps/pipeline/step_graph.hpp"
-#include "model/atomic_file.hpp"
-#include "model/error.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
 #include "tests/support/cli_run.hpp"
 
 namespace fs = std::filesystem;

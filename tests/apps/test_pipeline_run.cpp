@@ -158,18 +158,18 @@ TEST(PipelineRun, ScalingIsTheSameAsBodytwinScale) {
   EXPECT_EQ(slurp(a + "model.urdf"), urdf);
   const json ja = json::parse(slurp(a + "scaling.json")), jb = json::parse(slurp(b + "scaling.json"));
   EXPECT_EQ(ja["lengths"], jb["lengths"]);
-  ASSERT_EQ(ja["joint_centers"].size(), jb["joint_centers"].size());
-  for (size_t i = 0; i < ja["joint_centers"].size(); ++i)
-    EXPECT_EQ(ja["joint_centers"][i]["lab_m"], jb["joint_centers"][i]["lab_m"]) << i;
+  ASSERT_EQ(ja["joint_centres"].size(), jb["joint_centres"].size());
+  for (size_t i = 0; i < ja["joint_centres"].size(); ++i)
+    EXPECT_EQ(ja["joint_centres"][i]["lab_m"], jb["joint_centres"][i]["lab_m"]) << i;
   // The left hip came from the functional trial, as reported by the joint-centre step.
   const json jc = json::parse(slurp(subj.out + "/joint_centres/joint_centres.json"));
   ASSERT_EQ(jc["trials"].size(), 1u);
   EXPECT_EQ(jc["trials"][0]["joint"], "hip_l");
   bool hip = false;
-  for (const auto& c : ja["joint_centers"])
+  for (const auto& c : ja["joint_centres"])
     if (c["joint"] == "hip_l") {
       hip = true;
-      EXPECT_EQ(c["lab_m"], jc["trials"][0]["center_lab_m"]);
+      EXPECT_EQ(c["lab_m"], jc["trials"][0]["centre_lab_m"]);
       EXPECT_NE(c["source"].get<std::string>().find("functional score from ../functional/FunctionalLHip.c3d"), std::string::npos)
           << c["source"];
     }

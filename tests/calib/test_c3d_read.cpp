@@ -7,7 +7,7 @@
 #include <iterator>
 
 #include "calib/c3d.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 using namespace bodytwin;
 using namespace bodytwin::calib;

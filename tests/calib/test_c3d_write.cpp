@@ -5,8 +5,8 @@
 
 #include "calib/c3d.hpp"
 #include "calib/trc.hpp"
-#include "model/atomic_file.hpp"
-#include "model/error.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
 
 using namespace bodytwin;
 using namespace bodytwin::calib;

@@ -9,7 +9,7 @@
 
 #include "calib/functional_joint.hpp"
 #include "calib/joint_motion_sim.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bc = bodytwin::calib;
 
@@ -19,7 +19,7 @@ constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 struct JointRun {
   bc::SimulatedJointTrial sim;
-  bc::FunctionalJointResult result;
+  bc::FunctionalJointSummary result;
 };
 
 JointRun run(const bc::JointMotionOptions& mo, const bc::FunctionalJointOptions& fo = {}) {
@@ -33,8 +33,8 @@ JointRun run(const bc::JointMotionOptions& mo, const bc::FunctionalJointOptions&
 
 Eigen::Vector3d mean_lab(const bc::SimulatedJointTrial& s) {
   Eigen::Vector3d m = Eigen::Vector3d::Zero();
-  for (const auto& c : s.center_lab) m += c;
-  return m / static_cast<double>(s.center_lab.size());
+  for (const auto& c : s.centre_lab) m += c;
+  return m / static_cast<double>(s.centre_lab.size());
 }
 
 std::string message_of(const std::function<void()>& f) {
@@ -54,9 +54,9 @@ TEST(FunctionalJoint, ScoreGivesTheCentreInBothSegmentsAndTheLabWithDiagnostics)
   EXPECT_EQ(j.method, bc::JointMethod::Score);
   EXPECT_TRUE(j.refined);
   EXPECT_TRUE(j.refinement.usable()) << j.refinement.message;
-  EXPECT_LT((j.center_parent - r.sim.center_parent).norm(), 1.5e-3);
-  EXPECT_LT((j.center_child - r.sim.center_child).norm(), 2.0e-3);
-  EXPECT_LT((j.center_lab - mean_lab(r.sim)).norm(), 1.5e-3);
+  EXPECT_LT((j.centre_parent - r.sim.centre_parent).norm(), 1.5e-3);
+  EXPECT_LT((j.centre_child - r.sim.centre_child).norm(), 2.0e-3);
+  EXPECT_LT((j.centre_lab - mean_lab(r.sim)).norm(), 1.5e-3);
   EXPECT_EQ(j.frames, 1000);
   EXPECT_EQ(j.frames_used, 1000);
   EXPECT_EQ(j.parent_skipped + j.child_skipped, 0);
@@ -81,8 +81,8 @@ TEST(FunctionalJoint, SphereAndSaraThroughTheSameEntryPoint) {
   bc::FunctionalJointOptions fo;
   fo.method = bc::JointMethod::Sphere;
   const JointRun s = run({}, fo);
-  EXPECT_LT((s.result.center_parent - s.sim.center_parent).norm(), 1.5e-3);
-  EXPECT_LT((s.result.center_child - s.sim.center_child).norm(), 2.0e-3);
+  EXPECT_LT((s.result.centre_parent - s.sim.centre_parent).norm(), 1.5e-3);
+  EXPECT_LT((s.result.centre_child - s.sim.centre_child).norm(), 2.0e-3);
   EXPECT_FALSE(s.result.has_axis);
 
   bc::JointMotionOptions hinge;
@@ -95,7 +95,7 @@ TEST(FunctionalJoint, SphereAndSaraThroughTheSameEntryPoint) {
   EXPECT_GT(std::abs(a.result.axis_parent.dot(a.sim.axis_parent)), std::cos(1 * kDeg));
   EXPECT_GT(std::abs(a.result.axis_child.dot(a.sim.axis_child)), std::cos(1 * kDeg));
   EXPECT_NEAR(a.result.axis_lab.norm(), 1.0, 1e-12);
-  const Eigen::Vector3d d = a.sim.center_parent - a.result.center_parent;
+  const Eigen::Vector3d d = a.sim.centre_parent - a.result.centre_parent;
   EXPECT_LT((d - a.result.axis_parent * a.result.axis_parent.dot(d)).norm(), 2e-3);
   EXPECT_GT(a.result.ci95.axis_angle, 0.0);
   EXPECT_LT(a.result.ci95.axis_angle, 2 * kDeg);
@@ -109,11 +109,11 @@ TEST(FunctionalJoint, BootstrapIsReproducibleAndItsRegionCoversTheTruth) {
     bc::JointMotionOptions mo;
     mo.seed = 300 + s;
     const JointRun r = run(mo);
-    covered += (r.result.center_parent - r.sim.center_parent).norm() <= r.result.ci95.radius;
+    covered += (r.result.centre_parent - r.sim.centre_parent).norm() <= r.result.ci95.radius;
     if (s == 0) {
       const JointRun again = run(mo);
       EXPECT_EQ(again.result.ci95.radius, r.result.ci95.radius);
-      EXPECT_EQ(again.result.center_parent, r.result.center_parent);
+      EXPECT_EQ(again.result.centre_parent, r.result.centre_parent);
     }
   }
   std::printf("[ figures  ] 95%% bootstrap region covered the true centre in %d of %d trials\n", covered, trials);
@@ -157,7 +157,7 @@ TEST(FunctionalJoint, MissingMarkersAreSkippedCountedAndTooManyAreAnError) {
   EXPECT_NEAR(r.result.parent_skipped / 1000.0, 0.348, 0.05);
   EXPECT_NEAR(r.result.child_skipped / 1000.0, 0.348, 0.05);
   EXPECT_LT(r.result.frames_used, 1000 - r.result.parent_skipped);
-  EXPECT_LT((r.result.center_parent - r.sim.center_parent).norm(), 2e-3);
+  EXPECT_LT((r.result.centre_parent - r.sim.centre_parent).norm(), 2e-3);
   EXPECT_TRUE(r.result.residual.hasNaN());  // unused frames are marked
 
   mo.missing_fraction = 0.97;

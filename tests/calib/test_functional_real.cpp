@@ -99,8 +99,8 @@ TEST(FunctionalReal, LeftHipCentreWithin10mmOfTheStoredGamageAndScoreEstimates) 
     o.method = k.method;
     o.refine = k.refine;
     o.bootstrap_samples = 100;
-    const bc::FunctionalJointResult r = bc::estimate_functional_joint(p, c, cm, o);
-    const Eigen::Vector3d mine = f.R.transpose() * (r.center_parent - f.o) * 1e3;
+    const bc::FunctionalJointSummary r = bc::estimate_functional_joint(p, c, cm, o);
+    const Eigen::Vector3d mine = f.R.transpose() * (r.centre_parent - f.o) * 1e3;
     std::printf("[ figures  ] %s: (%.1f, %.1f, %.1f) mm in the pelvis frame; %.1f mm from stored Gamage, %.1f mm from "
                 "stored SCoRE, %.1f mm from LFEP; RMS residual %.2f mm, 95%% radius %.2f mm\n",
                 k.name, mine.x(), mine.y(), mine.z(), (mine - gamage).norm(), (mine - score).norm(), (mine - lfep).norm(),

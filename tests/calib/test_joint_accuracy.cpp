@@ -7,8 +7,8 @@
 #include <cstdio>
 
 #include "calib/joint_axis.hpp"
-#include "calib/joint_center.hpp"
-#include "calib/joint_center_refine.hpp"
+#include "calib/joint_centre.hpp"
+#include "calib/joint_centre_refine.hpp"
 #include "calib/joint_motion_sim.hpp"
 
 namespace bc = bodytwin::calib;
@@ -44,22 +44,22 @@ MeanErrors mean_errors(double amplitude_deg, int trials, double soft_tissue = 0.
     o.seed = 1000 + s;
     const Trial t = make_trial(o);
     const bc::ScoreFit score = bc::score_fit(t.parent, t.child);
-    e.score += (score.center_parent - t.sim.center_parent).norm();
-    e.score_uncompensated += (bc::score_fit(t.parent, t.child, {}, false).center_parent - t.sim.center_parent).norm();
+    e.score += (score.centre_parent - t.sim.centre_parent).norm();
+    e.score_uncompensated += (bc::score_fit(t.parent, t.child, {}, false).centre_parent - t.sim.centre_parent).norm();
     const auto pts = bc::markers_in_parent_frame(t.parent, t.sim.child_markers);
     const bc::SphereFit sphere = bc::sphere_fit(pts);
-    e.sphere += (sphere.center - t.sim.center_parent).norm();
+    e.sphere += (sphere.center - t.sim.centre_parent).norm();
     bc::SphereFitOptions raw;
     raw.bias_compensation = false;
-    e.sphere_uncompensated += (bc::sphere_fit(pts, {}, raw).center - t.sim.center_parent).norm();
+    e.sphere_uncompensated += (bc::sphere_fit(pts, {}, raw).center - t.sim.centre_parent).norm();
     if (refine) {
-      Eigen::Vector3d cp = score.center_parent, cd = score.center_child;
+      Eigen::Vector3d cp = score.centre_parent, cd = score.centre_child;
       EXPECT_TRUE(bc::refine_score(t.parent, t.child, cp, cd).usable());
-      e.score_refined += (cp - t.sim.center_parent).norm();
+      e.score_refined += (cp - t.sim.centre_parent).norm();
       Eigen::Vector3d c = sphere.center;
       Eigen::VectorXd r = sphere.radius;
       EXPECT_TRUE(bc::refine_sphere(pts, c, r).usable());
-      e.sphere_refined += (c - t.sim.center_parent).norm();
+      e.sphere_refined += (c - t.sim.centre_parent).norm();
     }
   }
   for (double* v : {&e.score, &e.score_uncompensated, &e.sphere, &e.sphere_uncompensated, &e.score_refined, &e.sphere_refined}) *v /= trials;
@@ -115,11 +115,11 @@ TEST(JointAccuracy, RobustRefinementRejectsFramesWithAClusterJump) {
     const auto p = bc::fit_segment_poses(sim.parent_markers, sim.parent_geometry);
     const auto c = bc::fit_segment_poses(sim.child_markers, sim.child_geometry);
     const bc::ScoreFit f = bc::score_fit(p, c);
-    closed += (f.center_parent - sim.center_parent).norm();
-    Eigen::Vector3d cp = f.center_parent, cd = f.center_child;
+    closed += (f.centre_parent - sim.centre_parent).norm();
+    Eigen::Vector3d cp = f.centre_parent, cd = f.centre_child;
     const bc::RefineSummary r = bc::refine_score(p, c, cp, cd);
     ASSERT_TRUE(r.usable()) << r.message;
-    refined += (cp - sim.center_parent).norm();
+    refined += (cp - sim.centre_parent).norm();
     downweighted += r.downweighted_frames;
   }
   std::printf("[ figures  ] 5%% frames with a 40 mm jump: SCoRE %.2f mm, refined %.2f mm, %.0f frames down-weighted per trial\n",
@@ -142,7 +142,7 @@ TEST(JointAccuracy, SaraAxisWithin1DegreeAt60DegreesFlexion) {
     const bc::SaraFit f = bc::sara_fit(t.parent, t.child);
     angle += std::acos(std::min(1.0, std::abs(f.axis_parent.dot(t.sim.axis_parent))));
     // The true centre lies on the true axis: its distance from the fitted axis line.
-    const Eigen::Vector3d d = t.sim.center_parent - f.point_parent;
+    const Eigen::Vector3d d = t.sim.centre_parent - f.point_parent;
     point += (d - f.axis_parent * f.axis_parent.dot(d)).norm();
     EXPECT_NEAR(std::abs(f.axis_child.dot(t.sim.axis_child)), 1.0, 1e-3);
   }

@@ -6,8 +6,8 @@
 #include "calib/mri/cleanup.hpp"
 #include "calib/mri/image_stack.hpp"
 #include "calib/mri/voxel_inertia.hpp"
-#include "model/atomic_file.hpp"
-#include "model/error.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
 #include "tests/calib/mri_phantom.hpp"
 
 namespace bodytwin::mri {

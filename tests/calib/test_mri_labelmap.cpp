@@ -5,7 +5,7 @@
 
 #include "calib/mri/label_map.hpp"
 #include "calib/mri/voxel_inertia.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::mri {
 namespace {

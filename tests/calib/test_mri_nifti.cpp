@@ -7,8 +7,8 @@
 
 #include "calib/mri/nifti.hpp"
 #include "calib/mri/voxel_inertia.hpp"
-#include "model/atomic_file.hpp"
-#include "model/error.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::mri {
 namespace {

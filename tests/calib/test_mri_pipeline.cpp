@@ -6,7 +6,7 @@
 
 #include "calib/mri/model_merge.hpp"
 #include "calib/mri/mri_inertia.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 #include "model/fullbody_template.hpp"
 #include "tests/calib/mri_phantom.hpp"
 
@@ -116,8 +116,12 @@ TEST(MriPipeline, TwoTissueLimbEndToEndWithRegistrationAndMerge) {
     map.landmarks["thigh_r"].push_back(l);
   }
   MriInertiaOptions opt;
-  opt.progress = true;
+  std::vector<std::string> progress;
+  opt.progress = [&](const std::string& line) { progress.push_back(line); };
   const MriInertiaSummary s = compute_mri_inertia(v, map, opt);
+  ASSERT_FALSE(progress.empty()) << "one line per stage";
+  EXPECT_EQ(progress.front().rfind("[", 0), 0u) << progress.front();
+  EXPECT_NE(progress.front().find(" s] "), std::string::npos) << progress.front();
   ASSERT_EQ(s.segments.size(), 1u);
   const SegmentResult& r = s.segments[0];
   EXPECT_NEAR(r.scanner.mass, ph.truth.mass, 0.005 * ph.truth.mass);

@@ -7,7 +7,7 @@
 #include "calib/c3d.hpp"
 #include "calib/filter.hpp"
 #include "calib/gaps.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 using namespace bodytwin;
 using namespace bodytwin::calib;

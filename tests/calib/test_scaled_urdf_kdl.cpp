@@ -11,7 +11,7 @@
 
 #include "calib/scale_inputs.hpp"
 #include "calib/scaling_export.hpp"
-#include "model/atomic_file.hpp"
+#include "core/atomic_file.hpp"
 #include "model/deleva1996.hpp"
 #include "model/kinematics.hpp"
 #include "model/rnea.hpp"

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "calib/scaling.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 #include "scaling_fixture.hpp"
 
 using namespace bodytwin;
@@ -77,7 +77,7 @@ TEST(Scaling, RecoversTheModelThatGeneratedTheStaticTrial) {
   }
   EXPECT_GE(sc.model.marker_index("LHEEL_CONTACT"), 0);  // contact points are kept
   // Sources name how each joint centre was found.
-  for (const auto& jc : sc.joint_centers)
+  for (const auto& jc : sc.joint_centres)
     if (jc.joint == "hip_l") {
       EXPECT_NE(jc.source.find("virtual marker LHJC"), std::string::npos);
     }
@@ -114,7 +114,7 @@ TEST(Scaling, HarringtonHipCentresAndReportedDefaults) {
   const Vector3d want_r = mid + (x_ant * (-0.24 * PD - 9.9) + y_up * (-0.30 * PW - 10.9) + z_right * (0.33 * PW + 7.3)) / 1000;
   const Vector3d want_l = mid + (x_ant * (-0.24 * PD - 9.9) + y_up * (-0.30 * PW - 10.9) - z_right * (0.33 * PW + 7.3)) / 1000;
   int found = 0;
-  for (const auto& jc : sc.joint_centers) {
+  for (const auto& jc : sc.joint_centres) {
     if (jc.joint == "hip_r") {
       EXPECT_LT((jc.lab - want_r).norm(), 1e-12);
       ++found;
@@ -209,6 +209,6 @@ TEST(Scaling, KnownJointCentresTakePrecedence) {
   const ScaledSubject sc = scale_subject(subject, person.markers, {{"hip_l", {hip, "functional SCoRE (test)"}}});
   EXPECT_NEAR(sc.dims.thigh[0], person.dims.thigh[0] + 0.02, 1e-9);
   bool reported = false;
-  for (const auto& jc : sc.joint_centers) reported = reported || (jc.joint == "hip_l" && jc.source == "functional SCoRE (test)");
+  for (const auto& jc : sc.joint_centres) reported = reported || (jc.joint == "hip_l" && jc.source == "functional SCoRE (test)");
   EXPECT_TRUE(reported);
 }

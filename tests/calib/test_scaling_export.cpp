@@ -9,8 +9,8 @@
 #include <sstream>
 
 #include "calib/scaling_export.hpp"
-#include "model/atomic_file.hpp"
-#include "model/error.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
 #include "model/crba.hpp"
 #include "model/kinematics.hpp"
 #include "model/rnea.hpp"
@@ -147,7 +147,7 @@ TEST(ScalingExport, ScalingReportListsFactorsSourcesAndDefaults) {
   }
   EXPECT_TRUE(thigh);
   EXPECT_TRUE(j["default_segments"].empty());
-  EXPECT_EQ(j["joint_centers"].size(), 12u);
+  EXPECT_EQ(j["joint_centres"].size(), 12u);
   const auto markers = read_csv_rows(w.dir + "/markers.csv");
   EXPECT_EQ(markers.size(), 1u + w.scaled.markers.size());
   EXPECT_EQ(markers[0][1], "segment");

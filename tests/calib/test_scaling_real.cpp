@@ -15,8 +15,8 @@ using Eigen::Vector3d;
 namespace {
 const std::string kData = BODYTWIN_DATA_DIR;
 
-const JointCenterReport& joint(const ScaledSubject& sc, const std::string& name) {
-  for (const auto& j : sc.joint_centers)
+const JointCentreReport& joint(const ScaledSubject& sc, const std::string& name) {
+  for (const auto& j : sc.joint_centres)
     if (j.joint == name) return j;
   throw std::runtime_error("no joint centre " + name);
 }

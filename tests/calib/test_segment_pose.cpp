@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "calib/segment_pose.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 #include "model/spatial.hpp"
 
 namespace bc = bodytwin::calib;

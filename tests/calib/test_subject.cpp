@@ -7,7 +7,7 @@
 
 #include "calib/marker_set.hpp"
 #include "calib/subject.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 using namespace bodytwin;
 using namespace bodytwin::calib;

@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "identify/dynamometer_fit.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 #include "model/torque_muscle_data.hpp"
 #include "synthetic_session.hpp"
 
@@ -38,13 +38,13 @@ SyntheticRig person() {
   return rig;
 }
 
-const FittedValue& value(const DynamometerFitResult& r, const std::string& muscle, const std::string& name) {
+const FittedValue& value(const DynamometerFitSummary& r, const std::string& muscle, const std::string& name) {
   for (const auto& v : r.values)
     if (v.muscle == muscle && v.name == name) return v;
   throw std::runtime_error("no value " + muscle + "." + name);
 }
 
-void expect_recovered(const DynamometerFitResult& r, const SyntheticRig& rig) {
+void expect_recovered(const DynamometerFitSummary& r, const SyntheticRig& rig) {
   for (int m = 0; m < 2; ++m) {
     const auto& t = rig.truth[m];
     const auto& f = r.muscles[m];
@@ -70,7 +70,7 @@ TEST(DynamometerFit, RecoversKnownParametersWithFittedGravity) {
   const auto sessions = knee_sessions(rig, {30, 90, 150, 210, 270});
   DynamometerFitOptions o;
   o.gravity = GravitySource::Fit;
-  const DynamometerFitResult r = fit_dynamometer(gymnast_knee(), sessions, o);
+  const DynamometerFitSummary r = fit_dynamometer(gymnast_knee(), sessions, o);
   expect_recovered(r, rig);
   EXPECT_NEAR(r.gravity_cos, rig.gravity_cos, 1.0);
   EXPECT_NEAR(r.gravity_sin, rig.gravity_sin, 1.0);
@@ -88,7 +88,7 @@ TEST(DynamometerFit, RecoversKnownParametersWithLimbGravity) {
   o.gravity_cos = g[0];
   o.gravity_sin = g[1];
   EXPECT_NEAR(g[0], 10.0, 0.01);
-  const DynamometerFitResult r = fit_dynamometer(gymnast_knee(), sessions, o);
+  const DynamometerFitSummary r = fit_dynamometer(gymnast_knee(), sessions, o);
   expect_recovered(r, rig);
   EXPECT_EQ(value(r, "gravity", "gravity_cos").source, "fixed");
 }
@@ -99,7 +99,7 @@ TEST(DynamometerFit, OneSpeedLeavesOmegaMaxToThePrior) {
   std::vector<SessionInput> one = {knee_sessions(rig, {60}).front()};
   DynamometerFitOptions o;
   o.gravity_cos = rig.gravity_cos;
-  const DynamometerFitResult r = fit_dynamometer(gymnast_knee(), one, o);
+  const DynamometerFitSummary r = fit_dynamometer(gymnast_knee(), one, o);
   EXPECT_EQ(value(r, rig.truth[0].name, "omega_max").source, "prior");
   ASSERT_FALSE(r.warnings.empty());
   // Without priors the same data are rejected instead of returning a number.

@@ -6,7 +6,7 @@
 #include <functional>
 
 #include "identify/dynamometer_session.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::identify {
 namespace {

@@ -57,7 +57,7 @@ TEST(DynamometerReal, S35ExtensorAndFlexorIdentified) {
   const auto g = leg_gravity(subject, "knee", 0.0, +1);
   o.gravity_cos = g[0];
   o.gravity_sin = g[1];
-  const DynamometerFitResult r = fit_dynamometer(start, sessions, o);
+  const DynamometerFitSummary r = fit_dynamometer(start, sessions, o);
   std::cout << "s35: " << r.summary.brief << "\n";
   std::cout << "s35: RMS " << r.rms_Nm << " N*m = " << 100 * r.rms_relative() << " % of peak " << r.peak_torque_Nm
             << " N*m; extensor " << r.rms_by_muscle[0] << " N*m of " << r.peak_by_muscle[0] << ", flexor "

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "identify/inverse_dynamics_fit.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::identify {
 namespace {

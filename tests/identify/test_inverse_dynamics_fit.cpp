@@ -7,7 +7,7 @@
 #include <iostream>
 
 #include "identify/inverse_dynamics_fit.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 #include "model/torque_muscle_data.hpp"
 
 namespace bodytwin::identify {
@@ -43,7 +43,7 @@ TEST_P(StoopLifts, FittedStrengthKeepsActivationsWithinBounds) {
   const PairCase c = GetParam();
   const auto trials = stoops();
   const auto start = gymnast_pair(c);
-  const InverseDynamicsFitResult r = fit_inverse_dynamics(start, trials, c.column);
+  const InverseDynamicsFitSummary r = fit_inverse_dynamics(start, trials, c.column);
   std::cout << c.joint << ": " << r.summary.brief << " rounds " << r.rounds << "\n";
   for (const auto& v : r.values)
     std::cout << "  " << v.muscle << "." << v.name << " " << v.start << " -> " << v.value << " (se " << v.se

@@ -8,7 +8,7 @@
 
 #include "identify/muscle_identification.hpp"
 #include "model/data.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 #include "model/fullbody_template.hpp"
 #include "model/nle.hpp"
 

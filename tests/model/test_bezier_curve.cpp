@@ -6,7 +6,7 @@
 #include <limits>
 
 #include "model/bezier_curve.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 #include "model/torque_muscle_curves.hpp"
 
 namespace bodytwin {

@@ -10,8 +10,8 @@
 #include <sstream>
 
 #include "model/activation_dynamics.hpp"
-#include "model/atomic_file.hpp"
-#include "model/error.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
 #include "model/fullbody_template.hpp"
 #include "model/muscle_set.hpp"
 #include "model/torque_muscle_data.hpp"

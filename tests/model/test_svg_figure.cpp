@@ -8,7 +8,7 @@
 #include <set>
 
 #include "model/muscle_plot.hpp"
-#include "model/svg_plot.hpp"
+#include "core/svg_plot.hpp"
 #include "model/torque_muscle_data.hpp"
 
 using namespace bodytwin;

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <regex>
 
-#include "model/svg_plot.hpp"
+#include "core/svg_plot.hpp"
 
 using namespace bodytwin;
 

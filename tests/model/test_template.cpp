@@ -4,7 +4,7 @@
 #include <cmath>
 #include <set>
 
-#include "model/error.hpp"
+#include "core/error.hpp"
 #include "model/fullbody_template.hpp"
 #include "model/kinematics.hpp"
 
@@ -193,17 +193,17 @@ TEST(DeLeva1996, AlternativeEndpointRowsAreUsedWhenNamed) {
 
 TEST(Template, MeasuredHipAndShoulderCentresPlaceTheJoints) {
   auto dims = generic_dimensions();
-  dims.hip_centers = std::array<Vector3d, 2>{Vector3d(-0.01, 0.09, -0.02), Vector3d(0.005, -0.085, -0.01)};
-  dims.shoulder_centers = std::array<Vector3d, 2>{Vector3d(-0.02, 0.19, 0.15), Vector3d(-0.03, -0.18, 0.14)};
+  dims.hip_centres = std::array<Vector3d, 2>{Vector3d(-0.01, 0.09, -0.02), Vector3d(0.005, -0.085, -0.01)};
+  dims.shoulder_centres = std::array<Vector3d, 2>{Vector3d(-0.02, 0.19, 0.15), Vector3d(-0.03, -0.18, 0.14)};
   const Model m = build_fullbody_model(dims);
   Data d(m);
   forward_kinematics(m, d, Eigen::VectorXd::Zero(m.nv()));
   const Vector3d pelvis = origin_of(m, d, "pelvis"), upper = origin_of(m, d, "upper_trunk");
-  EXPECT_TRUE((origin_of(m, d, "thigh_l") - pelvis).isApprox((*dims.hip_centers)[0], 1e-12));
-  EXPECT_TRUE((origin_of(m, d, "thigh_r") - pelvis).isApprox((*dims.hip_centers)[1], 1e-12));
-  EXPECT_TRUE((origin_of(m, d, "upper_arm_r") - upper).isApprox((*dims.shoulder_centers)[1], 1e-12));
+  EXPECT_TRUE((origin_of(m, d, "thigh_l") - pelvis).isApprox((*dims.hip_centres)[0], 1e-12));
+  EXPECT_TRUE((origin_of(m, d, "thigh_r") - pelvis).isApprox((*dims.hip_centres)[1], 1e-12));
+  EXPECT_TRUE((origin_of(m, d, "upper_arm_r") - upper).isApprox((*dims.shoulder_centres)[1], 1e-12));
   // The right sole still touches the ground.
   EXPECT_NEAR(marker_pos(m, d, "RHEEL_CONTACT").z(), 0.0, 1e-12);
-  dims.hip_centers->at(0).x() = std::nan("");
+  dims.hip_centres->at(0).x() = std::nan("");
   EXPECT_THROW(build_fullbody_model(dims), ModelError);
 }

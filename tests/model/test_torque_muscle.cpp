@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "model/error.hpp"
+#include "core/error.hpp"
 #include "model/torque_muscle.hpp"
 #include "model/torque_muscle_data.hpp"
 

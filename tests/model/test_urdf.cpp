@@ -2,7 +2,7 @@
 // malformed files rejected with a clear message.
 #include <gtest/gtest.h>
 
-#include "model/error.hpp"
+#include "core/error.hpp"
 #include "model/fullbody_template.hpp"
 #include "model/kinematics.hpp"
 #include "model/urdf.hpp"

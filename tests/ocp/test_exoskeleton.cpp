@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "model/aba.hpp"
-#include "model/error.hpp"
+#include "core/error.hpp"
 #include "model/fullbody_template.hpp"
 #include "model/kinematics.hpp"
 #include "model/rnea.hpp"

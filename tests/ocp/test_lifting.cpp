@@ -10,7 +10,7 @@
 #include <memory>
 #include <sstream>
 
-#include "model/error.hpp"
+#include "core/error.hpp"
 #include "model/fullbody_template.hpp"
 #include "model/muscle_set.hpp"
 #include "model/rnea.hpp"
@@ -62,7 +62,6 @@ class OcpLifting : public ::testing::Test {
     SolverOptions so;
     so.tolerance = 1e-6;
     so.constraint_tolerance = 1e-6;
-    so.progress = false;
     so.max_iterations = 400;
     lifts_->plain = lifting_task(lifts_->body, o);
     lifts_->plain_sol = solve(lifts_->plain.problem, so, lifts_->plain.guess);

@@ -41,7 +41,6 @@ SolverOptions coarse_solver() {
   SolverOptions so;
   so.tolerance = 1e-6;
   so.constraint_tolerance = 1e-6;
-  so.progress = false;
   so.max_iterations = 400;
   return so;
 }

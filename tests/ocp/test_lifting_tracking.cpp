@@ -7,7 +7,7 @@
 #include <memory>
 #include <random>
 
-#include "model/error.hpp"
+#include "core/error.hpp"
 #include "model/fullbody_template.hpp"
 #include "model/muscle_set.hpp"
 #include "ocp/lifting_tracking.hpp"
@@ -23,7 +23,6 @@ SolverOptions tracking_solver() {
   SolverOptions so;
   so.hessian = HessianApproximation::GaussNewton;
   so.tolerance = 1e-8;
-  so.progress = false;
   so.max_iterations = 300;
   return so;
 }
@@ -52,7 +51,6 @@ class LiftingTracking : public ::testing::Test {
     SolverOptions so;
     so.tolerance = 1e-8;
     so.constraint_tolerance = 1e-8;
-    so.progress = false;
     so.max_iterations = 600;
     const LiftingTask task = lifting_task(strong, o);
     syn_->truth = solve(task.problem, so, task.guess);
@@ -90,7 +88,7 @@ TEST_F(LiftingTracking, RecoversTheSpringOfASyntheticLiftWithinItsStandardErrors
   for (auto& s : o.strength) s = DesignValue::fixed(kStrength);  // known: the spring is what is identified
   const LiftingTrackingTask task = lifting_tracking_task(syn_->body, syn_->motion, o);
   ASSERT_EQ(task.problem.np(), 2);
-  const TrackingFit fit = fit_lifting_tracking(task, tracking_solver());
+  const TrackingSummary fit = fit_lifting_tracking(task, tracking_solver());
   const Solution& s = fit.solution;
   ASSERT_EQ(s.summary.status, Status::Optimal) << s.summary.brief() << "\n" << s.diagnosis.report();
   const ParameterUncertainty& u = fit.uncertainty;
@@ -128,7 +126,7 @@ TEST_F(LiftingTracking, StrengthScalesAreFlaggedUndetermined) {
   LiftingTrackingOptions o = synthetic_options();
   const LiftingTrackingTask task = lifting_tracking_task(syn_->body, syn_->motion, o);
   ASSERT_EQ(task.problem.np(), 4);
-  const TrackingFit fit = fit_lifting_tracking(task, tracking_solver());
+  const TrackingSummary fit = fit_lifting_tracking(task, tracking_solver());
   ASSERT_EQ(fit.solution.summary.status, Status::Optimal) << fit.solution.summary.brief();
   for (int c = 0; c < 4; ++c) {
     std::printf("%s = %.3f: %s\n", task.problem.parameter_names[c].c_str(), fit.solution.parameters[c],
@@ -161,7 +159,7 @@ TEST(LiftingTrackingData, TracksTheRealStoop1Lift) {
   // it when the box rises (2.2 s: id/q_stoop1.csv's box height).
   EXPECT_NEAR(task.durations[0], 1.45, 0.2);
   EXPECT_NEAR(task.durations[0] + task.durations[1], 2.2, 0.15);
-  const TrackingFit fit = fit_lifting_tracking(task, tracking_solver());
+  const TrackingSummary fit = fit_lifting_tracking(task, tracking_solver());
   const Solution& s = fit.solution;
   ASSERT_EQ(s.summary.status, Status::Optimal) << s.summary.brief() << "\n" << s.diagnosis.report();
   std::printf("stoop1: k = %.1f ± %.1f N·m/rad, rest %.3f ± %.3f rad; RMS lumbar %.5f rad, thoracic %.5f rad, "

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "model/error.hpp"
+#include "core/error.hpp"
 #include "model/rnea.hpp"
 #include "ocp/examples.hpp"
 #include "ocp/integrator.hpp"

@@ -19,7 +19,6 @@ inline NodeFunction energy(double weight) {
 
 inline SolverOptions quiet() {
   SolverOptions o;
-  o.progress = false;
   return o;
 }
 

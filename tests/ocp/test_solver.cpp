@@ -6,9 +6,11 @@
 
 #include <cmath>
 #include <sstream>
+#include <string>
+#include <vector>
 
-#include "model/atomic_file.hpp"
-#include "model/error.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
 #include "ocp/examples.hpp"
 #include "ocp/solver.hpp"
 #include "ocp/transcription.hpp"
@@ -181,15 +183,23 @@ TEST(OcpSolver, InitialGuessFromMeasuredSamples) {
   EXPECT_THROW(solve(pb, o, bad), InputError);
 }
 
-TEST(OcpSolver, ProgressLinePerIterationOnStderr) {
+TEST(OcpSolver, OneProgressLinePerIterationAndNothingPrinted) {
   SolverOptions o;
+  std::vector<std::string> lines;
+  o.progress = [&](const std::string& line) { lines.push_back(line); };
   ::testing::internal::CaptureStderr();
   const Solution sol = solve(min_energy(), o);
+  ::testing::internal::CaptureStdout();
+  SolverOptions silent;
+  solve(min_energy(), silent);
+  const std::string out = ::testing::internal::GetCapturedStdout();
   const std::string err = ::testing::internal::GetCapturedStderr();
-  int lines = 0;
-  for (size_t p = err.find("ocp: "); p != std::string::npos; p = err.find("ocp: ", p + 1)) ++lines;
-  EXPECT_EQ(lines, sol.summary.iterations + 2);  // header + iterations 0..n
-  EXPECT_NE(err.find("inf_pr"), std::string::npos);
+  EXPECT_EQ(static_cast<int>(lines.size()), sol.summary.iterations + 2);  // header + iterations 0..n
+  ASSERT_FALSE(lines.empty());
+  EXPECT_NE(lines.front().find("inf_pr"), std::string::npos) << lines.front();
+  for (const auto& l : lines) EXPECT_EQ(l.rfind("ocp: ", 0), 0u) << l;
+  EXPECT_EQ(err, "") << "the solver reports through SolverOptions::progress, never on stderr";
+  EXPECT_EQ(out, "");
 }
 
 TEST(OcpSolver, ResultsCsvAndJson) {

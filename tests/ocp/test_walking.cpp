@@ -58,7 +58,6 @@ TEST(OcpWalking, NoExoWalkConvergesAndAnOptimisedAnkleSpringNeverIncreasesTheObj
   SolverOptions so;
   so.tolerance = 1e-6;
   so.constraint_tolerance = 1e-6;
-  so.progress = false;
   so.max_iterations = 500;
   const WalkingTask plain = walking_task(b, o);
   const Solution s = solve(plain.problem, so, plain.guess);

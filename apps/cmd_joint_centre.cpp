@@ -1,4 +1,4 @@
-// `bodytwin joint-center`: functional joint centre or hinge axis from a
+// `bodytwin joint-centre`: functional joint centre or hinge axis from a
 // movement trial (calib/functional_joint.hpp).
 #include <cmath>
 #include <iomanip>
@@ -9,9 +9,9 @@
 #include "apps/command_registry.hpp"
 #include "calib/functional_joint.hpp"
 #include "calib/recording.hpp"
-#include "model/atomic_file.hpp"
-#include "model/error.hpp"
-#include "model/svg_plot.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/svg_plot.hpp"
 
 namespace bodytwin::app {
 namespace {
@@ -19,7 +19,7 @@ namespace {
 constexpr double kMm = 1e3;
 constexpr double kDeg = 180.0 / 3.14159265358979323846;
 
-struct JointCenterOptions {
+struct JointCentreOptions {
   std::string trial, static_trial, parent, child, method = "score", outdir;
   bool json = false, no_refine = false;
   int bootstrap = 200;
@@ -60,8 +60,8 @@ std::vector<calib::MarkerTrajectory> trajectories(const calib::Recording& rec, c
 
 std::vector<double> mm(const Eigen::Vector3d& v) { return {v.x() * kMm, v.y() * kMm, v.z() * kMm}; }
 
-nlohmann::json to_json(const calib::FunctionalJointResult& r, const calib::SegmentPoses& p,
-                       const calib::SegmentPoses& c, const JointCenterOptions& o) {
+nlohmann::json to_json(const calib::FunctionalJointSummary& r, const calib::SegmentPoses& p,
+                       const calib::SegmentPoses& c, const JointCentreOptions& o) {
   nlohmann::json j;
   j["method"] = calib::to_string(r.method);
   j["trial"] = o.trial;
@@ -74,14 +74,14 @@ nlohmann::json to_json(const calib::FunctionalJointResult& r, const calib::Segme
       {"child_origin_lab_mm", mm(c.geometry.origin_lab)},
       {"parent_markers", p.geometry.marker_names},
       {"child_markers", c.geometry.marker_names}};
-  j["center_parent_mm"] = mm(r.center_parent);
-  j["center_child_mm"] = mm(r.center_child);
-  j["center_lab_mm"] = mm(r.center_lab);
+  j["centre_parent_mm"] = mm(r.centre_parent);
+  j["centre_child_mm"] = mm(r.centre_child);
+  j["centre_lab_mm"] = mm(r.centre_lab);
   if (r.has_axis) {
     j["axis_parent"] = {r.axis_parent.x(), r.axis_parent.y(), r.axis_parent.z()};
     j["axis_child"] = {r.axis_child.x(), r.axis_child.y(), r.axis_child.z()};
     j["axis_lab"] = {r.axis_lab.x(), r.axis_lab.y(), r.axis_lab.z()};
-    j["axis_point_lab_mm"] = mm(r.center_lab);
+    j["axis_point_lab_mm"] = mm(r.centre_lab);
     j["ci95_axis_deg"] = r.ci95.axis_angle * kDeg;
   }
   j["rms_residual_mm"] = r.rms_residual * kMm;
@@ -106,7 +106,7 @@ nlohmann::json to_json(const calib::FunctionalJointResult& r, const calib::Segme
   return j;
 }
 
-std::string svg_residuals(const calib::FunctionalJointResult& r, const calib::SegmentPoses& p,
+std::string svg_residuals(const calib::FunctionalJointSummary& r, const calib::SegmentPoses& p,
                           const calib::SegmentPoses& c, const calib::Recording& rec) {
   std::vector<double> t(r.frames), joint(r.frames), pf(r.frames), cf(r.frames);
   for (int i = 0; i < r.frames; ++i) {
@@ -128,7 +128,7 @@ std::string svg_residuals(const calib::FunctionalJointResult& r, const calib::Se
   return plot.to_svg();
 }
 
-void print_text(const calib::FunctionalJointResult& r, std::ostream& out) {
+void print_text(const calib::FunctionalJointSummary& r, std::ostream& out) {
   const auto v = [](const Eigen::Vector3d& x, double k) {
     std::ostringstream s;
     s << std::fixed << std::setprecision(1) << "(" << x.x() * k << ", " << x.y() * k << ", " << x.z() * k << ")";
@@ -140,11 +140,11 @@ void print_text(const calib::FunctionalJointResult& r, std::ostream& out) {
   if (r.has_axis) {
     out << "  axis parent frame   " << v(r.axis_parent, 1.0) << "\n"
         << "  axis child frame    " << v(r.axis_child, 1.0) << "\n"
-        << "  axis point lab      " << v(r.center_lab, kMm) << " mm\n";
+        << "  axis point lab      " << v(r.centre_lab, kMm) << " mm\n";
   }
-  out << "  " << (r.has_axis ? "axis point" : "centre    ") << " parent   " << v(r.center_parent, kMm) << " mm\n"
-      << "  " << (r.has_axis ? "axis point" : "centre    ") << " child    " << v(r.center_child, kMm) << " mm\n"
-      << "  " << (r.has_axis ? "axis point" : "centre    ") << " lab      " << v(r.center_lab, kMm) << " mm (mean)\n"
+  out << "  " << (r.has_axis ? "axis point" : "centre    ") << " parent   " << v(r.centre_parent, kMm) << " mm\n"
+      << "  " << (r.has_axis ? "axis point" : "centre    ") << " child    " << v(r.centre_child, kMm) << " mm\n"
+      << "  " << (r.has_axis ? "axis point" : "centre    ") << " lab      " << v(r.centre_lab, kMm) << " mm (mean)\n"
       << std::fixed << std::setprecision(2) << "  RMS residual        " << r.rms_residual * kMm << " mm (pose fits "
       << r.parent_fit_rms * kMm << " / " << r.child_fit_rms * kMm << " mm)\n"
       << std::setprecision(1) << "  range of motion     " << r.range_of_motion.x() * kDeg << " / "
@@ -157,7 +157,7 @@ void print_text(const calib::FunctionalJointResult& r, std::ostream& out) {
   if (r.refined) out << "  refinement          " << r.refinement.brief() << "\n";
 }
 
-void run(const JointCenterOptions& o) {
+void run(const JointCentreOptions& o) {
   calib::FunctionalJointOptions fo;
   fo.method = calib::parse_joint_method(o.method, "--method");
   fo.refine = !o.no_refine;
@@ -188,7 +188,7 @@ void run(const JointCenterOptions& o) {
   std::cerr << "bodytwin: poses fitted (" << p.valid_frames() << " parent, " << c.valid_frames() << " child of "
             << p.frames() << " frames); estimating with " << o.method
             << (fo.refine ? " + robust refinement" : "") << " and " << fo.bootstrap_samples << " bootstrap samples\n";
-  const calib::FunctionalJointResult r = calib::estimate_functional_joint(p, c, child_m, fo);
+  const calib::FunctionalJointSummary r = calib::estimate_functional_joint(p, c, child_m, fo);
   for (const auto& w : r.warnings) std::cerr << "bodytwin: warning: " << w << "\n";
 
   const nlohmann::json j = to_json(r, p, c, o);
@@ -199,17 +199,18 @@ void run(const JointCenterOptions& o) {
   if (!o.outdir.empty()) {
     std::vector<std::string> inputs{o.trial};
     if (!o.static_trial.empty()) inputs.push_back(o.static_trial);
-    write_file_atomic(o.outdir + "/joint_center.json", j.dump(2) + "\n", inputs);
-    write_file_atomic(o.outdir + "/joint_center_residuals.svg", svg_residuals(r, p, c, trial), inputs);
-    std::cerr << "bodytwin: wrote " << o.outdir << "/joint_center.json and " << o.outdir
-              << "/joint_center_residuals.svg\n";
+    write_file_atomic(o.outdir + "/joint_centre.json", j.dump(2) + "\n", inputs);
+    write_file_atomic(o.outdir + "/joint_centre_residuals.svg", svg_residuals(r, p, c, trial), inputs);
+    std::cerr << "bodytwin: wrote " << o.outdir << "/joint_centre.json and " << o.outdir
+              << "/joint_centre_residuals.svg\n";
   }
 }
 
 void setup(CLI::App& app) {
-  auto o = std::make_shared<JointCenterOptions>();
+  auto o = std::make_shared<JointCentreOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "joint-center", "Functional joint centre (SCoRE, sphere fit) or hinge axis (SARA) from a movement trial");
+      "joint-centre", "Functional joint centre (SCoRE, sphere fit) or hinge axis (SARA) from a movement trial");
+  cmd->alias("joint-center");  // the earlier spelling keeps working in scripts
   cmd->add_option("--trial", o->trial, "movement trial (.c3d, .trc or .csv markers)")->required()->check(CLI::ExistingFile);
   cmd->add_option("--parent", o->parent, "comma-separated markers of the proximal segment (>= 3)")->required();
   cmd->add_option("--child", o->child, "comma-separated markers of the distal segment (>= 3)")->required();
@@ -218,7 +219,7 @@ void setup(CLI::App& app) {
       ->check(CLI::ExistingFile);
   cmd->add_option("--method", o->method, "score | sphere (centre) or sara (hinge axis)")->capture_default_str();
   cmd->add_flag("--json", o->json, "print the result as JSON (lengths in mm, angles in deg)");
-  cmd->add_option("-o,--output", o->outdir, "directory for joint_center.json and joint_center_residuals.svg");
+  cmd->add_option("-o,--output", o->outdir, "directory for joint_centre.json and joint_centre_residuals.svg");
   cmd->add_flag("--no-refine", o->no_refine, "skip the robust (Huber) Ceres refinement");
   cmd->add_option("--bootstrap", o->bootstrap, "bootstrap samples of the 95% region (0 = none)")->capture_default_str();
   cmd->add_option("--seed", o->seed, "bootstrap seed")->capture_default_str();
@@ -226,13 +227,13 @@ void setup(CLI::App& app) {
       "Output: centre in the parent and child segment frames (origin at the reference marker centroid, axes = lab\n"
       "axes at the reference: --static trial or the first fully visible frame) and mean lab position, in mm.\n"
       "Example:\n"
-      "  bodytwin joint-center --trial FunctionalLHip.c3d --parent LASI,RASI,LPSI,RPSI \\\n"
+      "  bodytwin joint-centre --trial FunctionalLHip.c3d --parent LASI,RASI,LPSI,RPSI \\\n"
       "      --child LF01,LF02,LF03,LF04,LF05 --method score -o out/hip\n"
-      "  bodytwin joint-center --trial knee.trc --parent T1,T2,T3,T4 --child S1,S2,S3 --method sara --json");
+      "  bodytwin joint-centre --trial knee.trc --parent T1,T2,T3,T4 --child S1,S2,S3 --method sara --json");
   cmd->callback([o] { run(*o); });
 }
 
-const bool registered = register_command(&setup, 40);
+const bool registered = register_command("joint-centre", &setup);
 
 }  // namespace
 }  // namespace bodytwin::app

@@ -1,4 +1,4 @@
-#include "model/svg_plot.hpp"
+#include "core/svg_plot.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,21 +6,15 @@
 #include <cstdio>
 #include <sstream>
 
+#include "core/format.hpp"
+
 namespace bodytwin {
 
 namespace {
 const char* kPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf"};
 
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.4g", v);
-  return buf;
-}
-std::string px(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.2f", v);
-  return buf;
-}
+std::string fmt(double v) { return format_significant(v, 4); }  // tick labels
+std::string px(double v) { return format_fixed(v, 2); }         // drawing coordinates
 }  // namespace
 
 std::string xml_escape(const std::string& s) {

@@ -1,4 +1,4 @@
-// Black-box tests of `bodytwin joint-center`: the real BTKData functional hip
+// Black-box tests of `bodytwin joint-centre`: the real BTKData functional hip
 // trial (C3D), synthetic TRC and CSV trials with known truth, --static, -o
 // outputs and one-line errors.
 #include <gtest/gtest.h>
@@ -54,17 +54,17 @@ Eigen::Vector3d write_synthetic(const std::string& path, const bc::JointMotionOp
     }
   bc::write_recording(rec, path);
   Eigen::Vector3d m = Eigen::Vector3d::Zero();
-  for (const auto& c : s.center_lab) m += c;
-  return m / static_cast<double>(s.center_lab.size()) * 1e3;
+  for (const auto& c : s.centre_lab) m += c;
+  return m / static_cast<double>(s.centre_lab.size()) * 1e3;
 }
 
 }  // namespace
 
-TEST(JointCenterCli, RealHipTrialGivesJsonWithEveryKey) {
-  const auto r = run_bodytwin("joint-center --trial '" + kHip + "' " + kPelvis + " " + kThigh + " --json");
+TEST(JointCentreCli, RealHipTrialGivesJsonWithEveryKey) {
+  const auto r = run_bodytwin("joint-centre --trial '" + kHip + "' " + kPelvis + " " + kThigh + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  for (const char* key : {"center_parent_mm", "center_child_mm", "center_lab_mm", "rms_residual_mm",
+  for (const char* key : {"centre_parent_mm", "centre_child_mm", "centre_lab_mm", "rms_residual_mm",
                           "range_of_motion_deg", "ci95_mm", "conditioning", "frames", "refinement", "warnings"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["method"], "score");
@@ -75,8 +75,8 @@ TEST(JointCenterCli, RealHipTrialGivesJsonWithEveryKey) {
   // centre + frame origin is the centre's lab position in that frame, from
   // either segment; the two must agree to within the joint residual.
   const Eigen::Vector3d lab_from_parent =
-      vec(j["center_parent_mm"]) + vec(j["segment_frames"]["parent_origin_lab_mm"]);
-  const Eigen::Vector3d lab_from_child = vec(j["center_child_mm"]) + vec(j["segment_frames"]["child_origin_lab_mm"]);
+      vec(j["centre_parent_mm"]) + vec(j["segment_frames"]["parent_origin_lab_mm"]);
+  const Eigen::Vector3d lab_from_child = vec(j["centre_child_mm"]) + vec(j["segment_frames"]["child_origin_lab_mm"]);
   EXPECT_LT((lab_from_parent - lab_from_child).norm(), 10.0);
   EXPECT_GT(j["rms_residual_mm"].get<double>(), 1.0);
   EXPECT_LT(j["rms_residual_mm"].get<double>(), 10.0);
@@ -86,52 +86,59 @@ TEST(JointCenterCli, RealHipTrialGivesJsonWithEveryKey) {
   EXPECT_NE(r.err.find("reading"), std::string::npos);
 }
 
-TEST(JointCenterCli, TextSummaryAndOutputDirectory) {
+TEST(JointCentreCli, TextSummaryAndOutputDirectory) {
   const std::string dir = scratch_dir("jc_out");
-  const auto r = run_bodytwin("joint-center --trial '" + kHip + "' " + kPelvis + " " + kThigh +
+  const auto r = run_bodytwin("joint-centre --trial '" + kHip + "' " + kPelvis + " " + kThigh +
                               " --method sphere --bootstrap 50 -o '" + dir + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("joint centre by sphere"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("RMS residual"), std::string::npos) << r.out;
-  const auto j = nlohmann::json::parse(bodytwin::testing::slurp(dir + "/joint_center.json"));
+  const auto j = nlohmann::json::parse(bodytwin::testing::slurp(dir + "/joint_centre.json"));
   EXPECT_EQ(j["method"], "sphere");
   EXPECT_EQ(j["ci95_mm"]["samples"], 50);
-  const std::string svg = bodytwin::testing::slurp(dir + "/joint_center_residuals.svg");
+  const std::string svg = bodytwin::testing::slurp(dir + "/joint_centre_residuals.svg");
   EXPECT_NE(svg.find("<svg"), std::string::npos);
   EXPECT_NE(svg.find("joint model residual"), std::string::npos);
 }
 
-TEST(JointCenterCli, TrcAndCsvTrialsRecoverTheSimulatedCentre) {
+TEST(JointCentreCli, TheEarlierSpellingJointCenterStillRunsTheCommand) {
+  const auto centre = run_bodytwin("joint-centre --trial '" + kHip + "' " + kPelvis + " " + kThigh + " --json");
+  const auto center = run_bodytwin("joint-center --trial '" + kHip + "' " + kPelvis + " " + kThigh + " --json");
+  ASSERT_EQ(center.exit_code, 0) << center.err;
+  EXPECT_EQ(center.out, centre.out);
+}
+
+TEST(JointCentreCli, TrcAndCsvTrialsRecoverTheSimulatedCentre) {
   const std::string dir = scratch_dir("jc_formats");
   bc::JointMotionOptions o;
   o.frames = 600;
   for (const std::string ext : {".trc", ".csv"}) {
     const Eigen::Vector3d truth = write_synthetic(dir + "/star" + ext, o);
-    const auto r = run_bodytwin("joint-center --trial '" + dir + "/star" + ext +
+    const auto r = run_bodytwin("joint-centre --trial '" + dir + "/star" + ext +
                                 "' --parent LASI,RASI,LPSI,RPSI --child LF01,LF02,LF03,LF04 --json --bootstrap 20");
     ASSERT_EQ(r.exit_code, 0) << ext << ": " << r.err;
     const auto j = nlohmann::json::parse(r.out);
-    EXPECT_LT((vec(j["center_lab_mm"]) - truth).norm(), 1.5) << ext;
+    EXPECT_LT((vec(j["centre_lab_mm"]) - truth).norm(), 1.5) << ext;
   }
 }
 
-TEST(JointCenterCli, StaticTrialDefinesTheSegmentFrames) {
+TEST(JointCentreCli, StaticTrialDefinesTheSegmentFrames) {
   const std::string dir = scratch_dir("jc_static");
   bc::JointMotionOptions o;
   o.frames = 600;
   write_synthetic(dir + "/star.trc", o);
   write_synthetic(dir + "/static.trc", o, true);
-  const auto r = run_bodytwin("joint-center --trial '" + dir + "/star.trc' --static '" + dir +
+  const auto r = run_bodytwin("joint-centre --trial '" + dir + "/star.trc' --static '" + dir +
                               "/static.trc' --parent LASI,RASI,LPSI,RPSI --child LF01,LF02,LF03,LF04 --json "
                               "--bootstrap 20");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   const bc::SimulatedJointTrial s = bc::simulate_joint_trial(o);
-  EXPECT_LT((vec(j["center_parent_mm"]) - s.center_parent * 1e3).norm(), 1.5);
-  EXPECT_LT((vec(j["center_child_mm"]) - s.center_child * 1e3).norm(), 2.0);
+  EXPECT_LT((vec(j["centre_parent_mm"]) - s.centre_parent * 1e3).norm(), 1.5);
+  EXPECT_LT((vec(j["centre_child_mm"]) - s.centre_child * 1e3).norm(), 2.0);
 }
 
-TEST(JointCenterCli, SaraReportsTheAxis) {
+TEST(JointCentreCli, SaraReportsTheAxis) {
   const std::string dir = scratch_dir("jc_sara");
   bc::JointMotionOptions o;
   o.hinge = true;
@@ -140,7 +147,7 @@ TEST(JointCenterCli, SaraReportsTheAxis) {
   o.frames = 600;
   o.parent_rotation = 0;  // the first frame's parent axes are then the neutral ones the truth is given in
   write_synthetic(dir + "/knee.csv", o);
-  const auto r = run_bodytwin("joint-center --trial '" + dir +
+  const auto r = run_bodytwin("joint-centre --trial '" + dir +
                               "/knee.csv' --parent LASI,RASI,LPSI,RPSI --child LF01,LF02,LF03,LF04 --method sara "
                               "--json --bootstrap 20");
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -149,27 +156,27 @@ TEST(JointCenterCli, SaraReportsTheAxis) {
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_GT(std::abs(vec(j["axis_parent"]).dot(o.hinge_axis.normalized())), std::cos(1.0 * 3.14159265358979323846 / 180));
   // The same hinge trial with a centre method is refused, pointing to SARA.
-  const auto bad = run_bodytwin("joint-center --trial '" + dir +
+  const auto bad = run_bodytwin("joint-centre --trial '" + dir +
                                 "/knee.csv' --parent LASI,RASI,LPSI,RPSI --child LF01,LF02,LF03,LF04");
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_EQ(error_lines(bad.err).size(), 1u) << bad.err;
   EXPECT_NE(bad.err.find("--method sara"), std::string::npos) << bad.err;
 }
 
-TEST(JointCenterCli, ErrorsAreOneLineAndNameTheProblem) {
-  auto r = run_bodytwin("joint-center --trial '" + kHip + "' " + kPelvis + " --child LF01,LF02,LF09");
+TEST(JointCentreCli, ErrorsAreOneLineAndNameTheProblem) {
+  auto r = run_bodytwin("joint-centre --trial '" + kHip + "' " + kPelvis + " --child LF01,LF02,LF09");
   EXPECT_EQ(r.exit_code, 1);
   ASSERT_EQ(error_lines(r.err).size(), 1u) << r.err;
   EXPECT_NE(error_lines(r.err)[0].find("marker 'LF09' is not in"), std::string::npos) << r.err;
-  r = run_bodytwin("joint-center --trial '" + kHip + "' " + kPelvis + " --child LF01,LF02");
+  r = run_bodytwin("joint-centre --trial '" + kHip + "' " + kPelvis + " --child LF01,LF02");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("at least 3 markers"), std::string::npos) << r.err;
-  r = run_bodytwin("joint-center --trial '" + kHip + "' " + kPelvis + " " + kThigh + " --method pivot");
+  r = run_bodytwin("joint-centre --trial '" + kHip + "' " + kPelvis + " " + kThigh + " --method pivot");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.err.find("--method: 'pivot'"), std::string::npos) << r.err;
-  r = run_bodytwin("joint-center --trial /nonexistent.c3d " + kPelvis + " " + kThigh);
+  r = run_bodytwin("joint-centre --trial /nonexistent.c3d " + kPelvis + " " + kThigh);
   EXPECT_NE(r.exit_code, 0);
-  r = run_bodytwin("joint-center --help");
+  r = run_bodytwin("joint-centre --help");
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_NE(r.out.find("Example"), std::string::npos);
 }

@@ -1,16 +1,16 @@
 #pragma once
 /// \file
-/// Internal helpers of the text recording formats (TRC, CSV): line splitting
-/// that accepts LF, CRLF and lone CR, cell splitting, and locale-independent
-/// number parsing that accepts every NaN spelling (NaN, nan, NAN, -nan) and
-/// exponent notation.
+/// Reading and writing text tables (TRC, CSV, dynamometer and motion CSV):
+/// line splitting that accepts LF, CRLF and lone CR, cell splitting, and
+/// locale-independent number parsing that accepts every NaN spelling (NaN,
+/// nan, NAN, -nan) and exponent notation.
 
 #include <cmath>
 #include <string>
 #include <string_view>
 #include <vector>
 
-namespace bodytwin::calib::detail {
+namespace bodytwin::textio {
 
 /// The lines of `text` without their terminators (views into `text`).
 std::vector<std::string_view> split_lines(std::string_view text);
@@ -27,9 +27,6 @@ enum class CellKind { Number, Blank, Invalid };
 /// with value NaN, "+1.5e-3" etc. -> Number; anything else -> Invalid.
 CellKind parse_cell(std::string_view cell, double& value);
 
-/// Shortest text that reads back to exactly `v` ("NaN" for NaN).
-std::string format_number(double v);
-
 /// False for +-inf and for coordinates beyond 100 km, which no motion lab
 /// records (a damaged cell such as 1e308 would otherwise smear through filters);
 /// NaN (a missing sample) is plausible.
@@ -42,4 +39,4 @@ inline bool plausible_coordinate(double metres) { return std::isnan(metres) || s
 /// "123.45670318603516"); the double's when that one would not read back.
 std::string format_sample(float value, double metres_per_unit);
 
-}  // namespace bodytwin::calib::detail
+}  // namespace bodytwin::textio

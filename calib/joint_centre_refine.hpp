@@ -22,7 +22,7 @@
 #include <vector>
 
 #include "calib/joint_axis.hpp"
-#include "calib/joint_center.hpp"
+#include "calib/joint_centre.hpp"
 #include "calib/segment_pose.hpp"
 
 namespace bodytwin::calib {

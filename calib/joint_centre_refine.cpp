@@ -1,5 +1,5 @@
 // Robust (Huber) Ceres refinement of SCoRE, sphere-fit and SARA estimates.
-#include "calib/joint_center_refine.hpp"
+#include "calib/joint_centre_refine.hpp"
 
 #include <ceres/ceres.h>
 
@@ -8,7 +8,7 @@
 #include <memory>
 #include <sstream>
 
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::calib {
 namespace {

@@ -1,4 +1,4 @@
-#include "model/atomic_file.hpp"
+#include "core/atomic_file.hpp"
 
 #include <unistd.h>
 
@@ -9,7 +9,7 @@
 #include <sstream>
 #include <system_error>
 
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin {
 namespace fs = std::filesystem;

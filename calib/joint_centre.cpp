@@ -1,12 +1,12 @@
 // Closed-form centres of rotation: SCoRE and the Gamage–Lasenby sphere fit.
-#include "calib/joint_center.hpp"
+#include "calib/joint_centre.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <cmath>
 #include <limits>
 
-#include "model/error.hpp"
+#include "core/error.hpp"
 
 namespace bodytwin::calib {
 namespace {
@@ -82,8 +82,8 @@ ScoreFit score_fit(const SegmentPoses& parent, const SegmentPoses& child, const 
   ScoreFit f;
   const Eigen::Matrix<double, 6, 1> x =
       eig.eigenvectors() * (eig.eigenvectors().transpose() * (s.rhs / s.weight)).cwiseQuotient(lambda);
-  f.center_parent = x.head<3>();
-  f.center_child = x.tail<3>();
+  f.centre_parent = x.head<3>();
+  f.centre_child = x.tail<3>();
   f.singular_values = lambda.cwiseMax(0.0).cwiseSqrt();
   return f;
 }

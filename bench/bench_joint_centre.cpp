@@ -4,8 +4,8 @@
 
 #include "calib/functional_joint.hpp"
 #include "calib/joint_axis.hpp"
-#include "calib/joint_center.hpp"
-#include "calib/joint_center_refine.hpp"
+#include "calib/joint_centre.hpp"
+#include "calib/joint_centre_refine.hpp"
 #include "calib/joint_motion_sim.hpp"
 
 namespace bc = bodytwin::calib;
@@ -63,7 +63,7 @@ void BM_RefineScoreCeres(benchmark::State& state) {
   const Fixture& f = fixture();
   const bc::ScoreFit start = bc::score_fit(f.parent, f.child);
   for (auto _ : state) {
-    Eigen::Vector3d cp = start.center_parent, cd = start.center_child;
+    Eigen::Vector3d cp = start.centre_parent, cd = start.centre_child;
     benchmark::DoNotOptimize(bc::refine_score(f.parent, f.child, cp, cd));
   }
 }

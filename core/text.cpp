@@ -1,10 +1,12 @@
+#include "core/text.hpp"
+
 #include <charconv>
 #include <cmath>
 #include <limits>
 
-#include "calib/detail/text.hpp"
+#include "core/format.hpp"
 
-namespace bodytwin::calib::detail {
+namespace bodytwin::textio {
 
 std::vector<std::string_view> split_lines(std::string_view text) {
   std::vector<std::string_view> lines;
@@ -68,13 +70,6 @@ CellKind parse_cell(std::string_view cell, double& value) {
   return CellKind::Number;
 }
 
-std::string format_number(double v) {
-  if (std::isnan(v)) return "NaN";
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  return std::string(buf, r.ptr);
-}
-
 std::string format_sample(float value, double metres_per_unit) {
   const double in_unit = static_cast<double>(value) / metres_per_unit;
   if (!std::isfinite(in_unit) || std::abs(in_unit) > std::numeric_limits<float>::max()) return format_number(in_unit);
@@ -86,4 +81,4 @@ std::string format_sample(float value, double metres_per_unit) {
   return format_number(in_unit);
 }
 
-}  // namespace bodytwin::calib::detail
+}  // namespace bodytwin::textio

@@ -60,8 +60,8 @@ PoseSystem compensate_pose_noise(const PoseSystem& system, const SegmentPoses& p
 
 /// SCoRE result; metres.
 struct ScoreFit {
-  Eigen::Vector3d center_parent = Eigen::Vector3d::Zero();  ///< c_p, parent frame
-  Eigen::Vector3d center_child = Eigen::Vector3d::Zero();   ///< c_d, child frame
+  Eigen::Vector3d centre_parent = Eigen::Vector3d::Zero();  ///< c_p, parent frame
+  Eigen::Vector3d centre_child = Eigen::Vector3d::Zero();   ///< c_d, child frame
   Eigen::Matrix<double, 6, 1> singular_values;              ///< see pose_system_singular_values
 };
 
