@@ -32,8 +32,8 @@ void run(BatchCliOptions o) {
     const auto res = pipeline::task_resources(pipeline::standard_steps(), entries);
     const std::string job = pipeline::submit_slurm(entries, o.batch, res);
     std::cerr << "bodytwin: batch: submitted Slurm array job " << job << " (" << entries.size() << " tasks, "
-              << res.cpus << " CPU, " << res.mem_mb << " MB, " << res.minutes << " min each; script "
-              << o.batch.out_dir << "/slurm/job.sh)\n";
+              << res.cpus << " CPU, " << res.mem_mb << " MB, " << res.minutes << " min each; script " << o.batch.out_dir
+              << "/slurm/job.sh)\n";
     if (!o.batch.wait) {
       std::cout << job << "\n";
       return;
@@ -50,12 +50,16 @@ void run(BatchCliOptions o) {
 
 void setup(CLI::App& app) {
   auto o = std::make_shared<BatchCliOptions>();
-  CLI::App* c = app.add_subcommand("batch", "Run `bodytwin run` for every subject of a CSV list, in parallel or on Slurm");
+  CLI::App* c =
+      app.add_subcommand("batch", "Run `bodytwin run` for every subject of a CSV list, in parallel or on Slurm");
   c->add_option("subjects", o->csv, "CSV with a header: id,subject (subject file relative to the CSV)")
-      ->required()->check(CLI::ExistingFile);
-  c->add_option("-o,--output-dir", o->batch.out_dir, "cohort folder: OUTDIR/<id>/ per subject, logs/, batch.csv, batch.json")
+      ->required()
+      ->check(CLI::ExistingFile);
+  c->add_option("-o,--output-dir", o->batch.out_dir,
+                "cohort folder: OUTDIR/<id>/ per subject, logs/, batch.csv, batch.json")
       ->required();
-  c->add_option("-j,--jobs", o->batch.jobs, "subjects at once (local processes; with --slurm the array throttle, 0 = none)")
+  c->add_option("-j,--jobs", o->batch.jobs,
+                "subjects at once (local processes; with --slurm the array throttle, 0 = none)")
       ->capture_default_str();
   c->add_flag("--force", o->batch.force, "redo every step of every subject");
   c->add_flag("--slurm", o->slurm, "write OUTDIR/slurm/job.sh (one array task per subject) and submit it with sbatch");
@@ -63,7 +67,8 @@ void setup(CLI::App& app) {
   c->add_option("--partition", o->batch.partition, "with --slurm: partition (default: the cluster's)");
   c->footer(
       "SUBJECTS.csv example:\n  id,subject\n  s01,s01/subject.yaml\n  s02,s02/subject.yaml\n"
-      "Example:\n  bodytwin batch cohort.csv -o out/cohort -j 2\n  bodytwin batch cohort.csv -o out/cohort --slurm --wait");
+      "Example:\n  bodytwin batch cohort.csv -o out/cohort -j 2\n  bodytwin batch cohort.csv -o out/cohort --slurm "
+      "--wait");
   c->callback([o] { run(*o); });
 }
 

@@ -10,9 +10,9 @@
 
 #include "apps/command_registry.hpp"
 #include "calib/subject.hpp"
-#include "identify/identification_job.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "identify/identification_job.hpp"
 
 namespace bodytwin::app {
 namespace {
@@ -33,8 +33,10 @@ void print_values(const std::vector<identify::FittedValue>& values) {
     if (v.source == "fixed") continue;
     std::cout << "  " << std::left << std::setw(29) << v.muscle << std::setw(20) << v.name << std::right
               << std::setw(10) << std::setprecision(4) << v.start << std::setw(13) << v.value << std::setw(11);
-    if (std::isfinite(v.se)) std::cout << v.se;
-    else std::cout << "n/a";
+    if (std::isfinite(v.se))
+      std::cout << v.se;
+    else
+      std::cout << "n/a";
     std::cout << "  " << v.source << (v.identifiable ? "" : " (not identifiable)") << "\n";
   }
 }
@@ -83,8 +85,9 @@ void run(IdentifyOptions o) {
 
 void setup(CLI::App& app) {
   auto o = std::make_shared<IdentifyOptions>();
-  CLI::App* c = app.add_subcommand("identify-muscles",
-                                   "Fit a person's torque-muscle pair to dynamometer sessions or inverse-dynamics motion trials (Ceres)");
+  CLI::App* c = app.add_subcommand(
+      "identify-muscles",
+      "Fit a person's torque-muscle pair to dynamometer sessions or inverse-dynamics motion trials (Ceres)");
   c->add_option("--subject", o->subject, "subject YAML (mass, stature, sex; optional dynamometer list)")
       ->required()
       ->check(CLI::ExistingFile);
@@ -92,10 +95,12 @@ void setup(CLI::App& app) {
       ->check(CLI::ExistingFile);
   c->add_option("--isometric", o->isometric, "isometric sessions (holds at several angles)")->check(CLI::ExistingFile);
   c->add_option("--passive", o->passive, "passive (relaxed) sessions")->check(CLI::ExistingFile);
-  c->add_option("--inverse-dynamics", o->job.inverse_dynamics,
-                "motion trials instead of dynamometer sessions: CSV with header time,q_DOF,qdot_DOF,tau_DOF (see below)")
+  c->add_option(
+       "--inverse-dynamics", o->job.inverse_dynamics,
+       "motion trials instead of dynamometer sessions: CSV with header time,q_DOF,qdot_DOF,tau_DOF (see below)")
       ->check(CLI::ExistingFile);
-  c->add_option("--joint", o->job.joint, "joint: knee, hip, ankle or lumbar (the trunk's lumbar_flexion; --side does not apply)")
+  c->add_option("--joint", o->job.joint,
+                "joint: knee, hip, ankle or lumbar (the trunk's lumbar_flexion; --side does not apply)")
       ->capture_default_str()
       ->check(CLI::IsMember({"knee", "hip", "ankle", "lumbar"}));
   c->add_option("--side", o->job.side, "right or left")->capture_default_str()->check(CLI::IsMember({"right", "left"}));
@@ -112,7 +117,8 @@ void setup(CLI::App& app) {
   c->add_option("--angle-unit", ch.angle_unit, "deg or rad (default: the file's, else deg)");
   c->add_option("--velocity-unit", ch.velocity_unit, "deg/s or rad/s (default: the file's, else deg/s)");
   c->add_option("--torque-unit", ch.torque_unit, "Nm, Nmm or kNm (default: the file's, else Nm)");
-  c->add_option("--angle-sign", ch.angle_sign, "+1/-1: file angle (and motion velocity) direction vs flexion-positive q")
+  c->add_option("--angle-sign", ch.angle_sign,
+                "+1/-1: file angle (and motion velocity) direction vs flexion-positive q")
       ->capture_default_str()
       ->check(CLI::IsMember({1, -1}));
   c->add_option("--angle-offset-deg", o->angle_offset_deg, "subtracted from the signed file angle [deg]")
@@ -122,16 +128,19 @@ void setup(CLI::App& app) {
       ->check(CLI::IsMember({1, -1}));
   c->add_option("--filter-hz", ch.filter_hz, "zero-lag low-pass of angle and torque [Hz] (0 = none)")
       ->capture_default_str();
-  c->add_option("--gravity", o->job.gravity,
-                "limb (the leg below the knee or hip, from the subject), fit (needs --passive), none (already corrected)")
+  c->add_option(
+       "--gravity", o->job.gravity,
+       "limb (the leg below the knee or hip, from the subject), fit (needs --passive), none (already corrected)")
       ->capture_default_str()
       ->check(CLI::IsMember({"limb", "fit", "none"}));
-  c->add_option("--limb-horizontal-deg", o->job.limb_horizontal_deg, "joint angle at which the limb is horizontal [deg]")
+  c->add_option("--limb-horizontal-deg", o->job.limb_horizontal_deg,
+                "joint angle at which the limb is horizontal [deg]")
       ->capture_default_str();
   c->add_option("--gravity-sign", o->job.gravity_sign, "+1/-1: gravity turns the horizontal limb towards +q / -q")
       ->capture_default_str()
       ->check(CLI::IsMember({1, -1}));
-  c->add_option("--prior-weight", o->job.prior_weight, "weight of the population priors (0 = none)")->capture_default_str();
+  c->add_option("--prior-weight", o->job.prior_weight, "weight of the population priors (0 = none)")
+      ->capture_default_str();
   c->add_option("--torque-sd", o->job.torque_sd, "expected torque noise [N*m] (weighs data against priors)")
       ->capture_default_str();
   c->add_option("--fix", o->job.fix,
@@ -139,7 +148,8 @@ void setup(CLI::App& app) {
                 "passive_angle_shift damping");
   c->add_option("--max-iterations", o->job.max_iterations, "Ceres iteration limit")->capture_default_str();
   c->footer(
-      "Angles: flexion positive, 0 = straight knee (Anderson 2007); torque on the same axis. Writes OUTDIR/muscles.json\n"
+      "Angles: flexion positive, 0 = straight knee (Anderson 2007); torque on the same axis. Writes "
+      "OUTDIR/muscles.json\n"
       "(the subject's 66-muscle set with the fitted pair; every fitted value with its standard error and source),\n"
       "torque_angle.svg, torque_velocity.svg and fit_trace.svg (data vs fit). Prints the Ceres status as reported.\n"
       "Example:\n"

@@ -35,7 +35,8 @@ std::vector<std::string> split_names(const std::string& text, const std::string&
     out.push_back(item.substr(b, e - b + 1));
   }
   if (out.size() < 3)
-    throw InputError(what + ": a segment needs at least 3 markers, got " + std::to_string(out.size()) + " ('" + text + "')");
+    throw InputError(what + ": a segment needs at least 3 markers, got " + std::to_string(out.size()) + " ('" + text +
+                     "')");
   return out;
 }
 
@@ -66,10 +67,13 @@ nlohmann::json to_json(const calib::FunctionalJointSummary& r, const calib::Segm
   j["method"] = calib::to_string(r.method);
   j["trial"] = o.trial;
   j["reference"] = o.static_trial.empty() ? "first frame of the trial with all markers visible" : o.static_trial;
-  j["frames"] = {{"total", r.frames}, {"used", r.frames_used}, {"parent_skipped", r.parent_skipped},
+  j["frames"] = {{"total", r.frames},
+                 {"used", r.frames_used},
+                 {"parent_skipped", r.parent_skipped},
                  {"child_skipped", r.child_skipped}};
   j["segment_frames"] = {
-      {"definition", "origin at the reference centroid of the segment's markers, axes parallel to the lab axes at the reference"},
+      {"definition",
+       "origin at the reference centroid of the segment's markers, axes parallel to the lab axes at the reference"},
       {"parent_origin_lab_mm", mm(p.geometry.origin_lab)},
       {"child_origin_lab_mm", mm(c.geometry.origin_lab)},
       {"parent_markers", p.geometry.marker_names},
@@ -86,8 +90,8 @@ nlohmann::json to_json(const calib::FunctionalJointSummary& r, const calib::Segm
   }
   j["rms_residual_mm"] = r.rms_residual * kMm;
   j["pose_fit_rms_mm"] = {{"parent", r.parent_fit_rms * kMm}, {"child", r.child_fit_rms * kMm}};
-  j["range_of_motion_deg"] = {{"x", r.range_of_motion.x() * kDeg}, {"y", r.range_of_motion.y() * kDeg},
-                              {"z", r.range_of_motion.z() * kDeg}};
+  j["range_of_motion_deg"] = {
+      {"x", r.range_of_motion.x() * kDeg}, {"y", r.range_of_motion.y() * kDeg}, {"z", r.range_of_motion.z() * kDeg}};
   j["conditioning"] = r.conditioning;
   j["singular_values"] = std::vector<double>(r.singular_values.data(), r.singular_values.data() + 6);
   j["ci95_mm"] = {{"radius", r.ci95.radius * kMm},
@@ -95,13 +99,14 @@ nlohmann::json to_json(const calib::FunctionalJointSummary& r, const calib::Segm
                   {"samples", r.ci95.samples},
                   {"frame", "parent"}};
   if (r.refined)
-    j["refinement"] = {{"status", r.refinement.status == calib::RefineSummary::Status::Converged       ? "converged"
-                                  : r.refinement.status == calib::RefineSummary::Status::NoConvergence ? "no_convergence"
-                                                                                                       : "failed"},
-                       {"message", r.refinement.message},
-                       {"iterations", r.refinement.iterations},
-                       {"huber_scale_mm", r.refinement.huber_scale * kMm},
-                       {"downweighted_frames", r.refinement.downweighted_frames}};
+    j["refinement"] = {
+        {"status", r.refinement.status == calib::RefineSummary::Status::Converged       ? "converged"
+                   : r.refinement.status == calib::RefineSummary::Status::NoConvergence ? "no_convergence"
+                                                                                        : "failed"},
+        {"message", r.refinement.message},
+        {"iterations", r.refinement.iterations},
+        {"huber_scale_mm", r.refinement.huber_scale * kMm},
+        {"downweighted_frames", r.refinement.downweighted_frames}};
   j["warnings"] = r.warnings;
   return j;
 }
@@ -115,13 +120,15 @@ std::string svg_residuals(const calib::FunctionalJointSummary& r, const calib::S
     pf[i] = p.residual(i) * kMm;
     cf[i] = c.residual(i) * kMm;
   }
-  SvgPlot plot("Joint centre residuals (" + calib::to_string(r.method) + ", RMS " +
-                   [&] {
-                     std::ostringstream s;
-                     s << std::fixed << std::setprecision(2) << r.rms_residual * kMm;
-                     return s.str();
-                   }() + " mm)",
-               rec.time.size() ? "time [s]" : "frame", "residual [mm]");
+  SvgPlot plot(
+      "Joint centre residuals (" + calib::to_string(r.method) + ", RMS " +
+          [&] {
+            std::ostringstream s;
+            s << std::fixed << std::setprecision(2) << r.rms_residual * kMm;
+            return s.str();
+          }() +
+          " mm)",
+      rec.time.size() ? "time [s]" : "frame", "residual [mm]");
   plot.add_line(t, joint, "joint model residual");
   plot.add_line(t, pf, "parent pose fit RMS", "", true);
   plot.add_line(t, cf, "child pose fit RMS", "", true);
@@ -150,8 +157,8 @@ void print_text(const calib::FunctionalJointSummary& r, std::ostream& out) {
       << std::setprecision(1) << "  range of motion     " << r.range_of_motion.x() * kDeg << " / "
       << r.range_of_motion.y() * kDeg << " / " << r.range_of_motion.z() * kDeg << " deg about parent x / y / z\n"
       << std::setprecision(3) << "  conditioning        " << r.conditioning << "\n"
-      << std::setprecision(2) << "  95% region          radius " << r.ci95.radius * kMm << " mm ("
-      << r.ci95.samples << " bootstrap samples)";
+      << std::setprecision(2) << "  95% region          radius " << r.ci95.radius * kMm << " mm (" << r.ci95.samples
+      << " bootstrap samples)";
   if (r.has_axis) out << ", axis " << r.ci95.axis_angle * kDeg << " deg";
   out << "\n";
   if (r.refined) out << "  refinement          " << r.refinement.brief() << "\n";
@@ -186,8 +193,8 @@ void run(const JointCentreOptions& o) {
   const calib::SegmentPoses p = calib::fit_segment_poses(parent_m, pg);
   const calib::SegmentPoses c = calib::fit_segment_poses(child_m, cg);
   std::cerr << "bodytwin: poses fitted (" << p.valid_frames() << " parent, " << c.valid_frames() << " child of "
-            << p.frames() << " frames); estimating with " << o.method
-            << (fo.refine ? " + robust refinement" : "") << " and " << fo.bootstrap_samples << " bootstrap samples\n";
+            << p.frames() << " frames); estimating with " << o.method << (fo.refine ? " + robust refinement" : "")
+            << " and " << fo.bootstrap_samples << " bootstrap samples\n";
   const calib::FunctionalJointSummary r = calib::estimate_functional_joint(p, c, child_m, fo);
   for (const auto& w : r.warnings) std::cerr << "bodytwin: warning: " << w << "\n";
 
@@ -211,7 +218,9 @@ void setup(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "joint-centre", "Functional joint centre (SCoRE, sphere fit) or hinge axis (SARA) from a movement trial");
   cmd->alias("joint-center");  // the earlier spelling keeps working in scripts
-  cmd->add_option("--trial", o->trial, "movement trial (.c3d, .trc or .csv markers)")->required()->check(CLI::ExistingFile);
+  cmd->add_option("--trial", o->trial, "movement trial (.c3d, .trc or .csv markers)")
+      ->required()
+      ->check(CLI::ExistingFile);
   cmd->add_option("--parent", o->parent, "comma-separated markers of the proximal segment (>= 3)")->required();
   cmd->add_option("--child", o->child, "comma-separated markers of the distal segment (>= 3)")->required();
   cmd->add_option("--static", o->static_trial,

@@ -21,10 +21,14 @@ struct InfoOptions {
 
 UrdfOptions urdf_options(const std::string& base) {
   UrdfOptions o;
-  if (base == "auto") o.base = UrdfOptions::Base::Auto;
-  else if (base == "fixed") o.base = UrdfOptions::Base::Fixed;
-  else if (base == "floating") o.base = UrdfOptions::Base::Floating;
-  else throw InputError("--base: '" + base + "' is not one of auto, fixed, floating");
+  if (base == "auto")
+    o.base = UrdfOptions::Base::Auto;
+  else if (base == "fixed")
+    o.base = UrdfOptions::Base::Fixed;
+  else if (base == "floating")
+    o.base = UrdfOptions::Base::Floating;
+  else
+    throw InputError("--base: '" + base + "' is not one of auto, fixed, floating");
   return o;
 }
 
@@ -33,7 +37,8 @@ std::string limit_text(const Model& m, int i) {
   std::ostringstream s;
   const bool rev = m.joint_type[i] == JointType::Revolute;
   const double k = rev ? 180.0 / M_PI : 1.0;
-  s << std::fixed << std::setprecision(rev ? 0 : 3) << m.q_min[i] * k << " .. " << m.q_max[i] * k << (rev ? " deg" : " m");
+  s << std::fixed << std::setprecision(rev ? 0 : 3) << m.q_min[i] * k << " .. " << m.q_max[i] * k
+    << (rev ? " deg" : " m");
   return s.str();
 }
 
@@ -66,7 +71,8 @@ void run_info(const InfoOptions& o) {
     j["markers"] = nlohmann::json::array();
     for (const auto& mk : m.markers) j["markers"].push_back(mk.name);
     j["segments"] = nlohmann::json::array();
-    for (const auto& s : m.segments) j["segments"].push_back({{"name", s.name}, {"link", m.body_name[s.body]}, {"mass_kg", m.I[s.body].m}});
+    for (const auto& s : m.segments)
+      j["segments"].push_back({{"name", s.name}, {"link", m.body_name[s.body]}, {"mass_kg", m.I[s.body].m}});
     j["groups"] = nlohmann::json::array();
     for (const auto& g : m.groups) {
       std::vector<std::string> d;
@@ -114,8 +120,10 @@ void setup(CLI::App& app) {
   auto info = std::make_shared<InfoOptions>();
   CLI::App* ci = model.add_subcommand("info", "Print a URDF model's DoFs, bodies, total mass and tree");
   ci->add_option("file", info->file, "URDF file")->required()->check(CLI::ExistingFile);
-  ci->add_option("--base", info->base, "root: auto (massive root link floats), fixed or floating")->capture_default_str();
-  ci->add_flag("--json", info->json, "print JSON (keys: name, nv, dof_names, bodies, total_mass_kg, markers, segments, groups)");
+  ci->add_option("--base", info->base, "root: auto (massive root link floats), fixed or floating")
+      ->capture_default_str();
+  ci->add_flag("--json", info->json,
+               "print JSON (keys: name, nv, dof_names, bodies, total_mass_kg, markers, segments, groups)");
   ci->footer("Example:\n  bodytwin model info out/model.urdf\n  bodytwin model info robot.urdf --base floating --json");
   ci->callback([info] { run_info(*info); });
 

@@ -4,8 +4,8 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/command_registry.hpp"
-#include "model/aba.hpp"
 #include "core/error.hpp"
+#include "model/aba.hpp"
 #include "model/rnea.hpp"
 #include "model/urdf.hpp"
 
@@ -22,8 +22,8 @@ Eigen::VectorXd state_vector(const std::string& text, const char* option, const 
   const std::vector<double> v = parse_number_list(text, option);
   if (static_cast<int>(v.size()) != m.nv())
     throw InputError(std::string(option) + ": " + std::to_string(v.size()) + " values given but " + file + " has " +
-                     std::to_string(m.nv()) + " DoFs; give one per DoF in this order: " +
-                     detail::join_names(m.dof_name, 1000));
+                     std::to_string(m.nv()) +
+                     " DoFs; give one per DoF in this order: " + detail::join_names(m.dof_name, 1000));
   return Eigen::Map<const Eigen::VectorXd>(v.data(), m.nv());
 }
 
@@ -38,10 +38,14 @@ std::vector<double> finite_result(const Eigen::VectorXd& v, const std::string& w
 
 void run_dynamics(const DynamicsOptions& o) {
   UrdfOptions uo;
-  if (o.base == "auto") uo.base = UrdfOptions::Base::Auto;
-  else if (o.base == "fixed") uo.base = UrdfOptions::Base::Fixed;
-  else if (o.base == "floating") uo.base = UrdfOptions::Base::Floating;
-  else throw InputError("--base: '" + o.base + "' is not one of auto, fixed, floating");
+  if (o.base == "auto")
+    uo.base = UrdfOptions::Base::Auto;
+  else if (o.base == "fixed")
+    uo.base = UrdfOptions::Base::Fixed;
+  else if (o.base == "floating")
+    uo.base = UrdfOptions::Base::Floating;
+  else
+    throw InputError("--base: '" + o.base + "' is not one of auto, fixed, floating");
   std::vector<std::string> warnings;
   const Model m = load_urdf(o.file, uo, &warnings);
   for (const auto& w : warnings) std::cerr << "bodytwin: warning: " << w << "\n";
@@ -64,7 +68,8 @@ void setup(CLI::App& app) {
   CLI::App& model = command_group(app, "model", "Inspect, create and evaluate multibody models (URDF)");
   auto o = std::make_shared<DynamicsOptions>();
   CLI::App* c = model.add_subcommand(
-      "dynamics", "Inverse dynamics (joint torques from --qddot) or forward dynamics (accelerations from --tau), as JSON");
+      "dynamics",
+      "Inverse dynamics (joint torques from --qddot) or forward dynamics (accelerations from --tau), as JSON");
   c->add_option("file", o->file, "URDF file")->required()->check(CLI::ExistingFile);
   c->add_option("--q", o->q, "joint positions, comma-separated in the model's DoF order [rad | m]")->required();
   c->add_option("--qdot", o->qdot, "joint velocities [rad/s | m/s]")->required();

@@ -37,8 +37,10 @@ void add_subject_options(CLI::App* c, FullBodyMuscleOptions& o) {
 }
 
 void add_choice_options(CLI::App* c, MuscleChoice& o) {
-  c->add_option("--set", o.set, "data set: anderson2007 (young males), gymnast, lifting2017, unit")->capture_default_str();
-  c->add_option("--muscle", o.muscle, "muscle of the set (e.g. hip_extension) or of --from (e.g. hip_flexion_r.extensor)")
+  c->add_option("--set", o.set, "data set: anderson2007 (young males), gymnast, lifting2017, unit")
+      ->capture_default_str();
+  c->add_option("--muscle", o.muscle,
+                "muscle of the set (e.g. hip_extension) or of --from (e.g. hip_flexion_r.extensor)")
       ->required();
   c->add_option("--from", o.from, "take the muscle from this muscle-set JSON file instead of --set")
       ->check(CLI::ExistingFile);
@@ -121,8 +123,8 @@ struct PlotOptions {
 
 void run_plot(const PlotOptions& o) {
   const TorqueMuscle m = chosen_muscle(o.choice);
-  write_file_atomic(o.output, muscle_curves_svg(m), o.choice.from.empty() ? std::vector<std::string>{}
-                                                                           : std::vector<std::string>{o.choice.from});
+  write_file_atomic(o.output, muscle_curves_svg(m),
+                    o.choice.from.empty() ? std::vector<std::string>{} : std::vector<std::string>{o.choice.from});
   std::cerr << "bodytwin: wrote " << o.output << "\n";
 }
 
@@ -175,7 +177,8 @@ void setup(CLI::App& app) {
   ce->add_option("--q", ev->q, "joint angle [rad]")->required();
   ce->add_option("--qdot", ev->qdot, "joint velocity [rad/s]")->capture_default_str();
   ce->add_option("--activation", ev->activation, "activation a (0..1)")->capture_default_str();
-  ev->torque_opt = ce->add_option("--torque", ev->torque, "also print the activation needed for this joint torque [N*m]");
+  ev->torque_opt =
+      ce->add_option("--torque", ev->torque, "also print the activation needed for this joint torque [N*m]");
   ce->footer(
       "Prints JSON: joint_torque and fiber_torque [N*m], ta, tv, tp (normalized curves), tau_iso [N*m],\n"
       "omega_max [rad/s], fiber_angle_rad, omega_norm, dtau_dq, dtau_dqdot, dtau_da (and inverse with --torque).\n"

@@ -17,9 +17,9 @@ namespace {
 
 struct OcpExampleOptions {
   std::string name, outdir, hessian = "auto";
-  int intervals = 0;       // 0: the example's default
+  int intervals = 0;  // 0: the example's default
   int max_iterations = 3000;
-  double tolerance = 0;    // 0: the example's default
+  double tolerance = 0;  // 0: the example's default
   bool quiet = false;
 };
 
@@ -65,11 +65,16 @@ void run_example(const OcpExampleOptions& o) {
     throw InputError("ocp example: unknown example '" + o.name + "'; choose one of " + example_names());
   const Example& ex = it->second;
   ocp::SolverOptions so;
-  if (o.hessian == "auto") so.hessian = ex.hessian;
-  else if (o.hessian == "lbfgs") so.hessian = ocp::HessianApproximation::LimitedMemory;
-  else if (o.hessian == "exact") so.hessian = ocp::HessianApproximation::Exact;
-  else if (o.hessian == "gauss-newton") so.hessian = ocp::HessianApproximation::GaussNewton;
-  else throw InputError("--hessian: '" + o.hessian + "' is not one of auto, lbfgs, exact, gauss-newton");
+  if (o.hessian == "auto")
+    so.hessian = ex.hessian;
+  else if (o.hessian == "lbfgs")
+    so.hessian = ocp::HessianApproximation::LimitedMemory;
+  else if (o.hessian == "exact")
+    so.hessian = ocp::HessianApproximation::Exact;
+  else if (o.hessian == "gauss-newton")
+    so.hessian = ocp::HessianApproximation::GaussNewton;
+  else
+    throw InputError("--hessian: '" + o.hessian + "' is not one of auto, lbfgs, exact, gauss-newton");
   so.max_iterations = o.max_iterations;
   so.tolerance = o.tolerance > 0 ? o.tolerance : ex.tolerance;
   so.integrator.substeps = ex.substeps;
@@ -91,7 +96,8 @@ void run_example(const OcpExampleOptions& o) {
             << "objective: " << sol.objective << "\n"
             << "max constraint violation: " << sol.summary.constraint_violation << "\n"
             << "wall time [s]: " << sol.summary.wall_time << "\n";
-  for (int i = 0; i < pb.np(); ++i) std::cout << "parameter " << pb.parameter_names[i] << ": " << sol.parameters[i] << "\n";
+  for (int i = 0; i < pb.np(); ++i)
+    std::cout << "parameter " << pb.parameter_names[i] << ": " << sol.parameters[i] << "\n";
   std::cout << sol.diagnosis.report();
   if (!sol.summary.converged())
     throw NumericalError("ocp example " + o.name + ": IPOPT did not succeed: status " +
@@ -112,7 +118,9 @@ void setup(CLI::App& app) {
                 "auto (the example's: gauss-newton for squat, else lbfgs), lbfgs (IPOPT's L-BFGS), exact "
                 "(second-order AD) or gauss-newton (least-squares objectives only: squat)")
       ->capture_default_str();
-  c->add_option("--max-iterations", o->max_iterations, "IPOPT max_iter")->capture_default_str()->check(CLI::PositiveNumber);
+  c->add_option("--max-iterations", o->max_iterations, "IPOPT max_iter")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   c->add_option("--tolerance", o->tolerance, "IPOPT tol (scaled optimality error; default 1e-8, squat 1e-6)")
       ->check(CLI::PositiveNumber);
   c->add_flag("--quiet", o->quiet, "no per-iteration progress on stderr");

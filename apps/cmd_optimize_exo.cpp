@@ -5,8 +5,8 @@
 #include <array>
 #include <cmath>
 #include <iostream>
-#include <tuple>
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "apps/command_registry.hpp"
 #include "apps/task_flags.hpp"
@@ -40,9 +40,9 @@ struct OptimizeExoOptions {
   ocp::LiftingOptions cuff;  // only the cuff_* values: the documented defaults
   bool cuff_given = false;   // a --cuff-* flag was given
   std::string intervals = intervals_text(ocp::LiftingOptions{}.intervals);  // lifting; walking reads it only when given
-  SolverFlags solver;  // per solve
-  double speed = 1.2;             // [m/s] walking only
-  bool intervals_given = false;   // --intervals on the command line (else the task's default)
+  SolverFlags solver;                                                       // per solve
+  double speed = 1.2;                                                       // [m/s] walking only
+  bool intervals_given = false;  // --intervals on the command line (else the task's default)
 };
 
 /// `--task walking --exo ankle-spring`: ocp/walking_study.hpp.
@@ -63,7 +63,8 @@ void run_walking(const OptimizeExoOptions& o) {
     for (int k = 0; k < 2; ++k) study.walking.intervals[k] = static_cast<int>(std::lround(iv[k]));
   }
   if (!(o.speed >= 0.3 && o.speed <= 2.5))
-    throw InputError("--speed: " + std::to_string(o.speed) + " m/s is outside [0.3, 2.5]; give the walking speed in m/s");
+    throw InputError("--speed: " + std::to_string(o.speed) +
+                     " m/s is outside [0.3, 2.5]; give the walking speed in m/s");
   study.walking.speed = o.speed;
   apply_solver_flags(o.solver, "optimize-exo", study.solver);
   std::vector<std::string> warnings;
@@ -118,9 +119,9 @@ void run(const OptimizeExoOptions& o) {
 
 void setup(CLI::App& app) {
   auto o = std::make_shared<OptimizeExoOptions>();
-  CLI::App* c = app.add_subcommand(
-      "optimize-exo",
-      "Predict lifting or walking with and without an exoskeleton (back spring or ankle springs) and optimise its spring");
+  CLI::App* c = app.add_subcommand("optimize-exo",
+                                   "Predict lifting or walking with and without an exoskeleton (back spring or ankle "
+                                   "springs) and optimise its spring");
   add_subject_flags(*c, o->model, o->muscles);
   c->add_option("--task", o->task,
                 "task: lifting (stoop lift, 3 stages bend/pause/lift) or walking (one periodic step: single "

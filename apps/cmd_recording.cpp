@@ -52,15 +52,18 @@ void run_inspect(const InspectOptions& o) {
     j["marker_names"] = nlohmann::json::array();
     for (const auto& m : rec.markers) j["marker_names"].push_back(m.name);
     j["analog"] = nlohmann::json::array();
-    for (const auto& a : rec.analogs) j["analog"].push_back({{"label", a.label}, {"unit", a.unit}, {"description", a.description}});
+    for (const auto& a : rec.analogs)
+      j["analog"].push_back({{"label", a.label}, {"unit", a.unit}, {"description", a.description}});
     j["events"] = nlohmann::json::array();
-    for (const auto& e : rec.events) j["events"].push_back({{"label", e.label}, {"context", e.context}, {"time", e.time}});
+    for (const auto& e : rec.events)
+      j["events"].push_back({{"label", e.label}, {"context", e.context}, {"time", e.time}});
     j["force_plates"] = nlohmann::json::array();
     for (const auto& fp : rec.force_plates) j["force_plates"].push_back(plate_json(rec, fp));
     j["missing_point_frames"] = gaps.missing_samples;
     j["gaps"] = nlohmann::json::object();
     for (const auto& g : gaps.markers)
-      if (g.missing > 0) j["gaps"][g.marker] = {{"missing", g.missing}, {"gaps", g.gaps.size()}, {"longest", g.longest}};
+      if (g.missing > 0)
+        j["gaps"][g.marker] = {{"missing", g.missing}, {"gaps", g.gaps.size()}, {"longest", g.longest}};
     j["warnings"] = rec.warnings;
     std::cout << j.dump(2) << "\n";
     return;
@@ -71,12 +74,14 @@ void run_inspect(const InspectOptions& o) {
             << " at " << rec.point_rate << " Hz (" << std::fixed << std::setprecision(3)
             << (rec.frames() ? rec.time[rec.frames() - 1] - rec.time[0] : 0.0) << " s), file units " << rec.source_units
             << " (shown in m)\n";
-  std::cout << "  missing samples: " << gaps.missing_samples << " of " << rec.markers.size() * static_cast<std::size_t>(rec.frames())
-            << "\n";
+  std::cout << "  missing samples: " << gaps.missing_samples << " of "
+            << rec.markers.size() * static_cast<std::size_t>(rec.frames()) << "\n";
   for (const auto& g : gaps.markers) {
     std::cout << "    " << std::left << std::setw(16) << g.marker << std::right;
-    if (g.missing == 0) std::cout << " complete\n";
-    else std::cout << " " << g.missing << " missing in " << g.gaps.size() << " gaps (longest " << g.longest << ")\n";
+    if (g.missing == 0)
+      std::cout << " complete\n";
+    else
+      std::cout << " " << g.missing << " missing in " << g.gaps.size() << " gaps (longest " << g.longest << ")\n";
   }
   std::cout << "  analog channels: " << rec.analogs.size();
   if (!rec.analogs.empty()) std::cout << " at " << std::setprecision(1) << rec.analog_rate << " Hz";
@@ -84,12 +89,13 @@ void run_inspect(const InspectOptions& o) {
   for (const auto& a : rec.analogs) std::cout << "    " << a.label << " [" << a.unit << "]\n";
   std::cout << "  force plates: " << rec.force_plates.size() << "\n";
   for (std::size_t p = 0; p < rec.force_plates.size(); ++p)
-    std::cout << "    " << p + 1 << ": type " << rec.force_plates[p].type << ", peak vertical force " << std::setprecision(1)
-              << plate_json(rec, rec.force_plates[p])["peak_vertical_force_N"].get<double>() << " N\n";
+    std::cout << "    " << p + 1 << ": type " << rec.force_plates[p].type << ", peak vertical force "
+              << std::setprecision(1) << plate_json(rec, rec.force_plates[p])["peak_vertical_force_N"].get<double>()
+              << " N\n";
   std::cout << "  events: " << rec.events.size() << "\n";
   for (const auto& e : rec.events)
-    std::cout << "    " << std::setprecision(3) << e.time << " s  " << e.label << (e.context.empty() ? "" : " (" + e.context + ")")
-              << "\n";
+    std::cout << "    " << std::setprecision(3) << e.time << " s  " << e.label
+              << (e.context.empty() ? "" : " (" + e.context + ")") << "\n";
 }
 
 struct ConvertOptions {
@@ -114,7 +120,8 @@ void run_convert(const ConvertOptions& o) {
       std::stringstream s(c);
       for (std::string n; std::getline(s, n, ',');)
         if (!n.empty()) names.push_back(n);
-      if (names.size() < 4) throw InputError("--cluster '" + c + "': list at least 4 markers of one segment, comma separated");
+      if (names.size() < 4)
+        throw InputError("--cluster '" + c + "': list at least 4 markers of one segment, comma separated");
       for (const auto& n : names)
         if (rec.find_marker(n) < 0) throw InputError("--cluster: " + o.input + " has no marker '" + n + "'");
       g.clusters.push_back(names);
@@ -126,8 +133,8 @@ void run_convert(const ConvertOptions& o) {
     b.cutoff_hz = o.filter_hz;
     b.order = o.filter_order;
     filter_recording(rec, b);
-    std::cerr << "bodytwin: low-pass filtered markers at " << o.filter_hz << " Hz (zero-lag Butterworth, order " << o.filter_order
-              << ")\n";
+    std::cerr << "bodytwin: low-pass filtered markers at " << o.filter_hz << " Hz (zero-lag Butterworth, order "
+              << o.filter_order << ")\n";
   }
   if (o.resample_hz > 0) rec = resample(rec, o.resample_hz);
   const std::string lower = [&] {
@@ -135,48 +142,61 @@ void run_convert(const ConvertOptions& o) {
     for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     return s;
   }();
-  auto ends = [&](const std::string& e) { return lower.size() >= e.size() && lower.compare(lower.size() - e.size(), e.size(), e) == 0; };
+  auto ends = [&](const std::string& e) {
+    return lower.size() >= e.size() && lower.compare(lower.size() - e.size(), e.size(), e) == 0;
+  };
   if (ends(".trc")) {
     TrcWriteOptions t;
     t.units = o.units;
     write_trc(rec, o.output, t);
   } else if (ends(".c3d")) {
     C3DWriteOptions c;
-    if (o.c3d_storage == "float") c.storage = C3DWriteOptions::Storage::Float;
-    else if (o.c3d_storage == "integer") c.storage = C3DWriteOptions::Storage::Integer;
-    else if (o.c3d_storage != "source") throw InputError("--c3d-storage: '" + o.c3d_storage + "' is not source, float or integer");
+    if (o.c3d_storage == "float")
+      c.storage = C3DWriteOptions::Storage::Float;
+    else if (o.c3d_storage == "integer")
+      c.storage = C3DWriteOptions::Storage::Integer;
+    else if (o.c3d_storage != "source")
+      throw InputError("--c3d-storage: '" + o.c3d_storage + "' is not source, float or integer");
     write_c3d(rec, o.output, c);
   } else {
     write_recording(rec, o.output);
   }
-  std::cerr << "bodytwin: wrote " << o.output << " (" << rec.markers.size() << " markers, " << rec.frames() << " frames at "
-            << rec.point_rate << " Hz)\n";
+  std::cerr << "bodytwin: wrote " << o.output << " (" << rec.markers.size() << " markers, " << rec.frames()
+            << " frames at " << rec.point_rate << " Hz)\n";
 }
 
 void setup(CLI::App& app) {
   auto in = std::make_shared<InspectOptions>();
-  CLI::App* ci = app.add_subcommand("inspect", "Summarise a motion recording (C3D, TRC or CSV): markers, gaps, analog, plates, events");
+  CLI::App* ci = app.add_subcommand(
+      "inspect", "Summarise a motion recording (C3D, TRC or CSV): markers, gaps, analog, plates, events");
   ci->add_option("file", in->file, "recording (.c3d, .trc, .csv)")->required()->check(CLI::ExistingFile);
-  ci->add_flag("--json", in->json,
-               "print JSON: points, frames, first_frame, point_rate (Hz), analog_channels, analog_rate (Hz), units (file "
-               "length unit), marker_names, analog, events [{label, context, time (s)}], force_plates (corners/origin in m, "
-               "peak vertical force in N), missing_point_frames (missing marker samples), gaps, warnings");
+  ci->add_flag(
+      "--json", in->json,
+      "print JSON: points, frames, first_frame, point_rate (Hz), analog_channels, analog_rate (Hz), units (file "
+      "length unit), marker_names, analog, events [{label, context, time (s)}], force_plates (corners/origin in m, "
+      "peak vertical force in N), missing_point_frames (missing marker samples), gaps, warnings");
   ci->footer("Example:\n  bodytwin inspect data/c3d/walking5.c3d\n  bodytwin inspect data/trc/Knee.trc --json");
   ci->callback([in] { run_inspect(*in); });
 
   auto cv = std::make_shared<ConvertOptions>();
-  CLI::App* cc = app.add_subcommand("convert", "Convert a recording between C3D, TRC and CSV, optionally filling gaps, filtering, resampling");
+  CLI::App* cc = app.add_subcommand(
+      "convert", "Convert a recording between C3D, TRC and CSV, optionally filling gaps, filtering, resampling");
   cc->add_option("input", cv->input, "input recording (.c3d, .trc, .csv)")->required()->check(CLI::ExistingFile);
   cc->add_option("output", cv->output, "output recording (.c3d, .trc, .csv); never the input")->required();
-  cc->add_option("--fill-gaps", cv->fill_gaps, "bridge interior gaps up to N frames with cubic splines")->check(CLI::NonNegativeNumber);
-  cc->add_option("--cluster", cv->clusters,
-                 "markers of one rigid segment, comma separated (>= 4); fills any gap of one of them from >= 3 visible others "
-                 "(repeatable)");
-  cc->add_option("--filter", cv->filter_hz, "zero-lag Butterworth low-pass cut-off [Hz] for markers (e.g. 6)")->check(CLI::PositiveNumber);
+  cc->add_option("--fill-gaps", cv->fill_gaps, "bridge interior gaps up to N frames with cubic splines")
+      ->check(CLI::NonNegativeNumber);
+  cc->add_option(
+      "--cluster", cv->clusters,
+      "markers of one rigid segment, comma separated (>= 4); fills any gap of one of them from >= 3 visible others "
+      "(repeatable)");
+  cc->add_option("--filter", cv->filter_hz, "zero-lag Butterworth low-pass cut-off [Hz] for markers (e.g. 6)")
+      ->check(CLI::PositiveNumber);
   cc->add_option("--filter-order", cv->filter_order, "order of the zero-lag filter (even)")->capture_default_str();
-  cc->add_option("--resample", cv->resample_hz, "new point rate [Hz] (markers by cubic spline, analog linearly)")->check(CLI::PositiveNumber);
+  cc->add_option("--resample", cv->resample_hz, "new point rate [Hz] (markers by cubic spline, analog linearly)")
+      ->check(CLI::PositiveNumber);
   cc->add_option("--units", cv->units, "TRC output length unit: mm or m (default: the input's if mm or m, else mm)");
-  cc->add_option("--c3d-storage", cv->c3d_storage, "C3D output storage: source, float or integer")->capture_default_str();
+  cc->add_option("--c3d-storage", cv->c3d_storage, "C3D output storage: source, float or integer")
+      ->capture_default_str();
   cc->footer(
       "Processing order: gap filling, filtering, resampling. CSV layout: see calib/csv_markers.hpp (metres).\n"
       "Example:\n  bodytwin convert data/c3d/walking5.c3d out/walking5.trc --fill-gaps 10 --filter 6\n"

@@ -17,8 +17,8 @@ struct RunCliOptions {
 };
 
 void print_summary(const pipeline::RunSummary& s, std::ostream& out) {
-  out << std::left << std::setw(22) << "step" << std::setw(9) << "status" << std::right << std::setw(9)
-      << "seconds" << "\n";
+  out << std::left << std::setw(22) << "step" << std::setw(9) << "status" << std::right << std::setw(9) << "seconds"
+      << "\n";
   for (const auto& r : s.steps) {
     out << std::left << std::setw(22) << r.name << std::setw(9) << pipeline::to_string(r.status) << std::right
         << std::setw(9) << std::fixed << std::setprecision(2) << r.seconds;
@@ -36,12 +36,14 @@ void run(const RunCliOptions& o) {
   opt.version = BODYTWIN_VERSION;
   const pipeline::RunSummary s = pipeline::run_steps(pipeline::standard_steps(), subject, opt);
   write_file_atomic(o.out_dir + "/run.json", s.to_json().dump(2) + "\n");
-  if (o.json) std::cout << s.to_json().dump(2) << "\n";
-  else print_summary(s, std::cout);
+  if (o.json)
+    std::cout << s.to_json().dump(2) << "\n";
+  else
+    print_summary(s, std::cout);
   if (!s.success) throw InputError(s.message);
-  if (!o.quiet) std::cerr << "bodytwin: " << subject.id << ": " << s.count(pipeline::StepStatus::Ran) << " steps ran, "
-                          << s.count(pipeline::StepStatus::Cached) << " cached; report: " << o.out_dir
-                          << "/report/report.html\n";
+  if (!o.quiet)
+    std::cerr << "bodytwin: " << subject.id << ": " << s.count(pipeline::StepStatus::Ran) << " steps ran, "
+              << s.count(pipeline::StepStatus::Cached) << " cached; report: " << o.out_dir << "/report/report.html\n";
 }
 
 /// A step as the help names it: "mri_inertia (with mri)".
@@ -68,18 +70,19 @@ void setup(CLI::App& app) {
   auto o = std::make_shared<RunCliOptions>();
   CLI::App* c = app.add_subcommand("run", "Run every step the subject file asks for (cached) and write the report");
   c->add_option("subject", o->subject, "subject file (YAML: id, mass_kg, stature_m, sex, inputs of each step)")
-      ->required()->check(CLI::ExistingFile);
-  c->add_option("-o,--output-dir", o->out_dir, "subject output folder: one sub-folder per step, manifest.json, run.json")
+      ->required()
+      ->check(CLI::ExistingFile);
+  c->add_option("-o,--output-dir", o->out_dir,
+                "subject output folder: one sub-folder per step, manifest.json, run.json")
       ->required();
   c->add_flag("--force", o->force, "ignore the cache and redo every step");
   c->add_flag("-q,--quiet", o->quiet, "no progress on stderr");
   c->add_flag("--json", o->json, "print the run summary as JSON (as in OUTDIR/run.json)");
-  c->footer(
-      steps_text(pipeline::standard_steps()) +
-      "\nA step marked (with KEY) runs only when the subject file has KEY.\n"
-      "A rerun redoes only steps whose inputs, settings or upstream outputs changed.\n"
-      "Example:\n  bodytwin run data/sample_subject/subject.yaml -o out/sample\n"
-      "  bodytwin run subject.yaml -o out/s01 --force --json");
+  c->footer(steps_text(pipeline::standard_steps()) +
+            "\nA step marked (with KEY) runs only when the subject file has KEY.\n"
+            "A rerun redoes only steps whose inputs, settings or upstream outputs changed.\n"
+            "Example:\n  bodytwin run data/sample_subject/subject.yaml -o out/sample\n"
+            "  bodytwin run subject.yaml -o out/s01 --force --json");
   c->callback([o] { run(*o); });
 }
 

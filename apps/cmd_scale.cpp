@@ -34,10 +34,12 @@ void run(const ScaleOptions& o) {
     std::cout << "  " << std::left << std::setw(14) << s.segment << std::right << std::setw(10) << std::setprecision(3)
               << s.length << std::setw(11) << s.inertial.mass << "  " << s.length_source << "\n";
   std::cout << "  joint centres:\n";
-  for (const auto& j : sc.joint_centres) std::cout << "    " << std::left << std::setw(11) << j.joint << std::right << j.source << "\n";
+  for (const auto& j : sc.joint_centres)
+    std::cout << "    " << std::left << std::setw(11) << j.joint << std::right << j.source << "\n";
   std::cout << "  total mass " << std::setprecision(3) << sc.model.total_mass() << " kg; " << sc.markers.size()
             << " markers placed; " << sc.default_segments.size() << " of 16 segment lengths are stature defaults\n";
-  std::cout << "wrote " << o.outdir << "/{model.urdf, segments.csv, segments.json, scaling.json, markers.csv, model.svg}\n";
+  std::cout << "wrote " << o.outdir
+            << "/{model.urdf, segments.csv, segments.json, scaling.json, markers.csv, model.svg}\n";
 }
 
 void setup(CLI::App& app) {

@@ -10,8 +10,8 @@
 #include "apps/task_flags.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
-#include "model/muscle_set.hpp"
 #include "core/svg_plot.hpp"
+#include "model/muscle_set.hpp"
 #include "model/urdf.hpp"
 #include "ocp/lifting_tracking.hpp"
 
@@ -44,8 +44,7 @@ nlohmann::json identified_json(const ocp::LiftingTrackingTask& task, const ocp::
   j["wall_time_s"] = sum.wall_time;
   j["stage_durations_s"] = {{"bend", task.durations[0]}, {"pause", task.durations[1]}, {"lift", task.durations[2]}};
   const char* dofs[2] = {"lumbar_flexion", "thoracic_flexion"};
-  for (int i = 0; i < 2; ++i)
-    j["tracking_rms"][dofs[i]] = {{"rad", fit.rms[i]}, {"deg", fit.rms[i] * kDeg}};
+  for (int i = 0; i < 2; ++i) j["tracking_rms"][dofs[i]] = {{"rad", fit.rms[i]}, {"deg", fit.rms[i] * kDeg}};
   j["parameters"] = nlohmann::json::object();
   const ocp::ParameterUncertainty& u = fit.uncertainty;
   j["residual_variance"] = sum.converged() ? number_or_null(u.residual_variance) : nlohmann::json(nullptr);
@@ -59,10 +58,14 @@ nlohmann::json identified_json(const ocp::LiftingTrackingTask& task, const ocp::
     p["reason"] = have ? u.reason[c] : std::string("not computed: IPOPT did not report success");
     j["parameters"][task.problem.parameter_names[c]] = p;
   }
-  j["settings"] = {{"angle_sd_deg", o.angle_sd_deg}, {"effort_weight_per_s", o.effort_weight},
-                   {"box_mass_kg", o.box_mass}, {"exo", o.exo}, {"strength", o.strength}};
-  j["units"] = "strength scales dimensionless (× τiso); back_spring.stiffness N·m/rad; back_spring.rest_angle rad "
-               "(lumbar + thoracic flexion); standard_error in the parameter's unit, null when not determined";
+  j["settings"] = {{"angle_sd_deg", o.angle_sd_deg},
+                   {"effort_weight_per_s", o.effort_weight},
+                   {"box_mass_kg", o.box_mass},
+                   {"exo", o.exo},
+                   {"strength", o.strength}};
+  j["units"] =
+      "strength scales dimensionless (× τiso); back_spring.stiffness N·m/rad; back_spring.rest_angle rad "
+      "(lumbar + thoracic flexion); standard_error in the parameter's unit, null when not determined";
   return j;
 }
 
@@ -92,7 +95,8 @@ void write_plot(const ocp::LiftingTrackingTask& task, const ocp::MeasuredLift& m
 
 void run(const TrackLiftingOptions& o) {
   ocp::LiftingTrackingOptions to;
-  if (const std::string bad = ocp::lifting_intervals(parse_number_list(o.intervals, "--intervals"), to.lifting.intervals);
+  if (const std::string bad =
+          ocp::lifting_intervals(parse_number_list(o.intervals, "--intervals"), to.lifting.intervals);
       !bad.empty())
     throw InputError("--intervals: " + bad);
   if (!o.phases.empty()) {

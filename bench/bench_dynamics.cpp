@@ -89,10 +89,12 @@ void BM_ConstrainedForwardDynamics(benchmark::State& st) {
   s.q.head(6).setZero();
   forward_kinematics(s.model, s.data, s.q);
   std::vector<Constraint> set;
-  const std::vector<Eigen::Vector3d> xyz = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()};
+  const std::vector<Eigen::Vector3d> xyz = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
+                                            Eigen::Vector3d::UnitZ()};
   for (const char* name : {"LHEEL_CONTACT", "LTOE_CONTACT", "RHEEL_CONTACT", "RTOE_CONTACT"}) {
     const auto& mk = s.model.markers[s.model.marker_index(name)];
-    set.push_back(point_constraint<double>(name, mk.body, mk.position, point_position(s.data, mk.body, mk.position), xyz));
+    set.push_back(
+        point_constraint<double>(name, mk.body, mk.position, point_position(s.data, mk.body, mk.position), xyz));
   }
   ConstraintData cd(s.model, set);
   s.qd.setZero();  // consistent with the redundant rows (G q̇ = 0)

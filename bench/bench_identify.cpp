@@ -39,7 +39,8 @@ DynamometerFitOptions options() {
 }
 
 void BM_FitKneePairS35(benchmark::State& state) {
-  const std::vector<SessionInput> sessions = {{read_dynamometer_session(kS35, s35_channels()), SessionKind::Isokinetic}};
+  const std::vector<SessionInput> sessions = {
+      {read_dynamometer_session(kS35, s35_channels()), SessionKind::Isokinetic}};
   const auto start = anderson_knee();
   const auto o = options();
   for (auto _ : state) {

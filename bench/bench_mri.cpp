@@ -27,10 +27,14 @@ LabelVolume thighs() {
           const double x = i * 1.5e-3 - cx, y = j * 1.5e-3 - cy;
           const double r = std::hypot(x / 1.1, y);  // slightly elliptic cross-section
           int label = 0;
-          if (r < 0.012) label = base + 4;                     // marrow
-          else if (r < 0.016) label = base + 3;                // cortical bone
-          else if (r < 0.065 * taper) label = base + 2;        // muscle
-          else if (r < 0.080 * taper) label = base + 1;        // skin and fat
+          if (r < 0.012)
+            label = base + 4;  // marrow
+          else if (r < 0.016)
+            label = base + 3;  // cortical bone
+          else if (r < 0.065 * taper)
+            label = base + 2;  // muscle
+          else if (r < 0.080 * taper)
+            label = base + 1;  // skin and fat
           if (label) v.labels[v.index(i, j, k)] = label;
         }
     }
@@ -74,7 +78,11 @@ void BM_MriInertiaEndToEnd(benchmark::State& state) {
   state.counters["peak_rss_MB"] = ru.ru_maxrss / 1024.0;
   state.counters["mass_kg"] = mass;
 }
-BENCHMARK(BM_MriInertiaEndToEnd)->Unit(benchmark::kMillisecond)->Iterations(3)->Repetitions(3)->ReportAggregatesOnly(true);
+BENCHMARK(BM_MriInertiaEndToEnd)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3)
+    ->Repetitions(3)
+    ->ReportAggregatesOnly(true);
 
 // The same without file reading, and per stage: no clean-up / no outliers / no PCL check.
 void BM_MriStages(benchmark::State& state) {

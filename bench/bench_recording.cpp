@@ -27,7 +27,8 @@ constexpr int kMarkers = 100;
 constexpr Eigen::Index kFrames = 100000;
 
 std::string path_for(bool is_float) {
-  return (std::filesystem::temp_directory_path() / (is_float ? "bodytwin_bench_float.c3d" : "bodytwin_bench_int.c3d")).string();
+  return (std::filesystem::temp_directory_path() / (is_float ? "bodytwin_bench_float.c3d" : "bodytwin_bench_int.c3d"))
+      .string();
 }
 
 const std::string& generated(bool is_float) {
@@ -71,7 +72,7 @@ void read_bench(benchmark::State& state, bool is_float, bool warm) {
   const std::string& p = generated(is_float);
   if (warm) {
     mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc maximum: per-marker arrays come from the heap,
-    mallopt(M_TRIM_THRESHOLD, -1);       // which is never trimmed, so the next read reuses touched pages
+    mallopt(M_TRIM_THRESHOLD, -1);        // which is never trimmed, so the next read reuses touched pages
   }
   const auto bytes = static_cast<double>(std::filesystem::file_size(p));
   double decoded = 0, peak_ratio = 0, peak_over_file = 0;
@@ -86,7 +87,8 @@ void read_bench(benchmark::State& state, bool is_float, bool warm) {
     const long peak = status_kb("VmHWM:");
     decoded = 0;
     for (const auto& m : r.markers)
-      decoded += static_cast<double>(m.position.size() + m.residual.size()) * sizeof(float) + static_cast<double>(m.cameras.size());
+      decoded += static_cast<double>(m.position.size() + m.residual.size()) * sizeof(float) +
+                 static_cast<double>(m.cameras.size());
     peak_ratio = static_cast<double>(peak - base) * 1024.0 / decoded;
     peak_over_file = static_cast<double>(peak - base) * 1024.0 / bytes;
     state.ResumeTiming();
@@ -106,7 +108,23 @@ void BM_ReadC3D_Int_Warm(benchmark::State& s) { read_bench(s, false, true); }
 }  // namespace
 
 // Cold first: the warm runs change the allocator's settings for the rest of the process.
-BENCHMARK(BM_ReadC3D_Float_Cold)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3)->ReportAggregatesOnly(true);
-BENCHMARK(BM_ReadC3D_Int_Cold)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(3)->ReportAggregatesOnly(true);
-BENCHMARK(BM_ReadC3D_Float_Warm)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(5)->ReportAggregatesOnly(true);
-BENCHMARK(BM_ReadC3D_Int_Warm)->Unit(benchmark::kMillisecond)->Iterations(1)->Repetitions(5)->ReportAggregatesOnly(true);
+BENCHMARK(BM_ReadC3D_Float_Cold)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(3)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_ReadC3D_Int_Cold)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(3)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_ReadC3D_Float_Warm)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);
+BENCHMARK(BM_ReadC3D_Int_Warm)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1)
+    ->Repetitions(5)
+    ->ReportAggregatesOnly(true);

@@ -31,7 +31,9 @@ ParameterSet parse_parameters(const unsigned char* data, std::size_t size, Proce
   auto note = [&](std::size_t at, const std::string& what) {
     warnings.push_back(where + ": parameter section at byte " + std::to_string(base + at) + ": " + what);
   };
-  auto warn = [&](std::size_t at, const std::string& what) { note(at, what + "; keeping the parameters read before it"); };
+  auto warn = [&](std::size_t at, const std::string& what) {
+    note(at, what + "; keeping the parameters read before it");
+  };
 
   std::size_t pos = 4;
   while (true) {
@@ -143,8 +145,10 @@ ParameterSet parse_parameters(const unsigned char* data, std::size_t size, Proce
                       std::to_string(keep * inner));
         if (p.dims.empty()) p.dims = {0};
         p.dims.back() = static_cast<int>(keep);
-        if (p.type == Parameter::Type::Char) p.chars.resize(p.count());
-        else p.numbers.resize(p.count());
+        if (p.type == Parameter::Type::Char)
+          p.chars.resize(p.count());
+        else
+          p.numbers.resize(p.count());
       }
       p.description.clear();
     }
@@ -183,7 +187,8 @@ std::string encode_parameters(const ParameterSet& params) {
     out[at + 1] = static_cast<char>((v >> 8) & 0xFF);
   };
   auto put_name = [&](const std::string& name, bool locked, int id) {
-    if (name.empty() || name.size() > 127) throw InputError("C3D parameter name '" + name + "' must have 1..127 characters");
+    if (name.empty() || name.size() > 127)
+      throw InputError("C3D parameter name '" + name + "' must have 1..127 characters");
     out += static_cast<char>(locked ? -static_cast<int>(name.size()) : static_cast<int>(name.size()));
     out += static_cast<char>(static_cast<std::int8_t>(id));
     out += upper(name);
@@ -204,7 +209,8 @@ std::string encode_parameters(const ParameterSet& params) {
     last_offset_at = offset_at;
   };
   for (const auto& g : params.groups) {
-    if (g.id < 1 || g.id > 127) throw InputError("C3D group " + g.name + " has id " + std::to_string(g.id) + " (1..127)");
+    if (g.id < 1 || g.id > 127)
+      throw InputError("C3D group " + g.name + " has id " + std::to_string(g.id) + " (1..127)");
     const std::size_t at = put_name(g.name, g.locked, -g.id);
     put_desc(g.description);
     close_entry(at);

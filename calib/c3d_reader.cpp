@@ -21,8 +21,8 @@ using detail::ByteSource;
 using detail::load_f32;
 using detail::load_i16;
 using detail::load_u16;
-using detail::to_float;
 using detail::Processor;
+using detail::to_float;
 
 constexpr std::size_t kBlock = 512;
 constexpr std::size_t kChunkBytes = 256u << 10;  // decode buffer: stays in L2 while each marker's frames are decoded
@@ -174,9 +174,12 @@ void decode_frames(const unsigned char* buf, Eigen::Index f0, Eigen::Index n, co
       const unsigned char* q = buf + static_cast<std::size_t>(i) * stride + (4 * L.points + ch) * esize;
       for (std::size_t s = 0; s < spf; ++s, q += L.channels * esize) {
         double raw;
-        if constexpr (Float) raw = load_f32(q, P);
-        else if constexpr (Unsigned) raw = load_u16(q, P);
-        else raw = load_i16(q, P);
+        if constexpr (Float)
+          raw = load_f32(q, P);
+        else if constexpr (Unsigned)
+          raw = load_u16(q, P);
+        else
+          raw = load_i16(q, P);
         *out++ = to_float((raw - off) * sc);
       }
     }
@@ -197,7 +200,7 @@ struct Reading {
   std::uint64_t fsize = 0;
   unsigned char h[kBlock] = {};  // the header block
   Processor proc = Processor::Intel;
-  std::size_t data_block = 0;    // header word 9: first block of the data section (1-based)
+  std::size_t data_block = 0;  // header word 9: first block of the data section (1-based)
 
   void warn(const std::string& w) { rec.warnings.push_back(where + ": " + w); }
 };
@@ -206,8 +209,8 @@ struct Reading {
 void read_header(Reading& r) {
   r.fsize = r.src.size();
   if (r.fsize < kBlock)
-    throw ParseError(r.where, "file has " + std::to_string(r.fsize) +
-                                  " bytes, less than the 512-byte C3D header; not a C3D file");
+    throw ParseError(
+        r.where, "file has " + std::to_string(r.fsize) + " bytes, less than the 512-byte C3D header; not a C3D file");
   r.src.read(0, kBlock, r.h);
   if (r.h[1] != 0x50)
     throw ParseError(r.where, "byte 1 of the header is " + std::to_string(r.h[1]) + ", not 80 (0x50); not a C3D file");
@@ -227,9 +230,11 @@ void read_parameter_section(Reading& r) {
   const std::uint64_t poffset = (pblock - 1) * kBlock;
   unsigned char ph[4];
   r.src.read(poffset, 4, ph);
-  if (ph[3] >= 84 && ph[3] <= 86) r.proc = static_cast<Processor>(ph[3]);
-  else r.warn("unknown processor type " + std::to_string(ph[3]) + " at byte " + std::to_string(poffset + 3) +
-              " (84 Intel, 85 DEC, 86 MIPS expected); assuming Intel");
+  if (ph[3] >= 84 && ph[3] <= 86)
+    r.proc = static_cast<Processor>(ph[3]);
+  else
+    r.warn("unknown processor type " + std::to_string(ph[3]) + " at byte " + std::to_string(poffset + 3) +
+           " (84 Intel, 85 DEC, 86 MIPS expected); assuming Intel");
   r.rec.c3d.processor = r.proc;
 
   r.data_block = load_u16(r.h + 16, r.proc);
@@ -255,7 +260,8 @@ void point_layout(Reading& r, Layout& L) {
   const double scale = first_number(ps, "POINT", "SCALE", header_scale);
   L.is_float = scale < 0 || (scale == 0 && header_scale < 0);
   L.scale = std::isfinite(scale) ? std::abs(scale) : 0.0;
-  if (!L.is_float && L.scale == 0 && L.points > 0) r.warn("POINT:SCALE is 0 for integer data; all coordinates read as 0");
+  if (!L.is_float && L.scale == 0 && L.points > 0)
+    r.warn("POINT:SCALE is 0 for integer data; all coordinates read as 0");
   rec.c3d.is_float = L.is_float;
   rec.c3d.point_scale = L.scale;
 
@@ -319,7 +325,7 @@ void frame_range(Reading& r, Layout& L) {
     const double v = pf->type == Parameter::Type::Int16 ? as_unsigned16(pf->numbers[0]) : pf->numbers[0];
     if (v != declared && !(hlast == 65535 && v > declared))
       r.warn("POINT:FRAMES (" + std::to_string(v) + ") differs from the header's frame range " +
-           std::to_string(hfirst) + ".." + std::to_string(hlast) + "; using POINT:FRAMES");
+             std::to_string(hfirst) + ".." + std::to_string(hlast) + "; using POINT:FRAMES");
     declared = v;
   }
   rec.first_frame = first;
@@ -332,21 +338,22 @@ void frame_range(Reading& r, Layout& L) {
   const std::uint64_t available =
       L.frame_bytes == 0 || L.data_offset >= r.fsize ? 0 : (r.fsize - L.data_offset) / L.frame_bytes;
   if (L.frame_bytes == 0) {
-    if (declared > 0) r.warn("the file declares " + std::to_string(declared) +
-                           " frames but no points or analog channels; reading 0 frames");
+    if (declared > 0)
+      r.warn("the file declares " + std::to_string(declared) +
+             " frames but no points or analog channels; reading 0 frames");
     declared = 0;
   } else if (declared > 0 && available == 0) {
-    throw ParseError(r.where + ": byte 16", "the parameters declare " + std::to_string(static_cast<std::uint64_t>(std::min(declared, 1e18))) +
-                                              " frames but the data section (block " + std::to_string(r.data_block) +
-                                              ") holds none: the file is truncated or its data pointer is wrong");
+    throw ParseError(r.where + ": byte 16", "the parameters declare " +
+                                                std::to_string(static_cast<std::uint64_t>(std::min(declared, 1e18))) +
+                                                " frames but the data section (block " + std::to_string(r.data_block) +
+                                                ") holds none: the file is truncated or its data pointer is wrong");
   } else if (declared > static_cast<double>(available)) {
-    r.warn("the parameters declare " + std::to_string(static_cast<std::uint64_t>(std::min(declared, 1e18))) + " frames but the file holds " +
-         std::to_string(available) + " after the data start (block " + std::to_string(r.data_block) +
-         "); the file is truncated, reading " + std::to_string(available));
+    r.warn("the parameters declare " + std::to_string(static_cast<std::uint64_t>(std::min(declared, 1e18))) +
+           " frames but the file holds " + std::to_string(available) + " after the data start (block " +
+           std::to_string(r.data_block) + "); the file is truncated, reading " + std::to_string(available));
     declared = static_cast<double>(available);
   }
   L.frames = static_cast<Eigen::Index>(declared);
-
 }
 
 // Markers and analog channels sized to the frames (bounded by the file:
@@ -359,7 +366,7 @@ void allocate_outputs(Reading& r, const Layout& L, std::vector<double>& offset, 
   const auto descriptions = string_list(ps, "POINT", "DESCRIPTIONS");
   if (labels.size() < L.points && L.points > 0)
     r.warn("POINT:LABELS names " + std::to_string(labels.size()) + " of " + std::to_string(L.points) +
-         " points; the others are called POINT<n>");
+           " points; the others are called POINT<n>");
   for (std::size_t i = labels.size(); i < L.points; ++i) labels.push_back("POINT" + std::to_string(i + 1));
   labels.resize(L.points);
   rec.allocate_markers(labels, L.frames, true, false);  // decode writes every value
@@ -371,9 +378,10 @@ void allocate_outputs(Reading& r, const Layout& L, std::vector<double>& offset, 
   const Parameter* ascale = ps.find("ANALOG", "SCALE");
   const Parameter* aoffset = ps.find("ANALOG", "OFFSET");
   const double gen_scale = first_number(ps, "ANALOG", "GEN_SCALE", 1.0);
-  if (L.channels > 0 && (!ascale || ascale->numbers.size() < L.channels || !aoffset || aoffset->numbers.size() < L.channels))
+  if (L.channels > 0 &&
+      (!ascale || ascale->numbers.size() < L.channels || !aoffset || aoffset->numbers.size() < L.channels))
     r.warn("ANALOG:SCALE or ANALOG:OFFSET has fewer than " + std::to_string(L.channels) +
-         " values; missing scales are 1 and missing offsets 0");
+           " values; missing scales are 1 and missing offsets 0");
   offset.assign(L.channels, 0.0);
   factor.assign(L.channels, 1.0);
   rec.analogs.resize(L.channels);
@@ -392,7 +400,6 @@ void allocate_outputs(Reading& r, const Layout& L, std::vector<double>& offset, 
     a.values.resize(nsamples);
     advise_huge_pages(a.values.data(), static_cast<std::size_t>(nsamples) * sizeof(float));
   }
-
 }
 
 // The data section, streamed in chunks that stay in cache.
@@ -414,15 +421,16 @@ void decode_data(Reading& r, const Layout& L, const std::vector<double>& offset,
   auto decode = proc == Processor::Intel ? pick_decoder<Processor::Intel>(L.is_float, L.analog_unsigned)
                 : proc == Processor::Dec ? pick_decoder<Processor::Dec>(L.is_float, L.analog_unsigned)
                                          : pick_decoder<Processor::Mips>(L.is_float, L.analog_unsigned);
-  const Eigen::Index chunk = std::max<Eigen::Index>(1, static_cast<Eigen::Index>(kChunkBytes / std::max<std::uint64_t>(L.frame_bytes, 1)));
-  std::vector<unsigned char> buf(L.frames > 0 ? static_cast<std::size_t>(std::min(chunk, L.frames) * L.frame_bytes) : 0);
+  const Eigen::Index chunk =
+      std::max<Eigen::Index>(1, static_cast<Eigen::Index>(kChunkBytes / std::max<std::uint64_t>(L.frame_bytes, 1)));
+  std::vector<unsigned char> buf(L.frames > 0 ? static_cast<std::size_t>(std::min(chunk, L.frames) * L.frame_bytes)
+                                              : 0);
   for (Eigen::Index f0 = 0; f0 < L.frames; f0 += chunk) {
     const Eigen::Index n = std::min(chunk, L.frames - f0);
-    r.src.read(L.data_offset + static_cast<std::uint64_t>(f0) * L.frame_bytes, static_cast<std::size_t>(n * L.frame_bytes),
-             buf.data());
+    r.src.read(L.data_offset + static_cast<std::uint64_t>(f0) * L.frame_bytes,
+               static_cast<std::size_t>(n * L.frame_bytes), buf.data());
     decode(buf.data(), f0, n, L, pos, res, cam, analog, offset, factor);
   }
-
 }
 
 Recording read_source(ByteSource& src, const std::string& where, const C3DReadOptions& options) {

@@ -62,8 +62,8 @@ namespace {
 // How the file will store the recording: decided once, used by every part.
 struct Plan {
   bool from_c3d = false, is_float = true, analog_unsigned = false;
-  std::string units;  // POINT:UNITS
-  double unit = 1e-3; // metres per unit
+  std::string units;   // POINT:UNITS
+  double unit = 1e-3;  // metres per unit
   Eigen::Index frames = 0;
   std::size_t points = 0, channels = 0, spf = 0;  // spf: analog samples per frame
   double scale_f = 0.1;                           // |POINT:SCALE| as the file's float holds it
@@ -85,7 +85,8 @@ Plan plan_file(const Recording& rec, const C3DWriteOptions& options) {
   if (p.points > 65535) throw InputError("C3D output: more than 65535 markers");
   if (p.channels > 255) throw InputError("C3D output: more than 255 analog channels are not supported");
   for (const auto& m : rec.markers)
-    if (m.position.cols() != p.frames) throw InputError("C3D output: marker " + m.name + " has a different frame count");
+    if (m.position.cols() != p.frames)
+      throw InputError("C3D output: marker " + m.name + " has a different frame count");
   const Eigen::Index spf = p.channels > 0 ? rec.analog_samples() / p.frames : 0;
   p.spf = static_cast<std::size_t>(spf);
   for (const auto& a : rec.analogs)
@@ -94,7 +95,8 @@ Plan plan_file(const Recording& rec, const C3DWriteOptions& options) {
   if (!(rec.point_rate > 0)) throw InputError("C3D output: the point rate must be positive");
 
   // Integer scale: the source's, the option's, or the finest that fits the largest coordinate.
-  double scale = options.point_scale > 0 ? options.point_scale : (p.from_c3d && !rec.c3d.is_float ? rec.c3d.point_scale : 0.0);
+  double scale =
+      options.point_scale > 0 ? options.point_scale : (p.from_c3d && !rec.c3d.is_float ? rec.c3d.point_scale : 0.0);
   if (scale <= 0) {
     double biggest = 0;
     for (const auto& m : rec.markers)
@@ -115,7 +117,8 @@ void point_parameters(ParameterSet& ps, const Recording& rec, const Plan& p) {
   std::vector<std::string> labels, descriptions;
   for (const auto& m : rec.markers) labels.push_back(m.name), descriptions.push_back(m.description);
   put_numbers(ps, "POINT", "USED", T::Int16, {word(p.points)});
-  put_numbers(ps, "POINT", "FRAMES", T::Int16, {word(static_cast<std::size_t>(std::min<Eigen::Index>(p.frames, 65535)))});
+  put_numbers(ps, "POINT", "FRAMES", T::Int16,
+              {word(static_cast<std::size_t>(std::min<Eigen::Index>(p.frames, 65535)))});
   ps.erase("POINT", "LONG_FRAMES");
   if (p.frames > 65535) put_numbers(ps, "POINT", "LONG_FRAMES", T::Float, {static_cast<double>(p.frames)});
   put_numbers(ps, "POINT", "SCALE", T::Float, {p.is_float ? -p.scale_f : p.scale_f});
@@ -129,7 +132,9 @@ void point_parameters(ParameterSet& ps, const Recording& rec, const Plan& p) {
 void analog_parameters(ParameterSet& ps, const Recording& rec, const Plan& p) {
   // Analog: keep SCALE x GEN_SCALE of the source when it reproduces each channel's factor.
   const Parameter* src_scale = rec.parameters.find("ANALOG", "SCALE");
-  const double gen = p.from_c3d && rec.parameters.find("ANALOG", "GEN_SCALE") ? rec.parameters.find("ANALOG", "GEN_SCALE")->number(0, 1) : 1.0;
+  const double gen = p.from_c3d && rec.parameters.find("ANALOG", "GEN_SCALE")
+                         ? rec.parameters.find("ANALOG", "GEN_SCALE")->number(0, 1)
+                         : 1.0;
   std::vector<double> ascale(p.channels), aoffset(p.channels);
   std::vector<std::string> alabels, aunits, adesc;
   bool keep_gen = p.from_c3d && src_scale && src_scale->numbers.size() >= p.channels;
@@ -146,17 +151,22 @@ void analog_parameters(ParameterSet& ps, const Recording& rec, const Plan& p) {
   put_numbers(ps, "ANALOG", "GEN_SCALE", T::Float, {keep_gen ? gen : 1.0});
   put_numbers(ps, "ANALOG", "SCALE", T::Float, ascale, {static_cast<int>(p.channels)});
   std::vector<double> off_words(p.channels);
-  for (std::size_t c = 0; c < p.channels; ++c) off_words[c] = p.analog_unsigned && aoffset[c] >= 0 && aoffset[c] <= 65535 ? word(static_cast<std::size_t>(aoffset[c])) : aoffset[c];
+  for (std::size_t c = 0; c < p.channels; ++c)
+    off_words[c] = p.analog_unsigned && aoffset[c] >= 0 && aoffset[c] <= 65535
+                       ? word(static_cast<std::size_t>(aoffset[c]))
+                       : aoffset[c];
   put_numbers(ps, "ANALOG", "OFFSET", T::Int16, off_words, {static_cast<int>(p.channels)});
   put_strings(ps, "ANALOG", "LABELS", alabels);
   put_strings(ps, "ANALOG", "UNITS", aunits);
   put_strings(ps, "ANALOG", "DESCRIPTIONS", adesc);
-
 }
 
 void trial_and_event_parameters(ParameterSet& ps, const Recording& rec, const Plan& p) {
   // TRIAL fields carry 32-bit frame numbers (the header's 16-bit words cannot).
-  auto field = [](long v) { return std::vector<double>{word(static_cast<std::size_t>(v & 0xFFFF)), word(static_cast<std::size_t>((v >> 16) & 0xFFFF))}; };
+  auto field = [](long v) {
+    return std::vector<double>{word(static_cast<std::size_t>(v & 0xFFFF)),
+                               word(static_cast<std::size_t>((v >> 16) & 0xFFFF))};
+  };
   put_numbers(ps, "TRIAL", "ACTUAL_START_FIELD", T::Int16, field(p.first), {2});
   put_numbers(ps, "TRIAL", "ACTUAL_END_FIELD", T::Int16, field(std::max(p.last, p.first)), {2});
 
@@ -177,7 +187,6 @@ void trial_and_event_parameters(ParameterSet& ps, const Recording& rec, const Pl
     put_strings(ps, "EVENT", "DESCRIPTIONS", ed);
     put_strings(ps, "EVENT", "SUBJECTS", es);
   }
-
 }
 
 // The header block: pointers, counts, frame range, rate and the first 18 events.
@@ -225,7 +234,8 @@ void append_data(std::string& out, const Recording& rec, const Plan& p) {
       if (!(r >= -32768 && r <= (p.analog_unsigned ? 65535 : 32767)))
         throw InputError("C3D output: value " + std::to_string(v) +
                          " does not fit 16-bit integer storage; write float storage or choose a larger scale");
-      store_i16(q, static_cast<std::int16_t>(static_cast<long>(r) > 32767 ? static_cast<long>(r) - 65536 : static_cast<long>(r)));
+      store_i16(q, static_cast<std::int16_t>(static_cast<long>(r) > 32767 ? static_cast<long>(r) - 65536
+                                                                          : static_cast<long>(r)));
     }
     q += esize;
   };
@@ -240,7 +250,8 @@ void append_data(std::string& out, const Recording& rec, const Plan& p) {
       double res = m.residual.size() == p.frames && std::isfinite(m.residual[f]) ? m.residual[f] * kres : 0.0;
       if (!std::isfinite(res)) res = 0.0;
       const long byte = std::lround(std::clamp(res, 0.0, 255.0));  // NaN-free: res is finite here
-      const long cams = m.cameras.size() == static_cast<std::size_t>(p.frames) ? (m.cameras[static_cast<std::size_t>(f)] & 0x7F) : 0;
+      const long cams =
+          m.cameras.size() == static_cast<std::size_t>(p.frames) ? (m.cameras[static_cast<std::size_t>(f)] & 0x7F) : 0;
       put(q, static_cast<double>((cams << 8) | byte));
     }
     for (std::size_t s = 0; s < p.spf; ++s) {

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <limits>
 
-#include "core/format.hpp"
-#include "core/text.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/format.hpp"
+#include "core/text.hpp"
 
 namespace bodytwin::calib {
 namespace {
@@ -40,9 +40,12 @@ Recording read_marker_csv_text(std::string_view text, const std::string& name) {
   for (; li < lines.size() && (trim(lines[li]).empty() || trim(lines[li]).front() == '#'); ++li) {
     const auto l = lines[li];
     if (const auto u = comment_value(l, "units"); !u.empty()) rec.source_units = u;
-    if (const auto r = comment_value(l, "rate_hz"); !r.empty() && (parse_cell(r, rate) != CellKind::Number || !(rate > 0) || !std::isfinite(rate)))
-      throw ParseError(name + ": line " + std::to_string(li + 1), "rate_hz=" + std::string(r.substr(0, 40)) +
-                                                                  " is not a positive number of Hz; correct it, or remove it to take the rate from the time column");
+    if (const auto r = comment_value(l, "rate_hz");
+        !r.empty() && (parse_cell(r, rate) != CellKind::Number || !(rate > 0) || !std::isfinite(rate)))
+      throw ParseError(
+          name + ": line " + std::to_string(li + 1),
+          "rate_hz=" + std::string(r.substr(0, 40)) +
+              " is not a positive number of Hz; correct it, or remove it to take the rate from the time column");
     if (const auto f = comment_value(l, "first_frame"); !f.empty()) parse_cell(f, first);
   }
   const double unit = unit_to_metres(rec.source_units);
@@ -74,7 +77,8 @@ Recording read_marker_csv_text(std::string_view text, const std::string& name) {
     const auto cells = textio::split_cells(rows[r], ',');
     const std::string where = name + ": data row " + std::to_string(r + 1);
     if (cells.size() != head.size())
-      throw ParseError(where, "has " + std::to_string(cells.size()) + " cells, the header " + std::to_string(head.size()));
+      throw ParseError(where,
+                       "has " + std::to_string(cells.size()) + " cells, the header " + std::to_string(head.size()));
     double frame, t;
     if (parse_cell(cells[0], frame) != CellKind::Number || parse_cell(cells[1], t) != CellKind::Number ||
         !std::isfinite(t) || !std::isfinite(frame))
@@ -84,11 +88,14 @@ Recording read_marker_csv_text(std::string_view text, const std::string& name) {
     for (std::size_t j = 2; j < cells.size(); ++j) {
       double v;
       if (parse_cell(cells[j], v) == CellKind::Invalid)
-        throw ParseError(where + ", column " + std::to_string(j + 1), "'" + std::string(trim(cells[j]).substr(0, 40)) + "' is not a number");
+        throw ParseError(where + ", column " + std::to_string(j + 1),
+                         "'" + std::string(trim(cells[j]).substr(0, 40)) + "' is not a number");
       if (!textio::plausible_coordinate(v * unit))
         throw ParseError(where + ", column " + std::to_string(j + 1),
-                         "'" + std::string(trim(cells[j]).substr(0, 40)) + "' is not a lab coordinate; leave the cell blank or NaN for a missing sample");
-      rec.markers[(j - 2) / 3].position(static_cast<Eigen::Index>((j - 2) % 3), static_cast<Eigen::Index>(r)) = static_cast<float>(v * unit);
+                         "'" + std::string(trim(cells[j]).substr(0, 40)) +
+                             "' is not a lab coordinate; leave the cell blank or NaN for a missing sample");
+      rec.markers[(j - 2) / 3].position(static_cast<Eigen::Index>((j - 2) % 3), static_cast<Eigen::Index>(r)) =
+          static_cast<float>(v * unit);
     }
   }
   for (auto& mk : rec.markers)

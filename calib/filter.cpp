@@ -83,7 +83,8 @@ void butterworth_zero_lag(Eigen::Ref<Eigen::VectorXd> x, double rate_hz, const B
   const auto sections = design(pass_order, corrected, rate_hz);
   // Odd reflection about each end, three cut-off periods long (bounded by the run), so the
   // start-up transient has died out before the data begins.
-  const Eigen::Index pad = std::min<Eigen::Index>(n - 1, std::max<Eigen::Index>(3 * (o.order + 1), static_cast<Eigen::Index>(3 * rate_hz / o.cutoff_hz)));
+  const Eigen::Index pad = std::min<Eigen::Index>(
+      n - 1, std::max<Eigen::Index>(3 * (o.order + 1), static_cast<Eigen::Index>(3 * rate_hz / o.cutoff_hz)));
   std::vector<double> y(static_cast<std::size_t>(n + 2 * pad));
   for (Eigen::Index i = 0; i < pad; ++i) {
     y[static_cast<std::size_t>(i)] = 2 * x[0] - x[pad - i];
@@ -121,7 +122,8 @@ void filter_recording(Recording& rec, const ButterworthOptions& o) {
 }
 
 Recording resample(const Recording& rec, double rate_hz) {
-  if (!(rate_hz > 0) || !std::isfinite(rate_hz)) throw InputError("resample: the new rate must be a positive number of Hz");
+  if (!(rate_hz > 0) || !std::isfinite(rate_hz))
+    throw InputError("resample: the new rate must be a positive number of Hz");
   Recording out = rec;
   const Eigen::Index n = rec.frames();
   const double t0 = n > 0 ? rec.time[0] : 0.0, t1 = n > 0 ? rec.time[n - 1] : 0.0;

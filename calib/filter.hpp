@@ -18,9 +18,9 @@
 namespace bodytwin::calib {
 
 struct ButterworthOptions {
-  int order = 4;            ///< order of the combined (forward + backward) filter; even, 2..16. Default 4.
-  double cutoff_hz = 6.0;   ///< -3 dB frequency, Hz; below half the sampling rate. Default 6 Hz (gait markers).
-  bool analogs = false;     ///< also filter analog channels (at analog_rate). Default: markers only.
+  int order = 4;           ///< order of the combined (forward + backward) filter; even, 2..16. Default 4.
+  double cutoff_hz = 6.0;  ///< -3 dB frequency, Hz; below half the sampling rate. Default 6 Hz (gait markers).
+  bool analogs = false;    ///< also filter analog channels (at analog_rate). Default: markers only.
   std::string validate(double rate_hz) const;
 };
 

@@ -12,7 +12,8 @@ namespace {
 std::string squeeze_lower(const std::string& s) {
   std::string u;
   for (char c : s)
-    if (std::isalnum(static_cast<unsigned char>(c))) u += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (std::isalnum(static_cast<unsigned char>(c)))
+      u += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return u;
 }
 
@@ -70,7 +71,8 @@ std::string describe_plate(const PlateParameters& pp, std::size_t i, const Recor
     for (int r = 0; r < 3; ++r) fp.corners(r, c) = pp.corners->numbers[12 * i + 3 * c + r] * length_unit;
   for (int r = 0; r < 3; ++r) fp.origin[r] = pp.origin->numbers[3 * i + r] * length_unit;
   if (fp.type == 4) {
-    if (!pp.cal || pp.cal->numbers.size() < 36 * (i + 1)) return "type 4 needs FORCE_PLATFORM:CAL_MATRIX (6 x 6 per plate)";
+    if (!pp.cal || pp.cal->numbers.size() < 36 * (i + 1))
+      return "type 4 needs FORCE_PLATFORM:CAL_MATRIX (6 x 6 per plate)";
     fp.cal_matrix = Eigen::Map<const Eigen::Matrix<double, 6, 6>>(pp.cal->numbers.data() + 36 * i);
   }
   return "";

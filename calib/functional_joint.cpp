@@ -32,8 +32,8 @@ struct Estimate {
   Eigen::VectorXd radius;  // sphere only
 };
 
-Estimate closed_form(JointMethod m, const SegmentPoses& p, const SegmentPoses& c, const std::vector<Eigen::Matrix3Xd>& pts,
-                     const Eigen::VectorXd& w, const SphereFitOptions& so) {
+Estimate closed_form(JointMethod m, const SegmentPoses& p, const SegmentPoses& c,
+                     const std::vector<Eigen::Matrix3Xd>& pts, const Eigen::VectorXd& w, const SphereFitOptions& so) {
   Estimate e;
   if (m == JointMethod::Score) {
     const ScoreFit f = score_fit(p, c, w);
@@ -62,8 +62,8 @@ double percentile95(std::vector<double> v) {
 }
 
 ConfidenceRegion bootstrap(JointMethod m, const SegmentPoses& p, const SegmentPoses& c,
-                           const std::vector<Eigen::Matrix3Xd>& pts, const Eigen::VectorXd& w_base,
-                           const Estimate& ref, const FunctionalJointOptions& o) {
+                           const std::vector<Eigen::Matrix3Xd>& pts, const Eigen::VectorXd& w_base, const Estimate& ref,
+                           const FunctionalJointOptions& o) {
   ConfidenceRegion ci;
   std::vector<int> used;
   for (Eigen::Index i = 0; i < w_base.size(); ++i)
@@ -126,9 +126,12 @@ double rms_finite(const Eigen::VectorXd& r, int& count) {
 
 std::string to_string(JointMethod m) {
   switch (m) {
-    case JointMethod::Score: return "score";
-    case JointMethod::Sphere: return "sphere";
-    case JointMethod::Sara: return "sara";
+    case JointMethod::Score:
+      return "score";
+    case JointMethod::Sphere:
+      return "sphere";
+    case JointMethod::Sara:
+      return "sara";
   }
   return "score";
 }
@@ -177,11 +180,10 @@ Eigen::Vector3d range_of_motion(const SegmentPoses& parent, const SegmentPoses& 
 }
 
 FunctionalJointSummary estimate_functional_joint(const SegmentPoses& parent, const SegmentPoses& child,
-                                                const std::vector<MarkerTrajectory>& child_markers,
-                                                const FunctionalJointOptions& o) {
+                                                 const std::vector<MarkerTrajectory>& child_markers,
+                                                 const FunctionalJointOptions& o) {
   if (const std::string why = o.validate(); !why.empty()) throw InputError("joint calibration options: " + why);
-  if (parent.frames() != child.frames())
-    throw InputError("joint centre: parent and child have different frame counts");
+  if (parent.frames() != child.frames()) throw InputError("joint centre: parent and child have different frame counts");
   FunctionalJointSummary r;
   r.method = o.method;
   r.frames = parent.frames();
@@ -224,8 +226,9 @@ FunctionalJointSummary estimate_functional_joint(const SegmentPoses& parent, con
     r.warnings.push_back("insufficient motion for an axis: " + rom_text + "; no plane reaches " +
                          deg(o.warn_range_of_motion) + " deg");
 
-  const std::vector<Eigen::Matrix3Xd> pts =
-      o.method == JointMethod::Sphere ? markers_in_parent_frame(parent, child_markers) : std::vector<Eigen::Matrix3Xd>{};
+  const std::vector<Eigen::Matrix3Xd> pts = o.method == JointMethod::Sphere
+                                                ? markers_in_parent_frame(parent, child_markers)
+                                                : std::vector<Eigen::Matrix3Xd>{};
   Estimate e = closed_form(o.method, parent, child, pts, w, o.sphere_options);
   Eigen::VectorXd w_robust = w;
   if (o.refine) {
@@ -247,7 +250,8 @@ FunctionalJointSummary estimate_functional_joint(const SegmentPoses& parent, con
     }
     r.refined = true;
     if (!r.refinement.usable())
-      r.warnings.push_back("robust refinement failed (" + r.refinement.message + "); the closed-form estimate is reported");
+      r.warnings.push_back("robust refinement failed (" + r.refinement.message +
+                           "); the closed-form estimate is reported");
     else
       w_robust = r.refinement.weights.cwiseProduct(w);
     // The Ceres model has no noise-bias term: a last weighted closed-form step

@@ -65,35 +65,35 @@ struct FunctionalJointOptions {
 
 /// A 95 % confidence region of the centre (or axis point), parent frame.
 struct ConfidenceRegion {
-  int samples = 0;             ///< bootstrap samples that gave an estimate
-  double radius = 0;           ///< 95th percentile distance of resampled estimates, metres
+  int samples = 0;                                      ///< bootstrap samples that gave an estimate
+  double radius = 0;                                    ///< 95th percentile distance of resampled estimates, metres
   Eigen::Vector3d semi_axes = Eigen::Vector3d::Zero();  ///< 95 % ellipsoid (χ²₃) semi-axes, metres, ascending
   Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();   ///< ellipsoid axes (columns), parent frame
-  double axis_angle = 0;       ///< SARA: 95th percentile axis direction change, radians
+  double axis_angle = 0;                                ///< SARA: 95th percentile axis direction change, radians
 };
 
 /// Result of a functional calibration.
 struct FunctionalJointSummary {
   JointMethod method = JointMethod::Score;
-  Eigen::Vector3d centre_parent = Eigen::Vector3d::Zero();  ///< centre (SARA: axis point), parent frame, m
-  Eigen::Vector3d centre_child = Eigen::Vector3d::Zero();   ///< the same point, child frame, m
-  Eigen::Vector3d centre_lab = Eigen::Vector3d::Zero();     ///< mean lab position over the used frames, m
-  bool has_axis = false;                                    ///< true for SARA
-  Eigen::Vector3d axis_parent = Eigen::Vector3d::Zero();    ///< unit axis, parent frame (SARA)
-  Eigen::Vector3d axis_child = Eigen::Vector3d::Zero();     ///< unit axis, child frame (SARA)
-  Eigen::Vector3d axis_lab = Eigen::Vector3d::Zero();       ///< mean unit axis in the lab (SARA)
-  Eigen::VectorXd residual;       ///< per frame model residual, m (NaN: frame unused)
-  double rms_residual = 0;        ///< RMS of residual over the used frames, m
+  Eigen::Vector3d centre_parent = Eigen::Vector3d::Zero();    ///< centre (SARA: axis point), parent frame, m
+  Eigen::Vector3d centre_child = Eigen::Vector3d::Zero();     ///< the same point, child frame, m
+  Eigen::Vector3d centre_lab = Eigen::Vector3d::Zero();       ///< mean lab position over the used frames, m
+  bool has_axis = false;                                      ///< true for SARA
+  Eigen::Vector3d axis_parent = Eigen::Vector3d::Zero();      ///< unit axis, parent frame (SARA)
+  Eigen::Vector3d axis_child = Eigen::Vector3d::Zero();       ///< unit axis, child frame (SARA)
+  Eigen::Vector3d axis_lab = Eigen::Vector3d::Zero();         ///< mean unit axis in the lab (SARA)
+  Eigen::VectorXd residual;                                   ///< per frame model residual, m (NaN: frame unused)
+  double rms_residual = 0;                                    ///< RMS of residual over the used frames, m
   Eigen::Vector3d range_of_motion = Eigen::Vector3d::Zero();  ///< about parent x, y, z, radians
-  Eigen::Matrix<double, 6, 1> singular_values;  ///< normalised pose system, ascending
-  double conditioning = 0;        ///< the singular value the method depends on (see options)
+  Eigen::Matrix<double, 6, 1> singular_values;                ///< normalised pose system, ascending
+  double conditioning = 0;  ///< the singular value the method depends on (see options)
   ConfidenceRegion ci95;
-  int frames = 0;                 ///< frames in the trial
-  int frames_used = 0;            ///< frames with poses of both segments
-  int parent_skipped = 0, child_skipped = 0;  ///< frames without a pose (too few markers)
+  int frames = 0;                                ///< frames in the trial
+  int frames_used = 0;                           ///< frames with poses of both segments
+  int parent_skipped = 0, child_skipped = 0;     ///< frames without a pose (too few markers)
   double parent_fit_rms = 0, child_fit_rms = 0;  ///< RMS marker pose-fit residual, m
   bool refined = false;
-  RefineSummary refinement;       ///< valid if refined
+  RefineSummary refinement;  ///< valid if refined
   std::vector<std::string> warnings;
 };
 
@@ -107,7 +107,7 @@ Eigen::Vector3d range_of_motion(const SegmentPoses& parent, const SegmentPoses& 
 /// Throws InputError if fewer than options.min_frames frames have poses of
 /// both segments, NumericalError if the motion is singular or too small.
 FunctionalJointSummary estimate_functional_joint(const SegmentPoses& parent, const SegmentPoses& child,
-                                                const std::vector<MarkerTrajectory>& child_markers,
-                                                const FunctionalJointOptions& options = {});
+                                                 const std::vector<MarkerTrajectory>& child_markers,
+                                                 const FunctionalJointOptions& options = {});
 
 }  // namespace bodytwin::calib

@@ -107,8 +107,8 @@ std::string GapFillOptions::validate() const {
 }
 
 std::string GapFillSummary::brief() const {
-  return "filled " + std::to_string(filled_rigid) + " samples from rigid clusters and " + std::to_string(filled_spline) +
-         " by cubic splines; " + std::to_string(still_missing) + " still missing";
+  return "filled " + std::to_string(filled_rigid) + " samples from rigid clusters and " +
+         std::to_string(filled_spline) + " by cubic splines; " + std::to_string(still_missing) + " still missing";
 }
 
 GapFillSummary fill_gaps(Recording& rec, const GapFillOptions& options) {

@@ -39,7 +39,7 @@ struct MarkerGapReport {
 
 struct GapReport {
   Eigen::Index frames = 0;
-  Eigen::Index missing_samples = 0;  ///< (marker, frame) pairs missing
+  Eigen::Index missing_samples = 0;      ///< (marker, frame) pairs missing
   std::vector<MarkerGapReport> markers;  ///< one per marker, recording order
 };
 

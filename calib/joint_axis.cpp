@@ -14,7 +14,8 @@ SaraFit sara_fit(const PoseSystem& s) {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 6, 6>> eig(s.normal / s.weight);
   const Eigen::Matrix<double, 6, 1> lambda = eig.eigenvalues();
   if (!(lambda(1) > 1e-14 * lambda(5)))
-    throw NumericalError("SARA: the stacked pose system has a null space of dimension >= 2 (no rotation); record a flexion movement");
+    throw NumericalError(
+        "SARA: the stacked pose system has a null space of dimension >= 2 (no rotation); record a flexion movement");
   SaraFit f;
   const Eigen::Matrix<double, 6, 1> n = eig.eigenvectors().col(0);
   f.axis_parent = n.head<3>().normalized();
@@ -44,8 +45,7 @@ Eigen::VectorXd sara_residuals(const SegmentPoses& parent, const SegmentPoses& c
   for (int i = 0; i < parent.frames() && i < child.frames(); ++i) {
     if (!parent.valid[i] || !child.valid[i]) continue;
     const Eigen::Vector3d a = (parent.R[i] * fit.axis_parent + child.R[i] * fit.axis_child).normalized();
-    const Eigen::Vector3d d =
-        parent.R[i] * fit.point_parent + parent.t[i] - child.R[i] * fit.point_child - child.t[i];
+    const Eigen::Vector3d d = parent.R[i] * fit.point_parent + parent.t[i] - child.R[i] * fit.point_child - child.t[i];
     r(i) = (d - a * a.dot(d)).norm();
   }
   return r;

@@ -17,8 +17,8 @@ double weight_of(const Eigen::VectorXd& w, Eigen::Index i) { return w.size() ? w
 
 void check_lengths(const SegmentPoses& parent, const SegmentPoses& child, const Eigen::VectorXd& w) {
   if (parent.frames() != child.frames())
-    throw InputError("joint centre: parent and child have different frame counts (" +
-                     std::to_string(parent.frames()) + " vs " + std::to_string(child.frames()) + ")");
+    throw InputError("joint centre: parent and child have different frame counts (" + std::to_string(parent.frames()) +
+                     " vs " + std::to_string(child.frames()) + ")");
   if (w.size() && w.size() != parent.frames())
     throw InputError("joint centre: frame weights have " + std::to_string(w.size()) + " entries for " +
                      std::to_string(parent.frames()) + " frames");
@@ -88,8 +88,8 @@ ScoreFit score_fit(const SegmentPoses& parent, const SegmentPoses& child, const 
   return f;
 }
 
-Eigen::VectorXd score_residuals(const SegmentPoses& parent, const SegmentPoses& child,
-                                const Eigen::Vector3d& c_parent, const Eigen::Vector3d& c_child) {
+Eigen::VectorXd score_residuals(const SegmentPoses& parent, const SegmentPoses& child, const Eigen::Vector3d& c_parent,
+                                const Eigen::Vector3d& c_child) {
   check_lengths(parent, child, {});
   Eigen::VectorXd r = Eigen::VectorXd::Constant(parent.frames(), kNaN);
   for (int i = 0; i < parent.frames(); ++i)
@@ -123,7 +123,7 @@ struct MarkerMoments {
   double weight = 0;
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   Eigen::Matrix3d second = Eigen::Matrix3d::Zero();  // mean(v vᵀ)
-  double sq = 0;                                      // mean(|v|²)
+  double sq = 0;                                     // mean(|v|²)
   Eigen::Vector3d third = Eigen::Vector3d::Zero();   // mean(|v|² v)
 };
 
@@ -208,7 +208,8 @@ SphereFit sphere_fit(const std::vector<Eigen::Matrix3Xd>& points, const Eigen::V
   SphereFit f;
   f.min_eigenvalue = eig.eigenvalues()(0) / (2.0 * used);
   if (!(eig.eigenvalues()(0) > 1e-12 * eig.eigenvalues()(2)) || !(eig.eigenvalues()(0) > 0))
-    throw NumericalError("sphere fit: the markers do not move on a sphere (no rotation about a point); record more motion");
+    throw NumericalError(
+        "sphere fit: the markers do not move on a sphere (no rotation about a point); record more motion");
   const auto solve = [&](const Eigen::Vector3d& rhs) -> Eigen::Vector3d {
     return eig.eigenvectors() * (eig.eigenvectors().transpose() * rhs).cwiseQuotient(eig.eigenvalues());
   };

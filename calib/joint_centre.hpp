@@ -32,14 +32,13 @@ namespace bodytwin::calib {
 struct PoseSystem {
   Eigen::Matrix<double, 6, 6> normal = Eigen::Matrix<double, 6, 6>::Zero();  ///< Σ w AᵀA
   Eigen::Matrix<double, 6, 1> rhs = Eigen::Matrix<double, 6, 1>::Zero();     ///< Σ w Aᵀb, metres
-  double weight = 0;  ///< Σ w over the frames used
-  int frames = 0;     ///< frames with w > 0 and both poses valid
+  double weight = 0;                                                         ///< Σ w over the frames used
+  int frames = 0;                                                            ///< frames with w > 0 and both poses valid
 };
 
 /// Accumulates the stacked system (Ehrig 2006, eq. 6) over the frames with
 /// w_i > 0 and both poses valid. Empty `w` means weight 1 for every frame.
-PoseSystem accumulate_pose_system(const SegmentPoses& parent, const SegmentPoses& child,
-                                  const Eigen::VectorXd& w = {});
+PoseSystem accumulate_pose_system(const SegmentPoses& parent, const SegmentPoses& child, const Eigen::VectorXd& w = {});
 
 /// Singular values of the stacked system scaled by 1/sqrt(Σw), ascending.
 /// They are dimensionless (A's rows are rotation matrices, so each lies in
@@ -74,8 +73,8 @@ ScoreFit score_fit(const SegmentPoses& parent, const SegmentPoses& child, const 
 
 /// Per-frame SCoRE residual |R_p c_p + t_p − R_d c_d − t_d| (metres); NaN
 /// where a pose is missing.
-Eigen::VectorXd score_residuals(const SegmentPoses& parent, const SegmentPoses& child,
-                                const Eigen::Vector3d& c_parent, const Eigen::Vector3d& c_child);
+Eigen::VectorXd score_residuals(const SegmentPoses& parent, const SegmentPoses& child, const Eigen::Vector3d& c_parent,
+                                const Eigen::Vector3d& c_child);
 
 /// The child's markers in the parent's frame per frame: column i of element k
 /// is R_p,iᵀ(m_k,i − t_p,i), NaN where the marker or the parent pose is missing.
@@ -96,11 +95,11 @@ struct SphereFitOptions {
 /// Sphere-fit result; metres, in the frame of the points (the parent frame).
 struct SphereFit {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
-  Eigen::VectorXd radius;   ///< per marker, mean distance to the centre
-  double sigma = 0;         ///< σ̂, RMS radial residual (metres)
+  Eigen::VectorXd radius;     ///< per marker, mean distance to the centre
+  double sigma = 0;           ///< σ̂, RMS radial residual (metres)
   double min_eigenvalue = 0;  ///< of A / (2·K): the conditioning of the fit (m²)
-  int iterations = 0;       ///< bias-compensation iterations run
-  bool converged = true;    ///< false if max_iterations was reached
+  int iterations = 0;         ///< bias-compensation iterations run
+  bool converged = true;      ///< false if max_iterations was reached
 };
 
 /// Gamage–Lasenby sphere fit (+ Halvorsen compensation) of `points` (per

@@ -97,9 +97,15 @@ RefineSummary summarise(const ceres::Solver::Summary& s, double delta, const std
   RefineSummary r;
   switch (s.termination_type) {
     case ceres::CONVERGENCE:
-    case ceres::USER_SUCCESS: r.status = RefineSummary::Status::Converged; break;
-    case ceres::NO_CONVERGENCE: r.status = RefineSummary::Status::NoConvergence; break;
-    default: r.status = RefineSummary::Status::Failed; break;
+    case ceres::USER_SUCCESS:
+      r.status = RefineSummary::Status::Converged;
+      break;
+    case ceres::NO_CONVERGENCE:
+      r.status = RefineSummary::Status::NoConvergence;
+      break;
+    default:
+      r.status = RefineSummary::Status::Failed;
+      break;
   }
   r.message = s.message;
   r.iterations = static_cast<int>(s.iterations.size()) - 1;
@@ -132,7 +138,9 @@ std::string RefineOptions::validate() const {
 
 std::string RefineSummary::brief() const {
   std::ostringstream s;
-  s << (status == Status::Converged ? "converged" : status == Status::NoConvergence ? "not converged" : "failed")
+  s << (status == Status::Converged       ? "converged"
+        : status == Status::NoConvergence ? "not converged"
+                                          : "failed")
     << " after " << iterations << " iterations, cost " << initial_cost << " -> " << final_cost << " m^2, Huber "
     << huber_scale * 1e3 << " mm, " << downweighted_frames << " frames down-weighted";
   return s.str();

@@ -48,12 +48,12 @@ struct RefineOptions {
 struct RefineSummary {
   enum class Status { Converged, NoConvergence, Failed };
   Status status = Status::Failed;
-  std::string message;        ///< Ceres' termination message
+  std::string message;  ///< Ceres' termination message
   int iterations = 0;
-  double initial_cost = 0;    ///< ½ Σ ρ(|r|²) at the start, m²
-  double final_cost = 0;      ///< at the end, m²
-  double huber_scale = 0;     ///< δ used, metres
-  Eigen::VectorXd weights;    ///< per frame min(1, δ/|r_i|) at the end; 0 for unused frames
+  double initial_cost = 0;      ///< ½ Σ ρ(|r|²) at the start, m²
+  double final_cost = 0;        ///< at the end, m²
+  double huber_scale = 0;       ///< δ used, metres
+  Eigen::VectorXd weights;      ///< per frame min(1, δ/|r_i|) at the end; 0 for unused frames
   int downweighted_frames = 0;  ///< frames with weight < 1
   /// True if Ceres says the solution is usable (converged or ran out of
   /// iterations with a decreased cost).

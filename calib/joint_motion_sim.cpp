@@ -33,14 +33,14 @@ SimulatedJointTrial simulate_joint_trial(const JointMotionOptions& o) {
   // Neutral pose (lab, metres): a pelvis with ASIS/PSIS markers, the left hip
   // centre about where a clinical pelvis puts it, and a lateral thigh cluster.
   const Eigen::Vector3d mid_asis(0.0, 0.0, 1.0);
-  const Eigen::Matrix3Xd pelvis = columns({mid_asis + Eigen::Vector3d(0.0, 0.12, 0.0),
-                                           mid_asis + Eigen::Vector3d(0.0, -0.12, 0.0),
-                                           mid_asis + Eigen::Vector3d(-0.16, 0.045, 0.03),
-                                           mid_asis + Eigen::Vector3d(-0.16, -0.045, 0.03)});
+  const Eigen::Matrix3Xd pelvis =
+      columns({mid_asis + Eigen::Vector3d(0.0, 0.12, 0.0), mid_asis + Eigen::Vector3d(0.0, -0.12, 0.0),
+               mid_asis + Eigen::Vector3d(-0.16, 0.045, 0.03), mid_asis + Eigen::Vector3d(-0.16, -0.045, 0.03)});
   const Eigen::Vector3d hip = mid_asis + Eigen::Vector3d(-0.065, 0.09, -0.08);
   // A plate of about 10 cm × 14 cm on the lateral thigh, 17–31 cm below the hip.
-  const Eigen::Matrix3Xd thigh = columns({hip + Eigen::Vector3d(0.05, 0.08, -0.17), hip + Eigen::Vector3d(-0.04, 0.09, -0.20),
-                                          hip + Eigen::Vector3d(0.06, 0.07, -0.29), hip + Eigen::Vector3d(-0.03, 0.085, -0.31)});
+  const Eigen::Matrix3Xd thigh =
+      columns({hip + Eigen::Vector3d(0.05, 0.08, -0.17), hip + Eigen::Vector3d(-0.04, 0.09, -0.20),
+               hip + Eigen::Vector3d(0.06, 0.07, -0.29), hip + Eigen::Vector3d(-0.03, 0.085, -0.31)});
   SimulatedJointTrial s;
   s.parent_geometry = geometry(pelvis, {"LASI", "RASI", "LPSI", "RPSI"});
   s.child_geometry = geometry(thigh, {"LF01", "LF02", "LF03", "LF04"});
@@ -65,12 +65,16 @@ SimulatedJointTrial simulate_joint_trial(const JointMotionOptions& o) {
   for (int i = 0; i < n; ++i) {
     const double u = static_cast<double>(i) / n;  // 0 .. 1 over the trial
     // Parent: slow rotation about a wandering axis and translation.
-    const Eigen::Vector3d prot(std::sin(2 * kPi * 1.3 * u), std::sin(2 * kPi * 0.7 * u + 1.0), std::sin(2 * kPi * 0.9 * u + 2.0));
-    const Eigen::Matrix3d Rp = prot.norm() > 1e-12 ? rotation_about_axis<double>(prot.normalized(), o.parent_rotation * prot.norm() / std::sqrt(3.0))
-                                                   : Eigen::Matrix3d::Identity();
-    const Eigen::Vector3d tp = s.parent_geometry.origin_lab +
-                               o.parent_translation * Eigen::Vector3d(std::sin(2 * kPi * 1.1 * u), std::sin(2 * kPi * 0.6 * u),
-                                                                      0.3 * std::sin(2 * kPi * 2.0 * u));
+    const Eigen::Vector3d prot(std::sin(2 * kPi * 1.3 * u), std::sin(2 * kPi * 0.7 * u + 1.0),
+                               std::sin(2 * kPi * 0.9 * u + 2.0));
+    const Eigen::Matrix3d Rp =
+        prot.norm() > 1e-12
+            ? rotation_about_axis<double>(prot.normalized(), o.parent_rotation * prot.norm() / std::sqrt(3.0))
+            : Eigen::Matrix3d::Identity();
+    const Eigen::Vector3d tp =
+        s.parent_geometry.origin_lab + o.parent_translation * Eigen::Vector3d(std::sin(2 * kPi * 1.1 * u),
+                                                                              std::sin(2 * kPi * 0.6 * u),
+                                                                              0.3 * std::sin(2 * kPi * 2.0 * u));
     // Joint: relative rotation of the child about the centre, in the parent frame.
     Eigen::Matrix3d Rrel;
     double angle;

@@ -54,11 +54,11 @@ struct JointMotionOptions {
 /// A simulated trial and its truth.
 struct SimulatedJointTrial {
   std::vector<MarkerTrajectory> parent_markers, child_markers;  ///< noisy, lab frame
-  SegmentGeometry parent_geometry, child_geometry;             ///< noise-free neutral pose
-  Eigen::Vector3d centre_parent, centre_child;                 ///< joint centre, segment frames
-  Eigen::Vector3d axis_parent, axis_child;                     ///< hinge axis (unit); star: zero
-  std::vector<Eigen::Vector3d> centre_lab;                     ///< joint centre per frame, lab
-  Eigen::VectorXd joint_angle;                                 ///< rotation angle from neutral per frame
+  SegmentGeometry parent_geometry, child_geometry;              ///< noise-free neutral pose
+  Eigen::Vector3d centre_parent, centre_child;                  ///< joint centre, segment frames
+  Eigen::Vector3d axis_parent, axis_child;                      ///< hinge axis (unit); star: zero
+  std::vector<Eigen::Vector3d> centre_lab;                      ///< joint centre per frame, lab
+  Eigen::VectorXd joint_angle;                                  ///< rotation angle from neutral per frame
 };
 
 /// Simulates one trial. Deterministic for a given options.seed.

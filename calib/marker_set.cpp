@@ -57,8 +57,9 @@ std::vector<LandmarkInfo> make_landmarks() {
   for (const char* sfx : {"_l", "_r"})
     for (const auto& s : sided) {
       const std::string seg = std::string(s.segment) == "upper_trunk" ? s.segment : std::string(s.segment) + sfx;
-      v.push_back({std::string(s.id) + sfx, seg, std::string(sfx) == "_l" ? std::string("left ") + s.description
-                                                                         : std::string("right ") + s.description});
+      v.push_back(
+          {std::string(s.id) + sfx, seg,
+           std::string(sfx) == "_l" ? std::string("left ") + s.description : std::string("right ") + s.description});
     }
   return v;
 }

@@ -49,9 +49,7 @@ std::vector<std::string> Parameter::strings() const {
   return out;
 }
 
-double Parameter::number(std::size_t i, double fallback) const {
-  return i < numbers.size() ? numbers[i] : fallback;
-}
+double Parameter::number(std::size_t i, double fallback) const { return i < numbers.size() ? numbers[i] : fallback; }
 
 Parameter Parameter::make_numbers(const std::string& name, Type type, const std::vector<double>& values,
                                   std::vector<int> dims) {
@@ -165,7 +163,8 @@ void Recording::allocate_markers(const std::vector<std::string>& names, Eigen::I
 double unit_to_metres(const std::string& unit) {
   std::string u;
   for (char c : unit)
-    if (!std::isspace(static_cast<unsigned char>(c))) u += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (!std::isspace(static_cast<unsigned char>(c)))
+      u += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (u == "mm") return 1e-3;
   if (u == "cm") return 1e-2;
   if (u == "dm") return 1e-1;

@@ -111,7 +111,7 @@ struct Event {
   std::string context;  ///< e.g. "Left", "Right", "General"; empty if the file has none
   std::string description;
   std::string subject;
-  double time = 0.0;    ///< s, on the same clock as Recording::time
+  double time = 0.0;  ///< s, on the same clock as Recording::time
 };
 
 /// A force plate (C3D FORCE_PLATFORM), with its wrench computed from the analog
@@ -122,7 +122,7 @@ struct ForcePlate {
   int type = 0;               ///< C3D plate type 1..4
   std::vector<int> channels;  ///< 0-based indices into Recording::analogs (6 for types 1, 2, 4; 8 for 3)
   Eigen::Matrix<double, 3, 4> corners = Eigen::Matrix<double, 3, 4>::Zero();  ///< m, lab frame, C3D order
-  Eigen::Vector3d origin = Eigen::Vector3d::Zero();  ///< m, plate frame: FORCE_PLATFORM:ORIGIN
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();                           ///< m, plate frame: FORCE_PLATFORM:ORIGIN
   Eigen::MatrixXd cal_matrix;  ///< type 4 only: [F; M] = cal_matrix * channels
 
   Eigen::Matrix3Xd force;   ///< N, lab frame, on the subject, per analog sample
@@ -144,9 +144,9 @@ struct Recording {
   std::string format;  ///< "c3d", "trc" or "csv"
 
   std::vector<Marker> markers;
-  double point_rate = 0.0;  ///< Hz
-  long first_frame = 1;     ///< number of the first frame in the file (C3D and TRC count from 1)
-  Eigen::VectorXd time;     ///< s, per frame; C3D: (first_frame - 1 + i) / point_rate
+  double point_rate = 0.0;          ///< Hz
+  long first_frame = 1;             ///< number of the first frame in the file (C3D and TRC count from 1)
+  Eigen::VectorXd time;             ///< s, per frame; C3D: (first_frame - 1 + i) / point_rate
   std::string source_units = "mm";  ///< the file's length unit (positions are in m regardless)
 
   std::vector<AnalogChannel> analogs;
@@ -154,8 +154,8 @@ struct Recording {
   std::vector<Event> events;
   std::vector<ForcePlate> force_plates;
 
-  ParameterSet parameters;  ///< everything the file declared (C3D groups; TRC header as group TRC)
-  C3DStorage c3d;           ///< storage of the source C3D (defaults for other formats)
+  ParameterSet parameters;            ///< everything the file declared (C3D groups; TRC header as group TRC)
+  C3DStorage c3d;                     ///< storage of the source C3D (defaults for other formats)
   std::vector<std::string> warnings;  ///< recoverable problems met while reading, one line each
 
   Eigen::Index frames() const { return time.size(); }

@@ -36,7 +36,8 @@ std::vector<MarkerTrajectory> trajectories(const Recording& rec, const std::vect
     if (k < 0)
       throw InputError(field + ": marker '" + name + "' is not in " + rec.source + " (it has " +
                        std::to_string(rec.markers.size()) + " markers)");
-    MarkerTrajectory t = rec.markers[k].position.middleCols(frames.first, last - frames.first + 1).transpose().cast<double>();
+    MarkerTrajectory t =
+        rec.markers[k].position.middleCols(frames.first, last - frames.first + 1).transpose().cast<double>();
     for (long f = frames.first; f <= last; ++f)
       if (!present(rec.markers[k], f)) t.row(f - frames.first).setConstant(std::nan(""));
     out.push_back(t);
@@ -78,19 +79,18 @@ StaticMarkers static_marker_means(const Recording& rec, const FrameRange& frames
 }
 
 std::vector<FunctionalTrialFit> fit_functional_trials(const SubjectDescription& subject, const Recording& static_rec,
-                                                      const StaticMarkers& static_means,
-                                                      const Progress& progress) {
+                                                      const StaticMarkers& static_means, const Progress& progress) {
   std::vector<FunctionalTrialFit> out;
   for (const auto& t : subject.functional_trials) {
     const Recording rec = read_recording(t.file);
     const auto parent = trajectories(rec, t.parent_markers, t.frames, t.field, "parent_markers");
     const auto child = trajectories(rec, t.child_markers, t.frames, t.field, "child_markers");
-    const SegmentGeometry pg = geometry_from_static(
-        means_of(static_means, t.parent_markers, t.field + ".parent_markers", static_rec.source), t.parent_markers,
-        t.field + ".parent_markers");
-    const SegmentGeometry cg = geometry_from_static(
-        means_of(static_means, t.child_markers, t.field + ".child_markers", static_rec.source), t.child_markers,
-        t.field + ".child_markers");
+    const SegmentGeometry pg =
+        geometry_from_static(means_of(static_means, t.parent_markers, t.field + ".parent_markers", static_rec.source),
+                             t.parent_markers, t.field + ".parent_markers");
+    const SegmentGeometry cg =
+        geometry_from_static(means_of(static_means, t.child_markers, t.field + ".child_markers", static_rec.source),
+                             t.child_markers, t.field + ".child_markers");
     FunctionalJointOptions opt;
     opt.method = parse_joint_method(t.method, t.field + ".method");
     const SegmentPoses pp = fit_segment_poses(parent, pg), cp = fit_segment_poses(child, cg);
@@ -119,9 +119,10 @@ std::vector<FunctionalTrialFit> fit_functional_trials(const SubjectDescription& 
   return out;
 }
 
-std::map<std::string, KnownJointCentre> functional_joint_centres(
-    const SubjectDescription& subject, const Recording& static_rec, const StaticMarkers& static_means,
-    const Progress& progress) {
+std::map<std::string, KnownJointCentre> functional_joint_centres(const SubjectDescription& subject,
+                                                                 const Recording& static_rec,
+                                                                 const StaticMarkers& static_means,
+                                                                 const Progress& progress) {
   std::map<std::string, KnownJointCentre> out;
   for (auto& fit : fit_functional_trials(subject, static_rec, static_means, progress)) out[fit.joint] = fit.center;
   return out;
@@ -131,7 +132,8 @@ ScaledSubject scale_subject_files(const SubjectDescription& subject, const Scali
                                   const Progress& progress) {
   if (progress) progress("reading static trial " + subject.static_trial.file);
   const Recording st = read_recording(subject.static_trial.file);
-  const StaticMarkers means = static_marker_means(st, subject.static_trial.frames, subject.field("static_trial.frames"));
+  const StaticMarkers means =
+      static_marker_means(st, subject.static_trial.frames, subject.field("static_trial.frames"));
   const auto known = functional_joint_centres(subject, st, means, progress);
   return scale_subject(subject, means, known, options);
 }

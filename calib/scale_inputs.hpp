@@ -44,8 +44,7 @@ struct FunctionalTrialFit {
 
 /// Fits every functional trial of `subject` (in order), as below.
 std::vector<FunctionalTrialFit> fit_functional_trials(const SubjectDescription& subject, const Recording& static_rec,
-                                                      const StaticMarkers& static_means,
-                                                      const Progress& progress = {});
+                                                      const StaticMarkers& static_means, const Progress& progress = {});
 
 /// Functional joint centres of every functional trial of `subject`, in the lab
 /// frame of the static trial `static_rec`. `progress` (may be empty) receives

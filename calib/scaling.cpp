@@ -87,8 +87,9 @@ class Scaler {
   /// Records a length: `measured` (with its source) or the stature default.
   double length(const std::string& name, std::optional<double> measured, const std::string& source, double reference,
                 double stature_default) {
-    LengthReport r{name, stature_default, reference, stature_default, false,
-                   "default: stature-proportional (" + num(reference) + " m x " + num(k_) + ")"};
+    LengthReport r{name,      stature_default,
+                   reference, stature_default,
+                   false,     "default: stature-proportional (" + num(reference) + " m x " + num(k_) + ")"};
     if (measured) {
       // A "measured" length far from the default means mislabelled or mis-assigned markers.
       if (*measured > 0.25 * stature_default && *measured < 4 * stature_default) {
@@ -172,16 +173,16 @@ class Scaler {
   ScaledSubject out_;
 
   // Set by the steps, in this order (lab frame, m).
-  std::array<V3, 2> hjc_;                            // hip joint centres
-  V3 midh_ = V3::Zero();                             // mid-hip
-  V3 z_ = V3::UnitZ();                               // trunk axis
+  std::array<V3, 2> hjc_;  // hip joint centres
+  V3 midh_ = V3::Zero();   // mid-hip
+  V3 z_ = V3::UnitZ();     // trunk axis
   StaticFrame pelvis_{V3::Zero(), Eigen::Matrix3d::Identity()};
-  FullBodyDimensions d_;                             // the dimensions being measured
-  double supr_level_ = 0;                            // suprasternale level above mid-hip along z_
-  std::optional<double> neck_;                       // measured neck length
+  FullBodyDimensions d_;        // the dimensions being measured
+  double supr_level_ = 0;       // suprasternale level above mid-hip along z_
+  std::optional<double> neck_;  // measured neck length
   StaticFrame upper_frame_{V3::Zero(), Eigen::Matrix3d::Identity()};
   std::array<std::optional<V3>, 2> sjc_, ejc_, wjc_, kjc_, ajc_;  // shoulder ... ankle centres
-  std::array<V3, 2> hip_local_;                      // hip centres in the pelvis frame
+  std::array<V3, 2> hip_local_;                                   // hip centres in the pelvis frame
 };
 
 void Scaler::need(const std::string& id, const std::string& why) const {
@@ -195,7 +196,6 @@ void Scaler::collect_landmarks() {
   for (const auto& [id, m] : ms_.landmarks) lm_[id] = marker(m, ms_.landmark_field(id));
   for (const auto& [seg, list] : ms_.segments)
     for (size_t i = 0; i < list.size(); ++i) marker(list[i], ms_.segment_field(seg) + "[" + std::to_string(i) + "]");
-
 }
 
 // Pelvis frame and hip centres (Harrington et al. 2007).
@@ -203,9 +203,12 @@ void Scaler::pelvis_and_hips() {
   need("asis_l", "the pelvis frame needs both ASIS");
   need("asis_r", "the pelvis frame needs both ASIS");
   V3 mid_psis = V3::Zero();
-  if (has("psis_l") && has("psis_r")) mid_psis = 0.5 * (at("psis_l") + at("psis_r"));
-  else if (has("sacrum")) mid_psis = at("sacrum");
-  else need("psis_l", "the pelvis frame needs psis_l and psis_r, or sacrum");
+  if (has("psis_l") && has("psis_r"))
+    mid_psis = 0.5 * (at("psis_l") + at("psis_r"));
+  else if (has("sacrum"))
+    mid_psis = at("sacrum");
+  else
+    need("psis_l", "the pelvis frame needs psis_l and psis_r, or sacrum");
   const V3 mid_asis = 0.5 * (at("asis_l") + at("asis_r"));
   const double PW = (at("asis_l") - at("asis_r")).norm(), PD = (mid_asis - mid_psis).norm();
   if (!(PW > 0.05 && PD > 0.02))
@@ -217,20 +220,23 @@ void Scaler::pelvis_and_hips() {
   for (int s = 0; s < 2; ++s) {
     const double side = s == 0 ? 1.0 : -1.0;
     // Harrington et al. 2007, single-variable equations, mm -> m.
-    const V3 est = mid_asis + xh * (-0.24 * PD - 0.0099) + zh_ * (-0.30 * PW - 0.0109) + y_ * side * (0.33 * PW + 0.0073);
+    const V3 est =
+        mid_asis + xh * (-0.24 * PD - 0.0099) + zh_ * (-0.30 * PW - 0.0109) + y_ * side * (0.33 * PW + 0.0073);
     hjc_[s] = *center(std::string("hip") + kSfx[s], est,
-                     "Harrington 2007 regression (PW " + num(PW) + " m, PD " + num(PD) + " m)");
+                      "Harrington 2007 regression (PW " + num(PW) + " m, PD " + num(PD) + " m)");
   }
   midh_ = 0.5 * (hjc_[0] + hjc_[1]);
-
 }
 
 // Trunk axis, pelvis segment frame and the three trunk segments.
 void Scaler::trunk() {
   std::optional<V3> top;
-  if (has("c7") && has("suprasternale")) top = 0.5 * (at("c7") + at("suprasternale"));
-  else if (has("suprasternale")) top = at("suprasternale");
-  else if (has("c7")) top = at("c7");
+  if (has("c7") && has("suprasternale"))
+    top = 0.5 * (at("c7") + at("suprasternale"));
+  else if (has("suprasternale"))
+    top = at("suprasternale");
+  else if (has("c7"))
+    top = at("c7");
   z_ = top ? unit(reject(*top - midh_, y_)) : zh_;
   pelvis_ = {midh_, Eigen::Matrix3d::Identity()};
   pelvis_.R.col(0) = y_.cross(z_);
@@ -251,20 +257,18 @@ void Scaler::trunk() {
     trunk_src = "C7 (" + ms_.marker_of("c7") + ") to mid-hip along the trunk axis x De Leva SUPR-MIDH/CERV-MIDH";
   }
   const double trunk_len = trunk ? *trunk : (Lu + Lm + Ll) * k_;
-  if (trunk && has("suprasternale") && has("xiphoid"))
-    upper = (at("suprasternale") - at("xiphoid")).dot(z_);
-  d_.upper_trunk = length("upper_trunk", upper ? upper : (trunk ? std::optional<double>(trunk_len * Lu / Lt) : std::nullopt),
-                         upper ? "suprasternale to xiphoid along the trunk axis"
-                               : "measured trunk x De Leva SUPR-XYPH share",
-                         Lu, Lu * k_);
+  if (trunk && has("suprasternale") && has("xiphoid")) upper = (at("suprasternale") - at("xiphoid")).dot(z_);
+  d_.upper_trunk =
+      length("upper_trunk", upper ? upper : (trunk ? std::optional<double>(trunk_len * Lu / Lt) : std::nullopt),
+             upper ? "suprasternale to xiphoid along the trunk axis" : "measured trunk x De Leva SUPR-XYPH share", Lu,
+             Lu * k_);
   const double rest = trunk_len - d_.upper_trunk;
   const std::string split = trunk_src + ", remainder split in De Leva's XYPH-OMPH : OMPH-MIDH ratio";
-  d_.middle_trunk = length("middle_trunk", trunk ? std::optional<double>(rest * Lm / (Lm + Ll)) : std::nullopt, split,
-                          Lm, Lm * k_);
-  d_.lower_trunk = length("lower_trunk", trunk ? std::optional<double>(rest * Ll / (Lm + Ll)) : std::nullopt, split,
-                         Ll, Ll * k_);
+  d_.middle_trunk =
+      length("middle_trunk", trunk ? std::optional<double>(rest * Lm / (Lm + Ll)) : std::nullopt, split, Lm, Lm * k_);
+  d_.lower_trunk =
+      length("lower_trunk", trunk ? std::optional<double>(rest * Ll / (Lm + Ll)) : std::nullopt, split, Ll, Ll * k_);
   supr_level_ = d_.lower_trunk + d_.middle_trunk + d_.upper_trunk;  // along z_ from MIDH
-
 }
 
 // Head (the neck closes the stature unless the head landmarks are there).
@@ -275,39 +279,39 @@ void Scaler::head() {
     neck_ = (at("mid_gonion") - midh_).dot(z_) - supr_level_;
   }
   d_.head = length("head", head, "vertex to mid-gonion along the trunk axis", deleva_length("head"),
-                  deleva_length("head") * k_);
-
+                   deleva_length("head") * k_);
 }
 
 // Shoulders, elbows, wrists and the arm segments.
 void Scaler::arms() {
   upper_frame_ = {midh_ + z_ * (d_.lower_trunk + d_.middle_trunk), pelvis_.R};
   const double biacromial = has("acromion_l") && has("acromion_r") ? (at("acromion_l") - at("acromion_r")).norm()
-                                                                     : 0.259 * H_;  // Winter's shoulder width
+                                                                   : 0.259 * H_;  // Winter's shoulder width
   for (int s = 0; s < 2; ++s) {
     const std::string x = kSfx[s], acr = "acromion" + x;
     sjc_[s] = center("shoulder" + x, has(acr) ? std::optional<V3>(at(acr) - z_ * 0.17 * biacromial) : std::nullopt,
-                    "Rab 2002: " + (has(acr) ? ms_.marker_of(acr) : std::string()) + " lowered by 0.17 x bi-acromial " +
-                        num(biacromial) + " m");
+                     "Rab 2002: " + (has(acr) ? ms_.marker_of(acr) : std::string()) +
+                         " lowered by 0.17 x bi-acromial " + num(biacromial) + " m");
     std::string wsrc;
     const double ew = joint_width(s_.measurements.elbow_width, s, o_.elbow_width_ratio, "elbow width", wsrc);
     ejc_[s] = condyle_center("elbow" + x, "elbow", s, sjc_[s], ew, wsrc);
     if (has("wrist_radial" + x) && has("wrist_ulnar" + x))
-      wjc_[s] = center("wrist" + x, 0.5 * (at("wrist_radial" + x) + at("wrist_ulnar" + x)),
-                      "mid-point of " + ms_.marker_of("wrist_radial" + x) + " and " + ms_.marker_of("wrist_ulnar" + x));
+      wjc_[s] =
+          center("wrist" + x, 0.5 * (at("wrist_radial" + x) + at("wrist_ulnar" + x)),
+                 "mid-point of " + ms_.marker_of("wrist_radial" + x) + " and " + ms_.marker_of("wrist_ulnar" + x));
     else
       wjc_[s] = center("wrist" + x, std::nullopt, "");
     auto dist = [](const std::optional<V3>& a, const std::optional<V3>& b) {
       return a && b ? std::optional<double>((*a - *b).norm()) : std::nullopt;
     };
     d_.upper_arm[s] = length("upper_arm" + x, dist(sjc_[s], ejc_[s]), "shoulder to elbow joint centre",
-                            deleva_length("upper_arm"), generic_.upper_arm[s]);
-    d_.forearm[s] = length("forearm" + x, dist(ejc_[s], wjc_[s]), "elbow to wrist joint centre", deleva_length("forearm"),
-                          generic_.forearm[s]);
+                             deleva_length("upper_arm"), generic_.upper_arm[s]);
+    d_.forearm[s] = length("forearm" + x, dist(ejc_[s], wjc_[s]), "elbow to wrist joint centre",
+                           deleva_length("forearm"), generic_.forearm[s]);
     std::optional<double> hand_len;
     if (wjc_[s] && has("hand_end" + x)) hand_len = (*wjc_[s] - at("hand_end" + x)).norm();
-    d_.hand[s] = length("hand" + x, hand_len, "wrist joint centre to metacarpal head",
-                       deleva_length("hand"), generic_.hand[s]);
+    d_.hand[s] =
+        length("hand" + x, hand_len, "wrist joint centre to metacarpal head", deleva_length("hand"), generic_.hand[s]);
   }
   if (sjc_[0] || sjc_[1]) {
     std::array<V3, 2> c;
@@ -320,7 +324,6 @@ void Scaler::arms() {
       }
     d_.shoulder_centres = c;
   }
-
 }
 
 // Knees, ankles, feet and the leg segments.
@@ -333,10 +336,10 @@ void Scaler::legs() {
     const double aw = joint_width(s_.measurements.ankle_width, s, o_.ankle_width_ratio, "ankle width", wsrc);
     ajc_[s] = condyle_center("ankle" + x, "ankle", s, kjc_[s], aw, wsrc);
     d_.thigh[s] = length("thigh" + x, kjc_[s] ? std::optional<double>((hjc_[s] - *kjc_[s]).norm()) : std::nullopt,
-                        "hip to knee joint centre", deleva_length("thigh"), generic_.thigh[s]);
-    d_.shank[s] = length("shank" + x, kjc_[s] && ajc_[s] ? std::optional<double>((*kjc_[s] - *ajc_[s]).norm()) : std::nullopt,
-                        "knee to ankle joint centre", deleva_length("shank", "KJC-AJC"),
-                        deleva_length("shank", "KJC-AJC") * k_);
+                         "hip to knee joint centre", deleva_length("thigh"), generic_.thigh[s]);
+    d_.shank[s] =
+        length("shank" + x, kjc_[s] && ajc_[s] ? std::optional<double>((*kjc_[s] - *ajc_[s]).norm()) : std::nullopt,
+               "knee to ankle joint centre", deleva_length("shank", "KJC-AJC"), deleva_length("shank", "KJC-AJC") * k_);
     // Foot: heel and toe markers at one height above the sole (Plug-in-Gait
     // placement); the toe marker (2nd metatarsal head) assumed at 75 % of the
     // foot length and the marker line at 40 % of the ankle height above the
@@ -359,14 +362,13 @@ void Scaler::legs() {
     }
     d_.foot_length[s] = length("foot" + x, foot_len, fsrc, deleva_length("foot"), generic_.foot_length[s]);
     d_.heel_offset[s] = length("heel_offset" + x, heel_off, "ankle joint centre ahead of the heel marker",
-                              0.19 * deleva_length("foot"), generic_.heel_offset[s]);
+                               0.19 * deleva_length("foot"), generic_.heel_offset[s]);
     d_.ankle_height[s] = length("ankle_height" + x, ankle_h, "ankle joint centre above the heel-toe line / 0.6",
-                               0.039 * deleva1996_reference(s_.sex).stature_m, generic_.ankle_height[s]);
+                                0.039 * deleva1996_reference(s_.sex).stature_m, generic_.ankle_height[s]);
   }
   for (int s = 0; s < 2; ++s) hip_local_[s] = pelvis_.R.transpose() * (hjc_[s] - midh_);
   d_.hip_centres = hip_local_;
   d_.hip_half_width = 0.5 * (hjc_[0] - hjc_[1]).norm();
-
 }
 
 // The neck closes the stature standing on the right leg, as the model stands.
@@ -378,14 +380,13 @@ void Scaler::neck_and_model() {
     out_.warnings.push_back("neck: closing the stature would give " + num(closing) +
                             " m; using the default (the model's stature will differ from subject.stature_m)");
   d_.neck = length("neck", neck_ ? neck_ : (closes ? std::optional<double>(closing) : std::nullopt),
-                  neck_ ? "suprasternale level to mid-gonion along the trunk axis"
-                       : "closes the stature (subject.stature_m minus the measured chain)",
-                  generic_.neck / k_, generic_.neck);
+                   neck_ ? "suprasternale level to mid-gonion along the trunk axis"
+                         : "closes the stature (subject.stature_m minus the measured chain)",
+                   generic_.neck / k_, generic_.neck);
 
   apply_deleva_inertia(d_);
   out_.model = build_fullbody_model(d_);
   out_.model.name = "bodytwin_" + s_.id;
-
 }
 
 // Static segment frames, and every marker placed on its segment.
@@ -459,10 +460,10 @@ const LengthReport* find_length(const ScaledSubject& out, const std::string& nam
 void finish_report(const SubjectDescription& s, const ScalingOptions& o, ScaledSubject& out) {
   for (const char* seg_c : fullbody_segment_names()) {
     const std::string seg = seg_c;
-    const std::string type = seg == "pelvis" ? "lower_trunk" : (seg.back() == 'l' || seg.back() == 'r') &&
-                                                                      seg[seg.size() - 2] == '_'
-                                                                  ? seg.substr(0, seg.size() - 2)
-                                                                  : seg;
+    const std::string type = seg == "pelvis" ? "lower_trunk"
+                             : (seg.back() == 'l' || seg.back() == 'r') && seg[seg.size() - 2] == '_'
+                                 ? seg.substr(0, seg.size() - 2)
+                                 : seg;
     const LengthReport* l = find_length(out, seg == "pelvis" ? "lower_trunk" : seg);
     auto ep = out.dims.deleva_endpoints.find(type);
     const DeLevaRow& row = deleva1996_row(s.sex, type, ep == out.dims.deleva_endpoints.end() ? "" : ep->second);

@@ -72,27 +72,27 @@ struct ScalingOptions {
 
 /// One length of the model and where it came from.
 struct LengthReport {
-  std::string name;       ///< e.g. "thigh_l", "hip_half_width"
-  double value = 0;       ///< [m]
-  double reference = 0;   ///< De Leva mean (or template proportion) for the reference subject [m]
+  std::string name;            ///< e.g. "thigh_l", "hip_half_width"
+  double value = 0;            ///< [m]
+  double reference = 0;        ///< De Leva mean (or template proportion) for the reference subject [m]
   double stature_default = 0;  ///< the stature-proportional default for this person [m]
-  bool measured = false;  ///< false: the default was used
+  bool measured = false;       ///< false: the default was used
   std::string source;
 };
 
 /// One segment of the scaled model.
 struct SegmentReport {
-  std::string segment;      ///< model segment name, e.g. "thigh_l"
-  double length = 0;        ///< [m]
+  std::string segment;  ///< model segment name, e.g. "thigh_l"
+  double length = 0;    ///< [m]
   std::string length_source;
   bool length_measured = false;
-  std::string deleva_row;   ///< e.g. "thigh HJC-KJC (male)"
+  std::string deleva_row;    ///< e.g. "thigh HJC-KJC (male)"
   SegmentInertial inertial;  ///< in the segment frame (see fullbody_template.hpp)
   std::string inertia_source;
 };
 
 struct JointCentreReport {
-  std::string joint;  ///< e.g. "hip_l"
+  std::string joint;                              ///< e.g. "hip_l"
   Eigen::Vector3d lab = Eigen::Vector3d::Zero();  ///< [m] static-trial lab frame
   std::string source;
 };
@@ -110,7 +110,7 @@ struct ScaledSubject {
   std::vector<SegmentReport> segments;
   std::vector<JointCentreReport> joint_centres;
   std::vector<PlacedMarker> markers;
-  std::vector<std::string> default_segments;  ///< segments whose length is a stature default
+  std::vector<std::string> default_segments;   ///< segments whose length is a stature default
   double stature_factor = 1, mass_factor = 1;  ///< relative to De Leva's reference subject of that sex
   std::vector<std::string> warnings;           ///< implausible inputs, markers that could not be placed
 };

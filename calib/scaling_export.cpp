@@ -8,8 +8,8 @@
 
 #include "core/atomic_file.hpp"
 #include "core/format.hpp"
-#include "model/kinematics.hpp"
 #include "core/svg_plot.hpp"
+#include "model/kinematics.hpp"
 #include "model/urdf.hpp"
 
 namespace bodytwin::calib {
@@ -50,8 +50,9 @@ std::string segments_json(const ScaledSubject& sc) {
   json segs = json::array();
   for (const auto& s : sc.segments) {
     json I = json::array();
-    for (int r = 0; r < 3; ++r) I.push_back(json::array({s.inertial.inertia_com(r, 0), s.inertial.inertia_com(r, 1),
-                                                         s.inertial.inertia_com(r, 2)}));
+    for (int r = 0; r < 3; ++r)
+      I.push_back(
+          json::array({s.inertial.inertia_com(r, 0), s.inertial.inertia_com(r, 1), s.inertial.inertia_com(r, 2)}));
     segs.push_back({{"segment", s.segment},
                     {"length_m", {{"value", s.length}, {"measured", s.length_measured}, {"source", s.length_source}}},
                     {"mass_kg", {{"value", s.inertial.mass}, {"source", s.inertia_source}}},
@@ -77,31 +78,34 @@ std::string scaling_json(const SubjectDescription& subject, const ScaledSubject&
                        {"measured", l.measured},
                        {"source", l.source}});
   json centers = json::array();
-  for (const auto& c : sc.joint_centres) centers.push_back({{"joint", c.joint}, {"lab_m", vec(c.lab)}, {"source", c.source}});
+  for (const auto& c : sc.joint_centres)
+    centers.push_back({{"joint", c.joint}, {"lab_m", vec(c.lab)}, {"source", c.source}});
   json functional = json::array();
   for (const auto& f : subject.functional_trials)
     functional.push_back({{"file", f.file}, {"joint", f.joint}, {"method", f.method}});
-  json j = {
-      {"subject",
-       {{"id", subject.id},
-        {"mass_kg", subject.mass_kg},
-        {"stature_m", subject.stature_m},
-        {"sex", to_string(subject.sex)},
-        {"bmi_kg_m2", subject.mass_kg / (subject.stature_m * subject.stature_m)},
-        {"source", subject.source}}},
-      {"factors",
-       {{"stature", {{"value", sc.stature_factor},
-                     {"source", "subject.stature_m / De Leva 1996 reference stature " + std::to_string(ref.stature_m) +
-                                    " m (" + to_string(subject.sex) + ")"}}},
-        {"mass", {{"value", sc.mass_factor},
-                  {"source", "subject.mass_kg / De Leva 1996 reference mass " + std::to_string(ref.mass_kg) +
-                                 " kg; segment masses are the table's percentages of subject.mass_kg"}}}}},
-      {"lengths", lengths},
-      {"joint_centres", centers},
-      {"default_segments", sc.default_segments},
-      {"inputs", {{"static_trial", subject.static_trial.file}, {"functional_trials", functional}}},
-      {"model", {{"dofs", sc.model.nv()}, {"markers", sc.model.markers.size()}, {"total_mass_kg", sc.model.total_mass()}}},
-      {"warnings", sc.warnings}};
+  json j = {{"subject",
+             {{"id", subject.id},
+              {"mass_kg", subject.mass_kg},
+              {"stature_m", subject.stature_m},
+              {"sex", to_string(subject.sex)},
+              {"bmi_kg_m2", subject.mass_kg / (subject.stature_m * subject.stature_m)},
+              {"source", subject.source}}},
+            {"factors",
+             {{"stature",
+               {{"value", sc.stature_factor},
+                {"source", "subject.stature_m / De Leva 1996 reference stature " + std::to_string(ref.stature_m) +
+                               " m (" + to_string(subject.sex) + ")"}}},
+              {"mass",
+               {{"value", sc.mass_factor},
+                {"source", "subject.mass_kg / De Leva 1996 reference mass " + std::to_string(ref.mass_kg) +
+                               " kg; segment masses are the table's percentages of subject.mass_kg"}}}}},
+            {"lengths", lengths},
+            {"joint_centres", centers},
+            {"default_segments", sc.default_segments},
+            {"inputs", {{"static_trial", subject.static_trial.file}, {"functional_trials", functional}}},
+            {"model",
+             {{"dofs", sc.model.nv()}, {"markers", sc.model.markers.size()}, {"total_mass_kg", sc.model.total_mass()}}},
+            {"warnings", sc.warnings}};
   return j.dump(2) + "\n";
 }
 

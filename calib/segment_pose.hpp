@@ -24,9 +24,9 @@ using MarkerTrajectory = Eigen::Matrix<double, Eigen::Dynamic, 3>;
 /// Marker positions of a segment in its own frame (column k = marker k) and
 /// where that frame sits in the lab at the reference instant.
 struct SegmentGeometry {
-  Eigen::Matrix3Xd local;                           ///< 3 × K, metres, segment frame
+  Eigen::Matrix3Xd local;                                ///< 3 × K, metres, segment frame
   Eigen::Vector3d origin_lab = Eigen::Vector3d::Zero();  ///< reference centroid, metres, lab
-  std::vector<std::string> marker_names;            ///< optional, for messages
+  std::vector<std::string> marker_names;                 ///< optional, for messages
 };
 
 /// Reference geometry from a static trial: each marker's mean over the

@@ -108,12 +108,16 @@ std::optional<double> width(const Reader& r, const YAML::Node& m, const std::str
 }  // namespace
 
 const std::vector<CalibratedJoint>& calibratable_joints() {
-  static const std::vector<CalibratedJoint> v = {
-      {"hip_l", "pelvis", "thigh_l"},          {"hip_r", "pelvis", "thigh_r"},
-      {"knee_l", "thigh_l", "shank_l"},        {"knee_r", "thigh_r", "shank_r"},
-      {"ankle_l", "shank_l", "foot_l"},        {"ankle_r", "shank_r", "foot_r"},
-      {"shoulder_l", "upper_trunk", "upper_arm_l"}, {"shoulder_r", "upper_trunk", "upper_arm_r"},
-      {"elbow_l", "upper_arm_l", "forearm_l"}, {"elbow_r", "upper_arm_r", "forearm_r"}};
+  static const std::vector<CalibratedJoint> v = {{"hip_l", "pelvis", "thigh_l"},
+                                                 {"hip_r", "pelvis", "thigh_r"},
+                                                 {"knee_l", "thigh_l", "shank_l"},
+                                                 {"knee_r", "thigh_r", "shank_r"},
+                                                 {"ankle_l", "shank_l", "foot_l"},
+                                                 {"ankle_r", "shank_r", "foot_r"},
+                                                 {"shoulder_l", "upper_trunk", "upper_arm_l"},
+                                                 {"shoulder_r", "upper_trunk", "upper_arm_r"},
+                                                 {"elbow_l", "upper_arm_l", "forearm_l"},
+                                                 {"elbow_r", "upper_arm_r", "forearm_r"}};
   return v;
 }
 
@@ -128,8 +132,7 @@ std::vector<std::string> SubjectDescription::input_files() const {
   return v;
 }
 
-SubjectDescription parse_subject(const std::string& yaml_text, const std::string& source,
-                                 const std::string& base_dir) {
+SubjectDescription parse_subject(const std::string& yaml_text, const std::string& source, const std::string& base_dir) {
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
@@ -203,7 +206,8 @@ SubjectDescription parse_subject(const std::string& yaml_text, const std::string
         f.file = r.path_of(r.require(t, "file", p), p + ".file");
         f.joint = r.text(r.require(t, "joint", p), p + ".joint");
         const auto& joints = calibratable_joints();
-        auto j = std::find_if(joints.begin(), joints.end(), [&](const CalibratedJoint& c) { return c.joint == f.joint; });
+        auto j =
+            std::find_if(joints.begin(), joints.end(), [&](const CalibratedJoint& c) { return c.joint == f.joint; });
         if (j == joints.end()) {
           std::vector<std::string> names;
           for (const auto& c : joints) names.push_back(c.joint);

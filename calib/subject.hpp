@@ -61,12 +61,12 @@ struct StaticTrialSpec {
 };
 
 struct FunctionalTrialSpec {
-  std::string file;    ///< resolved path
-  std::string joint;   ///< e.g. "hip_l"
-  std::string method;  ///< "score", "sphere" or "sara"
+  std::string file;                                        ///< resolved path
+  std::string joint;                                       ///< e.g. "hip_l"
+  std::string method;                                      ///< "score", "sphere" or "sara"
   std::vector<std::string> parent_markers, child_markers;  ///< explicit or the marker set's clusters
   FrameRange frames;
-  std::string field;   ///< "subject.yaml: functional_trials[0]" for messages
+  std::string field;  ///< "subject.yaml: functional_trials[0]" for messages
 };
 
 struct MriSpec {
@@ -116,8 +116,7 @@ const std::vector<CalibratedJoint>& calibratable_joints();
 /// Parses subject-file text. `source` names the file in messages; relative
 /// paths are resolved against `base_dir`. Throws InputError / ParseError
 /// naming the field.
-SubjectDescription parse_subject(const std::string& yaml_text, const std::string& source,
-                                 const std::string& base_dir);
+SubjectDescription parse_subject(const std::string& yaml_text, const std::string& source, const std::string& base_dir);
 
 /// Reads and parses a subject file (paths relative to its directory).
 SubjectDescription load_subject(const std::string& path);

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <map>
 
-#include "core/format.hpp"
-#include "core/text.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/format.hpp"
+#include "core/text.hpp"
 
 namespace bodytwin::calib {
 namespace {
@@ -35,7 +35,9 @@ Recording read_trc_text(std::string_view text, const std::string& name) {
   const auto lines = split_lines(text);
   if (lines.empty() || trim(lines[0]).rfind("PathFileType", 0) != 0)
     throw ParseError(name + ": line 1", "does not start with 'PathFileType'; not a TRC file");
-  if (lines.size() < 5) throw ParseError(name, "has " + std::to_string(lines.size()) + " lines, fewer than the 5 header lines of a TRC file");
+  if (lines.size() < 5)
+    throw ParseError(name,
+                     "has " + std::to_string(lines.size()) + " lines, fewer than the 5 header lines of a TRC file");
 
   // Lines 2-3: header keys and values, kept as parameters of group TRC.
   const char sep = lines[1].find('\t') != std::string_view::npos ? '\t' : ' ';
@@ -90,15 +92,17 @@ Recording read_trc_text(std::string_view text, const std::string& name) {
     // A row that lost or gained one cell would read every later marker shifted by a coordinate.
     if (n > 2 && (n - 2) % 3 != 0)
       throw ParseError(name + ": data row " + std::to_string(r + 1) + " (line " + std::to_string(r + 7) + ")",
-                       "has " + std::to_string(n - 2) + " values after Frame# and Time, not 3 per marker: a column is "
-                       "missing or extra (line 4 names " + std::to_string(names.size()) + " markers)");
+                       "has " + std::to_string(n - 2) +
+                           " values after Frame# and Time, not 3 per marker: a column is "
+                           "missing or extra (line 4 names " +
+                           std::to_string(names.size()) + " markers)");
     cells[r].resize(n);
     max_values = std::max(max_values, n > 2 ? n - 2 : 0);
   }
   const std::size_t data_markers = (max_values + 2) / 3;
   if (declared_markers >= 0 && static_cast<double>(names.size()) != declared_markers)
-    warn("NumMarkers is " + format_number(declared_markers) + " but line 4 names " +
-         std::to_string(names.size()) + " markers; using the names");
+    warn("NumMarkers is " + format_number(declared_markers) + " but line 4 names " + std::to_string(names.size()) +
+         " markers; using the names");
   if (data_markers > names.size()) {
     warn("rows hold values for " + std::to_string(data_markers) + " markers but only " + std::to_string(names.size()) +
          " are named; the others are kept as Unnamed<k>");
@@ -106,8 +110,8 @@ Recording read_trc_text(std::string_view text, const std::string& name) {
   }
   const double declared_frames = header_number("NumFrames", -1);
   if (declared_frames >= 0 && static_cast<double>(rows.size()) != declared_frames)
-    warn("NumFrames is " + format_number(declared_frames) + " but the file has " +
-         std::to_string(rows.size()) + " data rows; reading the rows");
+    warn("NumFrames is " + format_number(declared_frames) + " but the file has " + std::to_string(rows.size()) +
+         " data rows; reading the rows");
 
   // Bound the allocation by the text: a few bytes per stored value at least.
   const double nvalues = 3.0 * static_cast<double>(names.size()) * static_cast<double>(rows.size());
@@ -134,15 +138,17 @@ Recording read_trc_text(std::string_view text, const std::string& name) {
       double v;
       const CellKind kind = parse_cell(c[j], v);
       if (kind == CellKind::Invalid)
-        throw ParseError(name + ": data row " + std::to_string(r + 1) + " (line " + std::to_string(r + 7) + "), column " +
-                             std::to_string(j + 1),
+        throw ParseError(name + ": data row " + std::to_string(r + 1) + " (line " + std::to_string(r + 7) +
+                             "), column " + std::to_string(j + 1),
                          "'" + std::string(trim(c[j]).substr(0, 40)) + "' is not a number");
       if (!textio::plausible_coordinate(v * unit))
-        throw ParseError(name + ": data row " + std::to_string(r + 1) + " (line " + std::to_string(r + 7) + "), column " +
-                             std::to_string(j + 1),
-                         "'" + std::string(trim(c[j]).substr(0, 40)) + "' is not a lab coordinate; leave the cell blank or NaN for a missing sample");
+        throw ParseError(name + ": data row " + std::to_string(r + 1) + " (line " + std::to_string(r + 7) +
+                             "), column " + std::to_string(j + 1),
+                         "'" + std::string(trim(c[j]).substr(0, 40)) +
+                             "' is not a lab coordinate; leave the cell blank or NaN for a missing sample");
       const std::size_t m = (j - 2) / 3, axis = (j - 2) % 3;
-      rec.markers[m].position(static_cast<Eigen::Index>(axis), static_cast<Eigen::Index>(r)) = static_cast<float>(v * unit);
+      rec.markers[m].position(static_cast<Eigen::Index>(axis), static_cast<Eigen::Index>(r)) =
+          static_cast<float>(v * unit);
     }
   }
   // A marker is missing when any coordinate is: keep the three consistent.
@@ -157,7 +163,8 @@ Recording read_trc_text(std::string_view text, const std::string& name) {
       rec.time[f] = static_cast<double>(rec.first_frame - 1 + f) / rec.point_rate;
   } else if (nframes >= 2) {
     const double dt = (rec.time[nframes - 1] - rec.time[0]) / static_cast<double>(nframes - 1);
-    if (rec.point_rate <= 0 && dt > 0) rec.point_rate = 1.0 / dt;
+    if (rec.point_rate <= 0 && dt > 0)
+      rec.point_rate = 1.0 / dt;
     else if (rec.point_rate > 0 && std::abs(dt * rec.point_rate - 1.0) > 1e-3)
       warn("the Time column advances " + format_number(dt) + " s per row but DataRate is " +
            format_number(rec.point_rate) + " Hz; keeping the Time column (frames are not uniformly at DataRate)");
@@ -183,7 +190,9 @@ std::string trc_text(const Recording& rec, const std::string& file_name, const T
   std::string out;
   out.reserve(static_cast<std::size_t>(n) * (rec.markers.size() * 30 + 20) + 4096);
   out += "PathFileType\t4\t(X/Y/Z)\t" + file_name + eol;
-  out += std::string("DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames") + eol;
+  out += std::string(
+             "DataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\tOrigDataRate\tOrigDataStartFrame\tOrigNumFrames") +
+         eol;
   out += fmt(rec.point_rate) + "\t" + fmt(rec.point_rate) + "\t" + nf + "\t" + nm + "\t" + units + "\t" +
          fmt(rec.point_rate) + "\t" + std::to_string(rec.first_frame) + "\t" + nf + eol;
   out += "Frame#\tTime";

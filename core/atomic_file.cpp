@@ -29,8 +29,7 @@ void ensure_directory(const std::string& dir) {
   if (ec) throw InputError(dir + ": cannot create directory (" + ec.message() + ")");
 }
 
-void write_file_atomic(const std::string& path, const std::string& content,
-                       const std::vector<std::string>& inputs) {
+void write_file_atomic(const std::string& path, const std::string& content, const std::vector<std::string>& inputs) {
   for (const auto& in : inputs) {
     if (same_file(path, in))
       throw InputError(path + ": refusing to overwrite an input file; choose another output path");

@@ -24,8 +24,7 @@ class InputError : public Error {
 /// A file could not be read or parsed; `where` is "path" or "path: section/offset".
 class ParseError : public InputError {
  public:
-  ParseError(const std::string& where, const std::string& what)
-      : InputError(where + ": " + what) {}
+  ParseError(const std::string& where, const std::string& what) : InputError(where + ": " + what) {}
 };
 
 /// A model is inconsistent (unknown name, bad parent, non-physical inertia).

@@ -22,11 +22,20 @@ std::string xml_escape(const std::string& s) {
   o.reserve(s.size());
   for (char c : s) {
     switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
+      case '&':
+        o += "&amp;";
+        break;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += c;
     }
   }
   return o;
@@ -42,7 +51,8 @@ std::vector<double> nice_ticks(double lo, double hi, int target) {
     step = m * mag;
     if (step >= raw) break;
   }
-  for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * step; v += step) t.push_back(std::abs(v) < 1e-12 * step ? 0.0 : v);
+  for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * step; v += step)
+    t.push_back(std::abs(v) < 1e-12 * step ? 0.0 : v);
   return t;
 }
 
@@ -93,7 +103,8 @@ std::string SvgPlot::clip_id() const {
   text(title_), text(x_label_), text(y_label_);
   for (const auto& s : series_) nums(s.x), nums(s.y), text(s.label), text(s.color);
   for (const auto& v : verticals_) add(&v.first, sizeof v.first), text(v.second);
-  const double box[] = {x_lo_, x_hi_, y_lo_, y_hi_, double(width_), double(height_), double(fixed_x_), double(fixed_y_)};
+  const double box[] = {x_lo_,           x_hi_, y_lo_, y_hi_, double(width_), double(height_), double(fixed_x_),
+                        double(fixed_y_)};
   add(box, sizeof box);
   char buf[24];
   std::snprintf(buf, sizeof buf, "clip%016llx", static_cast<unsigned long long>(h));
@@ -135,7 +146,8 @@ std::string SvgPlot::to_svg_element() const {
   for (double t : nice_ticks(xl, xh)) {
     o << "<line x1=\"" << px(sx(t)) << "\" y1=\"" << px(T) << "\" x2=\"" << px(sx(t)) << "\" y2=\"" << px(T + H)
       << "\" stroke=\"#eee\"/>\n";
-    o << "<text x=\"" << px(sx(t)) << "\" y=\"" << px(T + H + 16) << "\" text-anchor=\"middle\">" << fmt(t) << "</text>\n";
+    o << "<text x=\"" << px(sx(t)) << "\" y=\"" << px(T + H + 16) << "\" text-anchor=\"middle\">" << fmt(t)
+      << "</text>\n";
   }
   for (double t : nice_ticks(yl, yh)) {
     o << "<line x1=\"" << px(L) << "\" y1=\"" << px(sy(t)) << "\" x2=\"" << px(L + W) << "\" y2=\"" << px(sy(t))
@@ -164,7 +176,8 @@ std::string SvgPlot::to_svg_element() const {
     const std::string color = s.color.empty() ? kPalette[k++ % 8] : s.color;
     const size_t n = std::min(s.x.size(), s.y.size());
     if (s.points) {
-      const char* style = s.markers ? "\" r=\"3.5\" stroke=\"white\" stroke-width=\"1\" fill=\"" : "\" r=\"2\" fill-opacity=\"0.6\" fill=\"";
+      const char* style = s.markers ? "\" r=\"3.5\" stroke=\"white\" stroke-width=\"1\" fill=\""
+                                    : "\" r=\"2\" fill-opacity=\"0.6\" fill=\"";
       for (size_t i = 0; i < n; ++i)
         if (std::isfinite(s.x[i]) && std::isfinite(s.y[i]))
           o << "<circle cx=\"" << px(sx(s.x[i])) << "\" cy=\"" << px(sy(s.y[i])) << style << color << "\"/>\n";
@@ -217,7 +230,8 @@ std::string svg_figure(const std::string& title, const std::vector<SvgPlot>& pan
   o << "<text x=\"" << width / 2 << "\" y=\"20\" text-anchor=\"middle\" font-size=\"15\" font-weight=\"bold\">"
     << xml_escape(title) << "</text>\n";
   for (std::size_t i = 0; i < panels.size(); ++i)
-    o << "<g transform=\"translate(" << at[i].first << "," << at[i].second << ")\">\n" << panels[i].to_svg_element() << "</g>\n";
+    o << "<g transform=\"translate(" << at[i].first << "," << at[i].second << ")\">\n"
+      << panels[i].to_svg_element() << "</g>\n";
   o << "</svg>\n";
   return o.str();
 }

@@ -22,8 +22,8 @@ namespace bodytwin {
 struct SvgSeries {
   std::vector<double> x, y;
   std::string label;
-  std::string color;     ///< CSS colour; empty = next from the palette
-  bool points = false;   ///< scatter instead of a line
+  std::string color;    ///< CSS colour; empty = next from the palette
+  bool points = false;  ///< scatter instead of a line
   bool dashed = false;
   bool markers = false;  ///< with points: larger opaque dots (e.g. curve knots)
 };

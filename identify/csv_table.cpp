@@ -3,9 +3,9 @@
 #include <cctype>
 #include <cmath>
 
-#include "core/text.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/text.hpp"
 
 namespace bodytwin::identify::detail {
 std::string lower_case(std::string s) {
@@ -22,9 +22,7 @@ CsvTable read_csv_table(const std::string& path) {
   CsvTable t;
   t.path = path;
   const std::string_view header = lines[first];
-  t.sep = header.find(',') != std::string_view::npos   ? ','
-          : header.find(';') != std::string_view::npos ? ';'
-                                                       : '\t';
+  t.sep = header.find(',') != std::string_view::npos ? ',' : header.find(';') != std::string_view::npos ? ';' : '\t';
   for (auto c : textio::split_cells(header, t.sep)) t.names.emplace_back(textio::trim(c));
   for (std::size_t l = first + 1; l < lines.size(); ++l) {
     if (textio::trim(lines[l]).empty()) continue;

@@ -8,9 +8,9 @@
 #include <limits>
 #include <memory>
 
+#include "core/error.hpp"
 #include "identify/parameter_uncertainty.hpp"
 #include "identify/prior_cost.hpp"
-#include "core/error.hpp"
 
 namespace bodytwin::identify {
 namespace {
@@ -45,9 +45,9 @@ std::array<double, 2> limb_gravity(double mass_kg, double com_distance_m, double
 }
 
 const std::array<const char*, kN>& muscle_param_names() {
-  static const std::array<const char*, kN> names = {"tau_iso",        "omega_max",          "angle_offset",
-                                                    "active_angle_scale", "passive_angle_shift", "damping",
-                                                    "active_blend",   "velocity_blend",     "passive_blend"};
+  static const std::array<const char*, kN> names = {
+      "tau_iso", "omega_max",    "angle_offset",   "active_angle_scale", "passive_angle_shift",
+      "damping", "active_blend", "velocity_blend", "passive_blend"};
   return names;
 }
 
@@ -75,7 +75,7 @@ double pair_torque(const std::array<TorqueMuscleParams, 2>& muscles, double q, d
 }
 
 DynamometerFitSummary fit_dynamometer(const std::array<TorqueMuscleParams, 2>& start,
-                                     const std::vector<SessionInput>& sessions, const DynamometerFitOptions& o) {
+                                      const std::vector<SessionInput>& sessions, const DynamometerFitOptions& o) {
   if (const std::string m = o.validate(); !m.empty()) throw InputError("dynamometer fit options: " + m);
   if (sessions.empty()) throw InputError("dynamometer fit: no sessions given");
   if (start[0].torque_sign == start[1].torque_sign)
@@ -104,7 +104,8 @@ DynamometerFitSummary fit_dynamometer(const std::array<TorqueMuscleParams, 2>& s
       if ((kind == SessionKind::Isometric) != (rep.direction == 0)) continue;
       if (kind != SessionKind::Passive) {
         std::vector<double> t;
-        for (long k = rep.begin; k < rep.end; ++k) t.push_back(s.tau[k] - g[0] * std::cos(s.q[k]) - g[1] * std::sin(s.q[k]));
+        for (long k = rep.begin; k < rep.end; ++k)
+          t.push_back(s.tau[k] - g[0] * std::cos(s.q[k]) - g[1] * std::sin(s.q[k]));
         std::nth_element(t.begin(), t.begin() + t.size() / 2, t.end());
         const int sign = t[t.size() / 2] >= 0 ? 1 : -1;
         rf.active_muscle = start[0].torque_sign == sign ? 0 : 1;
@@ -124,11 +125,13 @@ DynamometerFitSummary fit_dynamometer(const std::array<TorqueMuscleParams, 2>& s
       if (r.active_muscle >= 0 && r.rep.direction != 0) lo = std::min(lo, r.rep.speed), hi = std::max(hi, r.rep.speed);
     if (o.fit[P::kOmegaMax] && hi > 0 && hi < 1.2 * lo)
       res.warnings.push_back("all isokinetic repetitions are at one speed (" + std::to_string(lo) + " to " +
-                             std::to_string(hi) + " rad/s): omega_max cannot be separated from tau_iso; fix "
+                             std::to_string(hi) +
+                             " rad/s): omega_max cannot be separated from tau_iso; fix "
                              "omega_max or add sessions at other speeds");
     else if (!o.fit[P::kOmegaMax] && hi > 0 && hi < 1.2 * lo)
-      res.warnings.push_back("all isokinetic repetitions are at one speed: tau_iso is determined given the fixed "
-                             "omega_max");
+      res.warnings.push_back(
+          "all isokinetic repetitions are at one speed: tau_iso is determined given the fixed "
+          "omega_max");
   }
   if (n_data == 0)
     throw InputError(sessions.front().session.source + ": no samples to fit (no repetition of the session's kind)");
@@ -148,8 +151,8 @@ DynamometerFitSummary fit_dynamometer(const std::array<TorqueMuscleParams, 2>& s
   if (o.huber > 0) loss = std::make_unique<ceres::HuberLoss>(o.huber);
   std::vector<ceres::ResidualBlockId> data_ids;
   for (const Sample& smp : samples) {
-    auto* c = new ceres::AutoDiffCostFunction<SampleCost, 1, kN, kN, 2>(new SampleCost{
-        &muscles[0], &muscles[1], smp.q, smp.qdot, smp.tau, smp.a[0], smp.a[1], 1.0 / o.torque_sd});
+    auto* c = new ceres::AutoDiffCostFunction<SampleCost, 1, kN, kN, 2>(
+        new SampleCost{&muscles[0], &muscles[1], smp.q, smp.qdot, smp.tau, smp.a[0], smp.a[1], 1.0 / o.torque_sd});
     data_ids.push_back(problem.AddResidualBlock(c, loss.get(), x[0].data(), x[1].data(), g.data()));
   }
   // Prior weights and scales (for the rank check) of every parameter.
@@ -166,8 +169,10 @@ DynamometerFitSummary fit_dynamometer(const std::array<TorqueMuscleParams, 2>& s
     std::vector<int> fixed;
     for (int i = 0; i < kN; ++i)
       if (!fit[m][i]) fixed.push_back(i);
-    if (static_cast<int>(fixed.size()) == kN) problem.SetParameterBlockConstant(x[m].data());
-    else if (!fixed.empty()) problem.SetManifold(x[m].data(), new ceres::SubsetManifold(kN, fixed));
+    if (static_cast<int>(fixed.size()) == kN)
+      problem.SetParameterBlockConstant(x[m].data());
+    else if (!fixed.empty())
+      problem.SetManifold(x[m].data(), new ceres::SubsetManifold(kN, fixed));
     const auto& b = o.bounds;
     auto bound = [&](int i, double lo, double hi) {
       if (!fit[m][i]) return;
@@ -176,7 +181,8 @@ DynamometerFitSummary fit_dynamometer(const std::array<TorqueMuscleParams, 2>& s
     };
     bound(P::kTauIso, b.tau_iso_min, b.tau_iso_max);
     bound(P::kOmegaMax, b.omega_max_min, b.omega_max_max);
-    bound(P::kAngleOffset, x0[m][P::kAngleOffset] - b.angle_offset_range, x0[m][P::kAngleOffset] + b.angle_offset_range);
+    bound(P::kAngleOffset, x0[m][P::kAngleOffset] - b.angle_offset_range,
+          x0[m][P::kAngleOffset] + b.angle_offset_range);
     bound(P::kActiveAngleScale, b.active_angle_scale_min, b.active_angle_scale_max);
     bound(P::kPassiveAngleShift, x0[m][P::kPassiveAngleShift] - b.passive_shift_range,
           x0[m][P::kPassiveAngleShift] + b.passive_shift_range);
@@ -235,7 +241,8 @@ DynamometerFitSummary fit_dynamometer(const std::array<TorqueMuscleParams, 2>& s
   for (int m = 0; m < 2; ++m)
     for (int i = 0; i < kN; ++i)
       if (fit[m][i])
-        cols.push_back({x[m].data(), i, scale[m][i], o.prior_weight > 0 ? prior_abs[m][i] / std::sqrt(o.prior_weight) : 0.0,
+        cols.push_back({x[m].data(), i, scale[m][i],
+                        o.prior_weight > 0 ? prior_abs[m][i] / std::sqrt(o.prior_weight) : 0.0,
                         start[m].name + "." + muscle_param_names()[i]});
   if (fit_gravity)
     for (int i = 0; i < 2; ++i) cols.push_back({g.data(), i, 10.0, 0.0, i == 0 ? "gravity_cos" : "gravity_sin"});

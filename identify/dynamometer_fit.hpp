@@ -70,9 +70,9 @@ std::array<double, 2> limb_gravity(double mass_kg, double com_distance_m, double
 const std::array<const char*, TorqueMuscle::kNumParams>& muscle_param_names();
 
 struct ParameterBounds {
-  double tau_iso_min = 1.0, tau_iso_max = 5000.0;  ///< [N·m]
+  double tau_iso_min = 1.0, tau_iso_max = 5000.0;    ///< [N·m]
   double omega_max_min = 0.5, omega_max_max = 60.0;  ///< [rad/s]
-  double angle_offset_range = 1.0;  ///< q0 within ± this of its start [rad]
+  double angle_offset_range = 1.0;                   ///< q0 within ± this of its start [rad]
   double active_angle_scale_min = 0.3, active_angle_scale_max = 3.0;
   double passive_shift_range = 1.0;  ///< ΔP within ± this of its start [rad]
   double damping_max = 2.0;
@@ -86,16 +86,16 @@ struct DynamometerFitOptions {
   /// 30 %), the others absolute (rad, or unitless). 0 = no prior. Defaults:
   /// 0.3, 0.3, 0.2 rad, 0.2, 0.2 rad, 0.1, 0.2, 0.2, 0.2.
   std::array<double, TorqueMuscle::kNumParams> prior_sd = {0.3, 0.3, 0.2, 0.2, 0.2, 0.1, 0.2, 0.2, 0.2};
-  double prior_weight = 1.0;   ///< ≥ 0; multiplies every prior's squared residual. Default 1.
-  double torque_sd = 3.0;      ///< [N·m] expected data noise; weighs data against priors. Default 3.
-  double huber = 2.0;          ///< Huber threshold in units of torque_sd (0 = plain least squares). Default 2.
+  double prior_weight = 1.0;  ///< ≥ 0; multiplies every prior's squared residual. Default 1.
+  double torque_sd = 3.0;     ///< [N·m] expected data noise; weighs data against priors. Default 3.
+  double huber = 2.0;         ///< Huber threshold in units of torque_sd (0 = plain least squares). Default 2.
   GravitySource gravity = GravitySource::Fixed;
   double gravity_cos = 0.0, gravity_sin = 0.0;  ///< A, B [N·m]: fixed values or the start of the fit
   ParameterBounds bounds;
   SegmentOptions segments;
   int max_iterations = 200;
   double function_tolerance = 1e-8;  ///< Ceres: stop when |Δcost|/cost falls below this. Default 1e-8.
-  double rank_tolerance = 1e-6;  ///< relative singular value below which a direction is not identified
+  double rank_tolerance = 1e-6;      ///< relative singular value below which a direction is not identified
   std::string validate() const;
 };
 
@@ -103,21 +103,21 @@ struct DynamometerFitOptions {
 struct FittedValue {
   std::string muscle, name;  ///< e.g. "knee_r.extensor", "tau_iso"
   double value = 0, start = 0;
-  double se = 0;       ///< standard error (posterior, data + prior); 0 when fixed
-  double data_se = 0;  ///< from the data alone; infinity when not identifiable
-  std::string source;  ///< "fit", "prior" (data do not determine it) or "fixed"
+  double se = 0;             ///< standard error (posterior, data + prior); 0 when fixed
+  double data_se = 0;        ///< from the data alone; infinity when not identifiable
+  std::string source;        ///< "fit", "prior" (data do not determine it) or "fixed"
   bool identifiable = true;  ///< false: in the null space of the data Jacobian (rank deficiency)
 };
 
 /// Ceres' report, as Ceres gave it.
 struct FitSummary {
-  std::string status;   ///< Ceres termination type: CONVERGENCE, NO_CONVERGENCE, FAILURE, USER_SUCCESS…
-  std::string message;  ///< Ceres' message
+  std::string status;      ///< Ceres termination type: CONVERGENCE, NO_CONVERGENCE, FAILURE, USER_SUCCESS…
+  std::string message;     ///< Ceres' message
   bool converged = false;  ///< true only when Ceres reported CONVERGENCE
   int iterations = 0;
   double initial_cost = 0, final_cost = 0;  ///< Ceres cost ½Σρ(r²)
   double solve_seconds = 0;
-  std::string brief;    ///< Ceres BriefReport()
+  std::string brief;  ///< Ceres BriefReport()
 };
 
 struct RepetitionFit {
@@ -131,12 +131,12 @@ struct DynamometerFitSummary {
   std::vector<FittedValue> values;            ///< every parameter of both muscles, then gravity A, B
   FitSummary summary;
   std::vector<RepetitionFit> repetitions;
-  double gravity_cos = 0, gravity_sin = 0;  ///< [N·m]
-  long samples = 0;                         ///< data residuals
-  double rms_Nm = 0;          ///< RMS of τ_model − τ over all used samples [N·m]
-  double peak_torque_Nm = 0;  ///< max |τ| over used samples [N·m]
+  double gravity_cos = 0, gravity_sin = 0;                  ///< [N·m]
+  long samples = 0;                                         ///< data residuals
+  double rms_Nm = 0;                                        ///< RMS of τ_model − τ over all used samples [N·m]
+  double peak_torque_Nm = 0;                                ///< max |τ| over used samples [N·m]
   std::array<double, 2> rms_by_muscle{}, peak_by_muscle{};  ///< over the repetitions where each is active
-  std::vector<std::string> warnings;  ///< identifiability and data remarks, one line each
+  std::vector<std::string> warnings;                        ///< identifiability and data remarks, one line each
 
   double rms_relative() const { return peak_torque_Nm > 0 ? rms_Nm / peak_torque_Nm : 0; }
 };
@@ -146,8 +146,8 @@ struct DynamometerFitSummary {
 /// or sessions without repetitions, NumericalError for non-identifiable
 /// parameters without a prior or a failed covariance.
 DynamometerFitSummary fit_dynamometer(const std::array<TorqueMuscleParams, 2>& start,
-                                     const std::vector<SessionInput>& sessions,
-                                     const DynamometerFitOptions& options = {});
+                                      const std::vector<SessionInput>& sessions,
+                                      const DynamometerFitOptions& options = {});
 
 /// The model torque for one sample (as fitted), for plots and tests.
 double pair_torque(const std::array<TorqueMuscleParams, 2>& muscles, double q, double qdot,

@@ -6,9 +6,9 @@
 
 #include "calib/filter.hpp"
 #include "calib/recording.hpp"
-#include "identify/csv_table.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "identify/csv_table.hpp"
 
 namespace bodytwin::identify {
 namespace {
@@ -162,8 +162,8 @@ std::string DynamometerChannels::validate() const {
   if (torque_sign != 1 && torque_sign != -1) return "torque sign must be +1 or -1";
   if (!(rate_hz >= 0)) return "rate must be positive (Hz) or 0 to use the time column";
   if (!(filter_hz >= 0) || !(resample_hz >= 0)) return "filter and resample frequencies must be >= 0 Hz";
-  for (const auto& [kind, unit] : {std::pair<std::string, std::string>{"angle", angle_unit},
-                                   {"velocity", velocity_unit}, {"torque", torque_unit}})
+  for (const auto& [kind, unit] :
+       {std::pair<std::string, std::string>{"angle", angle_unit}, {"velocity", velocity_unit}, {"torque", torque_unit}})
     if (!unit.empty() && unit_factor(kind, unit) == 0.0) return "unknown " + kind + " unit '" + unit + "'";
   return "";
 }
@@ -208,8 +208,7 @@ DynamometerSession make_dynamometer_session(const std::string& source, double ra
       qdot[i] = (q[b] - q[a]) * rate_hz / static_cast<double>(b - a);
     }
   }
-  const Eigen::Index step =
-      ch.resample_hz > 0 ? std::max<Eigen::Index>(1, std::lround(rate_hz / ch.resample_hz)) : 1;
+  const Eigen::Index step = ch.resample_hz > 0 ? std::max<Eigen::Index>(1, std::lround(rate_hz / ch.resample_hz)) : 1;
   const Eigen::Index m = (n + step - 1) / step;
   s.rate_hz = rate_hz / static_cast<double>(step);
   s.time.resize(m);
@@ -225,8 +224,7 @@ DynamometerSession make_dynamometer_session(const std::string& source, double ra
   return s;
 }
 
-DynamometerSession read_dynamometer_session(const std::string& path, const DynamometerChannels& ch,
-                                            int min_samples) {
+DynamometerSession read_dynamometer_session(const std::string& path, const DynamometerChannels& ch, int min_samples) {
   if (const std::string m = ch.validate(); !m.empty()) throw InputError(path + ": " + m);
   const std::string ext = extension(path);
   RawChannels raw;
@@ -244,8 +242,9 @@ DynamometerSession read_dynamometer_session(const std::string& path, const Dynam
   Eigen::VectorXd tau = raw.torque * (ch.torque_sign * checked_factor(path, ch.torque, "torque", tu));
   Eigen::VectorXd qdot;
   if (raw.velocity.size()) {
-    const std::string vu =
-        !ch.velocity_unit.empty() ? ch.velocity_unit : !raw.velocity_unit.empty() ? raw.velocity_unit : "deg/s";
+    const std::string vu = !ch.velocity_unit.empty()    ? ch.velocity_unit
+                           : !raw.velocity_unit.empty() ? raw.velocity_unit
+                                                        : "deg/s";
     qdot = raw.velocity * (ch.angle_sign * checked_factor(path, ch.velocity, "velocity", vu));
   }
   return make_dynamometer_session(path, raw.rate, std::move(q), std::move(tau), ch, min_samples, std::move(qdot));

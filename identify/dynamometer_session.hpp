@@ -30,12 +30,12 @@ struct DynamometerChannels {
   /// Units: angle "deg" or "rad"; velocity "deg/s" or "rad/s"; torque "Nm", "Nmm" or "kNm".
   /// Empty = the unit the C3D file states (ANALOG:UNITS), else deg / deg/s / Nm.
   std::string angle_unit, velocity_unit, torque_unit;
-  int angle_sign = 1;         ///< +1/−1: file angle direction relative to q
-  double angle_offset = 0.0;  ///< [rad] subtracted after sign and unit conversion
-  int torque_sign = 1;        ///< +1/−1: file torque direction relative to q
-  double rate_hz = 0.0;       ///< CSV without a time column: sample rate [Hz]
-  double filter_hz = 10.0;    ///< zero-lag Butterworth cut-off for angle and torque [Hz] (0 = none). Default 10 Hz.
-  double resample_hz = 100.0; ///< samples kept for fitting [Hz] (0 = all). Default 100 Hz.
+  int angle_sign = 1;          ///< +1/−1: file angle direction relative to q
+  double angle_offset = 0.0;   ///< [rad] subtracted after sign and unit conversion
+  int torque_sign = 1;         ///< +1/−1: file torque direction relative to q
+  double rate_hz = 0.0;        ///< CSV without a time column: sample rate [Hz]
+  double filter_hz = 10.0;     ///< zero-lag Butterworth cut-off for angle and torque [Hz] (0 = none). Default 10 Hz.
+  double resample_hz = 100.0;  ///< samples kept for fitting [Hz] (0 = all). Default 100 Hz.
   std::string validate() const;
 };
 
@@ -43,7 +43,7 @@ struct DynamometerChannels {
 struct DynamometerSession {
   std::string source;  ///< file it was read from
   double rate_hz = 0;
-  double filter_hz = 0;  ///< low-pass cut-off applied [Hz] (0 = none)
+  double filter_hz = 0;                ///< low-pass cut-off applied [Hz] (0 = none)
   Eigen::VectorXd time, q, qdot, tau;  ///< s, rad, rad/s, N·m
   std::vector<std::string> warnings;
 };
@@ -61,10 +61,10 @@ DynamometerSession make_dynamometer_session(const std::string& source, double ra
                                             int min_samples = 50, Eigen::VectorXd qdot = {});
 
 struct SegmentOptions {
-  double min_speed = 0.2;       ///< [rad/s] below this the arm is considered still. Default 0.2.
-  double plateau_fraction = 0.9;  ///< keep samples with |q̇| ≥ this × the repetition's median speed. Default 0.9.
-  double min_range = 0.17;      ///< [rad] a repetition must sweep at least this (≈ 10°). Default 0.17.
-  double min_duration = 0.15;   ///< [s] and last at least this. Default 0.15 s.
+  double min_speed = 0.2;          ///< [rad/s] below this the arm is considered still. Default 0.2.
+  double plateau_fraction = 0.9;   ///< keep samples with |q̇| ≥ this × the repetition's median speed. Default 0.9.
+  double min_range = 0.17;         ///< [rad] a repetition must sweep at least this (≈ 10°). Default 0.17.
+  double min_duration = 0.15;      ///< [s] and last at least this. Default 0.15 s.
   double hold_min_duration = 0.5;  ///< [s] isometric hold: still for at least this. Default 0.5 s.
   double hold_min_torque = 20.0;   ///< [N·m] and its torque varies by at least this (a contraction). Default 20.
   std::string validate() const;
@@ -75,8 +75,8 @@ struct SegmentOptions {
 /// deceleration phases excluded.
 struct Repetition {
   long begin = 0, end = 0;
-  int direction = 0;     ///< sign of q̇ (+1 towards positive q); 0 = isometric hold
-  double speed = 0;      ///< median |q̇| [rad/s]
+  int direction = 0;            ///< sign of q̇ (+1 towards positive q); 0 = isometric hold
+  double speed = 0;             ///< median |q̇| [rad/s]
   double q_min = 0, q_max = 0;  ///< angle range swept [rad]
 };
 

@@ -4,10 +4,10 @@
 #include <iomanip>
 #include <sstream>
 
+#include "core/error.hpp"
 #include "identify/dynamometer_plots.hpp"
 #include "identify/inverse_dynamics_plots.hpp"
 #include "identify/muscle_identification.hpp"
-#include "core/error.hpp"
 #include "model/muscle_set.hpp"
 #include "model/torque_muscle_data.hpp"
 
@@ -70,8 +70,8 @@ std::string ceres_line(const FitSummary& s) {
   return l.str();
 }
 
-void dynamometer(const calib::SubjectDescription& subject, const IdentificationJob& job,
-                 const Progress& progress, IdentificationOutput& out) {
+void dynamometer(const calib::SubjectDescription& subject, const IdentificationJob& job, const Progress& progress,
+                 IdentificationOutput& out) {
   std::vector<SessionInput> sessions;
   std::string data_source = "dynamometer:";
   for (const SessionFile& f : job.sessions) {
@@ -100,8 +100,8 @@ void dynamometer(const calib::SubjectDescription& subject, const IdentificationJ
   out.lines.push_back(l.str());
 }
 
-void motion(const calib::SubjectDescription& subject, const IdentificationJob& job,
-            const Progress& progress, IdentificationOutput& out) {
+void motion(const calib::SubjectDescription& subject, const IdentificationJob& job, const Progress& progress,
+            IdentificationOutput& out) {
   std::vector<MotionTrial> trials;
   std::string data_source = "inverse dynamics:";
   for (const auto& f : job.inverse_dynamics) {
@@ -138,7 +138,8 @@ std::string IdentificationJob::validate() const {
     return "joint '" + joint + "': choose knee, hip, ankle or lumbar";
   if (side != "right" && side != "left") return "side '" + side + "': choose right or left";
   if (set != "anderson2007" && set != "gymnast") return "set '" + set + "': choose anderson2007 or gymnast";
-  if (gravity != "limb" && gravity != "fit" && gravity != "none") return "gravity '" + gravity + "': choose limb, fit or none";
+  if (gravity != "limb" && gravity != "fit" && gravity != "none")
+    return "gravity '" + gravity + "': choose limb, fit or none";
   if (gravity_sign != 1 && gravity_sign != -1) return "gravity sign must be +1 or -1";
   if (sessions.empty() == inverse_dynamics.empty())
     return sessions.empty() ? "give dynamometer sessions or inverse-dynamics files"
@@ -156,8 +157,10 @@ IdentificationOutput run_identification(const calib::SubjectDescription& subject
   };
   IdentificationOutput out;
   out.method = job.sessions.empty() ? "inverse_dynamics" : "dynamometer";
-  if (job.sessions.empty()) motion(subject, job, say, out);
-  else dynamometer(subject, job, say, out);
+  if (job.sessions.empty())
+    motion(subject, job, say, out);
+  else
+    dynamometer(subject, job, say, out);
   return out;
 }
 

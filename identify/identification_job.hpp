@@ -31,17 +31,18 @@ struct SessionFile {
 };
 
 struct IdentificationJob {
-  std::string joint = "knee";   ///< knee, hip, ankle or lumbar
-  std::string side = "right";   ///< right or left (ignored for lumbar)
-  std::string set = "anderson2007";  ///< population start values and priors: anderson2007 or gymnast
+  std::string joint = "knee";                 ///< knee, hip, ankle or lumbar
+  std::string side = "right";                 ///< right or left (ignored for lumbar)
+  std::string set = "anderson2007";           ///< population start values and priors: anderson2007 or gymnast
   std::vector<SessionFile> sessions;          ///< dynamometer sessions, or
   std::vector<std::string> inverse_dynamics;  ///< motion CSVs (read_inverse_dynamics_csv), not both
   MotionColumns motion;                       ///< signs of the motion CSVs
-  std::string gravity = "limb";  ///< limb (the leg below the knee or hip: identify/muscle_identification.hpp leg_gravity), fit (needs a passive session), none
+  std::string gravity = "limb";    ///< limb (the leg below the knee or hip: identify/muscle_identification.hpp
+                                   ///< leg_gravity), fit (needs a passive session), none
   double limb_horizontal_deg = 0;  ///< joint angle at which the limb is horizontal [deg]
   int gravity_sign = 1;
-  double prior_weight = 1.0;  ///< ≥ 0. Default 1.
-  double torque_sd = 3.0;     ///< expected torque noise [N·m]. Default 3.
+  double prior_weight = 1.0;     ///< ≥ 0. Default 1.
+  double torque_sd = 3.0;        ///< expected torque noise [N·m]. Default 3.
   std::vector<std::string> fix;  ///< parameter names kept at the population value (dynamometer)
   int max_iterations = 200;
 

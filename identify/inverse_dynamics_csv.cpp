@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/error.hpp"
 #include "identify/csv_table.hpp"
 #include "identify/inverse_dynamics_fit.hpp"
-#include "core/error.hpp"
 
 namespace bodytwin::identify {
 

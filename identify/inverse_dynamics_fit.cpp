@@ -7,11 +7,11 @@
 #include <cmath>
 #include <limits>
 
-#include "core/text.hpp"
 #include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/text.hpp"
 #include "identify/parameter_uncertainty.hpp"
 #include "identify/prior_cost.hpp"
-#include "core/error.hpp"
 
 namespace bodytwin::identify {
 namespace {
@@ -126,8 +126,8 @@ double required_activation(const std::array<TorqueMuscle, 2>& m, double q, doubl
 }
 
 InverseDynamicsFitSummary fit_inverse_dynamics(const std::array<TorqueMuscleParams, 2>& start,
-                                              const std::vector<MotionTrial>& trials, int dof,
-                                              const InverseDynamicsFitOptions& o) {
+                                               const std::vector<MotionTrial>& trials, int dof,
+                                               const InverseDynamicsFitOptions& o) {
   if (const std::string m = o.validate(); !m.empty()) throw InputError("inverse-dynamics fit options: " + m);
   if (start[0].torque_sign == start[1].torque_sign)
     throw InputError("inverse-dynamics fit: muscles '" + start[0].name + "' and '" + start[1].name +
@@ -254,8 +254,8 @@ InverseDynamicsFitSummary fit_inverse_dynamics(const std::array<TorqueMusclePara
     res.warnings.push_back(std::to_string(res.unreachable) + " of " + std::to_string(res.samples) +
                            " samples lie where the agonist's active curve is ~0; no strength can produce them");
   if (res.min_activation < -1e-6)
-    res.warnings.push_back("passive torque exceeds the required torque somewhere (a = " +
-                           std::to_string(res.min_activation) + ")");
+    res.warnings.push_back(
+        "passive torque exceeds the required torque somewhere (a = " + std::to_string(res.min_activation) + ")");
   // --- standard errors: the samples within capacity_band of a_max bind the
   // strength (identify/parameter_uncertainty.hpp; the fit's own penalty
   // residuals vanish at the solution and carry no information).
@@ -270,8 +270,8 @@ InverseDynamicsFitSummary fit_inverse_dynamics(const std::array<TorqueMusclePara
       if (!(a >= o.max_activation - o.capacity_band)) continue;
       const int g = s.agonist;
       binding.push_back(uq.AddResidualBlock(
-          new ceres::AutoDiffCostFunction<CapacityCost, 1, kN, kN>(new CapacityCost{
-              &muscles[g], &muscles[1 - g], s.q, s.qdot, s.tau, o.max_activation, 1.0 / o.torque_sd}),
+          new ceres::AutoDiffCostFunction<CapacityCost, 1, kN, kN>(
+              new CapacityCost{&muscles[g], &muscles[1 - g], s.q, s.qdot, s.tau, o.max_activation, 1.0 / o.torque_sd}),
           nullptr, x[g].data(), x[1 - g].data()));
     }
   }
@@ -279,8 +279,8 @@ InverseDynamicsFitSummary fit_inverse_dynamics(const std::array<TorqueMusclePara
   std::vector<detail::FreeParameter> free;
   for (int m = 0; m < 2; ++m)
     for (const auto& [i, sd] : priors[m])
-      free.push_back({x[m].data(), i, sd, o.prior_weight > 0 ? sd / w : 0.0,
-                      start[m].name + "." + muscle_param_names()[i]});
+      free.push_back(
+          {x[m].data(), i, sd, o.prior_weight > 0 ? sd / w : 0.0, start[m].name + "." + muscle_param_names()[i]});
   detail::UncertaintyOptions uo;
   uo.residual_sd = o.torque_sd;
   uo.rank_tolerance = o.rank_tolerance;
@@ -313,7 +313,7 @@ InverseDynamicsFitSummary fit_inverse_dynamics(const std::array<TorqueMusclePara
         // Not identifiable: no standard error (NaN, written as null). Without
         // priors on a poorly determined value no Ceres covariance exists: the
         // data-only SE is the posterior one then.
-        v.se = !v.identifiable ? std::numeric_limits<double>::quiet_NaN()
+        v.se = !v.identifiable                        ? std::numeric_limits<double>::quiet_NaN()
                : u.undetermined_without_prior.empty() ? u.se[c]
                                                       : u.data_se[c];
       }

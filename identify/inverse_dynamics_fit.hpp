@@ -37,8 +37,8 @@ namespace bodytwin::identify {
 /// One motion trial: rows = samples, columns = the model's DoFs.
 struct MotionTrial {
   std::string source;
-  Eigen::VectorXd time;             ///< [s]
-  Eigen::MatrixXd q, qdot, tau;     ///< [rad], [rad/s], [N·m]
+  Eigen::VectorXd time;          ///< [s]
+  Eigen::MatrixXd q, qdot, tau;  ///< [rad], [rad/s], [N·m]
 };
 
 /// Reads a headerless numeric CSV (comma-separated rows of equal length).
@@ -56,7 +56,7 @@ struct MotionColumns {
   /// [rad] subtracted after the sign, as for a dynamometer channel
   /// (identify/dynamometer_session.hpp): q = angle_sign·angle − angle_offset.
   double angle_offset = 0.0;
-  int min_samples = 20;        ///< fewer rows are rejected. Default 20.
+  int min_samples = 20;         ///< fewer rows are rejected. Default 20.
   double min_range_rad = 0.05;  ///< a smaller range of q is "constant angle" and rejected. Default 0.05 rad.
 };
 
@@ -66,14 +66,15 @@ struct MotionColumns {
 /// MotionTrial. Throws InputError naming the file and column for a missing
 /// column, a blank, NaN or infinite value, time not increasing, fewer than
 /// min_samples rows, or an angle range below min_range_rad.
-MotionTrial read_inverse_dynamics_csv(const std::string& path, const std::string& dof, const MotionColumns& columns = {});
+MotionTrial read_inverse_dynamics_csv(const std::string& path, const std::string& dof,
+                                      const MotionColumns& columns = {});
 
 struct InverseDynamicsFitOptions {
-  double max_activation = 1.0;   ///< a_max. Default 1.
-  double prior_weight = 1.0;     ///< ≥ 0. Default 1.
-  double tau_iso_prior_sd = 0.3;       ///< relative to the population τiso. Default 0.3.
-  double active_scale_prior_sd = 0.2;  ///< sA. Default 0.2.
-  double passive_shift_prior_sd = 0.2; ///< ΔP [rad]. Default 0.2.
+  double max_activation = 1.0;          ///< a_max. Default 1.
+  double prior_weight = 1.0;            ///< ≥ 0. Default 1.
+  double tau_iso_prior_sd = 0.3;        ///< relative to the population τiso. Default 0.3.
+  double active_scale_prior_sd = 0.2;   ///< sA. Default 0.2.
+  double passive_shift_prior_sd = 0.2;  ///< ΔP [rad]. Default 0.2.
   bool fit_active_scale = true, fit_passive_shift = true;
   double penalty = 100.0;  ///< initial weight of a bound violation (per unit activation). Default 100.
   int rounds = 5;          ///< penalty ×10 per round while a bound is violated. Default 5.
@@ -103,8 +104,8 @@ struct InverseDynamicsFitSummary {
 
 /// Fits the pair to column `dof` of every trial. The muscles must have opposite torque signs.
 InverseDynamicsFitSummary fit_inverse_dynamics(const std::array<TorqueMuscleParams, 2>& start,
-                                              const std::vector<MotionTrial>& trials, int dof,
-                                              const InverseDynamicsFitOptions& options = {});
+                                               const std::vector<MotionTrial>& trials, int dof,
+                                               const InverseDynamicsFitOptions& options = {});
 
 /// Required activation of the agonist for one sample (NaN if it cannot act).
 double required_activation(const std::array<TorqueMuscle, 2>& muscles, double q, double qdot, double tau);

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "model/deleva1996.hpp"
 #include "core/error.hpp"
+#include "model/deleva1996.hpp"
 
 namespace bodytwin::identify {
 namespace {
@@ -61,7 +61,8 @@ json dynamometer_fit_json(const DynamometerFitSummary& fit, const std::string& d
     j["muscles"][fit.muscles[m].name] = {
         {"rms_Nm", fit.rms_by_muscle[m]},
         {"peak_torque_Nm", fit.peak_by_muscle[m]},
-        {"rms_percent_of_peak", fit.peak_by_muscle[m] > 0 ? 100.0 * fit.rms_by_muscle[m] / fit.peak_by_muscle[m] : 0.0}};
+        {"rms_percent_of_peak",
+         fit.peak_by_muscle[m] > 0 ? 100.0 * fit.rms_by_muscle[m] / fit.peak_by_muscle[m] : 0.0}};
   for (const FittedValue& v : fit.values)
     if (v.muscle == "gravity") j["gravity"][v.name + "_Nm"] = value_json(v);
   j["warnings"] = fit.warnings;
@@ -101,11 +102,15 @@ json identified_set_json(const MuscleSet& set, const std::vector<FittedValue>& v
 std::array<double, 2> leg_gravity(const calib::SubjectDescription& subject, const std::string& joint,
                                   double q_horizontal, int sign) {
   std::vector<const char*> chain;
-  if (joint == "hip") chain = {"thigh", "shank"};
-  else if (joint == "knee") chain = {"shank"};
+  if (joint == "hip")
+    chain = {"thigh", "shank"};
+  else if (joint == "knee")
+    chain = {"shank"};
   else
-    throw InputError("--gravity limb: the limb model covers the knee (shank + foot) and the hip (whole leg); use "
-                     "--gravity fit (with a --passive session) or none for the " + joint);
+    throw InputError(
+        "--gravity limb: the limb model covers the knee (shank + foot) and the hip (whole leg); use "
+        "--gravity fit (with a --passive session) or none for the " +
+        joint);
   const double scale = subject.stature_m / deleva1996_reference(subject.sex).stature_m;
   double mass = 0, moment = 0, along = 0;  // [kg], [kg·m], [m] from the joint to the current segment's start
   for (const char* name : chain) {

@@ -34,18 +34,18 @@ struct FreeParameter {
 };
 
 struct UncertaintyOptions {
-  double residual_sd = 1;      ///< the data residuals' unit (e.g. torque SD [N·m] when residuals are τ/σ)
-  double se_factor = 1;        ///< multiplies every standard error (e.g. residual spread, sample correlation)
+  double residual_sd = 1;  ///< the data residuals' unit (e.g. torque SD [N·m] when residuals are τ/σ)
+  double se_factor = 1;    ///< multiplies every standard error (e.g. residual spread, sample correlation)
   double rank_tolerance = 1e-6;
-  std::string context;         ///< prefix of error messages, e.g. "dynamometer fit"
+  std::string context;  ///< prefix of error messages, e.g. "dynamometer fit"
 };
 
 struct ParameterUncertainty {
-  std::vector<double> se;       ///< posterior standard error per free parameter
-  std::vector<double> data_se;  ///< data-only; infinity when undetermined
-  std::vector<bool> rank_deficient;  ///< in the null space of the data Jacobian
-  std::vector<bool> undetermined;    ///< rank-deficient, or data_se > scale
-  std::vector<std::string> source;  ///< "fit" or "prior"
+  std::vector<double> se;                  ///< posterior standard error per free parameter
+  std::vector<double> data_se;             ///< data-only; infinity when undetermined
+  std::vector<bool> rank_deficient;        ///< in the null space of the data Jacobian
+  std::vector<bool> undetermined;          ///< rank-deficient, or data_se > scale
+  std::vector<std::string> source;         ///< "fit" or "prior"
   std::string undetermined_without_prior;  ///< comma-separated labels
   std::string from_prior;                  ///< comma-separated labels of source "prior"
   /// Posterior covariance (ambient, kN × kN) of every non-constant block.

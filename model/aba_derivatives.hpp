@@ -35,21 +35,32 @@ template <int N = 13>
 struct ForwardDynamicsDerivativesTpl {
   using Jet = ceres::Jet<double, N>;
   explicit ForwardDynamicsDerivativesTpl(const Model& model)
-      : model_ad(model.template cast<Jet>()), data_ad(model_ad), data(model), n(model.nv()), q_ad(n), qd_ad(n),
-        qdd_ad(n), llt(n), dtau_dq(n, n), dtau_dqd(n, n), dqdd_dq(n, n), dqdd_dqd(n, n), dqdd_dtau(n, n) {}
+      : model_ad(model.template cast<Jet>()),
+        data_ad(model_ad),
+        data(model),
+        n(model.nv()),
+        q_ad(n),
+        qd_ad(n),
+        qdd_ad(n),
+        llt(n),
+        dtau_dq(n, n),
+        dtau_dqd(n, n),
+        dqdd_dq(n, n),
+        dqdd_dqd(n, n),
+        dqdd_dtau(n, n) {}
 
-  ModelTpl<Jet> model_ad;   ///< copy of the model in Jets (rebuild the workspace after editing the model)
+  ModelTpl<Jet> model_ad;  ///< copy of the model in Jets (rebuild the workspace after editing the model)
   DataTpl<Jet> data_ad;
   Data data;
   int n;
   VecX<Jet> q_ad, qd_ad, qdd_ad;
   std::vector<Vec6<Jet>> f_ext_ad;
   Eigen::LLT<MatX<double>> llt;
-  MatX<double> dtau_dq, dtau_dqd;     ///< ∂ID/∂q, ∂ID/∂q̇ at q̈ = FD
-  MatX<double> dqdd_dq;               ///< ∂q̈/∂q [1/s² | ...] (nv × nv)
-  MatX<double> dqdd_dqd;              ///< ∂q̈/∂q̇ [1/s]
-  MatX<double> dqdd_dtau;             ///< ∂q̈/∂τ = M^{-1}
-  VecX<double> qdd;                   ///< FD(q, q̇, τ)
+  MatX<double> dtau_dq, dtau_dqd;  ///< ∂ID/∂q, ∂ID/∂q̇ at q̈ = FD
+  MatX<double> dqdd_dq;            ///< ∂q̈/∂q [1/s² | ...] (nv × nv)
+  MatX<double> dqdd_dqd;           ///< ∂q̈/∂q̇ [1/s]
+  MatX<double> dqdd_dtau;          ///< ∂q̈/∂τ = M^{-1}
+  VecX<double> qdd;                ///< FD(q, q̇, τ)
 };
 using ForwardDynamicsDerivatives = ForwardDynamicsDerivativesTpl<>;
 
@@ -63,7 +74,8 @@ void forward_dynamics_derivatives(const Model& model, ForwardDynamicsDerivatives
   if (w.n != n) throw InputError("forward dynamics derivatives: the workspace was built for another model");
   w.qdd = aba(model, w.data, q, qd, tau, f_ext);
   w.llt.compute(crba(model, w.data, q));
-  if (w.llt.info() != Eigen::Success) throw NumericalError("forward dynamics derivatives: mass matrix is not positive definite");
+  if (w.llt.info() != Eigen::Success)
+    throw NumericalError("forward dynamics derivatives: mass matrix is not positive definite");
   w.f_ext_ad.resize(f_ext.size());  // no allocation after the first call with the same size
   for (size_t b = 0; b < f_ext.size(); ++b)
     for (int k = 0; k < 6; ++k) w.f_ext_ad[b][k] = Jet(f_ext[b][k]);
@@ -76,8 +88,10 @@ void forward_dynamics_derivatives(const Model& model, ForwardDynamicsDerivatives
     }
     for (int k = 0; k < N && start + k < 2 * n; ++k) {
       const int dir = start + k;
-      if (dir < n) w.q_ad[dir].v[k] = 1.0;
-      else w.qd_ad[dir - n].v[k] = 1.0;
+      if (dir < n)
+        w.q_ad[dir].v[k] = 1.0;
+      else
+        w.qd_ad[dir - n].v[k] = 1.0;
     }
     const VecX<Jet>& tau_ad = rnea(w.model_ad, w.data_ad, w.q_ad, w.qd_ad, w.qdd_ad, w.f_ext_ad);
     for (int k = 0; k < N && start + k < 2 * n; ++k) {
@@ -103,11 +117,11 @@ struct AbaDerivativesTpl {
   DataTpl<S> data;
   RneaDerivativesTpl<S> rnea;  ///< ∂ID/∂q, ∂ID/∂q̇ at q̈ = FD
   int n;
-  Eigen::LLT<MatX<S>> llt;     ///< of M(q)
-  VecX<S> qdd;                 ///< FD(q, q̇, τ) [rad/s² | m/s²]
-  MatX<S> dqdd_dq;             ///< ∂q̈/∂q [1/s² | ...] (nv × nv)
-  MatX<S> dqdd_dqd;            ///< ∂q̈/∂q̇ [1/s]
-  MatX<S> dqdd_dtau;           ///< ∂q̈/∂τ = M^{-1}
+  Eigen::LLT<MatX<S>> llt;  ///< of M(q)
+  VecX<S> qdd;              ///< FD(q, q̇, τ) [rad/s² | m/s²]
+  MatX<S> dqdd_dq;          ///< ∂q̈/∂q [1/s² | ...] (nv × nv)
+  MatX<S> dqdd_dqd;         ///< ∂q̈/∂q̇ [1/s]
+  MatX<S> dqdd_dtau;        ///< ∂q̈/∂τ = M^{-1}
 };
 using AbaDerivatives = AbaDerivativesTpl<double>;
 
@@ -121,7 +135,8 @@ void forward_dynamics_derivatives(const ModelTpl<S>& model, AbaDerivativesTpl<S>
   w.qdd = aba(model, w.data, q, qd, tau, f_ext);
   rnea_derivatives(model, w.data, w.rnea, q, qd, w.qdd, f_ext);  // also leaves M in w.data.M
   w.llt.compute(w.data.M);
-  if (w.llt.info() != Eigen::Success) throw NumericalError("forward dynamics derivatives: mass matrix is not positive definite");
+  if (w.llt.info() != Eigen::Success)
+    throw NumericalError("forward dynamics derivatives: mass matrix is not positive definite");
   w.dqdd_dtau.setIdentity();
   w.llt.solveInPlace(w.dqdd_dtau);
   w.dqdd_dq.noalias() = -w.dqdd_dtau * w.rnea.dtau_dq;

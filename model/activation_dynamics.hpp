@@ -38,8 +38,7 @@ struct ActivationDynamicsOptions {
   std::string validate() const {
     if (!(std::isfinite(tca) && tca > 0)) return "activation dynamics: tca must be positive [s]";
     if (!(std::isfinite(tcd) && tcd > 0)) return "activation dynamics: tcd must be positive [s]";
-    if (!(std::isfinite(smooth_width) && smooth_width > 0))
-      return "activation dynamics: smooth_width must be positive";
+    if (!(std::isfinite(smooth_width) && smooth_width > 0)) return "activation dynamics: smooth_width must be positive";
     return "";
   }
 };

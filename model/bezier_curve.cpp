@@ -24,8 +24,8 @@ CurvePoint nan_point() {
 /// Power-basis coefficients of the quintic Bernstein polynomial with control
 /// values b: a_k = C(5,k) Σ_{i≤k} (−1)^(k−i) C(k,i) b_i.
 std::array<double, 6> to_power_basis(const std::array<double, 6>& b) {
-  static const double binom[6][6] = {{1, 0, 0, 0, 0, 0},  {1, 1, 0, 0, 0, 0},  {1, 2, 1, 0, 0, 0},
-                                     {1, 3, 3, 1, 0, 0},  {1, 4, 6, 4, 1, 0},  {1, 5, 10, 10, 5, 1}};
+  static const double binom[6][6] = {{1, 0, 0, 0, 0, 0}, {1, 1, 0, 0, 0, 0}, {1, 2, 1, 0, 0, 0},
+                                     {1, 3, 3, 1, 0, 0}, {1, 4, 6, 4, 1, 0}, {1, 5, 10, 10, 5, 1}};
   std::array<double, 6> a{};
   for (int k = 0; k < 6; ++k) {
     double s = 0;
@@ -52,8 +52,7 @@ std::string fmt(double v) { return format_significant(v, 6); }
 /// Root of the increasing polynomial a(u) = target in [lo, hi] (a(lo) ≤ target ≤ a(hi)):
 /// safeguarded Newton (a bisection step whenever Newton leaves the bracket).
 /// `sign` = +1 for increasing, −1 for decreasing polynomials.
-double solve_monotone(const std::array<double, 6>& a, double target, double lo, double hi, double sign,
-                      double u0) {
+double solve_monotone(const std::array<double, 6>& a, double target, double lo, double hi, double sign, double u0) {
   double u = u0;
   const double tol = 1e-14 * (1 + std::abs(target));
   for (int it = 0; it < 60; ++it) {
@@ -61,8 +60,10 @@ double solve_monotone(const std::array<double, 6>& a, double target, double lo, 
     poly_derivs(a, u, p, d1, d2);
     const double f = sign * (p - target);
     if (std::abs(f) <= tol) return u;
-    if (f > 0) hi = u;
-    else lo = u;
+    if (f > 0)
+      hi = u;
+    else
+      lo = u;
     double next = u - (p - target) / d1;
     if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
     if (std::abs(next - u) < 1e-15) return next;
@@ -87,7 +88,8 @@ SegmentedQuinticBezier::SegmentedQuinticBezier(const std::vector<BezierKnot>& kn
     if (!std::isfinite(k0.x + k0.y + k0.slope + k1.x + k1.y + k1.slope))
       throw ModelError(where + ": knot values must be finite");
     if (!(k1.x > k0.x)) throw ModelError(where + ": knot x values must increase strictly");
-    if (!(c[i] > 0 && c[i] < 1)) throw ModelError(where + ": section parameter c = " + fmt(c[i]) + " must lie in (0, 1)");
+    if (!(c[i] > 0 && c[i] < 1))
+      throw ModelError(where + ": section parameter c = " + fmt(c[i]) + " must lie in (0, 1)");
     // C: intersection of the end tangents y0 + s0 (x − x0) = y1 + s1 (x − x1).
     double cx, cy;
     if (std::abs(k0.slope - k1.slope) <= std::sqrt(std::numeric_limits<double>::epsilon())) {
@@ -175,8 +177,10 @@ double SegmentedQuinticBezier::solve_u(int s, double x) const {
   for (int it = 0; it < 30; ++it) {
     const double r = bezier_detail::power_poly(a, u) - x;
     const double inv_d = 1.0 / bezier_detail::power_poly(sec.dax, u);
-    if (r > 0) hi = u;
-    else lo = u;
+    if (r > 0)
+      hi = u;
+    else
+      lo = u;
     const double step = r * inv_d;
     // A small step s leaves an error ≈ (X''/2X')·s² after Newton; taking that
     // second-order term too (Chebyshev's method) leaves O(s³) ≈ 1e-18.
@@ -224,7 +228,8 @@ double SegmentedQuinticBezier::inverse(double y) const {
   const BezierKnot& first = knots_.front();
   const BezierKnot& last = knots_.back();
   // Left linear extension reaches y < y0 when rising, y > y0 when falling.
-  if ((first.slope > 0 && y < first.y) || (first.slope < 0 && y > first.y)) return first.x + (y - first.y) / first.slope;
+  if ((first.slope > 0 && y < first.y) || (first.slope < 0 && y > first.y))
+    return first.x + (y - first.y) / first.slope;
   for (int s = 0; s < num_sections(); ++s) {
     const Section& sec = sections_[s];
     const double y0 = sec.py[0], y5 = sec.py[5];

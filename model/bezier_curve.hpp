@@ -89,10 +89,10 @@ class SegmentedQuinticBezier {
   // polynomials, then one (u, du/dx) pair of the table), so an evaluation
   // reads about six cache lines of a section.
   struct Section {
-    double x0 = 0;         ///< px[0], where the table starts
-    double inv_width = 0;  ///< kTable/(x5 − x0)
-    std::array<double, 6> ax{}, ay{};  ///< the Bézier polynomials in the power basis, Σ a_k u^k
-    std::array<double, 5> dax{}, day{};   ///< coefficients of X'(u), Y'(u)
+    double x0 = 0;                         ///< px[0], where the table starts
+    double inv_width = 0;                  ///< kTable/(x5 − x0)
+    std::array<double, 6> ax{}, ay{};      ///< the Bézier polynomials in the power basis, Σ a_k u^k
+    std::array<double, 5> dax{}, day{};    ///< coefficients of X'(u), Y'(u)
     std::array<double, 4> ddax{}, dday{};  ///< coefficients of X''(u), Y''(u)
     /// (u, du/dx) at kTable equal x-steps: cubic Hermite start values for Newton.
     std::array<std::array<double, 2>, kTable + 1> table{};

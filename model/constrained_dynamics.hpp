@@ -48,10 +48,10 @@ struct ConstrainedDynamicsOptions {
 };
 
 struct ConstrainedDynamicsSummary {
-  int rows = 0;                  ///< constraint rows
-  int rank = 0;                  ///< rows kept by the pivoted factorisation
-  double residual = 0;           ///< max |G q̈ − γ| of the result [m/s² | rad/s²]
-  bool consistent = true;        ///< residual ≤ 1e-8 (1 + |γ|); false: redundant rows contradict each other
+  int rows = 0;            ///< constraint rows
+  int rank = 0;            ///< rows kept by the pivoted factorisation
+  double residual = 0;     ///< max |G q̈ − γ| of the result [m/s² | rad/s²]
+  bool consistent = true;  ///< residual ≤ 1e-8 (1 + |γ|); false: redundant rows contradict each other
 };
 
 /// Workspace for one constraint set on one model (sized once; no allocation
@@ -59,17 +59,29 @@ struct ConstrainedDynamicsSummary {
 template <typename S>
 struct ConstraintDataTpl {
   ConstraintDataTpl(const ModelTpl<S>& model, const std::vector<ConstraintTpl<S>>& set)
-      : m(constraint_rows(model, set)), n(model.nv()), G(MatX<S>::Zero(m, n)), Y(n, m), A(m, m), velocity(m),
-        position(m), bias(m), gamma(m), lambda(m), qdd0(n), rhs(m), llt(n), ldlt(m) {}
+      : m(constraint_rows(model, set)),
+        n(model.nv()),
+        G(MatX<S>::Zero(m, n)),
+        Y(n, m),
+        A(m, m),
+        velocity(m),
+        position(m),
+        bias(m),
+        gamma(m),
+        lambda(m),
+        qdd0(n),
+        rhs(m),
+        llt(n),
+        ldlt(m) {}
   int m, n;
-  MatX<S> G;          ///< constraint Jacobian (m × nv)
-  MatX<S> Y;          ///< L^{-1} G^T
-  MatX<S> A;          ///< G M^{-1} G^T
-  VecX<S> velocity;   ///< G q̇ [m/s | rad/s]
-  VecX<S> position;   ///< position errors c [m | rad]
-  VecX<S> bias;       ///< k, the acceleration of the constraint with q̈ = 0
-  VecX<S> gamma;      ///< right-hand side γ
-  VecX<S> lambda;     ///< constraint forces [N | N·m] (or impulses [N·s | N·m·s] after impact)
+  MatX<S> G;         ///< constraint Jacobian (m × nv)
+  MatX<S> Y;         ///< L^{-1} G^T
+  MatX<S> A;         ///< G M^{-1} G^T
+  VecX<S> velocity;  ///< G q̇ [m/s | rad/s]
+  VecX<S> position;  ///< position errors c [m | rad]
+  VecX<S> bias;      ///< k, the acceleration of the constraint with q̈ = 0
+  VecX<S> gamma;     ///< right-hand side γ
+  VecX<S> lambda;    ///< constraint forces [N | N·m] (or impulses [N·s | N·m·s] after impact)
   VecX<S> qdd0, rhs;
   Eigen::LLT<MatX<S>> llt;
   Eigen::LDLT<MatX<S>> ldlt;
@@ -106,7 +118,8 @@ int solve_redundant(ConstraintDataTpl<S>& cd, double rank_tolerance) {
 template <typename S>
 void factor_constrained(const DataTpl<S>& data, ConstraintDataTpl<S>& cd) {
   cd.llt.compute(data.M);
-  if (cd.llt.info() != Eigen::Success) throw NumericalError("constrained dynamics: mass matrix is not positive definite");
+  if (cd.llt.info() != Eigen::Success)
+    throw NumericalError("constrained dynamics: mass matrix is not positive definite");
   cd.Y = cd.G.transpose();
   cd.llt.matrixL().solveInPlace(cd.Y);
   cd.A.noalias() = cd.Y.transpose() * cd.Y;
@@ -132,7 +145,8 @@ ConstrainedDynamicsSummary constrained_forward_dynamics(const ModelTpl<S>& model
   crba(model, data, q);
   nonlinear_effects(model, data, q, qd, f_ext);  // also leaves ov and the velocity-product accelerations
   constraint_rows_eval(model, data, set, cd.G, cd.velocity, cd.position, cd.bias);
-  cd.gamma = -cd.bias - S(options.baumgarte_velocity_gain) * cd.velocity - S(options.baumgarte_position_gain) * cd.position;
+  cd.gamma =
+      -cd.bias - S(options.baumgarte_velocity_gain) * cd.velocity - S(options.baumgarte_position_gain) * cd.position;
   detail::factor_constrained(data, cd);
   for (int i = 0; i < model.nv(); ++i) cd.qdd0[i] = S(tau[i]) - data.nle[i];
   cd.llt.solveInPlace(cd.qdd0);

@@ -28,19 +28,19 @@ namespace bodytwin {
 template <typename S>
 struct ConstraintTpl {
   std::string name;
-  int body_a = -1;                 ///< -1 = world
-  Transform<S> frame_a;            ///< body A frame -> constraint frame (as FrameTpl::X_body)
+  int body_a = -1;       ///< -1 = world
+  Transform<S> frame_a;  ///< body A frame -> constraint frame (as FrameTpl::X_body)
   int body_b = -1;
-  Transform<S> frame_b;            ///< body B frame -> its constraint frame
-  std::vector<Vec6<S>> axes;       ///< [angular; linear] unit directions in A's constraint frame
+  Transform<S> frame_b;       ///< body B frame -> its constraint frame
+  std::vector<Vec6<S>> axes;  ///< [angular; linear] unit directions in A's constraint frame
 };
 using Constraint = ConstraintTpl<double>;
 
 /// The world point `target` [m] and the body point `point_local` [m, body
 /// frame] must move together along each world direction (unit vectors).
 template <typename S>
-ConstraintTpl<S> point_constraint(const std::string& name, int body, const Vec3<S>& point_local,
-                                  const Vec3<S>& target, const std::vector<Vec3<S>>& directions) {
+ConstraintTpl<S> point_constraint(const std::string& name, int body, const Vec3<S>& point_local, const Vec3<S>& target,
+                                  const std::vector<Vec3<S>>& directions) {
   ConstraintTpl<S> c;
   c.name = name;
   c.body_a = -1;
@@ -123,7 +123,8 @@ void constraint_rows_eval(const ModelTpl<S>& model, const DataTpl<S>& data, cons
         phi_a << e, Vec3<S>::Zero();
         phi_b = phi_a;
         const Mat3<S> Rr = Rb * Ra.transpose();
-        const Vec3<S> theta(S(0.5) * (Rr(2, 1) - Rr(1, 2)), S(0.5) * (Rr(0, 2) - Rr(2, 0)), S(0.5) * (Rr(1, 0) - Rr(0, 1)));
+        const Vec3<S> theta(S(0.5) * (Rr(2, 1) - Rr(1, 2)), S(0.5) * (Rr(0, 2) - Rr(2, 0)),
+                            S(0.5) * (Rr(1, 0) - Rr(0, 1)));
         const Vec3<S> dw = wb - wa;
         position[row] = e.dot(theta);
         velocity[row] = e.dot(dw);

@@ -45,28 +45,28 @@ struct DataTpl {
   std::vector<int> subtree_end;
 
   // --- dynamics workspace, world frame at the world origin ---
-  std::vector<Vec6<S>> oS;         ///< joint motion subspace S_i (world)
-  std::vector<Vec6<S>> ov;         ///< body spatial velocity (world)
-  std::vector<Vec6<S>> oa;         ///< body spatial acceleration, gravity included as a_0 = -g (world)
-  std::vector<Vec6<S>> oc;         ///< velocity-product term c_i = v_i ×m S_i q̇_i (world)
-  std::vector<SpatialInertia<S>> oI;   ///< body inertia (with merged frames) in world
-  std::vector<SpatialInertia<S>> oIc;  ///< composite inertia of the subtree of i (CRBA), world
+  std::vector<Vec6<S>> oS;                   ///< joint motion subspace S_i (world)
+  std::vector<Vec6<S>> ov;                   ///< body spatial velocity (world)
+  std::vector<Vec6<S>> oa;                   ///< body spatial acceleration, gravity included as a_0 = -g (world)
+  std::vector<Vec6<S>> oc;                   ///< velocity-product term c_i = v_i ×m S_i q̇_i (world)
+  std::vector<SpatialInertia<S>> oI;         ///< body inertia (with merged frames) in world
+  std::vector<SpatialInertia<S>> oIc;        ///< composite inertia of the subtree of i (CRBA), world
   Eigen::Matrix<S, 6, Eigen::Dynamic> oIcS;  ///< CRBA: column i = Ic_i S_i (world)
-  std::vector<Vec6<S>> of;         ///< RNEA: force transmitted by joint i onto its subtree (world)
-  std::vector<Mat6<S>> oIA;        ///< ABA: articulated-body inertia (world)
-  std::vector<Vec6<S>> opA;        ///< ABA: articulated bias force (world)
-  std::vector<Vec6<S>> oU;         ///< ABA: U_i = IA_i S_i
-  std::vector<S> D;                ///< ABA: D_i = S_i^T U_i
-  std::vector<S> u;                ///< ABA: u_i = τ_i − S_i^T pA_i
-  VecX<S> tau;                     ///< generalized forces [N·m or N], size nv
-  VecX<S> qdd;                     ///< generalized accelerations, size nv
-  VecX<S> nle;                     ///< nonlinear effects C(q,q̇)q̇ + g(q), size nv
-  MatX<S> M;                       ///< joint-space mass matrix, nv × nv
+  std::vector<Vec6<S>> of;                   ///< RNEA: force transmitted by joint i onto its subtree (world)
+  std::vector<Mat6<S>> oIA;                  ///< ABA: articulated-body inertia (world)
+  std::vector<Vec6<S>> opA;                  ///< ABA: articulated bias force (world)
+  std::vector<Vec6<S>> oU;                   ///< ABA: U_i = IA_i S_i
+  std::vector<S> D;                          ///< ABA: D_i = S_i^T U_i
+  std::vector<S> u;                          ///< ABA: u_i = τ_i − S_i^T pA_i
+  VecX<S> tau;                               ///< generalized forces [N·m or N], size nv
+  VecX<S> qdd;                               ///< generalized accelerations, size nv
+  VecX<S> nle;                               ///< nonlinear effects C(q,q̇)q̇ + g(q), size nv
+  MatX<S> M;                                 ///< joint-space mass matrix, nv × nv
 
   // --- centre of mass ---
-  std::vector<S> subtree_mass;     ///< mass of the subtree rooted at body i
+  std::vector<S> subtree_mass;       ///< mass of the subtree rooted at body i
   std::vector<Vec3<S>> subtree_com;  ///< its centre of mass, world frame
-  Vec3<S> com = Vec3<S>::Zero();   ///< whole-body centre of mass, world [m]
+  Vec3<S> com = Vec3<S>::Zero();     ///< whole-body centre of mass, world [m]
 };
 
 using Data = DataTpl<double>;

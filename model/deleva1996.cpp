@@ -70,8 +70,8 @@ const DeLevaRow& deleva1996_row(Sex sex, const std::string& segment, const std::
     throw InputError("De Leva 1996 has no segment '" + segment +
                      "' (use head, trunk, upper_trunk, middle_trunk, lower_trunk, upper_arm, forearm, hand, "
                      "thigh, shank, foot)");
-  throw InputError("De Leva 1996 segment '" + segment + "' has no endpoints '" + endpoints + "' (available: " +
-                   have + ")");
+  throw InputError("De Leva 1996 segment '" + segment + "' has no endpoints '" + endpoints + "' (available: " + have +
+                   ")");
 }
 
 DeLevaReference deleva1996_reference(Sex sex) {

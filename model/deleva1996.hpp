@@ -20,13 +20,13 @@ enum class Sex { Male, Female };
 
 /// One row of Table 4 for one sex. Percentages as in the paper.
 struct DeLevaRow {
-  std::string segment;     ///< "head", "trunk", "upper_trunk", "middle_trunk", "lower_trunk",
-                           ///< "upper_arm", "forearm", "hand", "thigh", "shank", "foot"
-  std::string endpoints;   ///< e.g. "VERT-MIDG"; alternative definitions have their own rows
-  double mass_pct;         ///< % of body mass
-  double com_pct;          ///< CM from the FIRST endpoint, % of segment length
+  std::string segment;                        ///< "head", "trunk", "upper_trunk", "middle_trunk", "lower_trunk",
+                                              ///< "upper_arm", "forearm", "hand", "thigh", "shank", "foot"
+  std::string endpoints;                      ///< e.g. "VERT-MIDG"; alternative definitions have their own rows
+  double mass_pct;                            ///< % of body mass
+  double com_pct;                             ///< CM from the FIRST endpoint, % of segment length
   double r_sag_pct, r_trans_pct, r_long_pct;  ///< radii of gyration, % of segment length
-  double length_mm;        ///< mean length of the reference subjects
+  double length_mm;                           ///< mean length of the reference subjects
 };
 
 /// All rows for one sex (main rows first, then the alternative endpoints).

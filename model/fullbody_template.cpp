@@ -13,8 +13,8 @@ constexpr double kDeg = M_PI / 180.0;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 const std::array<const char*, 16> kSegments = {
-    "pelvis",      "middle_trunk", "upper_trunk", "head",    "upper_arm_l", "forearm_l", "hand_l", "upper_arm_r",
-    "forearm_r",   "hand_r",       "thigh_l",     "shank_l", "foot_l",      "thigh_r",   "shank_r", "foot_r"};
+    "pelvis",    "middle_trunk", "upper_trunk", "head",    "upper_arm_l", "forearm_l", "hand_l",  "upper_arm_r",
+    "forearm_r", "hand_r",       "thigh_l",     "shank_l", "foot_l",      "thigh_r",   "shank_r", "foot_r"};
 
 struct DofSpec {
   std::string name;
@@ -24,9 +24,8 @@ struct DofSpec {
 };
 
 /// Adds an anatomical joint group ending in `segment`'s body; returns that body.
-int add_group(Model& m, int parent, const Eigen::Vector3d& offset, const std::string& group,
-              const std::string& segment, const std::vector<DofSpec>& dofs, const SpatialInertia<double>& I,
-              const std::string& order) {
+int add_group(Model& m, int parent, const Eigen::Vector3d& offset, const std::string& group, const std::string& segment,
+              const std::vector<DofSpec>& dofs, const SpatialInertia<double>& I, const std::string& order) {
   JointGroup g{group, {}, order};
   int body = parent;
   for (size_t k = 0; k < dofs.size(); ++k) {
@@ -104,15 +103,15 @@ void apply_deleva_inertia(FullBodyDimensions& d) {
         deleva_segment(row("upper_arm"), ms, M, d.upper_arm[s], Eigen::Vector3d::Zero(), d.upper_arm[s] * down);
     d.inertial["forearm" + sfx] =
         deleva_segment(row("forearm"), ms, M, d.forearm[s], Eigen::Vector3d::Zero(), d.forearm[s] * down);
-    d.inertial["hand" + sfx] =
-        deleva_segment(row("hand"), ms, M, d.hand[s], Eigen::Vector3d::Zero(), d.hand[s] * down);
+    d.inertial["hand" + sfx] = deleva_segment(row("hand"), ms, M, d.hand[s], Eigen::Vector3d::Zero(), d.hand[s] * down);
     d.inertial["thigh" + sfx] =
         deleva_segment(row("thigh"), ms, M, d.thigh[s], Eigen::Vector3d::Zero(), d.thigh[s] * down);
     d.inertial["shank" + sfx] =
         deleva_segment(row("shank"), ms, M, d.shank[s], Eigen::Vector3d::Zero(), d.shank[s] * down);
     // Foot: HEEL -> TTIP along x, at half the ankle height above the sole.
     const Eigen::Vector3d heel(-d.heel_offset[s], 0, -0.5 * d.ankle_height[s]);
-    d.inertial["foot" + sfx] = deleva_segment(row("foot"), ms, M, d.foot_length[s], heel, d.foot_length[s] * ex(), true);
+    d.inertial["foot" + sfx] =
+        deleva_segment(row("foot"), ms, M, d.foot_length[s], heel, d.foot_length[s] * ex(), true);
   }
 }
 
@@ -194,16 +193,16 @@ Model build_fullbody_model(const FullBodyDimensions& d) {
 
   // Root: the pelvis origin (MIDH) starts where the right sole touches the ground.
   const double hip_height = d.ankle_height[1] + d.shank[1] + d.thigh[1] - hip[1].z();
-  const int pelvis = add_group(
-      m, -1, Eigen::Vector3d(0, 0, hip_height), "root", "pelvis",
-      {{"root_tx", ex(), -100, 100, JointType::Prismatic},
-       {"root_ty", ey(), -100, 100, JointType::Prismatic},
-       {"root_tz", ez(), -100, 100, JointType::Prismatic},
-       {"root_tilt", ey(), -kInf, kInf},
-       {"root_list", ex(), -kInf, kInf},
-       {"root_rotation", ez(), -kInf, kInf}},
-      inertia_of(d, "pelvis"),
-      "translations x, y, z (world); then tilt(y), list(x'), rotation(z''); singular at list = +-90 deg");
+  const int pelvis =
+      add_group(m, -1, Eigen::Vector3d(0, 0, hip_height), "root", "pelvis",
+                {{"root_tx", ex(), -100, 100, JointType::Prismatic},
+                 {"root_ty", ey(), -100, 100, JointType::Prismatic},
+                 {"root_tz", ez(), -100, 100, JointType::Prismatic},
+                 {"root_tilt", ey(), -kInf, kInf},
+                 {"root_list", ex(), -kInf, kInf},
+                 {"root_rotation", ez(), -kInf, kInf}},
+                inertia_of(d, "pelvis"),
+                "translations x, y, z (world); then tilt(y), list(x'), rotation(z''); singular at list = +-90 deg");
   // Root translation is relative to the q = 0 pose: X_T puts the pelvis at hip height.
 
   auto spine = [&](int parent, double offset, const std::string& j, const std::string& seg, double flo, double fhi,
@@ -232,8 +231,8 @@ Model build_fullbody_model(const FullBodyDimensions& d) {
     // Elbow flexion moves an intermediate body; pronation then moves the forearm.
     JointGroup elbow{"elbow" + x, {}, "flexion(-y)"};
     const int el = m.add_body(ua, Transform<double>::translation(Eigen::Vector3d(0, 0, -d.upper_arm[s])),
-                              JointType::Revolute, -ey(), SpatialInertia<double>(), "forearm" + x + "__elbow_flexion" + x,
-                              "elbow_flexion" + x, 0, 150 * kDeg);
+                              JointType::Revolute, -ey(), SpatialInertia<double>(),
+                              "forearm" + x + "__elbow_flexion" + x, "elbow_flexion" + x, 0, 150 * kDeg);
     elbow.dofs.push_back(el);
     m.groups.push_back(elbow);
     const int fa = add_group(m, el, zero, "radioulnar" + x, "forearm" + x,
@@ -250,9 +249,9 @@ Model build_fullbody_model(const FullBodyDimensions& d) {
                               {"hip_adduction" + x, mirror * ex(), -45 * kDeg, 30 * kDeg},
                               {"hip_rotation" + x, mirror * ez(), -45 * kDeg, 45 * kDeg}},
                              inertia_of(d, "thigh" + x), "flexion(-y), adduction(x'), internal rotation(z'')");
-    const int sh = add_group(m, th, Eigen::Vector3d(0, 0, -d.thigh[s]), "knee" + x, "shank" + x,
-                             {{"knee_flexion" + x, ey(), -5 * kDeg, 150 * kDeg}}, inertia_of(d, "shank" + x),
-                             "flexion(y)");
+    const int sh =
+        add_group(m, th, Eigen::Vector3d(0, 0, -d.thigh[s]), "knee" + x, "shank" + x,
+                  {{"knee_flexion" + x, ey(), -5 * kDeg, 150 * kDeg}}, inertia_of(d, "shank" + x), "flexion(y)");
     add_group(m, sh, Eigen::Vector3d(0, 0, -d.shank[s]), "ankle" + x, "foot" + x,
               {{"ankle_flexion" + x, -ey(), -50 * kDeg, 30 * kDeg},
                {"ankle_inversion" + x, mirror * ex(), -20 * kDeg, 35 * kDeg}},

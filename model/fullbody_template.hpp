@@ -48,11 +48,11 @@ struct FullBodyDimensions {
   Sex sex = Sex::Male;
 
   double lower_trunk = 0, middle_trunk = 0, upper_trunk = 0;  ///< OMPH-MIDH, XYPH-OMPH, SUPR-XYPH
-  double neck = 0;                 ///< SUPR (neck joint) to mid-gonion
-  double head = 0;                 ///< VERT-MIDG
-  double hip_half_width = 0;       ///< lateral offset of each hip joint centre from MIDH
-  double shoulder_half_width = 0;  ///< lateral offset of each shoulder joint centre
-  double shoulder_drop = 0;        ///< shoulder joint centre below SUPR
+  double neck = 0;                                            ///< SUPR (neck joint) to mid-gonion
+  double head = 0;                                            ///< VERT-MIDG
+  double hip_half_width = 0;                                  ///< lateral offset of each hip joint centre from MIDH
+  double shoulder_half_width = 0;                             ///< lateral offset of each shoulder joint centre
+  double shoulder_drop = 0;                                   ///< shoulder joint centre below SUPR
   std::array<double, 2> upper_arm{}, forearm{}, hand{}, thigh{}, shank{};
   std::array<double, 2> ankle_height{};  ///< ankle joint centre above the sole
   std::array<double, 2> foot_length{};   ///< HEEL-TTIP

@@ -72,8 +72,10 @@ inline void update_body_pose(const ModelTpl<S>& model, DataTpl<S>& data, int i, 
     if (k >= 0) {
       const S c = cos(qi), s = data.axis_sign[i] * sin(qi);
       rotation_rows(k, c, s, XJ.E);
-      if (plain_tree) Xup.E = XJ.E;
-      else rotate_rows(k, c, s, XT.E, Xup.E);
+      if (plain_tree)
+        Xup.E = XJ.E;
+      else
+        rotate_rows(k, c, s, XT.E, Xup.E);
       if (!root) {
         if (plain_tree) {
           rotate_rows(k, c, s, data.X_0[p].E, X0.E);
@@ -93,11 +95,15 @@ inline void update_body_pose(const ModelTpl<S>& model, DataTpl<S>& data, int i, 
     XJ.r = model.axis[i] * qi;
     Xup.E = XT.E;
     Xup.r = XT.r;
-    if (plain_tree) Xup.r += XJ.r;
-    else Xup.r.noalias() += XT.E.transpose() * XJ.r;
+    if (plain_tree)
+      Xup.r += XJ.r;
+    else
+      Xup.r.noalias() += XT.E.transpose() * XJ.r;
     if (!root) {
-      if (plain_tree) X0.E = data.X_0[p].E;
-      else X0.E.noalias() = Xup.E * data.X_0[p].E;
+      if (plain_tree)
+        X0.E = data.X_0[p].E;
+      else
+        X0.E.noalias() = Xup.E * data.X_0[p].E;
     }
   }
   if (root) {
@@ -120,8 +126,10 @@ inline void update_world_subspace(const ModelTpl<S>& model, DataTpl<S>& data, in
   const int k = data.axis_index[i];
   // a = E^T axis; for axis ±e_k that is ± row k of E.
   Vec3<S> a;
-  if (k >= 0) a = data.axis_sign[i] * X0.E.row(k).transpose();
-  else a.noalias() = X0.E.transpose() * model.axis[i];
+  if (k >= 0)
+    a = data.axis_sign[i] * X0.E.row(k).transpose();
+  else
+    a.noalias() = X0.E.transpose() * model.axis[i];
   if (model.joint_type[i] == JointType::Revolute) {
     s.template head<3>() = a;
     s.template tail<3>() = X0.r.cross(a);
@@ -154,8 +162,7 @@ void forward_kinematics(const ModelTpl<S>& model, DataTpl<S>& data, const VecQ& 
 /// Poses, velocities and accelerations a_i = λX_i a_λ + S_i q̈_i + v_i ×m S_i q̇_i
 /// (RBDA eq. 5.7, gravity not included), body frames.
 template <typename S, typename VecQ, typename VecV, typename VecA>
-void forward_kinematics(const ModelTpl<S>& model, DataTpl<S>& data, const VecQ& q, const VecV& qd,
-                        const VecA& qdd) {
+void forward_kinematics(const ModelTpl<S>& model, DataTpl<S>& data, const VecQ& q, const VecV& qd, const VecA& qdd) {
   forward_kinematics(model, data, q, qd);
   for (int i = 0; i < model.nv(); ++i) {
     const int p = model.parent[i];
@@ -216,8 +223,7 @@ inline Vec3<S> point_acceleration(const DataTpl<S>& data, int body, const Vec3<S
 /// World-aligned 6 × nv Jacobian of a point on a body (see file comment).
 /// Columns of joints that do not support the body are zero.
 template <typename S>
-void point_jacobian6(const ModelTpl<S>& model, const DataTpl<S>& data, int body, const Vec3<S>& p_local,
-                     MatX<S>& J) {
+void point_jacobian6(const ModelTpl<S>& model, const DataTpl<S>& data, int body, const Vec3<S>& p_local, MatX<S>& J) {
   J.setZero(6, model.nv());
   if (body < 0) return;
   const Vec3<S> p = point_position(data, body, p_local);
@@ -234,8 +240,7 @@ void point_jacobian6(const ModelTpl<S>& model, const DataTpl<S>& data, int body,
 
 /// 3 × nv Jacobian of a point's world position.
 template <typename S>
-void point_jacobian(const ModelTpl<S>& model, const DataTpl<S>& data, int body, const Vec3<S>& p_local,
-                    MatX<S>& J) {
+void point_jacobian(const ModelTpl<S>& model, const DataTpl<S>& data, int body, const Vec3<S>& p_local, MatX<S>& J) {
   MatX<S> J6;
   point_jacobian6(model, data, body, p_local, J6);
   J = J6.template bottomRows<3>();

@@ -10,9 +10,9 @@
 namespace bodytwin {
 
 template <typename S>
-int ModelTpl<S>::add_body(int parent_body, const Transform<S>& X_T, JointType type,
-                          const Vec3<S>& joint_axis, const SpatialInertia<S>& inertia,
-                          const std::string& body, const std::string& dof, S lower, S upper) {
+int ModelTpl<S>::add_body(int parent_body, const Transform<S>& X_T, JointType type, const Vec3<S>& joint_axis,
+                          const SpatialInertia<S>& inertia, const std::string& body, const std::string& dof, S lower,
+                          S upper) {
   if (parent_body < -1 || parent_body >= nv())
     throw ModelError("body '" + body + "': parent index " + std::to_string(parent_body) + " does not exist yet");
   parent.push_back(parent_body);

@@ -81,24 +81,24 @@ struct Segment {
 template <typename S>
 struct ModelTpl {
   // --- per body / DoF (size nv) ---
-  std::vector<int> parent;                 ///< λ(i); -1 = world
-  std::vector<Transform<S>> X_tree;        ///< X_T(i): parent body frame -> joint frame at q = 0
+  std::vector<int> parent;           ///< λ(i); -1 = world
+  std::vector<Transform<S>> X_tree;  ///< X_T(i): parent body frame -> joint frame at q = 0
   std::vector<JointType> joint_type;
-  std::vector<Vec3<S>> axis;               ///< unit joint axis in the joint frame
+  std::vector<Vec3<S>> axis;                    ///< unit joint axis in the joint frame
   std::vector<SpatialInertia<S>> body_inertia;  ///< own inertia in the body frame
-  std::vector<SpatialInertia<S>> I;        ///< body inertia + merged fixed frames (dynamics uses this)
-  std::vector<std::string> body_name;      ///< URDF child link name
-  std::vector<std::string> dof_name;       ///< URDF joint name = coordinate name
-  std::vector<S> q_min, q_max;             ///< position limits [rad or m]; ±inf if none
-  std::vector<S> qd_max;                   ///< velocity limit [rad/s or m/s]; inf if none
-  std::vector<S> tau_max;                  ///< effort limit [N·m or N]; inf if none
+  std::vector<SpatialInertia<S>> I;             ///< body inertia + merged fixed frames (dynamics uses this)
+  std::vector<std::string> body_name;           ///< URDF child link name
+  std::vector<std::string> dof_name;            ///< URDF joint name = coordinate name
+  std::vector<S> q_min, q_max;                  ///< position limits [rad or m]; ±inf if none
+  std::vector<S> qd_max;                        ///< velocity limit [rad/s or m/s]; inf if none
+  std::vector<S> tau_max;                       ///< effort limit [N·m or N]; inf if none
 
   std::vector<FrameTpl<S>> frames;
   std::vector<MarkerTpl<S>> markers;
   std::vector<JointGroup> groups;
   std::vector<Segment> segments;
   std::string name = "bodytwin";
-  std::string root_link = "world";          ///< name of the URDF root link
+  std::string root_link = "world";                  ///< name of the URDF root link
   Vec3<S> gravity = Vec3<S>(S(0), S(0), S(-9.81));  ///< [m/s²] in world
 
   int nv() const { return static_cast<int>(parent.size()); }
@@ -107,8 +107,7 @@ struct ModelTpl {
   /// Adds a movable body with a single-DoF joint; returns its index.
   int add_body(int parent_body, const Transform<S>& X_T, JointType type, const Vec3<S>& joint_axis,
                const SpatialInertia<S>& inertia, const std::string& body, const std::string& dof,
-               S lower = -std::numeric_limits<double>::infinity(),
-               S upper = std::numeric_limits<double>::infinity());
+               S lower = -std::numeric_limits<double>::infinity(), S upper = std::numeric_limits<double>::infinity());
   /// Adds a fixed frame on `body` (-1 world); returns its index in `frames`.
   int add_frame(const std::string& frame_name, int body, const Transform<S>& X_body,
                 const SpatialInertia<S>& inertia = SpatialInertia<S>(), const std::string& urdf_parent = "");
@@ -120,9 +119,9 @@ struct ModelTpl {
   /// semi-definite inertias, triangle inequality, unique names); throws ModelError.
   void validate() const;
 
-  int dof_index(const std::string& dof) const;       ///< -1 if absent
-  int body_index(const std::string& body) const;     ///< -1 if absent
-  int marker_index(const std::string& marker) const; ///< -1 if absent
+  int dof_index(const std::string& dof) const;        ///< -1 if absent
+  int body_index(const std::string& body) const;      ///< -1 if absent
+  int marker_index(const std::string& marker) const;  ///< -1 if absent
   int segment_index(const std::string& segment) const;
   /// Like dof_index but throws ModelError("unknown DoF 'x'; the model has: ...").
   int require_dof(const std::string& dof) const;
@@ -165,7 +164,6 @@ ModelTpl<T> ModelTpl<S>::cast() const {
   for (const auto& mk : markers) m.markers.push_back(mk.template cast<T>());
   return m;
 }
-
 
 }  // namespace bodytwin
 

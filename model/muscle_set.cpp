@@ -17,7 +17,7 @@ using nlohmann::json;
 struct PairSpec {
   std::string dof;
   std::string neg_role, pos_role;
-  std::string set;                    ///< data set of both muscles ("" = unit)
+  std::string set;                     ///< data set of both muscles ("" = unit)
   std::string neg_muscle, pos_muscle;  ///< names in that set
 };
 
@@ -30,7 +30,8 @@ std::vector<PairSpec> fullbody_pairs(const std::string& leg_set) {
     v.push_back({j + "_rotation", "right", "left", "", "", ""});
   }
   for (const std::string x : {"_l", "_r"}) {
-    v.push_back({"shoulder_flexion" + x, "extensor", "flexor", "lifting2017", "shoulder_extension", "shoulder_flexion"});
+    v.push_back(
+        {"shoulder_flexion" + x, "extensor", "flexor", "lifting2017", "shoulder_extension", "shoulder_flexion"});
     v.push_back({"shoulder_adduction" + x, "abductor", "adductor", "", "", ""});
     v.push_back({"shoulder_rotation" + x, "external", "internal", "", "", ""});
     v.push_back({"elbow_flexion" + x, "extensor", "flexor", "lifting2017", "elbow_extension", "elbow_flexion"});
@@ -67,11 +68,11 @@ json params_to_json(const TorqueMuscleParams& p) {
   if (p.passive == PassiveCurveKind::None)
     m["passive"] = {{"type", "none"}};
   else if (p.passive == PassiveCurveKind::Anderson)
-    m["passive"] = {{"type", "anderson"}, {"b_Nm", p.passive_b}, {"k_per_rad", p.passive_k},
-                    {"tau_ref_Nm", p.passive_tau_ref}};
+    m["passive"] = {
+        {"type", "anderson"}, {"b_Nm", p.passive_b}, {"k_per_rad", p.passive_k}, {"tau_ref_Nm", p.passive_tau_ref}};
   else
-    m["passive"] = {{"type", "angles"}, {"theta_zero_rad", p.passive_theta_zero},
-                    {"theta_one_rad", p.passive_theta_one}};
+    m["passive"] = {
+        {"type", "angles"}, {"theta_zero_rad", p.passive_theta_zero}, {"theta_one_rad", p.passive_theta_one}};
   m["passive_angle_shift_rad"] = p.passive_angle_shift;
   m["damping"] = p.damping;
   m["blend"] = {{"active", p.active_blend}, {"velocity", p.velocity_blend}, {"passive", p.passive_blend}};
@@ -212,8 +213,8 @@ json muscle_set_to_json(const MuscleSet& set) {
   j["format"] = "bodytwin-muscles";
   j["version"] = 1;
   j["subject"] = {{"mass_kg", set.subject_mass}, {"height_m", set.subject_height}};
-  j["activation"] = {{"tca_s", set.activation.tca}, {"tcd_s", set.activation.tcd},
-                     {"smooth_width", set.activation.smooth_width}};
+  j["activation"] = {
+      {"tca_s", set.activation.tca}, {"tcd_s", set.activation.tcd}, {"smooth_width", set.activation.smooth_width}};
   j["muscles"] = json::array();
   for (const auto& m : set.muscles) j["muscles"].push_back(params_to_json(m.params()));
   return j;
@@ -293,8 +294,8 @@ void check_muscle_sizes(const MuscleSet& set, const std::vector<int>& dofs, long
     throw InputError("muscle torques: " + std::to_string(dofs.size()) + " DoF indices for " +
                      std::to_string(set.size()) + " muscles; call muscle_dofs() for this set");
   if (nq != ntau || nqd != ntau)
-    throw InputError("muscle torques: q, qdot and tau must have the model's size nv (got " + std::to_string(nq) +
-                     ", " + std::to_string(nqd) + ", " + std::to_string(ntau) + ")");
+    throw InputError("muscle torques: q, qdot and tau must have the model's size nv (got " + std::to_string(nq) + ", " +
+                     std::to_string(nqd) + ", " + std::to_string(ntau) + ")");
   if (na != set.size())
     throw InputError("muscle torques: " + std::to_string(na) + " activations for " + std::to_string(set.size()) +
                      " muscles");

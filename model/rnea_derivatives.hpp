@@ -42,14 +42,20 @@ namespace bodytwin {
 template <typename S>
 struct RneaDerivativesTpl {
   explicit RneaDerivativesTpl(const ModelTpl<S>& model)
-      : w(model.nv()), A(model.nv()), hc(model.nv()), fext(model.nv()), Ic(model.nv()), C(model.nv()),
-        dtau_dq(MatX<S>::Zero(model.nv(), model.nv())), dtau_dqd(MatX<S>::Zero(model.nv(), model.nv())) {}
-  std::vector<Vec6<S>> w, A;            ///< per joint j: S_j × v_λ(j) and A_j (file comment), world
-  std::vector<Vec6<S>> hc, fext;        ///< subtree momentum h_i and external force F^ext_i, world
-  std::vector<SpatialInertia<S>> Ic;    ///< composite inertia of the subtree of i, world
-  std::vector<Mat6<S>> C;               ///< Σ_k (I_k [v_k×] + [v_k×]ᵀ I_k) over the subtree, world
-  MatX<S> dtau_dq;                      ///< ∂τ/∂q (nv × nv) [N·m/rad | N/m | ...]
-  MatX<S> dtau_dqd;                     ///< ∂τ/∂q̇ (nv × nv) [N·m·s/rad | ...]
+      : w(model.nv()),
+        A(model.nv()),
+        hc(model.nv()),
+        fext(model.nv()),
+        Ic(model.nv()),
+        C(model.nv()),
+        dtau_dq(MatX<S>::Zero(model.nv(), model.nv())),
+        dtau_dqd(MatX<S>::Zero(model.nv(), model.nv())) {}
+  std::vector<Vec6<S>> w, A;          ///< per joint j: S_j × v_λ(j) and A_j (file comment), world
+  std::vector<Vec6<S>> hc, fext;      ///< subtree momentum h_i and external force F^ext_i, world
+  std::vector<SpatialInertia<S>> Ic;  ///< composite inertia of the subtree of i, world
+  std::vector<Mat6<S>> C;             ///< Σ_k (I_k [v_k×] + [v_k×]ᵀ I_k) over the subtree, world
+  MatX<S> dtau_dq;                    ///< ∂τ/∂q (nv × nv) [N·m/rad | N/m | ...]
+  MatX<S> dtau_dqd;                   ///< ∂τ/∂q̇ (nv × nv) [N·m·s/rad | ...]
 };
 using RneaDerivatives = RneaDerivativesTpl<double>;
 
@@ -92,8 +98,10 @@ void rnea_derivatives(const ModelTpl<S>& model, DataTpl<S>& data, RneaDerivative
     dd.hc[i] = I * data.ov[i];
     const Mat6<S> IX = I.matrix() * detail::motion_cross_matrix<S>(data.ov[i]);
     dd.C[i] = IX + IX.transpose();
-    if (f_ext.empty()) dd.fext[i].setZero();
-    else dd.fext[i] = f_ext[i];
+    if (f_ext.empty())
+      dd.fext[i].setZero();
+    else
+      dd.fext[i] = f_ext[i];
   }
   for (int i = n - 1; i >= 0; --i) {
     const Vec6<S>& s = data.oS[i];
@@ -103,8 +111,8 @@ void rnea_derivatives(const ModelTpl<S>& model, DataTpl<S>& data, RneaDerivative
     const Vec6<S> z = Cs + cross_force<S>(s, dd.hc[i]);
     const Vec6<S> e = -cross_force<S>(s, dd.fext[i]);
     const Vec6<S> F_inertial = data.of[i] + dd.fext[i];
-    const Vec6<S> dF_dq = cross_force<S>(s, F_inertial) - Ic * dd.A[i] + dd.C[i] * dd.w[i] -
-                          cross_force<S>(dd.w[i], dd.hc[i]);
+    const Vec6<S> dF_dq =
+        cross_force<S>(s, F_inertial) - Ic * dd.A[i] + dd.C[i] * dd.w[i] - cross_force<S>(dd.w[i], dd.hc[i]);
     const Vec6<S> dF_dqd = S(-2) * (Ic * dd.w[i]) - Cs + cross_force<S>(s, dd.hc[i]);
     for (int j = i; j >= 0; j = model.parent[j]) {
       const Vec6<S>& sj = data.oS[j];

@@ -25,8 +25,8 @@ std::string TorqueMuscleParams::validate() const {
   if (torque_sign != 1 && torque_sign != -1) return who + "torque_sign must be +1 or -1";
   if (!finite(theta_peak)) return who + "theta_peak must be finite";
   if (!(finite(active_width) && active_width > 0))
-    return who + "active curve width (" + std::string(active == ActiveCurveKind::Anderson ? "c2" : "sigma") + ") = " +
-           num(active_width) + " must be positive";
+    return who + "active curve width (" + std::string(active == ActiveCurveKind::Anderson ? "c2" : "sigma") +
+           ") = " + num(active_width) + " must be positive";
   if (!(finite(active_angle_scale) && active_angle_scale > 0))
     return who + "active_angle_scale = " + num(active_angle_scale) + " must be positive";
   if (!(finite(tv_half) && tv_half > 0 && tv_half < 0.5))
@@ -34,7 +34,8 @@ std::string TorqueMuscleParams::validate() const {
   if (!(finite(tv_eccentric) && tv_eccentric > 1))
     return who + "tv_eccentric = " + num(tv_eccentric) + " must be greater than 1";
   if (passive == PassiveCurveKind::Anderson) {
-    if (!(finite(passive_b) && passive_b > 0)) return who + "Anderson passive b = " + num(passive_b) + " must be positive";
+    if (!(finite(passive_b) && passive_b > 0))
+      return who + "Anderson passive b = " + num(passive_b) + " must be positive";
     if (!(finite(passive_k) && passive_k != 0)) return who + "Anderson passive k must be non-zero";
     if (!(finite(passive_tau_ref) && passive_tau_ref > 0))
       return who + "Anderson passive tau_ref = " + num(passive_tau_ref) + " must be positive";
@@ -56,7 +57,7 @@ TorqueMuscle::TorqueMuscle(const TorqueMuscleParams& p) : params_(p) {
   if (!err.empty()) throw ModelError(err);
   const std::string n = "torque muscle '" + p.name + "'";
   active_ = p.active == ActiveCurveKind::Anderson ? anderson_active_curve(p.active_width, p.theta_peak, n + " active")
-                                                   : gaussian_active_curve(p.theta_peak, p.active_width, n + " active");
+                                                  : gaussian_active_curve(p.theta_peak, p.active_width, n + " active");
   velocity_ = torque_velocity_curve(p.tv_eccentric, p.tv_half, n + " velocity");
   tv_at_minus_one_ = velocity_.eval(-1.0).y;
   if (p.passive == PassiveCurveKind::Anderson)
@@ -67,8 +68,8 @@ TorqueMuscle::TorqueMuscle(const TorqueMuscleParams& p) : params_(p) {
 
 TorqueMuscle::Params TorqueMuscle::param_array() const {
   const TorqueMuscleParams& p = params_;
-  return {p.tau_iso,     p.omega_max,    p.angle_offset,   p.active_angle_scale, p.passive_angle_shift,
-          p.damping,     p.active_blend, p.velocity_blend, p.passive_blend};
+  return {p.tau_iso, p.omega_max,    p.angle_offset,   p.active_angle_scale, p.passive_angle_shift,
+          p.damping, p.active_blend, p.velocity_blend, p.passive_blend};
 }
 
 void TorqueMuscle::set_param_array(const Params& a) {

@@ -55,11 +55,11 @@ struct TorqueMuscleParams {
   double tv_half = 0.25;      ///< tV(½): concentric torque at ωmax/2, in (0, 0.5)
 
   PassiveCurveKind passive = PassiveCurveKind::Angles;
-  double passive_b = 0.0;        ///< Anderson: b of b·e^(kθ) [N·m], > 0
-  double passive_k = 0.0;        ///< Anderson: k [1/rad], ≠ 0
-  double passive_tau_ref = 0.0;  ///< Anderson: τiso the curve is normalized by [N·m]
-  double passive_theta_zero = 0.0;  ///< Angles: fiber angle where tP = 0 [rad]
-  double passive_theta_one = 1.0;   ///< Angles: fiber angle where tP = 1 [rad]
+  double passive_b = 0.0;            ///< Anderson: b of b·e^(kθ) [N·m], > 0
+  double passive_k = 0.0;            ///< Anderson: k [1/rad], ≠ 0
+  double passive_tau_ref = 0.0;      ///< Anderson: τiso the curve is normalized by [N·m]
+  double passive_theta_zero = 0.0;   ///< Angles: fiber angle where tP = 0 [rad]
+  double passive_theta_one = 1.0;    ///< Angles: fiber angle where tP = 1 [rad]
   double passive_angle_shift = 0.0;  ///< ΔP [rad]: shifts the passive curve along θf
 
   double damping = 0.1;  ///< β ≥ 0: normalized damping of the passive term
@@ -71,14 +71,14 @@ struct TorqueMuscleParams {
 
 /// Parts of one evaluation (all for the given q, q̇, a).
 struct TorqueMuscleEval {
-  double joint_torque = 0;  ///< τ = sτ·τf [N·m]
-  double fiber_torque = 0;  ///< τf [N·m]
+  double joint_torque = 0;        ///< τ = sτ·τf [N·m]
+  double fiber_torque = 0;        ///< τf [N·m]
   double ta = 0, tv = 0, tp = 0;  ///< blended normalized curves
-  double fiber_angle = 0;   ///< θf [rad]
-  double omega_norm = 0;    ///< ωn
-  double dtau_dq = 0;       ///< ∂τ/∂q [N·m/rad]
-  double dtau_dqdot = 0;    ///< ∂τ/∂q̇ [N·m·s/rad]
-  double dtau_da = 0;       ///< ∂τ/∂a [N·m]
+  double fiber_angle = 0;         ///< θf [rad]
+  double omega_norm = 0;          ///< ωn
+  double dtau_dq = 0;             ///< ∂τ/∂q [N·m/rad]
+  double dtau_dqdot = 0;          ///< ∂τ/∂q̇ [N·m·s/rad]
+  double dtau_da = 0;             ///< ∂τ/∂a [N·m]
 };
 
 /// Result of the activation inverse.

@@ -105,9 +105,9 @@ SegmentedQuinticBezier torque_velocity_curve(double tv_eccentric, double tv_half
           "tV at half of omega_max must lie in (0, 0.5), got " + std::to_string(tv_half));
   const Hill hill{0.5 * tv_half / (0.5 - tv_half)};
   const double ecc_max = 1.0 + 0.9 * (1.0 + hill.a) / hill.a;
-  require(std::isfinite(tv_eccentric) && tv_eccentric > 1.0 && tv_eccentric < ecc_max, name,
-          "eccentric plateau tV(-1) must lie in (1, " + std::to_string(ecc_max) + "), got " +
-              std::to_string(tv_eccentric));
+  require(
+      std::isfinite(tv_eccentric) && tv_eccentric > 1.0 && tv_eccentric < ecc_max, name,
+      "eccentric plateau tV(-1) must lie in (1, " + std::to_string(ecc_max) + "), got " + std::to_string(tv_eccentric));
   return velocity_curve_with(tv_eccentric, hill, torque_velocity_concentric_c(tv_half), name);
 }
 
@@ -121,8 +121,7 @@ SegmentedQuinticBezier anderson_passive_curve(double b, double k, double tau_ref
   const double x0 = x1 - 2.0 / k;  // x1 − 2·y1/y1' with y1' = k·y1
   auto y = [&](double x) { return b * std::exp(k * x) / tau_ref; };
   const double c = curviness_to_c(0.75);
-  return sorted_curve({{x0, 0.0, 0.0}, {x1, y(x1), k * y(x1)}, {x2, y(x2), k * y(x2)}, {x3, 1.0, k}}, {c, c, c},
-                      name);
+  return sorted_curve({{x0, 0.0, 0.0}, {x1, y(x1), k * y(x1)}, {x2, y(x2), k * y(x2)}, {x3, 1.0, k}}, {c, c, c}, name);
 }
 
 SegmentedQuinticBezier angle_passive_curve(double theta_zero, double theta_one, const std::string& name) {

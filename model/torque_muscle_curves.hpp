@@ -22,8 +22,7 @@ SegmentedQuinticBezier anderson_active_curve(double c2, double c3, const std::st
 /// Gaussian-style active curve, close to exp(−(θ − θp)²/(2σ²)): knots θp ± w,
 /// θp ± σ, θp with w = σ·√(−2 ln 0.001), values {0, e^−½, 1, e^−½, 0} and the
 /// Gaussian's slopes (zero at the ends), curviness 0.5. σ [rad] > 0.
-SegmentedQuinticBezier gaussian_active_curve(double theta_peak, double sigma,
-                                             const std::string& name = "active curve");
+SegmentedQuinticBezier gaussian_active_curve(double theta_peak, double sigma, const std::string& name = "active curve");
 
 /// Torque–velocity curve in ωn: a flat eccentric plateau tV = tv_eccentric
 /// for ωn ≤ −0.9, then through (0, 1) and (0.9, h(0.9)) to (1, 0) with zero

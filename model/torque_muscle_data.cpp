@@ -94,9 +94,7 @@ double anderson2007_tau_iso(const Anderson2007Row& r, double mass_kg, double hei
   return r.c1 * mass_kg * height_m * kGravity;
 }
 
-double anderson2007_omega_max(const Anderson2007Row& r) {
-  return std::abs(2.0 * r.c4 * r.c5 / (r.c5 - 3.0 * r.c4));
-}
+double anderson2007_omega_max(const Anderson2007Row& r) { return std::abs(2.0 * r.c4 * r.c5 / (r.c5 - 3.0 * r.c4)); }
 
 double anderson2007_tv(const Anderson2007Row& r, double w) {
   return (2.0 * r.c4 * r.c5 + w * (r.c5 - 3.0 * r.c4)) / (2.0 * r.c4 * r.c5 + w * (2.0 * r.c5 - 4.0 * r.c4));

@@ -89,16 +89,17 @@ struct Importer {
 
   void add_floating_root(const std::string& link_name, const SpatialInertia<double>& I, const Transform<double>& X) {
     const Eigen::Vector3d ex = Eigen::Vector3d::UnitX(), ey = Eigen::Vector3d::UnitY(), ez = Eigen::Vector3d::UnitZ();
-    JointGroup g{"root", {}, "translations x, y, z (world); then tilt(y), list(x'), rotation(z''); singular at list = +-90 deg"};
+    JointGroup g{
+        "root", {}, "translations x, y, z (world); then tilt(y), list(x'), rotation(z''); singular at list = +-90 deg"};
     int b = -1;
     const char* names[6] = {"root_tx", "root_ty", "root_tz", "root_tilt", "root_list", "root_rotation"};
     const Eigen::Vector3d axes[6] = {ex, ey, ez, ey, ex, ez};
     for (int k = 0; k < 6; ++k) {
       const bool last = k == 5;
       const JointType t = k < 3 ? JointType::Prismatic : JointType::Revolute;
-      b = m.add_body(b, k == 0 ? X : Transform<double>::identity(), t, axes[k],
-                     last ? I : SpatialInertia<double>(), last ? link_name : link_name + "__" + names[k], names[k],
-                     k < 3 ? -100.0 : -kInf, k < 3 ? 100.0 : kInf);
+      b = m.add_body(b, k == 0 ? X : Transform<double>::identity(), t, axes[k], last ? I : SpatialInertia<double>(),
+                     last ? link_name : link_name + "__" + names[k], names[k], k < 3 ? -100.0 : -kInf,
+                     k < 3 ? 100.0 : kInf);
       g.dofs.push_back(b);
     }
     m.groups.push_back(g);
@@ -111,8 +112,7 @@ struct Importer {
     if (!root) throw ParseError(source, "URDF has no root link");
     m.name = urdf.getName();
     const SpatialInertia<double> root_I = inertia_of(*root, source);
-    bool floating = opt.base == UrdfOptions::Base::Floating ||
-                    (opt.base == UrdfOptions::Base::Auto && root_I.m > 0);
+    bool floating = opt.base == UrdfOptions::Base::Floating || (opt.base == UrdfOptions::Base::Auto && root_I.m > 0);
     if (floating) {
       m.root_link = "world";
       add_floating_root(root->name, root_I, Transform<double>::identity());
@@ -134,7 +134,8 @@ struct Importer {
       const urdf::Joint& j = *ready.top().second;
       ready.pop();
       auto child = urdf.getLink(j.child_link_name);
-      if (!child) throw ParseError(source, "joint '" + j.name + "' names a missing child link '" + j.child_link_name + "'");
+      if (!child)
+        throw ParseError(source, "joint '" + j.name + "' names a missing child link '" + j.child_link_name + "'");
       // A link reached a second time has two parent joints or closes a loop;
       // the walk would go round it forever.
       if (link_body.count(child->name))
@@ -187,8 +188,9 @@ struct Importer {
           add_floating_root(child->name, I, X);
           break;
         default:
-          throw ParseError(source, "joint '" + j.name + "' has an unsupported type (planar or unknown); use revolute, "
-                                   "prismatic, continuous, fixed or floating");
+          throw ParseError(source, "joint '" + j.name +
+                                       "' has an unsupported type (planar or unknown); use revolute, "
+                                       "prismatic, continuous, fixed or floating");
       }
       push_children(*child);
     }

@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "model/deleva1996.hpp"
 #include "core/error.hpp"
+#include "model/deleva1996.hpp"
 #include "model/rnea.hpp"
 #include "ocp/model_dynamics.hpp"
 
@@ -86,12 +86,18 @@ Problem spring_pendulum(int intervals, InitialGuess* guess, double I, double P, 
   pb.stages.push_back(std::move(st));
   pb.fix_state(0, 0, {A, 0});
   pb.point_constraints.push_back(
-      {"half_cycle", 0, intervals / 2,
+      {"half_cycle",
+       0,
+       intervals / 2,
        NodeFunction(
            1, [](const auto&, const auto* x, const auto*, const auto*, auto* o) { o[0] = x[0]; }, SecondOrder{}),
        {-A},
        {-A}});
-  pb.link_constraints.push_back({"periodic", 0, 0, 0, -1,
+  pb.link_constraints.push_back({"periodic",
+                                 0,
+                                 0,
+                                 0,
+                                 -1,
                                  LinkFunction(
                                      2,
                                      [](const auto* xa, const auto* xb, const auto*, auto* o) {
@@ -119,8 +125,7 @@ Problem cart_pole_swing_up(int intervals, double duration, double distance, doub
   st.intervals = intervals;
   st.duration = duration;
   st.lagrange = NodeFunction(
-      1, [](const auto&, const auto*, const auto* u, const auto*, auto* out) { out[0] = u[0] * u[0]; },
-      SecondOrder{});
+      1, [](const auto&, const auto*, const auto* u, const auto*, auto* out) { out[0] = u[0] * u[0]; }, SecondOrder{});
   st.x_lower = {-max_travel, -kInf, -kInf, -kInf};
   st.x_upper = {max_travel, kInf, kInf, kInf};
   st.u_lower = {-max_force};
@@ -141,8 +146,8 @@ Model planar_body_model(double body_mass, double stature) {
   // Adds a segment whose joint sits at `at` in the parent frame; `up`: the
   // segment extends along +z from the joint and its first De Leva endpoint is
   // the far (upper) one; otherwise it hangs along -z from its first endpoint.
-  auto add = [&](int parent, double at, const std::string& seg, const std::string& ends, double count,
-                 bool up, const std::string& name) {
+  auto add = [&](int parent, double at, const std::string& seg, const std::string& ends, double count, bool up,
+                 const std::string& name) {
     const DeLevaRow& r = deleva1996_row(Sex::Male, seg, ends);
     const double L = r.length_mm / 1000 * stature / ref_stature, mass = count * r.mass_pct / 100 * body_mass;
     const double c = (up ? 1 - r.com_pct / 100 : -r.com_pct / 100) * L;

@@ -34,10 +34,10 @@ Problem spring_pendulum(int intervals = 40, InitialGuess* guess = nullptr, doubl
 /// Cart-pole physical constants (M. Kelly, "An Introduction to Trajectory
 /// Optimization", SIAM Review 59(4), 2017, sec. 6 and appendix E).
 struct CartPole {
-  double cart_mass = 1.0;   ///< m1 [kg]
-  double pole_mass = 0.3;   ///< m2 [kg]
-  double pole_length = 0.5; ///< ℓ [m]
-  double gravity = 9.81;    ///< g [m/s²]
+  double cart_mass = 1.0;    ///< m1 [kg]
+  double pole_mass = 0.3;    ///< m2 [kg]
+  double pole_length = 0.5;  ///< ℓ [m]
+  double gravity = 9.81;     ///< g [m/s²]
 
   /// States x = [q1 cart position (m), q2 pole angle (rad, 0 = hanging down),
   /// q1', q2'], control u = horizontal force on the cart [N] (Kelly eq. E.1–E.2).
@@ -58,8 +58,8 @@ struct CartPole {
 /// Swing-up of Kelly (2017) sec. 6: from rest hanging down at q1 = 0 to rest
 /// upright (q2 = π) at q1 = distance after `duration`, |u| <= max_force,
 /// |q1| <= max_travel, minimising ∫ u² dt.
-Problem cart_pole_swing_up(int intervals = 50, double duration = 2.0, double distance = 1.0,
-                           double max_force = 20.0, double max_travel = 2.0, const CartPole& cp = {});
+Problem cart_pole_swing_up(int intervals = 50, double duration = 2.0, double distance = 1.0, double max_force = 20.0,
+                           double max_travel = 2.0, const CartPole& cp = {});
 
 /// A 12-DoF sagittal-plane body fixed at the ankles (feet on the ground),
 /// all joints revolute about world y (x anterior, z up; positive = the distal

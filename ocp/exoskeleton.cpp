@@ -139,8 +139,7 @@ void Exoskeleton::validate(const Model& human) const {
       throw ModelError(what + "needs segment '" + s.name + "' to have mass and inertia about y > 0");
     if (!(least(c.stiffness) > 0) || !(least(c.rotational_stiffness) > 0))
       throw ModelError(what + "needs stiffness and rotational_stiffness > 0 (lower bounds too, if optimised)");
-    if (least(c.damping) < 0 || least(c.rotational_damping) < 0)
-      throw ModelError(what + "has a negative damping");
+    if (least(c.damping) < 0 || least(c.rotational_damping) < 0) throw ModelError(what + "has a negative damping");
     for (int i : c.dofs)
       if (i >= n) throw ModelError(what + "has DoFs outside the model; validate against the extended model");
   }

@@ -64,16 +64,16 @@ struct DesignValue {
 
 struct ExoSegment {
   std::string name;
-  int body = -1;                           ///< human body it is strapped to
-  std::array<DesignValue, 3> attachment;   ///< [m] segment origin in the body frame
-  double mass = 0;                         ///< [kg]
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();  ///< [m] in the segment frame (axes = body axes)
+  int body = -1;                                          ///< human body it is strapped to
+  std::array<DesignValue, 3> attachment;                  ///< [m] segment origin in the body frame
+  double mass = 0;                                        ///< [kg]
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();          ///< [m] in the segment frame (axes = body axes)
   Eigen::Matrix3d inertia_com = Eigen::Matrix3d::Zero();  ///< [kg·m²] about the com
 };
 
 struct ExoSpring {
   std::string name;
-  std::vector<int> dofs;  ///< spanned human DoFs (parallel hinges of one chain)
+  std::vector<int> dofs;                           ///< spanned human DoFs (parallel hinges of one chain)
   DesignValue stiffness = DesignValue::fixed(0);   ///< k [N·m/rad]
   DesignValue rest_angle = DesignValue::fixed(0);  ///< θ0 [rad]
   DesignValue preload = DesignValue::fixed(0);     ///< [N·m] at θ0
@@ -84,9 +84,9 @@ struct ExoSpring {
 struct ExoActuator {
   std::string name;
   std::vector<int> dofs;
-  double torque_max = 0;  ///< [N·m]
+  double torque_max = 0;    ///< [N·m]
   double power_max = kInf;  ///< [W]
-  int control = -1;       ///< OCP control index once added to a problem
+  int control = -1;         ///< OCP control index once added to a problem
   int body = -1;
 };
 
@@ -108,12 +108,12 @@ struct ExoActuator {
 /// Damping has no effect on a quasi-static cuff (no deflection rates).
 struct ExoCuff {
   std::string name;
-  int segment = -1;  ///< index into Exoskeleton::segments (its attachment must be fixed)
-  DesignValue stiffness = DesignValue::fixed(0);             ///< k [N/m] along body x and z, > 0
-  DesignValue damping = DesignValue::fixed(0);               ///< d [N·s/m], >= 0
+  int segment = -1;                               ///< index into Exoskeleton::segments (its attachment must be fixed)
+  DesignValue stiffness = DesignValue::fixed(0);  ///< k [N/m] along body x and z, > 0
+  DesignValue damping = DesignValue::fixed(0);    ///< d [N·s/m], >= 0
   DesignValue rotational_stiffness = DesignValue::fixed(0);  ///< [N·m/rad] about body y, > 0
   DesignValue rotational_damping = DesignValue::fixed(0);    ///< [N·m·s/rad], >= 0
-  std::array<int, 3> dofs{-1, -1, -1};  ///< δx, δz, δθ in the model (set by add_cuff_dofs)
+  std::array<int, 3> dofs{-1, -1, -1};                       ///< δx, δz, δθ in the model (set by add_cuff_dofs)
 };
 
 struct Exoskeleton {

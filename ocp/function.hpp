@@ -77,13 +77,9 @@ class NodeFunction {
   void operator()(const double& t, const double* x, const double* u, const double* p, double* out) const {
     d_(t, x, u, p, out);
   }
-  void operator()(const Jet& t, const Jet* x, const Jet* u, const Jet* p, Jet* out) const {
-    j_(t, x, u, p, out);
-  }
+  void operator()(const Jet& t, const Jet* x, const Jet* u, const Jet* p, Jet* out) const { j_(t, x, u, p, out); }
   /// Only if second_order().
-  void operator()(const Jet2& t, const Jet2* x, const Jet2* u, const Jet2* p, Jet2* out) const {
-    h_(t, x, u, p, out);
-  }
+  void operator()(const Jet2& t, const Jet2* x, const Jet2* u, const Jet2* p, Jet2* out) const { h_(t, x, u, p, out); }
 
  private:
   int dim_ = 0;

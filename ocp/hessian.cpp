@@ -69,8 +69,9 @@ void Transcription::node_hessian(const NodeFunction& fn, const double* z, int s,
   w.push_back(duration(z, s) * dt_dT(s, k));
   const int nxu = nx_ + nu_, nd = nxu + np_ + 1;
   std::vector<double> Hd;
-  jet2_hessian(w, fn.dim(), [&](const Jet2* wj, Jet2* out) { fn(wj[nd - 1], wj, wj + nx_, np_ ? wj + nxu : nullptr, out); },
-               weights, Hd);
+  jet2_hessian(
+      w, fn.dim(), [&](const Jet2* wj, Jet2* out) { fn(wj[nd - 1], wj, wj + nx_, np_ ? wj + nxu : nullptr, out); },
+      weights, Hd);
   const bool freeT = T_[s] >= 0;
   const int nc = nd - 1 + (freeT ? 1 : 0);
   const double f = dt_dT(s, k);
@@ -106,14 +107,19 @@ bool Transcription::eval_exact_hessian(const double* z, double sigma, const doub
           for (double& v : weights) v = -v;
           node_hessian(st.transition, z, b.stage, b.node, weights.data(), H);
           break;
-        case Kind::Path: node_hessian(st.path[b.item].g, z, b.stage, b.node, weights.data(), H); break;
-        case Kind::Point: node_hessian(pb_.point_constraints[b.item].g, z, b.stage, b.node, weights.data(), H); break;
+        case Kind::Path:
+          node_hessian(st.path[b.item].g, z, b.stage, b.node, weights.data(), H);
+          break;
+        case Kind::Point:
+          node_hessian(pb_.point_constraints[b.item].g, z, b.stage, b.node, weights.data(), H);
+          break;
         case Kind::Link: {
           const auto& lc = pb_.link_constraints[b.item];
           std::vector<double> w(nc);
           for (int c = 0; c < nc; ++c) w[c] = z[b.cols[c]];
-          jet2_hessian(w, b.dim, [&](const Jet2* wj, Jet2* out) { lc.g(wj, wj + nx_, np_ ? wj + 2 * nx_ : nullptr, out); },
-                       weights.data(), H);
+          jet2_hessian(
+              w, b.dim, [&](const Jet2* wj, Jet2* out) { lc.g(wj, wj + nx_, np_ ? wj + 2 * nx_ : nullptr, out); },
+              weights.data(), H);
           break;
         }
       }
@@ -124,13 +130,16 @@ bool Transcription::eval_exact_hessian(const double* z, double sigma, const doub
       // ½|r|² as one scalar function of the node's inputs.
       const Residual& r = residuals_[el.residual];
       const NodeFunction& fn = pb_.stages[r.stage].residual;
-      const NodeFunction half_square(1, [&fn](const auto& t, const auto* x, const auto* u, const auto* p, auto* out) {
-        using T = std::decay_t<decltype(t)>;
-        std::vector<T> v(fn.dim());
-        fn(t, x, u, p, v.data());
-        out[0] = T(0.0);
-        for (const T& vi : v) out[0] += 0.5 * vi * vi;
-      }, SecondOrder{});
+      const NodeFunction half_square(
+          1,
+          [&fn](const auto& t, const auto* x, const auto* u, const auto* p, auto* out) {
+            using T = std::decay_t<decltype(t)>;
+            std::vector<T> v(fn.dim());
+            fn(t, x, u, p, v.data());
+            out[0] = T(0.0);
+            for (const T& vi : v) out[0] += 0.5 * vi * vi;
+          },
+          SecondOrder{});
       node_hessian(half_square, z, r.stage, r.node, &sigma, H);
     }
     for (size_t i = 0; i < H.size(); ++i)

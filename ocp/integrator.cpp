@@ -13,8 +13,8 @@ struct Tableau {
   int s = 0;
   double c[6] = {};
   double a[6][6] = {};
-  double b[6] = {};     ///< weights of the solution that is propagated
-  double e[6] = {};     ///< b - b_embedded: local error estimate weights (adaptive only)
+  double b[6] = {};  ///< weights of the solution that is propagated
+  double e[6] = {};  ///< b - b_embedded: local error estimate weights (adaptive only)
 };
 
 Tableau euler() {
@@ -71,10 +71,14 @@ Tableau rkf45() {
 const Tableau& tableau(IntegratorMethod m) {
   static const Tableau e = euler(), m2 = midpoint(), r4 = rk4(), f45 = rkf45();
   switch (m) {
-    case IntegratorMethod::Euler: return e;
-    case IntegratorMethod::RK2: return m2;
-    case IntegratorMethod::RK4: return r4;
-    case IntegratorMethod::RKF45: return f45;
+    case IntegratorMethod::Euler:
+      return e;
+    case IntegratorMethod::RK2:
+      return m2;
+    case IntegratorMethod::RK4:
+      return r4;
+    case IntegratorMethod::RKF45:
+      return f45;
   }
   return r4;
 }
@@ -91,8 +95,14 @@ struct IntervalOde {
   std::vector<T> u, xdot;
 
   IntervalOde(const IntervalSpec& s, const T* ua_, const T* ub_, const T* p_, const T& duration)
-      : spec(s), ua(ua_), ub(ub_), p(p_), h(duration / double(s.intervals)),
-        nz(s.nx + (s.lagrange && !s.lagrange->empty() ? 1 : 0)), u(s.nu), xdot(s.nx) {}
+      : spec(s),
+        ua(ua_),
+        ub(ub_),
+        p(p_),
+        h(duration / double(s.intervals)),
+        nz(s.nx + (s.lagrange && !s.lagrange->empty() ? 1 : 0)),
+        u(s.nu),
+        xdot(s.nx) {}
 
   void rhs(double tau, const T* z, T* dz) {
     const T t = h * double(spec.interval + tau);
@@ -147,8 +157,8 @@ std::string IntegratorOptions::validate() const {
 }
 
 template <typename T>
-bool integrate_interval(const IntervalSpec& spec, const IntegratorOptions& opt, const T* x0, const T* ua,
-                        const T* ub, const T* p, const T& duration, T* x1, T& q) {
+bool integrate_interval(const IntervalSpec& spec, const IntegratorOptions& opt, const T* x0, const T* ua, const T* ub,
+                        const T* p, const T& duration, T* x1, T& q) {
   IntervalOde<T> ode(spec, ua, ub, p, duration);
   const Tableau& tb = tableau(opt.method);
   const int nz = ode.nz;
@@ -201,8 +211,8 @@ template bool integrate_interval<double>(const IntervalSpec&, const IntegratorOp
                                          const double*, const double*, const double&, double*, double&);
 template bool integrate_interval<Jet2>(const IntervalSpec&, const IntegratorOptions&, const Jet2*, const Jet2*,
                                        const Jet2*, const Jet2*, const Jet2&, Jet2*, Jet2&);
-template bool integrate_interval<Jet>(const IntervalSpec&, const IntegratorOptions&, const Jet*, const Jet*,
-                                      const Jet*, const Jet*, const Jet&, Jet*, Jet&);
+template bool integrate_interval<Jet>(const IntervalSpec&, const IntegratorOptions&, const Jet*, const Jet*, const Jet*,
+                                      const Jet*, const Jet&, Jet*, Jet&);
 
 bool integrate_with_sensitivities(const IntervalSpec& spec, const IntegratorOptions& opt, const double* x0,
                                   const double* ua, const double* ub, const double* p, double duration,
@@ -227,17 +237,21 @@ bool integrate_with_sensitivities(const IntervalSpec& spec, const IntegratorOpti
     for (int i = 0; i < nx; ++i) set(xj[i], x0[i], col++);
     for (int i = 0; i < nu; ++i) set(uaj[i], ua[i], col++);
     for (int i = 0; i < nu; ++i) {
-      if (nub) set(ubj[i], ub[i], col++);
-      else ubj[i] = Jet(ub ? ub[i] : ua[i]);
+      if (nub)
+        set(ubj[i], ub[i], col++);
+      else
+        ubj[i] = Jet(ub ? ub[i] : ua[i]);
     }
     for (int i = 0; i < np; ++i) set(pj[i], p[i], col++);
-    if (with_duration) set(Tj, duration, col++);
-    else Tj = Jet(duration);
+    if (with_duration)
+      set(Tj, duration, col++);
+    else
+      Tj = Jet(duration);
   };
   for (int c0 = 0; c0 < ncols; c0 += kJetSize) {
     seed(c0);
-    if (!integrate_interval<Jet>(spec, opt, xj.data(), uaj.data(), ubj.data(), np ? pj.data() : nullptr, Tj,
-                                 x1j.data(), qj))
+    if (!integrate_interval<Jet>(spec, opt, xj.data(), uaj.data(), ubj.data(), np ? pj.data() : nullptr, Tj, x1j.data(),
+                                 qj))
       return false;
     const int nd = std::min(kJetSize, ncols - c0);
     for (int r = 0; r < nx; ++r)

@@ -61,17 +61,17 @@ struct IntervalSpec {
 /// end state, q the Lagrange integral [objective units]. Returns false if the
 /// adaptive method exceeded max_steps or a value became non-finite.
 template <typename T>
-bool integrate_interval(const IntervalSpec& spec, const IntegratorOptions& opt, const T* x0, const T* ua,
-                        const T* ub, const T* p, const T& duration, T* x1, T& q);
+bool integrate_interval(const IntervalSpec& spec, const IntegratorOptions& opt, const T* x0, const T* ua, const T* ub,
+                        const T* p, const T& duration, T* x1, T& q);
 
 /// Result of integrate_with_sensitivities. Columns of the Jacobians follow the
 /// input order [x0 (nx) | u_a (nu) | u_b (nu, piecewise linear only) | p (np) |
 /// T (1, only if with_duration)].
 struct IntervalResult {
-  std::vector<double> x1;        ///< end state, size nx
-  double q = 0;                  ///< ∫ L dt over the interval
-  std::vector<double> dx1;       ///< nx × ncols, row-major
-  std::vector<double> dq;        ///< ncols
+  std::vector<double> x1;   ///< end state, size nx
+  double q = 0;             ///< ∫ L dt over the interval
+  std::vector<double> dx1;  ///< nx × ncols, row-major
+  std::vector<double> dq;   ///< ncols
   int ncols = 0;
 };
 

@@ -35,14 +35,14 @@ namespace ceres {
 
 // Mixed Jet<Jet<double>> ∘ double operators (found by ADL, also for Jet2), and
 // comparisons (by value) that also accept the derived Jet2.
-#define BODYTWIN_JET2_ARITH(op)                                                            \
-  template <int M, int N>                                                                  \
-  inline Jet<Jet<double, M>, N> operator op(const Jet<Jet<double, M>, N>& f, double s) {   \
-    return f op Jet<double, M>(s);                                                         \
-  }                                                                                        \
-  template <int M, int N>                                                                  \
-  inline Jet<Jet<double, M>, N> operator op(double s, const Jet<Jet<double, M>, N>& f) {   \
-    return Jet<double, M>(s) op f;                                                         \
+#define BODYTWIN_JET2_ARITH(op)                                                          \
+  template <int M, int N>                                                                \
+  inline Jet<Jet<double, M>, N> operator op(const Jet<Jet<double, M>, N>& f, double s) { \
+    return f op Jet<double, M>(s);                                                       \
+  }                                                                                      \
+  template <int M, int N>                                                                \
+  inline Jet<Jet<double, M>, N> operator op(double s, const Jet<Jet<double, M>, N>& f) { \
+    return Jet<double, M>(s) op f;                                                       \
   }
 BODYTWIN_JET2_ARITH(+)
 BODYTWIN_JET2_ARITH(-)
@@ -50,18 +50,18 @@ BODYTWIN_JET2_ARITH(*)
 BODYTWIN_JET2_ARITH(/)
 #undef BODYTWIN_JET2_ARITH
 
-#define BODYTWIN_JET2_CMP(op)                                                              \
-  template <int M, int N>                                                                  \
-  inline bool operator op(const Jet<Jet<double, M>, N>& f, double s) {                     \
-    return f.a.a op s;                                                                     \
-  }                                                                                        \
-  template <int M, int N>                                                                  \
-  inline bool operator op(double s, const Jet<Jet<double, M>, N>& f) {                     \
-    return s op f.a.a;                                                                     \
-  }                                                                                        \
-  template <int M, int N>                                                                  \
+#define BODYTWIN_JET2_CMP(op)                                                                 \
+  template <int M, int N>                                                                     \
+  inline bool operator op(const Jet<Jet<double, M>, N>& f, double s) {                        \
+    return f.a.a op s;                                                                        \
+  }                                                                                           \
+  template <int M, int N>                                                                     \
+  inline bool operator op(double s, const Jet<Jet<double, M>, N>& f) {                        \
+    return s op f.a.a;                                                                        \
+  }                                                                                           \
+  template <int M, int N>                                                                     \
   inline bool operator op(const Jet<Jet<double, M>, N>& f, const Jet<Jet<double, M>, N>& g) { \
-    return f.a.a op g.a.a;                                                                 \
+    return f.a.a op g.a.a;                                                                    \
   }
 BODYTWIN_JET2_CMP(<)
 BODYTWIN_JET2_CMP(<=)

@@ -5,8 +5,8 @@
 #include <limits>
 #include <memory>
 
-#include "model/aba.hpp"
 #include "core/error.hpp"
+#include "model/aba.hpp"
 #include "model/kinematics.hpp"
 #include "model/rnea.hpp"
 
@@ -63,7 +63,8 @@ bool load_state(LiftShared& s, LiftWork<T>& w, int box, const T* x, const T* u, 
     w.qd[i] = x[kHuman + i];
     w.tau[i] = T(0);
   }
-  add_drive_torques(s.body.drives, s.body.muscles, p, [u](size_t m) { return u[m]; }, w.q, w.qd, w.tau);
+  add_drive_torques(
+      s.body.drives, s.body.muscles, p, [u](size_t m) { return u[m]; }, w.q, w.qd, w.tau);
   return true;
 }
 
@@ -147,10 +148,9 @@ struct GripOnHandle {
   }
 };
 
-const std::vector<std::string> kOutputs = {
-    "lumbar_moment_Nm",    "thoracic_moment_Nm",         "lumbar_extension_moment_Nm", "exo_torque_Nm",
-    "interaction_fx_N",    "interaction_fz_N",         "interaction_my_Nm",          "grip_x_m",
-    "grip_z_m"};
+const std::vector<std::string> kOutputs = {"lumbar_moment_Nm",  "thoracic_moment_Nm", "lumbar_extension_moment_Nm",
+                                           "exo_torque_Nm",     "interaction_fx_N",   "interaction_fz_N",
+                                           "interaction_my_Nm", "grip_x_m",           "grip_z_m"};
 /// Per cuff: its load on the human (world x, z [N], y [N·m] about the
 /// attachment) and its deflection (slides along the trunk's x, z [m], tilt [rad]).
 const char* const kCuffParts[] = {"_fx_N", "_fz_N", "_my_Nm", "_dx_m", "_dz_m", "_dtheta_rad"};
@@ -167,8 +167,8 @@ std::vector<std::string> output_names(const Exoskeleton& exo) {
 /// k δ = m (g − a_A) in trunk axes (a_A: the attachment point's acceleration),
 /// the tilt δθ from joint_accelerations; the human feels k δ at A and k_r δθ
 /// about y. `data` holds the forward kinematics with q̈.
-std::array<double, 6> strap_load(const LiftShared& s, const DataTpl<double>& data, const Model& model,
-                                 const double* p, double tilt) {
+std::array<double, 6> strap_load(const LiftShared& s, const DataTpl<double>& data, const Model& model, const double* p,
+                                 double tilt) {
   const ExoCuff& c = s.exo.cuffs[0];
   const ExoSegment& seg = s.exo.segments[c.segment];
   const double k = c.stiffness.get(p), kr = c.rotational_stiffness.get(p);
@@ -252,7 +252,8 @@ void static_guess(LiftShared& s, const LiftingOptions& o, InitialGuess& guess) {
       VecX<double> tau_exo = VecX<double>::Zero(kHuman);
       for (const auto& sp : s.exo.springs) {
         double t = spring_torque(sp, pp, span_sum<double>(sp.dofs, w.q), 0.0);
-        if (s.strap) t = strap_tilt(t, sp.stiffness.get(pp), s.exo.cuffs[0].rotational_stiffness.get(pp), 0.0, 0.0, 0.0)[0];
+        if (s.strap)
+          t = strap_tilt(t, sp.stiffness.get(pp), s.exo.cuffs[0].rotational_stiffness.get(pp), 0.0, 0.0, 0.0)[0];
         for (int i : sp.dofs) tau_exo[i] += t;
       }
       const VecX<double> zero = VecX<double>::Zero(kHuman);
@@ -299,7 +300,8 @@ SagittalLifter make_sagittal_lifter(const Model& subject, const MuscleSet& set, 
     for (const char* role : {".extensor", ".flexor"}) {
       const std::string name = muscle_dofs[k].first + role;
       const int idx = set.index(name);
-      if (idx < 0) throw ModelError("sagittal lifter: the muscle set has no muscle '" + name + "'; use a full-body set");
+      if (idx < 0)
+        throw ModelError("sagittal lifter: the muscle set has no muscle '" + name + "'; use a full-body set");
       out.drives.push_back(MuscleDrive{idx, dofs[k], muscle_dofs[k].second});
     }
   return out;
@@ -348,9 +350,14 @@ LiftingTask lifting_task(const SagittalLifter& body, const LiftingOptions& o) {
   for (int i = 0; i < kHuman; ++i) pb.state_names.push_back(m.dof_name[i]);
   for (int i = 0; i < kHuman; ++i) pb.state_names.push_back(m.dof_name[i] + "_dot");
 
-  auto shared = std::make_shared<LiftShared>(LiftShared{
-      body, task.exo, Eigen::Vector3d::Zero(),
-      PerScalar<LiftWork>{LiftWork<double>(m, {}), LiftWork<Jet>(m.cast<Jet>(), {})}, compliant, task.exo, {}});
+  auto shared = std::make_shared<LiftShared>(
+      LiftShared{body,
+                 task.exo,
+                 Eigen::Vector3d::Zero(),
+                 PerScalar<LiftWork>{LiftWork<double>(m, {}), LiftWork<Jet>(m.cast<Jet>(), {})},
+                 compliant,
+                 task.exo,
+                 {}});
   if (compliant) {
     shared->frame.springs.clear();
     shared->frame.cuffs.clear();
@@ -358,8 +365,8 @@ LiftingTask lifting_task(const SagittalLifter& body, const LiftingOptions& o) {
   }
   std::array<std::vector<SpatialInertia<double>>, 2> base{m.I, m.I};
   const double s = o.box_size;
-  base[1][body.hand_body] += SpatialInertia<double>::from_com(o.box_mass, body.grip,
-                                                             Eigen::Matrix3d::Identity() * o.box_mass * s * s / 6.0);
+  base[1][body.hand_body] +=
+      SpatialInertia<double>::from_com(o.box_mass, body.grip, Eigen::Matrix3d::Identity() * o.box_mass * s * s / 6.0);
   shared->work.d.base = base;
   shared->work.j.base = cast_bases<Jet>(base);
   {
@@ -402,11 +409,12 @@ LiftingTask lifting_task(const SagittalLifter& body, const LiftingOptions& o) {
       for (int i = kHuman; i < 2 * kHuman; ++i) st.x_lower[i] = st.x_upper[i] = 0.0;
     st.u_lower = ul;
     st.u_upper = uu;
-    if (k == 1) st.path.push_back(PathConstraint{"grip on handle", NodeFunction(2, GripOnHandle{shared}), {0, 0}, {0, 0}});
+    if (k == 1)
+      st.path.push_back(PathConstraint{"grip on handle", NodeFunction(2, GripOnHandle{shared}), {0, 0}, {0, 0}});
     pb.stages.push_back(st);
   }
-  pb.point_constraints.push_back(
-      PointConstraint{"grip on handle at the end of bend", 0, -1, NodeFunction(2, GripOnHandle{shared}), {0, 0}, {0, 0}});
+  pb.point_constraints.push_back(PointConstraint{
+      "grip on handle at the end of bend", 0, -1, NodeFunction(2, GripOnHandle{shared}), {0, 0}, {0, 0}});
   // Upright rest at both ends (the lift's end with the box).
   const std::vector<double> rest(2 * kHuman, 0.0);
   pb.bound_state(0, 0, rest, rest);

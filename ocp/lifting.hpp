@@ -99,10 +99,11 @@ namespace bodytwin::ocp {
 struct SagittalLifter {
   ReducedModel reduced;
   MuscleSet muscles;
-  std::vector<MuscleDrive> drives;  ///< one per control, in control order
-  int lumbar = -1, thoracic = -1;                        ///< reduced DoF indices
-  int trunk_body = -1, hand_body = -1;                   ///< reduced bodies
-  Eigen::Vector3d grip = Eigen::Vector3d::Zero();        ///< [m] grip point (right hand's centre of mass) in the body carrying the hand
+  std::vector<MuscleDrive> drives;      ///< one per control, in control order
+  int lumbar = -1, thoracic = -1;       ///< reduced DoF indices
+  int trunk_body = -1, hand_body = -1;  ///< reduced bodies
+  Eigen::Vector3d grip =
+      Eigen::Vector3d::Zero();  ///< [m] grip point (right hand's centre of mass) in the body carrying the hand
 };
 
 /// Reduces `subject` (a 39-DoF template model, e.g. the scaling step's URDF)
@@ -118,16 +119,16 @@ const char* to_string(Attachment a);  ///< "rigid" / "compliant"
 bool parse_attachment(const std::string& name, Attachment& out);
 
 struct LiftingOptions {
-  double box_mass = 15.0;    ///< [kg] (the study's box)
-  double box_size = 0.3;     ///< [m] edge of the cube used for the box's inertia
-  std::array<int, 3> intervals{15, 12, 15};           ///< bend, pause, lift (the study's grid)
-  std::array<double, 3> durations{1.0, 0.4, 1.0};     ///< [s] fixed stage durations
+  double box_mass = 15.0;                          ///< [kg] (the study's box)
+  double box_size = 0.3;                           ///< [m] edge of the cube used for the box's inertia
+  std::array<int, 3> intervals{15, 12, 15};        ///< bend, pause, lift (the study's grid)
+  std::array<double, 3> durations{1.0, 0.4, 1.0};  ///< [s] fixed stage durations
   /// Pose [rad] (root_tilt, lumbar_flexion) whose grip point defines the box handle.
   std::array<double, 2> grasp_pose{0.9, 0.8};
-  bool exo = false;          ///< add the back-support exoskeleton
-  DesignValue stiffness = DesignValue::free(100.0, 0.0, 400.0);   ///< [N·m/rad]
-  DesignValue rest_angle = DesignValue::free(0.3, -1.0, 2.0);     ///< [rad] of lumbar + thoracic flexion
-  double exo_mass = 2.0;     ///< [kg] of the trunk frame of the device
+  bool exo = false;                                              ///< add the back-support exoskeleton
+  DesignValue stiffness = DesignValue::free(100.0, 0.0, 400.0);  ///< [N·m/rad]
+  DesignValue rest_angle = DesignValue::free(0.3, -1.0, 2.0);    ///< [rad] of lumbar + thoracic flexion
+  double exo_mass = 2.0;                                         ///< [kg] of the trunk frame of the device
   /// [m] trunk frame origin in the trunk body (behind the spine, mid-back).
   Eigen::Vector3d exo_attachment{-0.15, 0.0, 0.15};
 

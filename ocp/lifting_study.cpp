@@ -42,8 +42,7 @@ void mark_stages(SvgPlot& plot, const Solution& s) {
 }  // namespace
 
 LiftingStudySummary run_lifting_study(const Model& subject, const MuscleSet& muscles, const LiftingStudyOptions& o,
-                                     const std::string& dir_in,
-                                     const Progress& log) {
+                                      const std::string& dir_in, const Progress& log) {
   const SagittalLifter body = make_sagittal_lifter(subject, muscles);
   const std::string dir = dir_in.empty() || dir_in.back() == '/' ? dir_in : dir_in + "/";
   LiftingOptions lo = o.lifting;
@@ -83,8 +82,9 @@ LiftingStudySummary run_lifting_study(const Model& subject, const MuscleSet& mus
                           {"rotational_stiffness_Nm_per_rad", kr},
                           {"series_stiffness_Nm_per_rad", k * kr / (k + kr)}};
       }
-      design["units"] = "SI: stiffness N·m/rad, rest_angle rad (lumbar + thoracic flexion), preload N·m, "
-                        "damping N·m·s/rad, attachment m in the trunk body frame";
+      design["units"] =
+          "SI: stiffness N·m/rad, rest_angle rad (lumbar + thoracic flexion), preload N·m, "
+          "damping N·m·s/rad, attachment m in the trunk body frame";
     }
   }
   LiftingStudySummary result;
@@ -98,8 +98,7 @@ LiftingStudySummary run_lifting_study(const Model& subject, const MuscleSet& mus
   write_file_atomic(dir + "design.json", design.dump(2) + "\n");
 
   const int ext = 2;
-  SvgPlot lumbar("Lumbar extension moment (" + std::to_string(static_cast<int>(std::lround(lo.box_mass))) +
-                     " kg box)",
+  SvgPlot lumbar("Lumbar extension moment (" + std::to_string(static_cast<int>(std::lround(lo.box_mass))) + " kg box)",
                  "time [s]", "moment [N·m]");
   for (size_t k = 0; k < sols.size(); ++k) {
     const Series s = column(sols[k], ext, false);

@@ -22,8 +22,8 @@
 ///   lumbar_moment.svg, interaction.svg (the exo's force and moment on the
 ///   trunk: the strap's with a compliant cuff), activations_{no_exo,exo}.svg
 
-#include <nlohmann/json.hpp>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "core/progress.hpp"
@@ -35,8 +35,8 @@
 namespace bodytwin::ocp {
 
 struct LiftingStudyOptions {
-  LiftingOptions lifting;             ///< `exo` is ignored: both cases are solved
-  SolverOptions solver;               ///< per solve
+  LiftingOptions lifting;                ///< `exo` is ignored: both cases are solved
+  SolverOptions solver;                  ///< per solve
   std::string exo_name = "back-spring";  ///< device name in files and plots
 };
 
@@ -51,8 +51,7 @@ struct LiftingStudySummary {
 /// files above into `dir` (which must exist). Throws ModelError/InputError
 /// for a subject model or muscle set the task cannot use; a solve that does
 /// not converge is reported in the result (its files are still written).
-LiftingStudySummary run_lifting_study(const Model& subject, const MuscleSet& muscles, const LiftingStudyOptions& options,
-                                     const std::string& dir,
-                                     const Progress& log);
+LiftingStudySummary run_lifting_study(const Model& subject, const MuscleSet& muscles,
+                                      const LiftingStudyOptions& options, const std::string& dir, const Progress& log);
 
 }  // namespace bodytwin::ocp

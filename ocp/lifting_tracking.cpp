@@ -20,11 +20,11 @@ constexpr int kMinFrames = 10;
 /// Measured angles at stage-local node times, tracking and effort residuals.
 struct TrackResidual {
   std::shared_ptr<const std::vector<std::array<double, 2>>> measured;  ///< per node
-  double h = 0;              ///< [s] interval length
+  double h = 0;                                                        ///< [s] interval length
   std::array<int, 2> dofs{};
   double inv_sd = 1;
-  double effort = 0;         ///< effort_weight (0: the data problem)
-  bool skip_first = false;   ///< node 0 repeats the previous stage's last node
+  double effort = 0;        ///< effort_weight (0: the data problem)
+  bool skip_first = false;  ///< node 0 repeats the previous stage's last node
   template <typename T>
   void operator()(const T& t, const T* x, const T* u, const T*, T* r) const {
     const int last = static_cast<int>(measured->size()) - 1;
@@ -123,7 +123,8 @@ MeasuredLift parse_lifting_ik(const std::string& text, const std::string& where)
       try {
         x = std::stod(cell, &used);
       } catch (const std::exception&) {
-        throw ParseError(where, ctx + ": '" + cell + "' is not a number (expected the study's ik CSV: time, 18 coordinates)");
+        throw ParseError(where,
+                         ctx + ": '" + cell + "' is not a number (expected the study's ik CSV: time, 18 coordinates)");
       }
       if (cell.find_first_not_of(" \t\r", used) != std::string::npos || !std::isfinite(x))
         throw ParseError(where, ctx + ": '" + cell + "' is not a finite number");
@@ -131,7 +132,10 @@ MeasuredLift parse_lifting_ik(const std::string& text, const std::string& where)
     }
     if (static_cast<int>(v.size()) <= kThoracic) {
       const int miss = static_cast<int>(v.size());
-      const char* what = miss == 0 ? "time [s]" : miss <= kPelvisTilt ? "pelvis" : miss <= kLumbar ? "leg/lumbar" : "thoracic";
+      const char* what = miss == 0             ? "time [s]"
+                         : miss <= kPelvisTilt ? "pelvis"
+                         : miss <= kLumbar     ? "leg/lumbar"
+                                               : "thoracic";
       throw ParseError(where, "row " + std::to_string(row) + " has " + std::to_string(miss) + " columns; column " +
                                   std::to_string(miss) + " (" + what +
                                   ") is missing: need time + at least 11 coordinates (the study's ik CSV)");
@@ -148,7 +152,8 @@ MeasuredLift parse_lifting_ik(const std::string& text, const std::string& where)
     out.q.push_back({q[0] - first[0], q[1] - first[1]});
   }
   if (row < kMinFrames)
-    throw ParseError(where, "has " + std::to_string(row) + " frames; a lift needs at least " + std::to_string(kMinFrames));
+    throw ParseError(where,
+                     "has " + std::to_string(row) + " frames; a lift needs at least " + std::to_string(kMinFrames));
   return out;
 }
 
@@ -162,7 +167,8 @@ std::string LiftingTrackingOptions::validate() const {
   for (const auto& s : strength)
     if (!(s.value > 0) || (s.optimise && !(s.lower > 0 && s.lower <= s.value && s.value <= s.upper)))
       return "lifting tracking: a strength scale needs value > 0 within bounds 0 < lower <= value <= upper";
-  if (std::isnan(phases[0]) != std::isnan(phases[1])) return "lifting tracking: give both phases (pause and lift start) or neither";
+  if (std::isnan(phases[0]) != std::isnan(phases[1]))
+    return "lifting tracking: give both phases (pause and lift start) or neither";
   return "";
 }
 
@@ -246,7 +252,11 @@ LiftingTrackingTask lifting_tracking_task(const SagittalLifter& body_in, const M
   task.data_problem = pb;
   for (int s = 0; s < 3; ++s) {
     TrackResidual r{std::make_shared<std::vector<std::array<double, 2>>>(task.measured_at_nodes[s]),
-                    pb.stages[s].duration / pb.stages[s].intervals, dofs, 1.0 / o.angle_sd, 0.0, s > 0};
+                    pb.stages[s].duration / pb.stages[s].intervals,
+                    dofs,
+                    1.0 / o.angle_sd,
+                    0.0,
+                    s > 0};
     task.data_problem.stages[s].residual = NodeFunction(6, r);
   }
   task.problem = std::move(pb);
@@ -282,7 +292,8 @@ std::array<double, 2> tracking_rms(const LiftingTrackingTask& task, const Soluti
   const std::array<int, 2>& dofs = task.dofs;
   for (size_t s = 0; s < sol.stages.size() && s < task.measured_at_nodes.size(); ++s)
     for (size_t k = s == 0 ? 0 : 1; k < sol.stages[s].states.size(); ++k) {
-      for (int i = 0; i < 2; ++i) sum[i] += std::pow(sol.stages[s].states[k][dofs[i]] - task.measured_at_nodes[s][k][i], 2);
+      for (int i = 0; i < 2; ++i)
+        sum[i] += std::pow(sol.stages[s].states[k][dofs[i]] - task.measured_at_nodes[s][k][i], 2);
       ++count;
     }
   return {std::sqrt(sum[0] / std::max(1, count)), std::sqrt(sum[1] / std::max(1, count))};

@@ -67,8 +67,8 @@ namespace bodytwin::ocp {
 
 /// A measured lift on the lifter's DoFs.
 struct MeasuredLift {
-  std::string source;               ///< file name, for messages and reports
-  std::vector<double> time;         ///< [s], strictly increasing, starts at 0
+  std::string source;                    ///< file name, for messages and reports
+  std::vector<double> time;              ///< [s], strictly increasing, starts at 0
   std::vector<std::array<double, 2>> q;  ///< [rad] (lumbar_flexion, thoracic_flexion) per frame
 };
 
@@ -87,7 +87,7 @@ struct LiftingTrackingOptions {
   /// flexor, thoracic extensor, thoracic flexor), dimensionless.
   std::array<DesignValue, 4> strength{DesignValue::free(1.0, 0.2, 5.0), DesignValue::free(1.0, 0.2, 5.0),
                                       DesignValue::free(1.0, 0.2, 5.0), DesignValue::free(1.0, 0.2, 5.0)};
-  double angle_sd = 0.0175;  ///< [rad] residual unit of the tracking term (1°), > 0
+  double angle_sd = 0.0175;    ///< [rad] residual unit of the tracking term (1°), > 0
   double effort_weight = 1.0;  ///< [1/s] weight of ∫Σa² dt against the tracking term, >= 0
   /// [s] start of the pause and of the lift (since the first frame); NaN = detect.
   std::array<double, 2> phases{std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
@@ -99,7 +99,8 @@ struct LiftingTrackingOptions {
 struct LiftingTrackingTask {
   Problem problem;       ///< tracking + effort
   Problem data_problem;  ///< the same without the effort term (for the uncertainty)
-  InitialGuess guess;    ///< measured angles, finite-difference velocities, activations reproducing the measured acceleration
+  InitialGuess
+      guess;  ///< measured angles, finite-difference velocities, activations reproducing the measured acceleration
   Exoskeleton exo;
   std::array<double, 3> durations{};  ///< [s] bend, pause, lift
   std::array<int, 2> dofs{};          ///< state indices of lumbar_flexion, thoracic_flexion
@@ -119,8 +120,8 @@ LiftingTrackingTask lifting_tracking_task(const SagittalLifter& body, const Meas
 
 struct TrackingSummary {
   Solution solution;
-  ParameterUncertainty uncertainty;   ///< empty unless IPOPT reported success
-  std::array<double, 2> rms{};        ///< [rad] RMS of q − q_meas over the nodes (lumbar, thoracic)
+  ParameterUncertainty uncertainty;  ///< empty unless IPOPT reported success
+  std::array<double, 2> rms{};       ///< [rad] RMS of q − q_meas over the nodes (lumbar, thoracic)
 };
 
 /// Solves the task (SolverOptions as given; Gauss–Newton recommended) and, if

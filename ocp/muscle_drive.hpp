@@ -7,8 +7,8 @@
 
 #include <vector>
 
-#include "model/spatial.hpp"
 #include "model/muscle_set.hpp"
+#include "model/spatial.hpp"
 #include "ocp/exoskeleton.hpp"
 
 namespace bodytwin::ocp {

@@ -36,7 +36,8 @@ ParameterUncertainty parameter_uncertainty(const Problem& pb, const Problem& dat
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const int np = pb.np();
   if (static_cast<int>(relevance.size()) != np || data.np() != np)
-    throw InputError("parameter uncertainty: need one relevance per parameter and the same parameters in both problems");
+    throw InputError(
+        "parameter uncertainty: need one relevance per parameter and the same parameters in both problems");
   Transcription tr(pb, integrator), td(data, integrator);
   const int n = tr.n(), m = tr.m();
   if (td.n() != n || td.m() != m || static_cast<int>(sol.z.size()) != n)
@@ -59,7 +60,9 @@ ParameterUncertainty parameter_uncertainty(const Problem& pb, const Problem& dat
     throw NumericalError("parameter uncertainty: the problem could not be evaluated at the solution");
   tr.eval(z.data(), f, g.data());  // g of the problem itself (td.eval overwrote it)
 
-  auto at = [&](double v, double bound) { return std::abs(v - bound) <= o.active_tolerance * std::max(1.0, std::abs(bound)); };
+  auto at = [&](double v, double bound) {
+    return std::abs(v - bound) <= o.active_tolerance * std::max(1.0, std::abs(bound));
+  };
   std::vector<int> free_cols, rows_used, col_of(n, -1);
   for (int i = 0; i < n; ++i)
     if (!(zl[i] == zu[i] || at(z[i], zl[i]) || at(z[i], zu[i]))) {
@@ -78,8 +81,7 @@ ParameterUncertainty parameter_uncertainty(const Problem& pb, const Problem& dat
     std::vector<int> jr(tr.nnz_jacobian()), jc(tr.nnz_jacobian());
     tr.jacobian_structure(jr.data(), jc.data());
     for (size_t e = 0; e < jr.size(); ++e)
-      if (row_of[jr[e]] >= 0 && col_of[jc[e]] >= 0)
-        A(row_of[jr[e]], col_of[jc[e]]) += jac[e] * gf[jr[e]] / zf[jc[e]];
+      if (row_of[jr[e]] >= 0 && col_of[jc[e]] >= 0) A(row_of[jr[e]], col_of[jc[e]]) += jac[e] * gf[jr[e]] / zf[jc[e]];
   }
   const Eigen::MatrixXd Hfull = gauss_newton(tr, z), Hdfull = gauss_newton(td, z);
   Eigen::MatrixXd H(nf, nf), Hd(nf, nf);

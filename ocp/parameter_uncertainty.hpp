@@ -35,7 +35,7 @@
 namespace bodytwin::ocp {
 
 struct UncertaintyOptions {
-  double rank_tolerance = 1e-9;   ///< relative eigenvalue below which a direction is undetermined
+  double rank_tolerance = 1e-9;  ///< relative eigenvalue below which a direction is undetermined
   /// Relative distance to a bound that counts as active (IPOPT's interior point
   /// leaves an active bound's variable 1e-8..1e-5 away from it).
   double active_tolerance = 1e-4;
@@ -47,12 +47,12 @@ struct UncertaintyOptions {
 };
 
 struct ParameterUncertainty {
-  std::vector<double> se;          ///< standard error per parameter (its unit), NaN if undetermined
+  std::vector<double> se;  ///< standard error per parameter (its unit), NaN if undetermined
   std::vector<bool> determined;
-  std::vector<std::string> reason; ///< "" if determined, else "at bound", "no effect" or "standard error > relevance"
-  double residual_variance = 0;    ///< s² used (UncertaintyOptions::residual_variance or the estimate)
-  double estimated_variance = 0;   ///< Σ r_d² / (n_d − n_p) at the solution, for comparison
-  Eigen::MatrixXd covariance;      ///< np × np (rows/columns of undetermined parameters NaN)
+  std::vector<std::string> reason;  ///< "" if determined, else "at bound", "no effect" or "standard error > relevance"
+  double residual_variance = 0;     ///< s² used (UncertaintyOptions::residual_variance or the estimate)
+  double estimated_variance = 0;    ///< Σ r_d² / (n_d − n_p) at the solution, for comparison
+  Eigen::MatrixXd covariance;       ///< np × np (rows/columns of undetermined parameters NaN)
 };
 
 /// `problem` and `data` must have the same layout (variables, constraints);

@@ -42,8 +42,8 @@ void check_node(const Problem& pb, int stage, int node, const std::string& what)
                      std::to_string(pb.stages.size()) + " stages");
   if (node < -1 || node > pb.stages[stage].intervals)
     throw InputError("ocp problem: " + what + " refers to node " + std::to_string(node) + " of " +
-                     stage_label(pb, stage) + ", which has nodes 0.." +
-                     std::to_string(pb.stages[stage].intervals) + " (or -1 for the last)");
+                     stage_label(pb, stage) + ", which has nodes 0.." + std::to_string(pb.stages[stage].intervals) +
+                     " (or -1 for the last)");
 }
 
 void check_scale(const std::vector<double>& s, int n, const std::string& what) {

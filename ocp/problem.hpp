@@ -71,22 +71,22 @@ struct LinkConstraint {
 /// there, component by component where the given bound is tighter).
 struct NodeBounds {
   int stage = 0;
-  int node = 0;  ///< -1 = last node of the stage
+  int node = 0;                      ///< -1 = last node of the stage
   std::vector<double> lower, upper;  ///< size nx; ±kInf = free
 };
 
 struct Stage {
-  std::string name;             ///< used in reports and the results CSV
-  NodeFunction dynamics;        ///< ẋ = f(t, x, u, p), dim nx [state units / s]
-  int intervals = 20;           ///< number of shooting intervals N_s (>= 1)
-  double duration = 1.0;        ///< T_s [s]: the value if fixed, the initial guess if free
-  bool free_duration = false;   ///< T_s becomes an NLP variable
-  double duration_min = 1e-3;   ///< [s] bounds of a free duration
+  std::string name;            ///< used in reports and the results CSV
+  NodeFunction dynamics;       ///< ẋ = f(t, x, u, p), dim nx [state units / s]
+  int intervals = 20;          ///< number of shooting intervals N_s (>= 1)
+  double duration = 1.0;       ///< T_s [s]: the value if fixed, the initial guess if free
+  bool free_duration = false;  ///< T_s becomes an NLP variable
+  double duration_min = 1e-3;  ///< [s] bounds of a free duration
   double duration_max = kInf;
 
-  NodeFunction lagrange;        ///< dim 1: integrand of ∫ L dt (integrated with the ODE)
-  NodeFunction mayer;           ///< dim 1: M(T_s, x_N, u_N, p) at the stage end (t = T_s)
-  NodeFunction residual;        ///< least-squares residuals r at every node: adds ½|r|²
+  NodeFunction lagrange;             ///< dim 1: integrand of ∫ L dt (integrated with the ODE)
+  NodeFunction mayer;                ///< dim 1: M(T_s, x_N, u_N, p) at the stage end (t = T_s)
+  NodeFunction residual;             ///< least-squares residuals r at every node: adds ½|r|²
   std::vector<PathConstraint> path;  ///< enforced at every node 0..N_s of this stage
 
   /// Φ: dim nx, x at the start of the next stage = Φ(T_s, x_N, u_N, p).

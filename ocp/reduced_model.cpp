@@ -45,9 +45,9 @@ ReducedModel reduce_model(const Model& full, const ReduceOptions& options) {
     const int anchor_p = p >= 0 ? out.anchor[p] : -1;
     const Transform<double> X_p = p >= 0 ? out.X_from_anchor[p] : Transform<double>();  // anchor -> parent
     if (keep.count(i)) {
-      const int b = m.add_body(anchor_p, full.X_tree[i] * X_p, full.joint_type[i], full.axis[i],
-                               SpatialInertia<double>(), full.body_name[i], full.dof_name[i], full.q_min[i],
-                               full.q_max[i]);
+      const int b =
+          m.add_body(anchor_p, full.X_tree[i] * X_p, full.joint_type[i], full.axis[i], SpatialInertia<double>(),
+                     full.body_name[i], full.dof_name[i], full.q_min[i], full.q_max[i]);
       m.qd_max[b] = full.qd_max[i];
       m.tau_max[b] = full.tau_max[i];
       merged.push_back(full.I[i]);

@@ -23,17 +23,28 @@ double violation(double g, double lo, double hi) { return std::max({lo - g, g - 
 
 const char* to_string(Status s) {
   switch (s) {
-    case Status::Optimal: return "optimal";
-    case Status::Acceptable: return "acceptable";
-    case Status::Infeasible: return "infeasible";
-    case Status::MaxIterations: return "max_iterations";
-    case Status::WallTimeLimit: return "wall_time_limit";
-    case Status::SmallStep: return "small_step";
-    case Status::Diverging: return "diverging";
-    case Status::RestorationFailed: return "restoration_failed";
-    case Status::EvaluationError: return "evaluation_error";
-    case Status::InvalidProblem: return "invalid_problem";
-    case Status::SolverError: return "solver_error";
+    case Status::Optimal:
+      return "optimal";
+    case Status::Acceptable:
+      return "acceptable";
+    case Status::Infeasible:
+      return "infeasible";
+    case Status::MaxIterations:
+      return "max_iterations";
+    case Status::WallTimeLimit:
+      return "wall_time_limit";
+    case Status::SmallStep:
+      return "small_step";
+    case Status::Diverging:
+      return "diverging";
+    case Status::RestorationFailed:
+      return "restoration_failed";
+    case Status::EvaluationError:
+      return "evaluation_error";
+    case Status::InvalidProblem:
+      return "invalid_problem";
+    case Status::SolverError:
+      return "solver_error";
   }
   return "unknown";
 }
@@ -61,8 +72,8 @@ std::string Diagnosis::report() const {
   return os.str();
 }
 
-std::vector<double> interpolate_samples(const std::vector<double>& time,
-                                        const std::vector<std::vector<double>>& values, double t) {
+std::vector<double> interpolate_samples(const std::vector<double>& time, const std::vector<std::vector<double>>& values,
+                                        double t) {
   if (time.empty() || values.empty()) return {};
   if (t <= time.front()) return values.front();
   if (t >= time.back()) return values.back();
@@ -92,17 +103,22 @@ void extract_solution(Transcription& tr, const SolverOptions& opt, Solution& sol
   for (int i = 0; i < tr.n(); ++i) worst = std::max(worst, violation(z[i], zl[i], zu[i]));
   sol.summary.constraint_violation = worst;
   d.violation_count = static_cast<int>(d.violations.size());
-  std::sort(d.violations.begin(), d.violations.end(), [](const Violation& a, const Violation& b) { return a.amount > b.amount; });
+  std::sort(d.violations.begin(), d.violations.end(),
+            [](const Violation& a, const Violation& b) { return a.amount > b.amount; });
   if (static_cast<int>(d.violations.size()) > opt.diagnosis_count) d.violations.resize(opt.diagnosis_count);
 
   // Active bounds; fixed variables (lower == upper, e.g. given initial states) are not listed.
   for (int i = 0; i < tr.n(); ++i) {
     if (zl[i] == zu[i]) continue;
-    auto near = [&](double b) { return std::isfinite(b) && std::abs(z[i] - b) <= opt.active_tolerance * std::max(1.0, std::abs(b)); };
+    auto near = [&](double b) {
+      return std::isfinite(b) && std::abs(z[i] - b) <= opt.active_tolerance * std::max(1.0, std::abs(b));
+    };
     const double ml = i < static_cast<int>(sol.z_lower_multipliers.size()) ? sol.z_lower_multipliers[i] : 0.0;
     const double mu = i < static_cast<int>(sol.z_upper_multipliers.size()) ? sol.z_upper_multipliers[i] : 0.0;
-    if (near(zl[i])) d.active_bounds.push_back({tr.variable_names()[i], z[i], zl[i], false, ml});
-    else if (near(zu[i])) d.active_bounds.push_back({tr.variable_names()[i], z[i], zu[i], true, mu});
+    if (near(zl[i]))
+      d.active_bounds.push_back({tr.variable_names()[i], z[i], zl[i], false, ml});
+    else if (near(zu[i]))
+      d.active_bounds.push_back({tr.variable_names()[i], z[i], zu[i], true, mu});
   }
   d.active_bound_count = static_cast<int>(d.active_bounds.size());
   std::stable_sort(d.active_bounds.begin(), d.active_bounds.end(),
@@ -193,10 +209,16 @@ std::string results_json(const Problem& pb, const Solution& sol) {
   j["stages"] = stages;
   json active = json::array(), viol = json::array();
   for (const ActiveBound& b : sol.diagnosis.active_bounds)
-    active.push_back({{"name", b.name}, {"value", b.value}, {"bound", b.bound},
-                      {"side", b.upper ? "upper" : "lower"}, {"multiplier", b.multiplier}});
+    active.push_back({{"name", b.name},
+                      {"value", b.value},
+                      {"bound", b.bound},
+                      {"side", b.upper ? "upper" : "lower"},
+                      {"multiplier", b.multiplier}});
   for (const Violation& v : sol.diagnosis.violations)
-    viol.push_back({{"name", v.name}, {"value", num(v.value)}, {"lower", num(v.lower)}, {"upper", num(v.upper)},
+    viol.push_back({{"name", v.name},
+                    {"value", num(v.value)},
+                    {"lower", num(v.lower)},
+                    {"upper", num(v.upper)},
                     {"violation", num(v.amount)}});
   j["diagnosis"] = {{"active_bound_count", sol.diagnosis.active_bound_count},
                     {"active_bounds", active},

@@ -25,25 +25,44 @@ double ipopt_bound(double b) { return std::isinf(b) ? (b > 0 ? 1e20 : -1e20) : b
 
 const char* app_status_name(Ipopt::ApplicationReturnStatus s) {
   switch (s) {
-    case Ipopt::Solve_Succeeded: return "Solve_Succeeded";
-    case Ipopt::Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
-    case Ipopt::Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
-    case Ipopt::Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
-    case Ipopt::Diverging_Iterates: return "Diverging_Iterates";
-    case Ipopt::User_Requested_Stop: return "User_Requested_Stop";
-    case Ipopt::Feasible_Point_Found: return "Feasible_Point_Found";
-    case Ipopt::Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
-    case Ipopt::Restoration_Failed: return "Restoration_Failed";
-    case Ipopt::Error_In_Step_Computation: return "Error_In_Step_Computation";
-    case Ipopt::Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
-    case Ipopt::Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
-    case Ipopt::Invalid_Problem_Definition: return "Invalid_Problem_Definition";
-    case Ipopt::Invalid_Option: return "Invalid_Option";
-    case Ipopt::Invalid_Number_Detected: return "Invalid_Number_Detected";
-    case Ipopt::Unrecoverable_Exception: return "Unrecoverable_Exception";
-    case Ipopt::NonIpopt_Exception_Thrown: return "NonIpopt_Exception_Thrown";
-    case Ipopt::Insufficient_Memory: return "Insufficient_Memory";
-    case Ipopt::Internal_Error: return "Internal_Error";
+    case Ipopt::Solve_Succeeded:
+      return "Solve_Succeeded";
+    case Ipopt::Solved_To_Acceptable_Level:
+      return "Solved_To_Acceptable_Level";
+    case Ipopt::Infeasible_Problem_Detected:
+      return "Infeasible_Problem_Detected";
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      return "Search_Direction_Becomes_Too_Small";
+    case Ipopt::Diverging_Iterates:
+      return "Diverging_Iterates";
+    case Ipopt::User_Requested_Stop:
+      return "User_Requested_Stop";
+    case Ipopt::Feasible_Point_Found:
+      return "Feasible_Point_Found";
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return "Maximum_Iterations_Exceeded";
+    case Ipopt::Restoration_Failed:
+      return "Restoration_Failed";
+    case Ipopt::Error_In_Step_Computation:
+      return "Error_In_Step_Computation";
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return "Maximum_CpuTime_Exceeded";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+      return "Not_Enough_Degrees_Of_Freedom";
+    case Ipopt::Invalid_Problem_Definition:
+      return "Invalid_Problem_Definition";
+    case Ipopt::Invalid_Option:
+      return "Invalid_Option";
+    case Ipopt::Invalid_Number_Detected:
+      return "Invalid_Number_Detected";
+    case Ipopt::Unrecoverable_Exception:
+      return "Unrecoverable_Exception";
+    case Ipopt::NonIpopt_Exception_Thrown:
+      return "NonIpopt_Exception_Thrown";
+    case Ipopt::Insufficient_Memory:
+      return "Insufficient_Memory";
+    case Ipopt::Internal_Error:
+      return "Internal_Error";
   }
   return "Unknown_IPOPT_Status";
 }
@@ -123,8 +142,8 @@ class ShootingNlp : public Ipopt::TNLP {
     std::copy(jac_.begin(), jac_.end(), values);
     return true;
   }
-  bool eval_h(Index, const Number* x, bool, Number obj_factor, Index, const Number* lambda, bool, Index,
-              Index* rows, Index* cols, Number* values) override {
+  bool eval_h(Index, const Number* x, bool, Number obj_factor, Index, const Number* lambda, bool, Index, Index* rows,
+              Index* cols, Number* values) override {
     const bool exact = opt_.hessian == HessianApproximation::Exact;
     if (!values) {
       if (exact)
@@ -146,8 +165,8 @@ class ShootingNlp : public Ipopt::TNLP {
     final_lambda.assign(lambda, lambda + m);
   }
 
-  bool intermediate_callback(Ipopt::AlgorithmMode mode, Index iter, Number obj, Number inf_pr, Number inf_du,
-                             Number mu, Number d_norm, Number regularization, Number, Number alpha_pr, Index ls,
+  bool intermediate_callback(Ipopt::AlgorithmMode mode, Index iter, Number obj, Number inf_pr, Number inf_du, Number mu,
+                             Number d_norm, Number regularization, Number, Number alpha_pr, Index ls,
                              const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     iterations = iter;
     const double t = elapsed();
@@ -236,7 +255,8 @@ std::vector<double> initial_point(const Problem& pb, const Transcription& tr, co
       const double t = t0 + T[s] * k / pb.stages[s].intervals;
       auto fill = [&](int i0, int n, const std::vector<double>& constant,
                       const std::vector<std::vector<double>>& samples) {
-        std::vector<double> v = samples.empty() ? std::vector<double>() : interpolate_samples(g.sample_time, samples, t);
+        std::vector<double> v =
+            samples.empty() ? std::vector<double>() : interpolate_samples(g.sample_time, samples, t);
         for (int i = 0; i < n; ++i) {
           double x = constant.empty() ? 0.0 : constant[i];
           if (!v.empty() && !std::isnan(v[i])) x = v[i];
@@ -293,26 +313,38 @@ void set_option(Ipopt::IpoptApplication& app, const std::string& name, const std
 
 Status map_status(Ipopt::ApplicationReturnStatus s, bool wall_time_hit) {
   switch (s) {
-    case Ipopt::Solve_Succeeded: return Status::Optimal;
-    case Ipopt::Solved_To_Acceptable_Level: return Status::Acceptable;
-    case Ipopt::Infeasible_Problem_Detected: return Status::Infeasible;
-    case Ipopt::Search_Direction_Becomes_Too_Small: return Status::SmallStep;
-    case Ipopt::Diverging_Iterates: return Status::Diverging;
-    case Ipopt::User_Requested_Stop: return wall_time_hit ? Status::WallTimeLimit : Status::SolverError;
-    case Ipopt::Maximum_Iterations_Exceeded: return Status::MaxIterations;
-    case Ipopt::Restoration_Failed: return Status::RestorationFailed;
-    case Ipopt::Invalid_Number_Detected: return Status::EvaluationError;
+    case Ipopt::Solve_Succeeded:
+      return Status::Optimal;
+    case Ipopt::Solved_To_Acceptable_Level:
+      return Status::Acceptable;
+    case Ipopt::Infeasible_Problem_Detected:
+      return Status::Infeasible;
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      return Status::SmallStep;
+    case Ipopt::Diverging_Iterates:
+      return Status::Diverging;
+    case Ipopt::User_Requested_Stop:
+      return wall_time_hit ? Status::WallTimeLimit : Status::SolverError;
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return Status::MaxIterations;
+    case Ipopt::Restoration_Failed:
+      return Status::RestorationFailed;
+    case Ipopt::Invalid_Number_Detected:
+      return Status::EvaluationError;
     case Ipopt::Not_Enough_Degrees_Of_Freedom:
     case Ipopt::Invalid_Problem_Definition:
-    case Ipopt::Invalid_Option: return Status::InvalidProblem;
-    default: return Status::SolverError;
+    case Ipopt::Invalid_Option:
+      return Status::InvalidProblem;
+    default:
+      return Status::SolverError;
   }
 }
 
 std::string status_message(Status st, const SolverOptions& opt, int iterations) {
   const std::string it = " after " + std::to_string(iterations) + " iterations";
   switch (st) {
-    case Status::Optimal: return "IPOPT converged to a local optimum (tol " + std::to_string(opt.tolerance) + ")" + it;
+    case Status::Optimal:
+      return "IPOPT converged to a local optimum (tol " + std::to_string(opt.tolerance) + ")" + it;
     case Status::Acceptable:
       return "IPOPT stopped at an acceptable point (looser than tol)" + it + "; check the diagnosis before using it";
     case Status::Infeasible:
@@ -324,14 +356,18 @@ std::string status_message(Status st, const SolverOptions& opt, int iterations) 
              " without converging; raise SolverOptions::max_iterations, improve the guess or the scaling";
     case Status::WallTimeLimit:
       return "stopped by max_wall_time = " + std::to_string(opt.max_wall_time) + " s" + it + "; not converged";
-    case Status::SmallStep: return "IPOPT's search direction became too small" + it + "; the point may be suboptimal";
-    case Status::Diverging: return "IPOPT's iterates diverged" + it + "; bound the variables or rescale the problem";
+    case Status::SmallStep:
+      return "IPOPT's search direction became too small" + it + "; the point may be suboptimal";
+    case Status::Diverging:
+      return "IPOPT's iterates diverged" + it + "; bound the variables or rescale the problem";
     case Status::RestorationFailed:
       return "IPOPT's feasibility restoration failed" + it + "; the problem may be infeasible or badly scaled";
     case Status::EvaluationError:
       return "a function or integration returned non-finite values IPOPT could not recover from" + it;
-    case Status::InvalidProblem: return "IPOPT rejected the problem or an option (see ipopt_status)";
-    case Status::SolverError: return "IPOPT failed" + it + " (see ipopt_status)";
+    case Status::InvalidProblem:
+      return "IPOPT rejected the problem or an option (see ipopt_status)";
+    case Status::SolverError:
+      return "IPOPT failed" + it + " (see ipopt_status)";
   }
   return "";
 }
@@ -357,8 +393,9 @@ Solution solve(const Problem& pb, const SolverOptions& opt, const InitialGuess& 
   pb.validate();
   check_guess(pb, guess);
   if (opt.hessian == HessianApproximation::GaussNewton && !pb.least_squares_only())
-    throw InputError("ocp solver options: hessian = GaussNewton needs an objective made only of Stage::residual "
-                     "terms; use LimitedMemory or rewrite the Lagrange/Mayer terms as residuals");
+    throw InputError(
+        "ocp solver options: hessian = GaussNewton needs an objective made only of Stage::residual "
+        "terms; use LimitedMemory or rewrite the Lagrange/Mayer terms as residuals");
   if (opt.hessian == HessianApproximation::Exact) {
     const std::string missing = pb.first_without_second_order();
     if (!missing.empty())
@@ -369,9 +406,9 @@ Solution solve(const Problem& pb, const SolverOptions& opt, const InitialGuess& 
 
   Transcription tr(pb, opt.integrator);
   if (warm && (static_cast<int>(warm->z.size()) != tr.n() || static_cast<int>(warm->lambda.size()) != tr.m()))
-    throw InputError("ocp warm start: the previous solution has " + std::to_string(warm->z.size()) +
-                     " variables and " + std::to_string(warm->lambda.size()) + " constraints, this problem " +
-                     std::to_string(tr.n()) + " and " + std::to_string(tr.m()) + "; warm-start only the same layout");
+    throw InputError("ocp warm start: the previous solution has " + std::to_string(warm->z.size()) + " variables and " +
+                     std::to_string(warm->lambda.size()) + " constraints, this problem " + std::to_string(tr.n()) +
+                     " and " + std::to_string(tr.m()) + "; warm-start only the same layout");
   std::vector<double> z0 = warm ? warm->z : initial_point(pb, tr, guess);
 
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication(false);

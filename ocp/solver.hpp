@@ -38,27 +38,27 @@ enum class HessianApproximation {
 struct SolverOptions {
   IntegratorOptions integrator;
   HessianApproximation hessian = HessianApproximation::LimitedMemory;
-  int lbfgs_memory = 6;           ///< IPOPT limited_memory_max_history
-  double tolerance = 1e-8;        ///< IPOPT tol (scaled overall optimality error)
+  int lbfgs_memory = 6;                ///< IPOPT limited_memory_max_history
+  double tolerance = 1e-8;             ///< IPOPT tol (scaled overall optimality error)
   double constraint_tolerance = 1e-8;  ///< IPOPT constr_viol_tol (absolute, unscaled)
-  int max_iterations = 3000;      ///< IPOPT max_iter
+  int max_iterations = 3000;           ///< IPOPT max_iter
   /// IPOPT may stop early at a point meeting its looser "acceptable" tolerances
   /// (Status::Acceptable). Off by default: solve to `tolerance` or report failure.
   bool allow_acceptable = false;
-  double max_wall_time = kInf;    ///< [s] stop after this wall time (checked once per iteration)
-  bool use_scaling = true;        ///< use the problem's scales; false: IPOPT without scaling
+  double max_wall_time = kInf;  ///< [s] stop after this wall time (checked once per iteration)
+  bool use_scaling = true;      ///< use the problem's scales; false: IPOPT without scaling
   /// One line per IPOPT iteration ("ocp:  12  1.234567e+00 ..." after a header
   /// line); empty (the default): none.
   Progress progress;
-  int ipopt_print_level = 0;      ///< IPOPT's own output (0 = silent, 5 = IPOPT default)
+  int ipopt_print_level = 0;  ///< IPOPT's own output (0 = silent, 5 = IPOPT default)
   std::string linear_solver = "mumps";
   /// Extra IPOPT options by name, e.g. {"mu_strategy", "adaptive"}. Values are
   /// parsed as integer, then number, then taken as a string.
   std::vector<std::pair<std::string, std::string>> ipopt_options;
-  int diagnosis_count = 10;       ///< how many violated constraints / active bounds to list
-  double active_tolerance = 1e-6; ///< a variable within this (relative) distance of a bound is active
+  int diagnosis_count = 10;        ///< how many violated constraints / active bounds to list
+  double active_tolerance = 1e-6;  ///< a variable within this (relative) distance of a bound is active
 
-  std::string validate() const;   ///< empty if valid, else a one-line message naming the option
+  std::string validate() const;  ///< empty if valid, else a one-line message naming the option
 };
 
 enum class Status {
@@ -78,12 +78,12 @@ const char* to_string(Status s);
 
 struct Summary {
   Status status = Status::SolverError;
-  std::string ipopt_status;          ///< IPOPT's ApplicationReturnStatus name, verbatim
-  std::string message;               ///< one line: what happened and what to try
+  std::string ipopt_status;  ///< IPOPT's ApplicationReturnStatus name, verbatim
+  std::string message;       ///< one line: what happened and what to try
   int iterations = 0;
-  double objective = std::numeric_limits<double>::quiet_NaN();  ///< unscaled
+  double objective = std::numeric_limits<double>::quiet_NaN();             ///< unscaled
   double constraint_violation = std::numeric_limits<double>::quiet_NaN();  ///< max |violation|, unscaled
-  double wall_time = 0;              ///< [s]
+  double wall_time = 0;                                                    ///< [s]
   int variables = 0, constraints = 0, jacobian_nonzeros = 0;
 
   bool converged() const { return status == Status::Optimal; }
@@ -93,32 +93,32 @@ struct Summary {
 };
 
 struct ActiveBound {
-  std::string name;      ///< e.g. "control 'F' at stage 'swing' node 3"
+  std::string name;  ///< e.g. "control 'F' at stage 'swing' node 3"
   double value, bound;
   bool upper;
-  double multiplier;     ///< IPOPT's bound multiplier (>= 0)
+  double multiplier;  ///< IPOPT's bound multiplier (>= 0)
 };
 struct Violation {
-  std::string name;      ///< e.g. "path 'clearance' at stage 'swing' node 7"
+  std::string name;  ///< e.g. "path 'clearance' at stage 'swing' node 7"
   double value, lower, upper;
-  double amount;         ///< distance to the feasible interval, > 0
+  double amount;  ///< distance to the feasible interval, > 0
 };
 /// Post-solve diagnosis: what limits the solution and what is not satisfied.
 struct Diagnosis {
-  int active_bound_count = 0;               ///< all active bounds
-  std::vector<ActiveBound> active_bounds;   ///< the first SolverOptions::diagnosis_count, largest multiplier first
-  int violation_count = 0;                  ///< constraints violated by more than constraint_tolerance
-  std::vector<Violation> violations;        ///< the worst ones, largest first
-  std::string report() const;               ///< multi-line text for people
+  int active_bound_count = 0;              ///< all active bounds
+  std::vector<ActiveBound> active_bounds;  ///< the first SolverOptions::diagnosis_count, largest multiplier first
+  int violation_count = 0;                 ///< constraints violated by more than constraint_tolerance
+  std::vector<Violation> violations;       ///< the worst ones, largest first
+  std::string report() const;              ///< multi-line text for people
 };
 
 /// Trajectory of one stage at its shooting nodes.
 struct StageResult {
   std::string name;
-  double start_time = 0;  ///< [s] since the start of stage 0
-  double duration = 0;    ///< [s]
-  std::vector<double> time;                 ///< N+1 node times, global [s]
-  std::vector<std::vector<double>> states;  ///< N+1 rows of nx
+  double start_time = 0;                      ///< [s] since the start of stage 0
+  double duration = 0;                        ///< [s]
+  std::vector<double> time;                   ///< N+1 node times, global [s]
+  std::vector<std::vector<double>> states;    ///< N+1 rows of nx
   std::vector<std::vector<double>> controls;  ///< N+1 rows of nu (piecewise constant: the interval's value)
   std::vector<std::vector<double>> outputs;   ///< N+1 rows of Stage::outputs (empty if none)
 };
@@ -138,18 +138,18 @@ struct Solution {
 /// interpolated linearly at the node times and held constant outside their
 /// time range; NaN entries are "not measured" and fall back to `state`/`control`.
 struct InitialGuess {
-  std::vector<double> state, control;  ///< constant guesses (size nx / nu, or empty)
-  std::vector<double> parameters;      ///< size np or empty
-  std::vector<double> durations;       ///< per stage, or empty (Stage::duration)
-  std::vector<double> sample_time;     ///< [s] global time (stage 0 starts at 0), increasing
+  std::vector<double> state, control;                ///< constant guesses (size nx / nu, or empty)
+  std::vector<double> parameters;                    ///< size np or empty
+  std::vector<double> durations;                     ///< per stage, or empty (Stage::duration)
+  std::vector<double> sample_time;                   ///< [s] global time (stage 0 starts at 0), increasing
   std::vector<std::vector<double>> sample_states;    ///< rows of nx (or empty)
   std::vector<std::vector<double>> sample_controls;  ///< rows of nu (or empty)
 };
 
 /// Linear interpolation of `values` (rows) at time t, held at the ends.
 /// NaN components stay NaN. `time` must be increasing.
-std::vector<double> interpolate_samples(const std::vector<double>& time,
-                                        const std::vector<std::vector<double>>& values, double t);
+std::vector<double> interpolate_samples(const std::vector<double>& time, const std::vector<std::vector<double>>& values,
+                                        double t);
 
 /// Solves the problem. Throws InputError for an invalid problem or options;
 /// every other outcome (including IPOPT failures) is reported in the Summary.

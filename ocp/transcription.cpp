@@ -192,9 +192,7 @@ int Transcription::u_index(int s, int k) const {
   return un[std::min<int>(k, static_cast<int>(un.size()) - 1)];
 }
 
-double Transcription::duration(const double* z, int s) const {
-  return T_[s] >= 0 ? z[T_[s]] : pb_.stages[s].duration;
-}
+double Transcription::duration(const double* z, int s) const { return T_[s] >= 0 ? z[T_[s]] : pb_.stages[s].duration; }
 
 double Transcription::dt_dT(int s, int k) const { return double(k) / pb_.stages[s].intervals; }
 
@@ -223,8 +221,8 @@ void Transcription::node_eval(const NodeFunction& fn, const double* z, int s, in
   w.push_back(t);
   const int nxu = nx_ + nu_, nd = nxu + np_ + 1, dim = fn.dim();
   std::vector<double> J;
-  jet_jacobian(w, dim, [&](const Jet* wj, Jet* out) { fn(wj[nd - 1], wj, wj + nx_, np_ ? wj + nxu : nullptr, out); },
-               val, J);
+  jet_jacobian(
+      w, dim, [&](const Jet* wj, Jet* out) { fn(wj[nd - 1], wj, wj + nx_, np_ ? wj + nxu : nullptr, out); }, val, J);
   // Columns [x | u | p | t] -> node_cols [x | u | p | T] with dt/dT = k/N.
   const bool freeT = T_[s] >= 0;
   const int nc = nd - 1 + (freeT ? 1 : 0);
@@ -269,8 +267,8 @@ bool Transcription::eval_link(const Block& b, const double* z, double* val, std:
   std::vector<double> w(xa, xa + nx_);
   w.insert(w.end(), xb, xb + nx_);
   if (np_) w.insert(w.end(), p, p + np_);
-  jet_jacobian(w, b.dim, [&](const Jet* wj, Jet* out) { lc.g(wj, wj + nx_, np_ ? wj + 2 * nx_ : nullptr, out); },
-               val, *jac);
+  jet_jacobian(
+      w, b.dim, [&](const Jet* wj, Jet* out) { lc.g(wj, wj + nx_, np_ ? wj + 2 * nx_ : nullptr, out); }, val, *jac);
   return all_finite(val, b.dim);
 }
 
@@ -304,8 +302,12 @@ bool Transcription::eval(const double* z, double& f, double* g) {
         }
         break;
       }
-      case Kind::Path: node_eval(st.path[b.item].g, z, b.stage, b.node, gb, nullptr); break;
-      case Kind::Point: node_eval(pb_.point_constraints[b.item].g, z, b.stage, b.node, gb, nullptr); break;
+      case Kind::Path:
+        node_eval(st.path[b.item].g, z, b.stage, b.node, gb, nullptr);
+        break;
+      case Kind::Point:
+        node_eval(pb_.point_constraints[b.item].g, z, b.stage, b.node, gb, nullptr);
+        break;
       case Kind::Link:
         if (!eval_link(b, z, gb, nullptr)) return false;
         break;
@@ -340,8 +342,8 @@ bool Transcription::eval_derivatives(const double* z, double* grad, double* jac)
       case Kind::Continuity: {
         const double *x0, *ua, *ub;
         interval_inputs(z, b.stage, b.node, x0, ua, ub);
-        if (!integrate_with_sensitivities(interval_spec(b.stage, b.node), integ_, x0, ua, ub,
-                                          np_ ? z + p0_ : nullptr, duration(z, b.stage), T_[b.stage] >= 0, ir))
+        if (!integrate_with_sensitivities(interval_spec(b.stage, b.node), integ_, x0, ua, ub, np_ ? z + p0_ : nullptr,
+                                          duration(z, b.stage), T_[b.stage] >= 0, ir))
           return false;
         std::copy(ir.dx1.begin(), ir.dx1.end(), jb);
         if (!st.lagrange.empty())

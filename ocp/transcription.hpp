@@ -48,8 +48,7 @@ class Transcription {
 
   const std::vector<std::string>& variable_names() const { return var_names_; }
   const std::vector<std::string>& constraint_names() const { return con_names_; }
-  void bounds(std::vector<double>& zl, std::vector<double>& zu, std::vector<double>& gl,
-              std::vector<double>& gu) const;
+  void bounds(std::vector<double>& zl, std::vector<double>& zu, std::vector<double>& gl, std::vector<double>& gu) const;
   /// Scale factors in IPOPT's convention (scaled = factor · value).
   void scaling(std::vector<double>& z_factor, std::vector<double>& g_factor) const;
 
@@ -90,15 +89,15 @@ class Transcription {
     Kind kind;
     int stage = 0, node = 0, item = 0;  // item: path/point/link index
     int row0 = 0, dim = 0;
-    std::vector<int> cols;              // dense part columns
+    std::vector<int> cols;                     // dense part columns
     std::vector<std::pair<int, double>> diag;  // (first column, coefficient) of ±I parts
-    int jac0 = 0;                       // offset of this block's values
+    int jac0 = 0;                              // offset of this block's values
   };
   struct Element {
-    int block = -1;         // constraint block whose rows belong to it, or -1 (objective only)
-    std::vector<int> cols;  // variables it depends on
-    int mayer_stage = -1;   // objective only: Mayer term of this stage, or
-    int residual = -1;      // the residual term residuals_[residual]
+    int block = -1;          // constraint block whose rows belong to it, or -1 (objective only)
+    std::vector<int> cols;   // variables it depends on
+    int mayer_stage = -1;    // objective only: Mayer term of this stage, or
+    int residual = -1;       // the residual term residuals_[residual]
     std::vector<int> entry;  // cols²: index into the exact Hessian values, -1 above the diagonal
   };
   struct Residual {
@@ -125,7 +124,7 @@ class Transcription {
   IntegratorOptions integ_;
   int nx_, nu_, np_;
   int n_ = 0, m_ = 0, nnz_jac_ = 0, p0_ = 0;
-  std::vector<int> x0_;                 // per stage: index of x_{s,0}
+  std::vector<int> x0_;                  // per stage: index of x_{s,0}
   std::vector<std::vector<int>> unode_;  // per stage: control index per node (or interval)
   std::vector<int> T_;
   std::vector<Block> blocks_;

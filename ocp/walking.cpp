@@ -5,9 +5,9 @@
 #include <limits>
 #include <memory>
 
+#include "core/error.hpp"
 #include "model/activation_dynamics.hpp"
 #include "model/constrained_dynamics.hpp"
-#include "core/error.hpp"
 #include "model/impact.hpp"
 #include "model/kinematics.hpp"
 
@@ -77,8 +77,8 @@ bool load_state(WalkShared& s, WalkWork<T>& w, int set, const T* x, const T* u, 
     w.qd[i] = x[kDofs + i];
     w.tau[i] = T(0);
   }
-  add_drive_torques(s.body.drives, s.body.muscles, p, [&](size_t m) { return s.act[m] >= 0 ? x[s.act[m]] : u[m]; },
-                    w.q, w.qd, w.tau);
+  add_drive_torques(
+      s.body.drives, s.body.muscles, p, [&](size_t m) { return s.act[m] >= 0 ? x[s.act[m]] : u[m]; }, w.q, w.qd, w.tau);
   if (with_exo) add_exo_torques(s.exo[set], p, u, w.q, w.qd, w.tau);
   return true;
 }
@@ -100,8 +100,7 @@ struct WalkOde {
       xdot[kDofs + i] = w.data.qdd[i];
     }
     for (size_t m = 0; m < s->act.size(); ++m)
-      if (s->act[m] >= 0)
-        xdot[s->act[m]] = activation_rate_smooth(u[m], x[s->act[m]], s->body.muscles.activation);
+      if (s->act[m] >= 0) xdot[s->act[m]] = activation_rate_smooth(u[m], x[s->act[m]], s->body.muscles.activation);
   }
 };
 
@@ -362,7 +361,9 @@ SagittalWalker make_sagittal_walker(const Model& subject, const MuscleSet& set) 
     for (const char* pt : {"HEEL_CONTACT", "TOE_CONTACT"}) {
       const std::string name = prefix[s] + std::string(pt);
       const int k = subject.marker_index(name);
-      if (k < 0) throw ModelError("sagittal walker: the model has no contact marker '" + name + "'; use a 39-DoF template model");
+      if (k < 0)
+        throw ModelError("sagittal walker: the model has no contact marker '" + name +
+                         "'; use a 39-DoF template model");
       const auto& mk = subject.markers[k];
       if (out.reduced.anchor[mk.body] != out.foot_body[s])
         throw ModelError("sagittal walker: marker '" + name + "' is not on the foot moved by ankle_flexion" + sides[s]);
@@ -375,7 +376,8 @@ SagittalWalker make_sagittal_walker(const Model& subject, const MuscleSet& set) 
       for (const char* role : {".extensor", ".flexor"}) {
         const std::string name = std::string(j) + sides[s] + role;
         const int idx = set.index(name);
-        if (idx < 0) throw ModelError("sagittal walker: the muscle set has no muscle '" + name + "'; use a full-body set");
+        if (idx < 0)
+          throw ModelError("sagittal walker: the muscle set has no muscle '" + name + "'; use a full-body set");
         out.drives.push_back(MuscleDrive{idx, m.require_dof(std::string(j) + sides[s]), 1.0});
       }
   return out;
@@ -434,14 +436,18 @@ WalkingTask walking_task(const SagittalWalker& body, const WalkingOptions& o) {
 
   const std::array<std::vector<ConstraintTpl<double>>, 2> sets{
       contact_set<double>(body, {{1, 0.0}}), contact_set<double>(body, {{1, 0.0}, {0, task.step_length}})};
-  const std::array<std::vector<ConstraintTpl<Jet>>, 2> jsets{
-      contact_set<Jet>(body, {{1, 0.0}}), contact_set<Jet>(body, {{1, 0.0}, {0, task.step_length}})};
+  const std::array<std::vector<ConstraintTpl<Jet>>, 2> jsets{contact_set<Jet>(body, {{1, 0.0}}),
+                                                             contact_set<Jet>(body, {{1, 0.0}, {0, task.step_length}})};
   std::array<Exoskeleton, 2> engaged{task.exo, task.exo};
   if (o.clutch && !task.exo.springs.empty()) engaged[kSingle].springs.erase(engaged[kSingle].springs.begin());
-  auto shared = std::make_shared<WalkShared>(WalkShared{body, engaged, task.activation_state, o.friction,
-                                                        task.step_length, {},
-                                                        PerScalar<WalkWork>{WalkWork<double>(m, sets),
-                                                                            WalkWork<Jet>(m.cast<Jet>(), jsets)}});
+  auto shared = std::make_shared<WalkShared>(
+      WalkShared{body,
+                 engaged,
+                 task.activation_state,
+                 o.friction,
+                 task.step_length,
+                 {},
+                 PerScalar<WalkWork>{WalkWork<double>(m, sets), WalkWork<Jet>(m.cast<Jet>(), jsets)}});
   // Baumgarte ω = 20/s (critically damped): K_v = 2ω, K_p = ω².
   shared->cdo.baumgarte_velocity_gain = 40.0;
   shared->cdo.baumgarte_position_gain = 400.0;
@@ -490,8 +496,8 @@ WalkingTask walking_task(const SagittalWalker& body, const WalkingOptions& o) {
                                      std::vector<double>(nc, 0.0), std::vector<double>(nc, kInf),
                                      std::vector<double>(nc, 500.0)});
     if (k == kSingle)
-      st.path.push_back(PathConstraint{"swing foot above ground", NodeFunction(2, LeftFoot{shared, false}), {0, 0},
-                                       {kInf, kInf}, {0.05, 0.05}});
+      st.path.push_back(PathConstraint{
+          "swing foot above ground", NodeFunction(2, LeftFoot{shared, false}), {0, 0}, {kInf, kInf}, {0.05, 0.05}});
     st.outputs = NodeFunction(static_cast<int>(task.output_names.size()),
                               WalkOutputs{shared, k, static_cast<int>(task.output_names.size())});
     st.output_names = task.output_names;
@@ -502,15 +508,21 @@ WalkingTask walking_task(const SagittalWalker& body, const WalkingOptions& o) {
     pb.stages.push_back(st);
   }
   pb.stages[kSingle].transition = NodeFunction(nx, HeelStrike{shared, nx});
-  pb.point_constraints.push_back(PointConstraint{"left foot flat at the step length at heel strike", 0, -1,
-                                                 NodeFunction(3, LeftFoot{shared, true}), {0, 0, 0}, {0, 0, 0},
+  pb.point_constraints.push_back(PointConstraint{"left foot flat at the step length at heel strike",
+                                                 0,
+                                                 -1,
+                                                 NodeFunction(3, LeftFoot{shared, true}),
+                                                 {0, 0, 0},
+                                                 {0, 0, 0},
                                                  {0.05, 0.05, 0.05}});
   // Mirror map: hip/knee/ankle and activations swap sides.
   std::vector<int> mirror(nx);
   for (int i = 0; i < nx; ++i) mirror[i] = i;
   for (int s = 0; s < 2; ++s)
     for (int dof : {body.hip[s], body.knee[s], body.ankle[s]}) {
-      const int other = dof == body.hip[s] ? body.hip[1 - s] : dof == body.knee[s] ? body.knee[1 - s] : body.ankle[1 - s];
+      const int other = dof == body.hip[s]    ? body.hip[1 - s]
+                        : dof == body.knee[s] ? body.knee[1 - s]
+                                              : body.ankle[1 - s];
       mirror[dof] = other;
       mirror[kDofs + dof] = kDofs + other;
     }
@@ -529,7 +541,8 @@ WalkingTask walking_task(const SagittalWalker& body, const WalkingOptions& o) {
   for (int i = kDofs; i < 2 * kDofs; ++i) pb.state_scale[i] = 3.0;
 
   for (const auto& [name, v] : task.exo.design_values())
-    if (v->optimise && v->index >= static_cast<int>(task.guess.parameters.size())) task.guess.parameters.push_back(v->value);
+    if (v->optimise && v->index >= static_cast<int>(task.guess.parameters.size()))
+      task.guess.parameters.push_back(v->value);
   walking_guess(*shared, o, nx, task.guess);
   return task;
 }

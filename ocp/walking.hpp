@@ -78,11 +78,12 @@ namespace bodytwin::ocp {
 
 struct SagittalWalker {
   ReducedModel reduced;
-  MuscleSet muscles;               ///< passive curves off
-  std::vector<MuscleDrive> drives;  ///< one per control, in control order (left then right; hip, knee, ankle; extensor, flexor)
-  int root_x = -1, root_z = -1, root_pitch = -1;  ///< reduced DoFs
+  MuscleSet muscles;  ///< passive curves off
+  std::vector<MuscleDrive>
+      drives;  ///< one per control, in control order (left then right; hip, knee, ankle; extensor, flexor)
+  int root_x = -1, root_z = -1, root_pitch = -1;                ///< reduced DoFs
   std::array<int, 2> hip{-1, -1}, knee{-1, -1}, ankle{-1, -1};  ///< reduced DoFs, index 0 = left, 1 = right
-  std::array<int, 2> shank_body{-1, -1}, foot_body{-1, -1};      ///< reduced bodies
+  std::array<int, 2> shank_body{-1, -1}, foot_body{-1, -1};     ///< reduced bodies
   /// [m] heel and toe contact points (markers *HEEL_CONTACT / *TOE_CONTACT, on the sole) in the foot body.
   std::array<Eigen::Vector3d, 2> heel, toe;
 };
@@ -93,17 +94,17 @@ struct SagittalWalker {
 SagittalWalker make_sagittal_walker(const Model& subject, const MuscleSet& set);
 
 struct WalkingOptions {
-  double speed = 1.2;                              ///< [m/s] average forward speed
-  std::array<int, 2> intervals{20, 6};             ///< single, double support
-  std::array<double, 2> durations{0.42, 0.12};     ///< [s] single, double support (step 0.54 s)
-  double friction = 0.8;                           ///< μ of the friction cone
-  double swing_height = 0.05;                      ///< [m] foot lift of the initial guess at mid-swing
+  double speed = 1.2;                           ///< [m/s] average forward speed
+  std::array<int, 2> intervals{20, 6};          ///< single, double support
+  std::array<double, 2> durations{0.42, 0.12};  ///< [s] single, double support (step 0.54 s)
+  double friction = 0.8;                        ///< μ of the friction cone
+  double swing_height = 0.05;                   ///< [m] foot lift of the initial guess at mid-swing
   /// Hip and knee muscles with activation dynamics too (controls = 12 excitations,
   /// activations periodic); false: only the ankle muscles, hip and knee driven by activations.
   bool all_activation_dynamics = true;
-  bool exo = false;                                ///< add the ankle springs
+  bool exo = false;                                             ///< add the ankle springs
   DesignValue stiffness = DesignValue::free(50.0, 0.0, 400.0);  ///< [N·m/rad] per ankle
-  DesignValue rest_angle = DesignValue::free(0.0, -0.3, 0.3);    ///< [rad] ankle dorsiflexion at zero spring torque
+  DesignValue rest_angle = DesignValue::free(0.0, -0.3, 0.3);   ///< [rad] ankle dorsiflexion at zero spring torque
   /// Each spring engaged only while its foot is on the ground (a clutch, as in
   /// passive ankle exoskeletons): the left one in double support only; the
   /// right one (in stance for the whole step) always. false: always engaged.
@@ -127,12 +128,12 @@ WalkingTask walking_task(const SagittalWalker& body, const WalkingOptions& optio
 
 /// Figures of one solved walking task.
 struct WalkingReport {
-  double objective = 0;                 ///< ∫ Σ u² dt over the step [s]
-  double peak_ankle_plantarflexion = 0; ///< max human (muscle) plantarflexion moment of either ankle [N·m]
-  double peak_spring_torque = 0;        ///< max |spring torque| of either ankle [N·m] (0 without exo)
-  double min_normal_force = 0;          ///< smallest heel or toe normal force in contact [N]
-  double stiffness = 0, rest_angle = 0; ///< design used [N·m/rad], [rad] (0 without exo)
-  double step_length = 0;               ///< [m]
+  double objective = 0;                  ///< ∫ Σ u² dt over the step [s]
+  double peak_ankle_plantarflexion = 0;  ///< max human (muscle) plantarflexion moment of either ankle [N·m]
+  double peak_spring_torque = 0;         ///< max |spring torque| of either ankle [N·m] (0 without exo)
+  double min_normal_force = 0;           ///< smallest heel or toe normal force in contact [N]
+  double stiffness = 0, rest_angle = 0;  ///< design used [N·m/rad], [rad] (0 without exo)
+  double step_length = 0;                ///< [m]
 };
 WalkingReport walking_report(const WalkingTask& task, const Solution& solution);
 

@@ -41,8 +41,9 @@ void stride_series(const Solution& s, const Column& c, std::vector<double>& t, s
     for (const auto& st : s.stages)
       for (size_t k = 0; k < st.time.size(); ++k) {
         const int i = half == 0 ? c.right : c.left;
-        const std::vector<double>& row =
-            c.kind == Column::State ? st.states[k] : c.kind == Column::Control ? st.controls[k] : st.outputs[k];
+        const std::vector<double>& row = c.kind == Column::State     ? st.states[k]
+                                         : c.kind == Column::Control ? st.controls[k]
+                                                                     : st.outputs[k];
         t.push_back(st.time[k] + half * T);
         y.push_back(c.sign * row[i]);
       }
@@ -71,9 +72,12 @@ std::string figure2(const WalkingTask& task, const Solution& s, const std::strin
   for (const char* role : {"extensor", "flexor"}) {
     const std::string r = std::string("ankle_flexion_r.") + role, l = std::string("ankle_flexion_l.") + role;
     const std::string label = std::string(role) == "extensor" ? "plantarflexors (extensor)" : "dorsiflexors (flexor)";
-    add_series(e, s, Column{Column::Control, find(pb.control_names, r + ".excitation"), find(pb.control_names, l + ".excitation")},
-               label);
-    add_series(a, s, Column{Column::State, find(pb.state_names, r + ".activation"), find(pb.state_names, l + ".activation")},
+    add_series(
+        e, s,
+        Column{Column::Control, find(pb.control_names, r + ".excitation"), find(pb.control_names, l + ".excitation")},
+        label);
+    add_series(a, s,
+               Column{Column::State, find(pb.state_names, r + ".activation"), find(pb.state_names, l + ".activation")},
                label);
     add_series(m, s,
                Column{Column::Output, find(task.output_names, std::string("ankle_") + role + "_torque_r_Nm"),
@@ -81,7 +85,8 @@ std::string figure2(const WalkingTask& task, const Solution& s, const std::strin
                label);
   }
   add_series(m, s,
-             Column{Column::Output, find(task.output_names, "ankle_moment_r_Nm"), find(task.output_names, "ankle_moment_l_Nm")},
+             Column{Column::Output, find(task.output_names, "ankle_moment_r_Nm"),
+                    find(task.output_names, "ankle_moment_l_Nm")},
              "net muscle moment", true);
   if (!task.exo.springs.empty())
     add_series(m, s,
@@ -101,7 +106,7 @@ std::string figure2(const WalkingTask& task, const Solution& s, const std::strin
 }  // namespace
 
 WalkingStudySummary run_walking_study(const Model& subject, const MuscleSet& muscles, const WalkingStudyOptions& o,
-                                     const std::string& dir_in, const Progress& log) {
+                                      const std::string& dir_in, const Progress& log) {
   const SagittalWalker body = make_sagittal_walker(subject, muscles);
   const std::string dir = dir_in.empty() || dir_in.back() == '/' ? dir_in : dir_in + "/";
   WalkingOptions wo = o.walking;
@@ -141,8 +146,9 @@ WalkingStudySummary run_walking_study(const Model& subject, const MuscleSet& mus
         if (v->optimise) design["values"][name]["bounds"] = {v->lower, v->upper};
       }
       design["exoskeleton"] = o.exo_name;
-      design["units"] = "SI: stiffness N·m/rad, rest_angle rad of ankle dorsiflexion; one spring per ankle, "
-                        "both with these values";
+      design["units"] =
+          "SI: stiffness N·m/rad, rest_angle rad of ankle dorsiflexion; one spring per ankle, "
+          "both with these values";
     }
   }
   WalkingStudySummary result;
@@ -156,17 +162,19 @@ WalkingStudySummary run_walking_study(const Model& subject, const MuscleSet& mus
   write_file_atomic(dir + "design.json", design.dump(2) + "\n");
 
   for (size_t k = 0; k < sols.size(); ++k)
-    write_file_atomic(dir + (k == 0 ? "ankle_figure2_no_exo.svg" : "ankle_figure2_exo.svg"),
-                      figure2(tasks[k], sols[k],
-                              "Right ankle over one stride " + (k == 0 ? std::string("without exo") : "with the " + o.exo_name)));
+    write_file_atomic(
+        dir + (k == 0 ? "ankle_figure2_no_exo.svg" : "ankle_figure2_exo.svg"),
+        figure2(tasks[k], sols[k],
+                "Right ankle over one stride " + (k == 0 ? std::string("without exo") : "with the " + o.exo_name)));
   SvgPlot moment("Ankle plantarflexion moment over one stride", "time [s]", "moment [N·m] (+ plantarflexion)");
   const auto& names = tasks[1].output_names;
   const Column human{Column::Output, find(names, "ankle_moment_r_Nm"), find(names, "ankle_moment_l_Nm"), -1.0};
   add_series(moment, sols[0], human, "human, without exo");
   add_series(moment, sols[1], human, "human, with " + o.exo_name);
-  add_series(moment, sols[1],
-             Column{Column::Output, find(names, "ankle_spring_torque_r_Nm"), find(names, "ankle_spring_torque_l_Nm"), -1.0},
-             "spring", true);
+  add_series(
+      moment, sols[1],
+      Column{Column::Output, find(names, "ankle_spring_torque_r_Nm"), find(names, "ankle_spring_torque_l_Nm"), -1.0},
+      "spring", true);
   mark_events(moment, sols[0]);
   write_file_atomic(dir + "ankle_moment.svg", moment.to_svg());
   result.design = design;

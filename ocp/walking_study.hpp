@@ -27,8 +27,8 @@
 ///   ankle_moment.svg               human ankle plantarflexion moment with/without
 ///                                  the device and the spring torque over the stride
 
-#include <nlohmann/json.hpp>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "core/progress.hpp"
@@ -56,7 +56,7 @@ struct WalkingStudySummary {
 /// ModelError/InputError for a subject model or muscle set the task cannot
 /// use; a solve that does not converge is reported in the result (its files
 /// are still written).
-WalkingStudySummary run_walking_study(const Model& subject, const MuscleSet& muscles, const WalkingStudyOptions& options,
-                                     const std::string& dir, const Progress& log);
+WalkingStudySummary run_walking_study(const Model& subject, const MuscleSet& muscles,
+                                      const WalkingStudyOptions& options, const std::string& dir, const Progress& log);
 
 }  // namespace bodytwin::ocp

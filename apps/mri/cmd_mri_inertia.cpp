@@ -42,17 +42,22 @@ bool is_nifti(const std::string& path) {
 
 mri::LabelVolume load_labels(const MriOptions& o, std::vector<std::string>& warnings) {
   if (is_nifti(o.labels)) {
-    if (!o.spacing_mm.empty()) warnings.push_back("--spacing-mm is ignored for NIfTI files (their header gives the spacing)");
+    if (!o.spacing_mm.empty())
+      warnings.push_back("--spacing-mm is ignored for NIfTI files (their header gives the spacing)");
     return mri::read_nifti(o.labels, &warnings);
   }
   if (o.spacing_mm.empty())
-    throw InputError("--labels " + o.labels + ": image stacks need --spacing-mm SX,SY,SZ (column, row, slice spacing in mm)");
+    throw InputError("--labels " + o.labels +
+                     ": image stacks need --spacing-mm SX,SY,SZ (column, row, slice spacing in mm)");
   const std::vector<double> sp = parse_number_list(o.spacing_mm, "--spacing-mm");
   if (sp.size() != 3) throw InputError("--spacing-mm: give 3 numbers SX,SY,SZ in mm, e.g. 0.8,0.8,2");
   mri::SliceOrder order;
-  if (o.slice_order == "ascending") order = mri::SliceOrder::Ascending;
-  else if (o.slice_order == "descending") order = mri::SliceOrder::Descending;
-  else throw InputError("--slice-order: '" + o.slice_order + "' is not ascending or descending");
+  if (o.slice_order == "ascending")
+    order = mri::SliceOrder::Ascending;
+  else if (o.slice_order == "descending")
+    order = mri::SliceOrder::Descending;
+  else
+    throw InputError("--slice-order: '" + o.slice_order + "' is not ascending or descending");
   const std::vector<std::string> files =
       std::filesystem::is_directory(o.labels) ? mri::list_label_images(o.labels) : std::vector<std::string>{o.labels};
   return mri::read_label_stack(files, Eigen::Vector3d(sp[0], sp[1], sp[2]) * 1e-3, order);
@@ -65,7 +70,8 @@ calib::SubjectDescription subject_inputs(MriOptions& o) {
   calib::SubjectDescription subject = calib::load_subject(o.subject);
   if (o.labels.empty() || o.map.empty()) {
     if (!subject.mri)
-      throw InputError("--subject " + o.subject + ": has no mri section (mri: {labels: FILE, label_map: FILE}); give --labels and --map");
+      throw InputError("--subject " + o.subject +
+                       ": has no mri section (mri: {labels: FILE, label_map: FILE}); give --labels and --map");
     if (o.labels.empty()) o.labels = subject.mri->labels;
     if (o.map.empty()) o.map = subject.mri->label_map;
   }
@@ -90,7 +96,8 @@ void run(MriOptions o) {
     inputs = subject->input_files();
   }
   if (o.labels.empty() || o.map.empty())
-    throw InputError(std::string(o.labels.empty() ? "--labels" : "--map") + " is required (or --subject with an mri section)");
+    throw InputError(std::string(o.labels.empty() ? "--labels" : "--map") +
+                     " is required (or --subject with an mri section)");
   // Volume and map first: their errors come before the slower scaling.
   mri::LabelVolume volume = load_labels(o, warnings);
   const mri::LabelMap map = mri::load_label_map(o.map);
@@ -109,8 +116,9 @@ void run(MriOptions o) {
   opt.cloud.pcl_cross_check = !o.no_pcl_check;
   if (!o.quiet) opt.progress = [](const std::string& line) { std::cerr << "bodytwin: mri-inertia: " << line << "\n"; };
   if (!o.quiet)
-    std::cerr << "bodytwin: mri-inertia: " << volume.dim[0] << "x" << volume.dim[1] << "x" << volume.dim[2] << " voxels of "
-              << std::setprecision(4) << volume.spacing().transpose() * 1e3 << " mm from " << o.labels << "\n";
+    std::cerr << "bodytwin: mri-inertia: " << volume.dim[0] << "x" << volume.dim[1] << "x" << volume.dim[2]
+              << " voxels of " << std::setprecision(4) << volume.spacing().transpose() * 1e3 << " mm from " << o.labels
+              << "\n";
   mri::MriInertiaSummary s = mri::compute_mri_inertia(volume, map, opt, has_model ? &model : nullptr);
   s.warnings.insert(s.warnings.begin(), warnings.begin(), warnings.end());
   for (const auto& w : s.warnings) std::cerr << "bodytwin: warning: " << w << "\n";
@@ -130,21 +138,25 @@ void run(MriOptions o) {
   }
   write_file_atomic((std::filesystem::path(o.outdir) / "mass_profile.svg").string(), plot.to_svg(), inputs);
 
-  std::cout << std::left << std::setw(16) << "segment" << std::right << std::setw(9) << "voxels" << std::setw(12) << "volume cm3"
-            << std::setw(10) << "mass kg" << std::setw(30) << "COM scanner [mm]" << std::setw(12) << "reg rms mm" << "\n";
+  std::cout << std::left << std::setw(16) << "segment" << std::right << std::setw(9) << "voxels" << std::setw(12)
+            << "volume cm3" << std::setw(10) << "mass kg" << std::setw(30) << "COM scanner [mm]" << std::setw(12)
+            << "reg rms mm"
+            << "\n";
   for (const auto& r : s.segments) {
     std::ostringstream com;
     com << std::fixed << std::setprecision(1) << r.scanner.com.x() * 1e3 << ", " << r.scanner.com.y() * 1e3 << ", "
         << r.scanner.com.z() * 1e3;
-    std::cout << std::left << std::setw(16) << r.name << std::right << std::setw(9) << r.scanner.voxel_count << std::fixed
-              << std::setprecision(2) << std::setw(12) << r.scanner.volume * 1e6 << std::setprecision(4) << std::setw(10)
-              << r.scanner.mass << std::setw(30) << com.str() << std::setw(12);
-    if (r.registered) std::cout << std::setprecision(2) << r.registration.rms_residual * 1e3;
-    else std::cout << "-";
+    std::cout << std::left << std::setw(16) << r.name << std::right << std::setw(9) << r.scanner.voxel_count
+              << std::fixed << std::setprecision(2) << std::setw(12) << r.scanner.volume * 1e6 << std::setprecision(4)
+              << std::setw(10) << r.scanner.mass << std::setw(30) << com.str() << std::setw(12);
+    if (r.registered)
+      std::cout << std::setprecision(2) << r.registration.rms_residual * 1e3;
+    else
+      std::cout << "-";
     std::cout << "\n";
   }
-  std::cerr << "bodytwin: wrote " << base << ".json, " << base << ".csv, mass_profile.svg (" << s.segments.size() << " segments, "
-            << std::setprecision(2) << s.seconds << " s)\n";
+  std::cerr << "bodytwin: wrote " << base << ".json, " << base << ".csv, mass_profile.svg (" << s.segments.size()
+            << " segments, " << std::setprecision(2) << s.seconds << " s)\n";
 
   if (has_model) {
     const mri::MergeReport rep = mri::merge_mri_inertia(model, s.segments);
@@ -156,8 +168,8 @@ void run(MriOptions o) {
       std::cerr << "bodytwin: warning: MRI segment '" << u << "' has no model segment of that name; not merged\n";
     for (const auto& r : rep.segments)
       if (r.source == "mri")
-        std::cout << "merged " << r.segment << ": mass " << std::setprecision(3) << r.mass_before << " -> " << r.mass_after
-                  << " kg, COM shift " << std::setprecision(1) << r.com_shift() * 1e3 << " mm\n";
+        std::cout << "merged " << r.segment << ": mass " << std::setprecision(3) << r.mass_before << " -> "
+                  << r.mass_after << " kg, COM shift " << std::setprecision(1) << r.com_shift() * 1e3 << " mm\n";
     std::cerr << "bodytwin: wrote " << urdf << " (" << rep.replaced() << " segments from MRI) and " << table << "\n";
   }
 }
@@ -165,34 +177,49 @@ void run(MriOptions o) {
 void setup(CLI::App& app) {
   auto o = std::make_shared<MriOptions>();
   CLI::App* c = app.add_subcommand(kMriInertiaName, kMriInertiaSummary);
-  c->add_option("--labels", o->labels, "label volume: .nii/.nii.gz, or PNG/TIFF label images (a folder, one file per slice, or a multi-page TIFF); "
-                "required unless --subject has an mri section")
+  c->add_option(
+       "--labels", o->labels,
+       "label volume: .nii/.nii.gz, or PNG/TIFF label images (a folder, one file per slice, or a multi-page TIFF); "
+       "required unless --subject has an mri section")
       ->check(CLI::ExistingPath);
-  c->add_option("--map", o->map, "label map YAML: labels: {LABEL: {segment: NAME, tissue: NAME}}, optional densities [kg/m^3], cuts, landmarks; "
-                "required unless --subject has an mri section")
+  c->add_option(
+       "--map", o->map,
+       "label map YAML: labels: {LABEL: {segment: NAME, tissue: NAME}}, optional densities [kg/m^3], cuts, landmarks; "
+       "required unless --subject has an mri section")
       ->check(CLI::ExistingFile);
-  CLI::Option* model_opt = c->add_option("--model", o->model, "URDF model: registered segments replace its inertia; writes OUTDIR/model.urdf and merge.csv")
-      ->check(CLI::ExistingFile);
-  c->add_option("--subject", o->subject, "subject YAML: the model to update is the subject scaled as by `bodytwin scale` "
-                "(static trial, landmarks, functional trials); its mri section gives --labels/--map when they are omitted; "
-                "writes OUTDIR/model.urdf and merge.csv")
-      ->check(CLI::ExistingFile)->excludes(model_opt);
-  c->add_option("-o,--output-dir", o->outdir, "output folder (segments.json, segments.csv, mass_profile.svg)")->capture_default_str();
+  CLI::Option* model_opt =
+      c->add_option("--model", o->model,
+                    "URDF model: registered segments replace its inertia; writes OUTDIR/model.urdf and merge.csv")
+          ->check(CLI::ExistingFile);
+  c->add_option(
+       "--subject", o->subject,
+       "subject YAML: the model to update is the subject scaled as by `bodytwin scale` "
+       "(static trial, landmarks, functional trials); its mri section gives --labels/--map when they are omitted; "
+       "writes OUTDIR/model.urdf and merge.csv")
+      ->check(CLI::ExistingFile)
+      ->excludes(model_opt);
+  c->add_option("-o,--output-dir", o->outdir, "output folder (segments.json, segments.csv, mass_profile.svg)")
+      ->capture_default_str();
   c->add_option("--spacing-mm", o->spacing_mm, "image stacks only: voxel spacing SX,SY,SZ [mm] (column, row, slice)");
-  c->add_option("--slice-order", o->slice_order, "image stacks only: ascending (first image = slice 0) or descending")->capture_default_str();
+  c->add_option("--slice-order", o->slice_order, "image stacks only: ascending (first image = slice 0) or descending")
+      ->capture_default_str();
   c->add_flag("--no-clean", o->no_clean, "skip the slice-wise clean-up (island removal, hole filling)");
-  c->add_option("--min-island-mm2", o->min_island_mm2, "clean-up: remove in-slice islands smaller than this [mm^2]")->capture_default_str();
-  c->add_option("--max-hole-mm2", o->max_hole_mm2, "clean-up: fill enclosed background holes up to this [mm^2]")->capture_default_str();
+  c->add_option("--min-island-mm2", o->min_island_mm2, "clean-up: remove in-slice islands smaller than this [mm^2]")
+      ->capture_default_str();
+  c->add_option("--max-hole-mm2", o->max_hole_mm2, "clean-up: fill enclosed background holes up to this [mm^2]")
+      ->capture_default_str();
   c->add_flag("--no-outliers", o->no_outliers, "skip the statistical outlier removal");
   c->add_option("--outlier-k", o->outlier_k, "outlier removal: neighbours per voxel")->capture_default_str();
-  c->add_option("--outlier-std", o->outlier_std, "outlier removal: threshold in standard deviations")->capture_default_str();
+  c->add_option("--outlier-std", o->outlier_std, "outlier removal: threshold in standard deviations")
+      ->capture_default_str();
   c->add_flag("--no-pcl-check", o->no_pcl_check, "skip the PCL moment-of-inertia cross-check");
   c->add_flag("-q,--quiet", o->quiet, "no progress on stderr");
   c->footer(
       "Units: JSON/CSV in SI (m, m^3, kg, kg*m^2); scanner frame = the NIfTI world frame.\n"
       "Examples:\n"
       "  bodytwin mri-inertia --labels seg.nii.gz --map labels.yaml -o out/mri\n"
-      "  bodytwin mri-inertia --labels slices/ --spacing-mm 0.8,0.8,2 --map labels.yaml --model out/model.urdf -o out/mri\n"
+      "  bodytwin mri-inertia --labels slices/ --spacing-mm 0.8,0.8,2 --map labels.yaml --model out/model.urdf -o "
+      "out/mri\n"
       "  bodytwin mri-inertia --subject data/sample_subject/subject.yaml -o out/mri");
   c->callback([o] { run(*o); });
 }

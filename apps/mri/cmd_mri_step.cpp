@@ -29,8 +29,13 @@ struct StepOptions {
 json merge_json(const mri::MergeReport& rep) {
   json rows = json::array();
   for (const auto& r : rep.segments)
-    rows.push_back({{"segment", r.segment}, {"source", r.source}, {"note", r.note}, {"mass_before_kg", r.mass_before},
-                    {"mass_after_kg", r.mass_after}, {"mass_change_kg", r.mass_change()}, {"com_shift_m", r.com_shift()},
+    rows.push_back({{"segment", r.segment},
+                    {"source", r.source},
+                    {"note", r.note},
+                    {"mass_before_kg", r.mass_before},
+                    {"mass_after_kg", r.mass_after},
+                    {"mass_change_kg", r.mass_change()},
+                    {"com_shift_m", r.com_shift()},
                     {"inertia_change_rel", r.inertia_change()}});
   return {{"segments", rows}, {"unmatched", rep.unmatched}, {"replaced", rep.replaced()}};
 }

@@ -76,7 +76,8 @@ std::vector<BatchEntry> read_batch_csv(const std::string& path) {
     }
     if (static_cast<int>(cells.size()) <= subject_col || cells[subject_col].empty())
       throw ParseError(where, "no subject file in column 'subject'");
-    const fs::path subj = fs::path(cells[subject_col]).is_absolute() ? fs::path(cells[subject_col]) : base / cells[subject_col];
+    const fs::path subj =
+        fs::path(cells[subject_col]).is_absolute() ? fs::path(cells[subject_col]) : base / cells[subject_col];
     BatchEntry e;
     e.subject = subj.lexically_normal().string();
     if (!fs::is_regular_file(e.subject)) throw ParseError(where, "subject file '" + e.subject + "' does not exist");
@@ -106,7 +107,8 @@ int BatchSummary::failed() const {
 std::string BatchSummary::table() const {
   std::ostringstream t;
   t << std::left << std::setw(16) << "subject" << std::setw(8) << "status" << std::right << std::setw(5) << "ran"
-    << std::setw(8) << "cached" << std::setw(10) << "seconds" << std::setw(12) << "mass [kg]" << "  message\n";
+    << std::setw(8) << "cached" << std::setw(10) << "seconds" << std::setw(12) << "mass [kg]"
+    << "  message\n";
   for (const auto& s : subjects)
     t << std::left << std::setw(16) << s.id << std::setw(8) << (s.success ? "ok" : "FAILED") << std::right
       << std::setw(5) << s.ran << std::setw(8) << s.cached << std::setw(10) << std::fixed << std::setprecision(2)
@@ -123,8 +125,8 @@ std::string BatchSummary::csv() const {
     std::replace(msg.begin(), msg.end(), '"', '\'');
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.3f,%.17g", s.seconds, s.total_mass_kg);
-    t << s.id << "," << (s.success ? "ok" : "failed") << "," << s.ran << "," << s.cached << "," << buf << ",\""
-      << msg << "\"\n";
+    t << s.id << "," << (s.success ? "ok" : "failed") << "," << s.ran << "," << s.cached << "," << buf << ",\"" << msg
+      << "\"\n";
   }
   return t.str();
 }
@@ -132,8 +134,13 @@ std::string BatchSummary::csv() const {
 json BatchSummary::to_json() const {
   json j = {{"subjects", json::array()}, {"failed", failed()}};
   for (const auto& s : subjects)
-    j["subjects"].push_back({{"id", s.id}, {"success", s.success}, {"steps_ran", s.ran}, {"steps_cached", s.cached},
-                             {"seconds", s.seconds}, {"total_mass_kg", s.total_mass_kg}, {"message", s.message}});
+    j["subjects"].push_back({{"id", s.id},
+                             {"success", s.success},
+                             {"steps_ran", s.ran},
+                             {"steps_cached", s.cached},
+                             {"seconds", s.seconds},
+                             {"total_mass_kg", s.total_mass_kg},
+                             {"message", s.message}});
   return j;
 }
 
@@ -258,8 +265,8 @@ std::string slurm_script(const std::vector<BatchEntry>& entries, const BatchOpti
     << "id=${line%%$'\\t'*}\n"
     << "subject=${line#*$'\\t'}\n"
     << "exec " << shell_quote(o.program) << " run \"$subject\" -o " << shell_quote(out) << "/\"$id\" -q --json"
-    << (o.force ? " --force" : "") << " >" << shell_quote(out + "/logs") << "/\"$id\".out 2>" << shell_quote(out + "/logs")
-    << "/\"$id\".err\n";
+    << (o.force ? " --force" : "") << " >" << shell_quote(out + "/logs") << "/\"$id\".out 2>"
+    << shell_quote(out + "/logs") << "/\"$id\".err\n";
   return s.str();
 }
 

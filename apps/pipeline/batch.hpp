@@ -30,13 +30,13 @@ struct BatchEntry {
 std::vector<BatchEntry> read_batch_csv(const std::string& path);
 
 struct BatchOptions {
-  std::string out_dir;      ///< OUTDIR
-  std::string program;      ///< the bodytwin executable each task runs
-  int jobs = 1;             ///< parallel subjects (local), array throttle (Slurm; 0 = no limit)
-  bool force = false;       ///< pass --force to every run
+  std::string out_dir;  ///< OUTDIR
+  std::string program;  ///< the bodytwin executable each task runs
+  int jobs = 1;         ///< parallel subjects (local), array throttle (Slurm; 0 = no limit)
+  bool force = false;   ///< pass --force to every run
   // Slurm only:
-  std::string partition;    ///< empty: the cluster's default partition
-  bool wait = false;        ///< sbatch --wait: block until every task ended, then summarise
+  std::string partition;  ///< empty: the cluster's default partition
+  bool wait = false;      ///< sbatch --wait: block until every task ended, then summarise
   /// Empty if valid, else a message naming the option.
   std::string validate() const;
 };

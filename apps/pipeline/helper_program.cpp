@@ -35,11 +35,13 @@ std::vector<char*> argv_of(std::vector<std::string>& words) {
 }  // namespace
 
 std::string helper_path(const std::string& name) {
-  if (const char* dir = std::getenv("BODYTWIN_HELPER_DIR"); dir && *dir) return (std::filesystem::path(dir) / name).string();
+  if (const char* dir = std::getenv("BODYTWIN_HELPER_DIR"); dir && *dir)
+    return (std::filesystem::path(dir) / name).string();
   std::error_code ec;
   const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (ec) throw InputError("cannot locate the running program (/proc/self/exe: " + ec.message() +
-                           "); set BODYTWIN_HELPER_DIR to the folder holding " + name);
+  if (ec)
+    throw InputError("cannot locate the running program (/proc/self/exe: " + ec.message() +
+                     "); set BODYTWIN_HELPER_DIR to the folder holding " + name);
   return (self.parent_path() / name).string();
 }
 

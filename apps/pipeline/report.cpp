@@ -89,15 +89,18 @@ std::string render_report(const ReportData& d) {
   h << "<div id=\"js-errors\"></div>\n</main>\n";
 
   if (!d.urdf.empty()) {
-    json blob = {{"urdf", d.urdf}, {"model", d.outputs.count("export/model.json") ? d.outputs.at("export/model.json") : json()}};
+    json blob = {{"urdf", d.urdf},
+                 {"model", d.outputs.count("export/model.json") ? d.outputs.at("export/model.json") : json()}};
     h << "<script type=\"application/json\" id=\"bodytwin-data\">" << json_safe(blob) << "</script>\n";
     h << "<script>/* three.js and its OrbitControls (MIT, notice at the end of this script); urdf-loader "
-         "(Apache-2.0, Copyright 2020 California Institute of Technology); bundled by apps/report_assets/regenerate */\n"
+         "(Apache-2.0, Copyright 2020 California Institute of Technology); bundled by apps/report_assets/regenerate "
+         "*/\n"
       << script_safe(three_bundle_js()) << "</script>\n";
     h << "<script>try{" << script_safe(viewer_js())
       << "}catch(e){document.body.dataset.view3d='error';throw e;}</script>\n";
   }
-  h << "<script>(window.__btPending||[]).forEach(function(m){document.getElementById('js-errors').textContent+=m+'\\n';});"
+  h << "<script>(window.__btPending||[]).forEach(function(m){document.getElementById('js-errors').textContent+=m+'\\n';"
+       "});"
        "</script>\n</body></html>\n";
   return h.str();
 }

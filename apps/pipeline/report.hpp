@@ -21,10 +21,10 @@ namespace bodytwin::pipeline {
 /// What the report shows; a missing (null) part hides its section.
 struct ReportData {
   std::string subject_id, subject_file, version;
-  nlohmann::json subject;   ///< {"mass_kg", "stature_m", "sex", ...}
-  std::map<std::string, nlohmann::json> outputs;  ///< "STEP/FILE" -> parsed JSON output
-  std::map<std::string, std::string> svgs;        ///< "STEP/FILE.svg" -> SVG text produced by a step
-  std::string urdf;         ///< final model URDF (3D view); empty hides the view
+  nlohmann::json subject;                                  ///< {"mass_kg", "stature_m", "sex", ...}
+  std::map<std::string, nlohmann::json> outputs;           ///< "STEP/FILE" -> parsed JSON output
+  std::map<std::string, std::string> svgs;                 ///< "STEP/FILE.svg" -> SVG text produced by a step
+  std::string urdf;                                        ///< final model URDF (3D view); empty hides the view
   std::vector<std::pair<std::string, std::string>> steps;  ///< (step, title) included in this report
 };
 

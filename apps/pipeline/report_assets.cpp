@@ -6,9 +6,9 @@
 
 #include "apps/pipeline/report.hpp"
 
-#define BT_INCBIN(sym, file)                                                     \
-  asm(".section .rodata\n.balign 16\n.global " #sym "\n" #sym ":\n.incbin \"" \
-      BODYTWIN_REPORT_ASSETS "/" file "\"\n.global " #sym "_end\n" #sym "_end:\n.byte 0\n.previous\n")
+#define BT_INCBIN(sym, file)                                                                                  \
+  asm(".section .rodata\n.balign 16\n.global " #sym "\n" #sym ":\n.incbin \"" BODYTWIN_REPORT_ASSETS "/" file \
+      "\"\n.global " #sym "_end\n" #sym "_end:\n.byte 0\n.previous\n")
 
 BT_INCBIN(bodytwin_three_bundle, "three-urdf.min.js");
 BT_INCBIN(bodytwin_viewer, "viewer.js");

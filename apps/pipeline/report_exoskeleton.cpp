@@ -16,10 +16,12 @@ std::string exoskeleton_section(const ReportData& d) {
   const json& j = it->second;
   std::ostringstream h;
   h << "<p>Stoop lift of a box predicted by optimal control (minimum squared muscle activations, stages bend / pause "
-       "/ lift) on this subject's model, without and with a " << xml_escape(j.value("exoskeleton", "")) << " exoskeleton "
+       "/ lift) on this subject's model, without and with a "
+    << xml_escape(j.value("exoskeleton", "")) << " exoskeleton "
     << "whose design values marked optimised were chosen for this person. IPOPT status of the with-exo solve: <b>"
     << xml_escape(j.value("status", "")) << "</b>.</p>\n";
-  h << "<table><tr><th>design value</th><th>value</th><th>optimised</th><th>lower bound</th><th>upper bound</th></tr>\n";
+  h << "<table><tr><th>design value</th><th>value</th><th>optimised</th><th>lower bound</th><th>upper "
+       "bound</th></tr>\n";
   // A named copy: items() of the temporary value() returns would dangle.
   const json values = j.value("values", json::object());
   for (const auto& [name, v] : values.items()) {

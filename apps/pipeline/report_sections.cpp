@@ -74,19 +74,20 @@ std::string joint_centre_section(const ReportData& d) {
   const json& trials = (*j)["trials"];
   for (size_t i = 0; i < trials.size(); ++i) {
     const std::string p = "/trials/" + std::to_string(i);
-    h << "<tr><td>" << xml_escape(trials[i].value("joint", "")) << "</td><td>" << xml_escape(trials[i].value("method", ""))
-      << "</td><td>" << xml_escape(trials[i].value("file", "")) << "</td>" << num_cell(d, file, p + "/frames_used", 0)
-      << num_cell(d, file, p + "/rms_residual_m", 5) << num_cell(d, file, p + "/ci95_radius_m", 5);
+    h << "<tr><td>" << xml_escape(trials[i].value("joint", "")) << "</td><td>"
+      << xml_escape(trials[i].value("method", "")) << "</td><td>" << xml_escape(trials[i].value("file", "")) << "</td>"
+      << num_cell(d, file, p + "/frames_used", 0) << num_cell(d, file, p + "/rms_residual_m", 5)
+      << num_cell(d, file, p + "/ci95_radius_m", 5);
     for (int k = 0; k < 3; ++k) h << num_cell(d, file, p + "/centre_lab_m/" + std::to_string(k), 4);
     h << "<td class=\"num\">";
-    for (int k = 0; k < 3; ++k)
-      h << (k ? ", " : "") << fixed(trials[i]["range_of_motion_rad"][k].get<double>(), 2);
+    for (int k = 0; k < 3; ++k) h << (k ? ", " : "") << fixed(trials[i]["range_of_motion_rad"][k].get<double>(), 2);
     h << "</td></tr>\n";
   }
   h << "</table>\n";
   for (const auto& t : trials)
     for (const auto& w : t.value("warnings", json::array()))
-      h << "<p class=\"note\">" << xml_escape(t.value("joint", "")) << ": warning: " << xml_escape(w.get<std::string>()) << "</p>\n";
+      h << "<p class=\"note\">" << xml_escape(t.value("joint", "")) << ": warning: " << xml_escape(w.get<std::string>())
+        << "</p>\n";
   h << inline_plots(d, "joint_centres", "residuals_");
   return h.str();
 }
@@ -113,7 +114,8 @@ std::string muscle_section(const ReportData& d) {
   const std::string curves = inline_plots(d, "muscles", "curves_");
   if (!curves.empty())
     h << "<details><summary>Normalized curves of these muscles (active torque-angle, torque-velocity, passive; "
-         "dots are the B&eacute;zier knots)</summary>\n" << curves << "</details>\n";
+         "dots are the B&eacute;zier knots)</summary>\n"
+      << curves << "</details>\n";
   return h.str();
 }
 
@@ -124,15 +126,16 @@ std::string identification_section(const ReportData& d) {
   const json& id = (*j)["identification"];
   const bool motion = id.value("method", "") == "inverse_dynamics";
   std::ostringstream h;
-  h << "<p>Fitted to " << xml_escape(id.value("data_source", "")) << " (Ceres: "
-    << xml_escape(id["ceres"].value("status", "")) << ", " << id["ceres"].value("iterations", 0) << " iterations). ";
+  h << "<p>Fitted to " << xml_escape(id.value("data_source", ""))
+    << " (Ceres: " << xml_escape(id["ceres"].value("status", "")) << ", " << id["ceres"].value("iterations", 0)
+    << " iterations). ";
   if (motion)
     h << "The smallest strength that produces every required torque with activation &le; 1; required activation "
       << "after the fit:</p>\n<table><tr><th>samples</th><th>near capacity</th><th>min activation</th>"
          "<th>max activation</th></tr><tr>"
       << num_cell(d, file, "/identification/samples", 0) << num_cell(d, file, "/identification/binding_samples", 0)
-      << num_cell(d, file, "/identification/min_activation", 3) << num_cell(d, file, "/identification/max_activation", 3)
-      << "</tr></table>\n";
+      << num_cell(d, file, "/identification/min_activation", 3)
+      << num_cell(d, file, "/identification/max_activation", 3) << "</tr></table>\n";
   else
     h << "Error of the fitted torque against the data:</p>\n<table><tr><th>samples</th><th>RMS [N&middot;m]</th>"
          "<th>peak [N&middot;m]</th><th>RMS / peak [%]</th></tr><tr>"
@@ -170,7 +173,8 @@ std::string subject_section(const ReportData& d) {
   h << "<table>";
   h << "<tr><th>id</th><td>" << xml_escape(d.subject_id) << "</td></tr>";
   if (s.contains("mass_kg")) h << "<tr><th>mass</th><td class=\"num\">" << fixed(s["mass_kg"], 2) << " kg</td></tr>";
-  if (s.contains("stature_m")) h << "<tr><th>stature</th><td class=\"num\">" << fixed(s["stature_m"], 3) << " m</td></tr>";
+  if (s.contains("stature_m"))
+    h << "<tr><th>stature</th><td class=\"num\">" << fixed(s["stature_m"], 3) << " m</td></tr>";
   if (s.contains("mass_kg") && s.contains("stature_m")) {
     const double bmi = s["mass_kg"].get<double>() / std::pow(s["stature_m"].get<double>(), 2);
     h << "<tr><th>BMI</th><td class=\"num\">" << fixed(bmi, 1) << " kg/m&sup2;</td></tr>";
@@ -191,12 +195,15 @@ std::string segment_section(const ReportData& d) {
   const json* base = output(d, "scaling/segments.json");
   std::ostringstream h;
   h << "<p>Total mass ";
-  h << "<span class=\"num\" data-src=\"" << file << "#/total_mass_kg\" data-value=\"" << [&] {
-    char b[64];
-    std::snprintf(b, sizeof b, "%.17g", (*m)["total_mass_kg"].get<double>());
-    return std::string(b);
-  }() << "\">" << fixed((*m)["total_mass_kg"], 3) << "</span> kg over " << (*m)["segments"].size()
-    << " segments. Centre of mass (COM) and inertia about the COM are in the segment frame (x anterior, y left, z up at "
+  h << "<span class=\"num\" data-src=\"" << file << "#/total_mass_kg\" data-value=\"" <<
+      [&] {
+        char b[64];
+        std::snprintf(b, sizeof b, "%.17g", (*m)["total_mass_kg"].get<double>());
+        return std::string(b);
+      }()
+    << "\">" << fixed((*m)["total_mass_kg"], 3) << "</span> kg over " << (*m)["segments"].size()
+    << " segments. Centre of mass (COM) and inertia about the COM are in the segment frame (x anterior, y left, z up "
+       "at "
        "the neutral pose; origin at the proximal joint centre).</p>\n";
   h << "<table><tr><th>segment</th><th>mass [kg]</th><th>COM x [m]</th><th>COM y [m]</th><th>COM z [m]</th>"
        "<th>I<sub>xx</sub> [kg&middot;m&sup2;]</th><th>I<sub>yy</sub></th><th>I<sub>zz</sub></th><th>source</th>"
@@ -206,13 +213,16 @@ std::string segment_section(const ReportData& d) {
     const std::string p = "/segments/" + std::to_string(i);
     h << "<tr><td>" << xml_escape(segs[i].value("name", "")) << "</td>" << num_cell(d, file, p + "/mass_kg", 3);
     for (int k = 0; k < 3; ++k) h << num_cell(d, file, p + "/com_m/" + std::to_string(k), 4);
-    for (int k = 0; k < 3; ++k) h << num_cell(d, file, p + "/inertia_com_kgm2/" + std::to_string(k) + "/" + std::to_string(k), 5);
+    for (int k = 0; k < 3; ++k)
+      h << num_cell(d, file, p + "/inertia_com_kgm2/" + std::to_string(k) + "/" + std::to_string(k), 5);
     h << "<td>" << xml_escape(segs[i].value("source", "")) << "</td>";
     std::string delta = "<td class=\"num\">&ndash;</td>";
     if (base && base->contains("segments"))
       for (const auto& b : (*base)["segments"])
-        if (b.value("segment", "") == segs[i].value("name", "") && b.contains("mass_kg") && b["mass_kg"].contains("value"))
-          delta = "<td class=\"num\">" + fixed(segs[i]["mass_kg"].get<double>() - b["mass_kg"]["value"].get<double>(), 3) + "</td>";
+        if (b.value("segment", "") == segs[i].value("name", "") && b.contains("mass_kg") &&
+            b["mass_kg"].contains("value"))
+          delta = "<td class=\"num\">" +
+                  fixed(segs[i]["mass_kg"].get<double>() - b["mass_kg"]["value"].get<double>(), 3) + "</td>";
     h << delta << "</tr>\n";
   }
   h << "</table>\n" << inline_plots(d, "scaling", "model");
@@ -232,9 +242,9 @@ std::string mri_section(const ReportData& d) {
        "<th>registration RMS [m]</th></tr>\n";
   for (size_t i = 0; i < (*segs)["segments"].size(); ++i) {
     const std::string p = "/segments/" + std::to_string(i);
-    h << "<tr><td>" << xml_escape((*segs)["segments"][i].value("name", "")) << "</td>" << num_cell(d, seg_file, p + "/voxels", 0)
-      << num_cell(d, seg_file, p + "/volume_m3", 6) << num_cell(d, seg_file, p + "/mass_kg", 3)
-      << num_cell(d, seg_file, p + "/registration/rms_m", 4) << "</tr>\n";
+    h << "<tr><td>" << xml_escape((*segs)["segments"][i].value("name", "")) << "</td>"
+      << num_cell(d, seg_file, p + "/voxels", 0) << num_cell(d, seg_file, p + "/volume_m3", 6)
+      << num_cell(d, seg_file, p + "/mass_kg", 3) << num_cell(d, seg_file, p + "/registration/rms_m", 4) << "</tr>\n";
   }
   h << "</table>\n<table><tr><th>model segment</th><th>source</th><th>mass before [kg]</th><th>mass after [kg]</th>"
        "<th>COM shift [m]</th><th>inertia change (relative)</th><th>note</th></tr>\n";
@@ -242,17 +252,20 @@ std::string mri_section(const ReportData& d) {
     const json& r = (*merge)["segments"][i];
     if (r.value("source", "") != "mri") continue;
     const std::string p = "/segments/" + std::to_string(i);
-    h << "<tr><td>" << xml_escape(r.value("segment", "")) << "</td><td>MRI</td>" << num_cell(d, file, p + "/mass_before_kg", 3)
-      << num_cell(d, file, p + "/mass_after_kg", 3) << num_cell(d, file, p + "/com_shift_m", 4)
-      << num_cell(d, file, p + "/inertia_change_rel", 3) << "<td>" << xml_escape(r.value("note", "")) << "</td></tr>\n";
+    h << "<tr><td>" << xml_escape(r.value("segment", "")) << "</td><td>MRI</td>"
+      << num_cell(d, file, p + "/mass_before_kg", 3) << num_cell(d, file, p + "/mass_after_kg", 3)
+      << num_cell(d, file, p + "/com_shift_m", 4) << num_cell(d, file, p + "/inertia_change_rel", 3) << "<td>"
+      << xml_escape(r.value("note", "")) << "</td></tr>\n";
   }
   h << "</table>\n";
-  for (const auto& w : (*segs).value("warnings", json::array())) h << "<p class=\"note\">warning: " << xml_escape(w.get<std::string>()) << "</p>\n";
+  for (const auto& w : (*segs).value("warnings", json::array()))
+    h << "<p class=\"note\">warning: " << xml_escape(w.get<std::string>()) << "</p>\n";
   return h.str();
 }
 
 std::string view_section(const ReportData& d) {
-  return "<p class=\"note\">The personalised model at the neutral pose: bones between joint centres, a ball per segment "
+  return "<p class=\"note\">The personalised model at the neutral pose: bones between joint centres, a ball per "
+         "segment "
          "at its centre of mass (size grows with mass), joint centres and markers. Check marker and joint-centre "
          "placement by eye.</p>\n<div id=\"view3d\"></div>\n<p id=\"view3d-status\" class=\"note\">Loading the 3D "
          "view&hellip;</p>\n";

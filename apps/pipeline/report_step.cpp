@@ -24,8 +24,11 @@ Step report_step() {
   s.after = {"joint_centres", "scaling", "mri_inertia", "muscles", "muscle_identification", "export", "exoskeleton"};
   s.declare = [](const SubjectFile& subj) {
     StepInputs in;
-    in.settings = {{"id", subj.id}, {"mass_kg", subj.mass_kg}, {"stature_m", subj.stature_m},
-                   {"sex", sex_name(subj.sex)}, {"subject_file", fs::path(subj.path).filename().string()}};
+    in.settings = {{"id", subj.id},
+                   {"mass_kg", subj.mass_kg},
+                   {"stature_m", subj.stature_m},
+                   {"sex", sex_name(subj.sex)},
+                   {"subject_file", fs::path(subj.path).filename().string()}};
     return in;
   };
   s.run = [after = s.after](StepContext& ctx) {

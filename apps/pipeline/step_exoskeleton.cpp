@@ -79,7 +79,8 @@ const std::vector<std::string> kRemovedCuffKeys = {"cuff_damping_Ns_per_m", "cuf
 /// Refuses a key of the exoskeleton section that no setting reads: a typo such
 /// as `box_mass: 40` would otherwise leave the 15 kg default in silence.
 void refuse_unknown_keys(const SubjectFile& subj, const ocp::LiftingOptions& defaults) {
-  std::vector<std::string> known = {"task", "device", "box_mass_kg", "intervals", "tolerance", "max_time_s", "attachment"};
+  std::vector<std::string> known = {"task",      "device",     "box_mass_kg", "intervals",
+                                    "tolerance", "max_time_s", "attachment"};
   for (const auto& kv : cuff_keys(defaults)) known.push_back(kv.first);
   for (const auto& kv : subj.node("exoskeleton")) {
     const std::string key = kv.first.as<std::string>();
@@ -138,8 +139,8 @@ Step exoskeleton_step() {
         counts.push_back(v);
       }
       if (const std::string bad = ocp::lifting_intervals(counts, intervals); !bad.empty())
-        throw InputError(subj.path + ": exoskeleton.intervals: '" + subj.canonical("exoskeleton.intervals") + "': " +
-                         bad);
+        throw InputError(subj.path + ": exoskeleton.intervals: '" + subj.canonical("exoskeleton.intervals") +
+                         "': " + bad);
     }
     in.settings["intervals"] = intervals;
     // Only a compliant attachment adds settings (so a rigid study's cache key is what it was).
@@ -161,8 +162,7 @@ Step exoskeleton_step() {
                                                 {"intervals", "exoskeleton.intervals"}};
     for (const auto& [key, fallback] : cuff_keys(defaults))
       names[key.substr(0, key.find("_N"))] = "exoskeleton." + key;  // cuff_stiffness_N_per_m -> cuff_stiffness
-    if (const std::string bad = lo.validate(names); !bad.empty())
-      throw InputError(subj.path + ": " + bad);
+    if (const std::string bad = lo.validate(names); !bad.empty()) throw InputError(subj.path + ": " + bad);
     return in;
   };
   s.run = [](StepContext& ctx) {
@@ -178,11 +178,11 @@ Step exoskeleton_step() {
     o.solver.max_wall_time = set["max_time_s"];
     o.exo_name = set["device"];
     // No per-iteration lines: `bodytwin run` shows one line per solve and its summary.
-    const ocp::LiftingStudySummary r = ocp::run_lifting_study(model, muscles, o, ctx.output(""),
-                                                             [&](const std::string& line) { ctx.progress(line); });
+    const ocp::LiftingStudySummary r =
+        ocp::run_lifting_study(model, muscles, o, ctx.output(""), [&](const std::string& line) { ctx.progress(line); });
     if (!r.converged)
-      throw NumericalError("exoskeleton: a lifting solve did not converge (" + r.failure + "); in " +
-                           ctx.subject.path + " try coarser exoskeleton.intervals or a larger exoskeleton.max_time_s");
+      throw NumericalError("exoskeleton: a lifting solve did not converge (" + r.failure + "); in " + ctx.subject.path +
+                           " try coarser exoskeleton.intervals or a larger exoskeleton.max_time_s");
   };
   return s;
 }

@@ -1,5 +1,6 @@
 #include "apps/pipeline/step_graph.hpp"
 
+#include <unistd.h>
 #include <chrono>
 #include <filesystem>
 #include <iomanip>
@@ -7,7 +8,6 @@
 #include <set>
 #include <sstream>
 #include <stdexcept>
-#include <unistd.h>
 
 #include "apps/pipeline/digest.hpp"
 #include "core/atomic_file.hpp"
@@ -49,11 +49,16 @@ std::string RunOptions::validate() const {
 
 const char* to_string(StepStatus s) {
   switch (s) {
-    case StepStatus::Ran: return "ran";
-    case StepStatus::Cached: return "cached";
-    case StepStatus::Skipped: return "skipped";
-    case StepStatus::Failed: return "failed";
-    case StepStatus::NotRun: return "not-run";
+    case StepStatus::Ran:
+      return "ran";
+    case StepStatus::Cached:
+      return "cached";
+    case StepStatus::Skipped:
+      return "skipped";
+    case StepStatus::Failed:
+      return "failed";
+    case StepStatus::NotRun:
+      return "not-run";
   }
   return "?";
 }
@@ -73,7 +78,10 @@ const StepReport* RunSummary::find(const std::string& name) const {
 json RunSummary::to_json() const {
   json j = {{"success", success}, {"message", message}, {"seconds", seconds}, {"steps", json::array()}};
   for (const auto& r : steps)
-    j["steps"].push_back({{"name", r.name}, {"status", to_string(r.status)}, {"key", r.key}, {"seconds", r.seconds},
+    j["steps"].push_back({{"name", r.name},
+                          {"status", to_string(r.status)},
+                          {"key", r.key},
+                          {"seconds", r.seconds},
                           {"message", r.message}});
   return j;
 }

@@ -84,9 +84,9 @@ class StepContext {
 };
 
 struct Step {
-  std::string name;               ///< output folder name, [a-z0-9_]
-  std::string title;              ///< one line for progress and the report
-  std::vector<std::string> after; ///< upstream steps whose outputs this one reads (when they are active)
+  std::string name;                ///< output folder name, [a-z0-9_]
+  std::string title;               ///< one line for progress and the report
+  std::vector<std::string> after;  ///< upstream steps whose outputs this one reads (when they are active)
   /// True when the subject file asks for this step (unset: always).
   std::function<bool(const SubjectFile&)> wanted;
   /// The subject-file key `wanted` looks for, for help texts (e.g. "mri");
@@ -102,10 +102,10 @@ struct Step {
 };
 
 struct RunOptions {
-  std::string out_dir;            ///< subject output folder (created)
-  bool force = false;             ///< ignore the cache: rerun every active step
-  bool progress = true;           ///< progress lines on stderr
-  std::string version = "dev";    ///< bodytwin version: part of every cache key
+  std::string out_dir;          ///< subject output folder (created)
+  bool force = false;           ///< ignore the cache: rerun every active step
+  bool progress = true;         ///< progress lines on stderr
+  std::string version = "dev";  ///< bodytwin version: part of every cache key
   /// Empty if valid, else a message naming the option.
   std::string validate() const;
 };
@@ -123,8 +123,8 @@ struct StepReport {
 
 struct RunSummary {
   bool success = false;
-  std::string message;             ///< the first failure, one line
-  std::vector<StepReport> steps;   ///< one per step in the list, in order
+  std::string message;            ///< the first failure, one line
+  std::vector<StepReport> steps;  ///< one per step in the list, in order
   double seconds = 0;
   int count(StepStatus s) const;
   const StepReport* find(const std::string& name) const;

@@ -37,8 +37,8 @@
 #include <vector>
 
 #include "apps/pipeline/steps.hpp"
-#include "identify/identification_job.hpp"
 #include "core/error.hpp"
+#include "identify/identification_job.hpp"
 
 namespace bodytwin::pipeline {
 using nlohmann::json;
@@ -47,12 +47,31 @@ namespace {
 
 constexpr const char* kSection = "muscle_identification";
 
-const std::set<std::string> kKeys = {
-    "joint",         "side",          "set",          "dynamometer",      "inverse_dynamics",
-    "angle_channel", "torque_channel", "velocity_channel", "angle_unit",  "velocity_unit",
-    "torque_unit",   "time_column",   "rate_hz",      "angle_sign",       "angle_offset_deg",
-    "torque_sign",   "filter_hz",     "resample_hz",  "gravity",          "limb_horizontal_deg",
-    "gravity_sign",  "prior_weight",  "torque_sd",    "fix",              "max_iterations"};
+const std::set<std::string> kKeys = {"joint",
+                                     "side",
+                                     "set",
+                                     "dynamometer",
+                                     "inverse_dynamics",
+                                     "angle_channel",
+                                     "torque_channel",
+                                     "velocity_channel",
+                                     "angle_unit",
+                                     "velocity_unit",
+                                     "torque_unit",
+                                     "time_column",
+                                     "rate_hz",
+                                     "angle_sign",
+                                     "angle_offset_deg",
+                                     "torque_sign",
+                                     "filter_hz",
+                                     "resample_hz",
+                                     "gravity",
+                                     "limb_horizontal_deg",
+                                     "gravity_sign",
+                                     "prior_weight",
+                                     "torque_sd",
+                                     "fix",
+                                     "max_iterations"};
 
 std::string field(const SubjectFile& subj, const std::string& key) {
   return subj.path + ": " + kSection + (key.empty() ? "" : "." + key);
@@ -63,7 +82,8 @@ std::string field(const SubjectFile& subj, const std::string& key) {
 /// Unset keys take the CLI's defaults.
 identify::IdentificationJob job_of(const SubjectFile& subj, std::vector<StepInput>* files) {
   const YAML::Node sec = subj.node(kSection);
-  if (!sec.IsMap()) throw InputError(field(subj, "") + ": expected a map (joint, side, dynamometer or inverse_dynamics, ...)");
+  if (!sec.IsMap())
+    throw InputError(field(subj, "") + ": expected a map (joint, side, dynamometer or inverse_dynamics, ...)");
   for (const auto& kv : sec) {
     const std::string k = kv.first.as<std::string>();
     if (!kKeys.count(k)) {
@@ -138,10 +158,11 @@ StepInputs declare(const SubjectFile& subj) {
   job_of(subj, &in.files);
   // The cache key: every setting as written (file contents enter through the
   // inputs, not their names) and what the priors are scaled by.
-  in.settings = {{"mass_kg", subj.mass_kg}, {"stature_m", subj.stature_m},
-                 {"sex", subj.sex == Sex::Male ? "male" : "female"}};
+  in.settings = {
+      {"mass_kg", subj.mass_kg}, {"stature_m", subj.stature_m}, {"sex", subj.sex == Sex::Male ? "male" : "female"}};
   for (const auto& key : kKeys)
-    if (key != "dynamometer" && key != "inverse_dynamics") in.settings[key] = subj.canonical(std::string(kSection) + "." + key);
+    if (key != "dynamometer" && key != "inverse_dynamics")
+      in.settings[key] = subj.canonical(std::string(kSection) + "." + key);
   const YAML::Node dyn = subj.node(std::string(kSection) + ".dynamometer");
   for (std::size_t i = 0; dyn.IsSequence() && i < dyn.size(); ++i)
     in.settings["kinds"].push_back(dyn[i].IsMap() && dyn[i]["kind"] ? dyn[i]["kind"].as<std::string>() : "isokinetic");

@@ -90,7 +90,9 @@ Step joint_centres_step() {
     for (std::size_t i = 0; i < ft.size(); ++i) {
       const std::string key = "functional_trials[" + std::to_string(i) + "].file";
       in.files.push_back({key, subj.existing_input(ft[i].file, key)});
-      trials.push_back({{"joint", ft[i].joint}, {"method", ft[i].method}, {"parent_markers", ft[i].parent_markers},
+      trials.push_back({{"joint", ft[i].joint},
+                        {"method", ft[i].method},
+                        {"parent_markers", ft[i].parent_markers},
                         {"child_markers", ft[i].child_markers},
                         {"frames", {ft[i].frames.first, ft[i].frames.last}}});
     }
@@ -105,7 +107,8 @@ Step joint_centres_step() {
     const calib::SubjectDescription& d = ctx.subject.description;
     const auto say = [&ctx](const std::string& line) { ctx.progress(ctx.subject.as_written(line)); };
     const calib::Recording st = calib::read_recording(d.static_trial.file);
-    const calib::StaticMarkers means = calib::static_marker_means(st, d.static_trial.frames, d.field("static_trial.frames"));
+    const calib::StaticMarkers means =
+        calib::static_marker_means(st, d.static_trial.frames, d.field("static_trial.frames"));
     const std::vector<calib::FunctionalTrialFit> fits = calib::fit_functional_trials(d, st, means, say);
     json trials = json::array();
     for (std::size_t i = 0; i < fits.size(); ++i) {

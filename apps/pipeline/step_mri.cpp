@@ -31,21 +31,31 @@ bool ends_with(const std::string& s, const std::string& e) {
 /// Runs the helper's step command; throws its error line as InputError.
 void run_mri_helper(StepContext& ctx) {
   const std::vector<std::string> args = {app::kMriStepName,
-                                         "--labels", ctx.input("mri.labels"),
-                                         "--map", ctx.input("mri.label_map"),
-                                         "--model", ctx.upstream("scaling", "model.urdf"),
-                                         "--labels-name", ctx.subject.node("mri.labels").as<std::string>(),
-                                         "--map-name", ctx.subject.node("mri.label_map").as<std::string>(),
-                                         "--clean", ctx.inputs.settings["clean"].get<bool>() ? "1" : "0",
-                                         "-o", std::filesystem::path(ctx.output("x")).parent_path().string()};
+                                         "--labels",
+                                         ctx.input("mri.labels"),
+                                         "--map",
+                                         ctx.input("mri.label_map"),
+                                         "--model",
+                                         ctx.upstream("scaling", "model.urdf"),
+                                         "--labels-name",
+                                         ctx.subject.node("mri.labels").as<std::string>(),
+                                         "--map-name",
+                                         ctx.subject.node("mri.label_map").as<std::string>(),
+                                         "--clean",
+                                         ctx.inputs.settings["clean"].get<bool>() ? "1" : "0",
+                                         "-o",
+                                         std::filesystem::path(ctx.output("x")).parent_path().string()};
   std::vector<std::string> other;
   const auto on_line = [&](const std::string& line) {
     const auto strip = [&](const std::string& prefix) {
       return line.rfind(prefix, 0) == 0 ? line.substr(prefix.size()) : std::string();
     };
-    if (const std::string p = strip("progress: "); !p.empty()) ctx.progress(p);
-    else if (const std::string w = strip("warning: "); !w.empty()) ctx.warning(w);
-    else if (!line.empty()) other.push_back(line);
+    if (const std::string p = strip("progress: "); !p.empty())
+      ctx.progress(p);
+    else if (const std::string w = strip("warning: "); !w.empty())
+      ctx.warning(w);
+    else if (!line.empty())
+      other.push_back(line);
   };
   const int status = run_helper(kMriHelper, args, on_line);
   if (status == 0) return;

@@ -29,8 +29,10 @@ json measurements_json(const calib::Measurements& m) {
     for (const auto& v : w) j.push_back(v ? json(*v) : json());
     return j;
   };
-  return {{"marker_diameter_m", m.marker_diameter}, {"knee_width_m", side(m.knee_width)},
-          {"ankle_width_m", side(m.ankle_width)}, {"elbow_width_m", side(m.elbow_width)}};
+  return {{"marker_diameter_m", m.marker_diameter},
+          {"knee_width_m", side(m.knee_width)},
+          {"ankle_width_m", side(m.ankle_width)},
+          {"elbow_width_m", side(m.elbow_width)}};
 }
 
 /// Functional centres written by the joint_centres step (trial order; a later
@@ -40,9 +42,8 @@ std::map<std::string, calib::KnownJointCentre> known_centres(const std::string& 
   const json j = json::parse(read_file(file));
   for (const auto& t : j.at("trials")) {
     const auto& c = t.at("centre_lab_m");
-    known[t.at("joint").get<std::string>()] =
-        calib::KnownJointCentre{Eigen::Vector3d(c[0].get<double>(), c[1].get<double>(), c[2].get<double>()),
-                                t.at("source").get<std::string>()};
+    known[t.at("joint").get<std::string>()] = calib::KnownJointCentre{
+        Eigen::Vector3d(c[0].get<double>(), c[1].get<double>(), c[2].get<double>()), t.at("source").get<std::string>()};
   }
   return known;
 }
@@ -72,7 +73,8 @@ Step scaling_step() {
     const SubjectFile& subj = ctx.subject;
     calib::SubjectDescription d = subj.description;
     const calib::Recording st = calib::read_recording(d.static_trial.file);
-    const calib::StaticMarkers means = calib::static_marker_means(st, d.static_trial.frames, d.field("static_trial.frames"));
+    const calib::StaticMarkers means =
+        calib::static_marker_means(st, d.static_trial.frames, d.field("static_trial.frames"));
     const auto known = ctx.has_upstream("joint_centres")
                            ? known_centres(ctx.upstream("joint_centres", "joint_centres.json"))
                            : std::map<std::string, calib::KnownJointCentre>{};

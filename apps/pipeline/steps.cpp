@@ -5,8 +5,8 @@
 #include <Eigen/Core>
 
 #include "core/atomic_file.hpp"
-#include "model/data.hpp"
 #include "core/error.hpp"
+#include "model/data.hpp"
 #include "model/kinematics.hpp"
 #include "model/urdf.hpp"
 
@@ -43,11 +43,15 @@ json segment_table(const Model& model, const std::map<std::string, std::string>&
 json model_summary(const Model& model, const json& segments) {
   Data data(model);
   forward_kinematics(model, data, Eigen::VectorXd::Zero(model.nq()));
-  json j = {{"name", model.name}, {"nv", model.nv()}, {"dof_names", model.dof_name},
-            {"total_mass_kg", model.total_mass()}, {"segments", segments}};
+  json j = {{"name", model.name},
+            {"nv", model.nv()},
+            {"dof_names", model.dof_name},
+            {"total_mass_kg", model.total_mass()},
+            {"segments", segments}};
   j["markers"] = json::array();
   for (const auto& mk : model.markers)
-    j["markers"].push_back({{"name", mk.name}, {"link", model.body_name[mk.body]},
+    j["markers"].push_back({{"name", mk.name},
+                            {"link", model.body_name[mk.body]},
                             {"world_m", vec(point_position(data, mk.body, mk.position))}});
   // A joint centre is the origin of the first body of its group at q = 0.
   j["joint_centres"] = json::array();
@@ -92,7 +96,7 @@ Step export_step() {
 }
 
 std::vector<Step> standard_steps() {
-  return {joint_centres_step(), scaling_step(), mri_step(),        muscles_step(),
+  return {joint_centres_step(), scaling_step(), mri_step(),         muscles_step(),
           identify_step(),      export_step(),  exoskeleton_step(), report_step()};
 }
 

@@ -44,7 +44,7 @@ Step muscles_step();        ///< step_muscles.cpp
 Step identify_step();       ///< step_identify.cpp
 Step export_step();
 Step exoskeleton_step();  ///< step_exoskeleton.cpp
-Step report_step();  ///< report.cpp
+Step report_step();       ///< report.cpp
 
 /// Segment table of a model: [{"name", "link", "mass_kg", "com_m", "inertia_com_kgm2", "source"}];
 /// `source` is looked up by segment name in `sources` (default `default_source`).

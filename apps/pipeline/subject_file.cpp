@@ -16,7 +16,8 @@ YAML::Node SubjectFile::node(const std::string& dotted_key) const {
   std::stringstream ss(dotted_key);
   for (std::string part; std::getline(ss, part, '.');) {
     const YAML::Node& c = cur;  // const access never inserts the key
-    const bool index = cur.IsSequence() && !part.empty() && part.size() < 10 && part.find_first_not_of("0123456789") == std::string::npos;
+    const bool index = cur.IsSequence() && !part.empty() && part.size() < 10 &&
+                       part.find_first_not_of("0123456789") == std::string::npos;
     if (!index && !cur.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
     if (index && std::stoul(part) >= cur.size()) return YAML::Node(YAML::NodeType::Undefined);
     YAML::Node next = index ? c[std::stoul(part)] : c[part];
@@ -47,8 +48,7 @@ std::string SubjectFile::canonical(const std::string& key) const {
 }
 
 std::string SubjectFile::existing_input(const std::string& resolved, const std::string& key) const {
-  if (!fs::is_regular_file(resolved))
-    throw InputError(path + ": " + key + ": file '" + resolved + "' does not exist");
+  if (!fs::is_regular_file(resolved)) throw InputError(path + ": " + key + ": file '" + resolved + "' does not exist");
   return resolved;
 }
 
@@ -73,7 +73,8 @@ std::vector<std::pair<std::string, std::string>> written_paths(const SubjectFile
   for (std::size_t i = 0; i < d.dynamometer.size() && dyn.IsSequence() && i < dyn.size(); ++i)
     add(d.dynamometer[i].file, dyn[i]["file"]);
   out.emplace_back(s.path, fs::path(s.path).filename().string());
-  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.first.size() > b.first.size(); });
+  std::stable_sort(out.begin(), out.end(),
+                   [](const auto& a, const auto& b) { return a.first.size() > b.first.size(); });
   return out;
 }
 

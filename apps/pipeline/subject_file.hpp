@@ -6,8 +6,8 @@
 /// relative to its folder). Steps read their sections through `node` /
 /// `input_path`, so a step's cache key holds exactly the fields it uses.
 
-#include <string>
 #include <yaml-cpp/yaml.h>
+#include <string>
 
 #include "calib/subject.hpp"
 #include "model/deleva1996.hpp"
@@ -15,8 +15,8 @@
 namespace bodytwin::pipeline {
 
 struct SubjectFile {
-  std::string path;   ///< the YAML file as given
-  std::string dir;    ///< its folder (base of relative paths)
+  std::string path;  ///< the YAML file as given
+  std::string dir;   ///< its folder (base of relative paths)
   YAML::Node root;
   calib::SubjectDescription description;
   std::string id;

@@ -123,7 +123,11 @@ CleanupReport clean_labels(LabelVolume& vol, const CleanupOptions& o, std::vecto
         if (l != last || !b) {
           auto it = boxes.find(l);
           if (it == boxes.end()) {
-            if (!all) { last = l; b = nullptr; continue; }
+            if (!all) {
+              last = l;
+              b = nullptr;
+              continue;
+            }
             it = boxes.emplace(l, std::vector<Box>(vol.dim[2])).first;
           }
           b = &it->second;

@@ -22,13 +22,15 @@ std::string lower_ext(const std::string& path) {
 void append_slice(const cv::Mat& img, const std::string& where, LabelVolume& vol, std::vector<std::int32_t>& out) {
   if (img.empty()) throw ParseError(where, "OpenCV cannot decode this image; use PNG or TIFF label images");
   if (img.channels() != 1)
-    throw ParseError(where, "has " + std::to_string(img.channels()) + " channels; label images must be single-channel (grey)");
+    throw ParseError(where,
+                     "has " + std::to_string(img.channels()) + " channels; label images must be single-channel (grey)");
   if (vol.dim[0] == 0) {
     vol.dim[0] = img.cols;
     vol.dim[1] = img.rows;
   } else if (img.cols != vol.dim[0] || img.rows != vol.dim[1]) {
-    throw ParseError(where, "is " + std::to_string(img.cols) + "x" + std::to_string(img.rows) + " but the first slice is " +
-                                std::to_string(vol.dim[0]) + "x" + std::to_string(vol.dim[1]) + "; all slices must match");
+    throw ParseError(where, "is " + std::to_string(img.cols) + "x" + std::to_string(img.rows) +
+                                " but the first slice is " + std::to_string(vol.dim[0]) + "x" +
+                                std::to_string(vol.dim[1]) + "; all slices must match");
   }
   cv::Mat d;
   img.convertTo(d, CV_64F);
@@ -36,8 +38,8 @@ void append_slice(const cv::Mat& img, const std::string& where, LabelVolume& vol
     const double* row = d.ptr<double>(r);
     for (int c = 0; c < d.cols; ++c) {
       if (row[c] != std::floor(row[c]) || std::abs(row[c]) > 2147483647.0)
-        throw ParseError(where, "pixel (" + std::to_string(c) + ", " + std::to_string(r) + ") = " + std::to_string(row[c]) +
-                                    " is not a whole-number label");
+        throw ParseError(where, "pixel (" + std::to_string(c) + ", " + std::to_string(r) +
+                                    ") = " + std::to_string(row[c]) + " is not a whole-number label");
       out.push_back(static_cast<std::int32_t>(row[c]));
     }
   }
@@ -48,8 +50,8 @@ void append_slice(const cv::Mat& img, const std::string& where, LabelVolume& vol
 LabelVolume read_label_stack(const std::vector<std::string>& files, const Eigen::Vector3d& spacing, SliceOrder order) {
   if (files.empty()) throw InputError("label image stack: no image files given");
   if (!(spacing.minCoeff() > 0) || !spacing.allFinite())
-    throw InputError("label image stack: the voxel spacing must be positive (got " + std::to_string(spacing.x()) + ", " +
-                     std::to_string(spacing.y()) + ", " + std::to_string(spacing.z()) + " m)");
+    throw InputError("label image stack: the voxel spacing must be positive (got " + std::to_string(spacing.x()) +
+                     ", " + std::to_string(spacing.y()) + ", " + std::to_string(spacing.z()) + " m)");
   LabelVolume vol;
   vol.source = files.size() == 1 ? files[0] : std::filesystem::path(files[0]).parent_path().string();
   std::vector<std::vector<std::int32_t>> slices;
@@ -100,7 +102,8 @@ void write_label_slice(const LabelVolume& vol, int k, const std::string& path) {
       img.at<std::uint16_t>(r, c) = static_cast<std::uint16_t>(l);
     }
   std::vector<unsigned char> buf;
-  if (!cv::imencode(lower_ext(path), img, buf)) throw InputError(path + ": OpenCV cannot encode this image type; use .png or .tif");
+  if (!cv::imencode(lower_ext(path), img, buf))
+    throw InputError(path + ": OpenCV cannot encode this image type; use .png or .tif");
   write_file_atomic(path, std::string(buf.begin(), buf.end()));
 }
 

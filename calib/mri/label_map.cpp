@@ -59,9 +59,9 @@ std::string known_tissues(const std::map<std::string, double>& d) {
 // - water 1000 (reference; 993 at 37 °C), for fluid-filled labels.
 const std::map<std::string, double>& default_tissue_densities() {
   static const std::map<std::string, double> d = {
-      {"cortical_bone", 1920.0}, {"whole_bone", 1330.0}, {"red_marrow", 1030.0}, {"yellow_marrow", 980.0},
-      {"muscle", 1050.0},        {"adipose", 950.0},     {"skin", 1090.0},       {"soft_tissue", 1030.0},
-      {"water", 1000.0}};
+      {"cortical_bone", 1920.0}, {"whole_bone", 1330.0},  {"red_marrow", 1030.0},
+      {"yellow_marrow", 980.0},  {"muscle", 1050.0},      {"adipose", 950.0},
+      {"skin", 1090.0},          {"soft_tissue", 1030.0}, {"water", 1000.0}};
   return d;
 }
 
@@ -133,9 +133,11 @@ LabelMap parse_label_map(const std::string& yaml, const std::string& source) {
     for (std::size_t c = 0; c < cuts.size(); ++c) {
       const std::string path = "cuts/" + std::to_string(c);
       const YAML::Node n = cuts[c];
-      if (!n.IsMap()) throw ParseError(source, at(n, path) + ": expected {segment, point_m, normal, positive, negative}");
-      SegmentCut cut{text(n, "segment", source, path), vec3(n, "point_m", source, path), vec3(n, "normal", source, path),
-                     text(n, "positive", source, path), text(n, "negative", source, path)};
+      if (!n.IsMap())
+        throw ParseError(source, at(n, path) + ": expected {segment, point_m, normal, positive, negative}");
+      SegmentCut cut{text(n, "segment", source, path), vec3(n, "point_m", source, path),
+                     vec3(n, "normal", source, path), text(n, "positive", source, path),
+                     text(n, "negative", source, path)};
       if (!(cut.normal.norm() > 0)) throw ParseError(source, at(n, path) + ": the normal must not be zero");
       cut.normal.normalize();
       map.cuts.push_back(cut);
@@ -145,7 +147,8 @@ LabelMap parse_label_map(const std::string& yaml, const std::string& source) {
     if (!lm.IsMap()) throw ParseError(source, at(lm, "landmarks") + ": expected 'SEGMENT: [points]' entries");
     for (const auto& kv : lm) {
       const std::string seg = kv.first.as<std::string>();
-      if (!kv.second.IsSequence()) throw ParseError(source, at(kv.second, "landmarks/" + seg) + ": expected a list of points");
+      if (!kv.second.IsSequence())
+        throw ParseError(source, at(kv.second, "landmarks/" + seg) + ": expected a list of points");
       auto& list = map.landmarks[seg];
       for (std::size_t p = 0; p < kv.second.size(); ++p) {
         const std::string path = "landmarks/" + seg + "/" + std::to_string(p);

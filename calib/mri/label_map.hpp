@@ -36,18 +36,18 @@ struct LabelEntry {
 };
 
 struct SegmentCut {
-  std::string segment;                       ///< segment whose voxels are split
-  Eigen::Vector3d point = Eigen::Vector3d::Zero();   ///< a point of the plane [m, scanner]
-  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ(); ///< plane normal (any length > 0)
-  std::string positive, negative;            ///< segments receiving the two sides
+  std::string segment;                                ///< segment whose voxels are split
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();    ///< a point of the plane [m, scanner]
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  ///< plane normal (any length > 0)
+  std::string positive, negative;                     ///< segments receiving the two sides
 };
 
 /// One scanner/model point correspondence for registering a segment.
 struct Landmark {
   Eigen::Vector3d scanner = Eigen::Vector3d::Zero();  ///< [m, scanner frame]
   bool has_model_point = false;
-  Eigen::Vector3d model = Eigen::Vector3d::Zero();    ///< [m, segment body frame] when has_model_point
-  std::string marker;                                 ///< else a model marker name
+  Eigen::Vector3d model = Eigen::Vector3d::Zero();  ///< [m, segment body frame] when has_model_point
+  std::string marker;                               ///< else a model marker name
 };
 
 struct LabelMap {

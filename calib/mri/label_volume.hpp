@@ -24,13 +24,11 @@ struct LabelVolume {
   std::array<int, 3> dim{{0, 0, 0}};  ///< voxel counts along i, j, k
   /// Homogeneous affine: voxel index -> voxel centre in the scanner frame [m].
   Eigen::Matrix4d index_to_scanner = Eigen::Matrix4d::Identity();
-  std::vector<std::int32_t> labels;   ///< dim[0]·dim[1]·dim[2] labels, i fastest, then j, then k
-  std::string source;                 ///< file it came from (for messages)
+  std::vector<std::int32_t> labels;  ///< dim[0]·dim[1]·dim[2] labels, i fastest, then j, then k
+  std::string source;                ///< file it came from (for messages)
 
   std::size_t size() const { return static_cast<std::size_t>(dim[0]) * dim[1] * dim[2]; }
-  std::size_t index(int i, int j, int k) const {
-    return (static_cast<std::size_t>(k) * dim[1] + j) * dim[0] + i;
-  }
+  std::size_t index(int i, int j, int k) const { return (static_cast<std::size_t>(k) * dim[1] + j) * dim[0] + i; }
   /// Voxel edge vectors (columns) [m].
   Eigen::Matrix3d edges() const { return index_to_scanner.topLeftCorner<3, 3>(); }
   /// Edge lengths along i, j, k [m].

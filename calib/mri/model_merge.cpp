@@ -14,7 +14,8 @@ double SegmentMerge::inertia_change() const {
 }
 
 int MergeReport::replaced() const {
-  return static_cast<int>(std::count_if(segments.begin(), segments.end(), [](const SegmentMerge& s) { return s.source == "mri"; }));
+  return static_cast<int>(
+      std::count_if(segments.begin(), segments.end(), [](const SegmentMerge& s) { return s.source == "mri"; }));
 }
 
 MergeReport merge_mri_inertia(Model& model, const std::vector<SegmentResult>& mri) {
@@ -59,7 +60,8 @@ MergeReport merge_mri_inertia(Model& model, const std::vector<SegmentResult>& mr
 
 std::string merge_csv(const MergeReport& rep) {
   std::ostringstream out;
-  out << "segment,source,mass_before_kg,mass_after_kg,mass_change_kg,com_shift_m,inertia_change_rel,note\n" << std::setprecision(8);
+  out << "segment,source,mass_before_kg,mass_after_kg,mass_change_kg,com_shift_m,inertia_change_rel,note\n"
+      << std::setprecision(8);
   for (const auto& r : rep.segments)
     out << r.segment << "," << r.source << "," << r.mass_before << "," << r.mass_after << "," << r.mass_change() << ","
         << r.com_shift() << "," << r.inertia_change() << ",\"" << r.note << "\"\n";

@@ -15,10 +15,10 @@ namespace bodytwin::mri {
 
 struct SegmentMerge {
   std::string segment;
-  std::string source;  ///< "mri" (replaced) or "model" (kept: not in the scan or not registered)
-  std::string note;    ///< why a segment was kept, or what else changed
-  double mass_before = 0, mass_after = 0;                    ///< [kg]
-  Eigen::Vector3d com_before = Eigen::Vector3d::Zero();      ///< [m, body frame]
+  std::string source;                      ///< "mri" (replaced) or "model" (kept: not in the scan or not registered)
+  std::string note;                        ///< why a segment was kept, or what else changed
+  double mass_before = 0, mass_after = 0;  ///< [kg]
+  Eigen::Vector3d com_before = Eigen::Vector3d::Zero();  ///< [m, body frame]
   Eigen::Vector3d com_after = Eigen::Vector3d::Zero();
   Eigen::Matrix3d inertia_before = Eigen::Matrix3d::Zero();  ///< about the COM, body frame [kg·m²]
   Eigen::Matrix3d inertia_after = Eigen::Matrix3d::Zero();
@@ -29,8 +29,8 @@ struct SegmentMerge {
 };
 
 struct MergeReport {
-  std::vector<SegmentMerge> segments;     ///< one row per model segment, model order
-  std::vector<std::string> unmatched;     ///< MRI segments with no model segment of that name
+  std::vector<SegmentMerge> segments;  ///< one row per model segment, model order
+  std::vector<std::string> unmatched;  ///< MRI segments with no model segment of that name
   int replaced() const;
 };
 

@@ -30,7 +30,8 @@ std::map<std::string, Pairs> resolve_landmarks(const LabelMap& map, const Model*
         const int mk = model->marker_index(l.marker);
         if (mk < 0) throw InputError(where + ": the model has no marker '" + l.marker + "'");
         const int seg = model->segment_index(segment);
-        if (seg < 0) throw InputError(where + ": the model has no segment '" + segment + "' for marker '" + l.marker + "'");
+        if (seg < 0)
+          throw InputError(where + ": the model has no segment '" + segment + "' for marker '" + l.marker + "'");
         if (model->markers[mk].body != model->segments[seg].body)
           throw InputError(where + ": marker '" + l.marker + "' is not on segment '" + segment + "' in the model");
         m = model->markers[mk].position;
@@ -108,7 +109,8 @@ MriInertiaSummary compute_mri_inertia(LabelVolume& volume, const LabelMap& map, 
   for (const auto& landmark : landmarks) {
     const std::string& segment = landmark.first;  // a named copy: C++17 lambdas cannot capture structured bindings
     if (std::none_of(clouds.begin(), clouds.end(), [&](const SegmentCloud& c) { return c.name == segment; }))
-      s.warnings.push_back(map.source + ": landmarks for '" + segment + "', which is not a segment of the scan; ignored");
+      s.warnings.push_back(map.source + ": landmarks for '" + segment +
+                           "', which is not a segment of the scan; ignored");
   }
   say("grouped voxels into " + std::to_string(clouds.size()) + " segments");
   std::map<std::int32_t, double> rho_of_label;
@@ -143,8 +145,8 @@ MriInertiaSummary compute_mri_inertia(LabelVolume& volume, const LabelMap& map, 
       r.registered = true;
     }
     std::ostringstream msg;
-    msg << std::fixed << std::setprecision(4) << c.name << ": " << c.voxels.size() << " voxels, " << r.scanner.mass << " kg"
-        << (r.outliers_removed ? ", " + std::to_string(r.outliers_removed) + " outliers removed" : "")
+    msg << std::fixed << std::setprecision(4) << c.name << ": " << c.voxels.size() << " voxels, " << r.scanner.mass
+        << " kg" << (r.outliers_removed ? ", " + std::to_string(r.outliers_removed) + " outliers removed" : "")
         << (r.registered ? ", registered" : "");
     say(msg.str());
     s.segments.push_back(std::move(r));
@@ -159,8 +161,11 @@ std::string to_json(const MriInertiaSummary& s) {
   j["label_map"] = s.map_source;
   j["cleanup"] = nlohmann::json::array();
   for (const auto& l : s.cleanup.labels)
-    j["cleanup"].push_back({{"label", l.label}, {"islands_removed", l.islands_removed}, {"voxels_removed", l.voxels_removed},
-                            {"holes_filled", l.holes_filled}, {"voxels_filled", l.voxels_filled}});
+    j["cleanup"].push_back({{"label", l.label},
+                            {"islands_removed", l.islands_removed},
+                            {"voxels_removed", l.voxels_removed},
+                            {"holes_filled", l.holes_filled},
+                            {"voxels_filled", l.voxels_filled}});
   j["segments"] = nlohmann::json::array();
   for (const auto& r : s.segments) {
     nlohmann::json g;
@@ -175,18 +180,26 @@ std::string to_json(const MriInertiaSummary& s) {
     g["principal_axes"] = nlohmann::json::array();
     for (int a = 0; a < 3; ++a) g["principal_axes"].push_back(vec(r.scanner.principal_axes.col(a)));
     g["tissues"] = nlohmann::json::array();
-    for (const auto& t : r.tissues) g["tissues"].push_back({{"tissue", t.tissue}, {"voxels", t.voxels}, {"mass_kg", t.mass}});
+    for (const auto& t : r.tissues)
+      g["tissues"].push_back({{"tissue", t.tissue}, {"voxels", t.voxels}, {"mass_kg", t.mass}});
     g["outliers_removed"] = r.outliers_removed;
     g["mass_profile"] = {{"position_m", r.profile_position}, {"density_kg_per_m", r.profile_density}};
     if (r.pcl.done) {
       nlohmann::json dev = nlohmann::json::array();
-      for (int a = 0; a < 3; ++a) dev.push_back(std::isnan(r.pcl.axis_deviation_deg[a]) ? nlohmann::json() : nlohmann::json(r.pcl.axis_deviation_deg[a]));
-      g["pcl_cross_check"] = {{"points", r.pcl.points}, {"centroid_m", vec(r.pcl.centroid)},
-                              {"centroid_distance_m", r.pcl.centroid_distance}, {"axis_deviation_deg", dev}};
+      for (int a = 0; a < 3; ++a)
+        dev.push_back(std::isnan(r.pcl.axis_deviation_deg[a]) ? nlohmann::json()
+                                                              : nlohmann::json(r.pcl.axis_deviation_deg[a]));
+      g["pcl_cross_check"] = {{"points", r.pcl.points},
+                              {"centroid_m", vec(r.pcl.centroid)},
+                              {"centroid_distance_m", r.pcl.centroid_distance},
+                              {"axis_deviation_deg", dev}};
     }
     if (r.registered) {
-      g["registration"] = {{"rms_m", r.registration.rms_residual}, {"max_m", r.registration.max_residual},
-                           {"points", r.registration.points}, {"R", mat(r.registration.R)}, {"t_m", vec(r.registration.t)}};
+      g["registration"] = {{"rms_m", r.registration.rms_residual},
+                           {"max_m", r.registration.max_residual},
+                           {"points", r.registration.points},
+                           {"R", mat(r.registration.R)},
+                           {"t_m", vec(r.registration.t)}};
       g["com_segment_m"] = vec(r.segment.com);
       g["inertia_com_segment_kgm2"] = mat(r.segment.inertia_com);
     }
@@ -198,15 +211,16 @@ std::string to_json(const MriInertiaSummary& s) {
 
 std::string to_csv(const MriInertiaSummary& s) {
   std::ostringstream out;
-  out << "segment,voxels,volume_m3,mass_kg,com_x_m,com_y_m,com_z_m,Ixx_kgm2,Iyy_kgm2,Izz_kgm2,Ixy_kgm2,Ixz_kgm2,Iyz_kgm2,"
+  out << "segment,voxels,volume_m3,mass_kg,com_x_m,com_y_m,com_z_m,Ixx_kgm2,Iyy_kgm2,Izz_kgm2,Ixy_kgm2,Ixz_kgm2,Iyz_"
+         "kgm2,"
          "I1_kgm2,I2_kgm2,I3_kgm2,registration_rms_m\n";
   out << std::setprecision(10);
   for (const auto& r : s.segments) {
     const auto& p = r.scanner;
-    out << r.name << "," << p.voxel_count << "," << p.volume << "," << p.mass << "," << p.com.x() << "," << p.com.y() << ","
-        << p.com.z() << "," << p.inertia_com(0, 0) << "," << p.inertia_com(1, 1) << "," << p.inertia_com(2, 2) << ","
-        << p.inertia_com(0, 1) << "," << p.inertia_com(0, 2) << "," << p.inertia_com(1, 2) << "," << p.principal_moments[0]
-        << "," << p.principal_moments[1] << "," << p.principal_moments[2] << ",";
+    out << r.name << "," << p.voxel_count << "," << p.volume << "," << p.mass << "," << p.com.x() << "," << p.com.y()
+        << "," << p.com.z() << "," << p.inertia_com(0, 0) << "," << p.inertia_com(1, 1) << "," << p.inertia_com(2, 2)
+        << "," << p.inertia_com(0, 1) << "," << p.inertia_com(0, 2) << "," << p.inertia_com(1, 2) << ","
+        << p.principal_moments[0] << "," << p.principal_moments[1] << "," << p.principal_moments[2] << ",";
     if (r.registered) out << r.registration.rms_residual;
     out << "\n";
   }

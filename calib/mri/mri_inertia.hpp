@@ -12,20 +12,20 @@
 #include <string>
 #include <vector>
 
-#include "core/progress.hpp"
 #include "calib/mri/cleanup.hpp"
 #include "calib/mri/label_map.hpp"
 #include "calib/mri/segment_clouds.hpp"
 #include "calib/mri/voxel_inertia.hpp"
+#include "core/progress.hpp"
 #include "model/model.hpp"
 
 namespace bodytwin::mri {
 
 struct MriInertiaOptions {
-  bool clean = true;        ///< run the slice-wise clean-up first (cleanup.hpp)
+  bool clean = true;  ///< run the slice-wise clean-up first (cleanup.hpp)
   CleanupOptions cleanup;
-  CloudOptions cloud;       ///< outlier removal and PCL cross-check
-  Progress progress;        ///< one line per stage ("[0.42 s] clean-up removed ..."); empty: none
+  CloudOptions cloud;  ///< outlier removal and PCL cross-check
+  Progress progress;   ///< one line per stage ("[0.42 s] clean-up removed ..."); empty: none
   /// Empty if valid, else a message naming the field.
   std::string validate() const;
 };
@@ -40,12 +40,12 @@ struct SegmentResult {
   std::string name;
   std::vector<std::int32_t> labels;
   std::vector<TissueMass> tissues;
-  InertialProperties scanner;   ///< scanner frame
+  InertialProperties scanner;  ///< scanner frame
   std::size_t outliers_removed = 0;
   PclCrossCheck pcl;
-  bool registered = false;      ///< landmarks gave a fit
-  RigidFit registration;        ///< scanner -> segment frame
-  InertialProperties segment;   ///< segment frame (valid when registered)
+  bool registered = false;     ///< landmarks gave a fit
+  RigidFit registration;       ///< scanner -> segment frame
+  InertialProperties segment;  ///< segment frame (valid when registered)
   /// Linear mass density along the first principal axis (the long axis of a
   /// limb segment): bin centres measured from the COM along that axis [m] and
   /// mass per unit length [kg/m]; bins of about 1/60 of the extent (at least

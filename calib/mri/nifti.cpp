@@ -36,24 +36,43 @@ struct Reader {
 
 const char* type_name(int code) {
   switch (code) {
-    case 1: return "binary";
-    case 32: return "complex64";
-    case 128: return "rgb24";
-    case 1536: return "float128";
-    case 1792: return "complex128";
-    case 2048: return "complex256";
-    case 2304: return "rgba32";
-    default: return "unknown";
+    case 1:
+      return "binary";
+    case 32:
+      return "complex64";
+    case 128:
+      return "rgb24";
+    case 1536:
+      return "float128";
+    case 1792:
+      return "complex128";
+    case 2048:
+      return "complex256";
+    case 2304:
+      return "rgba32";
+    default:
+      return "unknown";
   }
 }
 
 int bytes_per_voxel(int code) {
   switch (code) {
-    case 2: case 256: return 1;
-    case 4: case 512: return 2;
-    case 8: case 768: case 16: return 4;
-    case 64: case 1024: case 1280: return 8;
-    default: return 0;
+    case 2:
+    case 256:
+      return 1;
+    case 4:
+    case 512:
+      return 2;
+    case 8:
+    case 768:
+    case 16:
+      return 4;
+    case 64:
+    case 1024:
+    case 1280:
+      return 8;
+    default:
+      return 0;
   }
 }
 
@@ -72,10 +91,12 @@ void convert(const Reader& r, std::size_t offset, std::size_t n, double slope, d
     const double x = scaled ? static_cast<double>(raw) * slope + inter : static_cast<double>(raw);
     if (!(x == std::floor(x)) || x < std::numeric_limits<std::int32_t>::min() ||
         x > std::numeric_limits<std::int32_t>::max()) {
-      const std::size_t i = v % vol.dim[0], j = (v / vol.dim[0]) % vol.dim[1], k = v / (std::size_t(vol.dim[0]) * vol.dim[1]);
-      throw ParseError(source, "voxel (" + std::to_string(i) + ", " + std::to_string(j) + ", " + std::to_string(k) +
-                                   ") has value " + std::to_string(x) +
-                                   ", which is not a whole-number label; pass a label (segmentation) volume, not an image");
+      const std::size_t i = v % vol.dim[0], j = (v / vol.dim[0]) % vol.dim[1],
+                        k = v / (std::size_t(vol.dim[0]) * vol.dim[1]);
+      throw ParseError(
+          source, "voxel (" + std::to_string(i) + ", " + std::to_string(j) + ", " + std::to_string(k) + ") has value " +
+                      std::to_string(x) +
+                      ", which is not a whole-number label; pass a label (segmentation) volume, not an image");
     }
     out[v] = static_cast<std::int32_t>(x);
   }
@@ -83,9 +104,12 @@ void convert(const Reader& r, std::size_t offset, std::size_t n, double slope, d
 
 double unit_to_metres(int xyzt_units, std::vector<std::string>* warnings, const std::string& source) {
   switch (xyzt_units & 0x07) {
-    case 1: return 1.0;
-    case 2: return 1e-3;
-    case 3: return 1e-6;
+    case 1:
+      return 1.0;
+    case 2:
+      return 1e-3;
+    case 3:
+      return 1e-6;
     default:
       if (warnings) warnings->push_back(source + ": xyzt_units does not give a spatial unit; reading millimetres");
       return 1e-3;
@@ -168,8 +192,8 @@ LabelVolume parse_nifti(const std::string& bytes, const std::string& source, std
   if (sizeof_hdr == 540 || magic == "n+2")
     throw ParseError(source, "this is a NIfTI-2 file; only NIfTI-1 is supported (convert it, e.g. with nibabel)");
   if (sizeof_hdr != kHeaderSize || (magic != "n+1" && magic != "ni1"))
-    throw ParseError(source, "not a NIfTI-1 file (sizeof_hdr " + std::to_string(r.get<std::int32_t>(0)) +
-                                 ", magic '" + std::string(magic.c_str()) + "'; expected 348 and 'n+1')");
+    throw ParseError(source, "not a NIfTI-1 file (sizeof_hdr " + std::to_string(r.get<std::int32_t>(0)) + ", magic '" +
+                                 std::string(magic.c_str()) + "'; expected 348 and 'n+1')");
   if (magic == "ni1")
     throw ParseError(source, "two-file NIfTI (.hdr/.img, magic 'ni1') is not supported; convert it to a single .nii");
 
@@ -180,11 +204,14 @@ LabelVolume parse_nifti(const std::string& bytes, const std::string& source, std
     throw ParseError(source, "dim[0] = " + std::to_string(ndim) + "; a label volume needs 3 dimensions");
   for (int d = 0; d < 3; ++d) {
     vol.dim[d] = r.get<std::int16_t>(42 + 2 * d);
-    if (vol.dim[d] < 1) throw ParseError(source, "dim[" + std::to_string(d + 1) + "] = " + std::to_string(vol.dim[d]) + " is not positive");
+    if (vol.dim[d] < 1)
+      throw ParseError(source,
+                       "dim[" + std::to_string(d + 1) + "] = " + std::to_string(vol.dim[d]) + " is not positive");
   }
   for (int d = 3; d < ndim; ++d)
     if (r.get<std::int16_t>(42 + 2 * d) > 1)
-      throw ParseError(source, "dim[" + std::to_string(d + 1) + "] = " + std::to_string(r.get<std::int16_t>(42 + 2 * d)) +
+      throw ParseError(source, "dim[" + std::to_string(d + 1) +
+                                   "] = " + std::to_string(r.get<std::int16_t>(42 + 2 * d)) +
                                    "; only single 3D volumes are supported (extract one volume first)");
   const int datatype = r.get<std::int16_t>(70);
   const int bpv = bytes_per_voxel(datatype);
@@ -193,7 +220,8 @@ LabelVolume parse_nifti(const std::string& bytes, const std::string& source, std
                                  ") is not supported for labels; use an integer or float32/float64 volume");
   const double vox_offset = r.get<float>(108);
   if (!(vox_offset >= 348) || vox_offset != std::floor(vox_offset))
-    throw ParseError(source, "vox_offset " + std::to_string(vox_offset) + " is invalid (must be a whole number >= 352)");
+    throw ParseError(source,
+                     "vox_offset " + std::to_string(vox_offset) + " is invalid (must be a whole number >= 352)");
   const std::size_t offset = static_cast<std::size_t>(vox_offset);
   const std::size_t nvox = vol.size();
   const std::size_t need = offset + nvox * bpv;
@@ -221,7 +249,8 @@ LabelVolume parse_nifti(const std::string& bytes, const std::string& source, std
     A.topLeftCorner<3, 3>() = R * scale.asDiagonal();
     for (int row = 0; row < 3; ++row) A(row, 3) = r.get<float>(268 + 4 * row);
   } else {
-    if (warnings) warnings->push_back(source + ": neither sform nor qform is set; using diag(pixdim) with the origin at voxel 0");
+    if (warnings)
+      warnings->push_back(source + ": neither sform nor qform is set; using diag(pixdim) with the origin at voxel 0");
     A.topLeftCorner<3, 3>() = pixdim.asDiagonal();
   }
   A.topRows<3>() *= unit;
@@ -233,23 +262,41 @@ LabelVolume parse_nifti(const std::string& bytes, const std::string& source, std
   if (!std::isfinite(slope)) slope = 0;
   if (!std::isfinite(inter)) inter = 0;
   switch (datatype) {
-    case 2: convert<std::uint8_t>(r, offset, nvox, slope, inter, vol, vol.labels, source); break;
-    case 256: convert<std::int8_t>(r, offset, nvox, slope, inter, vol, vol.labels, source); break;
-    case 4: convert<std::int16_t>(r, offset, nvox, slope, inter, vol, vol.labels, source); break;
-    case 512: convert<std::uint16_t>(r, offset, nvox, slope, inter, vol, vol.labels, source); break;
-    case 8: convert<std::int32_t>(r, offset, nvox, slope, inter, vol, vol.labels, source); break;
-    case 768: convert<std::uint32_t>(r, offset, nvox, slope, inter, vol, vol.labels, source); break;
-    case 1024: convert<std::int64_t>(r, offset, nvox, slope, inter, vol, vol.labels, source); break;
-    case 16: convert<float>(r, offset, nvox, slope, inter, vol, vol.labels, source); break;
-    case 64: convert<double>(r, offset, nvox, slope, inter, vol, vol.labels, source); break;
+    case 2:
+      convert<std::uint8_t>(r, offset, nvox, slope, inter, vol, vol.labels, source);
+      break;
+    case 256:
+      convert<std::int8_t>(r, offset, nvox, slope, inter, vol, vol.labels, source);
+      break;
+    case 4:
+      convert<std::int16_t>(r, offset, nvox, slope, inter, vol, vol.labels, source);
+      break;
+    case 512:
+      convert<std::uint16_t>(r, offset, nvox, slope, inter, vol, vol.labels, source);
+      break;
+    case 8:
+      convert<std::int32_t>(r, offset, nvox, slope, inter, vol, vol.labels, source);
+      break;
+    case 768:
+      convert<std::uint32_t>(r, offset, nvox, slope, inter, vol, vol.labels, source);
+      break;
+    case 1024:
+      convert<std::int64_t>(r, offset, nvox, slope, inter, vol, vol.labels, source);
+      break;
+    case 16:
+      convert<float>(r, offset, nvox, slope, inter, vol, vol.labels, source);
+      break;
+    case 64:
+      convert<double>(r, offset, nvox, slope, inter, vol, vol.labels, source);
+      break;
   }
   return vol;
 }
 
 LabelVolume read_nifti(const std::string& path, std::vector<std::string>* warnings) {
   std::string bytes = read_file(path);
-  const bool gz = bytes.size() >= 2 && static_cast<unsigned char>(bytes[0]) == 0x1f &&
-                  static_cast<unsigned char>(bytes[1]) == 0x8b;
+  const bool gz =
+      bytes.size() >= 2 && static_cast<unsigned char>(bytes[0]) == 0x1f && static_cast<unsigned char>(bytes[1]) == 0x8b;
   if (gz) bytes = gzip_decompress(bytes, path);
   return parse_nifti(bytes, path, warnings);
 }
@@ -265,9 +312,12 @@ std::string to_nifti(const LabelVolume& vol, NiftiType type) {
   const int code = static_cast<int>(type);
   const int bpv = bytes_per_voxel(code);
   const std::size_t n = vol.size();
-  if (vol.labels.size() != n) throw InputError("to_nifti: the volume has " + std::to_string(vol.labels.size()) + " labels for " + std::to_string(n) + " voxels");
+  if (vol.labels.size() != n)
+    throw InputError("to_nifti: the volume has " + std::to_string(vol.labels.size()) + " labels for " +
+                     std::to_string(n) + " voxels");
   for (int d = 0; d < 3; ++d)
-    if (vol.dim[d] < 1 || vol.dim[d] > 32767) throw InputError("to_nifti: dimension " + std::to_string(vol.dim[d]) + " does not fit NIfTI-1 (1..32767)");
+    if (vol.dim[d] < 1 || vol.dim[d] > 32767)
+      throw InputError("to_nifti: dimension " + std::to_string(vol.dim[d]) + " does not fit NIfTI-1 (1..32767)");
   std::string b(352 + n * bpv, '\0');
   put<std::int32_t>(b, 0, kHeaderSize);
   put<std::int16_t>(b, 40, 3);
@@ -283,20 +333,43 @@ std::string to_nifti(const LabelVolume& vol, NiftiType type) {
   b[123] = 2;  // millimetres
   put<std::int16_t>(b, 254, 1);
   for (int row = 0; row < 3; ++row)
-    for (int c = 0; c < 4; ++c) put<float>(b, 280 + 16 * row + 4 * c, static_cast<float>(vol.index_to_scanner(row, c) * 1e3));
+    for (int c = 0; c < 4; ++c)
+      put<float>(b, 280 + 16 * row + 4 * c, static_cast<float>(vol.index_to_scanner(row, c) * 1e3));
   std::memcpy(&b[344], "n+1\0", 4);
   const auto check = [&](double lo, double hi) {
     for (std::size_t v = 0; v < n; ++v)
       if (vol.labels[v] < lo || vol.labels[v] > hi)
-        throw InputError("to_nifti: label " + std::to_string(vol.labels[v]) + " does not fit the chosen voxel type; choose a wider one");
+        throw InputError("to_nifti: label " + std::to_string(vol.labels[v]) +
+                         " does not fit the chosen voxel type; choose a wider one");
   };
   char* out = &b[352];
   switch (type) {
-    case NiftiType::UInt8: check(0, 255); for (std::size_t v = 0; v < n; ++v) out[v] = static_cast<char>(vol.labels[v]); break;
-    case NiftiType::Int16: check(-32768, 32767); for (std::size_t v = 0; v < n; ++v) { const auto x = static_cast<std::int16_t>(vol.labels[v]); std::memcpy(out + 2 * v, &x, 2); } break;
-    case NiftiType::Int32: std::memcpy(out, vol.labels.data(), 4 * n); break;
-    case NiftiType::Float32: for (std::size_t v = 0; v < n; ++v) { const auto x = static_cast<float>(vol.labels[v]); std::memcpy(out + 4 * v, &x, 4); } break;
-    case NiftiType::Float64: for (std::size_t v = 0; v < n; ++v) { const auto x = static_cast<double>(vol.labels[v]); std::memcpy(out + 8 * v, &x, 8); } break;
+    case NiftiType::UInt8:
+      check(0, 255);
+      for (std::size_t v = 0; v < n; ++v) out[v] = static_cast<char>(vol.labels[v]);
+      break;
+    case NiftiType::Int16:
+      check(-32768, 32767);
+      for (std::size_t v = 0; v < n; ++v) {
+        const auto x = static_cast<std::int16_t>(vol.labels[v]);
+        std::memcpy(out + 2 * v, &x, 2);
+      }
+      break;
+    case NiftiType::Int32:
+      std::memcpy(out, vol.labels.data(), 4 * n);
+      break;
+    case NiftiType::Float32:
+      for (std::size_t v = 0; v < n; ++v) {
+        const auto x = static_cast<float>(vol.labels[v]);
+        std::memcpy(out + 4 * v, &x, 4);
+      }
+      break;
+    case NiftiType::Float64:
+      for (std::size_t v = 0; v < n; ++v) {
+        const auto x = static_cast<double>(vol.labels[v]);
+        std::memcpy(out + 8 * v, &x, 8);
+      }
+      break;
   }
   return b;
 }

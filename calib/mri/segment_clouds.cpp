@@ -70,9 +70,11 @@ std::string CloudOptions::validate() const {
   return "";
 }
 
-std::vector<SegmentCloud> segment_clouds(const LabelVolume& vol, const LabelMap& map, std::vector<std::string>* warnings) {
+std::vector<SegmentCloud> segment_clouds(const LabelVolume& vol, const LabelMap& map,
+                                         std::vector<std::string>* warnings) {
   if (vol.size() > std::numeric_limits<std::uint32_t>::max())
-    throw InputError(vol.source + ": " + std::to_string(vol.size()) + " voxels are more than this tool indexes (2^32); crop the volume");
+    throw InputError(vol.source + ": " + std::to_string(vol.size()) +
+                     " voxels are more than this tool indexes (2^32); crop the volume");
   const SegmentOfLabel seg(map);
   std::vector<SegmentCloud> clouds(seg.names.size());
   for (std::size_t s = 0; s < seg.names.size(); ++s) clouds[s].name = seg.names[s];
@@ -92,8 +94,8 @@ std::vector<SegmentCloud> segment_clouds(const LabelVolume& vol, const LabelMap&
     std::string list;
     for (auto l : c.labels) list += (list.empty() ? "" : ", ") + std::to_string(l);
     if (c.voxels.empty())
-      throw InputError(where + ": segment '" + c.name + "' is empty (label " + list + " has no voxels); fix " + map.source +
-                       " or remove the segment");
+      throw InputError(where + ": segment '" + c.name + "' is empty (label " + list + " has no voxels); fix " +
+                       map.source + " or remove the segment");
     for (auto l : c.labels)
       if (count[seg.index(l)] == 0 && warnings)
         warnings->push_back(where + ": label " + std::to_string(l) + " of segment '" + c.name + "' has no voxels");
@@ -102,7 +104,8 @@ std::vector<SegmentCloud> segment_clouds(const LabelVolume& vol, const LabelMap&
     const SegmentCut& cut = map.cuts[ci];
     auto it = std::find_if(clouds.begin(), clouds.end(), [&](const SegmentCloud& c) { return c.name == cut.segment; });
     if (it == clouds.end())
-      throw InputError(map.source + ": cuts/" + std::to_string(ci) + ": segment '" + cut.segment + "' does not exist (at this cut)");
+      throw InputError(map.source + ": cuts/" + std::to_string(ci) + ": segment '" + cut.segment +
+                       "' does not exist (at this cut)");
     SegmentCloud source = std::move(*it);
     clouds.erase(it);
     SegmentCloud pos{cut.positive, source.labels, {}, 0}, neg{cut.negative, source.labels, {}, 0};
@@ -113,9 +116,10 @@ std::vector<SegmentCloud> segment_clouds(const LabelVolume& vol, const LabelMap&
     }
     for (SegmentCloud* part : {&pos, &neg}) {
       if (part->voxels.empty())
-        throw InputError(map.source + ": cuts/" + std::to_string(ci) + " leaves no voxels of '" + cut.segment + "' for '" +
-                         part->name + "'; check point_m and normal");
-      auto dst = std::find_if(clouds.begin(), clouds.end(), [&](const SegmentCloud& c) { return c.name == part->name; });
+        throw InputError(map.source + ": cuts/" + std::to_string(ci) + " leaves no voxels of '" + cut.segment +
+                         "' for '" + part->name + "'; check point_m and normal");
+      auto dst =
+          std::find_if(clouds.begin(), clouds.end(), [&](const SegmentCloud& c) { return c.name == part->name; });
       if (dst == clouds.end()) {
         clouds.push_back(std::move(*part));
       } else {
@@ -140,7 +144,8 @@ std::size_t remove_outliers(const LabelVolume& vol, const LabelMap& map, Segment
     const int s = seg(vol.labels[v]);
     const bool interior = i > 0 && i < nx - 1 && j > 0 && j < ny - 1 && k > 0 && k < nz - 1 &&
                           seg(vol.labels[v - 1]) == s && seg(vol.labels[v + 1]) == s && seg(vol.labels[v - nx]) == s &&
-                          seg(vol.labels[v + nx]) == s && seg(vol.labels[v - nxy]) == s && seg(vol.labels[v + nxy]) == s;
+                          seg(vol.labels[v + nx]) == s && seg(vol.labels[v - nxy]) == s &&
+                          seg(vol.labels[v + nxy]) == s;
     if (!interior) surface.push_back(v);
   }
   if (surface.size() <= static_cast<std::size_t>(o.outlier_neighbours) + 1) return 0;
@@ -166,8 +171,8 @@ std::size_t remove_outliers(const LabelVolume& vol, const LabelMap& map, Segment
   return n;
 }
 
-PclCrossCheck pcl_cross_check(const LabelVolume& vol, const std::vector<std::uint32_t>& voxels, const LabelDensities& density,
-                              const InertialProperties& ref, const CloudOptions& o) {
+PclCrossCheck pcl_cross_check(const LabelVolume& vol, const std::vector<std::uint32_t>& voxels,
+                              const LabelDensities& density, const InertialProperties& ref, const CloudOptions& o) {
   PclCrossCheck c;
   if (!o.pcl_cross_check || voxels.size() < 4) return c;
   const std::size_t stride = (voxels.size() + o.cross_check_max_points - 1) / o.cross_check_max_points;

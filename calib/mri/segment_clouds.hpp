@@ -42,8 +42,8 @@ struct CloudOptions {
 /// One segment's voxels.
 struct SegmentCloud {
   std::string name;
-  std::vector<std::int32_t> labels;     ///< the labels it was built from
-  std::vector<std::uint32_t> voxels;    ///< linear voxel indices into the volume
+  std::vector<std::int32_t> labels;   ///< the labels it was built from
+  std::vector<std::uint32_t> voxels;  ///< linear voxel indices into the volume
   std::size_t outliers_removed = 0;
 };
 
@@ -66,7 +66,7 @@ std::size_t remove_outliers(const LabelVolume& volume, const LabelMap& map, Segm
 /// the voxel result exactly only for one tissue on a cubic grid.
 struct PclCrossCheck {
   bool done = false;
-  std::size_t points = 0;                          ///< points PCL was given
+  std::size_t points = 0;                              ///< points PCL was given
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  ///< [m, scanner]
   /// PCL major, middle, minor axes (largest to smallest spread) as columns; the
   /// major axis corresponds to the smallest principal moment of inertia.

@@ -41,10 +41,10 @@ class LabelDensities {
 
 struct InertialProperties {
   std::size_t voxel_count = 0;
-  double volume = 0;  ///< [m³]
-  double mass = 0;    ///< [kg]
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();           ///< centre of mass [m]
-  Eigen::Matrix3d inertia_com = Eigen::Matrix3d::Zero();   ///< inertia about the COM [kg·m²]
+  double volume = 0;                                            ///< [m³]
+  double mass = 0;                                              ///< [kg]
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();                ///< centre of mass [m]
+  Eigen::Matrix3d inertia_com = Eigen::Matrix3d::Zero();        ///< inertia about the COM [kg·m²]
   Eigen::Vector3d principal_moments = Eigen::Vector3d::Zero();  ///< eigenvalues of inertia_com, ascending [kg·m²]
   /// Unit principal axes as columns (column k belongs to principal_moments[k]),
   /// a right-handed rotation; columns 0 and 1 have a positive largest component.

@@ -28,9 +28,9 @@ TEST(CliOptimizeExo, CoarseLiftWritesTheDesignAndReportsIpoptsStatus) {
   const std::string dir = lifting2017_subject_dir("cli_exo_ok");
   const auto r = run_bodytwin(base_args(dir) + "--intervals 6,5,6 -o '" + dir + "/out'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* f : {"trajectories_no_exo.csv", "trajectories_exo.csv", "solver_no_exo.json", "solver_exo.json",
-                        "design.json", "lumbar_moment.svg", "interaction.svg", "activations_no_exo.svg",
-                        "activations_exo.svg"})
+  for (const char* f :
+       {"trajectories_no_exo.csv", "trajectories_exo.csv", "solver_no_exo.json", "solver_exo.json", "design.json",
+        "lumbar_moment.svg", "interaction.svg", "activations_no_exo.svg", "activations_exo.svg"})
     EXPECT_TRUE(std::filesystem::exists(dir + "/out/" + f)) << f;
   // Each solve's line on stderr carries IPOPT's own return status and count.
   EXPECT_NE(r.err.find("optimal (IPOPT Solve_Succeeded)"), std::string::npos) << r.err;
@@ -83,8 +83,8 @@ TEST(CliOptimizeExo, CompliantStrapConvergesAndWritesTheStrapLoads) {
   std::ifstream csv(dir + "/out/trajectories_exo.csv");
   std::string header;
   std::getline(csv, header);
-  for (const char* c : {"trunk_cuff_fx_N", "trunk_cuff_fz_N", "trunk_cuff_my_Nm", "trunk_cuff_dx_m",
-                        "trunk_cuff_dz_m", "trunk_cuff_dtheta_rad"})
+  for (const char* c : {"trunk_cuff_fx_N", "trunk_cuff_fz_N", "trunk_cuff_my_Nm", "trunk_cuff_dx_m", "trunk_cuff_dz_m",
+                        "trunk_cuff_dtheta_rad"})
     EXPECT_NE(header.find(c), std::string::npos) << c;
   EXPECT_NE(slurp(dir + "/out/interaction.svg").find("Strap load on the trunk"), std::string::npos);
 }
@@ -213,8 +213,8 @@ TEST(CliOptimizeExo, CoarseWalkWritesTheFigureTwoSvgAndTheAnkleSpringDesign) {
   // third fewer iterations (113 + 35 instead of 126 + 61 on 6/2), the same
   // statuses, files and design checks; the solve is minutes under ASan.
   // (Coarser grids take more iterations: 3/1 212 + 202, 4/2 390 + 452.)
-  const auto r = run_bodytwin(args + "--task walking --exo ankle-spring --intervals 6,2 --tolerance 1e-4 -o '" + dir +
-                              "/out'");
+  const auto r =
+      run_bodytwin(args + "--task walking --exo ankle-spring --intervals 6,2 --tolerance 1e-4 -o '" + dir + "/out'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* f : {"trajectories_no_exo.csv", "trajectories_exo.csv", "solver_no_exo.json", "solver_exo.json",
                         "design.json", "ankle_figure2_no_exo.svg", "ankle_figure2_exo.svg", "ankle_moment.svg"})

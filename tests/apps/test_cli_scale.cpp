@@ -49,7 +49,8 @@ TEST(CliScale, WritesTheModelAndTheReports) {
 
 TEST(CliScale, ImplausibleInputsAreWarnedAbout) {
   const std::string dir = scratch_dir("cli_scale_warn");
-  const auto r = run_bodytwin("scale '" + edited_walking5(dir, "mass_kg: 75.0", "mass_kg: 250") + "' -o '" + dir + "/out'");
+  const auto r =
+      run_bodytwin("scale '" + edited_walking5(dir, "mass_kg: 75.0", "mass_kg: 250") + "' -o '" + dir + "/out'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("bodytwin: warning: subject: body-mass index 79.8"), std::string::npos) << r.err;
 }

@@ -39,7 +39,8 @@ class CmdModelDynamics : public ::testing::Test {
 };
 
 TEST_F(CmdModelDynamics, InverseDynamicsPrintsTheLibraryTorques) {
-  const auto r = run_bodytwin("model dynamics " + path + " --q " + csv(q) + " --qdot " + csv(qd) + " --qddot " + csv(qdd));
+  const auto r =
+      run_bodytwin("model dynamics " + path + " --q " + csv(q) + " --qdot " + csv(qd) + " --qddot " + csv(qdd));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["dof_names"].size(), 39u);
@@ -53,7 +54,8 @@ TEST_F(CmdModelDynamics, InverseDynamicsPrintsTheLibraryTorques) {
 TEST_F(CmdModelDynamics, ForwardDynamicsInvertsInverseDynamics) {
   Data data(model);
   const Eigen::VectorXd tau = rnea(model, data, q, qd, qdd);
-  const auto r = run_bodytwin("model dynamics " + path + " --q " + csv(q) + " --qdot " + csv(qd) + " --tau " + csv(tau));
+  const auto r =
+      run_bodytwin("model dynamics " + path + " --q " + csv(q) + " --qdot " + csv(qd) + " --tau " + csv(tau));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["qddot"].size(), 39u);
@@ -72,8 +74,8 @@ TEST_F(CmdModelDynamics, NeedsExactlyOneOfQddotAndTau) {
   const auto none = run_bodytwin("model dynamics " + path + " --q " + csv(q) + " --qdot " + csv(qd));
   EXPECT_EQ(none.exit_code, 1);
   EXPECT_NE(none.err.find("exactly one of --qddot"), std::string::npos) << none.err;
-  const auto both = run_bodytwin("model dynamics " + path + " --q " + csv(q) + " --qdot " + csv(qd) + " --qddot " + csv(qdd) +
-                       " --tau " + csv(qdd));
+  const auto both = run_bodytwin("model dynamics " + path + " --q " + csv(q) + " --qdot " + csv(qd) + " --qddot " +
+                                 csv(qdd) + " --tau " + csv(qdd));
   EXPECT_EQ(both.exit_code, 1);
   EXPECT_EQ(both.err_lines(), 1) << both.err;
   const auto bad = run_bodytwin("model dynamics " + path + " --q " + csv(q) + " --qdot " + csv(qd) + " --tau 1,x");

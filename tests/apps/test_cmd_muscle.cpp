@@ -32,8 +32,9 @@ CliRun run(const std::string& args) {
 }
 
 TEST(CmdMuscle, EvalPrintsTheTorqueAndItsParts) {
-  const CliRun r = run("muscle eval --set anderson2007 --muscle hip_extension --mass 80 --height 1.8 --q 0.9 --qdot -2 "
-                    "--activation 0.5");
+  const CliRun r =
+      run("muscle eval --set anderson2007 --muscle hip_extension --mass 80 --height 1.8 --q 0.9 --qdot -2 "
+          "--activation 0.5");
   ASSERT_EQ(r.code, 0) << r.out;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   const bodytwin::TorqueMuscle m(bodytwin::muscle_from_data_set("anderson2007", "hip_extension", 80, 1.8));
@@ -48,8 +49,9 @@ TEST(CmdMuscle, EvalPrintsTheTorqueAndItsParts) {
 
 TEST(CmdMuscle, EvalHonoursSignsOffsetAndInverse) {
   const CliRun a = run("muscle eval --muscle knee_flexion --q 0.6 --qdot 1 --activation 0.7");
-  const CliRun b = run("muscle eval --muscle knee_flexion --q -0.4 --qdot -1 --activation 0.7 --offset 0.2 --angle-sign -1 "
-                    "--torque-sign -1 --torque -12");
+  const CliRun b =
+      run("muscle eval --muscle knee_flexion --q -0.4 --qdot -1 --activation 0.7 --offset 0.2 --angle-sign -1 "
+          "--torque-sign -1 --torque -12");
   ASSERT_EQ(a.code, 0) << a.out;
   ASSERT_EQ(b.code, 0) << b.out;
   const auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
@@ -59,8 +61,10 @@ TEST(CmdMuscle, EvalHonoursSignsOffsetAndInverse) {
   EXPECT_TRUE(jb["inverse"]["valid"].get<bool>());
   EXPECT_TRUE(jb["inverse"]["feasible"].get<bool>());  // an activation in [0, 1], which --activation accepts
   const double act = jb["inverse"]["activation"];
-  const CliRun c = run("muscle eval --muscle knee_flexion --q -0.4 --qdot -1 --offset 0.2 --angle-sign -1 --torque-sign -1 "
-                    "--activation " + std::to_string(act));
+  const CliRun c =
+      run("muscle eval --muscle knee_flexion --q -0.4 --qdot -1 --offset 0.2 --angle-sign -1 --torque-sign -1 "
+          "--activation " +
+          std::to_string(act));
   ASSERT_EQ(c.code, 0) << c.out;
   EXPECT_NEAR(nlohmann::json::parse(c.out)["joint_torque"].get<double>(), -12.0, 1e-4);
 }
@@ -68,13 +72,15 @@ TEST(CmdMuscle, EvalHonoursSignsOffsetAndInverse) {
 TEST(CmdMuscle, BadInputGivesOneLineErrors) {
   CliRun r = run("muscle eval --set anderson2007 --muscle elbow_flexion --q 0");
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.out.find("bodytwin: error: --muscle: set 'anderson2007' has no muscle 'elbow_flexion'"), std::string::npos)
+  EXPECT_NE(r.out.find("bodytwin: error: --muscle: set 'anderson2007' has no muscle 'elbow_flexion'"),
+            std::string::npos)
       << r.out;
   r = run("muscle eval --muscle hip_extension --mass -3 --q 0");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("bodytwin: error: --mass: subject mass must be positive [kg]"), std::string::npos) << r.out;
   // The same check as `muscle set` (FullBodyMuscleOptions), also for data sets that ignore the subject.
-  r = run("muscle plot --set gymnast --muscle knee_extension --height 0 -o " + std::string(BODYTWIN_TEST_TMP) + "/no.svg");
+  r = run("muscle plot --set gymnast --muscle knee_extension --height 0 -o " + std::string(BODYTWIN_TEST_TMP) +
+          "/no.svg");
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("bodytwin: error: --height: subject height must be positive [m]"), std::string::npos) << r.out;
   r = run("muscle set --mass 0 -o " + std::string(BODYTWIN_TEST_TMP) + "/no.json");

@@ -45,7 +45,7 @@ landmarks:
     - {scanner_m: [-0.10, 0.19, 0.12], model_m: [0.05, 0, -0.10]}
 )");
   const CliRun r = run("mri-inertia --labels " + kSeg + " --map " + kTmp + "/map.yaml --model " + kTmp +
-                    "/template.urdf --no-clean --no-outliers -o " + kTmp + "/out");
+                       "/template.urdf --no-clean --no-outliers -o " + kTmp + "/out");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("thigh_l"), std::string::npos);
   EXPECT_NE(r.err.find("mri-inertia: ["), std::string::npos);  // progress on stderr
@@ -55,8 +55,8 @@ landmarks:
   EXPECT_EQ(femur["name"], "thigh_l");
   EXPECT_EQ(femur["voxels"], 2267);
   EXPECT_NEAR(femur["volume_m3"].get<double>(), 2267 * 27e-9, 1e-12);
-  for (const char* key : {"mass_kg", "com_scanner_m", "inertia_com_scanner_kgm2", "principal_moments_kgm2", "principal_axes",
-                          "registration", "com_segment_m", "inertia_com_segment_kgm2"})
+  for (const char* key : {"mass_kg", "com_scanner_m", "inertia_com_scanner_kgm2", "principal_moments_kgm2",
+                          "principal_axes", "registration", "com_segment_m", "inertia_com_segment_kgm2"})
     EXPECT_TRUE(femur.contains(key)) << key;
   EXPECT_LT(femur["registration"]["rms_m"].get<double>(), 1e-9);
   EXPECT_FALSE(j["segments"][1].contains("registration"));
@@ -99,7 +99,8 @@ TEST(MriCli, SubjectFileGivesTheScanAndTheScaledModelToUpdate) {
   EXPECT_NE(slurp(dir + "/mri/merge.csv").find("\npelvis,mri,"), std::string::npos);
   const nlohmann::json mri = nlohmann::json::parse(slurp(dir + "/mri/segments.json"));
   ASSERT_EQ(mri["segments"].size(), 1u);
-  const CliRun a = run("model info " + dir + "/scale/model.urdf --json"), b = run("model info " + dir + "/mri/model.urdf --json");
+  const CliRun a = run("model info " + dir + "/scale/model.urdf --json"),
+               b = run("model info " + dir + "/mri/model.urdf --json");
   ASSERT_EQ(a.code, 0) << a.err;
   ASSERT_EQ(b.code, 0) << b.err;
   const nlohmann::json scaled = nlohmann::json::parse(a.out), merged = nlohmann::json::parse(b.out);
@@ -125,13 +126,16 @@ void expect_error(const CliRun& r, const std::string& fragment) {
 TEST(MriCli, ErrorsAreOneLineWithExitCode1) {
   std::filesystem::create_directories(kTmp);
   put(kTmp + "/absent.yaml", "labels:\n  200: {segment: tail, tissue: muscle}\n");
-  expect_error(run("mri-inertia -q --labels " + kSeg + " --map " + kTmp + "/absent.yaml -o " + kTmp + "/o2"), "none of the 1 labels");
+  expect_error(run("mri-inertia -q --labels " + kSeg + " --map " + kTmp + "/absent.yaml -o " + kTmp + "/o2"),
+               "none of the 1 labels");
   put(kTmp + "/ok.yaml", "labels:\n  88: {segment: femur_l, tissue: whole_bone}\n");
   const std::string gz = slurp(kSeg);
   put(kTmp + "/cut.nii.gz", gz.substr(0, gz.size() / 3));
-  expect_error(run("mri-inertia -q --labels " + kTmp + "/cut.nii.gz --map " + kTmp + "/ok.yaml -o " + kTmp + "/o3"), "truncated gzip");
+  expect_error(run("mri-inertia -q --labels " + kTmp + "/cut.nii.gz --map " + kTmp + "/ok.yaml -o " + kTmp + "/o3"),
+               "truncated gzip");
   std::filesystem::create_directories(kTmp + "/slices");
-  expect_error(run("mri-inertia -q --labels " + kTmp + "/slices --map " + kTmp + "/ok.yaml -o " + kTmp + "/o4"), "--spacing-mm");
+  expect_error(run("mri-inertia -q --labels " + kTmp + "/slices --map " + kTmp + "/ok.yaml -o " + kTmp + "/o4"),
+               "--spacing-mm");
   put(kTmp + "/badtissue.yaml", "labels:\n  88: {segment: femur_l, tissue: bone}\n");
   expect_error(run("mri-inertia -q --labels " + kSeg + " --map " + kTmp + "/badtissue.yaml"), "unknown tissue 'bone'");
   expect_error(run("mri-inertia -q --labels " + kSeg + " -o " + kTmp + "/o5"), "--map is required");

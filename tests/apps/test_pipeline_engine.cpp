@@ -161,8 +161,8 @@ TEST(PipelineEngine, FailingStepKeepsEarlierResultsAndNamesTheInput) {
   EXPECT_NE(s.message.find("step b failed"), std::string::npos) << s.message;
   EXPECT_NE(s.message.find("fix input inputs.b (" + t.dir + "/b.txt)"), std::string::npos) << s.message;
   EXPECT_EQ(s.message.find('\n'), std::string::npos);
-  EXPECT_NE(read_file(t.dir + "/out/a/out.txt"), a_before);       // a ran with the new input
-  EXPECT_EQ(read_file(t.dir + "/out/b/out.txt"), b_before);       // b's previous outputs are intact
+  EXPECT_NE(read_file(t.dir + "/out/a/out.txt"), a_before);  // a ran with the new input
+  EXPECT_EQ(read_file(t.dir + "/out/b/out.txt"), b_before);  // b's previous outputs are intact
   EXPECT_FALSE(fs::exists(t.dir + "/out/.b.partial"));
   const auto m = nlohmann::json::parse(read_file(t.dir + "/out/manifest.json"));
   EXPECT_EQ(m["steps"]["b"]["status"], "failed");

@@ -58,7 +58,8 @@ TEST(PipelineExoskeleton, IsOptimizeExoOnTheExportedModelAndRerunsOnlyForItsSett
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json cli = json::parse(slurp(cli_out + "/design.json"));
   EXPECT_EQ(cli["values"], design["values"]);
-  EXPECT_EQ(cli["report"]["no_exo"]["peak_lumbar_extension_Nm"], design["report"]["no_exo"]["peak_lumbar_extension_Nm"]);
+  EXPECT_EQ(cli["report"]["no_exo"]["peak_lumbar_extension_Nm"],
+            design["report"]["no_exo"]["peak_lumbar_extension_Nm"]);
 
   // The report shows the design and the lumbar-moment plot.
   const std::string html = slurp(subj.out + "/report/report.html");
@@ -87,8 +88,10 @@ TEST(PipelineExoskeleton, BadSettingsNameTheKeyAndKeepEarlierOutputs) {
   for (const Case& c : std::vector<Case>{
            {"exoskeleton:\n  task: walking\n", "exoskeleton.task", "use one of: lifting"},
            {"exoskeleton:\n  task: lifting\n  intervals: [0, 5, 6]\n", "exoskeleton.intervals", "3 whole numbers"},
-           {"exoskeleton:\n  task: lifting\n  intervals: [6, x, 6]\n", "exoskeleton.intervals", "entry 2 is not a number"},
-           {"exoskeleton:\n  task: lifting\n  box_mass_kg: -2\n", "exoskeleton.box_mass_kg", "-2 kg is outside [0, 100]"},
+           {"exoskeleton:\n  task: lifting\n  intervals: [6, x, 6]\n", "exoskeleton.intervals",
+            "entry 2 is not a number"},
+           {"exoskeleton:\n  task: lifting\n  box_mass_kg: -2\n", "exoskeleton.box_mass_kg",
+            "-2 kg is outside [0, 100]"},
            {"exoskeleton:\n  task: lifting\n  attachment: soft\n", "exoskeleton.attachment", "rigid, compliant"},
            {"exoskeleton:\n  task: lifting\n  cuff_stiffness_N_per_m: 5000\n", "exoskeleton.cuff_stiffness_N_per_m",
             "need 'attachment: compliant'"},

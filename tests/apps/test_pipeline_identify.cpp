@@ -45,7 +45,8 @@ TEST(PipelineIdentify, ExportShipsTheIdentifiedSetAndTheReportShowsTheFit) {
   EXPECT_NE(html.find("muscle_identification/muscles.json#/muscles/"), std::string::npos);  // the value ± SE cells
   EXPECT_NE(html.find("/identification/values/tau_iso_Nm/se\""), std::string::npos);
   // Progress of the step on stderr (not quiet).
-  EXPECT_NE(r.err.find("bodytwin: [muscle_identification] fitting knee_flexion_r.extensor"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("bodytwin: [muscle_identification] fitting knee_flexion_r.extensor"), std::string::npos)
+      << r.err;
 }
 
 TEST(PipelineIdentify, QuietSilencesStepProgress) {

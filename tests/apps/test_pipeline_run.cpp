@@ -63,12 +63,18 @@ TEST(PipelineRun, EveryOutputExistsAndParses) {
       const std::string text = slurp(path);
       const std::string ext = fs::path(name).extension().string();
       ++files;
-      if (ext == ".json") EXPECT_TRUE(json::accept(text)) << path;
-      else if (ext == ".urdf") EXPECT_EQ(bodytwin::load_urdf(path).nv(), 39) << path;
-      else if (ext == ".svg") EXPECT_NE(text.find("</svg>"), std::string::npos) << path;
-      else if (ext == ".html") EXPECT_NE(text.find("</html>"), std::string::npos) << path;
-      else if (ext == ".csv") EXPECT_GT(std::count(text.begin(), text.end(), '\n'), 1) << path;
-      else ADD_FAILURE() << "unexpected output type " << path;
+      if (ext == ".json")
+        EXPECT_TRUE(json::accept(text)) << path;
+      else if (ext == ".urdf")
+        EXPECT_EQ(bodytwin::load_urdf(path).nv(), 39) << path;
+      else if (ext == ".svg")
+        EXPECT_NE(text.find("</svg>"), std::string::npos) << path;
+      else if (ext == ".html")
+        EXPECT_NE(text.find("</html>"), std::string::npos) << path;
+      else if (ext == ".csv")
+        EXPECT_GT(std::count(text.begin(), text.end(), '\n'), 1) << path;
+      else
+        ADD_FAILURE() << "unexpected output type " << path;
     }
   }
   EXPECT_GE(files, 5);
@@ -111,7 +117,8 @@ TEST(PipelineRun, CorruptInputStopsWithAClearMessageAndKeepsEarlierOutputs) {
     EXPECT_EQ(r.exit_code, 1) << corrupt.what;
     EXPECT_EQ(r.err_lines(), 1) << corrupt.what << ": " << r.err;
     EXPECT_NE(r.err.find("bodytwin: error: "), std::string::npos) << r.err;
-    for (const auto& needle : corrupt.message_names) EXPECT_NE(r.err.find(needle), std::string::npos) << corrupt.what << ": " << r.err;
+    for (const auto& needle : corrupt.message_names)
+      EXPECT_NE(r.err.find(needle), std::string::npos) << corrupt.what << ": " << r.err;
     for (const auto& [path, text] : before) EXPECT_EQ(slurp(path), text) << corrupt.what << ": " << path << " changed";
   }
 }
@@ -132,7 +139,8 @@ TEST(PipelineRun, ReportNumbersEqualTheJsonOutputs) {
     // The shown text is the value rounded to the shown decimals.
     const auto dot = shown.find('.');
     const int decimals = dot == std::string::npos ? 0 : static_cast<int>(shown.size() - dot - 1);
-    EXPECT_LE(std::abs(std::stod(shown) - truth), 0.5 * std::pow(10.0, -decimals) * (1 + 1e-9)) << file << "#" << pointer;
+    EXPECT_LE(std::abs(std::stod(shown) - truth), 0.5 * std::pow(10.0, -decimals) * (1 + 1e-9))
+        << file << "#" << pointer;
     sources.insert(file);
     ++checked;
   }
@@ -170,7 +178,8 @@ TEST(PipelineRun, ScalingIsTheSameAsBodytwinScale) {
     if (c["joint"] == "hip_l") {
       hip = true;
       EXPECT_EQ(c["lab_m"], jc["trials"][0]["centre_lab_m"]);
-      EXPECT_NE(c["source"].get<std::string>().find("functional score from ../functional/FunctionalLHip.c3d"), std::string::npos)
+      EXPECT_NE(c["source"].get<std::string>().find("functional score from ../functional/FunctionalLHip.c3d"),
+                std::string::npos)
           << c["source"];
     }
   EXPECT_TRUE(hip);
@@ -191,7 +200,8 @@ TEST(PipelineRun, ReportShowsResidualAndTorquePlotsInline) {
     std::string svg = slurp(subj.out + "/" + fig);
     if (svg.rfind("<?xml", 0) == 0) svg.erase(0, svg.find("<svg"));
     if (at != std::string::npos) {
-      EXPECT_EQ(html.compare(at + std::string("<figure data-src=\"").size() + std::strlen(fig) + 2, svg.size(), svg), 0) << fig;
+      EXPECT_EQ(html.compare(at + std::string("<figure data-src=\"").size() + std::strlen(fig) + 2, svg.size(), svg), 0)
+          << fig;
     }
   }
   EXPECT_EQ(html.find("<?xml"), std::string::npos);

@@ -3,9 +3,9 @@
 // the model, a screenshot is not blank, and nothing is fetched from a network.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <regex>
 #include <set>
-#include <unistd.h>
 
 #include "tests/support/cli_run.hpp"
 #include "tests/support/pipeline_fixture.hpp"
@@ -25,15 +25,16 @@ std::string chromium_path() {
 /// Runs headless Chromium on `url` with a fresh profile; `mode` is e.g.
 /// "--dump-dom" or "--screenshot=FILE". Bounded by `timeout`. No network:
 /// every host name resolves to nothing.
-int run_chromium(const std::string& mode, const std::string& url, const std::string& work, const std::string& stdout_file) {
+int run_chromium(const std::string& mode, const std::string& url, const std::string& work,
+                 const std::string& stdout_file) {
   const std::string profile = work + "/profile_" + std::to_string(std::rand());
   const std::string cmd =
       "mkdir -p '" + profile + "' && timeout -k 10 120 '" + chromium_path() +
       "' --headless --no-sandbox --disable-gpu --enable-unsafe-swiftshader --disable-quic --no-first-run"
       " --disable-background-networking --disable-component-update --disable-sync --disable-dev-shm-usage"
-      " --host-resolver-rules='MAP * ~NOTFOUND' --user-data-dir='" + profile +
-      "' --window-size=1200,1600 --virtual-time-budget=15000 " + mode + " '" + url + "' >'" + stdout_file + "' 2>'" +
-      work + "/chromium.err'";
+      " --host-resolver-rules='MAP * ~NOTFOUND' --user-data-dir='" +
+      profile + "' --window-size=1200,1600 --virtual-time-budget=15000 " + mode + " '" + url + "' >'" + stdout_file +
+      "' 2>'" + work + "/chromium.err'";
   const int rc = std::system(cmd.c_str());
   std::system(("rm -rf '" + profile + "'").c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
@@ -48,7 +49,8 @@ class ReportInBrowser : public ::testing::Test {
   }
   static void TearDownTestSuite() { delete subj_; }
   void SetUp() override {
-    if (chromium_path().empty()) FAIL() << "chromium not found: install it with scripts/install-deps (Debian package chromium)";
+    if (chromium_path().empty())
+      FAIL() << "chromium not found: install it with scripts/install-deps (Debian package chromium)";
   }
   std::string report() const { return subj_->out + "/report/report.html"; }
   static bodytwin::testing::SubjectCopy* subj_;

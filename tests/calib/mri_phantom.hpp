@@ -13,12 +13,12 @@ namespace bodytwin::mri::test {
 
 struct Analytic {
   double mass = 0;
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();        // body frame
-  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();    // about the COM, body frame
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();      // body frame
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  // about the COM, body frame
 };
 
 struct Phantom {
-  std::function<int(const Eigen::Vector3d&)> label_at;  // body-frame point -> label (0 outside)
+  std::function<int(const Eigen::Vector3d&)> label_at;   // body-frame point -> label (0 outside)
   Eigen::Vector3d half_extent;                           // body-frame bounding box half sizes [m]
   Eigen::Vector3d box_centre = Eigen::Vector3d::Zero();  // body-frame bounding box centre [m]
   Analytic truth;
@@ -71,7 +71,7 @@ inline Analytic revolution(double L, const std::function<double(double)>& Ro, do
   Analytic t;
   t.mass = m;
   t.com = Eigen::Vector3d(0, 0, mz / m);
-  const double izz = 2 * irr;                       // ∫ ρ π R⁴ / 2
+  const double izz = 2 * irr;                                // ∫ ρ π R⁴ / 2
   const double ixx = irr + mzz - m * t.com.z() * t.com.z();  // disc term + ∫ z² dm about the COM
   t.inertia = Eigen::Vector3d(ixx, ixx, izz).asDiagonal();
   return t;
@@ -79,7 +79,9 @@ inline Analytic revolution(double L, const std::function<double(double)>& Ro, do
 
 inline Phantom solid_cylinder(double R, double H, double rho) {
   Phantom p;
-  p.label_at = [=](const Eigen::Vector3d& x) { return (x.head<2>().squaredNorm() <= R * R && std::abs(x.z()) <= H / 2) ? 1 : 0; };
+  p.label_at = [=](const Eigen::Vector3d& x) {
+    return (x.head<2>().squaredNorm() <= R * R && std::abs(x.z()) <= H / 2) ? 1 : 0;
+  };
   p.half_extent = Eigen::Vector3d(R, R, H / 2);
   p.truth.mass = rho * M_PI * R * R * H;
   const double it = p.truth.mass * (3 * R * R + H * H) / 12;

@@ -44,7 +44,8 @@ inline SyntheticPerson synthetic_person(double stature = 1.80, double mass = 80.
     return to_lab(point_position(d, m.segments[m.segment_index(seg)].body, local));
   };
   for (const auto& mk : m.markers)
-    if (mk.name.find("_CONTACT") == std::string::npos) p.markers[mk.name] = to_lab(point_position(d, mk.body, mk.position));
+    if (mk.name.find("_CONTACT") == std::string::npos)
+      p.markers[mk.name] = to_lab(point_position(d, mk.body, mk.position));
   const auto& D = p.dims;
   // Mirror image of the template's CLAV (0.07 h in front) so that the trunk axis is vertical.
   p.markers["C7X"] = at("upper_trunk", Eigen::Vector3d(-0.07 * stature / 1.75, 0, D.upper_trunk));
@@ -71,9 +72,9 @@ inline SyntheticPerson synthetic_person(double stature = 1.80, double mass = 80.
 /// YAML bodies of those maps (indented by 4).
 inline std::string synthetic_subject_yaml(double stature, double mass, const std::string& sex,
                                           const std::string& landmarks, const std::string& segments) {
-  return "subject:\n  id: synthetic\n  mass_kg: " + std::to_string(mass) + "\n  stature_m: " +
-         std::to_string(stature) + "\n  sex: " + sex + "\nmarker_set:\n  landmarks:\n" + landmarks +
-         "  segments:\n" + segments + "static_trial:\n  file: static.c3d\n";
+  return "subject:\n  id: synthetic\n  mass_kg: " + std::to_string(mass) + "\n  stature_m: " + std::to_string(stature) +
+         "\n  sex: " + sex + "\nmarker_set:\n  landmarks:\n" + landmarks + "  segments:\n" + segments +
+         "static_trial:\n  file: static.c3d\n";
 }
 
 /// Landmarks that pin every joint centre of the synthetic person exactly.

@@ -91,7 +91,8 @@ TEST(C3DRead, Sample01EncodingsHoldIdenticalData) {
       EXPECT_LT((r.analogs[c].values - ref.analogs[c].values).cwiseAbs().maxCoeff(), 1e-3) << "channel " << c;
     // Same parameter content regardless of the processor's number encoding.
     EXPECT_EQ(r.parameters.find("POINT", "LABELS")->strings(), ref.parameters.find("POINT", "LABELS")->strings());
-    EXPECT_NEAR(r.parameters.find("ANALOG", "GEN_SCALE")->number(), ref.parameters.find("ANALOG", "GEN_SCALE")->number(), 1e-7);
+    EXPECT_NEAR(r.parameters.find("ANALOG", "GEN_SCALE")->number(),
+                ref.parameters.find("ANALOG", "GEN_SCALE")->number(), 1e-7);
   }
 }
 

@@ -79,10 +79,11 @@ void expect_identical(const Recording& a, const Recording& b) {
 }  // namespace
 
 TEST(C3DWrite, EveryRealFileRoundTripsIdentically) {
-  for (const char* f : {"sample01_Eb015pi.c3d", "s01_Eb015pr.c3d", "s01_Eb015si.c3d", "s01_Eb015sr.c3d", "s01_Eb015vi.c3d",
-                        "sample01_Eb015vr.c3d", "sample02_DEC_INT.C3D", "sample02_pc_real.c3d", "sample02_sgi_int.c3d",
-                        "sample02_sgi_real.c3d", "s02_pc_int.c3d", "s02_dec_real.c3d", "s08_TESTBPI.c3d",
-                        "s08_TESTDPI.c3d", "s16_basketball.c3d", "Gait.c3d", "walking5.c3d", "badParameterOffset.c3d"}) {
+  for (const char* f :
+       {"sample01_Eb015pi.c3d", "s01_Eb015pr.c3d", "s01_Eb015si.c3d", "s01_Eb015sr.c3d", "s01_Eb015vi.c3d",
+        "sample01_Eb015vr.c3d", "sample02_DEC_INT.C3D", "sample02_pc_real.c3d", "sample02_sgi_int.c3d",
+        "sample02_sgi_real.c3d", "s02_pc_int.c3d", "s02_dec_real.c3d", "s08_TESTBPI.c3d", "s08_TESTDPI.c3d",
+        "s16_basketball.c3d", "Gait.c3d", "walking5.c3d", "badParameterOffset.c3d"}) {
     SCOPED_TRACE(f);
     const Recording a = read_c3d(c3d(f));
     const std::string bytes = c3d_bytes(a);
@@ -129,7 +130,8 @@ TEST(C3DWrite, TrcToC3DToTrcKeepsMarkers) {
     for (Eigen::Index f = 0; f < 200; ++f) {
       ASSERT_EQ(a.markers[m].visible(f), b.markers[m].visible(f));
       if (a.markers[m].visible(f)) {
-        ASSERT_LT((a.markers[m].position.col(f) - b.markers[m].position.col(f)).cwiseAbs().maxCoeff(), 1e-6) << "float mm";
+        ASSERT_LT((a.markers[m].position.col(f) - b.markers[m].position.col(f)).cwiseAbs().maxCoeff(), 1e-6)
+            << "float mm";
       }
     }
 }

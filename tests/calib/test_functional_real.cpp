@@ -48,7 +48,8 @@ Eigen::Vector3d stored_in_pelvis(const bc::Recording& walk, const std::string& n
   for (Eigen::Index i = 0; i < walk.frames(); ++i) {
     const auto P = [&](const char* m) { return walk.marker(m).at(i); };
     const Eigen::Vector3d v = walk.marker(name).at(i);
-    if (!v.allFinite() || !(P("LASI").allFinite() && P("RASI").allFinite() && P("LPSI").allFinite() && P("RPSI").allFinite()))
+    if (!v.allFinite() ||
+        !(P("LASI").allFinite() && P("RASI").allFinite() && P("LPSI").allFinite() && P("RPSI").allFinite()))
       continue;
     const Frame f = pelvis_frame(P("LASI"), P("RASI"), P("LPSI"), P("RPSI"));
     sum += f.R.transpose() * (v - f.o);
@@ -101,10 +102,11 @@ TEST(FunctionalReal, LeftHipCentreWithin10mmOfTheStoredGamageAndScoreEstimates) 
     o.bootstrap_samples = 100;
     const bc::FunctionalJointSummary r = bc::estimate_functional_joint(p, c, cm, o);
     const Eigen::Vector3d mine = f.R.transpose() * (r.centre_parent - f.o) * 1e3;
-    std::printf("[ figures  ] %s: (%.1f, %.1f, %.1f) mm in the pelvis frame; %.1f mm from stored Gamage, %.1f mm from "
-                "stored SCoRE, %.1f mm from LFEP; RMS residual %.2f mm, 95%% radius %.2f mm\n",
-                k.name, mine.x(), mine.y(), mine.z(), (mine - gamage).norm(), (mine - score).norm(), (mine - lfep).norm(),
-                r.rms_residual * 1e3, r.ci95.radius * 1e3);
+    std::printf(
+        "[ figures  ] %s: (%.1f, %.1f, %.1f) mm in the pelvis frame; %.1f mm from stored Gamage, %.1f mm from "
+        "stored SCoRE, %.1f mm from LFEP; RMS residual %.2f mm, 95%% radius %.2f mm\n",
+        k.name, mine.x(), mine.y(), mine.z(), (mine - gamage).norm(), (mine - score).norm(), (mine - lfep).norm(),
+        r.rms_residual * 1e3, r.ci95.radius * 1e3);
     EXPECT_TRUE(r.warnings.empty());
     if (k.method == bc::JointMethod::Score) {
       EXPECT_LT((mine - gamage).norm(), 10.0) << k.name;

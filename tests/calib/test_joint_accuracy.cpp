@@ -31,7 +31,8 @@ Trial make_trial(const bc::JointMotionOptions& o) {
 }
 
 struct MeanErrors {
-  double score = 0, score_uncompensated = 0, sphere = 0, sphere_uncompensated = 0, score_refined = 0, sphere_refined = 0;
+  double score = 0, score_uncompensated = 0, sphere = 0, sphere_uncompensated = 0, score_refined = 0,
+         sphere_refined = 0;
 };
 
 // Mean centre error (metres, parent frame) over `trials` seeded trials.
@@ -62,7 +63,9 @@ MeanErrors mean_errors(double amplitude_deg, int trials, double soft_tissue = 0.
       e.sphere_refined += (c - t.sim.centre_parent).norm();
     }
   }
-  for (double* v : {&e.score, &e.score_uncompensated, &e.sphere, &e.sphere_uncompensated, &e.score_refined, &e.sphere_refined}) *v /= trials;
+  for (double* v :
+       {&e.score, &e.score_uncompensated, &e.sphere, &e.sphere_uncompensated, &e.score_refined, &e.sphere_refined})
+    *v /= trials;
   return e;
 }
 
@@ -122,8 +125,10 @@ TEST(JointAccuracy, RobustRefinementRejectsFramesWithAClusterJump) {
     refined += (cp - sim.centre_parent).norm();
     downweighted += r.downweighted_frames;
   }
-  std::printf("[ figures  ] 5%% frames with a 40 mm jump: SCoRE %.2f mm, refined %.2f mm, %.0f frames down-weighted per trial\n",
-              closed / 20 * 1e3, refined / 20 * 1e3, downweighted / 20.0);
+  std::printf(
+      "[ figures  ] 5%% frames with a 40 mm jump: SCoRE %.2f mm, refined %.2f mm, %.0f frames down-weighted per "
+      "trial\n",
+      closed / 20 * 1e3, refined / 20 * 1e3, downweighted / 20.0);
   EXPECT_LT(refined, 0.5 * closed);
   EXPECT_LE(refined / 20, 1.5e-3);
   EXPECT_GE(downweighted / 20, 50);  // at least the 50 corrupted frames

@@ -74,8 +74,7 @@ TEST(JointCentreCli, RealHipTrialGivesJsonWithEveryKey) {
   // Both segment frames are lab-aligned at the reference (the first frame), so
   // centre + frame origin is the centre's lab position in that frame, from
   // either segment; the two must agree to within the joint residual.
-  const Eigen::Vector3d lab_from_parent =
-      vec(j["centre_parent_mm"]) + vec(j["segment_frames"]["parent_origin_lab_mm"]);
+  const Eigen::Vector3d lab_from_parent = vec(j["centre_parent_mm"]) + vec(j["segment_frames"]["parent_origin_lab_mm"]);
   const Eigen::Vector3d lab_from_child = vec(j["centre_child_mm"]) + vec(j["segment_frames"]["child_origin_lab_mm"]);
   EXPECT_LT((lab_from_parent - lab_from_child).norm(), 10.0);
   EXPECT_GT(j["rms_residual_mm"].get<double>(), 1.0);
@@ -154,7 +153,8 @@ TEST(JointCentreCli, SaraReportsTheAxis) {
   const auto j = nlohmann::json::parse(r.out);
   for (const char* key : {"axis_parent", "axis_child", "axis_point_lab_mm", "ci95_axis_deg"})
     EXPECT_TRUE(j.contains(key)) << key;
-  EXPECT_GT(std::abs(vec(j["axis_parent"]).dot(o.hinge_axis.normalized())), std::cos(1.0 * 3.14159265358979323846 / 180));
+  EXPECT_GT(std::abs(vec(j["axis_parent"]).dot(o.hinge_axis.normalized())),
+            std::cos(1.0 * 3.14159265358979323846 / 180));
   // The same hinge trial with a centre method is refused, pointing to SARA.
   const auto bad = run_bodytwin("joint-centre --trial '" + dir +
                                 "/knee.csv' --parent LASI,RASI,LPSI,RPSI --child LF01,LF02,LF03,LF04");

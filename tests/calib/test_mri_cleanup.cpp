@@ -132,7 +132,8 @@ TEST(MriImageStack, BadStacksGiveClearErrors) {
     EXPECT_NE(std::string(e.what()).find("s1.png: OpenCV cannot decode"), std::string::npos) << e.what();
   }
   EXPECT_THROW(read_label_stack({dir + "/s0.png"}, Eigen::Vector3d(1e-3, 0, 1e-3), SliceOrder::Ascending), InputError);
-  EXPECT_THROW(read_label_stack({dir + "/missing.png"}, Eigen::Vector3d::Constant(1e-3), SliceOrder::Ascending), InputError);
+  EXPECT_THROW(read_label_stack({dir + "/missing.png"}, Eigen::Vector3d::Constant(1e-3), SliceOrder::Ascending),
+               InputError);
 }
 
 }  // namespace

@@ -23,7 +23,8 @@ landmarks:
   thigh_l:
     - {scanner_m: [0.1, 0.2, 0.3], model_m: [0, 0, 0]}
     - {scanner_m: [0.1, 0.2, 0.0], marker: LKNE}
-)", "map.yaml");
+)",
+                                     "map.yaml");
   ASSERT_EQ(m.labels.size(), 3u);
   EXPECT_EQ(m.labels.at(88).segment, "thigh_l");
   EXPECT_EQ(m.labels.at(88).tissue, "whole_bone");
@@ -56,10 +57,13 @@ TEST(MriLabelMap, ErrorsNameTheEntry) {
   EXPECT_NE(error_of("labels: {0: {segment: a, tissue: muscle}}").find("positive"), std::string::npos);
   EXPECT_NE(error_of("labels: {4: {segment: a}}").find("'tissue: NAME'"), std::string::npos);
   EXPECT_NE(error_of("labels: {4: {segment: a, tissue: bone}}").find("unknown tissue 'bone'"), std::string::npos);
-  EXPECT_NE(error_of("labels: {4: {segment: a, tissue: muscle}}\ndensities: {muscle: -3}").find("not physical"), std::string::npos);
-  EXPECT_NE(error_of("labels: {4: {segment: a, tissue: muscle}}\nlabelz: {}").find("unknown section"), std::string::npos);
+  EXPECT_NE(error_of("labels: {4: {segment: a, tissue: muscle}}\ndensities: {muscle: -3}").find("not physical"),
+            std::string::npos);
+  EXPECT_NE(error_of("labels: {4: {segment: a, tissue: muscle}}\nlabelz: {}").find("unknown section"),
+            std::string::npos);
   EXPECT_NE(error_of("labels: [1, 2").find("line"), std::string::npos);
-  EXPECT_NE(error_of("labels: {4: {segment: a, tissue: muscle}}\ncuts: [{segment: a, point_m: [0, 0], normal: [0, 0, 1], positive: b, negative: c}]")
+  EXPECT_NE(error_of("labels: {4: {segment: a, tissue: muscle}}\ncuts: [{segment: a, point_m: [0, 0], normal: [0, 0, "
+                     "1], positive: b, negative: c}]")
                 .find("point_m: [x, y, z]"),
             std::string::npos);
 }
@@ -90,7 +94,11 @@ TEST(MriRegistration, RecoversRigidMotionAndReportsResidual) {
   InertialProperties p;
   p.com = Eigen::Vector3d(1, 2, 3);
   p.inertia_com = Eigen::Vector3d(1, 2, 3).asDiagonal();
-  const InertialProperties q = transformed(p, fit_rigid(s, [&] { std::vector<Eigen::Vector3d> o; for (const auto& x : s) o.push_back(R * x + t); return o; }()));
+  const InertialProperties q = transformed(p, fit_rigid(s, [&] {
+                                             std::vector<Eigen::Vector3d> o;
+                                             for (const auto& x : s) o.push_back(R * x + t);
+                                             return o;
+                                           }()));
   EXPECT_LT((q.com - (R * p.com + t)).norm(), 1e-12);
   EXPECT_LT((q.inertia_com - R * p.inertia_com * R.transpose()).norm(), 1e-12);
   EXPECT_LT((q.principal_moments - Eigen::Vector3d(1, 2, 3)).norm(), 1e-12);

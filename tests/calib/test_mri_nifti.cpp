@@ -44,7 +44,8 @@ LabelVolume oblique_ellipsoid(Eigen::Matrix3d* E_out, Eigen::Vector3d* c_out) {
     for (int j = 0; j < n[1]; ++j)
       for (int i = 0; i < n[0]; ++i) {
         const Eigen::Vector3d d = v.centre(i, j, k) - c;
-        if (std::pow(d.x() / 0.04, 2) + std::pow(d.y() / 0.028, 2) + std::pow(d.z() / 0.06, 2) <= 1) v.labels[v.index(i, j, k)] = 7;
+        if (std::pow(d.x() / 0.04, 2) + std::pow(d.y() / 0.028, 2) + std::pow(d.z() / 0.06, 2) <= 1)
+          v.labels[v.index(i, j, k)] = 7;
       }
   *E_out = E;
   *c_out = c;
@@ -77,12 +78,15 @@ TEST(MriNifti, ObliqueShearedAnisotropicSformRoundTrip) {
   const InertialProperties p = voxel_inertia(r, all_labelled(r), LabelDensities({{7, rho}}));
   EXPECT_NEAR(p.mass, m, 0.01 * m);
   EXPECT_LT((p.com - c).norm(), 2e-4);
-  const Eigen::Vector3d I(m / 5 * (0.028 * 0.028 + 0.06 * 0.06), m / 5 * (0.04 * 0.04 + 0.06 * 0.06), m / 5 * (0.04 * 0.04 + 0.028 * 0.028));
+  const Eigen::Vector3d I(m / 5 * (0.028 * 0.028 + 0.06 * 0.06), m / 5 * (0.04 * 0.04 + 0.06 * 0.06),
+                          m / 5 * (0.04 * 0.04 + 0.028 * 0.028));
   for (int a = 0; a < 3; ++a) EXPECT_NEAR(p.inertia_com(a, a), I[a], 0.015 * I[a]) << a;
   EXPECT_LT(std::abs(p.inertia_com(0, 1)), 0.01 * I[0]);
   // Smallest moment about z (longest semi-axis), largest about y.
-  EXPECT_LT(std::acos(std::min(1.0, std::abs(p.principal_axes.col(0).dot(Eigen::Vector3d::UnitZ())))) * 180 / M_PI, 1.0);
-  EXPECT_LT(std::acos(std::min(1.0, std::abs(p.principal_axes.col(2).dot(Eigen::Vector3d::UnitY())))) * 180 / M_PI, 1.0);
+  EXPECT_LT(std::acos(std::min(1.0, std::abs(p.principal_axes.col(0).dot(Eigen::Vector3d::UnitZ())))) * 180 / M_PI,
+            1.0);
+  EXPECT_LT(std::acos(std::min(1.0, std::abs(p.principal_axes.col(2).dot(Eigen::Vector3d::UnitY())))) * 180 / M_PI,
+            1.0);
 }
 
 TEST(MriNifti, QformWithQfacAndUnits) {

@@ -38,7 +38,8 @@ void check(const Phantom& ph, double h, double tol, const char* what) {
 
   EXPECT_NEAR(p.mass, ph.truth.mass, tol * ph.truth.mass);
   const Eigen::Vector3d com = test::phantom_offset() + R * ph.truth.com;
-  EXPECT_LT((p.com - com).norm(), tol * 2 * ph.half_extent.maxCoeff()) << p.com.transpose() << " vs " << com.transpose();
+  EXPECT_LT((p.com - com).norm(), tol * 2 * ph.half_extent.maxCoeff())
+      << p.com.transpose() << " vs " << com.transpose();
 
   const Eigen::Matrix3d I = R * ph.truth.inertia * R.transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(I);
@@ -50,7 +51,8 @@ void check(const Phantom& ph, double h, double tol, const char* what) {
   for (int a = 0; a < 3; ++a) {
     bool distinct = true;
     for (int b = 0; b < 3; ++b) {
-      if (b != a && std::abs(eig.eigenvalues()[a] - eig.eigenvalues()[b]) < 0.05 * eig.eigenvalues()[a]) distinct = false;
+      if (b != a && std::abs(eig.eigenvalues()[a] - eig.eigenvalues()[b]) < 0.05 * eig.eigenvalues()[a])
+        distinct = false;
     }
     if (!distinct) continue;
     const double deg = angle_deg(p.principal_axes.col(a), eig.eigenvectors().col(a));

@@ -14,7 +14,8 @@ namespace bodytwin::mri {
 namespace {
 
 LabelMap frustum_map() {
-  return parse_label_map("labels:\n  1: {segment: thigh_r, tissue: muscle}\n  2: {segment: thigh_r, tissue: cortical_bone}\n", "map.yaml");
+  return parse_label_map(
+      "labels:\n  1: {segment: thigh_r, tissue: muscle}\n  2: {segment: thigh_r, tissue: cortical_bone}\n", "map.yaml");
 }
 
 TEST(MriClouds, GroupsLabelsAppliesCutsAndRejectsEmptySegments) {
@@ -32,21 +33,24 @@ TEST(MriClouds, GroupsLabelsAppliesCutsAndRejectsEmptySegments) {
   ASSERT_EQ(c.size(), 2u);
   EXPECT_EQ(c[0].name, "distal");
   EXPECT_EQ(c[0].voxels.size() + c[1].voxels.size(), n);
-  EXPECT_LT(c[0].voxels.size(), c[1].voxels.size());  // the distal end is thinner
+  EXPECT_LT(c[0].voxels.size(), c[1].voxels.size());   // the distal end is thinner
   map.cuts[0].point = mid + 0.5 * map.cuts[0].normal;  // beyond the body
   EXPECT_THROW(segment_clouds(v, map), InputError);
 
   std::vector<std::string> warnings;
-  LabelMap extra = parse_label_map("labels:\n  1: {segment: a, tissue: muscle}\n  5: {segment: a, tissue: muscle}\n", "m.yaml");
+  LabelMap extra =
+      parse_label_map("labels:\n  1: {segment: a, tissue: muscle}\n  5: {segment: a, tissue: muscle}\n", "m.yaml");
   segment_clouds(v, extra, &warnings);
   ASSERT_EQ(warnings.size(), 1u);
   EXPECT_NE(warnings[0].find("label 5 of segment 'a' has no voxels"), std::string::npos);
-  const LabelMap empty_segment = parse_label_map("labels:\n  1: {segment: a, tissue: muscle}\n  5: {segment: b, tissue: muscle}\n", "m.yaml");
+  const LabelMap empty_segment =
+      parse_label_map("labels:\n  1: {segment: a, tissue: muscle}\n  5: {segment: b, tissue: muscle}\n", "m.yaml");
   try {
     segment_clouds(v, empty_segment);
     ADD_FAILURE() << "empty segment accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("segment 'b' is empty (label 5 has no voxels)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("segment 'b' is empty (label 5 has no voxels)"), std::string::npos)
+        << e.what();
   }
   const LabelMap none = parse_label_map("labels:\n  9: {segment: a, tissue: muscle}\n", "m.yaml");
   EXPECT_THROW(segment_clouds(v, none), InputError);
@@ -107,8 +111,8 @@ TEST(MriPipeline, TwoTissueLimbEndToEndWithRegistrationAndMerge) {
   // p_scanner = R (p_body_phantom) + c, p_thigh = p_body_phantom - (0, 0, 0.4).
   const Eigen::Matrix3d& R = test::phantom_rotation();
   const Eigen::Vector3d& c0 = test::phantom_offset();
-  for (const Eigen::Vector3d& q : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.05, 0, 0), Eigen::Vector3d(0, 0.04, 0.25),
-                                  Eigen::Vector3d(-0.03, 0.01, 0.1)}) {
+  for (const Eigen::Vector3d& q : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.05, 0, 0),
+                                   Eigen::Vector3d(0, 0.04, 0.25), Eigen::Vector3d(-0.03, 0.01, 0.1)}) {
     Landmark l;
     l.scanner = R * q + c0;
     l.model = q - Eigen::Vector3d(0, 0, 0.4);
@@ -146,9 +150,9 @@ TEST(MriPipeline, TwoTissueLimbEndToEndWithRegistrationAndMerge) {
 
   const nlohmann::json j = nlohmann::json::parse(to_json(s));
   const auto& g = j["segments"][0];
-  for (const char* key : {"mass_kg", "volume_m3", "com_scanner_m", "inertia_com_scanner_kgm2", "principal_moments_kgm2",
-                          "principal_axes", "registration", "com_segment_m", "inertia_com_segment_kgm2", "tissues",
-                          "mass_profile"})
+  for (const char* key :
+       {"mass_kg", "volume_m3", "com_scanner_m", "inertia_com_scanner_kgm2", "principal_moments_kgm2", "principal_axes",
+        "registration", "com_segment_m", "inertia_com_segment_kgm2", "tissues", "mass_profile"})
     EXPECT_TRUE(g.contains(key)) << key;
   EXPECT_DOUBLE_EQ(g["mass_kg"].get<double>(), r.scanner.mass);
   EXPECT_EQ(g["inertia_com_scanner_kgm2"].size(), 3u);

@@ -27,7 +27,8 @@ TEST(MriReal, TotalSegmentatorFullVolumeHeaderAndCounts) {
   EXPECT_NE(warnings[0].find("millimetres"), std::string::npos);
   EXPECT_EQ(v.dim, (std::array<int, 3>{{122, 101, 112}}));
   EXPECT_NEAR(v.voxel_volume(), 27e-9, 1e-15);
-  EXPECT_LT((v.index_to_scanner.topRightCorner<3, 1>() - Eigen::Vector3d(-0.17795633, 0.011319, 0.09430176)).norm(), 1e-7);
+  EXPECT_LT((v.index_to_scanner.topRightCorner<3, 1>() - Eigen::Vector3d(-0.17795633, 0.011319, 0.09430176)).norm(),
+            1e-7);
   const auto counts = label_counts(v);
   std::map<int, std::size_t> c(counts.begin(), counts.end());
   EXPECT_EQ(c[88], 2267u);
@@ -69,7 +70,6 @@ TEST(MriReal, FemurAndHipMassFromVoxels) {
   EXPECT_LT((m.inertia_com - femur.inertia_com).norm(), 1e-12);
 }
 
-
 TEST(MriReal, PipelineEndToEndOnTotalSegmentator) {
   const LabelMap map = parse_label_map(
       "labels:\n  88: {segment: femur_l, tissue: whole_bone}\n  90: {segment: hip_l, tissue: whole_bone}\n", "ts.yaml");
@@ -96,7 +96,8 @@ TEST(MriReal, PipelineEndToEndOnTotalSegmentator) {
     const LabelCleanup& c = b.cleanup.labels[s];
     const SegmentResult& r = b.segments[s];
     EXPECT_EQ(r.scanner.voxel_count + c.voxels_removed + r.outliers_removed,
-              a.segments[s].scanner.voxel_count + c.voxels_filled) << r.name;
+              a.segments[s].scanner.voxel_count + c.voxels_filled)
+        << r.name;
     // Clean-up and outliers touch well under 1 % of the bone.
     EXPECT_LT(std::abs(r.scanner.mass / a.segments[s].scanner.mass - 1), 0.01) << r.name;
   }

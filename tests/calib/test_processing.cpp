@@ -62,7 +62,8 @@ TEST(Gaps, ReportListsEveryRun) {
 TEST(Gaps, RigidClusterFillIsExactForARigidBody) {
   const Recording truth = rigid_body(200);
   Recording r = truth;
-  for (Eigen::Index f = 40; f < 140; ++f) r.markers[0].position.col(f).setConstant(NAN);  // 100 frames: too long for splines
+  for (Eigen::Index f = 40; f < 140; ++f)
+    r.markers[0].position.col(f).setConstant(NAN);  // 100 frames: too long for splines
   GapFillOptions o;
   o.clusters = {{"A", "B", "C", "D", "NOT_THERE"}};
   const GapFillSummary s = fill_gaps(r, o);
@@ -96,7 +97,8 @@ TEST(Gaps, SplineFillOnRealGaitIsWithinAMillimetre) {
   ASSERT_GE(m, 0);
   Eigen::Index start = 400;
   while (!truth.markers[static_cast<std::size_t>(m)].position.middleCols(start - 10, 30).allFinite()) ++start;
-  for (Eigen::Index f = start; f < start + 8; ++f) r.markers[static_cast<std::size_t>(m)].position.col(f).setConstant(NAN);
+  for (Eigen::Index f = start; f < start + 8; ++f)
+    r.markers[static_cast<std::size_t>(m)].position.col(f).setConstant(NAN);
   GapFillOptions o;
   o.max_gap = 10;
   const Eigen::Index before = r.missing_samples();
@@ -104,7 +106,9 @@ TEST(Gaps, SplineFillOnRealGaitIsWithinAMillimetre) {
   EXPECT_GE(s.filled_spline, 8);
   EXPECT_LE(s.still_missing, before - 8);
   const double err = (r.markers[static_cast<std::size_t>(m)].position.middleCols(start, 8) -
-                      truth.markers[static_cast<std::size_t>(m)].position.middleCols(start, 8)).cwiseAbs().maxCoeff();
+                      truth.markers[static_cast<std::size_t>(m)].position.middleCols(start, 8))
+                         .cwiseAbs()
+                         .maxCoeff();
   EXPECT_LT(err, 1e-3) << "m over 8 frames (32 ms) of walking";
 }
 

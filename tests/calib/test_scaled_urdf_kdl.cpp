@@ -63,7 +63,8 @@ TEST(ScaledUrdfKdl, Walking5InverseDynamicsAgreeWithKdlOnTheExportedUrdf) {
   for (int trial = 0; trial < 8; ++trial) {
     const Eigen::VectorXd q = test::random_q(model, rng);
     // The first trial is static: q̇ = q̈ = 0 isolates the gravity torques.
-    const Eigen::VectorXd qd = trial ? test::random_vector(39, rng) : zero, qdd = trial ? test::random_vector(39, rng) : zero;
+    const Eigen::VectorXd qd = trial ? test::random_vector(39, rng) : zero,
+                          qdd = trial ? test::random_vector(39, rng) : zero;
     const Eigen::VectorXd tau = rnea(model, data, q, qd, qdd);
     const Eigen::VectorXd tau_kdl = kdl.inverse_dynamics(model, q, qd, qdd);
     EXPECT_LT(test::relative_error(tau, tau_kdl), 1e-9) << "trial " << trial;

@@ -108,11 +108,14 @@ TEST(Scaling, HarringtonHipCentresAndReportedDefaults) {
   const ScaledSubject sc = scale_subject(subject, mk);
   // Hand computation in the ISB pelvis frame (origin mid-ASIS, x anterior, y up, z right), mm.
   const Vector3d mid = 0.5 * (asis_l + asis_r), z_right = (asis_r - asis_l).normalized();
-  const Vector3d x_ant = ((mid - 0.5 * (psis_l + psis_r)) - (mid - 0.5 * (psis_l + psis_r)).dot(z_right) * z_right).normalized();
+  const Vector3d x_ant =
+      ((mid - 0.5 * (psis_l + psis_r)) - (mid - 0.5 * (psis_l + psis_r)).dot(z_right) * z_right).normalized();
   const Vector3d y_up = z_right.cross(x_ant);
   const double PW = (asis_l - asis_r).norm() * 1000, PD = (mid - 0.5 * (psis_l + psis_r)).norm() * 1000;
-  const Vector3d want_r = mid + (x_ant * (-0.24 * PD - 9.9) + y_up * (-0.30 * PW - 10.9) + z_right * (0.33 * PW + 7.3)) / 1000;
-  const Vector3d want_l = mid + (x_ant * (-0.24 * PD - 9.9) + y_up * (-0.30 * PW - 10.9) - z_right * (0.33 * PW + 7.3)) / 1000;
+  const Vector3d want_r =
+      mid + (x_ant * (-0.24 * PD - 9.9) + y_up * (-0.30 * PW - 10.9) + z_right * (0.33 * PW + 7.3)) / 1000;
+  const Vector3d want_l =
+      mid + (x_ant * (-0.24 * PD - 9.9) + y_up * (-0.30 * PW - 10.9) - z_right * (0.33 * PW + 7.3)) / 1000;
   int found = 0;
   for (const auto& jc : sc.joint_centres) {
     if (jc.joint == "hip_r") {
@@ -181,8 +184,7 @@ TEST(Scaling, UnknownOrInvisibleMarkersNameTheField) {
   const auto s2 = subject_from(synthetic_subject_yaml(1.8, 80, "male", bodytwin::testing::kExactLandmarks,
                                                       bodytwin::testing::kTemplateSegments));
   const std::string m2 = message_of([&] { scale_subject(s2, person.markers); });
-  EXPECT_NE(m2.find("subject.yaml: marker_set.segments.thigh_l[0]: marker 'LTHI' is never visible"),
-            std::string::npos)
+  EXPECT_NE(m2.find("subject.yaml: marker_set.segments.thigh_l[0]: marker 'LTHI' is never visible"), std::string::npos)
       << m2;
 }
 
@@ -204,11 +206,13 @@ TEST(Scaling, KnownJointCentresTakePrecedence) {
   const auto person = synthetic_person();
   const auto subject = subject_from(synthetic_subject_yaml(1.80, 80.0, "male", bodytwin::testing::kExactLandmarks,
                                                            bodytwin::testing::kTemplateSegments));
-  const Vector3d shift = bodytwin::testing::to_lab(Vector3d(0.0, 0.0, 0.02)) - bodytwin::testing::to_lab(Vector3d::Zero());
+  const Vector3d shift =
+      bodytwin::testing::to_lab(Vector3d(0.0, 0.0, 0.02)) - bodytwin::testing::to_lab(Vector3d::Zero());
   const Vector3d hip = person.markers.at("LHJC") + shift;  // 2 cm higher
   const ScaledSubject sc = scale_subject(subject, person.markers, {{"hip_l", {hip, "functional SCoRE (test)"}}});
   EXPECT_NEAR(sc.dims.thigh[0], person.dims.thigh[0] + 0.02, 1e-9);
   bool reported = false;
-  for (const auto& jc : sc.joint_centres) reported = reported || (jc.joint == "hip_l" && jc.source == "functional SCoRE (test)");
+  for (const auto& jc : sc.joint_centres)
+    reported = reported || (jc.joint == "hip_l" && jc.source == "functional SCoRE (test)");
   EXPECT_TRUE(reported);
 }

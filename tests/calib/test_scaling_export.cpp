@@ -31,10 +31,10 @@ struct Written {
 Written write_synthetic(const std::string& name) {
   const auto person = bodytwin::testing::synthetic_person(1.72, 66.0, Sex::Female);
   Written w;
-  w.subject = parse_subject(bodytwin::testing::synthetic_subject_yaml(1.72, 66.0, "female",
-                                                                      bodytwin::testing::kExactLandmarks,
-                                                                      bodytwin::testing::kTemplateSegments),
-                            "subject.yaml", ".");
+  w.subject =
+      parse_subject(bodytwin::testing::synthetic_subject_yaml(1.72, 66.0, "female", bodytwin::testing::kExactLandmarks,
+                                                              bodytwin::testing::kTemplateSegments),
+                    "subject.yaml", ".");
   w.scaled = scale_subject(w.subject, person.markers);
   w.dir = std::string(BODYTWIN_TEST_TMP) + "/" + name;
   std::filesystem::remove_all(w.dir);
@@ -51,10 +51,14 @@ std::vector<std::vector<std::string>> read_csv_rows(const std::string& path) {
     bool quoted = false;
     for (size_t i = 0; i < line.size(); ++i) {
       const char c = line[i];
-      if (c == '"' && quoted && i + 1 < line.size() && line[i + 1] == '"') cell += '"', ++i;
-      else if (c == '"') quoted = !quoted;
-      else if (c == ',' && !quoted) cells.push_back(cell), cell.clear();
-      else cell += c;
+      if (c == '"' && quoted && i + 1 < line.size() && line[i + 1] == '"')
+        cell += '"', ++i;
+      else if (c == '"')
+        quoted = !quoted;
+      else if (c == ',' && !quoted)
+        cells.push_back(cell), cell.clear();
+      else
+        cell += c;
     }
     cells.push_back(cell);
     rows.push_back(cells);

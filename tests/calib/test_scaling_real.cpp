@@ -39,15 +39,16 @@ TEST(ScalingReal, Walking5ThighAndShankArePlausibleForItsStature) {
   EXPECT_EQ(joint(sc, "knee_r").source, "virtual marker RKJC (knee_center_r)");
   EXPECT_NEAR(sc.model.total_mass(), 75.0, 1e-12);
   // No arm or head markers: exactly those segments are reported as defaults.
-  EXPECT_EQ(sc.default_segments,
-            (std::vector<std::string>{"head", "upper_arm_l", "forearm_l", "hand_l", "upper_arm_r", "forearm_r", "hand_r"}));
+  EXPECT_EQ(sc.default_segments, (std::vector<std::string>{"head", "upper_arm_l", "forearm_l", "hand_l", "upper_arm_r",
+                                                           "forearm_r", "hand_r"}));
   EXPECT_EQ(sc.markers.size(), 34u);
   // The thigh frame runs from the hip centre to LKJC, which the lab placed at
   // the condyle markers' mid-point: in the model that mid-point is (0, 0, -thigh).
   const auto& m = sc.model;
   const Vector3d lfc = m.markers[m.marker_index("LLFC")].position, mfc = m.markers[m.marker_index("LMFC")].position;
   const Vector3d mid = 0.5 * (lfc + mfc);
-  std::printf("walking5 left knee: condyle mid-point %.1f mm from LKJC\n", (mid - Vector3d(0, 0, -sc.dims.thigh[0])).norm() * 1000);
+  std::printf("walking5 left knee: condyle mid-point %.1f mm from LKJC\n",
+              (mid - Vector3d(0, 0, -sc.dims.thigh[0])).norm() * 1000);
   EXPECT_LT((mid - Vector3d(0, 0, -sc.dims.thigh[0])).norm(), 1e-3);
   // Condyles on either side of the thigh axis: the lateral one on the left (+y).
   EXPECT_GT(lfc.y(), 0.02);
@@ -71,9 +72,10 @@ TEST(ScalingReal, SampleSubjectUsesTheFunctionallyFittedHipCentre) {
   const Vector3d Z = (o - mpsi).cross(Y).normalized(), X = Y.cross(Z);
   const Vector3d local = Eigen::Matrix3d((Eigen::Matrix3d() << X, Y, Z).finished()).transpose() * (hip.lab - o) * 1000;
   const Vector3d gamage(-64.8, 99.8, -87.0), score(-64.1, 92.0, -74.2);
-  std::printf("sample01 left hip in the pelvis frame: (%.1f, %.1f, %.1f) mm; %.1f mm from the independent "
-              "Gamage-Lasenby fit, %.1f mm from the stored SCoRE point\n",
-              local.x(), local.y(), local.z(), (local - gamage).norm(), (local - score).norm());
+  std::printf(
+      "sample01 left hip in the pelvis frame: (%.1f, %.1f, %.1f) mm; %.1f mm from the independent "
+      "Gamage-Lasenby fit, %.1f mm from the stored SCoRE point\n",
+      local.x(), local.y(), local.z(), (local - gamage).norm(), (local - score).norm());
   EXPECT_LT((local - gamage).norm(), 15.0);
   EXPECT_LT((local - score).norm(), 15.0);
   // Plug-in-Gait's own femur/tibia lengths (PROCESSING group of the static trial) and knee/ankle centres.
@@ -82,8 +84,8 @@ TEST(ScalingReal, SampleSubjectUsesTheFunctionallyFittedHipCentre) {
               sc.dims.thigh[0] * 1000, pig_femur * 1000, sc.dims.shank[0] * 1000, pig_tibia_l * 1000);
   EXPECT_NEAR(sc.dims.thigh[0], pig_femur, 0.05 * pig_femur);
   EXPECT_NEAR(sc.dims.shank[0], pig_tibia_l, 0.05 * pig_tibia_l);
-  for (const auto& [jc, pig] : std::vector<std::pair<std::string, std::string>>{{"knee_l", "LFEO"}, {"ankle_l", "LTIO"},
-                                                                               {"knee_r", "RFEO"}, {"ankle_r", "RTIO"}}) {
+  for (const auto& [jc, pig] : std::vector<std::pair<std::string, std::string>>{
+           {"knee_l", "LFEO"}, {"ankle_l", "LTIO"}, {"knee_r", "RFEO"}, {"ankle_r", "RTIO"}}) {
     const double d = (joint(sc, jc).lab - m.at(pig)).norm();
     std::printf("sample01 %s: %.1f mm from Plug-in-Gait's %s\n", jc.c_str(), d * 1000, pig.c_str());
     // Plug-in-Gait places the ankle with its chord function and static tibial

@@ -27,7 +27,7 @@ Motion make_motion(int n) {
   Motion m;
   m.lab0.resize(3, 4);
   m.lab0 << 0.1, -0.05, 0.02, 0.0,  //
-      0.2, 0.25, 0.32, 0.18,          //
+      0.2, 0.25, 0.32, 0.18,        //
       1.0, 1.02, 0.95, 0.9;
   const Eigen::Vector3d centroid = m.lab0.rowwise().mean();
   m.markers.assign(4, bc::MarkerTrajectory(n, 3));

@@ -57,29 +57,34 @@ TEST(Subject, ParsesTheMinimalFileAndResolvesPaths) {
 TEST(Subject, NonPhysicalValuesNameTheField) {
   EXPECT_EQ(error_of(edited("mass_kg: 70", "mass_kg: -3")),
             "subject.yaml: subject.mass_kg: -3 is not a physical mass (kg, between 1 and 500)");
-  EXPECT_NE(error_of(edited("stature_m: 1.75", "stature_m: 175")).find("subject.yaml: subject.stature_m: 175 is not a "
-                                                                     "physical stature (metres, between 0.3 and 2.8; "
-                                                                     "centimetres given?)"),
+  EXPECT_NE(error_of(edited("stature_m: 1.75", "stature_m: 175"))
+                .find("subject.yaml: subject.stature_m: 175 is not a "
+                      "physical stature (metres, between 0.3 and 2.8; "
+                      "centimetres given?)"),
             std::string::npos);
   EXPECT_NE(error_of(edited("stature_m: 1.75", "stature_m: tall")).find("subject.stature_m: 'tall' is not a number"),
             std::string::npos);
   EXPECT_NE(error_of(edited("sex: female", "sex: x")).find("subject.yaml: subject.sex: sex 'x'"), std::string::npos);
   EXPECT_NE(error_of(edited("mass_kg: 70, ", "")).find("subject.yaml: subject.mass_kg: missing (required)"),
             std::string::npos);
-  EXPECT_NE(error_of(edited("frames: [10, 20]", "frames: [20, 10]")).find("static_trial.frames: [20, 10] is not a frame range"),
+  EXPECT_NE(error_of(edited("frames: [10, 20]", "frames: [20, 10]"))
+                .find("static_trial.frames: [20, 10] is not a frame range"),
             std::string::npos);
-  EXPECT_NE(error_of(std::string(kMinimal) + "measurements: {knee_width_m: 10}\n").find("measurements.knee_width_m: 10"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of(std::string(kMinimal) + "measurements: {knee_width_m: 10}\n").find("measurements.knee_width_m: 10"),
+      std::string::npos);
 }
 
 TEST(Subject, UnknownKeysLandmarksAndSegmentsNameTheField) {
   EXPECT_NE(error_of(edited("mass_kg", "mass")).find("subject.yaml: subject.mass: unknown key"), std::string::npos);
   EXPECT_NE(error_of(std::string(kMinimal) + "dynamometr: []\n").find("subject.yaml: dynamometr: unknown key"),
             std::string::npos);
-  EXPECT_NE(error_of(edited("asis_l: LASI", "asis_x: LASI")).find("subject.yaml: marker_set.landmarks.asis_x: unknown landmark"),
+  EXPECT_NE(error_of(edited("asis_l: LASI", "asis_x: LASI"))
+                .find("subject.yaml: marker_set.landmarks.asis_x: unknown landmark"),
             std::string::npos);
-  EXPECT_NE(error_of(edited("pelvis: [", "pelvic: [")).find("subject.yaml: marker_set.segments.pelvic: unknown segment"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of(edited("pelvis: [", "pelvic: [")).find("subject.yaml: marker_set.segments.pelvic: unknown segment"),
+      std::string::npos);
   EXPECT_NE(error_of(edited("segments: {pelvis: [LASI, RASI, SACR]}", "segments: {pelvis: [LASI], thigh_l: [LASI]}"))
                 .find("marker_set.segments.thigh_l: marker 'LASI' is already on segment 'pelvis'"),
             std::string::npos);
@@ -121,8 +126,9 @@ TEST(Subject, OptionalMriAndDynamometerInputs) {
   EXPECT_NE(error_of(std::string(kMinimal) + "mri: {labels: seg.nii.gz}\n").find("mri.label_map: missing"),
             std::string::npos);
   EXPECT_TRUE(s.mri->clean) << "clean-up is on unless the file says otherwise";
-  const auto raw = parse_subject(std::string(kMinimal) + "mri: {labels: seg.nii.gz, label_map: labels.yaml, clean: false}\n",
-                                 "subject.yaml", "/base");
+  const auto raw =
+      parse_subject(std::string(kMinimal) + "mri: {labels: seg.nii.gz, label_map: labels.yaml, clean: false}\n",
+                    "subject.yaml", "/base");
   EXPECT_FALSE(raw.mri->clean);
   EXPECT_NE(error_of(std::string(kMinimal) + "mri: {labels: s.nii, label_map: l.yaml, clean: maybe}\n")
                 .find("mri.clean: expected true or false"),
@@ -161,10 +167,12 @@ TEST(MarkerSet, TheSampleSubjectExtendsPlugInGait) {
 TEST(MarkerSet, ExcludeDropsMarkersAndRejectsUnknownOnes) {
   const std::string dir = std::string(BODYTWIN_TEST_TMP) + "/markerset_exclude";
   std::filesystem::create_directories(dir);
-  const std::string base = "marker_set:\n  landmarks: {asis_l: LASI, toe_l: LTOE}\n  segments: {foot_l: [LTOE, LHEE]}\n";
+  const std::string base =
+      "marker_set:\n  landmarks: {asis_l: LASI, toe_l: LTOE}\n  segments: {foot_l: [LTOE, LHEE]}\n";
   std::ofstream(dir + "/base.yaml") << base;
   const std::string yaml = std::string(kMinimal).replace(
-      std::string(kMinimal).find("marker_set:"), std::string(kMinimal).find("static_trial") - std::string(kMinimal).find("marker_set:"),
+      std::string(kMinimal).find("marker_set:"),
+      std::string(kMinimal).find("static_trial") - std::string(kMinimal).find("marker_set:"),
       "marker_set:\n  extends: base.yaml\n  exclude: [LTOE]\n  landmarks: {asis_r: RASI}\n");
   const auto s = parse_subject(yaml, "subject.yaml", dir);
   EXPECT_EQ(s.marker_set.marker_of("toe_l"), "");

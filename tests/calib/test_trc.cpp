@@ -163,7 +163,8 @@ TEST(TRCWrite, Walking5C3DToTrcMatchesOpenSimReference) {
       if (!ref.markers[m].visible(row)) continue;
       for (int a = 0; a < 3; ++a) {
         const double o = ours.markers[m].position(a, f) * 1000, e = ref.markers[m].position(a, row) * 1000;
-        ASSERT_LE(std::abs(o - e), 1e-4 * std::max(std::abs(e), 1.0)) << ref.markers[m].name << " row " << row << " axis " << a;
+        ASSERT_LE(std::abs(o - e), 1e-4 * std::max(std::abs(e), 1.0))
+            << ref.markers[m].name << " row " << row << " axis " << a;
         worst_rel = std::max(worst_rel, std::abs(o - e) / std::max(std::abs(e), 1.0));
         char bo[32], be[32];
         std::snprintf(bo, sizeof bo, "%.5g", o);
@@ -184,7 +185,8 @@ namespace {
 std::string trc_error(const std::string& row2) {
   const std::string text =
       "PathFileType\t4\t(X/Y/Z)\tx.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\n100\t100\t2\t2\tmm\n"
-      "Frame#\tTime\tA\t\t\tB\t\t\nX1\tY1\tZ1\tX2\tY2\tZ2\n\n1\t0\t1\t2\t3\t4\t5\t6\n" + row2 + "\n";
+      "Frame#\tTime\tA\t\t\tB\t\t\nX1\tY1\tZ1\tX2\tY2\tZ2\n\n1\t0\t1\t2\t3\t4\t5\t6\n" +
+      row2 + "\n";
   try {
     read_trc_text(text, "x.trc");
   } catch (const ParseError& e) {

@@ -34,9 +34,12 @@ class SessionBuilder {
     const double q_start = q_;
     for (double t = dt; t <= T + 1e-12; t += dt) {
       double s;  // distance travelled by the trapezoid at time t
-      if (t < ramp) s = 0.5 * speed / ramp * t * t;
-      else if (t < T - ramp) s = 0.5 * speed * ramp + speed * (t - ramp);
-      else s = std::abs(d) - 0.5 * speed / ramp * (T - t) * (T - t);
+      if (t < ramp)
+        s = 0.5 * speed / ramp * t * t;
+      else if (t < T - ramp)
+        s = 0.5 * speed * ramp + speed * (t - ramp);
+      else
+        s = std::abs(d) - 0.5 * speed / ramp * (T - t) * (T - t);
       const double v = t < ramp ? speed * t / ramp : t < T - ramp ? speed : speed * (T - t) / ramp;
       q_ = q_start + dir * s;
       // The muscle shortening in this direction: torque_sign == direction.
@@ -71,8 +74,8 @@ class SessionBuilder {
 
  private:
   void push(double q, double qdot, const std::array<double, 2>& a) {
-    double tau = m0_.joint_torque(q, qdot, a[0]) + m1_.joint_torque(q, qdot, a[1]) +
-                 rig_.gravity_cos * std::cos(q) + rig_.gravity_sin * std::sin(q);
+    double tau = m0_.joint_torque(q, qdot, a[0]) + m1_.joint_torque(q, qdot, a[1]) + rig_.gravity_cos * std::cos(q) +
+                 rig_.gravity_sin * std::sin(q);
     q_data_.push_back(q);
     tau_data_.push_back(tau + rig_.noise_Nm * gauss());
   }
@@ -103,7 +106,8 @@ inline std::vector<SessionInput> knee_sessions(const SyntheticRig& rig, const st
   }
   SessionBuilder iso(rig);
   iso.at(0.2).hold(0.5, -1);
-  for (double q : {0.2, 0.5, 0.8, 1.1, 1.4, 1.7}) iso.move(q, 0.5, 0.0).hold(0.5, -1).hold(2.0, 0).hold(0.5, -1).hold(2.0, 1).hold(0.5, -1);
+  for (double q : {0.2, 0.5, 0.8, 1.1, 1.4, 1.7})
+    iso.move(q, 0.5, 0.0).hold(0.5, -1).hold(2.0, 0).hold(0.5, -1).hold(2.0, 1).hold(0.5, -1);
   out.push_back({iso.build("isometric"), SessionKind::Isometric});
   SessionBuilder pas(rig);
   pas.at(-0.2).hold(0.5, -1).move(2.4, 0.35, 0.0).hold(0.5, -1).move(-0.2, 0.35, 0.0).hold(0.5, -1);

@@ -1,8 +1,8 @@
 // Dynamometer identification on synthetic sessions from known parameters.
 #include <gtest/gtest.h>
 
-#include "identify/dynamometer_fit.hpp"
 #include "core/error.hpp"
+#include "identify/dynamometer_fit.hpp"
 #include "model/torque_muscle_data.hpp"
 #include "synthetic_session.hpp"
 

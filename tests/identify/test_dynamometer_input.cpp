@@ -5,8 +5,8 @@
 #include <fstream>
 #include <functional>
 
-#include "identify/dynamometer_session.hpp"
 #include "core/error.hpp"
+#include "identify/dynamometer_session.hpp"
 
 namespace bodytwin::identify {
 namespace {
@@ -14,8 +14,8 @@ namespace {
 const std::string kS35 = std::string(BODYTWIN_DATA_DIR) + "/dynamometer/s35_MegaIsokinetic_EMG_Angle_Torque.c3d";
 constexpr double kPi = 3.14159265358979323846;
 
-std::string write_csv(const std::string& name, const std::string& header, int rows,
-                      double (*angle)(double), double (*torque)(double), double rate = 100) {
+std::string write_csv(const std::string& name, const std::string& header, int rows, double (*angle)(double),
+                      double (*torque)(double), double rate = 100) {
   const std::string path = std::string(BODYTWIN_TEST_TMP) + "/" + name;
   std::ofstream f(path);
   f << header << "\n";

@@ -50,8 +50,8 @@ std::string write_csv(const std::string& dir, const std::string& name, const std
 }
 
 std::string motion_args(const std::string& joint, const std::string& files, const std::string& out) {
-  return "identify-muscles --subject '" + kSubject + "' --joint " + joint + " --side right --inverse-dynamics " + files +
-         " -o '" + out + "'";
+  return "identify-muscles --subject '" + kSubject + "' --joint " + joint + " --side right --inverse-dynamics " +
+         files + " -o '" + out + "'";
 }
 
 /// The largest activation the pair `dof` of the written muscle set needs over
@@ -65,8 +65,8 @@ double worst_activation(const std::string& muscles_json, const std::string& dof,
   for (const char* n : {"stoop1", "stoop2", "stoop3"}) {
     const auto t = identify::read_lifting2017_trial(kData + "/lifting2017/id", n);
     for (Eigen::Index k = 0; k < t.q.rows(); ++k)
-      worst = std::max(worst, identify::required_activation(pair, sign * t.q(k, col), sign * t.qdot(k, col),
-                                                            sign * t.tau(k, col)));
+      worst = std::max(
+          worst, identify::required_activation(pair, sign * t.q(k, col), sign * t.qdot(k, col), sign * t.tau(k, col)));
   }
   return worst;
 }
@@ -108,7 +108,7 @@ TEST(IdentifyMotionCli, StoopLiftsGiveActivationsWithinBoundsAndStandardErrors) 
     if (m["name"] == "hip_flexion_r.extensor") {
       const auto& tau = m["identification"]["values"]["tau_iso_Nm"];
       EXPECT_TRUE(tau["identifiable"].get<bool>());
-      EXPECT_GT(tau["value"].get<double>(), tau["start"].get<double>());  // the population strength is too small
+      EXPECT_GT(tau["value"].get<double>(), tau["start"].get<double>());     // the population strength is too small
       EXPECT_LT(tau["se"].get<double>(), 0.3 * tau["start"].get<double>());  // the data narrowed the 30 % prior
     }
 
@@ -128,9 +128,10 @@ TEST(IdentifyMotionCli, StoopLiftsGiveActivationsWithinBoundsAndStandardErrors) 
 TEST(IdentifyMotionCli, LumbarPairFromTheStoopLifts) {
   const std::string dir = scratch_dir("identify_motion_lumbar");
   std::string files;
-  for (const char* n : {"stoop1", "stoop2", "stoop3"}) files += " '" + write_csv(dir, n, "lumbar_flexion", kLumbar) + "'";
-  const auto r = run_bodytwin("identify-muscles --subject '" + kSubject + "' --joint lumbar --inverse-dynamics " + files +
-                              " -o '" + dir + "/out'");
+  for (const char* n : {"stoop1", "stoop2", "stoop3"})
+    files += " '" + write_csv(dir, n, "lumbar_flexion", kLumbar) + "'";
+  const auto r = run_bodytwin("identify-muscles --subject '" + kSubject + "' --joint lumbar --inverse-dynamics " +
+                              files + " -o '" + dir + "/out'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(slurp(dir + "/out/muscles.json"));
   EXPECT_EQ(j["identification"]["samples"].get<long>(), 181 + 196 + 200);
@@ -163,8 +164,16 @@ struct BadCase {
 TEST(IdentifyMotionCli, BadInputIsAOneLineErrorNamingFileAndColumn) {
   const std::string dir = scratch_dir("identify_motion_bad");
   const std::vector<BadCase> cases = {
-      {"nan", [](long k, auto& c) { if (k == 40) c[3] = "NaN"; }, -1, "line 42: column 'tau_knee_flexion_r' is NaN"},
-      {"blank", [](long k, auto& c) { if (k == 7) c[2] = ""; }, -1, "line 9: column 'qdot_knee_flexion_r' is not a number"},
+      {"nan",
+       [](long k, auto& c) {
+         if (k == 40) c[3] = "NaN";
+       },
+       -1, "line 42: column 'tau_knee_flexion_r' is NaN"},
+      {"blank",
+       [](long k, auto& c) {
+         if (k == 7) c[2] = "";
+       },
+       -1, "line 9: column 'qdot_knee_flexion_r' is not a number"},
       {"few", {}, 12, "12 samples; the fit needs at least 20"},
       {"constant", [](long, auto& c) { c[1] = "0.5"; }, -1, "column 'q_knee_flexion_r' is constant"},
   };

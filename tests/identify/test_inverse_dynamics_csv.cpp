@@ -7,8 +7,8 @@
 #include <fstream>
 #include <string>
 
-#include "identify/inverse_dynamics_fit.hpp"
 #include "core/error.hpp"
+#include "identify/inverse_dynamics_fit.hpp"
 
 namespace bodytwin::identify {
 namespace {
@@ -19,7 +19,8 @@ std::string write_trial(const std::string& name) {
   std::ofstream f(path);
   f.precision(17);
   f << "time,q_knee_flexion_r,qdot_knee_flexion_r,tau_knee_flexion_r\n";
-  for (int i = 0; i < 30; ++i) f << 0.01 * i << "," << 0.2 + 0.8 * i / 29.0 << "," << 0.8 / 0.29 << "," << 10 + i << "\n";
+  for (int i = 0; i < 30; ++i)
+    f << 0.01 * i << "," << 0.2 + 0.8 * i / 29.0 << "," << 0.8 / 0.29 << "," << 10 + i << "\n";
   return path;
 }
 

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <iostream>
 
-#include "identify/inverse_dynamics_fit.hpp"
 #include "core/error.hpp"
+#include "identify/inverse_dynamics_fit.hpp"
 #include "model/torque_muscle_data.hpp"
 
 namespace bodytwin::identify {

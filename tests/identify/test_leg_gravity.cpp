@@ -6,9 +6,9 @@
 
 #include <cmath>
 
+#include "core/error.hpp"
 #include "identify/muscle_identification.hpp"
 #include "model/data.hpp"
-#include "core/error.hpp"
 #include "model/fullbody_template.hpp"
 #include "model/nle.hpp"
 
@@ -63,7 +63,8 @@ TEST_P(LegGravity, MatchesTheTemplateModelsGravityTorque) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Lifting2017Subject, LegGravity,
-                         ::testing::Values(LegCase{"hip", "hip_flexion_r", 0.03}, LegCase{"knee", "knee_flexion_r", 0.05}),
+                         ::testing::Values(LegCase{"hip", "hip_flexion_r", 0.03},
+                                           LegCase{"knee", "knee_flexion_r", 0.05}),
                          [](const auto& info) { return std::string(info.param.joint); });
 
 TEST(LegGravityInput, AnkleIsRefusedWithWhatToUseInstead) {

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <limits>
 
-#include "model/bezier_curve.hpp"
 #include "core/error.hpp"
+#include "model/bezier_curve.hpp"
 #include "model/torque_muscle_curves.hpp"
 
 namespace bodytwin {
@@ -14,13 +14,13 @@ namespace {
 
 /// Every curve kind, with parameters of the published sets.
 std::vector<SegmentedQuinticBezier> all_curves() {
-  return {anderson_active_curve(0.958, 0.932),        // hip extension, Anderson 2007
-          gaussian_active_curve(0.942478, 0.509636),  // knee extension, Gymnast
-          torque_velocity_curve(1.1484, 0.45),         // hip extension, Anderson-derived
-          torque_velocity_curve(1.2656, 0.112303),     // ankle flexion, Gymnast
-          anderson_passive_curve(0.476, 5.91, 207.3),  // hip extension (rising)
+  return {anderson_active_curve(0.958, 0.932),          // hip extension, Anderson 2007
+          gaussian_active_curve(0.942478, 0.509636),    // knee extension, Gymnast
+          torque_velocity_curve(1.1484, 0.45),          // hip extension, Anderson-derived
+          torque_velocity_curve(1.2656, 0.112303),      // ankle flexion, Gymnast
+          anderson_passive_curve(0.476, 5.91, 207.3),   // hip extension (rising)
           anderson_passive_curve(6.25, -4.521, 110.0),  // knee flexion (falling)
-          angle_passive_curve(0.79158, 1.5708),        // hip extension, Gymnast (rising)
+          angle_passive_curve(0.79158, 1.5708),         // hip extension, Gymnast (rising)
           angle_passive_curve(-0.0888019, -0.515207)};  // hip flexion, Gymnast (falling)
 }
 
@@ -119,10 +119,10 @@ TEST(BezierCurve, NaNInputGivesNaNInsteadOfAnOutOfRangeLookup) {
 }
 
 TEST(BezierCurve, RejectsInvalidSections) {
-  EXPECT_THROW(SegmentedQuinticBezier({{0, 0, 0}, {0, 1, 0}}, {0.5}), ModelError);            // x not increasing
-  EXPECT_THROW(SegmentedQuinticBezier({{0, 0, 0.5}, {1, 1, 0.2}}, {0.5}), ModelError);        // tangents meet at x = 2.67
-  EXPECT_THROW(SegmentedQuinticBezier({{0, 0, 2}, {1, 1, 2}}, {0.5}), ModelError);            // parallel, not one line
-  EXPECT_THROW(SegmentedQuinticBezier({{0, 0, 0}, {1, 1, 2}}, {1.5}), ModelError);            // c outside (0, 1)
+  EXPECT_THROW(SegmentedQuinticBezier({{0, 0, 0}, {0, 1, 0}}, {0.5}), ModelError);      // x not increasing
+  EXPECT_THROW(SegmentedQuinticBezier({{0, 0, 0.5}, {1, 1, 0.2}}, {0.5}), ModelError);  // tangents meet at x = 2.67
+  EXPECT_THROW(SegmentedQuinticBezier({{0, 0, 2}, {1, 1, 2}}, {0.5}), ModelError);      // parallel, not one line
+  EXPECT_THROW(SegmentedQuinticBezier({{0, 0, 0}, {1, 1, 2}}, {1.5}), ModelError);      // c outside (0, 1)
   EXPECT_THROW(SegmentedQuinticBezier({{0, 0, 0}, {1, 1, 2}, {2, 0, 0}}, {0.5}), ModelError);  // c count
   try {
     SegmentedQuinticBezier({{0, 0, 0.5}, {1, 1, 0.2}}, {0.5}, "my curve");
@@ -143,8 +143,10 @@ TEST(MuscleCurves, ActiveCurvesPeakAtOneAndFallMonotonically) {
     const double peak = c->knots()[2].x;
     for (double x = c->x_min(); x < c->x_max(); x += 0.005) {
       const double d = c->eval(x).dy;
-      if (x < peak) EXPECT_GE(d, -1e-12) << x;
-      else EXPECT_LE(d, 1e-12) << x;
+      if (x < peak)
+        EXPECT_GE(d, -1e-12) << x;
+      else
+        EXPECT_LE(d, 1e-12) << x;
       EXPECT_GE(c->eval(x).y, -1e-12);
     }
   }
@@ -176,8 +178,8 @@ TEST(MuscleCurves, TorqueVelocityHasItsDefiningValues) {
 }
 
 TEST(MuscleCurves, PassiveCurvesAreZeroAndOneAtTheirDefiningAngles) {
-  for (const auto& [t0, t1] : std::vector<std::pair<double, double>>{{0.79158, 1.5708}, {-0.0888019, -0.515207},
-                                                                      {2.00713, 2.70526}, {0, -0.174533}}) {
+  for (const auto& [t0, t1] : std::vector<std::pair<double, double>>{
+           {0.79158, 1.5708}, {-0.0888019, -0.515207}, {2.00713, 2.70526}, {0, -0.174533}}) {
     const SegmentedQuinticBezier p = angle_passive_curve(t0, t1);
     EXPECT_NEAR(p.eval(t0).y, 0.0, 1e-15);
     EXPECT_NEAR(p.eval(t1).y, 1.0, 1e-15);

@@ -10,7 +10,8 @@
 namespace bodytwin {
 namespace {
 
-const std::vector<Eigen::Vector3d> kXYZ = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()};
+const std::vector<Eigen::Vector3d> kXYZ = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
+                                           Eigen::Vector3d::UnitZ()};
 
 /// Heel and toe contact points of both feet held in x, y, z at their current place.
 std::vector<Constraint> feet_fixed(const Model& m, Data& d, const Eigen::VectorXd& q) {
@@ -137,7 +138,8 @@ TEST(ConstrainedDynamics, BaumgarteStabilisationRemovesAnInitialError) {
   // where it starts: a one-DoF closed loop swinging under gravity.
   Model m;
   const Eigen::Vector3d y = Eigen::Vector3d::UnitY();
-  const auto link = SpatialInertia<double>::from_com(1.0, Eigen::Vector3d(0, 0, -0.25), 0.02 * Eigen::Matrix3d::Identity());
+  const auto link =
+      SpatialInertia<double>::from_com(1.0, Eigen::Vector3d(0, 0, -0.25), 0.02 * Eigen::Matrix3d::Identity());
   int b = -1;
   for (int k = 0; k < 3; ++k)
     b = m.add_body(b, Transform<double>::translation(Eigen::Vector3d(0, 0, k ? -0.5 : 0.0)), JointType::Revolute, y,
@@ -147,8 +149,9 @@ TEST(ConstrainedDynamics, BaumgarteStabilisationRemovesAnInitialError) {
   q << 0.4, -0.9, 0.7;
   forward_kinematics(m, d, q);
   const Eigen::Vector3d tip(0, 0, -0.5);
-  std::vector<Constraint> set = {point_constraint<double>(
-      "tip", b, tip, point_position(d, b, tip) + Eigen::Vector3d(0, 0, 0.01), {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ()})};
+  std::vector<Constraint> set = {point_constraint<double>("tip", b, tip,
+                                                          point_position(d, b, tip) + Eigen::Vector3d(0, 0, 0.01),
+                                                          {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ()})};
   ConstraintData cd(m, set);
   ConstrainedDynamicsOptions opt;
   opt.baumgarte_velocity_gain = 2 * 20.0;

@@ -48,7 +48,8 @@ TEST(DynamicsDerivatives, ExternalForcesAreIncluded) {
   Data d(m);
   ForwardDynamicsDerivativesTpl<39> w(m);  // another chunk size, same answer
   std::mt19937 rng(32);
-  const Eigen::VectorXd q = test::random_q(m, rng), qd = test::random_vector(39, rng), tau = test::random_vector(39, rng);
+  const Eigen::VectorXd q = test::random_q(m, rng), qd = test::random_vector(39, rng),
+                        tau = test::random_vector(39, rng);
   std::vector<Vec6<double>> f(39, Vec6<double>::Zero());
   f[38] << 1, 2, 3, 40, -50, 600;
   forward_dynamics_derivatives(m, w, q, qd, tau, f);
@@ -70,7 +71,8 @@ TEST(DynamicsDerivatives, ModelParameterDerivativeThroughCast) {
   const Model m = fullbody_template();
   using Jet = ceres::Jet<double, 1>;
   std::mt19937 rng(33);
-  const Eigen::VectorXd q = test::random_q(m, rng), qd = test::random_vector(39, rng), tau = test::random_vector(39, rng);
+  const Eigen::VectorXd q = test::random_q(m, rng), qd = test::random_vector(39, rng),
+                        tau = test::random_vector(39, rng);
   const int thigh = m.segments[m.segment_index("thigh_r")].body;
   ModelTpl<Jet> mj = m.cast<Jet>();
   const SpatialInertia<double>& I = m.I[thigh];

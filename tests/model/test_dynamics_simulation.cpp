@@ -74,8 +74,10 @@ TEST(DynamicsSimulation, CentreOfMassFollowsAParabolaWhileTheBodyTumbles) {
   const double h = 1e-3;
   for (int step = 0; step < 500; ++step) {
     const Eigen::VectorXd k1q = qd, k1v = aba(model, data, q, qd, tau);
-    const Eigen::VectorXd k2q = qd + 0.5 * h * k1v, k2v = aba(model, data, Eigen::VectorXd(q + 0.5 * h * k1q), k2q, tau);
-    const Eigen::VectorXd k3q = qd + 0.5 * h * k2v, k3v = aba(model, data, Eigen::VectorXd(q + 0.5 * h * k2q), k3q, tau);
+    const Eigen::VectorXd k2q = qd + 0.5 * h * k1v,
+                          k2v = aba(model, data, Eigen::VectorXd(q + 0.5 * h * k1q), k2q, tau);
+    const Eigen::VectorXd k3q = qd + 0.5 * h * k2v,
+                          k3v = aba(model, data, Eigen::VectorXd(q + 0.5 * h * k2q), k3q, tau);
     const Eigen::VectorXd k4q = qd + h * k3v, k4v = aba(model, data, Eigen::VectorXd(q + h * k3q), k4q, tau);
     q += h / 6 * (k1q + 2 * k2q + 2 * k3q + k4q);
     qd += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);

@@ -31,9 +31,7 @@ Eigen::VectorXd random_q(const Model& m, std::mt19937& rng, double scale = 0.6) 
   return q;
 }
 
-double rel_err(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
-  return (a - b).norm() / std::max(1.0, b.norm());
-}
+double rel_err(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) { return (a - b).norm() / std::max(1.0, b.norm()); }
 
 }  // namespace
 

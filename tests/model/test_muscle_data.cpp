@@ -24,8 +24,8 @@ TEST(MuscleData, Lifting2017StrengthsMatchThePublishedFile) {
     ASSERT_EQ(v.size(), 11u) << line;
     rows[static_cast<int>(v[0])] = v;
   }
-  const std::map<int, std::string> joint = {{12, "lumbar"}, {13, "thoracic"}, {14, "neck"},
-                                            {15, "shoulder"}, {16, "elbow"},   {17, "wrist"}};
+  const std::map<int, std::string> joint = {{12, "lumbar"},   {13, "thoracic"}, {14, "neck"},
+                                            {15, "shoulder"}, {16, "elbow"},    {17, "wrist"}};
   for (const auto& [idx, name] : joint) {
     ASSERT_TRUE(rows.count(idx)) << idx;
     const auto& r = rows[idx];

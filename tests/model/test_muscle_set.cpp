@@ -9,9 +9,9 @@
 #include <set>
 #include <sstream>
 
-#include "model/activation_dynamics.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "model/activation_dynamics.hpp"
 #include "model/fullbody_template.hpp"
 #include "model/muscle_set.hpp"
 #include "model/torque_muscle_data.hpp"
@@ -98,7 +98,8 @@ TEST(MuscleSet, JsonRoundTripKeepsEveryParameter) {
     EXPECT_EQ(back.muscles[m].name(), set.muscles[m].name());
     EXPECT_EQ(back.muscles[m].param_array(), set.muscles[m].param_array());
     for (double q : {-0.7, 0.2, 1.1})
-      EXPECT_DOUBLE_EQ(back.muscles[m].evaluate(q, 1.5, 0.4).joint_torque, set.muscles[m].evaluate(q, 1.5, 0.4).joint_torque);
+      EXPECT_DOUBLE_EQ(back.muscles[m].evaluate(q, 1.5, 0.4).joint_torque,
+                       set.muscles[m].evaluate(q, 1.5, 0.4).joint_torque);
   }
   EXPECT_EQ(muscle_set_path_for_urdf("out/model.urdf"), "out/model.muscles.json");
 }
@@ -143,8 +144,13 @@ TEST(MuscleSet, TorquesAreAddedToTheGeneralizedForcesByDofName) {
   add_muscle_torques(set, dofs, q, qd, a, tau);
   for (int i = 0; i < 6; ++i) EXPECT_DOUBLE_EQ(tau[i], 1.0);  // the floating root has no muscles
   const int knee = model.require_dof("knee_flexion_r");
-  const double expect = 1.0 + set.muscles[set.index("knee_flexion_r.extensor")].evaluate(0.2, -0.5, a[set.index("knee_flexion_r.extensor")]).joint_torque +
-                        set.muscles[set.index("knee_flexion_r.flexor")].evaluate(0.2, -0.5, a[set.index("knee_flexion_r.flexor")]).joint_torque;
+  const double expect = 1.0 +
+                        set.muscles[set.index("knee_flexion_r.extensor")]
+                            .evaluate(0.2, -0.5, a[set.index("knee_flexion_r.extensor")])
+                            .joint_torque +
+                        set.muscles[set.index("knee_flexion_r.flexor")]
+                            .evaluate(0.2, -0.5, a[set.index("knee_flexion_r.flexor")])
+                            .joint_torque;
   EXPECT_NEAR(tau[knee], expect, 1e-9);
   // The evaluation with derivatives agrees, and Jets carry the same ∂τ/∂a.
   MuscleSetEval ev;

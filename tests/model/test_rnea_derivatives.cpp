@@ -30,7 +30,8 @@ Model general_tree(std::mt19937& rng) {
     const Eigen::Vector3d axis = i == 1 ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d(vec().normalized());
     const Eigen::Vector3d c = 0.2 * vec(), d = (0.5 + u(rng) * 0.2) * Eigen::Vector3d::Ones() * 0.05;
     const SpatialInertia<double> I =
-        i == 4 ? SpatialInertia<double>() : SpatialInertia<double>::from_com(1.0 + u(rng) * 0.5, c, Eigen::Matrix3d(d.asDiagonal()));
+        i == 4 ? SpatialInertia<double>()
+               : SpatialInertia<double>::from_com(1.0 + u(rng) * 0.5, c, Eigen::Matrix3d(d.asDiagonal()));
     m.add_body(parents[i], Transform<double>::from_pose(R, 0.3 * vec()), type, axis, I, "b" + std::to_string(i),
                "j" + std::to_string(i));
   }

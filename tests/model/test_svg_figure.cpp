@@ -7,8 +7,8 @@
 #include <regex>
 #include <set>
 
-#include "model/muscle_plot.hpp"
 #include "core/svg_plot.hpp"
+#include "model/muscle_plot.hpp"
 #include "model/torque_muscle_data.hpp"
 
 using namespace bodytwin;
@@ -18,7 +18,8 @@ namespace {
 std::vector<std::string> all(const std::string& text, const std::string& pattern) {
   std::vector<std::string> out;
   const std::regex re(pattern);
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator(); ++it) out.push_back((*it)[1]);
+  for (auto it = std::sregex_iterator(text.begin(), text.end(), re); it != std::sregex_iterator(); ++it)
+    out.push_back((*it)[1]);
   return out;
 }
 
@@ -44,7 +45,8 @@ TEST(SvgFigure, PanelsSitSideBySideAndEachClipsToItsOwnArea) {
   EXPECT_EQ(refs, defs);
   EXPECT_EQ(std::set<std::string>(defs.begin(), defs.end()).size(), 3u);  // a and c differ only in title
   // One row by default.
-  EXPECT_EQ(all(svg_figure("t", {a, b}), "translate\\(([0-9]+,[0-9]+)\\)"), (std::vector<std::string>{"0,30", "300,30"}));
+  EXPECT_EQ(all(svg_figure("t", {a, b}), "translate\\(([0-9]+,[0-9]+)\\)"),
+            (std::vector<std::string>{"0,30", "300,30"}));
 }
 
 TEST(SvgFigure, MarkersAreLargerOpaqueDots) {
@@ -55,7 +57,8 @@ TEST(SvgFigure, MarkersAreLargerOpaqueDots) {
   EXPECT_EQ(all(svg, "<circle [^>]*r=\"(3\\.5)\"").size(), 2u);
   EXPECT_EQ(all(svg, "<circle [^>]*r=\"(2)\"").size(), 1u);
   EXPECT_NE(svg.find("cx=\"70.00\" cy=\"100.00\" r=\"3.5\" stroke=\"white\" stroke-width=\"1\" fill=\"#d62728\""),
-            std::string::npos) << svg;
+            std::string::npos)
+      << svg;
 }
 
 TEST(MusclePlot, ThreeCurvePanelsWithTheirKnotsOnTheSharedWriter) {

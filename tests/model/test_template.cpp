@@ -30,13 +30,13 @@ TEST(Template, HasTheDocumentedStructure) {
   EXPECT_EQ(m.segments.size(), 16u);
   std::set<std::string> names(m.dof_name.begin(), m.dof_name.end());
   EXPECT_EQ(names.size(), 39u);
-  for (const char* dof : {"lumbar_flexion", "thoracic_bending", "neck_rotation", "shoulder_adduction_l",
-                          "elbow_flexion_r", "pronation_l", "wrist_flexion_r", "hip_rotation_l", "knee_flexion_r",
-                          "ankle_inversion_l"})
+  for (const char* dof :
+       {"lumbar_flexion", "thoracic_bending", "neck_rotation", "shoulder_adduction_l", "elbow_flexion_r", "pronation_l",
+        "wrist_flexion_r", "hip_rotation_l", "knee_flexion_r", "ankle_inversion_l"})
     EXPECT_GE(m.dof_index(dof), 0) << dof;
   // Per-group DoF counts from the issue: lumbar 3, thoracic 3, neck 3; shoulder 3, elbow 1,
   // pronation 1, wrist 1, hip 3, knee 1, ankle 2.
-  std::map<std::string, size_t> expected = {{"root", 6},       {"lumbar", 3},  {"thoracic", 3},   {"neck", 3},
+  std::map<std::string, size_t> expected = {{"root", 6},       {"lumbar", 3},  {"thoracic", 3},     {"neck", 3},
                                             {"shoulder_l", 3}, {"elbow_l", 1}, {"radioulnar_l", 1}, {"wrist_l", 1},
                                             {"hip_r", 3},      {"knee_r", 1},  {"ankle_r", 2}};
   for (const auto& g : m.groups)
@@ -94,7 +94,7 @@ TEST(Template, PositiveAnglesMoveSegmentsTheAnatomicalWay) {
   EXPECT_LT(moved("hip_adduction_l", 0.3, "LANK").y(), -0.1);  // left foot towards the midline (-y)
   EXPECT_GT(moved("hip_rotation_r", 0.4, "RTOE").y(), 0.02);   // right toes turn in
   EXPECT_LT(moved("hip_rotation_l", 0.4, "LTOE").y(), -0.02);
-  EXPECT_GT(moved("root_tilt", 0.3, "C7").x(), 0.1);           // whole body leans forward
+  EXPECT_GT(moved("root_tilt", 0.3, "C7").x(), 0.1);  // whole body leans forward
 }
 
 TEST(Template, RejectsNonPhysicalDimensions) {
@@ -131,14 +131,14 @@ TEST(DeLeva1996, TablesAreCompleteAndConsistent) {
 // generic dimensions must reproduce Table 4: every segment's length, mass, CM position and radii.
 TEST(DeLeva1996, ReferenceSubjectsReproduceTable4) {
   struct Check {
-    const char* segment;   // model segment
-    const char* row;       // De Leva row
-    double first_end_z;    // z of the first-named endpoint in the segment frame, in segment lengths
-    double direction;      // +1: the second endpoint lies above the first, -1 below
+    const char* segment;  // model segment
+    const char* row;      // De Leva row
+    double first_end_z;   // z of the first-named endpoint in the segment frame, in segment lengths
+    double direction;     // +1: the second endpoint lies above the first, -1 below
   };
   // Trunk parts have their frame at the lower end (first endpoint one length above); limbs at the
   // proximal end (first endpoint = origin).
-  const std::vector<Check> checks = {{"pelvis", "lower_trunk", 1, -1},     {"middle_trunk", "middle_trunk", 1, -1},
+  const std::vector<Check> checks = {{"pelvis", "lower_trunk", 1, -1},      {"middle_trunk", "middle_trunk", 1, -1},
                                      {"upper_trunk", "upper_trunk", 1, -1}, {"upper_arm_l", "upper_arm", 0, -1},
                                      {"forearm_r", "forearm", 0, -1},       {"hand_l", "hand", 0, -1},
                                      {"thigh_r", "thigh", 0, -1},           {"shank_l", "shank", 0, -1}};
@@ -147,9 +147,9 @@ TEST(DeLeva1996, ReferenceSubjectsReproduceTable4) {
     const auto dims = generic_dimensions(ref.stature_m, ref.mass_kg, sex);
     const double norm = sex == Sex::Male ? 1.0 : 100.0 / 99.99;  // female percentages sum to 99.99 %
     const std::map<std::string, double> lengths = {
-        {"pelvis", dims.lower_trunk}, {"middle_trunk", dims.middle_trunk}, {"upper_trunk", dims.upper_trunk},
-        {"upper_arm_l", dims.upper_arm[0]}, {"forearm_r", dims.forearm[1]}, {"hand_l", dims.hand[0]},
-        {"thigh_r", dims.thigh[1]}, {"shank_l", dims.shank[0]}};
+        {"pelvis", dims.lower_trunk},       {"middle_trunk", dims.middle_trunk}, {"upper_trunk", dims.upper_trunk},
+        {"upper_arm_l", dims.upper_arm[0]}, {"forearm_r", dims.forearm[1]},      {"hand_l", dims.hand[0]},
+        {"thigh_r", dims.thigh[1]},         {"shank_l", dims.shank[0]}};
     for (const auto& c : checks) {
       SCOPED_TRACE(std::string(to_string(sex)) + " " + c.segment);
       const auto& row = deleva1996_row(sex, c.row);

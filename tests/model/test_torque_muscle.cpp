@@ -30,7 +30,7 @@ TEST(TorqueMuscle, AndersonScalingMatchesTheReferenceFormulasExactly) {
   }
   // Hand-computed: hip extension, 80 kg, 1.8 m.
   const TorqueMuscleParams p = muscle_from_data_set("anderson2007", "hip_extension", m, h);
-  EXPECT_NEAR(p.tau_iso, 227.43504, 1e-5);  // 0.161·80·1.8·9.81
+  EXPECT_NEAR(p.tau_iso, 227.43504, 1e-5);   // 0.161·80·1.8·9.81
   EXPECT_NEAR(p.omega_max, 6.520492, 1e-6);  // 2·1.578·3.19/1.544
   // Anderson's TV is 0.75 at c4 and 0.5 at c5.
   const Anderson2007Row& r = anderson2007_young_males()[0];

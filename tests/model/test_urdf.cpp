@@ -66,8 +66,8 @@ TEST(Urdf, TemplateRoundTripReproducesEverything) {
 }
 
 TEST(Urdf, RpyConversionIsExactAwayFromAndAtGimbalLock) {
-  for (const Eigen::Vector3d& rpy : {Eigen::Vector3d(0.3, -0.4, 2.9), Eigen::Vector3d(-2.0, 1.2, -0.1),
-                                    Eigen::Vector3d(0.0, M_PI / 2, 0.4)}) {
+  for (const Eigen::Vector3d& rpy :
+       {Eigen::Vector3d(0.3, -0.4, 2.9), Eigen::Vector3d(-2.0, 1.2, -0.1), Eigen::Vector3d(0.0, M_PI / 2, 0.4)}) {
     const Eigen::Matrix3d R = rotation_from_rpy(rpy);
     EXPECT_LE((rotation_from_rpy(rpy_from_rotation(R)) - R).norm(), 1e-12);
   }
@@ -99,8 +99,8 @@ TEST(Urdf, ThirdPartyFloatingBaseRobotLoads) {
   Data d(m);
   forward_kinematics(m, d, Eigen::VectorXd::Zero(m.nv()));
   const Eigen::Vector3d com = center_of_mass(m, d);
-  const double mz = 10 * 0 + 10 * (0.25 - 0.3) * 2 + 10 * (0.25 - 0.6) * 2 + 4 * (0.25 - 0.6 - 0.085) +
-                    0.25 * 0.2 + 10 * 0.3 + 1 * (0.3 + 0.1414);
+  const double mz = 10 * 0 + 10 * (0.25 - 0.3) * 2 + 10 * (0.25 - 0.6) * 2 + 4 * (0.25 - 0.6 - 0.085) + 0.25 * 0.2 +
+                    10 * 0.3 + 1 * (0.3 + 0.1414);
   EXPECT_NEAR(com.z(), mz / 65.25, 1e-9);
   // Fixed base on request.
   UrdfOptions fixed;
@@ -136,11 +136,12 @@ TEST(Urdf, MalformedFilesAreRejectedWithAClearMessage) {
                                       "<joint name='p' type='planar'><parent link='a'/><child link='b'/>"
                                       "<axis xyz='0 0 1'/></joint></robot>");
   EXPECT_NE(planar.find("joint 'p'"), std::string::npos) << planar;
-  const std::string bad_inertia = error_of(std::string(kHeader) +
-                                           "<robot name='r'><link name='a'/><link name='b'><inertial><mass value='1'/>"
-                                           "<inertia ixx='1' ixy='0' ixz='0' iyy='1' iyz='0' izz='5'/></inertial></link>"
-                                           "<joint name='j' type='continuous'><parent link='a'/><child link='b'/>"
-                                           "<axis xyz='0 0 1'/></joint></robot>");
+  const std::string bad_inertia =
+      error_of(std::string(kHeader) +
+               "<robot name='r'><link name='a'/><link name='b'><inertial><mass value='1'/>"
+               "<inertia ixx='1' ixy='0' ixz='0' iyy='1' iyz='0' izz='5'/></inertial></link>"
+               "<joint name='j' type='continuous'><parent link='a'/><child link='b'/>"
+               "<axis xyz='0 0 1'/></joint></robot>");
   EXPECT_NE(bad_inertia.find("link 'b'"), std::string::npos) << bad_inertia;
   EXPECT_NE(bad_inertia.find("triangle"), std::string::npos) << bad_inertia;
   EXPECT_THROW(load_urdf(kData + "/urdf/does-not-exist.urdf"), InputError);

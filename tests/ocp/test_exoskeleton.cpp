@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "model/aba.hpp"
 #include "core/error.hpp"
+#include "model/aba.hpp"
 #include "model/fullbody_template.hpp"
 #include "model/kinematics.hpp"
 #include "model/rnea.hpp"
@@ -23,7 +23,8 @@ TEST(OcpReducedModel, LockedPosesAndTorquesMatchTheFullModel) {
   const ReducedModel red = reduce_model(full, ro);
   const Model& m = red.model;
   ASSERT_EQ(m.nv(), 4);
-  EXPECT_NEAR(m.total_mass(), full.total_mass(), 1e-9);  // nothing removed, nothing welded to the world but the root translations (massless)
+  EXPECT_NEAR(m.total_mass(), full.total_mass(),
+              1e-9);  // nothing removed, nothing welded to the world but the root translations (massless)
 
   Eigen::VectorXd qf = Eigen::VectorXd::Zero(full.nv()), qr(4);
   qr << 0.7, 0.3, 1.1, 0.4;

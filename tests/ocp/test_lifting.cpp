@@ -84,7 +84,8 @@ TEST(OcpLiftingOptions, ValidateNamesTheOptionAsTheCallerCallsItAndWhatToDo) {
   EXPECT_EQ(o.validate(), "");
   o.box_mass = -3;
   EXPECT_EQ(o.validate(), "box_mass: -3 kg is outside [0, 100]; give the box's mass in kg");
-  EXPECT_EQ(o.validate({{"box_mass", "--box-mass"}}), "--box-mass: -3 kg is outside [0, 100]; give the box's mass in kg");
+  EXPECT_EQ(o.validate({{"box_mass", "--box-mass"}}),
+            "--box-mass: -3 kg is outside [0, 100]; give the box's mass in kg");
   o = LiftingOptions();
   o.intervals[1] = 0;
   EXPECT_EQ(o.validate({{"intervals", "exoskeleton.intervals"}}),
@@ -162,11 +163,11 @@ TEST_F(OcpLifting, OptimisedSpringNeverIncreasesTheObjective) {
   ASSERT_EQ(s.parameters.size(), 2u);  // back_spring.stiffness, back_spring.rest_angle
   const LiftingReport plain = lifting_report(lifts_->plain, lifts_->plain_sol);
   const LiftingReport exo = lifting_report(lifts_->exo, s);
-  std::printf("exo: k = %.1f N·m/rad, rest %.3f rad; objective %.4f s (without %.4f), peak lumbar %.1f N·m "
-              "(without %.1f), cumulative %.1f N·m·s, peak interaction %.1f N, %d iterations\n",
-              s.parameters[0], s.parameters[1], exo.objective, plain.objective, exo.peak_lumbar_extension,
-              plain.peak_lumbar_extension, exo.cumulative_lumbar_extension, exo.peak_interaction_force,
-              s.summary.iterations);
+  std::printf(
+      "exo: k = %.1f N·m/rad, rest %.3f rad; objective %.4f s (without %.4f), peak lumbar %.1f N·m "
+      "(without %.1f), cumulative %.1f N·m·s, peak interaction %.1f N, %d iterations\n",
+      s.parameters[0], s.parameters[1], exo.objective, plain.objective, exo.peak_lumbar_extension,
+      plain.peak_lumbar_extension, exo.cumulative_lumbar_extension, exo.peak_interaction_force, s.summary.iterations);
   EXPECT_LE(exo.objective, plain.objective * (1 + 1e-6));
   EXPECT_GT(exo.peak_exo_torque, 0.0);
   EXPECT_GT(exo.peak_interaction_force, 0.0);
@@ -186,7 +187,8 @@ TEST_F(OcpLifting, InteractionForcesBalanceTheHumanEquations) {
   for (size_t k = 0; k < s.stages.size(); ++k) {
     Model human = b.reduced.model;
     if (k == 2)  // lift: the box in the hand, as lifting_task adds it
-      human.I[b.hand_body] += SpatialInertia<double>::from_com(15.0, b.grip, Mat3<double>::Identity() * 15.0 * 0.09 / 6);
+      human.I[b.hand_body] +=
+          SpatialInertia<double>::from_com(15.0, b.grip, Mat3<double>::Identity() * 15.0 * 0.09 / 6);
     Data d(human);
     const StageResult& st = s.stages[k];
     for (size_t n = 0; n < st.time.size(); ++n) {

@@ -46,7 +46,9 @@ SolverOptions coarse_solver() {
 }
 
 /// Stage of a guess sample at time t (stage boundaries belong to the earlier stage).
-int stage_of(const LiftingOptions& o, double t) { return t <= o.durations[0] ? 0 : t <= o.durations[0] + o.durations[1] ? 1 : 2; }
+int stage_of(const LiftingOptions& o, double t) {
+  return t <= o.durations[0] ? 0 : t <= o.durations[0] + o.durations[1] ? 1 : 2;
+}
 
 struct Column {
   const std::vector<std::string>& names;
@@ -161,11 +163,12 @@ TEST(OcpLiftingCuff, CompliantLiftConvergesAndApproachesRigidWithStiffStraps) {
   const LiftingReport rr = lifting_report(rigid.task, rigid.sol), rs = lifting_report(strap.task, strap.sol),
                       rk = lifting_report(stiff.task, stiff.sol);
   const double k_rigid = rigid.sol.parameters[0], k_strap = strap.sol.parameters[0], k_stiff = stiff.sol.parameters[0];
-  std::printf("rigid: objective %.5f, k %.2f, rest %.3f (%d iterations); strap: %.5f, k %.2f, rest %.3f (%d), "
-              "peak strap %.1f N %.1f N·m; 100x stiffer: %.5f, k %.2f (%d)\n",
-              rr.objective, k_rigid, rigid.sol.parameters[1], rigid.sol.summary.iterations, rs.objective, k_strap,
-              strap.sol.parameters[1], strap.sol.summary.iterations, rs.peak_strap_force, rs.peak_strap_moment,
-              rk.objective, k_stiff, stiff.sol.summary.iterations);
+  std::printf(
+      "rigid: objective %.5f, k %.2f, rest %.3f (%d iterations); strap: %.5f, k %.2f, rest %.3f (%d), "
+      "peak strap %.1f N %.1f N·m; 100x stiffer: %.5f, k %.2f (%d)\n",
+      rr.objective, k_rigid, rigid.sol.parameters[1], rigid.sol.summary.iterations, rs.objective, k_strap,
+      strap.sol.parameters[1], strap.sol.summary.iterations, rs.peak_strap_force, rs.peak_strap_moment, rk.objective,
+      k_stiff, stiff.sol.summary.iterations);
   // 100x stiffer straps (24000 N·m/rad in series with ≈ 35 N·m/rad: 0.15 % softer): the rigid optimum.
   EXPECT_NEAR(rk.objective, rr.objective, 2e-3 * rr.objective);
   EXPECT_NEAR(k_stiff, k_rigid, 0.01 * k_rigid);
@@ -203,13 +206,15 @@ TEST(OcpLiftingCuff, ASoftStrapLetsTheSpringDoLess) {
   ro.attachment = Attachment::Rigid;
   none.exo = false;
   const Solved s = solve_lift(soft), r = solve_lift(ro), n = solve_lift(none);
-  for (const Solved* x : {&s, &r, &n}) ASSERT_EQ(x->sol.summary.ipopt_status, "Solve_Succeeded") << x->sol.summary.brief();
+  for (const Solved* x : {&s, &r, &n})
+    ASSERT_EQ(x->sol.summary.ipopt_status, "Solve_Succeeded") << x->sol.summary.brief();
   const LiftingReport rs = lifting_report(s.task, s.sol), rr = lifting_report(r.task, r.sol),
                       rn = lifting_report(n.task, n.sol);
-  std::printf("soft strap: objective %.5f, k %.1f, peak spring %.1f N·m, strap %.1f N %.1f N·m; rigid %.5f (%.1f N·m); "
-              "no exo %.5f\n",
-              rs.objective, s.sol.parameters[0], rs.peak_exo_torque, rs.peak_strap_force, rs.peak_strap_moment,
-              rr.objective, rr.peak_exo_torque, rn.objective);
+  std::printf(
+      "soft strap: objective %.5f, k %.1f, peak spring %.1f N·m, strap %.1f N %.1f N·m; rigid %.5f (%.1f N·m); "
+      "no exo %.5f\n",
+      rs.objective, s.sol.parameters[0], rs.peak_exo_torque, rs.peak_strap_force, rs.peak_strap_moment, rr.objective,
+      rr.peak_exo_torque, rn.objective);
   EXPECT_GT(rs.objective, rr.objective * 1.05);
   EXPECT_LT(rs.objective, rn.objective * 0.95);
   EXPECT_LT(rs.peak_exo_torque, rr.peak_exo_torque);

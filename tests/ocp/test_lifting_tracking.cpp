@@ -16,8 +16,8 @@ namespace bodytwin::ocp {
 namespace {
 
 constexpr std::array<int, 3> kGrid{6, 5, 6};
-constexpr double kStrength = 1.25;   // synthetic truth: every muscle 25 % stronger than the template
-constexpr double kNoise = 0.0044;    // [rad] (0.25°) SD of the noise added to the synthetic angles
+constexpr double kStrength = 1.25;  // synthetic truth: every muscle 25 % stronger than the template
+constexpr double kNoise = 0.0044;   // [rad] (0.25°) SD of the noise added to the synthetic angles
 
 SolverOptions tracking_solver() {
   SolverOptions so;
@@ -29,8 +29,8 @@ SolverOptions tracking_solver() {
 
 struct Synthetic {
   SagittalLifter body;
-  Solution truth;        // the lifting task with the optimised spring
-  MeasuredLift motion;   // its node angles plus noise
+  Solution truth;       // the lifting task with the optimised spring
+  MeasuredLift motion;  // its node angles plus noise
 };
 
 /// The study's subject (1.73 m, 81.68 kg), the lifting task solved with an
@@ -73,7 +73,7 @@ class LiftingTracking : public ::testing::Test {
     LiftingTrackingOptions o;
     o.lifting.intervals = kGrid;
     o.phases = {1.0, 1.4};  // the lifting task's durations 1.0 / 0.4 / 1.0 s
-    o.angle_sd = kNoise;  // the residual unit is the noise SD, so s² = 1
+    o.angle_sd = kNoise;    // the residual unit is the noise SD, so s² = 1
     return o;
   }
   static std::unique_ptr<Synthetic> syn_;
@@ -92,10 +92,11 @@ TEST_F(LiftingTracking, RecoversTheSpringOfASyntheticLiftWithinItsStandardErrors
   const Solution& s = fit.solution;
   ASSERT_EQ(s.summary.status, Status::Optimal) << s.summary.brief() << "\n" << s.diagnosis.report();
   const ParameterUncertainty& u = fit.uncertainty;
-  std::printf("truth k = %.2f N·m/rad, rest %.4f rad; identified k = %.2f ± %.2f, rest %.4f ± %.4f rad; "
-              "s² = %.3f; RMS %.4f / %.4f rad; %d iterations\n",
-              k_true, rest_true, s.parameters[0], u.se[0], s.parameters[1], u.se[1], u.residual_variance, fit.rms[0],
-              fit.rms[1], s.summary.iterations);
+  std::printf(
+      "truth k = %.2f N·m/rad, rest %.4f rad; identified k = %.2f ± %.2f, rest %.4f ± %.4f rad; "
+      "s² = %.3f; RMS %.4f / %.4f rad; %d iterations\n",
+      k_true, rest_true, s.parameters[0], u.se[0], s.parameters[1], u.se[1], u.residual_variance, fit.rms[0],
+      fit.rms[1], s.summary.iterations);
   ASSERT_TRUE(u.determined[0]) << u.reason[0];
   ASSERT_TRUE(u.determined[1]) << u.reason[1];
   // The reported standard errors cover the error (3 SE: a 99.7 % interval
@@ -162,10 +163,11 @@ TEST(LiftingTrackingData, TracksTheRealStoop1Lift) {
   const TrackingSummary fit = fit_lifting_tracking(task, tracking_solver());
   const Solution& s = fit.solution;
   ASSERT_EQ(s.summary.status, Status::Optimal) << s.summary.brief() << "\n" << s.diagnosis.report();
-  std::printf("stoop1: k = %.1f ± %.1f N·m/rad, rest %.3f ± %.3f rad; RMS lumbar %.5f rad, thoracic %.5f rad, "
-              "%d iterations, %.2f s\n",
-              s.parameters[0], fit.uncertainty.se[0], s.parameters[1], fit.uncertainty.se[1], fit.rms[0], fit.rms[1],
-              s.summary.iterations, s.summary.wall_time);
+  std::printf(
+      "stoop1: k = %.1f ± %.1f N·m/rad, rest %.3f ± %.3f rad; RMS lumbar %.5f rad, thoracic %.5f rad, "
+      "%d iterations, %.2f s\n",
+      s.parameters[0], fit.uncertainty.se[0], s.parameters[1], fit.uncertainty.se[1], fit.rms[0], fit.rms[1],
+      s.summary.iterations, s.summary.wall_time);
   // Within 0.5° at the nodes: with 4 activations per node the model passes
   // through the measured node angles (0.004° here); the bound leaves room for
   // the effort term pulling it off a hard-to-reach sample.

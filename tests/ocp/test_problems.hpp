@@ -12,9 +12,8 @@ inline Problem double_integrator(int intervals, double duration) {
 
 /// Lagrange integrand weight·u².
 inline NodeFunction energy(double weight) {
-  return NodeFunction(1, [weight](const auto&, const auto*, const auto* u, const auto*, auto* o) {
-    o[0] = weight * u[0] * u[0];
-  });
+  return NodeFunction(
+      1, [weight](const auto&, const auto*, const auto* u, const auto*, auto* o) { o[0] = weight * u[0] * u[0]; });
 }
 
 inline SolverOptions quiet() {

@@ -177,37 +177,65 @@ Problem full_problem(ControlInterpolation ci) {
     st.intervals = 3 + s;
     st.duration = 0.8;
     st.free_duration = s == 0;
-    st.path.push_back({"ring", NodeFunction(1, [](const auto& t, const auto* x, const auto* u, const auto* p, auto* o) {
-                         o[0] = x[0] * x[1] + u[1] * p[1] + t * x[0];
-                       }, SecondOrder{}), {-1}, {1}});
+    st.path.push_back({"ring",
+                       NodeFunction(
+                           1,
+                           [](const auto& t, const auto* x, const auto* u, const auto* p, auto* o) {
+                             o[0] = x[0] * x[1] + u[1] * p[1] + t * x[0];
+                           },
+                           SecondOrder{}),
+                       {-1},
+                       {1}});
     pb.stages.push_back(std::move(st));
   }
-  pb.stages[0].transition = NodeFunction(2, [](const auto& t, const auto* x, const auto* u, const auto* p, auto* o) {
-    o[0] = x[0] + 0.1 * t;
-    o[1] = -p[1] * x[1] + u[0] * x[0];
-  }, SecondOrder{});
-  pb.stages[0].mayer = NodeFunction(1, [](const auto& t, const auto* x, const auto*, const auto* p, auto* o) {
-    o[0] = t * t * x[0] + x[1] * p[0];
-  }, SecondOrder{});
+  pb.stages[0].transition = NodeFunction(
+      2,
+      [](const auto& t, const auto* x, const auto* u, const auto* p, auto* o) {
+        o[0] = x[0] + 0.1 * t;
+        o[1] = -p[1] * x[1] + u[0] * x[0];
+      },
+      SecondOrder{});
+  pb.stages[0].mayer = NodeFunction(
+      1, [](const auto& t, const auto* x, const auto*, const auto* p, auto* o) { o[0] = t * t * x[0] + x[1] * p[0]; },
+      SecondOrder{});
   pb.stages[1].continue_controls = false;
-  pb.point_constraints.push_back({"mid", 0, 2, NodeFunction(2, [](const auto& t, const auto* x, const auto* u,
-                                                                  const auto*, auto* o) {
-                                    o[0] = x[0] * x[0] + t;
-                                    o[1] = u[0] * x[1];
-                                  }, SecondOrder{}), {0, 0}, {0, 0}});
-  pb.link_constraints.push_back({"periodic", 0, 0, 1, -1, LinkFunction(2, [](const auto* xa, const auto* xb,
-                                                                             const auto* p, auto* o) {
-                                   o[0] = xb[0] - xa[0] * p[0];
-                                   o[1] = xb[1] - xa[1] * xb[0];
-                                 }, SecondOrder{}), {0, 0}, {0, 0}});
+  pb.point_constraints.push_back({"mid",
+                                  0,
+                                  2,
+                                  NodeFunction(
+                                      2,
+                                      [](const auto& t, const auto* x, const auto* u, const auto*, auto* o) {
+                                        o[0] = x[0] * x[0] + t;
+                                        o[1] = u[0] * x[1];
+                                      },
+                                      SecondOrder{}),
+                                  {0, 0},
+                                  {0, 0}});
+  pb.link_constraints.push_back({"periodic",
+                                 0,
+                                 0,
+                                 1,
+                                 -1,
+                                 LinkFunction(
+                                     2,
+                                     [](const auto* xa, const auto* xb, const auto* p, auto* o) {
+                                       o[0] = xb[0] - xa[0] * p[0];
+                                       o[1] = xb[1] - xa[1] * xb[0];
+                                     },
+                                     SecondOrder{}),
+                                 {0, 0},
+                                 {0, 0}});
   return pb;
 }
 
 NodeFunction test_residual() {
-  return NodeFunction(2, [](const auto& t, const auto* x, const auto* u, const auto*, auto* o) {
-    o[0] = x[0] * u[1] - t;
-    o[1] = 0.5 * u[0];
-  }, SecondOrder{});
+  return NodeFunction(
+      2,
+      [](const auto& t, const auto* x, const auto* u, const auto*, auto* o) {
+        o[0] = x[0] * u[1] - t;
+        o[1] = 0.5 * u[0];
+      },
+      SecondOrder{});
 }
 
 void check_nlp(ControlInterpolation ci) {

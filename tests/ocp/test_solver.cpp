@@ -129,9 +129,11 @@ TEST(OcpSolver, ScalingDoesNotChangeTheOptimum) {
 TEST(OcpSolver, ConstraintScalingDoesNotChangeTheOptimum) {
   // An active path constraint v <= 1.2 (the free optimum peaks at 1.5 m/s).
   Problem pb = min_energy();
-  pb.stages[0].path.push_back({"speed_limit", NodeFunction(1, [](const auto&, const auto* x, const auto*, const auto*,
-                                                                 auto* g) { g[0] = x[1]; }),
-                               {-kInf}, {1.2}});
+  pb.stages[0].path.push_back(
+      {"speed_limit",
+       NodeFunction(1, [](const auto&, const auto* x, const auto*, const auto*, auto* g) { g[0] = x[1]; }),
+       {-kInf},
+       {1.2}});
   const Solution plain = solve(pb, quiet());
   pb.stages[0].path[0].scale = {1e-3};  // IPOPT sees 1000 · v
   Transcription tr(pb, IntegratorOptions{});
@@ -218,8 +220,7 @@ TEST(OcpSolver, ResultsCsvAndJson) {
   std::istringstream csv(read_file(dir + "/ocp_cartpole.csv"));
   std::string line;
   std::getline(csv, line);
-  EXPECT_EQ(line,
-            "stage,time,cart_position,pole_angle,cart_velocity,pole_angular_velocity,force,pole_tip_height");
+  EXPECT_EQ(line, "stage,time,cart_position,pole_angle,cart_velocity,pole_angular_velocity,force,pole_tip_height");
   int rows = 0;
   std::string last;
   while (std::getline(csv, line)) ++rows, last = line;
@@ -236,9 +237,8 @@ TEST(OcpSolver, ResultsCsvAndJson) {
 
 TEST(OcpSolver, InvalidInputIsRejectedWithNames) {
   Problem pb = min_energy();
-  pb.stages[0].dynamics = NodeFunction(3, [](const auto&, const auto* x, const auto*, const auto*, auto* o) {
-    o[0] = o[1] = o[2] = x[0];
-  });
+  pb.stages[0].dynamics =
+      NodeFunction(3, [](const auto&, const auto* x, const auto*, const auto*, auto* o) { o[0] = o[1] = o[2] = x[0]; });
   try {
     solve(pb, quiet());
     FAIL() << "no error";

@@ -11,8 +11,8 @@
 #include "model/fullbody_template.hpp"
 #include "model/impact.hpp"
 #include "model/kinematics.hpp"
-#include "model/rnea.hpp"
 #include "model/muscle_set.hpp"
+#include "model/rnea.hpp"
 #include "ocp/walking.hpp"
 
 namespace bodytwin::ocp {
@@ -63,10 +63,11 @@ TEST(OcpWalking, NoExoWalkConvergesAndAnOptimisedAnkleSpringNeverIncreasesTheObj
   const Solution s = solve(plain.problem, so, plain.guess);
   ASSERT_EQ(s.summary.status, Status::Optimal) << s.summary.brief() << "\n" << s.diagnosis.report();
   const WalkingReport r = walking_report(plain, s);
-  std::printf("no exo: objective %.4f s, peak ankle plantarflexion %.1f N·m, min normal force %.3f N, step %.3f m, "
-              "%d iterations, %.1f s\n",
-              r.objective, r.peak_ankle_plantarflexion, r.min_normal_force, r.step_length, s.summary.iterations,
-              s.summary.wall_time);
+  std::printf(
+      "no exo: objective %.4f s, peak ankle plantarflexion %.1f N·m, min normal force %.3f N, step %.3f m, "
+      "%d iterations, %.1f s\n",
+      r.objective, r.peak_ankle_plantarflexion, r.min_normal_force, r.step_length, s.summary.iterations,
+      s.summary.wall_time);
   {
     SCOPED_TRACE("contact forces");
     // Heel and toe normal forces of every stance foot at every node (IPOPT's
@@ -111,10 +112,11 @@ TEST(OcpWalking, NoExoWalkConvergesAndAnOptimisedAnkleSpringNeverIncreasesTheObj
   ASSERT_EQ(e.summary.status, Status::Optimal) << e.summary.brief() << "\n" << e.diagnosis.report();
   ASSERT_EQ(e.parameters.size(), 2u);  // ankle_spring.stiffness, ankle_spring.rest_angle (both ankles)
   const WalkingReport exo = walking_report(exo_task, e);
-  std::printf("exo: k = %.1f N·m/rad, rest %.3f rad; objective %.4f s (without %.4f), peak ankle plantarflexion "
-              "%.1f N·m (without %.1f), peak spring %.1f N·m, %d iterations, %.1f s\n",
-              exo.stiffness, exo.rest_angle, exo.objective, r.objective, exo.peak_ankle_plantarflexion,
-              r.peak_ankle_plantarflexion, exo.peak_spring_torque, e.summary.iterations, e.summary.wall_time);
+  std::printf(
+      "exo: k = %.1f N·m/rad, rest %.3f rad; objective %.4f s (without %.4f), peak ankle plantarflexion "
+      "%.1f N·m (without %.1f), peak spring %.1f N·m, %d iterations, %.1f s\n",
+      exo.stiffness, exo.rest_angle, exo.objective, r.objective, exo.peak_ankle_plantarflexion,
+      r.peak_ankle_plantarflexion, exo.peak_spring_torque, e.summary.iterations, e.summary.wall_time);
   EXPECT_LE(exo.objective, r.objective * (1 + 1e-6));
   EXPECT_GE(exo.stiffness, 0.0);
   EXPECT_LE(exo.stiffness, 400.0);
@@ -181,7 +183,8 @@ TEST(OcpWalking, ADrivesStrengthScalesItsTorqueInTheDynamicsAndOutputs) {
   std::vector<double> x_on = x;
   x_on[act] = 0.6;
   const std::vector<double> u(tf.problem.nu(), 0.0);
-  auto eval = [&](const WalkingTask& t, const std::vector<double>& xs, std::vector<double>& xdot, std::vector<double>& out) {
+  auto eval = [&](const WalkingTask& t, const std::vector<double>& xs, std::vector<double>& xdot,
+                  std::vector<double>& out) {
     xdot.assign(t.problem.nx(), 0.0);
     out.assign(t.output_names.size(), 0.0);
     t.problem.stages[0].dynamics(0.0, xs.data(), u.data(), nullptr, xdot.data());
@@ -192,8 +195,9 @@ TEST(OcpWalking, ADrivesStrengthScalesItsTorqueInTheDynamicsAndOutputs) {
   eval(tf, x_on, f_on, of_on);
   eval(th, x, h_off, oh_off);
   eval(th, x_on, h_on, oh_on);
-  const int moment = column(tf.output_names, "ankle_moment_r_Nm"), ext = column(tf.output_names, "ankle_extensor_torque_r_Nm");
-  EXPECT_LT(of_on[moment], -20.0);  // a plantarflexion moment at 0.6 activation
+  const int moment = column(tf.output_names, "ankle_moment_r_Nm"),
+            ext = column(tf.output_names, "ankle_extensor_torque_r_Nm");
+  EXPECT_LT(of_on[moment], -20.0);          // a plantarflexion moment at 0.6 activation
   EXPECT_NEAR(of_off[moment], 0.0, 1e-12);  // passive curves off
   EXPECT_NEAR(oh_on[moment], 0.5 * of_on[moment], 1e-9 * std::abs(of_on[moment]));
   EXPECT_NEAR(oh_on[ext], 0.5 * of_on[ext], 1e-9 * std::abs(of_on[ext]));
@@ -201,7 +205,8 @@ TEST(OcpWalking, ADrivesStrengthScalesItsTorqueInTheDynamicsAndOutputs) {
   for (int i = 9; i < 18; ++i) {
     largest = std::max(largest, std::abs(f_on[i] - f_off[i]));
     EXPECT_NEAR(h_off[i], f_off[i], 1e-9) << tf.problem.state_names[i];
-    EXPECT_NEAR(h_on[i] - h_off[i], 0.5 * (f_on[i] - f_off[i]), 1e-7 * (1 + std::abs(f_on[i]))) << tf.problem.state_names[i];
+    EXPECT_NEAR(h_on[i] - h_off[i], 0.5 * (f_on[i] - f_off[i]), 1e-7 * (1 + std::abs(f_on[i])))
+        << tf.problem.state_names[i];
   }
   EXPECT_GT(largest, 1.0);  // the muscle's share is not negligible [rad/s² or m/s²]
 }
@@ -259,7 +264,8 @@ TEST(OcpWalking, TheDeviceMassEntersTheDynamics) {
   light.problem.stages[0].dynamics(0.0, x.data(), u.data(), nullptr, xdot.data());
   light.problem.stages[0].outputs(0.0, x.data(), u.data(), nullptr, out.data());
   for (int i = 0; i < 9; ++i) qdd[i] = xdot[9 + i];
-  const double fz_light = out[column(light.output_names, "heel_fz_r_N")] + out[column(light.output_names, "toe_fz_r_N")];
+  const double fz_light =
+      out[column(light.output_names, "heel_fz_r_N")] + out[column(light.output_names, "toe_fz_r_N")];
   EXPECT_NEAR(rnea(human, dh, q, zero, qdd)[b.root_z], fz_light, 1e-6 * fz_light);
 }
 

@@ -4,11 +4,11 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <unistd.h>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <unistd.h>
 
 namespace bodytwin::testing {
 
@@ -34,10 +34,10 @@ inline std::string slurp(const std::string& path) {
 /// Runs `BODYTWIN_EXE <args>` through the shell (quote arguments yourself).
 inline CliResult run_bodytwin(const std::string& args) {
   static int counter = 0;
-  const std::string base = std::string(BODYTWIN_TEST_TMP) + "/cli_" + std::to_string(::getpid()) + "_" +
-                           std::to_string(counter++);
-  const std::string cmd = std::string("'") + BODYTWIN_EXE + "' " + args + " >'" + base + ".out' 2>'" + base +
-                          ".err' </dev/null";
+  const std::string base =
+      std::string(BODYTWIN_TEST_TMP) + "/cli_" + std::to_string(::getpid()) + "_" + std::to_string(counter++);
+  const std::string cmd =
+      std::string("'") + BODYTWIN_EXE + "' " + args + " >'" + base + ".out' 2>'" + base + ".err' </dev/null";
   const int status = std::system(cmd.c_str());
   CliResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -23,7 +23,8 @@ struct SubjectCopy {
 inline void link_shared_data(const std::string& parent) {
   namespace fs = std::filesystem;
   for (const auto& e : fs::directory_iterator(BODYTWIN_DATA_DIR))
-    if (e.is_directory() && e.path().filename() != "sample_subject" && !fs::exists(fs::path(parent) / e.path().filename()))
+    if (e.is_directory() && e.path().filename() != "sample_subject" &&
+        !fs::exists(fs::path(parent) / e.path().filename()))
       fs::create_directory_symlink(e.path(), fs::path(parent) / e.path().filename());
 }
 
@@ -43,8 +44,10 @@ inline void remove_yaml_section(const std::string& path, const std::string& key)
   for (size_t at = 0; at < text.size();) {
     const size_t end = std::min(text.find('\n', at), text.size());
     const std::string line = text.substr(at, end - at);
-    if (line.rfind(key + ":", 0) == 0) inside = true;
-    else if (inside && !line.empty() && line[0] != ' ') inside = false;
+    if (line.rfind(key + ":", 0) == 0)
+      inside = true;
+    else if (inside && !line.empty() && line[0] != ' ')
+      inside = false;
     if (!inside) out += line + "\n";
     at = end + 1;
   }
@@ -83,13 +86,14 @@ inline void write_dynamometer_csv(const std::string& c3d, const std::string& csv
   std::ofstream f(csv);
   f.precision(10);
   f << "time,Angle,Torque\n";
-  for (Eigen::Index k = 0; k < angle.size(); k += step) f << k / rec.analog_rate << "," << angle[k] << "," << torque[k] << "\n";
+  for (Eigen::Index k = 0; k < angle.size(); k += step)
+    f << k / rec.analog_rate << "," << angle[k] << "," << torque[k] << "\n";
 }
 
 /// The steps `bodytwin run` performs for the sample subject.
 inline std::vector<std::string> sample_subject_steps(bool exoskeleton = false) {
-  std::vector<std::string> s = {"joint_centres", "scaling", "mri_inertia", "muscles", "muscle_identification",
-                                "export", "report"};
+  std::vector<std::string> s = {"joint_centres",         "scaling", "mri_inertia", "muscles",
+                                "muscle_identification", "export",  "report"};
   if (exoskeleton) s.insert(s.end() - 1, "exoskeleton");
   return s;
 }
@@ -103,24 +107,28 @@ struct InputChange {
 /// Applied one after another to the same copy.
 inline std::vector<InputChange> sample_subject_changes() {
   return {
-      {"mass_kg 60 -> 61", [](const SubjectCopy& c) { edit_file(c.yaml, "mass_kg: 60.0", "mass_kg: 61.0"); },
+      {"mass_kg 60 -> 61",
+       [](const SubjectCopy& c) { edit_file(c.yaml, "mass_kg: 60.0", "mass_kg: 61.0"); },
        {"scaling", "mri_inertia", "muscles", "muscle_identification", "export", "report"}},
       {"functional trial method score -> sphere",
        [](const SubjectCopy& c) { edit_file(c.yaml, "method: score", "method: sphere"); },
        {"joint_centres", "scaling", "mri_inertia", "export", "report"}},
       {"MRI label map: bladder tissue soft_tissue -> water (and the scan's path written absolute)",
        [](const SubjectCopy& c) {
-         edit_file(c.dir + "/mri/label_map.yaml", "{segment: pelvis, tissue: soft_tissue}", "{segment: pelvis, tissue: water}");
+         edit_file(c.dir + "/mri/label_map.yaml", "{segment: pelvis, tissue: soft_tissue}",
+                   "{segment: pelvis, tissue: water}");
          edit_file(c.yaml, "labels: mri/labels.nii.gz", "labels: " + c.dir + "/mri/labels.nii.gz");
        },
        {"mri_inertia", "export", "report"}},
       {"dynamometer session replaced by its CSV export at 250 Hz",
        [](const SubjectCopy& c) {
-         write_dynamometer_csv(c.dir + "/../dynamometer/s35_MegaIsokinetic_EMG_Angle_Torque.c3d", c.dir + "/knee_r.csv", 5);
+         write_dynamometer_csv(c.dir + "/../dynamometer/s35_MegaIsokinetic_EMG_Angle_Torque.c3d", c.dir + "/knee_r.csv",
+                               5);
          edit_file(c.yaml, "file: ../dynamometer/s35_MegaIsokinetic_EMG_Angle_Torque.c3d", "file: knee_r.csv");
        },
        {"muscle_identification", "export", "report"}},
-      {"id only (shown in the report)", [](const SubjectCopy& c) { edit_file(c.yaml, "id: sample01", "id: sample01b"); },
+      {"id only (shown in the report)",
+       [](const SubjectCopy& c) { edit_file(c.yaml, "id: sample01", "id: sample01b"); },
        {"report"}},
   };
 }
@@ -133,7 +141,8 @@ struct Corruption {
 
 inline std::vector<Corruption> sample_subject_corruptions() {
   return {
-      {"mass_kg not a number", [](const SubjectCopy& c) { edit_file(c.yaml, "mass_kg: 60.0", "mass_kg: heavy"); },
+      {"mass_kg not a number",
+       [](const SubjectCopy& c) { edit_file(c.yaml, "mass_kg: 60.0", "mass_kg: heavy"); },
        {"subject.yaml", "subject.mass_kg"}},
       {"MRI label volume overwritten with text",
        [](const SubjectCopy& c) { std::ofstream(c.dir + "/mri/labels.nii.gz", std::ios::binary) << "not a scan"; },
@@ -162,9 +171,9 @@ inline std::vector<Corruption> sample_subject_corruptions() {
 
 /// Output files the report must quote numbers from.
 inline std::vector<std::string> sample_subject_report_sources(bool exoskeleton = false) {
-  std::vector<std::string> s = {"export/model.json", "mri_inertia/merge.json", "mri_inertia/segments.json",
-                                "joint_centres/joint_centres.json", "muscles/muscles.json",
-                                "muscle_identification/muscles.json"};
+  std::vector<std::string> s = {"export/model.json",         "mri_inertia/merge.json",
+                                "mri_inertia/segments.json", "joint_centres/joint_centres.json",
+                                "muscles/muscles.json",      "muscle_identification/muscles.json"};
   if (exoskeleton) s.push_back("exoskeleton/design.json");
   return s;
 }

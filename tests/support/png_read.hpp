@@ -61,16 +61,25 @@ inline Image decode_png(const std::string& bytes) {
                 c = i >= size_t(channels) ? prev[i - channels] : 0;
       int pred = 0;
       switch (filter) {
-        case 0: pred = 0; break;
-        case 1: pred = a; break;
-        case 2: pred = b; break;
-        case 3: pred = (a + b) / 2; break;
+        case 0:
+          pred = 0;
+          break;
+        case 1:
+          pred = a;
+          break;
+        case 2:
+          pred = b;
+          break;
+        case 3:
+          pred = (a + b) / 2;
+          break;
         case 4: {  // Paeth
           const int p = a + b - c, pa = std::abs(p - a), pb = std::abs(p - b), pc = std::abs(p - c);
           pred = pa <= pb && pa <= pc ? a : pb <= pc ? b : c;
           break;
         }
-        default: throw std::runtime_error("png: bad filter");
+        default:
+          throw std::runtime_error("png: bad filter");
       }
       cur[i] = static_cast<std::uint8_t>(line[i] + pred);
     }
