@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// Task 3 of issue #11: identification through optimal control. A tracking
+/// Identification through optimal control. A tracking
 /// problem follows a measured stoop lift with the dynamics of the lifting task
 /// (ocp/lifting.hpp) and has torque-muscle strength scales and, optionally,
 /// the back-spring's stiffness and rest angle as free global parameters.

@@ -47,7 +47,7 @@ std::string known_tissues(const std::map<std::string, double>& d) {
 
 // Densities of adult tissues at body temperature [kg/m³]:
 // - cortical_bone 1920, red_marrow 1030, yellow_marrow 980, muscle 1050,
-//   adipose 950, skin 1090, soft_tissue 1030: ICRU Report 46 (1992), "Photon,
+//   adipose 950, skin 1090, soft_tissue 1030: ICRU 46 (1992), "Photon,
 //   electron, proton and neutron interaction data for body tissues", with the
 //   compositions of White, Woodard & Hammond (1987), Br. J. Radiol. 60:907-913
 //   (also the media densities of ICRP Publication 110, 2009, Annex B).
