@@ -49,6 +49,8 @@ add_subdirectory(model)
 add_subdirectory(calib)
 add_subdirectory(identify)
 add_subdirectory(ocp)
+add_subdirectory(devices)
+add_subdirectory(predict)
 add_subdirectory(apps)
 
 if(BODYTWIN_TESTS)

@@ -6,7 +6,7 @@
 add_subdirectory(pipeline)
 file(GLOB app_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 add_executable(bodytwin ${app_srcs})
-target_link_libraries(bodytwin PRIVATE bodytwin_pipeline bodytwin_model bodytwin_calib bodytwin_identify bodytwin_ocp CLI11::CLI11 Threads::Threads)
+target_link_libraries(bodytwin PRIVATE bodytwin_pipeline bodytwin_model bodytwin_calib bodytwin_identify bodytwin_ocp bodytwin_devices bodytwin_predict CLI11::CLI11 Threads::Threads)
 target_compile_definitions(bodytwin PRIVATE BODYTWIN_VERSION="${PROJECT_VERSION}")
 
 # bodytwin-mri: the MRI helper program beside `bodytwin` (apps/mri/), the only

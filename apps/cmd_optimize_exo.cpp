@@ -1,7 +1,8 @@
-// `bodytwin optimize-exo`: predict a lifting motion (ocp/lifting_study.hpp) or a
-// walking step (ocp/walking_study.hpp) of the subject with and without an
-// exoskeleton (back spring / ankle springs) and optimise the device's spring,
-// writing trajectories, the design, plots and solver reports.
+// `bodytwin optimize-exo`: predict a lifting motion (predict/lifting_study.hpp) or a
+// walking step (predict/walking_study.hpp) of the subject with and without an
+// exoskeleton of the catalogue (devices/catalogue.hpp) and optimise the
+// device's springs, writing trajectories, the design, plots and solver reports.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <iostream>
@@ -12,10 +13,11 @@
 #include "apps/task_flags.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "devices/catalogue.hpp"
 #include "model/muscle_set.hpp"
 #include "model/urdf.hpp"
-#include "ocp/lifting_study.hpp"
-#include "ocp/walking_study.hpp"
+#include "predict/lifting_study.hpp"
+#include "predict/walking_study.hpp"
 
 #include <filesystem>
 
@@ -37,24 +39,49 @@ struct OptimizeExoOptions {
   std::string model, muscles, task = "lifting", exo = default_exo("lifting"), out;
   double box_mass = 15.0;
   std::string attachment = "rigid";
-  ocp::LiftingOptions cuff;  // only the cuff_* values: the documented defaults
-  bool cuff_given = false;   // a --cuff-* flag was given
-  std::string intervals = intervals_text(ocp::LiftingOptions{}.intervals);  // lifting; walking reads it only when given
-  SolverFlags solver;                                                       // per solve
-  double speed = 1.2;                                                       // [m/s] walking only
-  bool intervals_given = false;  // --intervals on the command line (else the task's default)
+  devices::DeviceDescription cuff;  // only the cuff_* values: the documented defaults
+  bool cuff_given = false;          // a --cuff-* flag was given
+  std::string intervals =
+      intervals_text(predict::LiftingOptions{}.intervals);  // lifting; walking reads it only when given
+  SolverFlags solver;                                       // per solve
+  double speed = 1.2;                                       // [m/s] walking only
+  bool intervals_given = false;                             // --intervals on the command line (else the task's default)
 };
 
-/// `--task walking --exo ankle-spring`: ocp/walking_study.hpp.
+/// `--task walking --exo ankle-spring`: predict/walking_study.hpp.
 /// The studies' lines ("solving ...", each solve's summary) on stderr.
 Progress study_progress() {
   return [](const std::string& line) { std::cerr << "optimize-exo: " << line << "\n"; };
 }
 
+/// The device of --exo on `task`'s model, with the strap's flags (lifting's back spring only).
+devices::DeviceDescription device(const OptimizeExoOptions& o) {
+  const std::vector<std::string> fitting =
+      devices::devices_fitting(o.task == "walking" ? predict::walking_dofs() : predict::lifting_dofs());
+  if (std::find(fitting.begin(), fitting.end(), o.exo) == fitting.end()) {
+    std::string list;
+    for (const auto& n : fitting) list += (list.empty() ? "" : ", ") + n;
+    throw InputError("--exo: " + o.exo + " spans joints the " + o.task + " task's model does not move; use " + list);
+  }
+  devices::DeviceDescription d = devices::describe(o.exo);
+  if (!devices::parse_attachment(o.attachment, d.attachment))
+    throw InputError("--attachment: '" + o.attachment + "' is not available; use rigid or compliant");
+  if (o.cuff_given && d.attachment == devices::Attachment::Rigid)
+    throw InputError("--cuff-*: the strap's values need --attachment compliant");
+  d.cuff_stiffness = o.cuff.cuff_stiffness;
+  d.cuff_rotational_stiffness = o.cuff.cuff_rotational_stiffness;
+  if (const std::string bad = d.validate({{"type", "--exo"},
+                                          {"attachment", "--attachment"},
+                                          {"cuff_stiffness", "--cuff-stiffness"},
+                                          {"cuff_rotational_stiffness", "--cuff-rotational-stiffness"}});
+      !bad.empty())
+    throw InputError(bad);
+  return d;
+}
+
 void run_walking(const OptimizeExoOptions& o) {
-  if (o.exo != "ankle-spring")
-    throw InputError("optimize-exo: --task walking needs --exo ankle-spring, got --exo " + o.exo);
-  ocp::WalkingStudyOptions study;
+  predict::WalkingStudyOptions study;
+  study.device = device(o);
   if (o.intervals_given) {
     const std::vector<double> iv = parse_number_list(o.intervals, "--intervals");
     if (iv.size() != 2 || !(iv[0] >= 1 && iv[1] >= 1) || iv[0] != std::floor(iv[0]) || iv[1] != std::floor(iv[1]))
@@ -71,9 +98,8 @@ void run_walking(const OptimizeExoOptions& o) {
   const Model subject = load_urdf(o.model, {}, &warnings);
   for (const auto& w : warnings) std::cerr << "bodytwin: warning: " << w << "\n";
   const MuscleSet set = load_muscle_set(o.muscles);
-  study.exo_name = o.exo;
   std::filesystem::create_directories(o.out);
-  const ocp::WalkingStudySummary r = ocp::run_walking_study(subject, set, study, o.out, study_progress());
+  const predict::WalkingStudySummary r = predict::run_walking_study(subject, set, study, o.out, study_progress());
   std::cout << r.design["report"].dump(2) << "\n";
   if (!r.converged)
     throw NumericalError("optimize-exo: a solve did not converge (" + r.failure + "); see " + o.out +
@@ -82,35 +108,22 @@ void run_walking(const OptimizeExoOptions& o) {
 
 void run(const OptimizeExoOptions& o) {
   if (o.task == "walking") return run_walking(o);
-  if (o.exo != "back-spring")
-    throw InputError("optimize-exo: --task lifting needs --exo back-spring, got --exo " + o.exo);
-  ocp::LiftingStudyOptions study;
-  ocp::LiftingOptions& lo = study.lifting;
-  if (const std::string bad = ocp::lifting_intervals(parse_number_list(o.intervals, "--intervals"), lo.intervals);
+  predict::LiftingStudyOptions study;
+  study.device = device(o);
+  predict::LiftingOptions& lo = study.lifting;
+  if (const std::string bad = predict::lifting_intervals(parse_number_list(o.intervals, "--intervals"), lo.intervals);
       !bad.empty())
     throw InputError("--intervals: " + bad);
   lo.box_mass = o.box_mass;
-  lo.exo = true;  // validate the device's options too (the study solves both cases)
-  if (!ocp::parse_attachment(o.attachment, lo.attachment))
-    throw InputError("--attachment: '" + o.attachment + "' is not available; use rigid or compliant");
-  if (o.cuff_given && lo.attachment == ocp::Attachment::Rigid)
-    throw InputError("--cuff-*: the strap's values need --attachment compliant");
-  lo.cuff_stiffness = o.cuff.cuff_stiffness;
-  lo.cuff_rotational_stiffness = o.cuff.cuff_rotational_stiffness;
-  if (const std::string bad = lo.validate({{"box_mass", "--box-mass"},
-                                           {"intervals", "--intervals"},
-                                           {"cuff_stiffness", "--cuff-stiffness"},
-                                           {"cuff_rotational_stiffness", "--cuff-rotational-stiffness"}});
-      !bad.empty())
+  if (const std::string bad = lo.validate({{"box_mass", "--box-mass"}, {"intervals", "--intervals"}}); !bad.empty())
     throw InputError(bad);
   std::vector<std::string> warnings;
   const Model subject = load_urdf(o.model, {}, &warnings);
   for (const auto& w : warnings) std::cerr << "bodytwin: warning: " << w << "\n";
   const MuscleSet set = load_muscle_set(o.muscles);
   apply_solver_flags(o.solver, "optimize-exo", study.solver);
-  study.exo_name = o.exo;
   std::filesystem::create_directories(o.out);
-  const ocp::LiftingStudySummary r = ocp::run_lifting_study(subject, set, study, o.out, study_progress());
+  const predict::LiftingStudySummary r = predict::run_lifting_study(subject, set, study, o.out, study_progress());
   std::cout << r.design["report"].dump(2) << "\n";
   if (!r.converged)
     throw NumericalError("optimize-exo: a solve did not converge (" + r.failure + "); see " + o.out +
@@ -128,11 +141,19 @@ void setup(CLI::App& app) {
                 "support, heel strike, double support)")
       ->check(CLI::IsMember({"lifting", "walking"}))
       ->capture_default_str();
+  std::string devices_help;
+  std::vector<std::string> device_names;
+  for (const auto& t : devices::device_catalogue()) {
+    devices_help += "; " + t.name + ": " + t.summary;
+    device_names.push_back(t.name);
+  }
   c->add_option("--exo", o->exo,
-                "device: back-spring (lifting: spring from thigh to trunk) or ankle-spring (walking: a spring at "
-                "each ankle); stiffness and rest angle optimised (default: " +
-                    std::string(default_exo("lifting")) + " for lifting, " + default_exo("walking") + " for walking)")
-      ->check(CLI::IsMember({"back-spring", "ankle-spring"}));
+                "device of the catalogue, fitting the task's joints (default: " + std::string(default_exo("lifting")) +
+                    " for lifting, " + default_exo("walking") +
+                    " for walking); its springs' stiffness and rest "
+                    "angle are optimised" +
+                    devices_help)
+      ->check(CLI::IsMember(device_names));
   c->add_option("--box-mass", o->box_mass, "box mass [kg], 0 to 100")->capture_default_str();
   c->add_option("--attachment", o->attachment,
                 "how the device's trunk frame sits on the trunk: rigid, or compliant (a quasi-static strap: "
@@ -147,8 +168,8 @@ void setup(CLI::App& app) {
     c->add_option(flag, *value, help)->capture_default_str()->each([o](const std::string&) { o->cuff_given = true; });
   c->add_option("--intervals", o->intervals,
                 "shooting intervals: bend,pause,lift for lifting, single,double support for walking (default: " +
-                    intervals_text(ocp::LiftingOptions{}.intervals) + " for lifting, " +
-                    intervals_text(ocp::WalkingOptions{}.intervals) + " for walking)");
+                    intervals_text(predict::LiftingOptions{}.intervals) + " for lifting, " +
+                    intervals_text(predict::WalkingOptions{}.intervals) + " for walking)");
   c->add_option("--speed", o->speed, "walking: average forward speed [m/s], 0.3 to 2.5")->capture_default_str();
   add_solver_flags(*c, o->solver, " per solve");
   c->add_option("-o,--output", o->out, "output folder")->required();
@@ -158,8 +179,11 @@ void setup(CLI::App& app) {
       "iterations, diagnosis), OUT/design.json (exo design values, peak/cumulative lumbar moments),\n"
       "OUT/lumbar_moment.svg, interaction.svg, activations_{no_exo,exo}.svg. Exits 1 if a solve fails.\n"
       "--attachment compliant puts the trunk frame on a quasi-static strap (defaults 3000 N/m, 240 N·m/rad;\n"
-      "sources in ocp/lifting.hpp; no damping: it has no effect on a quasi-static strap): its force [N],\n"
+      "sources in devices/catalogue.hpp; no damping: it has no effect on a quasi-static strap): its force [N],\n"
       "moment [N·m] and deflection [m, rad] are the trunk_cuff_* columns, peak_strap_* in design.json.\n"
+      "Each device part reports under its own name: <spring>_torque_Nm (e.g. back_spring_torque_Nm,\n"
+      "ankle_spring_r_torque_Nm), <segment>_fx_N/_fz_N/_my_Nm (lifting; e.g. exo_trunk_frame_fx_N), and\n"
+      "their peaks under report.exo.device_peaks in design.json.\n"
       "Example:\n"
       "  bodytwin optimize-exo --model out/model.urdf --muscles out/model.muscles.json \\\n"
       "      --task lifting --exo back-spring --box-mass 15 -o out/exo\n"
@@ -167,9 +191,11 @@ void setup(CLI::App& app) {
       "      --attachment compliant --cuff-stiffness 5000 -o out/exo_strap\n"
       "Walking (--task walking --exo ankle-spring) writes the same trajectories/solver/design files\n"
       "(design: ankle spring stiffness [N·m/rad], rest angle [rad], peak ankle moments [N·m]) and\n"
-      "OUT/ankle_figure2_{no_exo,exo}.svg, ankle_moment.svg (ocp/walking_study.hpp):\n"
+      "OUT/ankle_figure2_{no_exo,exo}.svg, ankle_moment.svg (predict/walking_study.hpp):\n"
       "  bodytwin optimize-exo --model out/model.urdf --muscles out/model.muscles.json \\\n"
-      "      --task walking --exo ankle-spring --speed 1.2 -o out/walk");
+      "      --task walking --exo ankle-spring --speed 1.2 -o out/walk\n"
+      "  bodytwin optimize-exo --model out/model.urdf --muscles out/model.muscles.json \\\n"
+      "      --task walking --exo hip-spring -o out/walk_hip");
   c->callback([o, c] {
     o->intervals_given = c->count("--intervals") > 0;
     if (c->count("--exo") == 0) o->exo = default_exo(o->task);

@@ -1,6 +1,6 @@
 // `bodytwin track-lifting`: identification through optimal control: track a
 // measured stoop lift with the lifting task's dynamics and
-// identify strength scales and back-spring parameters (ocp/lifting_tracking.hpp).
+// identify strength scales and back-spring parameters (predict/lifting_tracking.hpp).
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -11,9 +11,10 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/svg_plot.hpp"
+#include "devices/catalogue.hpp"
 #include "model/muscle_set.hpp"
 #include "model/urdf.hpp"
-#include "ocp/lifting_tracking.hpp"
+#include "predict/lifting_tracking.hpp"
 
 namespace bodytwin::app {
 namespace {
@@ -29,7 +30,7 @@ struct TrackLiftingOptions {
 
 nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
-nlohmann::json identified_json(const ocp::LiftingTrackingTask& task, const ocp::TrackingSummary& fit,
+nlohmann::json identified_json(const predict::LiftingTrackingTask& task, const predict::TrackingSummary& fit,
                                const TrackLiftingOptions& o) {
   const ocp::Solution& s = fit.solution;
   const ocp::Summary& sum = s.summary;
@@ -69,7 +70,7 @@ nlohmann::json identified_json(const ocp::LiftingTrackingTask& task, const ocp::
   return j;
 }
 
-void write_plot(const ocp::LiftingTrackingTask& task, const ocp::MeasuredLift& m, const ocp::Solution& s,
+void write_plot(const predict::LiftingTrackingTask& task, const predict::MeasuredLift& m, const ocp::Solution& s,
                 const std::string& path) {
   SvgPlot plot("Measured vs tracked trunk angles (" + std::filesystem::path(m.source).filename().string() + ")",
                "time [s]", "angle [deg]");
@@ -94,9 +95,9 @@ void write_plot(const ocp::LiftingTrackingTask& task, const ocp::MeasuredLift& m
 }
 
 void run(const TrackLiftingOptions& o) {
-  ocp::LiftingTrackingOptions to;
+  predict::LiftingTrackingOptions to;
   if (const std::string bad =
-          ocp::lifting_intervals(parse_number_list(o.intervals, "--intervals"), to.lifting.intervals);
+          predict::lifting_intervals(parse_number_list(o.intervals, "--intervals"), to.lifting.intervals);
       !bad.empty())
     throw InputError("--intervals: " + bad);
   if (!o.phases.empty()) {
@@ -106,7 +107,6 @@ void run(const TrackLiftingOptions& o) {
     to.phases = {ph[0], ph[1]};
   }
   to.lifting.box_mass = o.box_mass;
-  to.lifting.exo = o.exo == "back-spring";
   if (const std::string bad = to.lifting.validate({{"box_mass", "--box-mass"}, {"intervals", "--intervals"}});
       !bad.empty())
     throw InputError(bad);
@@ -119,16 +119,17 @@ void run(const TrackLiftingOptions& o) {
   so.hessian = ocp::HessianApproximation::GaussNewton;
   apply_solver_flags(o.solver, "track-lifting", so);
 
-  const ocp::MeasuredLift motion = ocp::read_lifting_ik(o.motion);
+  const predict::MeasuredLift motion = predict::read_lifting_ik(o.motion);
   std::vector<std::string> warnings;
   const Model subject = load_urdf(o.model, {}, &warnings);
   for (const auto& w : warnings) std::cerr << "bodytwin: warning: " << w << "\n";
-  const ocp::SagittalLifter body = ocp::make_sagittal_lifter(subject, load_muscle_set(o.muscles));
-  const ocp::LiftingTrackingTask task = ocp::lifting_tracking_task(body, motion, to);
+  const predict::SagittalLifter body = predict::make_sagittal_lifter(subject, load_muscle_set(o.muscles));
+  if (o.exo != "none") to.exo = devices::build_exoskeleton({devices::describe(o.exo)}, body.reduced.model, "lifting");
+  const predict::LiftingTrackingTask task = predict::lifting_tracking_task(body, motion, to);
   std::cerr << "track-lifting: " << motion.time.size() << " frames, stages bend/pause/lift " << task.durations[0]
             << " / " << task.durations[1] << " / " << task.durations[2] << " s, " << task.problem.np()
             << " parameters\n";
-  const ocp::TrackingSummary fit = ocp::fit_lifting_tracking(task, so);
+  const predict::TrackingSummary fit = predict::fit_lifting_tracking(task, so);
   std::cerr << "track-lifting: " << fit.solution.summary.brief() << "\n" << fit.solution.diagnosis.report();
   std::filesystem::create_directories(o.out);
   const nlohmann::json j = identified_json(task, fit, o);

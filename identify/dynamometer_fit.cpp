@@ -9,7 +9,7 @@
 #include <memory>
 
 #include "core/error.hpp"
-#include "identify/parameter_uncertainty.hpp"
+#include "identify/fit_uncertainty.hpp"
 #include "identify/prior_cost.hpp"
 
 namespace bodytwin::identify {
@@ -235,7 +235,7 @@ DynamometerFitSummary fit_dynamometer(const std::array<TorqueMuscleParams, 2>& s
   res.rms_Nm = std::sqrt(ss / static_cast<double>(std::max<long>(n_data, 1)));
   for (int m = 0; m < 2; ++m) res.rms_by_muscle[m] = n_m[m] > 0 ? std::sqrt(ss_m[m] / n_m[m]) : 0;
 
-  // --- identifiability and standard errors (identify/parameter_uncertainty.hpp)
+  // --- identifiability and standard errors (identify/fit_uncertainty.hpp)
   // Residual spread: the data's own noise if larger than torque_sd; correlated samples inflate it further.
   std::vector<detail::FreeParameter> cols;
   for (int m = 0; m < 2; ++m)
@@ -252,12 +252,12 @@ DynamometerFitSummary fit_dynamometer(const std::array<TorqueMuscleParams, 2>& s
   double correlation = 1.0;
   for (const auto& s : sessions)
     if (s.session.filter_hz > 0) correlation = std::max(correlation, s.session.rate_hz / (2.0 * s.session.filter_hz));
-  detail::UncertaintyOptions uo;
+  detail::FitUncertaintyOptions uo;
   uo.residual_sd = o.torque_sd;
   uo.se_factor = std::sqrt(std::max(1.0, chi2_red) * correlation);
   uo.rank_tolerance = o.rank_tolerance;
   uo.context = "dynamometer fit";
-  const detail::ParameterUncertainty u = detail::parameter_uncertainty(problem, data_ids, cols, uo);
+  const detail::FitUncertainty u = detail::fit_uncertainty(problem, data_ids, cols, uo);
   if (!u.undetermined_without_prior.empty())
     throw NumericalError("dynamometer fit: the data do not determine " + u.undetermined_without_prior +
                          " (rank-deficient or ill-conditioned Jacobian); fix these parameters or give them a prior" +

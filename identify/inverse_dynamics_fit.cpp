@@ -10,7 +10,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/text.hpp"
-#include "identify/parameter_uncertainty.hpp"
+#include "identify/fit_uncertainty.hpp"
 #include "identify/prior_cost.hpp"
 
 namespace bodytwin::identify {
@@ -257,7 +257,7 @@ InverseDynamicsFitSummary fit_inverse_dynamics(const std::array<TorqueMusclePara
     res.warnings.push_back(
         "passive torque exceeds the required torque somewhere (a = " + std::to_string(res.min_activation) + ")");
   // --- standard errors: the samples within capacity_band of a_max bind the
-  // strength (identify/parameter_uncertainty.hpp; the fit's own penalty
+  // strength (identify/fit_uncertainty.hpp; the fit's own penalty
   // residuals vanish at the solution and carry no information).
   ceres::Problem uq;
   std::vector<ceres::ResidualBlockId> binding;
@@ -281,11 +281,11 @@ InverseDynamicsFitSummary fit_inverse_dynamics(const std::array<TorqueMusclePara
     for (const auto& [i, sd] : priors[m])
       free.push_back(
           {x[m].data(), i, sd, o.prior_weight > 0 ? sd / w : 0.0, start[m].name + "." + muscle_param_names()[i]});
-  detail::UncertaintyOptions uo;
+  detail::FitUncertaintyOptions uo;
   uo.residual_sd = o.torque_sd;
   uo.rank_tolerance = o.rank_tolerance;
   uo.context = "inverse-dynamics fit of '" + start[0].name + "'/'" + start[1].name + "'";
-  const detail::ParameterUncertainty u = detail::parameter_uncertainty(uq, binding, free, uo);
+  const detail::FitUncertainty u = detail::fit_uncertainty(uq, binding, free, uo);
   std::string unidentified;
   for (std::size_t c = 0; c < free.size(); ++c)
     if (u.rank_deficient[c]) unidentified += (unidentified.empty() ? "" : ", ") + free[c].label;

@@ -20,7 +20,7 @@
 /// where the fitted agonist works within capacity_band of a_max bind it. They
 /// are taken as equalities (capacity = required torque ± torque_sd) in a second
 /// Ceres problem with the same priors, whose covariance and data-only
-/// Jacobian rank (identify/parameter_uncertainty.hpp, shared with the
+/// Jacobian rank (identify/fit_uncertainty.hpp, shared with the
 /// dynamometer fit) give each value's SE. A value the binding samples do not
 /// determine is reported as not identifiable (FittedValue::identifiable false,
 /// se NaN) and keeps its prior's value; it is not a number from the data.

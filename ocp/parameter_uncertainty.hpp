@@ -3,7 +3,7 @@
 /// Standard errors of the global parameters of a least-squares optimal-control
 /// problem (objective = ½ Σ |r|² of Stage::residual terms) at its solution,
 /// with the trajectory re-optimised: how well a tracking problem
-/// (ocp/lifting_tracking.hpp) determines what it identifies.
+/// (predict/lifting_tracking.hpp) determines what it identifies.
 ///
 /// Linearisation at the solution z* of the NLP (ocp/transcription.hpp), in
 /// IPOPT's scaled variables: variables at an active bound (and fixed ones) are
@@ -18,7 +18,7 @@
 /// objective, and stays right when another term (an effort term acting as a
 /// prior) is what pins a parameter down.
 ///
-/// Flags, the rule of identify/parameter_uncertainty.hpp (the Ceres fits):
+/// Flags, the rule of identify/fit_uncertainty.hpp (the Ceres fits):
 /// an eigen-direction of ZᵀHZ with eigenvalue ≤ rank_tolerance × the largest
 /// is not determined, and a parameter with weight > 0.1 in it is undetermined
 /// ("no effect"); so is a parameter whose standard error exceeds its

@@ -38,13 +38,27 @@ bool all_finite(const double* v, int n) {
 
 }  // namespace
 
+namespace {
+/// "stage 'bend'" (or its index when unnamed), for variable and constraint names.
+std::string stage_name(const Problem& pb, int s) {
+  return "stage '" + (pb.stages[s].name.empty() ? std::to_string(s) : pb.stages[s].name) + "'";
+}
+}  // namespace
+
 Transcription::Transcription(const Problem& pb, const IntegratorOptions& integ)
     : pb_(pb), integ_(integ), nx_(pb.nx()), nu_(pb.nu()), np_(pb.np()), zero_(std::max(pb.nu(), 1), 0.0) {
+  layout_variables();
+  add_constraint_blocks();
+  build_gauss_newton_pattern();
+  collect_elements();
+  build_exact_hessian_pattern();
+}
+
+void Transcription::layout_variables() {
+  const Problem& pb = pb_;
   const int S = static_cast<int>(pb.stages.size());
   const bool pwl = pb.controls == ControlInterpolation::PiecewiseLinear;
-  auto stage_label = [&](int s) {
-    return "stage '" + (pb.stages[s].name.empty() ? std::to_string(s) : pb.stages[s].name) + "'";
-  };
+  auto stage_label = [&](int s) { return stage_name(pb, s); };
   int off = 0;
   for (int s = 0; s < S; ++s) {
     x0_.push_back(off);
@@ -76,7 +90,13 @@ Transcription::Transcription(const Problem& pb, const IntegratorOptions& integ)
     if (T_.back() >= 0) var_names_.push_back("duration of " + stage_label(s));
   }
   n_ = off;
+}
 
+void Transcription::add_constraint_blocks() {
+  const Problem& pb = pb_;
+  const int S = static_cast<int>(pb.stages.size());
+  const bool pwl = pb.controls == ControlInterpolation::PiecewiseLinear;
+  auto stage_label = [&](int s) { return stage_name(pb, s); };
   // Constraint blocks, in the documented row order.
   int row = 0, nnz = 0;
   auto add = [&](Block b, const std::string& what, const std::vector<std::string>& comp) {
@@ -147,8 +167,12 @@ Transcription::Transcription(const Problem& pb, const IntegratorOptions& integ)
   }
   m_ = row;
   nnz_jac_ = nnz;
+}
 
-  // Gauss–Newton Hessian pattern: union of the residual blocks' cols × cols.
+void Transcription::build_gauss_newton_pattern() {
+  const Problem& pb = pb_;
+  const int S = static_cast<int>(pb.stages.size());
+  // Union of the residual blocks' cols × cols.
   std::map<std::pair<int, int>, int> entry;
   for (int s = 0; s < S; ++s) {
     if (pb.stages[s].residual.empty()) continue;
@@ -166,7 +190,11 @@ Transcription::Transcription(const Problem& pb, const IntegratorOptions& integ)
       residuals_.push_back(std::move(r));
     }
   }
+}
 
+void Transcription::collect_elements() {
+  const Problem& pb = pb_;
+  const int S = static_cast<int>(pb.stages.size());
   for (size_t i = 0; i < blocks_.size(); ++i) {
     if (blocks_[i].cols.empty()) continue;
     elements_.push_back({static_cast<int>(i), blocks_[i].cols, -1, -1, {}});
@@ -178,7 +206,6 @@ Transcription::Transcription(const Problem& pb, const IntegratorOptions& integ)
   for (size_t i = 0; i < residuals_.size(); ++i) {
     elements_.push_back({-1, residuals_[i].cols, -1, static_cast<int>(i), {}});
   }
-  build_exact_hessian_pattern();
 }
 
 int Transcription::x_index(int s, int k) const {

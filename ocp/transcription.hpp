@@ -116,6 +116,11 @@ class Transcription {
                        const double*& ub) const;
   bool eval_link(const Block& b, const double* z, double* val, std::vector<double>* jac) const;
   void build_exact_hessian_pattern();
+  // The constructor's steps, in order (each fills the members its name says).
+  void layout_variables();            ///< x0_, unode_, p0_, T_, n_, var_names_
+  void add_constraint_blocks();       ///< blocks_, con_names_, m_, nnz_jac_ (the documented row order)
+  void build_gauss_newton_pattern();  ///< residuals_, hess_entries_
+  void collect_elements();            ///< elements_: the functions whose derivatives the Hessian needs
   /// Σ_r weights[r] ∇² fn_r at a node, w.r.t. node_cols (nc × nc, row-major).
   void node_hessian(const NodeFunction& fn, const double* z, int stage, int node, const double* weights,
                     std::vector<double>& H) const;

@@ -4,7 +4,9 @@ file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp)
 bodytwin_test_suite(test_model model DEPS bodytwin_model)
 bodytwin_test_suite(test_calib calib DEPS bodytwin_calib bodytwin_mri)
 bodytwin_test_suite(test_identify identify DEPS bodytwin_identify)
-bodytwin_test_suite(test_ocp ocp DEPS bodytwin_ocp
+bodytwin_test_suite(test_ocp ocp DEPS bodytwin_ocp)
+bodytwin_test_suite(test_devices devices DEPS bodytwin_devices)
+bodytwin_test_suite(test_predict predict DEPS bodytwin_predict
   ONE_PROCESS OcpLifting LiftingTracking
   FIRST OcpWalking.NoExoWalk* OcpLiftingCuff.*Converges*)
 bodytwin_test_suite(test_apps apps DEPS bodytwin_model bodytwin_pipeline

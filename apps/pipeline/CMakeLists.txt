@@ -1,6 +1,6 @@
 # apps/pipeline/: the engine and steps of `bodytwin run`, the report and batch
 # runs, as a library so tests can drive it directly.
-bodytwin_library(bodytwin_pipeline DEPS bodytwin_model bodytwin_calib bodytwin_identify bodytwin_ocp
+bodytwin_library(bodytwin_pipeline DEPS bodytwin_model bodytwin_calib bodytwin_identify bodytwin_ocp bodytwin_devices bodytwin_predict
   yaml-cpp nlohmann_json::nlohmann_json Threads::Threads)
 # report_assets.cpp embeds these files with .incbin: rebuild when they change.
 set(report_assets "${PROJECT_SOURCE_DIR}/apps/report_assets")

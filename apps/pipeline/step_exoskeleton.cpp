@@ -1,4 +1,4 @@
-// The exoskeleton step: the stoop-lifting study (ocp/lifting_study.hpp) on the
+// The exoskeleton step: the stoop-lifting study (predict/lifting_study.hpp) on the
 // exported personalised model and its muscle set — the lifting motion
 // predicted without and with a back-support spring, the spring optimised for
 // this person. The same code path as `bodytwin optimize-exo`.
@@ -6,14 +6,15 @@
 // Subject file (all keys but `task` optional):
 //   exoskeleton:
 //     task: lifting            # stoop lift of a box (the only task so far)
-//     device: back-spring      # spring from thigh cuff to trunk frame
+//     device: back-spring      # a catalogue device (devices/catalogue.hpp) that
+//                              # fits the lifter's joints: back-spring
 //     box_mass_kg: 15          # [kg], 0 to 100
 //     intervals: [15, 12, 15]  # shooting intervals of bend, pause, lift
 //     tolerance: 1.0e-6        # IPOPT tolerance and constraint tolerance
 //     max_time_s: 600          # wall-time limit per solve [s]
 //     attachment: rigid        # or compliant: the trunk frame on a strap
 //     cuff_stiffness_N_per_m: 3000              # compliant only; defaults and
-//     cuff_rotational_stiffness_Nm_per_rad: 240 # their sources in ocp/lifting.hpp
+//     cuff_rotational_stiffness_Nm_per_rad: 240 # their sources in devices/catalogue.hpp
 //   (the strap is quasi-static: no damping keys, its damping would have no effect)
 // Outputs (OUTDIR/exoskeleton/): the files of run_lifting_study —
 // trajectories_{no_exo,exo}.csv, solver_{no_exo,exo}.json, design.json,
@@ -28,9 +29,10 @@
 
 #include "apps/pipeline/steps.hpp"
 #include "core/error.hpp"
+#include "devices/catalogue.hpp"
 #include "model/muscle_set.hpp"
 #include "model/urdf.hpp"
-#include "ocp/lifting_study.hpp"
+#include "predict/lifting_study.hpp"
 
 namespace bodytwin::pipeline {
 using nlohmann::json;
@@ -66,19 +68,19 @@ std::string text_at(const SubjectFile& subj, const std::string& key, const std::
   throw InputError(subj.path + ": " + key + ": '" + subj.canonical(key) + "' is not available; use one of: " + list);
 }
 
-/// Subject-file keys (under exoskeleton.) of the strap's values, with LiftingOptions' defaults.
-std::vector<std::pair<std::string, double>> cuff_keys(const ocp::LiftingOptions& o) {
+/// Subject-file keys (under exoskeleton.) of the strap's values, with the device's defaults.
+std::vector<std::pair<std::string, double>> cuff_keys(const devices::DeviceDescription& o) {
   return {{"cuff_stiffness_N_per_m", o.cuff_stiffness},
           {"cuff_rotational_stiffness_Nm_per_rad", o.cuff_rotational_stiffness}};
 }
 
 /// Strap damping keys of earlier versions, refused with their own message: the
-/// strap is quasi-static (ocp/lifting.hpp), so damping would have no effect.
+/// strap is quasi-static (predict/lifting.hpp), so damping would have no effect.
 const std::vector<std::string> kRemovedCuffKeys = {"cuff_damping_Ns_per_m", "cuff_rotational_damping_Nms_per_rad"};
 
 /// Refuses a key of the exoskeleton section that no setting reads: a typo such
 /// as `box_mass: 40` would otherwise leave the 15 kg default in silence.
-void refuse_unknown_keys(const SubjectFile& subj, const ocp::LiftingOptions& defaults) {
+void refuse_unknown_keys(const SubjectFile& subj, const devices::DeviceDescription& defaults) {
   std::vector<std::string> known = {"task",      "device",     "box_mass_kg", "intervals",
                                     "tolerance", "max_time_s", "attachment"};
   for (const auto& kv : cuff_keys(defaults)) known.push_back(kv.first);
@@ -95,15 +97,21 @@ void refuse_unknown_keys(const SubjectFile& subj, const ocp::LiftingOptions& def
 }
 
 /// The lifting task's options from the step's settings (declare's output).
-ocp::LiftingOptions lifting_options(const json& settings) {
-  ocp::LiftingOptions lo;
+predict::LiftingOptions lifting_options(const json& settings) {
+  predict::LiftingOptions lo;
   lo.box_mass = settings["box_mass_kg"];
   for (int k = 0; k < 3; ++k) lo.intervals[k] = settings["intervals"][k];
-  if (!settings.contains("attachment")) return lo;  // rigid
-  ocp::parse_attachment(settings["attachment"].get<std::string>(), lo.attachment);
-  lo.cuff_stiffness = settings["cuff_stiffness_N_per_m"];
-  lo.cuff_rotational_stiffness = settings["cuff_rotational_stiffness_Nm_per_rad"];
   return lo;
+}
+
+/// The device from the step's settings.
+devices::DeviceDescription device_description(const json& settings) {
+  devices::DeviceDescription d = devices::describe(settings["device"].get<std::string>());
+  if (!settings.contains("attachment")) return d;  // rigid
+  devices::parse_attachment(settings["attachment"].get<std::string>(), d.attachment);
+  d.cuff_stiffness = settings["cuff_stiffness_N_per_m"];
+  d.cuff_rotational_stiffness = settings["cuff_rotational_stiffness_Nm_per_rad"];
+  return d;
 }
 
 }  // namespace
@@ -120,10 +128,12 @@ Step exoskeleton_step() {
   s.declare = [](const SubjectFile& subj) {
     if (!subj.node("exoskeleton").IsMap())
       throw InputError(subj.path + ": exoskeleton: give a map with at least 'task: lifting'");
-    refuse_unknown_keys(subj, ocp::LiftingOptions{});
+    const devices::DeviceDescription defaults = devices::describe("back-spring");
+    refuse_unknown_keys(subj, defaults);
     StepInputs in;
     in.settings["task"] = text_at(subj, "exoskeleton.task", "lifting", {"lifting"});
-    in.settings["device"] = text_at(subj, "exoskeleton.device", "back-spring", {"back-spring"});
+    in.settings["device"] =
+        text_at(subj, "exoskeleton.device", "back-spring", devices::devices_fitting(predict::lifting_dofs()));
     in.settings["box_mass_kg"] = number_at(subj, "exoskeleton.box_mass_kg", 15.0);
     in.settings["tolerance"] = number_at(subj, "exoskeleton.tolerance", 1e-6, 1e-12, 1e-2, "");
     in.settings["max_time_s"] = number_at(subj, "exoskeleton.max_time_s", 600.0, 1.0, 86400.0, " s");
@@ -138,31 +148,34 @@ Step exoskeleton_step() {
         }
         counts.push_back(v);
       }
-      if (const std::string bad = ocp::lifting_intervals(counts, intervals); !bad.empty())
+      if (const std::string bad = predict::lifting_intervals(counts, intervals); !bad.empty())
         throw InputError(subj.path + ": exoskeleton.intervals: '" + subj.canonical("exoskeleton.intervals") +
                          "': " + bad);
     }
     in.settings["intervals"] = intervals;
     // Only a compliant attachment adds settings (so a rigid study's cache key is what it was).
     const bool compliant = text_at(subj, "exoskeleton.attachment", "rigid", {"rigid", "compliant"}) == "compliant";
-    const ocp::LiftingOptions defaults;
     if (compliant) in.settings["attachment"] = "compliant";
     for (const std::string& key : kRemovedCuffKeys)
       if (subj.has("exoskeleton." + key))
         throw InputError(subj.path + ": exoskeleton." + key +
-                         ": the strap is quasi-static (ocp/lifting.hpp), damping has no effect; remove the key");
+                         ": the strap is quasi-static (predict/lifting.hpp), damping has no effect; remove the key");
     for (const auto& [key, fallback] : cuff_keys(defaults)) {
       if (!compliant && subj.has("exoskeleton." + key))
         throw InputError(subj.path + ": exoskeleton." + key + ": the strap's values need 'attachment: compliant'");
       if (compliant) in.settings[key] = number_at(subj, "exoskeleton." + key, fallback);
     }
-    ocp::LiftingOptions lo = lifting_options(in.settings);
-    lo.exo = true;  // the device's options too (the study solves both cases)
-    std::map<std::string, std::string> names = {{"box_mass", "exoskeleton.box_mass_kg"},
-                                                {"intervals", "exoskeleton.intervals"}};
+    const predict::LiftingOptions lo = lifting_options(in.settings);
+    if (const std::string bad =
+            lo.validate({{"box_mass", "exoskeleton.box_mass_kg"}, {"intervals", "exoskeleton.intervals"}});
+        !bad.empty())
+      throw InputError(subj.path + ": " + bad);
+    std::map<std::string, std::string> names = {{"type", "exoskeleton.device"},
+                                                {"attachment", "exoskeleton.attachment"}};
     for (const auto& [key, fallback] : cuff_keys(defaults))
       names[key.substr(0, key.find("_N"))] = "exoskeleton." + key;  // cuff_stiffness_N_per_m -> cuff_stiffness
-    if (const std::string bad = lo.validate(names); !bad.empty()) throw InputError(subj.path + ": " + bad);
+    if (const std::string bad = device_description(in.settings).validate(names); !bad.empty())
+      throw InputError(subj.path + ": " + bad);
     return in;
   };
   s.run = [](StepContext& ctx) {
@@ -172,14 +185,14 @@ Step exoskeleton_step() {
     if (!std::filesystem::exists(muscle_file))
       throw InputError(ctx.subject.path + ": exoskeleton: needs the muscles step's muscle set (" + muscle_file + ")");
     const MuscleSet muscles = load_muscle_set(muscle_file);
-    ocp::LiftingStudyOptions o;
+    predict::LiftingStudyOptions o;
     o.lifting = lifting_options(set);
+    o.device = device_description(set);
     o.solver.tolerance = o.solver.constraint_tolerance = set["tolerance"];
     o.solver.max_wall_time = set["max_time_s"];
-    o.exo_name = set["device"];
     // No per-iteration lines: `bodytwin run` shows one line per solve and its summary.
-    const ocp::LiftingStudySummary r =
-        ocp::run_lifting_study(model, muscles, o, ctx.output(""), [&](const std::string& line) { ctx.progress(line); });
+    const predict::LiftingStudySummary r = predict::run_lifting_study(
+        model, muscles, o, ctx.output(""), [&](const std::string& line) { ctx.progress(line); });
     if (!r.converged)
       throw NumericalError("exoskeleton: a lifting solve did not converge (" + r.failure + "); in " + ctx.subject.path +
                            " try coarser exoskeleton.intervals or a larger exoskeleton.max_time_s");

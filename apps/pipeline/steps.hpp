@@ -21,7 +21,7 @@
 ///              (summary: DoFs, total mass, segments with source, markers and
 ///              joint centres in the world frame at q = 0 [m])
 ///   exoskeleton/ trajectories_{no_exo,exo}.csv, solver_*.json, design.json and
-///              SVG plots of the lifting study (ocp/lifting_study.hpp), when
+///              SVG plots of the lifting study (predict/lifting_study.hpp), when
 ///              the subject file has an `exoskeleton:` section
 ///   report/    report.html (self-contained; see report.hpp)
 /// The subject file decides which steps are active (see each step's `wanted`).

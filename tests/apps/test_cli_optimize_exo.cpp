@@ -7,8 +7,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "ocp/lifting.hpp"
-#include "ocp/walking.hpp"
+#include "predict/lifting.hpp"
+#include "predict/walking.hpp"
 #include "tests/support/cli_run.hpp"
 
 using bodytwin::testing::lifting2017_subject_dir;
@@ -116,8 +116,8 @@ TEST(CliOptimizeExo, HelpShowsTheDefaultsOfEachTask) {
   const auto r = run_bodytwin("optimize-exo --help");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("(default: back-spring for lifting, ankle-spring for walking)"), std::string::npos) << r.out;
-  const std::string intervals = "(default: " + comma_list(bodytwin::ocp::LiftingOptions{}.intervals) +
-                                " for lifting, " + comma_list(bodytwin::ocp::WalkingOptions{}.intervals) +
+  const std::string intervals = "(default: " + comma_list(bodytwin::predict::LiftingOptions{}.intervals) +
+                                " for lifting, " + comma_list(bodytwin::predict::WalkingOptions{}.intervals) +
                                 " for walking)";
   EXPECT_NE(r.out.find(intervals), std::string::npos) << intervals << " not in\n" << r.out;
   // No single default for the two tasks in CLI11's "=VALUE" form.
@@ -153,7 +153,7 @@ TEST(CliOptimizeExo, BadInputIsOneLineAndNonZero) {
     EXPECT_EQ(r.err_lines(), 1) << r.err;
     EXPECT_NE(r.err.find("bodytwin: error: --box-mass"), std::string::npos) << r.err;
   }
-  // The lifting options' own checks (ocp::LiftingOptions::validate, lifting_intervals), named by flag.
+  // The lifting options' own checks (predict::LiftingOptions::validate, lifting_intervals), named by flag.
   for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
            {"--intervals 4,0,4", "--intervals: entry 2 is 0; give 3 whole numbers from 1 to 1000"},
            {"--intervals 4,5", "--intervals: got 2 numbers; give 3 whole numbers"},
@@ -197,16 +197,20 @@ TEST(CliOptimizeExo, CoarseWalkWritesTheFigureTwoSvgAndTheAnkleSpringDesign) {
   const std::string dir = lifting2017_subject_dir("cli_exo_walk");
   const std::string args = "optimize-exo --model '" + dir + "/model.urdf' --muscles '" + dir + "/muscles.json' ";
   {
-    // Task and device must match: one line, exit 1, nothing solved.
+    // The device must span joints the task moves: one line naming those that fit, exit 1, nothing solved.
     const auto r = run_bodytwin(args + "--task walking --exo back-spring -o '" + dir + "/bad'");
     EXPECT_EQ(r.exit_code, 1);
     EXPECT_EQ(r.err_lines(), 1) << r.err;
-    EXPECT_NE(r.err.find("bodytwin: error: optimize-exo: --task walking needs --exo ankle-spring"), std::string::npos)
+    EXPECT_NE(r.err.find("bodytwin: error: --exo: back-spring spans joints the walking task's model does not move; "
+                         "use ankle-spring, hip-spring"),
+              std::string::npos)
         << r.err;
-    const auto l = run_bodytwin(args + "--task lifting --exo ankle-spring -o '" + dir + "/bad'");
+    const auto l = run_bodytwin(args + "--task lifting --exo hip-spring -o '" + dir + "/bad'");
     EXPECT_EQ(l.exit_code, 1);
     EXPECT_EQ(l.err_lines(), 1) << l.err;
-    EXPECT_NE(l.err.find("--task lifting needs --exo back-spring"), std::string::npos) << l.err;
+    EXPECT_NE(l.err.find("--exo: hip-spring spans joints the lifting task's model does not move; use back-spring"),
+              std::string::npos)
+        << l.err;
     EXPECT_FALSE(std::filesystem::exists(dir + "/bad/design.json"));
   }
   // IPOPT tolerance 1e-4 (the default 1e-6 is for results people use): a

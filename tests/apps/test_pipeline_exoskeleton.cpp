@@ -90,6 +90,7 @@ TEST(PipelineExoskeleton, BadSettingsNameTheKeyAndKeepEarlierOutputs) {
            {"exoskeleton:\n  task: lifting\n  intervals: [0, 5, 6]\n", "exoskeleton.intervals", "3 whole numbers"},
            {"exoskeleton:\n  task: lifting\n  intervals: [6, x, 6]\n", "exoskeleton.intervals",
             "entry 2 is not a number"},
+           {"exoskeleton:\n  task: lifting\n  device: hip-spring\n", "exoskeleton.device", "use one of: back-spring"},
            {"exoskeleton:\n  task: lifting\n  box_mass_kg: -2\n", "exoskeleton.box_mass_kg",
             "-2 kg is outside [0, 100]"},
            {"exoskeleton:\n  task: lifting\n  attachment: soft\n", "exoskeleton.attachment", "rigid, compliant"},

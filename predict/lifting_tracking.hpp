@@ -2,7 +2,7 @@
 /// \file
 /// Identification through optimal control. A tracking
 /// problem follows a measured stoop lift with the dynamics of the lifting task
-/// (ocp/lifting.hpp) and has torque-muscle strength scales and, optionally,
+/// (predict/lifting.hpp) and has torque-muscle strength scales and, optionally,
 /// the back-spring's stiffness and rest angle as free global parameters.
 ///
 /// Measured motion: the study's 2-D inverse kinematics (lifting2017
@@ -60,10 +60,11 @@
 #include <string>
 #include <vector>
 
-#include "ocp/lifting.hpp"
 #include "ocp/parameter_uncertainty.hpp"
+#include "predict/lifting.hpp"
+#include "predict/names.hpp"
 
-namespace bodytwin::ocp {
+namespace bodytwin::predict {
 
 /// A measured lift on the lifter's DoFs.
 struct MeasuredLift {
@@ -80,9 +81,12 @@ MeasuredLift parse_lifting_ik(const std::string& text, const std::string& where)
 MeasuredLift read_lifting_ik(const std::string& path);
 
 struct LiftingTrackingOptions {
-  /// Box, exoskeleton (exo, stiffness, rest_angle: free or fixed) and
-  /// `intervals` per stage; `durations` and `grasp_pose` are not used.
+  /// Box and `intervals` per stage; `durations` and `grasp_pose` are not used.
   LiftingOptions lifting;
+  /// The device worn in the recording, its design values free (identified
+  /// with the strengths) or fixed (devices::build_exoskeleton on the lifter's
+  /// model); empty: none.
+  Exoskeleton exo;
   /// Strength scale of each muscle in control order (lumbar extensor, lumbar
   /// flexor, thoracic extensor, thoracic flexor), dimensionless.
   std::array<DesignValue, 4> strength{DesignValue::free(1.0, 0.2, 5.0), DesignValue::free(1.0, 0.2, 5.0),
@@ -131,4 +135,4 @@ TrackingSummary fit_lifting_tracking(const LiftingTrackingTask& task, const Solv
 /// RMS of q − q_meas over the nodes of a solution [rad] (lumbar, thoracic).
 std::array<double, 2> tracking_rms(const LiftingTrackingTask& task, const Solution& solution);
 
-}  // namespace bodytwin::ocp
+}  // namespace bodytwin::predict

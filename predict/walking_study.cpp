@@ -1,12 +1,16 @@
-#include "ocp/walking_study.hpp"
+#include "predict/walking_study.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include "core/atomic_file.hpp"
 #include "core/svg_plot.hpp"
+#include "predict/study_files.hpp"
 
-namespace bodytwin::ocp {
+namespace bodytwin::predict {
+
+using namespace devices;
+using namespace ocp;
 namespace {
 
 nlohmann::json report_json(const WalkingReport& r) {
@@ -88,11 +92,9 @@ std::string figure2(const WalkingTask& task, const Solution& s, const std::strin
              Column{Column::Output, find(task.output_names, "ankle_moment_r_Nm"),
                     find(task.output_names, "ankle_moment_l_Nm")},
              "net muscle moment", true);
-  if (!task.exo.springs.empty())
-    add_series(m, s,
-               Column{Column::Output, find(task.output_names, "ankle_spring_torque_r_Nm"),
-                      find(task.output_names, "ankle_spring_torque_l_Nm")},
-               "exo spring", true);
+  if (const int r = find(task.output_names, "ankle_spring_r_torque_Nm"); r >= 0)
+    add_series(m, s, Column{Column::Output, r, find(task.output_names, "ankle_spring_l_torque_Nm")}, "exo spring",
+               true);
   e.y_range(0, 1);
   a.y_range(0, 1);
   for (SvgPlot* p : {&e, &a, &m}) {
@@ -109,20 +111,22 @@ WalkingStudySummary run_walking_study(const Model& subject, const MuscleSet& mus
                                       const std::string& dir_in, const Progress& log) {
   const SagittalWalker body = make_sagittal_walker(subject, muscles);
   const std::string dir = dir_in.empty() || dir_in.back() == '/' ? dir_in : dir_in + "/";
-  WalkingOptions wo = o.walking;
+  const WalkingOptions& wo = o.walking;
+  const std::string exo_name = o.device.type;
+  const Exoskeleton device = build_exoskeleton({o.device}, body.reduced.model, "walking");
   nlohmann::json design, summary;
   std::vector<Solution> sols;
   std::vector<WalkingTask> tasks;
   for (bool with_exo : {false, true}) {
-    wo.exo = with_exo;
     const std::string tag = with_exo ? "exo" : "no_exo";
-    report(log, "solving walking " + (with_exo ? "with the " + o.exo_name : std::string("without exo")));
-    tasks.push_back(walking_task(body, wo));
+    report(log, "solving walking " + (with_exo ? "with the " + exo_name : std::string("without exo")));
+    tasks.push_back(walking_task(body, wo, with_exo ? device : Exoskeleton{}));
     const WalkingTask& task = tasks.back();
     if (with_exo && sols[0].summary.usable()) {
       std::vector<double> p = task.guess.parameters;
-      const DesignValue& k = task.exo.springs[0].stiffness;
-      if (k.optimise) p[k.index] = std::max(0.0, k.lower);
+      // From the no-exo motion with the springs at their softest (at k = 0 the motions agree).
+      for (const auto& sp : task.exo.springs)
+        if (sp.stiffness.optimise) p[sp.stiffness.index] = std::max(0.0, sp.stiffness.lower);
       const Solution start = with_parameters(sols[0], p);
       sols.push_back(solve(task.problem, o.solver, task.guess, &start));
     } else {
@@ -132,23 +136,16 @@ WalkingStudySummary run_walking_study(const Model& subject, const MuscleSet& mus
     report_lines(log, sol.summary.brief() + "\n" + sol.diagnosis.report());
     write_results_csv(task.problem, sol, dir + "trajectories_" + tag + ".csv");
     write_results_json(task.problem, sol, dir + "solver_" + tag + ".json");
-    summary[tag] = report_json(walking_report(task, sol));
-    summary[tag]["status"] = to_string(sol.summary.status);
-    summary[tag]["ipopt_status"] = sol.summary.ipopt_status;
-    summary[tag]["iterations"] = sol.summary.iterations;
-    summary[tag]["wall_time_s"] = sol.summary.wall_time;
+    const WalkingReport r = walking_report(task, sol);
+    summary[tag] = report_json(r);
+    summary[tag]["device_peaks"] = device_peaks_json(r.device_peaks);
+    add_solve_json(sol, summary[tag]);
     if (with_exo) {
-      const ExoSpring& sp = task.exo.springs[0];
-      for (const auto& [name, v] : std::vector<std::pair<std::string, const DesignValue*>>{
-               {sp.name + ".stiffness", &sp.stiffness}, {sp.name + ".rest_angle", &sp.rest_angle}}) {
-        design["values"][name] = {{"value", v->index >= 0 ? sol.parameters[v->index] : v->value},
-                                  {"optimised", v->optimise}};
-        if (v->optimise) design["values"][name]["bounds"] = {v->lower, v->upper};
-      }
-      design["exoskeleton"] = o.exo_name;
+      design["values"] = design_values_json(task.exo, sol);
+      design["exoskeleton"] = exo_name;
       design["units"] =
-          "SI: stiffness N·m/rad, rest_angle rad of ankle dorsiflexion; one spring per ankle, "
-          "both with these values";
+          "SI: stiffness N·m/rad, rest_angle rad of the spanned joint's flexion (ankle: dorsiflexion); one "
+          "spring per side, both with these values";
     }
   }
   WalkingStudySummary result;
@@ -165,20 +162,19 @@ WalkingStudySummary run_walking_study(const Model& subject, const MuscleSet& mus
     write_file_atomic(
         dir + (k == 0 ? "ankle_figure2_no_exo.svg" : "ankle_figure2_exo.svg"),
         figure2(tasks[k], sols[k],
-                "Right ankle over one stride " + (k == 0 ? std::string("without exo") : "with the " + o.exo_name)));
+                "Right ankle over one stride " + (k == 0 ? std::string("without exo") : "with the " + exo_name)));
   SvgPlot moment("Ankle plantarflexion moment over one stride", "time [s]", "moment [N·m] (+ plantarflexion)");
   const auto& names = tasks[1].output_names;
   const Column human{Column::Output, find(names, "ankle_moment_r_Nm"), find(names, "ankle_moment_l_Nm"), -1.0};
   add_series(moment, sols[0], human, "human, without exo");
-  add_series(moment, sols[1], human, "human, with " + o.exo_name);
-  add_series(
-      moment, sols[1],
-      Column{Column::Output, find(names, "ankle_spring_torque_r_Nm"), find(names, "ankle_spring_torque_l_Nm"), -1.0},
-      "spring", true);
+  add_series(moment, sols[1], human, "human, with " + exo_name);
+  if (const int r = find(names, "ankle_spring_r_torque_Nm"); r >= 0)
+    add_series(moment, sols[1], Column{Column::Output, r, find(names, "ankle_spring_l_torque_Nm"), -1.0}, "spring",
+               true);
   mark_events(moment, sols[0]);
   write_file_atomic(dir + "ankle_moment.svg", moment.to_svg());
   result.design = design;
   return result;
 }
 
-}  // namespace bodytwin::ocp
+}  // namespace bodytwin::predict

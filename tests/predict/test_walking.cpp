@@ -7,15 +7,18 @@
 #include <cmath>
 #include <cstdio>
 
+#include "devices/catalogue.hpp"
 #include "model/constrained_dynamics.hpp"
 #include "model/fullbody_template.hpp"
 #include "model/impact.hpp"
 #include "model/kinematics.hpp"
 #include "model/muscle_set.hpp"
 #include "model/rnea.hpp"
-#include "ocp/walking.hpp"
+#include "predict/walking.hpp"
 
-namespace bodytwin::ocp {
+namespace bodytwin::predict {
+using namespace devices;
+using namespace ocp;
 namespace {
 
 const SagittalWalker& walker() {
@@ -104,8 +107,8 @@ TEST(OcpWalking, NoExoWalkConvergesAndAnOptimisedAnkleSpringNeverIncreasesTheObj
     for (int i = 0; i < plain.problem.nx(); ++i) EXPECT_NEAR(xp[i], post[i], 1e-5) << plain.problem.state_names[i];
   }
 
-  o.exo = true;
-  const WalkingTask exo_task = walking_task(b, o);
+  const WalkingTask exo_task =
+      walking_task(b, o, build_exoskeleton({describe("ankle-spring")}, b.reduced.model, "walking"));
   const std::vector<double> p(exo_task.problem.np(), 0.0);  // k = 0, rest angle 0
   const Solution start = with_parameters(s, p);
   const Solution e = solve(exo_task.problem, so, exo_task.guess, &start);
@@ -217,12 +220,12 @@ TEST(OcpWalking, TheDeviceMassEntersTheDynamics) {
   // equals the x and z rows of M q̈ + g of the human plus both 2 kg foot
   // plates, not of the human alone (which misses ≈ 2·m·g vertically).
   const SagittalWalker& b = walker();
-  WalkingOptions o = coarse();
-  o.exo = true;
-  o.exo_mass = 2.0;
-  o.stiffness = DesignValue::fixed(80.0);
-  o.rest_angle = DesignValue::fixed(0.05);
-  const WalkingTask task = walking_task(b, o);
+  const WalkingOptions o = coarse();
+  DeviceDescription device = describe("ankle-spring");
+  device.mass = 2.0;
+  device.stiffness = DesignValue::fixed(80.0);
+  device.rest_angle = DesignValue::fixed(0.05);
+  const WalkingTask task = walking_task(b, o, build_exoskeleton({device}, b.reduced.model, "walking"));
   ASSERT_EQ(task.problem.np(), 0);
   std::vector<double> x = guess_state(task, 0.2);
   for (int i = 9; i < 18; ++i) x[i] = 0.0;
@@ -259,8 +262,8 @@ TEST(OcpWalking, TheDeviceMassEntersTheDynamics) {
   EXPECT_GT(plates, 2.0);
   EXPECT_NEAR(fz - need_human[b.root_z], plates, 1e-4 * fz);
   // A massless device: the human's equation balances.
-  o.exo_mass = 0.0;
-  const WalkingTask light = walking_task(b, o);
+  device.mass = 0.0;
+  const WalkingTask light = walking_task(b, o, build_exoskeleton({device}, b.reduced.model, "walking"));
   light.problem.stages[0].dynamics(0.0, x.data(), u.data(), nullptr, xdot.data());
   light.problem.stages[0].outputs(0.0, x.data(), u.data(), nullptr, out.data());
   for (int i = 0; i < 9; ++i) qdd[i] = xdot[9 + i];
@@ -269,5 +272,37 @@ TEST(OcpWalking, TheDeviceMassEntersTheDynamics) {
   EXPECT_NEAR(rnea(human, dh, q, zero, qdd)[b.root_z], fz_light, 1e-6 * fz_light);
 }
 
+TEST(OcpWalking, AHipSpringFromTheCatalogueActsOnTheHipsWithoutWalkingCode) {
+  // The walking task knows no hip device: the catalogue builds it on the
+  // walker's model, and the task applies its torque (the accelerations
+  // change) and reports it under the spring's name, τ = −k (θ − θ0).
+  const SagittalWalker& b = walker();
+  const WalkingOptions o = coarse();
+  DeviceDescription hip = describe("hip-spring");
+  hip.stiffness = DesignValue::fixed(60.0);
+  hip.rest_angle = DesignValue::fixed(0.1);
+  const WalkingTask plain = walking_task(b, o);
+  const WalkingTask task = walking_task(b, o, build_exoskeleton({hip}, b.reduced.model, "walking"));
+  ASSERT_EQ(task.problem.np(), 0);
+  EXPECT_EQ(task.output_names.size(), plain.output_names.size() + 2);
+  const int l = column(task.output_names, "hip_spring_l_torque_Nm");
+  const int r = column(task.output_names, "hip_spring_r_torque_Nm");
+  const std::vector<double> x = guess_state(task, 0.2);
+  const std::vector<double> u(task.problem.nu(), 0.1);
+  std::vector<double> out(task.output_names.size()), xdot(task.problem.nx()), xdot0(task.problem.nx());
+  task.problem.stages[0].outputs(0.0, x.data(), u.data(), nullptr, out.data());
+  EXPECT_NEAR(out[l], -60.0 * (x[b.hip[0]] - 0.1), 1e-12);
+  EXPECT_NEAR(out[r], -60.0 * (x[b.hip[1]] - 0.1), 1e-12);
+  task.problem.stages[0].dynamics(0.0, x.data(), u.data(), nullptr, xdot.data());
+  plain.problem.stages[0].dynamics(0.0, x.data(), u.data(), nullptr, xdot0.data());
+  double change = 0;
+  for (int i = 9; i < 18; ++i) change += std::abs(xdot[i] - xdot0[i]);
+  EXPECT_GT(change, 1e-3);  // the spring moves the body
+  // Free design values: one stiffness and rest angle for both hips.
+  const WalkingTask free = walking_task(b, o, build_exoskeleton({describe("hip-spring")}, b.reduced.model, "walking"));
+  EXPECT_EQ(free.problem.parameter_names, (std::vector<std::string>{"hip_spring.stiffness", "hip_spring.rest_angle"}));
+  EXPECT_EQ(free.guess.parameters.size(), 2u);
+}
+
 }  // namespace
-}  // namespace bodytwin::ocp
+}  // namespace bodytwin::predict

@@ -14,9 +14,11 @@
 #include "model/fullbody_template.hpp"
 #include "model/muscle_set.hpp"
 #include "model/rnea.hpp"
-#include "ocp/lifting.hpp"
+#include "predict/lifting.hpp"
 
-namespace bodytwin::ocp {
+namespace bodytwin::predict {
+using namespace devices;
+using namespace ocp;
 namespace {
 
 /// Peak lumbar extension moment of a real stoop lift: −min of column 12 of
@@ -65,8 +67,8 @@ class OcpLifting : public ::testing::Test {
     so.max_iterations = 400;
     lifts_->plain = lifting_task(lifts_->body, o);
     lifts_->plain_sol = solve(lifts_->plain.problem, so, lifts_->plain.guess);
-    o.exo = true;
-    lifts_->exo = lifting_task(lifts_->body, o);
+    lifts_->exo = lifting_task(lifts_->body, o,
+                               build_exoskeleton({describe("back-spring")}, lifts_->body.reduced.model, "lifting"));
     lifts_->exo_sol = solve(lifts_->exo.problem, so, lifts_->exo.guess);
   }
   static void TearDownTestSuite() { lifts_.reset(); }
@@ -80,8 +82,6 @@ std::unique_ptr<Lifts> OcpLifting::lifts_;
 TEST(OcpLiftingOptions, ValidateNamesTheOptionAsTheCallerCallsItAndWhatToDo) {
   LiftingOptions o;
   EXPECT_EQ(o.validate(), "");
-  o.exo = true;
-  EXPECT_EQ(o.validate(), "");
   o.box_mass = -3;
   EXPECT_EQ(o.validate(), "box_mass: -3 kg is outside [0, 100]; give the box's mass in kg");
   EXPECT_EQ(o.validate({{"box_mass", "--box-mass"}}),
@@ -94,36 +94,6 @@ TEST(OcpLiftingOptions, ValidateNamesTheOptionAsTheCallerCallsItAndWhatToDo) {
   o = LiftingOptions();
   o.durations[2] = 0;
   EXPECT_NE(o.validate().find("durations: 0 s;"), std::string::npos) << o.validate();
-  o = LiftingOptions();
-  o.exo = true;
-  o.stiffness = DesignValue::free(500, 0, 400);
-  EXPECT_NE(o.validate().find("stiffness: the guess 500 is outside the bounds [0, 400]"), std::string::npos)
-      << o.validate();
-  o.exo = false;  // the device's options only matter with the device
-  EXPECT_EQ(o.validate(), "");
-  o = LiftingOptions();
-  o.exo = true;
-  o.attachment = Attachment::Compliant;
-  EXPECT_EQ(o.validate(), "");  // the documented strap defaults
-  o.cuff_stiffness = 0;
-  EXPECT_EQ(o.validate({{"cuff_stiffness", "--cuff-stiffness"}}),
-            "--cuff-stiffness: 0 N/m is outside (0, 1e+06]; give the strap's stiffness (> 0) in N/m");
-  o.attachment = Attachment::Rigid;  // the strap's values only matter with a strap
-  EXPECT_EQ(o.validate(), "");
-  o = LiftingOptions();
-  o.exo = true;
-  o.attachment = Attachment::Compliant;
-  o.cuff_rotational_stiffness = 2e5;
-  EXPECT_EQ(o.validate(),
-            "cuff_rotational_stiffness: 200000 N·m/rad is outside (0, 100000]; give the strap's stiffness (> 0) in "
-            "N·m/rad");
-  o.cuff_rotational_stiffness = 1e5;  // the upper limit itself is allowed
-  EXPECT_EQ(o.validate(), "");
-  Attachment a = Attachment::Rigid;
-  EXPECT_TRUE(parse_attachment("compliant", a));
-  EXPECT_EQ(a, Attachment::Compliant);
-  EXPECT_FALSE(parse_attachment("soft", a));
-  EXPECT_STREQ(to_string(Attachment::Rigid), "rigid");
   // lifting_task refuses what validate refuses, with its message.
   o.box_mass = 200;
   try {
@@ -171,6 +141,14 @@ TEST_F(OcpLifting, OptimisedSpringNeverIncreasesTheObjective) {
   EXPECT_LE(exo.objective, plain.objective * (1 + 1e-6));
   EXPECT_GT(exo.peak_exo_torque, 0.0);
   EXPECT_GT(exo.peak_interaction_force, 0.0);
+  // The outputs and peaks carry the device's part names.
+  ASSERT_EQ(exo.device_peaks.size(), 1u);
+  EXPECT_EQ(exo.device_peaks[0].first, "back_spring_torque_Nm");
+  EXPECT_EQ(exo.device_peaks[0].second, exo.peak_exo_torque);
+  const auto& names = lifts_->exo.output_names;
+  for (const char* col :
+       {"back_spring_torque_Nm", "exo_trunk_frame_fx_N", "exo_trunk_frame_fz_N", "exo_trunk_frame_my_Nm"})
+    EXPECT_NE(std::find(names.begin(), names.end(), col), names.end()) << col;
 }
 
 TEST_F(OcpLifting, InteractionForcesBalanceTheHumanEquations) {
@@ -216,4 +194,4 @@ TEST_F(OcpLifting, InteractionForcesBalanceTheHumanEquations) {
 }
 
 }  // namespace
-}  // namespace bodytwin::ocp
+}  // namespace bodytwin::predict

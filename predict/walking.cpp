@@ -1,4 +1,4 @@
-#include "ocp/walking.hpp"
+#include "predict/walking.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,12 +6,16 @@
 #include <memory>
 
 #include "core/error.hpp"
+#include "devices/device_outputs.hpp"
 #include "model/activation_dynamics.hpp"
 #include "model/constrained_dynamics.hpp"
 #include "model/impact.hpp"
 #include "model/kinematics.hpp"
 
-namespace bodytwin::ocp {
+namespace bodytwin::predict {
+
+using namespace devices;
+using namespace ocp;
 
 namespace {
 
@@ -52,9 +56,10 @@ struct WalkWork {
 
 struct WalkShared {
   SagittalWalker body;
-  /// The device as engaged in each stage (single, double support): with a
-  /// clutch the left spring only in double support, when its foot is down.
+  /// The device as engaged in each stage (single, double support:
+  /// Exoskeleton::engaged with the feet on the ground), and all its parts.
   std::array<Exoskeleton, 2> exo;
+  Exoskeleton all;
   std::vector<int> act;  ///< per drive: activation state index or −1
   double friction = 0.8;
   double step = 0;  ///< [m]
@@ -184,7 +189,8 @@ struct MirrorLink {
   }
 };
 
-std::vector<std::string> output_names() {
+/// The human's outputs, then the device's (devices/device_outputs.hpp).
+std::vector<std::string> output_names(const Exoskeleton& exo) {
   std::vector<std::string> n;
   for (const char* sd : {"l", "r"})
     for (const char* c : {"heel_fx_", "heel_fz_", "toe_fz_"}) n.push_back(std::string(c) + sd + "_N");
@@ -193,10 +199,10 @@ std::vector<std::string> output_names() {
     n.push_back("ankle_moment_" + x + "_Nm");
     n.push_back("ankle_extensor_torque_" + x + "_Nm");
     n.push_back("ankle_flexor_torque_" + x + "_Nm");
-    n.push_back("ankle_spring_torque_" + x + "_Nm");
   }
   for (const char* sd : {"l", "r"})
     for (const char* c : {"heel_z_", "toe_z_"}) n.push_back(std::string(c) + sd + "_m");
+  for (const auto& name : device_output_names(exo)) n.push_back(name);
   return n;
 }
 
@@ -225,22 +231,21 @@ struct WalkOutputs {
         for (int i = 0; i < 3; ++i) out[i] = l[3 + i];
       const SagittalWalker& b = s->body;
       for (int side = 0; side < 2; ++side) {
-        double* o = out + 6 + 4 * side;
+        double* o = out + 6 + 3 * side;
         o[0] = human[b.ankle[side]];
-        o[1] = o[2] = o[3] = 0;
+        o[1] = o[2] = 0;
         for (size_t m = 0; m < b.drives.size(); ++m) {
           if (b.drives[m].dof != b.ankle[side]) continue;
           const double a = s->act[m] >= 0 ? x[s->act[m]] : u[m];
           const bool extensor = b.muscles.muscles[b.drives[m].muscle].params().torque_sign < 0;
           o[extensor ? 1 : 2] += drive_torque(b.drives[m], b.muscles, p, w.q[b.ankle[side]], w.qd[b.ankle[side]], a);
         }
-        for (const auto& sp : s->exo[set].springs)
-          if (sp.dofs[0] == b.ankle[side]) o[3] += spring_torque(sp, p, w.q[b.ankle[side]], w.qd[b.ankle[side]]);
       }
+      device_outputs(s->all, s->exo[set], p, u, w.q, w.qd, out + 16);
       forward_kinematics(w.model, w.data, w.q);
       for (int side = 0; side < 2; ++side) {
-        out[14 + 2 * side] = point_position(w.data, b.foot_body[side], b.heel[side]).z();
-        out[15 + 2 * side] = point_position(w.data, b.foot_body[side], b.toe[side]).z();
+        out[12 + 2 * side] = point_position(w.data, b.foot_body[side], b.heel[side]).z();
+        out[13 + 2 * side] = point_position(w.data, b.foot_body[side], b.toe[side]).z();
       }
     }
   }
@@ -339,11 +344,19 @@ void walking_guess(WalkShared& s, const WalkingOptions& o, int nx, InitialGuess&
 
 }  // namespace
 
+const std::vector<std::string>& walking_dofs() {
+  static const std::vector<std::string> dofs = [] {
+    std::vector<std::string> d = {"root_tx", "root_tz", "root_tilt"};
+    for (const char* j : {"hip_flexion", "knee_flexion", "ankle_flexion"})
+      for (const char* side : {"_l", "_r"}) d.push_back(std::string(j) + side);
+    return d;
+  }();
+  return dofs;
+}
+
 SagittalWalker make_sagittal_walker(const Model& subject, const MuscleSet& set) {
   ReduceOptions ro;
-  ro.keep = {"root_tx", "root_tz", "root_tilt"};
-  for (const char* j : {"hip_flexion", "knee_flexion", "ankle_flexion"})
-    for (const char* side : {"_l", "_r"}) ro.keep.push_back(std::string(j) + side);
+  ro.keep = walking_dofs();
   SagittalWalker out;
   out.reduced = reduce_model(subject, ro);
   const Model& m = out.reduced.model;
@@ -370,7 +383,7 @@ SagittalWalker make_sagittal_walker(const Model& subject, const MuscleSet& set) 
       (pt[0] == 'H' ? out.heel : out.toe)[s] = out.reduced.point_in_anchor(mk.body, mk.position);
     }
   }
-  out.muscles = without_passive_torques(set);  // why: ocp/muscle_drive.hpp
+  out.muscles = without_passive_torques(set);  // why: predict/muscle_drive.hpp
   for (int s = 0; s < 2; ++s)
     for (const char* j : {"hip_flexion", "knee_flexion", "ankle_flexion"})
       for (const char* role : {".extensor", ".flexor"}) {
@@ -383,14 +396,11 @@ SagittalWalker make_sagittal_walker(const Model& subject, const MuscleSet& set) 
   return out;
 }
 
-WalkingTask walking_task(const SagittalWalker& body, const WalkingOptions& o) {
-  for (int k = 0; k < 2; ++k)
-    if (o.intervals[k] < 1 || !(o.durations[k] > 0))
-      throw InputError("walking task: stage " + std::to_string(k) + " needs intervals >= 1 and a duration > 0");
-  if (!(o.speed > 0) || o.speed > 5) throw InputError("walking task: speed must be in (0, 5] m/s");
-  if (!(o.friction >= 0)) throw InputError("walking task: friction coefficient must be >= 0");
-  if (!(o.exo_mass >= 0)) throw InputError("walking task: exo mass must be >= 0 kg");
-  WalkingTask task;
+namespace {
+
+/// States (q, q̇, activations under activation dynamics) and controls
+/// (excitations or activations) of the task; fills task.activation_state.
+void name_states_and_controls(const SagittalWalker& body, const WalkingOptions& o, WalkingTask& task) {
   Problem& pb = task.problem;
   const Model& m = body.reduced.model;
   for (int i = 0; i < kDofs; ++i) pb.state_names.push_back(m.dof_name[i]);
@@ -402,59 +412,12 @@ WalkingTask walking_task(const SagittalWalker& body, const WalkingOptions& o) {
     if (dynamic) pb.state_names.push_back(name + ".activation");
     pb.control_names.push_back(name + (dynamic ? ".excitation" : ".activation"));
   }
-  const int nx = pb.nx();
-  task.step_length = o.speed * (o.durations[0] + o.durations[1]);
+}
 
-  if (o.exo) {
-    Exoskeleton& exo = task.exo;
-    exo.name = "ankle-spring";
-    ExoSpring spring;
-    spring.name = "ankle_spring";
-    spring.stiffness = o.stiffness;
-    spring.rest_angle = o.rest_angle;
-    for (int side = 0; side < 2; ++side) {
-      // The foot plate the spring pushes on (at the ankle joint centre; massless by default).
-      ExoSegment seg;
-      seg.name = side == 0 ? "exo_foot_l" : "exo_foot_r";
-      seg.body = body.foot_body[side];
-      for (auto& a : seg.attachment) a = DesignValue::fixed(0.0);
-      seg.mass = o.exo_mass;
-      seg.inertia_com = Eigen::Matrix3d::Identity() * o.exo_mass * 0.01;  // ~ a 0.3 m plate
-      exo.segments.push_back(seg);
-    }
-    spring.dofs = {body.ankle[0]};
-    spring.body = body.foot_body[0];
-    exo.springs.push_back(spring);
-    exo.validate(m);
-    exo.add_to_problem(pb);
-    // The right spring shares the left one's parameters (symmetric gait).
-    ExoSpring right = exo.springs[0];
-    right.dofs = {body.ankle[1]};
-    right.body = body.foot_body[1];
-    exo.springs.push_back(right);
-  }
-
-  const std::array<std::vector<ConstraintTpl<double>>, 2> sets{
-      contact_set<double>(body, {{1, 0.0}}), contact_set<double>(body, {{1, 0.0}, {0, task.step_length}})};
-  const std::array<std::vector<ConstraintTpl<Jet>>, 2> jsets{contact_set<Jet>(body, {{1, 0.0}}),
-                                                             contact_set<Jet>(body, {{1, 0.0}, {0, task.step_length}})};
-  std::array<Exoskeleton, 2> engaged{task.exo, task.exo};
-  if (o.clutch && !task.exo.springs.empty()) engaged[kSingle].springs.erase(engaged[kSingle].springs.begin());
-  auto shared = std::make_shared<WalkShared>(
-      WalkShared{body,
-                 engaged,
-                 task.activation_state,
-                 o.friction,
-                 task.step_length,
-                 {},
-                 PerScalar<WalkWork>{WalkWork<double>(m, sets), WalkWork<Jet>(m.cast<Jet>(), jsets)}});
-  // Baumgarte ω = 20/s (critically damped): K_v = 2ω, K_p = ω².
-  shared->cdo.baumgarte_velocity_gain = 40.0;
-  shared->cdo.baumgarte_position_gain = 400.0;
-  shared->work.d.base = m.I;
-  for (const auto& I : m.I) shared->work.j.base.push_back(I.template cast<Jet>());
-
-  std::vector<double> xl(nx, 0.0), xu(nx, 1.0);
+/// State bounds [rad, m, rad/s, m/s; activations in [0, 1]] of both stages.
+void state_bounds(const SagittalWalker& body, int nx, std::vector<double>& xl, std::vector<double>& xu) {
+  xl.assign(nx, 0.0);
+  xu.assign(nx, 1.0);
   const double big = 1e3;
   for (int i = 0; i < kDofs; ++i) {
     xl[i] = -3.0;
@@ -478,9 +441,17 @@ WalkingTask walking_task(const SagittalWalker& body, const WalkingOptions& o) {
     xl[body.ankle[s]] = -0.8;
     xu[body.ankle[s]] = 0.6;
   }
+}
+
+/// Single and double support: dynamics, effort, contact and swing-foot
+/// constraints, outputs; the heel strike between them.
+void add_stages(const std::shared_ptr<WalkShared>& shared, const WalkingOptions& o, int nx, WalkingTask& task) {
+  Problem& pb = task.problem;
+  std::vector<double> xl, xu;
+  state_bounds(shared->body, nx, xl, xu);
   const int nu = pb.nu();
   const char* names[2] = {"single support", "double support"};
-  task.output_names = output_names();
+  task.output_names = output_names(task.exo);
   for (int k = 0; k < 2; ++k) {
     Stage st;
     st.name = names[k];
@@ -515,6 +486,13 @@ WalkingTask walking_task(const SagittalWalker& body, const WalkingOptions& o) {
                                                  {0, 0, 0},
                                                  {0, 0, 0},
                                                  {0.05, 0.05, 0.05}});
+}
+
+/// Periodicity: the start of single support is the left/right mirror of the
+/// end of double support, one step length back (hip/knee/ankle and the
+/// activations swap sides).
+void add_periodicity(const SagittalWalker& body, int nx, WalkingTask& task) {
+  Problem& pb = task.problem;
   // Mirror map: hip/knee/ankle and activations swap sides.
   std::vector<int> mirror(nx);
   for (int i = 0; i < nx; ++i) mirror[i] = i;
@@ -537,6 +515,56 @@ WalkingTask walking_task(const SagittalWalker& body, const WalkingOptions& o) {
   pb.link_constraints.push_back(LinkConstraint{"periodic step (left/right mirror)", 0, 0, 1, -1,
                                                LinkFunction(nx, MirrorLink{mirror, body.root_x, task.step_length}),
                                                std::vector<double>(nx, 0.0), std::vector<double>(nx, 0.0)});
+}
+
+}  // namespace
+
+WalkingTask walking_task(const SagittalWalker& body, const WalkingOptions& o, const Exoskeleton& exo) {
+  for (int k = 0; k < 2; ++k)
+    if (o.intervals[k] < 1 || !(o.durations[k] > 0))
+      throw InputError("walking task: stage " + std::to_string(k) + " needs intervals >= 1 and a duration > 0");
+  if (!(o.speed > 0) || o.speed > 5) throw InputError("walking task: speed must be in (0, 5] m/s");
+  if (!(o.friction >= 0)) throw InputError("walking task: friction coefficient must be >= 0");
+  WalkingTask task;
+  Problem& pb = task.problem;
+  const Model& m = body.reduced.model;
+  name_states_and_controls(body, o, task);
+  const int nx = pb.nx();
+  task.step_length = o.speed * (o.durations[0] + o.durations[1]);
+
+  task.exo = exo;
+  if (!exo.empty()) {
+    exo.validate(m);
+    if (!exo.cuffs.empty() || !exo.actuators.empty())
+      throw InputError("walking task: exoskeleton " + exo.name +
+                       ": compliant cuffs and motors are not modelled in walking; use springs with rigid attachments");
+    task.exo.add_to_problem(pb);
+  }
+
+  const std::array<std::vector<ConstraintTpl<double>>, 2> sets{
+      contact_set<double>(body, {{1, 0.0}}), contact_set<double>(body, {{1, 0.0}, {0, task.step_length}})};
+  const std::array<std::vector<ConstraintTpl<Jet>>, 2> jsets{contact_set<Jet>(body, {{1, 0.0}}),
+                                                             contact_set<Jet>(body, {{1, 0.0}, {0, task.step_length}})};
+  // Single support: the right foot on the ground; double support: both.
+  const std::array<Exoskeleton, 2> engaged{task.exo.engaged({body.foot_body[1]}),
+                                           task.exo.engaged({body.foot_body[0], body.foot_body[1]})};
+  auto shared = std::make_shared<WalkShared>(
+      WalkShared{body,
+                 engaged,
+                 task.exo,
+                 task.activation_state,
+                 o.friction,
+                 task.step_length,
+                 {},
+                 PerScalar<WalkWork>{WalkWork<double>(m, sets), WalkWork<Jet>(m.cast<Jet>(), jsets)}});
+  // Baumgarte ω = 20/s (critically damped): K_v = 2ω, K_p = ω².
+  shared->cdo.baumgarte_velocity_gain = 40.0;
+  shared->cdo.baumgarte_position_gain = 400.0;
+  shared->work.d.base = m.I;
+  for (const auto& I : m.I) shared->work.j.base.push_back(I.template cast<Jet>());
+
+  add_stages(shared, o, nx, task);
+  add_periodicity(body, nx, task);
   pb.state_scale.assign(nx, 1.0);
   for (int i = kDofs; i < 2 * kDofs; ++i) pb.state_scale[i] = 3.0;
 
@@ -561,12 +589,13 @@ WalkingReport walking_report(const WalkingTask& task, const Solution& sol) {
       for (const char* sd : {"l", "r"}) {
         const std::string x = sd;
         r.peak_ankle_plantarflexion = std::max(r.peak_ankle_plantarflexion, -o[col("ankle_moment_" + x + "_Nm")]);
-        r.peak_spring_torque = std::max(r.peak_spring_torque, std::abs(o[col("ankle_spring_torque_" + x + "_Nm")]));
         if (x == "r" || s == kDouble)
           r.min_normal_force =
               std::min({r.min_normal_force, o[col("heel_fz_" + x + "_N")], o[col("toe_fz_" + x + "_N")]});
       }
     }
+  r.device_peaks = device_peaks(task.exo, task.output_names, sol);
+  for (const auto& [name, peak] : r.device_peaks) r.peak_spring_torque = std::max(r.peak_spring_torque, peak);
   if (!task.exo.springs.empty()) {
     const ExoSpring& sp = task.exo.springs[0];
     const double* p = sol.parameters.empty() ? nullptr : sol.parameters.data();
@@ -587,4 +616,4 @@ Solution with_parameters(const Solution& sol, const std::vector<double>& paramet
   return out;
 }
 
-}  // namespace bodytwin::ocp
+}  // namespace bodytwin::predict

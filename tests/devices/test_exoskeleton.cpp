@@ -1,18 +1,19 @@
-// Exoskeleton parts (ocp/exoskeleton.hpp) and the sagittal reduction of the
+// Exoskeleton parts (devices/exoskeleton.hpp) and the sagittal reduction of the
 // 39-DoF body (ocp/reduced_model.hpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "core/error.hpp"
+#include "devices/exoskeleton.hpp"
 #include "model/aba.hpp"
 #include "model/fullbody_template.hpp"
 #include "model/kinematics.hpp"
 #include "model/rnea.hpp"
-#include "ocp/exoskeleton.hpp"
 #include "ocp/reduced_model.hpp"
 
-namespace bodytwin::ocp {
+namespace bodytwin::devices {
+using namespace ocp;
 namespace {
 
 TEST(OcpReducedModel, LockedPosesAndTorquesMatchTheFullModel) {
@@ -216,4 +217,4 @@ TEST(OcpExoskeleton, CompliantCuffSagsUnderTheSegmentsWeightAndPassesItOn) {
 }
 
 }  // namespace
-}  // namespace bodytwin::ocp
+}  // namespace bodytwin::devices

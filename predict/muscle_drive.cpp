@@ -1,6 +1,6 @@
-#include "ocp/muscle_drive.hpp"
+#include "predict/muscle_drive.hpp"
 
-namespace bodytwin::ocp {
+namespace bodytwin::predict {
 
 MuscleSet without_passive_torques(MuscleSet set) {
   for (auto& mu : set.muscles) {
@@ -11,4 +11,4 @@ MuscleSet without_passive_torques(MuscleSet set) {
   return set;
 }
 
-}  // namespace bodytwin::ocp
+}  // namespace bodytwin::predict

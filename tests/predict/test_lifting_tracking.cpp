@@ -8,11 +8,14 @@
 #include <random>
 
 #include "core/error.hpp"
+#include "devices/catalogue.hpp"
 #include "model/fullbody_template.hpp"
 #include "model/muscle_set.hpp"
-#include "ocp/lifting_tracking.hpp"
+#include "predict/lifting_tracking.hpp"
 
-namespace bodytwin::ocp {
+namespace bodytwin::predict {
+using namespace devices;
+using namespace ocp;
 namespace {
 
 constexpr std::array<int, 3> kGrid{6, 5, 6};
@@ -35,6 +38,11 @@ struct Synthetic {
 
 /// The study's subject (1.73 m, 81.68 kg), the lifting task solved with an
 /// optimised spring and 25 % stronger muscles: a motion whose spring is known.
+/// The catalogue's back spring (free stiffness and rest angle) on the lifter.
+Exoskeleton back_spring(const SagittalLifter& body) {
+  return build_exoskeleton({describe("back-spring")}, body.reduced.model, "lifting");
+}
+
 class LiftingTracking : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -47,12 +55,11 @@ class LiftingTracking : public ::testing::Test {
     for (auto& d : strong.drives) d.strength = DesignValue::fixed(kStrength);
     LiftingOptions o;
     o.intervals = kGrid;
-    o.exo = true;
     SolverOptions so;
     so.tolerance = 1e-8;
     so.constraint_tolerance = 1e-8;
     so.max_iterations = 600;
-    const LiftingTask task = lifting_task(strong, o);
+    const LiftingTask task = lifting_task(strong, o, back_spring(strong));
     syn_->truth = solve(task.problem, so, task.guess);
     std::mt19937 rng(20261213);
     std::normal_distribution<double> noise(0.0, kNoise);
@@ -84,7 +91,7 @@ TEST_F(LiftingTracking, RecoversTheSpringOfASyntheticLiftWithinItsStandardErrors
   ASSERT_EQ(syn_->truth.summary.status, Status::Optimal) << syn_->truth.summary.brief();
   const double k_true = syn_->truth.parameters[0], rest_true = syn_->truth.parameters[1];
   LiftingTrackingOptions o = synthetic_options();
-  o.lifting.exo = true;
+  o.exo = back_spring(syn_->body);
   for (auto& s : o.strength) s = DesignValue::fixed(kStrength);  // known: the spring is what is identified
   const LiftingTrackingTask task = lifting_tracking_task(syn_->body, syn_->motion, o);
   ASSERT_EQ(task.problem.np(), 2);
@@ -153,7 +160,7 @@ TEST(LiftingTrackingData, TracksTheRealStoop1Lift) {
   // pauses need more than full activation of the template's lumbar
   // extensors (IPOPT does not converge); free strength scales need a finer
   // grid (they converge on 10/8/10 and 15/12/15, not on 6/5/6).
-  o.lifting.exo = true;
+  o.exo = back_spring(body);
   for (auto& v : o.strength) v = DesignValue::fixed(1.0);
   const LiftingTrackingTask task = lifting_tracking_task(body, m, o);
   // Detected phases: the lower trunk reaches its plateau at ~1.45 s and leaves
@@ -208,4 +215,4 @@ TEST(LiftingTrackingData, BadMotionFilesAreOneLineErrors) {
 }
 
 }  // namespace
-}  // namespace bodytwin::ocp
+}  // namespace bodytwin::predict

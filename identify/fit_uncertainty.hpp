@@ -33,14 +33,14 @@ struct FreeParameter {
   std::string label;    ///< e.g. "knee_flexion_r.extensor.tau_iso"
 };
 
-struct UncertaintyOptions {
+struct FitUncertaintyOptions {
   double residual_sd = 1;  ///< the data residuals' unit (e.g. torque SD [N·m] when residuals are τ/σ)
   double se_factor = 1;    ///< multiplies every standard error (e.g. residual spread, sample correlation)
   double rank_tolerance = 1e-6;
   std::string context;  ///< prefix of error messages, e.g. "dynamometer fit"
 };
 
-struct ParameterUncertainty {
+struct FitUncertainty {
   std::vector<double> se;                  ///< posterior standard error per free parameter
   std::vector<double> data_se;             ///< data-only; infinity when undetermined
   std::vector<bool> rank_deficient;        ///< in the null space of the data Jacobian
@@ -55,7 +55,7 @@ struct ParameterUncertainty {
 /// `data` are the problem's data residual blocks (evaluated without their loss
 /// function). Throws NumericalError (prefixed by options.context) when Ceres
 /// cannot compute the covariance.
-ParameterUncertainty parameter_uncertainty(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& data,
-                                           const std::vector<FreeParameter>& free, const UncertaintyOptions& options);
+FitUncertainty fit_uncertainty(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& data,
+                               const std::vector<FreeParameter>& free, const FitUncertaintyOptions& options);
 
 }  // namespace bodytwin::identify::detail

@@ -1,12 +1,16 @@
-#include "ocp/lifting_study.hpp"
+#include "predict/lifting_study.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include "core/atomic_file.hpp"
 #include "core/svg_plot.hpp"
+#include "predict/study_files.hpp"
 
-namespace bodytwin::ocp {
+namespace bodytwin::predict {
+
+using namespace devices;
+using namespace ocp;
 namespace {
 
 nlohmann::json report_json(const LiftingReport& r) {
@@ -45,40 +49,35 @@ LiftingStudySummary run_lifting_study(const Model& subject, const MuscleSet& mus
                                       const std::string& dir_in, const Progress& log) {
   const SagittalLifter body = make_sagittal_lifter(subject, muscles);
   const std::string dir = dir_in.empty() || dir_in.back() == '/' ? dir_in : dir_in + "/";
-  LiftingOptions lo = o.lifting;
+  const LiftingOptions& lo = o.lifting;
+  const std::string exo_name = o.device.type;
+  const Exoskeleton device = build_exoskeleton({o.device}, body.reduced.model, "lifting");
   nlohmann::json design, summary;
   std::vector<Solution> sols;
   std::vector<LiftingTask> tasks;
   for (bool with_exo : {false, true}) {
-    lo.exo = with_exo;
     const std::string tag = with_exo ? "exo" : "no_exo";
-    report(log, "solving lifting " + (with_exo ? "with the " + o.exo_name : std::string("without exo")));
-    tasks.push_back(lifting_task(body, lo));
+    report(log, "solving lifting " + (with_exo ? "with the " + exo_name : std::string("without exo")));
+    tasks.push_back(lifting_task(body, lo, with_exo ? device : Exoskeleton{}));
     const LiftingTask& task = tasks.back();
     sols.push_back(solve(task.problem, o.solver, task.guess));
     const Solution& sol = sols.back();
     report_lines(log, sol.summary.brief() + "\n" + sol.diagnosis.report());
     write_results_csv(task.problem, sol, dir + "trajectories_" + tag + ".csv");
     write_results_json(task.problem, sol, dir + "solver_" + tag + ".json");
-    summary[tag] = report_json(lifting_report(task, sol));
-    summary[tag]["status"] = to_string(sol.summary.status);
-    summary[tag]["ipopt_status"] = sol.summary.ipopt_status;
-    summary[tag]["iterations"] = sol.summary.iterations;
-    summary[tag]["wall_time_s"] = sol.summary.wall_time;
+    const LiftingReport r = lifting_report(task, sol);
+    summary[tag] = report_json(r);
+    summary[tag]["device_peaks"] = device_peaks_json(r.device_peaks);
+    add_solve_json(sol, summary[tag]);
     if (with_exo) {
-      int k = 0;
-      for (const auto& [name, v] : task.exo.design_values()) {
-        const double value = v->optimise ? sol.parameters[k++] : v->value;
-        design["values"][name] = {{"value", value}, {"optimised", v->optimise}};
-        if (v->optimise) design["values"][name]["bounds"] = {v->lower, v->upper};
-      }
-      design["exoskeleton"] = o.exo_name;
-      design["attachment"] = to_string(lo.attachment);
-      if (lo.attachment == Attachment::Compliant) {
+      design["values"] = design_values_json(task.exo, sol);
+      design["exoskeleton"] = exo_name;
+      design["attachment"] = to_string(o.device.attachment);
+      if (o.device.attachment == Attachment::Compliant) {
         // The back spring's stiffness in series with the strap's tilt (what the trunk feels in statics).
-        const double k = design["values"]["back_spring.stiffness"]["value"], kr = lo.cuff_rotational_stiffness;
+        const double k = design["values"]["back_spring.stiffness"]["value"], kr = o.device.cuff_rotational_stiffness;
         design["cuff"] = {{"model", "quasi-static"},
-                          {"stiffness_N_per_m", lo.cuff_stiffness},
+                          {"stiffness_N_per_m", o.device.cuff_stiffness},
                           {"rotational_stiffness_Nm_per_rad", kr},
                           {"series_stiffness_Nm_per_rad", k * kr / (k + kr)}};
       }
@@ -102,7 +101,7 @@ LiftingStudySummary run_lifting_study(const Model& subject, const MuscleSet& mus
                  "time [s]", "moment [N·m]");
   for (size_t k = 0; k < sols.size(); ++k) {
     const Series s = column(sols[k], ext, false);
-    lumbar.add_line(s.t, s.y, k == 0 ? "without exo" : "with " + o.exo_name, "", k == 0);
+    lumbar.add_line(s.t, s.y, k == 0 ? "without exo" : "with " + exo_name, "", k == 0);
   }
   mark_stages(lumbar, sols[0]);
   write_file_atomic(dir + "lumbar_moment.svg", lumbar.to_svg());
@@ -113,7 +112,7 @@ LiftingStudySummary run_lifting_study(const Model& subject, const MuscleSet& mus
     return static_cast<int>(std::find(out_names.begin(), out_names.end(), name) - out_names.begin());
   };
   const bool strap = !tasks[1].exo.cuffs.empty();
-  const std::string prefix = strap ? tasks[1].exo.cuffs[0].name + "_" : "interaction_";
+  const std::string prefix = strap ? tasks[1].exo.cuffs[0].name + "_" : tasks[1].exo.segments.at(0).name + "_";
   SvgPlot inter(strap ? "Strap load on the trunk (compliant cuff)" : "Exo–trunk interaction (rigid attachment)",
                 "time [s]", "force [N], moment [N·m]");
   for (const auto& [part, label] : {std::pair<const char*, const char*>{"fx_N", "Fx [N] (anterior)"},
@@ -138,4 +137,4 @@ LiftingStudySummary run_lifting_study(const Model& subject, const MuscleSet& mus
   return result;
 }
 
-}  // namespace bodytwin::ocp
+}  // namespace bodytwin::predict

@@ -54,27 +54,28 @@
 /// roll: the ankle's plantarflexion moment comes from the centre of pressure
 /// moving to the toe), instantaneous flat landing, no arm swing.
 ///
-/// Ankle exoskeleton (`WalkingOptions::exo`): one `ExoSpring` across each
-/// ankle_flexion DoF, τ = −k·(θ − θ0) (dorsiflexion beyond θ0 is resisted by a
-/// plantarflexion torque), engaged only while its foot is on the ground (a
-/// clutch, `clutch`; the clutch is ideal: no engagement dynamics, a fixed
-/// rest angle) or always; both sides share the
-/// same stiffness and rest angle parameters (the gait is symmetric), each
-/// fixed or optimised within bounds; each pushes on a foot plate (`ExoSegment`
-/// at the ankle joint centre, mass `exo_mass`, default massless).
+/// Exoskeleton: any device of the catalogue (devices/catalogue.hpp) whose
+/// DoFs the walker has: the clutched ankle springs (each engaged only while
+/// its foot is on the ground: the left one in double support, the right one,
+/// in stance for the whole step, always), the hip springs. The task passes
+/// each stage's feet on the ground to Exoskeleton::engaged; the device's
+/// segments add their mass to the bodies they are strapped to; its outputs
+/// are the columns of devices/device_outputs.hpp (e.g.
+/// `ankle_spring_r_torque_Nm`).
 
 #include <array>
 #include <string>
 #include <vector>
 
+#include "devices/exoskeleton.hpp"
 #include "model/model.hpp"
 #include "model/muscle_set.hpp"
-#include "ocp/exoskeleton.hpp"
-#include "ocp/muscle_drive.hpp"
 #include "ocp/reduced_model.hpp"
 #include "ocp/solver.hpp"
+#include "predict/muscle_drive.hpp"
+#include "predict/names.hpp"
 
-namespace bodytwin::ocp {
+namespace bodytwin::predict {
 
 struct SagittalWalker {
   ReducedModel reduced;
@@ -87,6 +88,11 @@ struct SagittalWalker {
   /// [m] heel and toe contact points (markers *HEEL_CONTACT / *TOE_CONTACT, on the sole) in the foot body.
   std::array<Eigen::Vector3d, 2> heel, toe;
 };
+
+/// The DoFs the walker keeps free (root_tx, root_tz, root_tilt, hip, knee and
+/// ankle flexion of both legs): a device fits the task if it spans only these
+/// (devices::devices_fitting).
+const std::vector<std::string>& walking_dofs();
 
 /// Reduces `subject` (a 39-DoF template model, e.g. the scaling step's URDF)
 /// and picks the muscles of `set`. Throws ModelError naming a missing DoF,
@@ -102,38 +108,35 @@ struct WalkingOptions {
   /// Hip and knee muscles with activation dynamics too (controls = 12 excitations,
   /// activations periodic); false: only the ankle muscles, hip and knee driven by activations.
   bool all_activation_dynamics = true;
-  bool exo = false;                                             ///< add the ankle springs
-  DesignValue stiffness = DesignValue::free(50.0, 0.0, 400.0);  ///< [N·m/rad] per ankle
-  DesignValue rest_angle = DesignValue::free(0.0, -0.3, 0.3);   ///< [rad] ankle dorsiflexion at zero spring torque
-  /// Each spring engaged only while its foot is on the ground (a clutch, as in
-  /// passive ankle exoskeletons): the left one in double support only; the
-  /// right one (in stance for the whole step) always. false: always engaged.
-  bool clutch = true;
-  double exo_mass = 0.0;  ///< [kg] of the device's foot plate on each foot (0 = massless)
 };
 
 struct WalkingTask {
   Problem problem;
   InitialGuess guess;
-  Exoskeleton exo;  ///< with parameter indices assigned (empty without exo)
+  Exoskeleton exo;  ///< the device, with parameter indices assigned (empty without one)
   std::vector<std::string> output_names;
   double step_length = 0;  ///< [m] d = v·(T_single + T_double)
   /// State index of each drive's activation, −1 if the control is the activation.
   std::vector<int> activation_state;
 };
 
-/// Builds the two-stage problem (see the file comment). Throws InputError for
-/// bad options (non-positive intervals, durations or speed, negative friction).
-WalkingTask walking_task(const SagittalWalker& body, const WalkingOptions& options);
+/// Builds the two-stage problem (see the file comment) with the exoskeleton
+/// `exo` (devices::build_exoskeleton on body.reduced.model; empty: none).
+/// Throws InputError for bad options (non-positive intervals, durations or
+/// speed, negative friction) and for a device with a compliant cuff or a
+/// motor (not modelled in walking yet).
+WalkingTask walking_task(const SagittalWalker& body, const WalkingOptions& options, const Exoskeleton& exo = {});
 
 /// Figures of one solved walking task.
 struct WalkingReport {
   double objective = 0;                  ///< ∫ Σ u² dt over the step [s]
   double peak_ankle_plantarflexion = 0;  ///< max human (muscle) plantarflexion moment of either ankle [N·m]
-  double peak_spring_torque = 0;         ///< max |spring torque| of either ankle [N·m] (0 without exo)
+  double peak_spring_torque = 0;         ///< max |torque| of any device spring [N·m] (0 without exo)
   double min_normal_force = 0;           ///< smallest heel or toe normal force in contact [N]
-  double stiffness = 0, rest_angle = 0;  ///< design used [N·m/rad], [rad] (0 without exo)
-  double step_length = 0;                ///< [m]
+  double stiffness = 0, rest_angle = 0;  ///< design of the first spring [N·m/rad], [rad] (0 without exo)
+  /// Every device output's peak |value| under its own name (devices/device_outputs.hpp).
+  std::vector<std::pair<std::string, double>> device_peaks;
+  double step_length = 0;  ///< [m]
 };
 WalkingReport walking_report(const WalkingTask& task, const Solution& solution);
 
@@ -144,4 +147,4 @@ WalkingReport walking_report(const WalkingTask& task, const Solution& solution);
 /// solve()'s `warm_start`.
 Solution with_parameters(const Solution& no_exo, const std::vector<double>& parameters);
 
-}  // namespace bodytwin::ocp
+}  // namespace bodytwin::predict

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The walking study of ocp/walking.hpp as people run it: one periodic step
+/// The walking study of predict/walking.hpp as people run it: one periodic step
 /// solved without and with the ankle springs, and the files they look at
 /// (`bodytwin optimize-exo --task walking --exo ankle-spring`).
 ///
@@ -32,17 +32,21 @@
 #include <string>
 
 #include "core/progress.hpp"
+#include "devices/catalogue.hpp"
 #include "model/model.hpp"
 #include "model/muscle_set.hpp"
 #include "ocp/solver.hpp"
-#include "ocp/walking.hpp"
+#include "predict/names.hpp"
+#include "predict/walking.hpp"
 
-namespace bodytwin::ocp {
+namespace bodytwin::predict {
 
 struct WalkingStudyOptions {
-  WalkingOptions walking;                 ///< `exo` is ignored: both cases are solved
-  SolverOptions solver;                   ///< per solve
-  std::string exo_name = "ankle-spring";  ///< device name in files and plots
+  WalkingOptions walking;
+  SolverOptions solver;  ///< per solve
+  /// The device of the second solve (any catalogue device whose DoFs the
+  /// walker has); its type names it in files and plots.
+  devices::DeviceDescription device = devices::describe("ankle-spring");
 };
 
 struct WalkingStudySummary {
@@ -59,4 +63,4 @@ struct WalkingStudySummary {
 WalkingStudySummary run_walking_study(const Model& subject, const MuscleSet& muscles,
                                       const WalkingStudyOptions& options, const std::string& dir, const Progress& log);
 
-}  // namespace bodytwin::ocp
+}  // namespace bodytwin::predict

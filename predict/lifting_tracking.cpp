@@ -1,4 +1,4 @@
-#include "ocp/lifting_tracking.hpp"
+#include "predict/lifting_tracking.hpp"
 
 #include <Eigen/LU>
 #include <algorithm>
@@ -10,7 +10,10 @@
 #include "core/error.hpp"
 #include "model/scalar.hpp"
 
-namespace bodytwin::ocp {
+namespace bodytwin::predict {
+
+using namespace devices;
+using namespace ocp;
 namespace {
 
 // Columns of the ik CSV (file comment of lifting_tracking.hpp).
@@ -193,7 +196,7 @@ LiftingTrackingTask lifting_tracking_task(const SagittalLifter& body_in, const M
   // Parameters: the exo's free design values first (as lifting_task numbers
   // them), then the free strength scales.
   SagittalLifter body = body_in;
-  const int np_exo = lifting_task(body, lo).problem.np();
+  const int np_exo = lifting_task(body, lo, o.exo).problem.np();
   std::vector<int> free_strength;
   for (size_t j = 0; j < body.drives.size() && j < o.strength.size(); ++j) {
     body.drives[j].strength = o.strength[j];
@@ -202,7 +205,7 @@ LiftingTrackingTask lifting_tracking_task(const SagittalLifter& body_in, const M
       free_strength.push_back(static_cast<int>(j));
     }
   }
-  LiftingTask lt = lifting_task(body, lo);
+  LiftingTask lt = lifting_task(body, lo, o.exo);
   Problem& pb = lt.problem;
   task.exo = lt.exo;
   pb.parameter_scale.resize(pb.np(), 1.0);
@@ -309,4 +312,4 @@ TrackingSummary fit_lifting_tracking(const LiftingTrackingTask& task, const Solv
   return fit;
 }
 
-}  // namespace bodytwin::ocp
+}  // namespace bodytwin::predict

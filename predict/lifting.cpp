@@ -1,4 +1,4 @@
-#include "ocp/lifting.hpp"
+#include "predict/lifting.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,11 +6,15 @@
 #include <memory>
 
 #include "core/error.hpp"
+#include "devices/device_outputs.hpp"
 #include "model/aba.hpp"
 #include "model/kinematics.hpp"
 #include "model/rnea.hpp"
 
-namespace bodytwin::ocp {
+namespace bodytwin::predict {
+
+using namespace devices;
+using namespace ocp;
 
 namespace {
 
@@ -82,17 +86,14 @@ std::array<T, 2> strap_tilt(const T& b, const T& k, const T& kr, double inertia,
 }
 
 /// Joint accelerations of the state in `w` (muscle torques in w.tau), adding
-/// the device's spring torque to w.tau; `spring` and `tilt` receive τ [N·m]
-/// and, with a quasi-static strap, δθ [rad] (else 0).
+/// the device's torques to w.tau; with a quasi-static strap `spring` and
+/// `tilt` receive the back spring's torque τ [N·m] and the strap's tilt δθ
+/// [rad] (else 0: the device outputs give the parts' torques).
 template <typename T>
-VecX<T> joint_accelerations(const LiftShared& s, LiftWork<T>& w, const T* p, T& spring, T& tilt) {
+VecX<T> joint_accelerations(const LiftShared& s, LiftWork<T>& w, const T* p, const T* u, T& spring, T& tilt) {
   spring = tilt = T(0);
   if (!s.strap) {
-    for (const auto& sp : s.exo.springs) {
-      const T t = spring_torque(sp, p, span_sum<T>(sp.dofs, w.q), span_sum<T>(sp.dofs, w.qd));
-      for (int i : sp.dofs) w.tau[i] += t;
-      spring += t;
-    }
+    add_exo_torques(s.exo, p, u, w.q, w.qd, w.tau);
     return aba(w.model, w.data, w.q, w.qd, w.tau);
   }
   const ExoSpring& sp = s.exo.springs[0];
@@ -126,7 +127,7 @@ struct LiftOde {
       return;
     }
     T spring, tilt;
-    const VecX<T> qdd = joint_accelerations(*s, w, p, spring, tilt);
+    const VecX<T> qdd = joint_accelerations(*s, w, p, u, spring, tilt);
     for (int i = 0; i < kHuman; ++i) {
       xdot[i] = x[kHuman + i];
       xdot[kHuman + i] = qdd[i];
@@ -148,15 +149,21 @@ struct GripOnHandle {
   }
 };
 
-const std::vector<std::string> kOutputs = {"lumbar_moment_Nm",  "thoracic_moment_Nm", "lumbar_extension_moment_Nm",
-                                           "exo_torque_Nm",     "interaction_fx_N",   "interaction_fz_N",
-                                           "interaction_my_Nm", "grip_x_m",           "grip_z_m"};
+/// The human's outputs; the device's follow (output_names).
+const std::vector<std::string> kOutputs = {"lumbar_moment_Nm", "thoracic_moment_Nm", "lumbar_extension_moment_Nm",
+                                           "grip_x_m", "grip_z_m"};
+/// Per exo segment: its interaction force and moment on the human at its
+/// attachment (world x, z [N], y [N·m]).
+const char* const kSegmentParts[] = {"_fx_N", "_fz_N", "_my_Nm"};
 /// Per cuff: its load on the human (world x, z [N], y [N·m] about the
 /// attachment) and its deflection (slides along the trunk's x, z [m], tilt [rad]).
 const char* const kCuffParts[] = {"_fx_N", "_fz_N", "_my_Nm", "_dx_m", "_dz_m", "_dtheta_rad"};
 
 std::vector<std::string> output_names(const Exoskeleton& exo) {
   std::vector<std::string> out = kOutputs;
+  for (const auto& name : device_output_names(exo)) out.push_back(name);
+  for (const auto& seg : exo.segments)
+    for (const char* part : kSegmentParts) out.push_back(seg.name + part);
   for (const auto& c : exo.cuffs)
     for (const char* part : kCuffParts) out.push_back(c.name + part);
   return out;
@@ -197,34 +204,35 @@ struct LiftOutputs {
       }
       const VecX<double> tau_human = w.tau;
       double spring = 0, tilt = 0;
-      const VecX<double> qdd = joint_accelerations(*s, w, p, spring, tilt);
-      // Interaction wrenches need the human alone (body-frame velocities and accelerations).
-      forward_kinematics(w.model, w.data, w.q, w.qd, qdd);
+      const VecX<double> qdd = joint_accelerations(*s, w, p, u, spring, tilt);
       out[0] = tau_human[s->body.lumbar];
       out[1] = tau_human[s->body.thoracic];
       out[2] = -tau_human[s->body.lumbar];
-      out[3] = spring;
-      out[4] = out[5] = out[6] = 0;
-      if (!s->exo.segments.empty()) {
-        // The frame's Newton–Euler load on the trunk plus the spring's moment it passes on.
-        const Exoskeleton& ne = s->strap ? s->frame : s->exo;
-        auto wr = interaction_wrenches(ne, w.model, w.data, p, u, w.q, w.qd);
-        if (s->strap) {
-          const int last = s->exo.springs[0].dofs.back();
-          wr[0].template head<3>() += spring * (w.data.X_0[last].E.transpose() * w.model.axis[last]);
-        }
-        const Vec6<double> at = wrench_about(wr[0], attachment_position(s->exo.segments[0], w.data, p));
-        out[4] = at[3];
-        out[5] = at[5];
-        out[6] = at[1];
-      }
+      // Interaction wrenches need the human alone (body-frame velocities and accelerations).
+      forward_kinematics(w.model, w.data, w.q, w.qd, qdd);
       const Eigen::Vector3d g = point_position(w.data, s->body.hand_body, s->body.grip);
-      out[7] = g.x();
-      out[8] = g.z();
+      out[3] = g.x();
+      out[4] = g.z();
+      double* o = out + kOutputs.size();
+      device_outputs(s->exo, s->exo, p, u, w.q, w.qd, o);
+      if (s->strap) o[0] = spring;  // the back spring in series with the strap's tilt
+      o += device_output_names(s->exo).size();
+      // Each segment's Newton–Euler load on the human plus the moments it passes on
+      // (with a strap: the frame alone, plus the series spring torque).
+      const Exoskeleton& ne = s->strap ? s->frame : s->exo;
+      auto wr = interaction_wrenches(ne, w.model, w.data, p, u, w.q, w.qd);
       if (s->strap) {
-        int o = static_cast<int>(kOutputs.size());
-        for (double v : strap_load(*s, w.data, w.model, p, tilt)) out[o++] = v;
+        const int last = s->exo.springs[0].dofs.back();
+        wr[0].template head<3>() += spring * (w.data.X_0[last].E.transpose() * w.model.axis[last]);
       }
+      for (size_t k = 0; k < wr.size(); ++k) {
+        const Vec6<double> at = wrench_about(wr[k], attachment_position(s->exo.segments[k], w.data, p));
+        *o++ = at[3];
+        *o++ = at[5];
+        *o++ = at[1];
+      }
+      if (s->strap)
+        for (double v : strap_load(*s, w.data, w.model, p, tilt)) *o++ = v;
     }
   }
 };
@@ -275,10 +283,15 @@ void static_guess(LiftShared& s, const LiftingOptions& o, InitialGuess& guess) {
 
 }  // namespace
 
+const std::vector<std::string>& lifting_dofs() {
+  static const std::vector<std::string> dofs = {"lumbar_flexion", "thoracic_flexion"};
+  return dofs;
+}
+
 SagittalLifter make_sagittal_lifter(const Model& subject, const MuscleSet& set, double shoulder_flexion,
                                     double elbow_flexion) {
   ReduceOptions ro;
-  ro.keep = {"lumbar_flexion", "thoracic_flexion"};
+  ro.keep = lifting_dofs();
   for (const char* side : {"_l", "_r"}) {
     ro.remove_bodies.push_back(subject.body_name[subject.require_dof(std::string("hip_flexion") + side)]);
     ro.locked_values[std::string("shoulder_flexion") + side] = shoulder_flexion;
@@ -293,7 +306,7 @@ SagittalLifter make_sagittal_lifter(const Model& subject, const MuscleSet& set, 
   const int hand = subject.require_body("hand_r");
   out.hand_body = out.reduced.anchor[hand];
   out.grip = out.reduced.point_in_anchor(hand, subject.I[hand].com());
-  out.muscles = without_passive_torques(set);  // why: ocp/muscle_drive.hpp
+  out.muscles = without_passive_torques(set);  // why: predict/muscle_drive.hpp
   const std::vector<std::pair<std::string, double>> muscle_dofs = {{"lumbar_flexion", 1.0}, {"thoracic_flexion", 1.0}};
   const std::array<int, 2> dofs{out.lumbar, out.thoracic};
   for (int k = 0; k < 2; ++k)
@@ -307,75 +320,26 @@ SagittalLifter make_sagittal_lifter(const Model& subject, const MuscleSet& set, 
   return out;
 }
 
-LiftingTask lifting_task(const SagittalLifter& body, const LiftingOptions& o) {
-  if (const std::string bad = o.validate(); !bad.empty()) throw InputError("lifting task: " + bad);
-  LiftingTask task;
+namespace {
+
+/// The devices the lifter can model: any parts on its DoFs, with at most one
+/// compliant cuff, which is quasi-static under the one spring that pushes on
+/// its segment (see the file comment). Throws InputError otherwise.
+void check_device(const Exoskeleton& exo, const Model& m) {
+  exo.validate(m);
+  if (exo.cuffs.empty()) return;
+  const ExoCuff& c = exo.cuffs[0];
+  if (exo.cuffs.size() > 1 || exo.springs.size() != 1 || !exo.actuators.empty() || c.dofs[0] >= 0 ||
+      exo.springs[0].body != exo.segments[c.segment].body)
+    throw InputError("lifting task: exoskeleton " + exo.name +
+                     ": a compliant attachment is modelled as one quasi-static strap under one spring; use "
+                     "attachment rigid for this device");
+}
+
+/// Bend, pause and lift: dynamics (the box in the hand during the lift),
+/// effort, bounds, the grip on the handle, upright rest at both ends.
+void add_stages(const std::shared_ptr<LiftShared>& shared, const LiftingOptions& o, LiftingTask& task) {
   Problem& pb = task.problem;
-  task.model = body.reduced.model;
-  Model& m = task.model;
-  for (const auto& d : body.drives) pb.control_names.push_back(body.muscles.muscles[d.muscle].params().name);
-
-  const bool compliant = o.exo && o.attachment == Attachment::Compliant;
-  if (o.exo) {
-    Exoskeleton& exo = task.exo;
-    exo.name = "back-spring";
-    ExoSegment frame;
-    frame.name = "exo_trunk_frame";
-    frame.body = body.trunk_body;
-    for (int a = 0; a < 3; ++a) frame.attachment[a] = DesignValue::fixed(o.exo_attachment[a]);
-    frame.mass = o.exo_mass;
-    // A 0.4 m tall, 0.3 m wide plate: I = m(h²+w²)/12 about each axis (order of magnitude of a Laevo frame).
-    frame.inertia_com = Eigen::Matrix3d::Identity() * o.exo_mass * (0.16 + 0.09) / 12.0;
-    exo.segments.push_back(frame);
-    ExoSpring spring;
-    spring.name = "back_spring";
-    spring.dofs = {body.lumbar, body.thoracic};
-    spring.body = body.trunk_body;
-    spring.stiffness = o.stiffness;
-    spring.rest_angle = o.rest_angle;
-    if (compliant) {
-      // Quasi-static strap: no DoFs of its own (the frame's inertia rides on
-      // the trunk); its deflection is algebraic (joint_accelerations, strap_load).
-      ExoCuff cuff;
-      cuff.name = "trunk_cuff";
-      cuff.segment = 0;
-      cuff.stiffness = DesignValue::fixed(o.cuff_stiffness);
-      cuff.rotational_stiffness = DesignValue::fixed(o.cuff_rotational_stiffness);
-      exo.cuffs.push_back(cuff);
-    }
-    exo.springs.push_back(spring);
-    exo.validate(m);
-    exo.add_to_problem(pb);
-  }
-  for (int i = 0; i < kHuman; ++i) pb.state_names.push_back(m.dof_name[i]);
-  for (int i = 0; i < kHuman; ++i) pb.state_names.push_back(m.dof_name[i] + "_dot");
-
-  auto shared = std::make_shared<LiftShared>(
-      LiftShared{body,
-                 task.exo,
-                 Eigen::Vector3d::Zero(),
-                 PerScalar<LiftWork>{LiftWork<double>(m, {}), LiftWork<Jet>(m.cast<Jet>(), {})},
-                 compliant,
-                 task.exo,
-                 {}});
-  if (compliant) {
-    shared->frame.springs.clear();
-    shared->frame.cuffs.clear();
-    for (int b = body.trunk_body; b >= 0; b = m.parent[b]) shared->trunk_chain.push_back(b);  // body i = DoF i
-  }
-  std::array<std::vector<SpatialInertia<double>>, 2> base{m.I, m.I};
-  const double s = o.box_size;
-  base[1][body.hand_body] +=
-      SpatialInertia<double>::from_com(o.box_mass, body.grip, Eigen::Matrix3d::Identity() * o.box_mass * s * s / 6.0);
-  shared->work.d.base = base;
-  shared->work.j.base = cast_bases<Jet>(base);
-  {
-    LiftWork<double>& w = shared->work.d;
-    for (int i = 0; i < kHuman; ++i) w.q[i] = o.grasp_pose[i];
-    forward_kinematics(w.model, w.data, w.q);
-    shared->handle = point_position(w.data, body.hand_body, body.grip);
-  }
-
   // Bounds: angles [rad] and rates [rad/s].
   std::vector<double> xl(2 * kHuman), xu(2 * kHuman);
   for (int i = 0; i < kHuman; ++i) {
@@ -386,8 +350,9 @@ LiftingTask lifting_task(const SagittalLifter& body, const LiftingOptions& o) {
   }
   pb.state_scale = {1, 1, 3, 3};
   const int nu = pb.nu();
-  std::vector<double> ul(nu, 0.0), uu(nu, 1.0);
-  const std::vector<std::string> outputs = output_names(task.exo);
+  std::vector<double> ul(nu, 0.0), uu(nu, 1.0);  // activations
+  actuator_control_bounds(task.exo, ul, uu);
+  const std::vector<std::string>& outputs = task.output_names;
   const char* names[3] = {"bend", "pause", "lift"};
   for (int k = 0; k < 3; ++k) {
     Stage st;
@@ -419,17 +384,65 @@ LiftingTask lifting_task(const SagittalLifter& body, const LiftingOptions& o) {
   const std::vector<double> rest(2 * kHuman, 0.0);
   pb.bound_state(0, 0, rest, rest);
   pb.bound_state(2, -1, rest, rest);
+}
+
+}  // namespace
+
+LiftingTask lifting_task(const SagittalLifter& body, const LiftingOptions& o, const Exoskeleton& exo) {
+  if (const std::string bad = o.validate(); !bad.empty()) throw InputError("lifting task: " + bad);
+  LiftingTask task;
+  Problem& pb = task.problem;
+  task.model = body.reduced.model;
+  Model& m = task.model;
+  for (const auto& d : body.drives) pb.control_names.push_back(body.muscles.muscles[d.muscle].params().name);
+
+  const bool compliant = !exo.cuffs.empty();
+  task.exo = exo;
+  if (!exo.empty()) {
+    check_device(exo, m);
+    task.exo.add_to_problem(pb);
+  }
+  for (int i = 0; i < kHuman; ++i) pb.state_names.push_back(m.dof_name[i]);
+  for (int i = 0; i < kHuman; ++i) pb.state_names.push_back(m.dof_name[i] + "_dot");
+
+  auto shared = std::make_shared<LiftShared>(
+      LiftShared{body,
+                 task.exo,
+                 Eigen::Vector3d::Zero(),
+                 PerScalar<LiftWork>{LiftWork<double>(m, {}), LiftWork<Jet>(m.cast<Jet>(), {})},
+                 compliant,
+                 task.exo,
+                 {}});
+  if (compliant) {
+    shared->frame.springs.clear();
+    shared->frame.cuffs.clear();
+    for (int b = body.trunk_body; b >= 0; b = m.parent[b]) shared->trunk_chain.push_back(b);  // body i = DoF i
+  }
+  std::array<std::vector<SpatialInertia<double>>, 2> base{m.I, m.I};
+  const double s = o.box_size;
+  base[1][body.hand_body] +=
+      SpatialInertia<double>::from_com(o.box_mass, body.grip, Eigen::Matrix3d::Identity() * o.box_mass * s * s / 6.0);
+  shared->work.d.base = base;
+  shared->work.j.base = cast_bases<Jet>(base);
+  {
+    LiftWork<double>& w = shared->work.d;
+    for (int i = 0; i < kHuman; ++i) w.q[i] = o.grasp_pose[i];
+    forward_kinematics(w.model, w.data, w.q);
+    shared->handle = point_position(w.data, body.hand_body, body.grip);
+  }
+
+  task.output_names = output_names(task.exo);
+  add_stages(shared, o, task);
 
   for (const auto& [name, v] : task.exo.design_values())
     if (v->optimise) task.guess.parameters.push_back(v->value);
-  // Strength scales a caller made parameters (ocp/lifting_tracking.hpp): the guess evaluates them too.
+  // Strength scales a caller made parameters (predict/lifting_tracking.hpp): the guess evaluates them too.
   for (const auto& d : body.drives)
     if (d.strength.index >= 0) {
       task.guess.parameters.resize(std::max<size_t>(task.guess.parameters.size(), d.strength.index + 1), 1.0);
       task.guess.parameters[d.strength.index] = d.strength.value;
     }
   static_guess(*shared, o, task.guess);
-  task.output_names = outputs;
   return task;
 }
 
@@ -440,16 +453,21 @@ LiftingReport lifting_report(const LiftingTask& task, const Solution& sol) {
     return static_cast<int>(std::find(task.output_names.begin(), task.output_names.end(), name) -
                             task.output_names.begin());
   };
-  const int thor = col("thoracic_moment_Nm"), ext = col("lumbar_extension_moment_Nm"), exo = col("exo_torque_Nm");
-  const int fx = col("interaction_fx_N"), fz = col("interaction_fz_N"), my = col("interaction_my_Nm");
+  const int thor = col("thoracic_moment_Nm"), ext = col("lumbar_extension_moment_Nm");
+  r.device_peaks = device_peaks(task.exo, task.output_names, sol);
+  for (const auto& [name, peak] : r.device_peaks)
+    if (name.size() > 10 && name.compare(name.size() - 10, 10, "_torque_Nm") == 0)
+      r.peak_exo_torque = std::max(r.peak_exo_torque, peak);
   for (const auto& st : sol.stages) {
     for (size_t k = 0; k < st.outputs.size(); ++k) {
       const auto& o = st.outputs[k];
       r.peak_lumbar_extension = std::max(r.peak_lumbar_extension, o[ext]);
       r.peak_thoracic_extension = std::max(r.peak_thoracic_extension, -o[thor]);
-      r.peak_exo_torque = std::max(r.peak_exo_torque, std::abs(o[exo]));
-      r.peak_interaction_force = std::max(r.peak_interaction_force, std::hypot(o[fx], o[fz]));
-      r.peak_interaction_moment = std::max(r.peak_interaction_moment, std::abs(o[my]));
+      for (const auto& seg : task.exo.segments) {
+        const int fx = col(seg.name + "_fx_N"), fz = col(seg.name + "_fz_N"), my = col(seg.name + "_my_Nm");
+        r.peak_interaction_force = std::max(r.peak_interaction_force, std::hypot(o[fx], o[fz]));
+        r.peak_interaction_moment = std::max(r.peak_interaction_moment, std::abs(o[my]));
+      }
       for (const auto& c : task.exo.cuffs) {
         const int cx = col(c.name + "_fx_N"), cz = col(c.name + "_fz_N"), cm = col(c.name + "_my_Nm");
         r.peak_strap_force = std::max(r.peak_strap_force, std::hypot(o[cx], o[cz]));
@@ -464,4 +482,4 @@ LiftingReport lifting_report(const LiftingTask& task, const Solution& sol) {
   return r;
 }
 
-}  // namespace bodytwin::ocp
+}  // namespace bodytwin::predict

@@ -34,16 +34,16 @@
 /// constraint — until upright rest: lumbar and thoracic at 0, velocities 0).
 /// The box handle is where the grip point is in the `grasp_pose`.
 ///
-/// Exoskeleton (`LiftingOptions::exo`): a back-support spring from the thigh
-/// cuff to a chest frame (exo segment on the upper-trunk body), spanning
-/// lumbar_flexion and thoracic_flexion; stiffness and rest angle optimised
-/// within bounds (defaults below) or fixed. The legs are not modelled (they
-/// are static in a stoop), so the thigh end of the spring pushes on the
-/// locked pelvis and only the trunk frame has an attachment to the human:
-/// - `Attachment::Rigid` (default, as the study's loop constraints): the
-///   frame is welded to the trunk.
-/// - `Attachment::Compliant`: the frame sits on the trunk through a strap
-///   (ocp::ExoCuff "trunk_cuff": linear springs along the trunk's x and z,
+/// Exoskeleton: any device of the catalogue (devices/catalogue.hpp) whose
+/// DoFs the lifter has: the back spring (from the thigh cuffs to a trunk
+/// frame, across lumbar_flexion and thoracic_flexion). The legs are not
+/// modelled (they are static in a stoop), so the thigh end of the spring
+/// pushes on the locked pelvis and only the trunk frame has an attachment
+/// to the human:
+/// - rigid (default, as the study's loop constraints): the frame is welded
+///   to the trunk.
+/// - compliant: the frame sits on the trunk through a strap (the device's
+///   ExoCuff "trunk_cuff": linear springs along the trunk's x and z,
 ///   k [N/m], and about y, k_r [N·m/rad]), modelled quasi-statically: the
 ///   frame moves with the trunk (its 2 kg and inertia ride on the trunk body,
 ///   as with the rigid attachment) and the strap's deflection is algebraic —
@@ -66,15 +66,17 @@
 ///   ~1–2 Hz: a base-excited oscillator at a frequency ratio r lags its
 ///   static deflection by a factor 1/(1 − r²), < 3 % for r ≤ 1/6. The
 ///   dynamic frame (3 states on stiff springs) made a fast mode that IPOPT's
-///   L-BFGS on the coarse shooting grid did not converge on (see ocp/README).
-///   Damping of the strap has no effect in this model (no deflection rates),
-///   so there is no damping option.
+///   L-BFGS on the coarse shooting grid did not converge on (see
+///   predict/README.md). Damping of the strap has no effect in this model
+///   (no deflection rates), so there is no damping option.
 ///
 /// Results per node (`Stage::outputs`): net human joint moments (muscles) at
 /// the lumbar and thoracic joints [N·m, positive = flexion], lumbar extension moment
-/// (= −lumbar moment), exo spring torque, interaction force/moment of the exo
-/// on the trunk at its attachment (world x, z [N], y [N·m]; Newton–Euler of
-/// the frame), grip position; with a compliant cuff also the strap's force
+/// (= −lumbar moment), grip position, the device outputs of
+/// devices/device_outputs.hpp (`back_spring_torque_Nm`), and per exo segment
+/// its interaction force/moment on the human at its attachment
+/// (`<segment>_fx_N`, `_fz_N` world x, z [N], `_my_Nm` world y [N·m];
+/// Newton–Euler of the segment); with a compliant cuff also the strap's force
 /// and moment on the human from its spring law and the equilibrium
 /// deflection, `trunk_cuff_fx_N`, `trunk_cuff_fz_N` (world x, z) and
 /// `trunk_cuff_my_Nm` (world y, about the attachment point), and the
@@ -87,14 +89,15 @@
 #include <string>
 #include <vector>
 
+#include "devices/catalogue.hpp"
 #include "model/model.hpp"
 #include "model/muscle_set.hpp"
-#include "ocp/exoskeleton.hpp"
-#include "ocp/muscle_drive.hpp"
 #include "ocp/reduced_model.hpp"
 #include "ocp/solver.hpp"
+#include "predict/muscle_drive.hpp"
+#include "predict/names.hpp"
 
-namespace bodytwin::ocp {
+namespace bodytwin::predict {
 
 struct SagittalLifter {
   ReducedModel reduced;
@@ -106,17 +109,15 @@ struct SagittalLifter {
       Eigen::Vector3d::Zero();  ///< [m] grip point (right hand's centre of mass) in the body carrying the hand
 };
 
+/// The DoFs the lifter keeps free (lumbar_flexion, thoracic_flexion): a
+/// device fits the task if it spans only these (devices::devices_fitting).
+const std::vector<std::string>& lifting_dofs();
+
 /// Reduces `subject` (a 39-DoF template model, e.g. the scaling step's URDF)
 /// and picks the muscles of `set` (names `<dof>.extensor` / `<dof>.flexor`).
 /// Throws ModelError naming a missing DoF, body or muscle.
 SagittalLifter make_sagittal_lifter(const Model& subject, const MuscleSet& set, double shoulder_flexion = 1.45,
                                     double elbow_flexion = 0.1);
-
-/// How the device's trunk frame sits on the trunk (see the file comment).
-enum class Attachment { Rigid, Compliant };
-const char* to_string(Attachment a);  ///< "rigid" / "compliant"
-/// Parses "rigid" / "compliant"; false for another name.
-bool parse_attachment(const std::string& name, Attachment& out);
 
 struct LiftingOptions {
   double box_mass = 15.0;                          ///< [kg] (the study's box)
@@ -125,33 +126,11 @@ struct LiftingOptions {
   std::array<double, 3> durations{1.0, 0.4, 1.0};  ///< [s] fixed stage durations
   /// Pose [rad] (root_tilt, lumbar_flexion) whose grip point defines the box handle.
   std::array<double, 2> grasp_pose{0.9, 0.8};
-  bool exo = false;                                              ///< add the back-support exoskeleton
-  DesignValue stiffness = DesignValue::free(100.0, 0.0, 400.0);  ///< [N·m/rad]
-  DesignValue rest_angle = DesignValue::free(0.3, -1.0, 2.0);    ///< [rad] of lumbar + thoracic flexion
-  double exo_mass = 2.0;                                         ///< [kg] of the trunk frame of the device
-  /// [m] trunk frame origin in the trunk body (behind the spine, mid-back).
-  Eigen::Vector3d exo_attachment{-0.15, 0.0, 0.15};
-
-  Attachment attachment = Attachment::Rigid;
-  /// Strap of a compliant attachment, along the trunk's x and z [N/m]: the
-  /// middle of the linear interface stiffnesses Schiebl et al. (2025,
-  /// Sensors 25:4605) measured on an upper-arm exoskeleton cuff on 21
-  /// subjects, medians 2.1–4.5 N/mm by direction. Quasi-static: sets only
-  /// the reported slides.
-  double cuff_stiffness = 3000;
-  /// [N·m/rad] about y, in series with the back spring: the frame passes the
-  /// spring's moment on as a couple of its two pads d = 0.4 m apart (the
-  /// frame's height), each as stiff as the strap: k·d²/2. (The same rule gives
-  /// Schiebl's ≈ 0.2 N·m/° ≈ 11 N·m/rad about the cuff's transverse axes for
-  /// pads ≈ 9 cm apart, a cuff's width.)
-  double cuff_rotational_stiffness = 240;
-
   /// "" if the options can be used, else one line naming the bad option and
   /// what to do. `names` maps field names ("box_mass", "box_size",
-  /// "intervals", "durations", "exo_mass", "stiffness", "rest_angle") to what
-  /// the user typed them as (a CLI flag, a subject-file key); a field not in
-  /// the map is named as such. With a compliant attachment also "cuff_stiffness",
-  /// "cuff_rotational_stiffness".
+  /// "intervals", "durations") to what the user typed them as (a CLI flag, a
+  /// subject-file key); a field not in the map is named as such. (The
+  /// device's values are DeviceDescription::validate's.)
   std::string validate(const std::map<std::string, std::string>& names = {}) const;
 };
 
@@ -164,16 +143,19 @@ std::string lifting_intervals(const std::vector<double>& counts, std::array<int,
 struct LiftingTask {
   Problem problem;
   InitialGuess guess;
-  Exoskeleton exo;  ///< with parameter indices assigned (empty without exo)
+  Exoskeleton exo;  ///< the device, with parameter indices assigned (empty without one)
   std::vector<std::string> output_names;
   /// The model of the states: the reduced human (no exo inertia: the task
   /// adds the frame's to the trunk body).
   Model model;
 };
 
-/// Builds the 3-stage problem (see the file comment). Throws InputError with
-/// LiftingOptions::validate's message for bad options.
-LiftingTask lifting_task(const SagittalLifter& body, const LiftingOptions& options);
+/// Builds the 3-stage problem (see the file comment) with the exoskeleton
+/// `exo` (devices::build_exoskeleton on body.reduced.model; empty: none).
+/// Throws InputError with LiftingOptions::validate's message for bad
+/// options, and for a device with a compliant cuff the task cannot model (it
+/// models one quasi-static strap under one spring).
+LiftingTask lifting_task(const SagittalLifter& body, const LiftingOptions& options, const Exoskeleton& exo = {});
 
 /// Figures of one solved lifting task.
 struct LiftingReport {
@@ -181,14 +163,16 @@ struct LiftingReport {
   double peak_lumbar_extension = 0;        ///< max extension moment [N·m]
   double cumulative_lumbar_extension = 0;  ///< ∫ max(0, extension moment) dt [N·m·s]
   double peak_thoracic_extension = 0;      ///< [N·m]
-  double peak_interaction_force = 0;       ///< max |F| on the trunk [N] (0 without exo)
+  double peak_interaction_force = 0;       ///< max |F| of any exo segment on the human [N] (0 without exo)
   double peak_interaction_moment = 0;      ///< max |M_y| [N·m]
-  double peak_exo_torque = 0;              ///< max |spring torque| [N·m]
+  double peak_exo_torque = 0;              ///< max |torque| of any spring or motor [N·m]
   /// Compliant attachment: max |F| [N] and |M_y| [N·m] of the strap on the
   /// human over all cuffs (0 for a rigid one, whose equivalent is the interaction above).
   double peak_strap_force = 0;
   double peak_strap_moment = 0;
+  /// Every device output's peak |value| under its own name (devices/device_outputs.hpp).
+  std::vector<std::pair<std::string, double>> device_peaks;
 };
 LiftingReport lifting_report(const LiftingTask& task, const Solution& solution);
 
-}  // namespace bodytwin::ocp
+}  // namespace bodytwin::predict

@@ -1,17 +1,18 @@
 #pragma once
 /// \file
 /// Torque muscles driving the DoFs of a reduced model, shared by the sagittal
-/// tasks (ocp/lifting.hpp, ocp/walking.hpp): which muscle acts on which DoF,
+/// tasks (predict/lifting.hpp, predict/walking.hpp): which muscle acts on which DoF,
 /// with what gain and strength scale, and the one loop that sums their
 /// generalized forces, so a drive's strength counts the same in every task.
 
 #include <vector>
 
+#include "devices/exoskeleton.hpp"
 #include "model/muscle_set.hpp"
 #include "model/spatial.hpp"
-#include "ocp/exoskeleton.hpp"
+#include "predict/names.hpp"
 
-namespace bodytwin::ocp {
+namespace bodytwin::predict {
 
 /// One muscle driving one reduced DoF with a gain (2 = both body sides).
 struct MuscleDrive {
@@ -20,7 +21,7 @@ struct MuscleDrive {
   double gain = 1;
   /// Strength scale multiplying the muscle's torque (its τiso: passive torques
   /// are off in the sagittal tasks, so the torque is τiso·a·tA·tV). Fixed at 1 unless
-  /// a caller makes it a global parameter (ocp/lifting_tracking.hpp sets
+  /// a caller makes it a global parameter (predict/lifting_tracking.hpp sets
   /// `index` and adds the parameter to the problem).
   DesignValue strength = DesignValue::fixed(1.0);
 };
@@ -52,4 +53,4 @@ void add_drive_torques(const std::vector<MuscleDrive>& drives, const MuscleSet& 
 /// 1.25 rad of hip flexion).
 MuscleSet without_passive_torques(MuscleSet set);
 
-}  // namespace bodytwin::ocp
+}  // namespace bodytwin::predict

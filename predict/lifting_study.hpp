@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// The stoop-lifting study of ocp/lifting.hpp as people run it: the lifting
+/// The stoop-lifting study of predict/lifting.hpp as people run it: the lifting
 /// task solved without and with the back-support exoskeleton, and the files
 /// they look at. One code path for `bodytwin optimize-exo` and the
 /// `exoskeleton` step of `bodytwin run`.
@@ -27,17 +27,21 @@
 #include <string>
 
 #include "core/progress.hpp"
+#include "devices/catalogue.hpp"
 #include "model/model.hpp"
 #include "model/muscle_set.hpp"
-#include "ocp/lifting.hpp"
 #include "ocp/solver.hpp"
+#include "predict/lifting.hpp"
+#include "predict/names.hpp"
 
-namespace bodytwin::ocp {
+namespace bodytwin::predict {
 
 struct LiftingStudyOptions {
-  LiftingOptions lifting;                ///< `exo` is ignored: both cases are solved
-  SolverOptions solver;                  ///< per solve
-  std::string exo_name = "back-spring";  ///< device name in files and plots
+  LiftingOptions lifting;
+  SolverOptions solver;  ///< per solve
+  /// The device of the second solve (any catalogue device whose DoFs the
+  /// lifter has); its type names it in files and plots.
+  devices::DeviceDescription device = devices::describe("back-spring");
 };
 
 struct LiftingStudySummary {
@@ -54,4 +58,4 @@ struct LiftingStudySummary {
 LiftingStudySummary run_lifting_study(const Model& subject, const MuscleSet& muscles,
                                       const LiftingStudyOptions& options, const std::string& dir, const Progress& log);
 
-}  // namespace bodytwin::ocp
+}  // namespace bodytwin::predict

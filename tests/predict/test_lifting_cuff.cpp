@@ -1,5 +1,5 @@
 // The compliant attachment of the lifting task (the device's trunk frame on a
-// quasi-static strap, ocp/lifting.hpp): its equations at the nodes of the
+// quasi-static strap, predict/lifting.hpp): its equations at the nodes of the
 // default guess, and solves on the coarse test grid — the compliant lift
 // converges, its strap load balances, stiff straps approach the rigid
 // attachment and a soft strap lets the spring do less.
@@ -9,12 +9,15 @@
 #include <cmath>
 #include <cstdio>
 
+#include "devices/catalogue.hpp"
 #include "model/fullbody_template.hpp"
 #include "model/muscle_set.hpp"
 #include "model/rnea.hpp"
-#include "ocp/lifting.hpp"
+#include "predict/lifting.hpp"
 
-namespace bodytwin::ocp {
+namespace bodytwin::predict {
+using namespace devices;
+using namespace ocp;
 namespace {
 
 const SagittalLifter& lifter() {
@@ -27,14 +30,25 @@ const SagittalLifter& lifter() {
   return body;
 }
 
-LiftingOptions compliant(double stiffness_factor = 1) {
-  LiftingOptions o;
-  o.intervals = {6, 5, 6};
-  o.exo = true;
-  o.attachment = Attachment::Compliant;
-  o.cuff_stiffness *= stiffness_factor;
-  o.cuff_rotational_stiffness *= stiffness_factor;
+/// A lift on the coarse test grid, with the back spring (`exo`) as described.
+struct Lift {
+  LiftingOptions lifting;
+  DeviceDescription device = describe("back-spring");
+  bool exo = true;
+};
+
+Lift compliant(double stiffness_factor = 1) {
+  Lift o;
+  o.lifting.intervals = {6, 5, 6};
+  o.device.attachment = Attachment::Compliant;
+  o.device.cuff_stiffness *= stiffness_factor;
+  o.device.cuff_rotational_stiffness *= stiffness_factor;
   return o;
+}
+
+LiftingTask task_of(const Lift& o) {
+  return lifting_task(lifter(), o.lifting,
+                      o.exo ? build_exoskeleton({o.device}, lifter().reduced.model, "lifting") : Exoskeleton{});
 }
 
 SolverOptions coarse_solver() {
@@ -78,12 +92,12 @@ double check_balance(const LiftingTask& task, const LiftingOptions& o, int k, co
   for (double v : out) EXPECT_TRUE(std::isfinite(v)) << where;
   const double F = std::hypot(out[col("trunk_cuff_fx_N")], out[col("trunk_cuff_fz_N")]);
   for (const char* part : {"fx_N", "fz_N", "my_Nm"})
-    EXPECT_NEAR(out[col(std::string("trunk_cuff_") + part)], out[col(std::string("interaction_") + part)],
-                1e-9 * (1 + F + std::abs(out[col("interaction_my_Nm")])))
+    EXPECT_NEAR(out[col(std::string("trunk_cuff_") + part)], out[col(std::string("exo_trunk_frame_") + part)],
+                1e-9 * (1 + F + std::abs(out[col("exo_trunk_frame_my_Nm")])))
         << part << " at " << where;
   const double kspring = task.exo.springs[0].stiffness.get(p), rest = task.exo.springs[0].rest_angle.get(p);
-  EXPECT_NEAR(out[col("exo_torque_Nm")], -kspring * (x[0] + x[1] + out[col("trunk_cuff_dtheta_rad")] - rest),
-              1e-9 * (1 + std::abs(out[col("exo_torque_Nm")])))
+  EXPECT_NEAR(out[col("back_spring_torque_Nm")], -kspring * (x[0] + x[1] + out[col("trunk_cuff_dtheta_rad")] - rest),
+              1e-9 * (1 + std::abs(out[col("back_spring_torque_Nm")])))
       << where;
   Model human = b.reduced.model;
   if (k == 2)  // lift: the box in the hand, as lifting_task adds it
@@ -97,7 +111,9 @@ double check_balance(const LiftingTask& task, const LiftingOptions& o, int k, co
     qdd[i] = xdot[2 + i];
   }
   forward_kinematics(human, d, q, qd, qdd);
-  const Eigen::Vector3d A = d.X_0[b.trunk_body].point_from_local(o.exo_attachment);
+  const auto& at = task.exo.segments[0].attachment;
+  const Eigen::Vector3d A =
+      d.X_0[b.trunk_body].point_from_local(Eigen::Vector3d(at[0].value, at[1].value, at[2].value));
   const Eigen::Vector3d f(out[col("trunk_cuff_fx_N")], 0, out[col("trunk_cuff_fz_N")]);
   std::vector<Vec6<double>> f_ext(2, Vec6<double>::Zero());
   f_ext[b.trunk_body].head<3>() = Eigen::Vector3d(0, out[col("trunk_cuff_my_Nm")], 0) + A.cross(f);  // about the origin
@@ -110,15 +126,15 @@ double check_balance(const LiftingTask& task, const LiftingOptions& o, int k, co
 }
 
 TEST(OcpLiftingCuff, QuasiStaticStrapAddsNoStates) {
-  const LiftingTask task = lifting_task(lifter(), compliant());
+  const LiftingTask task = task_of(compliant());
   EXPECT_EQ(task.model.nv(), 2);
   EXPECT_EQ(task.problem.nx(), 4);
   EXPECT_EQ(task.problem.nu(), 4);  // the 4 activations: no control for the strap
   EXPECT_EQ(task.problem.np(), 2);  // spring stiffness and rest angle
   EXPECT_EQ(task.output_names.back(), "trunk_cuff_dtheta_rad");
-  const LiftingTask rigid = lifting_task(lifter(), [] {
-    LiftingOptions o = compliant();
-    o.attachment = Attachment::Rigid;
+  const LiftingTask rigid = task_of([] {
+    Lift o = compliant();
+    o.device.attachment = Attachment::Rigid;
     return o;
   }());
   EXPECT_EQ(rigid.output_names.size() + 6, task.output_names.size());
@@ -127,8 +143,8 @@ TEST(OcpLiftingCuff, QuasiStaticStrapAddsNoStates) {
 TEST(OcpLiftingCuff, StrapWrenchBalancesAtTheGuess) {
   // At every guess sample, with velocities added so the accelerations and
   // the frame's inertial load are not those of statics.
-  const LiftingOptions o = compliant();
-  const LiftingTask task = lifting_task(lifter(), o);
+  const LiftingOptions o = compliant().lifting;
+  const LiftingTask task = task_of(compliant());
   const double rates[2] = {0.6, -0.4};  // [rad/s]
   int checked = 0;
   for (size_t n = 0; n < task.guess.sample_time.size(); ++n) {
@@ -147,16 +163,16 @@ struct Solved {
   LiftingTask task;
   Solution sol;
 };
-Solved solve_lift(const LiftingOptions& o) {
-  Solved s{lifting_task(lifter(), o), {}};
+Solved solve_lift(const Lift& o) {
+  Solved s{task_of(o), {}};
   s.sol = solve(s.task.problem, coarse_solver(), s.task.guess);
   return s;
 }
 
 TEST(OcpLiftingCuff, CompliantLiftConvergesAndApproachesRigidWithStiffStraps) {
   // All solves from the task's default guess, on the 6/5/6 grid.
-  LiftingOptions ro = compliant();
-  ro.attachment = Attachment::Rigid;
+  Lift ro = compliant();
+  ro.device.attachment = Attachment::Rigid;
   const Solved rigid = solve_lift(ro), strap = solve_lift(compliant()), stiff = solve_lift(compliant(100));
   for (const Solved* s : {&rigid, &strap, &stiff})
     ASSERT_EQ(s->sol.summary.ipopt_status, "Solve_Succeeded") << s->sol.summary.brief();
@@ -177,7 +193,7 @@ TEST(OcpLiftingCuff, CompliantLiftConvergesAndApproachesRigidWithStiffStraps) {
   // stiffens it until the series stiffness k·k_r/(k + k_r) is the rigid
   // optimum's; the objective is then the rigid one but for the frame's tilt
   // inertia (I_yy α, a fraction of a N·m).
-  const double kr = compliant().cuff_rotational_stiffness;
+  const double kr = compliant().device.cuff_rotational_stiffness;
   EXPECT_NEAR(k_strap * kr / (k_strap + kr), k_rigid, 0.02 * k_rigid);
   EXPECT_GT(k_strap, k_rigid * 1.1);
   EXPECT_NEAR(rs.objective, rr.objective, 0.01 * rr.objective);
@@ -188,7 +204,7 @@ TEST(OcpLiftingCuff, CompliantLiftConvergesAndApproachesRigidWithStiffStraps) {
   EXPECT_LT(rs.peak_strap_force, 200.0);
   EXPECT_NEAR(rs.peak_strap_moment, rs.peak_interaction_moment, 1e-9 * rs.peak_strap_moment);
   // The balance at every node of the compliant optimum.
-  const LiftingOptions o = compliant();
+  const LiftingOptions o = compliant().lifting;
   for (size_t k = 0; k < strap.sol.stages.size(); ++k)
     for (size_t n = 0; n < strap.sol.stages[k].states.size(); ++n)
       check_balance(strap.task, o, static_cast<int>(k), strap.sol.stages[k].states[n], strap.sol.stages[k].controls[n],
@@ -200,10 +216,10 @@ TEST(OcpLiftingCuff, ASoftStrapLetsTheSpringDoLess) {
   // stiffness of 19 N·m/rad, below the rigid optimum's ≈ 35: the spring
   // takes less of the lumbar moment and the objective lies between the
   // rigid attachment's and no exoskeleton's.
-  LiftingOptions soft = compliant();
-  soft.cuff_rotational_stiffness = 20;
-  LiftingOptions ro = compliant(), none = compliant();
-  ro.attachment = Attachment::Rigid;
+  Lift soft = compliant();
+  soft.device.cuff_rotational_stiffness = 20;
+  Lift ro = compliant(), none = compliant();
+  ro.device.attachment = Attachment::Rigid;
   none.exo = false;
   const Solved s = solve_lift(soft), r = solve_lift(ro), n = solve_lift(none);
   for (const Solved* x : {&s, &r, &n})
@@ -224,4 +240,4 @@ TEST(OcpLiftingCuff, ASoftStrapLetsTheSpringDoLess) {
 }
 
 }  // namespace
-}  // namespace bodytwin::ocp
+}  // namespace bodytwin::predict

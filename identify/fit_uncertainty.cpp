@@ -1,4 +1,4 @@
-#include "identify/parameter_uncertainty.hpp"
+#include "identify/fit_uncertainty.hpp"
 
 #include <Eigen/SVD>
 #include <algorithm>
@@ -9,10 +9,10 @@
 
 namespace bodytwin::identify::detail {
 
-ParameterUncertainty parameter_uncertainty(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& data,
-                                           const std::vector<FreeParameter>& free, const UncertaintyOptions& o) {
+FitUncertainty fit_uncertainty(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& data,
+                               const std::vector<FreeParameter>& free, const FitUncertaintyOptions& o) {
   const int nc = static_cast<int>(free.size());
-  ParameterUncertainty u;
+  FitUncertainty u;
   u.se.assign(nc, 0.0);
   u.data_se.assign(nc, std::numeric_limits<double>::infinity());
   u.undetermined.assign(nc, false);

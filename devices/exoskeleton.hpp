@@ -23,7 +23,7 @@
 ///   tissue): three extra DoFs between the human body and the segment (see
 ///   the struct) with a spring–damper on each (dynamic, after add_cuff_dofs),
 ///   or — without those DoFs — a quasi-static strap whose deflection the task
-///   computes from the segment's equilibrium (ocp/lifting.hpp).
+///   computes from the segment's equilibrium (predict/lifting.hpp).
 ///
 /// Interaction (the comfort question): the wrench the exo applies to the
 /// human at segment s's attachment point is
@@ -42,25 +42,14 @@
 #include "model/dynamics_common.hpp"
 #include "model/kinematics.hpp"
 #include "model/model.hpp"
+#include "ocp/design_value.hpp"
 #include "ocp/problem.hpp"
 
-namespace bodytwin::ocp {
+namespace bodytwin::devices {
 
-/// One design value: fixed at `value`, or an OCP parameter with bounds (and
-/// `value` as the initial guess).
-struct DesignValue {
-  double value = 0;
-  bool optimise = false;
-  double lower = -kInf, upper = kInf;
-  int index = -1;  ///< parameter index once added to a problem (-1 = fixed)
-
-  static DesignValue fixed(double v) { return DesignValue{v, false, -kInf, kInf, -1}; }
-  static DesignValue free(double guess, double lo, double hi) { return DesignValue{guess, true, lo, hi, -1}; }
-  template <typename T>
-  T get(const T* p) const {
-    return index >= 0 ? p[index] : T(value);
-  }
-};
+using ocp::DesignValue;
+using ocp::kInf;
+using ocp::Problem;
 
 struct ExoSegment {
   std::string name;
@@ -79,6 +68,13 @@ struct ExoSpring {
   DesignValue preload = DesignValue::fixed(0);     ///< [N·m] at θ0
   DesignValue damping = DesignValue::fixed(0);     ///< d [N·m·s/rad]
   int body = -1;  ///< body that receives the moment (the last spanned DoF's), for interaction output
+  /// Clutch: engaged only while this human body is on the ground (a task
+  /// knows its stages' contacts, see Exoskeleton::engaged); -1 = always engaged.
+  int clutch_body = -1;
+  /// Name its design values take ("<group>.stiffness"); parts with the same
+  /// group share them (one design for both sides of a symmetric device).
+  /// Empty: the spring's own name.
+  std::string group;
 };
 
 struct ExoActuator {
@@ -104,7 +100,7 @@ struct ExoActuator {
 /// rides on its body (segment_carrier is the body, its inertia there),
 /// add_exo_torques skips it, and the task that made it supplies the strap's
 /// deflection and the spring torque in series with it (interaction_wrenches
-/// would credit the spring as if rigid: ocp/lifting.cpp uses the frame alone).
+/// would credit the spring as if rigid: predict/lifting.cpp uses the frame alone).
 /// Damping has no effect on a quasi-static cuff (no deflection rates).
 struct ExoCuff {
   std::string name;
@@ -117,22 +113,31 @@ struct ExoCuff {
 };
 
 struct Exoskeleton {
-  std::string name;
+  std::string name;  ///< the devices it is made of, "+"-joined (e.g. "back-spring")
   std::vector<ExoSegment> segments;
   std::vector<ExoSpring> springs;
   std::vector<ExoActuator> actuators;
   std::vector<ExoCuff> cuffs;
 
   bool empty() const { return segments.empty() && springs.empty() && actuators.empty() && cuffs.empty(); }
-  /// Assigns parameter indices (from np0) to the free design values, appends
-  /// their names ("<part>.<value>") and bounds to the problem, and the actuator
-  /// controls (from nu0) to `problem.control_names`. Returns the parameter count.
+  /// Assigns parameter indices to the free design values, appending their
+  /// names ("<part or group>.<value>") and bounds to the problem
+  /// (ocp::add_design_parameter: one parameter per name, so a group shares
+  /// it), and the actuator controls to `problem.control_names`. Returns the
+  /// number of parameters added.
   int add_to_problem(Problem& problem);
   /// Free design values with names, for reports: {name, DesignValue}.
   std::vector<std::pair<std::string, const DesignValue*>> design_values() const;
   /// Throws ModelError naming the part with a bad body/DoF index or negative mass.
   void validate(const Model& human) const;
+  /// The device as it acts while the bodies in `on_ground` are in contact:
+  /// without the springs whose clutch body is not among them.
+  Exoskeleton engaged(const std::vector<int>& on_ground) const;
 };
+
+/// Sets the actuators' entries of a stage's control bounds (size nu, after
+/// add_to_problem) to [−torque_max, torque_max] [N·m].
+void actuator_control_bounds(const Exoskeleton& exo, std::vector<double>& lower, std::vector<double>& upper);
 
 /// Spatial inertia of segment s in its body's frame for the parameters p.
 template <typename T>
@@ -217,4 +222,4 @@ Vec6<double> wrench_about(const Vec6<double>& w_origin, const Eigen::Vector3d& p
 /// World position [m] of segment s's attachment point.
 Eigen::Vector3d attachment_position(const ExoSegment& s, const DataTpl<double>& data, const double* p);
 
-}  // namespace bodytwin::ocp
+}  // namespace bodytwin::devices

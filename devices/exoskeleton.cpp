@@ -1,11 +1,11 @@
-#include "ocp/exoskeleton.hpp"
+#include "devices/exoskeleton.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include "core/error.hpp"
 
-namespace bodytwin::ocp {
+namespace bodytwin::devices {
 
 namespace {
 
@@ -17,10 +17,11 @@ void for_each_value(Exoskeleton& exo, F f) {
     f(s.name + ".attachment_z", s.attachment[2]);
   }
   for (auto& sp : exo.springs) {
-    f(sp.name + ".stiffness", sp.stiffness);
-    f(sp.name + ".rest_angle", sp.rest_angle);
-    f(sp.name + ".preload", sp.preload);
-    f(sp.name + ".damping", sp.damping);
+    const std::string& part = sp.group.empty() ? sp.name : sp.group;
+    f(part + ".stiffness", sp.stiffness);
+    f(part + ".rest_angle", sp.rest_angle);
+    f(part + ".preload", sp.preload);
+    f(part + ".damping", sp.damping);
   }
   for (auto& c : exo.cuffs) {
     f(c.name + ".stiffness", c.stiffness);
@@ -29,9 +30,6 @@ void for_each_value(Exoskeleton& exo, F f) {
     f(c.name + ".rotational_damping", c.rotational_damping);
   }
 }
-
-/// Smallest value a design value can take (its value if fixed, else its lower bound).
-double least(const DesignValue& v) { return v.optimise ? v.lower : v.value; }
 
 }  // namespace
 
@@ -61,26 +59,8 @@ int add_cuff_dofs(Exoskeleton& exo, Model& model) {
 
 int Exoskeleton::add_to_problem(Problem& problem) {
   int count = 0;
-  for_each_value(*this, [&](const std::string& name, DesignValue& v) {
-    if (!v.optimise) {
-      v.index = -1;
-      return;
-    }
-    if (problem.p_lower.size() != problem.parameter_names.size()) {
-      problem.p_lower.resize(problem.parameter_names.size(), -kInf);
-      problem.p_upper.resize(problem.parameter_names.size(), kInf);
-    }
-    // NLP scale: a quarter of the bound range (a stiffness in [0, 400] N·m/rad
-    // and an angle in [-2, 2] rad then both move by O(1) in IPOPT's variables).
-    problem.parameter_scale.resize(problem.parameter_names.size(), 1.0);
-    const double range = v.upper - v.lower;
-    problem.parameter_scale.push_back(std::isfinite(range) && range > 0 ? range / 4 : std::max(1.0, std::abs(v.value)));
-    v.index = problem.np();
-    problem.parameter_names.push_back(name);
-    problem.p_lower.push_back(v.lower);
-    problem.p_upper.push_back(v.upper);
-    ++count;
-  });
+  for_each_value(
+      *this, [&](const std::string& name, DesignValue& v) { count += ocp::add_design_parameter(problem, name, v); });
   for (auto& a : actuators) {
     a.control = problem.nu();
     problem.control_names.push_back(a.name + "_torque");
@@ -90,8 +70,11 @@ int Exoskeleton::add_to_problem(Problem& problem) {
 
 std::vector<std::pair<std::string, const DesignValue*>> Exoskeleton::design_values() const {
   std::vector<std::pair<std::string, const DesignValue*>> out;
-  for_each_value(const_cast<Exoskeleton&>(*this),
-                 [&](const std::string& name, DesignValue& v) { out.emplace_back(name, &v); });
+  for_each_value(const_cast<Exoskeleton&>(*this), [&](const std::string& name, DesignValue& v) {
+    for (const auto& [seen, value] : out)
+      if (seen == name) return;  // a value the part's group shares
+    out.emplace_back(name, &v);
+  });
   return out;
 }
 
@@ -137,9 +120,9 @@ void Exoskeleton::validate(const Model& human) const {
     // The cuff's bodies carry only the segment: without mass or stiffness its DoFs are singular or drift.
     if (!(s.mass > 0) || !(s.inertia_com(1, 1) > 0))
       throw ModelError(what + "needs segment '" + s.name + "' to have mass and inertia about y > 0");
-    if (!(least(c.stiffness) > 0) || !(least(c.rotational_stiffness) > 0))
+    if (!(c.stiffness.least() > 0) || !(c.rotational_stiffness.least() > 0))
       throw ModelError(what + "needs stiffness and rotational_stiffness > 0 (lower bounds too, if optimised)");
-    if (least(c.damping) < 0 || least(c.rotational_damping) < 0) throw ModelError(what + "has a negative damping");
+    if (c.damping.least() < 0 || c.rotational_damping.least() < 0) throw ModelError(what + "has a negative damping");
     for (int i : c.dofs)
       if (i >= n) throw ModelError(what + "has DoFs outside the model; validate against the extended model");
   }
@@ -178,6 +161,22 @@ std::vector<Vec6<double>> interaction_wrenches(const Exoskeleton& exo, const Mod
   return out;
 }
 
+void actuator_control_bounds(const Exoskeleton& exo, std::vector<double>& lower, std::vector<double>& upper) {
+  for (const auto& a : exo.actuators) {
+    lower.at(a.control) = -a.torque_max;
+    upper.at(a.control) = a.torque_max;
+  }
+}
+
+Exoskeleton Exoskeleton::engaged(const std::vector<int>& on_ground) const {
+  Exoskeleton out = *this;
+  out.springs.clear();
+  for (const auto& sp : springs)
+    if (sp.clutch_body < 0 || std::find(on_ground.begin(), on_ground.end(), sp.clutch_body) != on_ground.end())
+      out.springs.push_back(sp);
+  return out;
+}
+
 Vec6<double> wrench_about(const Vec6<double>& w, const Eigen::Vector3d& point) {
   Vec6<double> out = w;
   out.head<3>() -= point.cross(Eigen::Vector3d(w.tail<3>()));
@@ -189,4 +188,4 @@ Eigen::Vector3d attachment_position(const ExoSegment& s, const DataTpl<double>& 
   return data.X_0[s.body].point_from_local(r);
 }
 
-}  // namespace bodytwin::ocp
+}  // namespace bodytwin::devices

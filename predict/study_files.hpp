@@ -1,0 +1,27 @@
+#pragma once
+/// \file
+/// What both studies (predict/lifting_study.hpp, predict/walking_study.hpp)
+/// write about a device and a solve, in one shape: design.json's "values",
+/// "devices" and each solve's report fields.
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "predict/names.hpp"
+
+namespace bodytwin::predict {
+
+/// {"<part>.<value>": {"value", "optimised", "bounds" if optimised}} for every
+/// design value of `exo` at the solution (fixed values as given).
+nlohmann::json design_values_json(const Exoskeleton& exo, const Solution& solution);
+
+/// The solver's own account of a solve: status, ipopt_status, iterations,
+/// wall_time_s, added to `report`.
+void add_solve_json(const Solution& solution, nlohmann::json& report);
+
+/// {"<device output>": peak} (devices/device_outputs.hpp).
+nlohmann::json device_peaks_json(const std::vector<std::pair<std::string, double>>& peaks);
+
+}  // namespace bodytwin::predict
