@@ -74,25 +74,45 @@ double pair_torque(const std::array<TorqueMuscleParams, 2>& muscles, double q, d
          gc * std::cos(q) + gs * std::sin(q);
 }
 
-DynamometerFitSummary fit_dynamometer(const std::array<TorqueMuscleParams, 2>& start,
-                                      const std::vector<SessionInput>& sessions, const DynamometerFitOptions& o) {
-  if (const std::string m = o.validate(); !m.empty()) throw InputError("dynamometer fit options: " + m);
-  if (sessions.empty()) throw InputError("dynamometer fit: no sessions given");
-  if (start[0].torque_sign == start[1].torque_sign)
-    throw InputError("dynamometer fit: muscles '" + start[0].name + "' and '" + start[1].name +
-                     "' have the same torque sign; a pair needs one of each");
-  const std::array<TorqueMuscle, 2> muscles = {TorqueMuscle(start[0]), TorqueMuscle(start[1])};
-  std::array<TorqueMuscle::Params, 2> x = {muscles[0].param_array(), muscles[1].param_array()};
-  const std::array<TorqueMuscle::Params, 2> x0 = x;
-  std::array<double, 2> g = {o.gravity_cos, o.gravity_sin};
+namespace {
 
-  DynamometerFitSummary res;
-  // --- samples
-  struct Sample {
-    double q, qdot, tau;
-    std::array<double, 2> a;
-    int active;
-  };
+/// One torque sample of a repetition, with the activations of its active muscle.
+struct Sample {
+  double q, qdot, tau;
+  std::array<double, 2> a;
+  int active;
+};
+
+/// The estimate: the pair's parameter arrays (x, started at x0), the gravity
+/// terms g, which parameters each muscle fits, and their prior SDs and
+/// typical scales (for the priors and the rank check).
+struct FitState {
+  std::array<TorqueMuscle, 2> muscles;
+  std::array<TorqueMuscle::Params, 2> x, x0;
+  std::array<double, 2> g;
+  std::array<std::array<bool, kN>, 2> fit{};
+  std::array<std::array<double, kN>, 2> prior_abs{}, scale{};
+};
+
+FitState initial_state(const std::array<TorqueMuscleParams, 2>& start, const DynamometerFitOptions& o) {
+  FitState f{{TorqueMuscle(start[0]), TorqueMuscle(start[1])}, {}, {}, {o.gravity_cos, o.gravity_sin}};
+  f.x = {f.muscles[0].param_array(), f.muscles[1].param_array()};
+  f.x0 = f.x;
+  // Which parameters each muscle fits: ΔP, β and λP act only through a passive curve.
+  for (int m = 0; m < 2; ++m) {
+    f.fit[m] = o.fit;
+    if (f.muscles[m].passive_curve().empty())
+      for (int i : {P::kPassiveAngleShift, P::kDamping, P::kPassiveBlend}) f.fit[m][i] = false;
+  }
+  return f;
+}
+
+/// The samples of every repetition of each session's kind, each repetition
+/// assigned to the muscle whose sign its median active torque has.
+std::vector<Sample> collect_samples(const std::array<TorqueMuscleParams, 2>& start,
+                                    const std::vector<SessionInput>& sessions, const DynamometerFitOptions& o,
+                                    DynamometerFitSummary& res) {
+  const std::array<double, 2> g = {o.gravity_cos, o.gravity_sin};
   std::vector<Sample> samples;
   for (std::size_t si = 0; si < sessions.size(); ++si) {
     const DynamometerSession& s = sessions[si].session;
@@ -118,81 +138,65 @@ DynamometerFitSummary fit_dynamometer(const std::array<TorqueMuscleParams, 2>& s
       res.repetitions.push_back(rf);
     }
   }
-  const long n_data = static_cast<long>(samples.size());
-  {  // one isokinetic speed cannot separate τiso from ωmax
-    double lo = 1e300, hi = 0;
-    for (const auto& r : res.repetitions)
-      if (r.active_muscle >= 0 && r.rep.direction != 0) lo = std::min(lo, r.rep.speed), hi = std::max(hi, r.rep.speed);
-    if (o.fit[P::kOmegaMax] && hi > 0 && hi < 1.2 * lo)
-      res.warnings.push_back("all isokinetic repetitions are at one speed (" + std::to_string(lo) + " to " +
-                             std::to_string(hi) +
-                             " rad/s): omega_max cannot be separated from tau_iso; fix "
-                             "omega_max or add sessions at other speeds");
-    else if (!o.fit[P::kOmegaMax] && hi > 0 && hi < 1.2 * lo)
-      res.warnings.push_back(
-          "all isokinetic repetitions are at one speed: tau_iso is determined given the fixed "
-          "omega_max");
-  }
-  if (n_data == 0)
-    throw InputError(sessions.front().session.source + ": no samples to fit (no repetition of the session's kind)");
-  // Which parameters each muscle fits: ΔP, β and λP act only through a passive curve.
-  std::array<std::array<bool, kN>, 2> fit;
-  for (int m = 0; m < 2; ++m) {
-    fit[m] = o.fit;
-    if (muscles[m].passive_curve().empty())
-      for (int i : {P::kPassiveAngleShift, P::kDamping, P::kPassiveBlend}) fit[m][i] = false;
-  }
+  return samples;
+}
 
-  // --- problem
-  ceres::Problem::Options po;
-  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-  ceres::Problem problem(po);
-  std::unique_ptr<ceres::LossFunction> loss;
-  if (o.huber > 0) loss = std::make_unique<ceres::HuberLoss>(o.huber);
-  std::vector<ceres::ResidualBlockId> data_ids;
-  for (const Sample& smp : samples) {
-    auto* c = new ceres::AutoDiffCostFunction<SampleCost, 1, kN, kN, 2>(
-        new SampleCost{&muscles[0], &muscles[1], smp.q, smp.qdot, smp.tau, smp.a[0], smp.a[1], 1.0 / o.torque_sd});
-    data_ids.push_back(problem.AddResidualBlock(c, loss.get(), x[0].data(), x[1].data(), g.data()));
-  }
-  // Prior weights and scales (for the rank check) of every parameter.
-  std::array<std::array<double, kN>, 2> prior_abs{}, scale{};
+/// One isokinetic speed cannot separate τiso from ωmax: say so.
+void warn_single_speed(const DynamometerFitOptions& o, DynamometerFitSummary& res) {
+  double lo = 1e300, hi = 0;
+  for (const auto& r : res.repetitions)
+    if (r.active_muscle >= 0 && r.rep.direction != 0) lo = std::min(lo, r.rep.speed), hi = std::max(hi, r.rep.speed);
+  if (o.fit[P::kOmegaMax] && hi > 0 && hi < 1.2 * lo)
+    res.warnings.push_back("all isokinetic repetitions are at one speed (" + std::to_string(lo) + " to " +
+                           std::to_string(hi) +
+                           " rad/s): omega_max cannot be separated from tau_iso; fix "
+                           "omega_max or add sessions at other speeds");
+  else if (!o.fit[P::kOmegaMax] && hi > 0 && hi < 1.2 * lo)
+    res.warnings.push_back(
+        "all isokinetic repetitions are at one speed: tau_iso is determined given the fixed "
+        "omega_max");
+}
+
+/// Each muscle's prior residual, fixed parameters (a subset manifold) and bounds.
+void add_priors_and_bounds(const DynamometerFitOptions& o, FitState& f, ceres::Problem& problem) {
   for (int m = 0; m < 2; ++m) {
     std::array<double, kN> w{};
     for (int i = 0; i < kN; ++i) {
       const bool relative = i == P::kTauIso || i == P::kOmegaMax;
-      prior_abs[m][i] = o.prior_sd[i] * (relative ? std::abs(x0[m][i]) : 1.0);
-      scale[m][i] = prior_abs[m][i] > 0 ? prior_abs[m][i] : (relative ? 0.3 * std::abs(x0[m][i]) : 0.2);
-      if (fit[m][i] && prior_abs[m][i] > 0 && o.prior_weight > 0) w[i] = std::sqrt(o.prior_weight) / prior_abs[m][i];
+      f.prior_abs[m][i] = o.prior_sd[i] * (relative ? std::abs(f.x0[m][i]) : 1.0);
+      f.scale[m][i] = f.prior_abs[m][i] > 0 ? f.prior_abs[m][i] : (relative ? 0.3 * std::abs(f.x0[m][i]) : 0.2);
+      if (f.fit[m][i] && f.prior_abs[m][i] > 0 && o.prior_weight > 0)
+        w[i] = std::sqrt(o.prior_weight) / f.prior_abs[m][i];
     }
-    problem.AddResidualBlock(new PriorCost(x0[m], w), nullptr, x[m].data());
+    problem.AddResidualBlock(new PriorCost(f.x0[m], w), nullptr, f.x[m].data());
     std::vector<int> fixed;
     for (int i = 0; i < kN; ++i)
-      if (!fit[m][i]) fixed.push_back(i);
+      if (!f.fit[m][i]) fixed.push_back(i);
     if (static_cast<int>(fixed.size()) == kN)
-      problem.SetParameterBlockConstant(x[m].data());
+      problem.SetParameterBlockConstant(f.x[m].data());
     else if (!fixed.empty())
-      problem.SetManifold(x[m].data(), new ceres::SubsetManifold(kN, fixed));
+      problem.SetManifold(f.x[m].data(), new ceres::SubsetManifold(kN, fixed));
     const auto& b = o.bounds;
     auto bound = [&](int i, double lo, double hi) {
-      if (!fit[m][i]) return;
-      problem.SetParameterLowerBound(x[m].data(), i, lo);
-      problem.SetParameterUpperBound(x[m].data(), i, hi);
+      if (!f.fit[m][i]) return;
+      problem.SetParameterLowerBound(f.x[m].data(), i, lo);
+      problem.SetParameterUpperBound(f.x[m].data(), i, hi);
     };
     bound(P::kTauIso, b.tau_iso_min, b.tau_iso_max);
     bound(P::kOmegaMax, b.omega_max_min, b.omega_max_max);
-    bound(P::kAngleOffset, x0[m][P::kAngleOffset] - b.angle_offset_range,
-          x0[m][P::kAngleOffset] + b.angle_offset_range);
+    bound(P::kAngleOffset, f.x0[m][P::kAngleOffset] - b.angle_offset_range,
+          f.x0[m][P::kAngleOffset] + b.angle_offset_range);
     bound(P::kActiveAngleScale, b.active_angle_scale_min, b.active_angle_scale_max);
-    bound(P::kPassiveAngleShift, x0[m][P::kPassiveAngleShift] - b.passive_shift_range,
-          x0[m][P::kPassiveAngleShift] + b.passive_shift_range);
+    bound(P::kPassiveAngleShift, f.x0[m][P::kPassiveAngleShift] - b.passive_shift_range,
+          f.x0[m][P::kPassiveAngleShift] + b.passive_shift_range);
     bound(P::kDamping, 0.0, b.damping_max);
     for (int i : {P::kActiveBlend, P::kVelocityBlend, P::kPassiveBlend}) bound(i, 0.0, 1.0);
   }
-  const bool fit_gravity = o.gravity == GravitySource::Fit;
-  if (!fit_gravity) problem.SetParameterBlockConstant(g.data());
+}
 
-  // --- solve
+/// Runs Ceres and records its own account in res.summary; throws on FAILURE.
+void solve(const std::array<TorqueMuscleParams, 2>& start, const DynamometerFitOptions& o, ceres::Problem& problem,
+           DynamometerFitSummary& res) {
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = o.max_iterations;
@@ -214,15 +218,16 @@ DynamometerFitSummary fit_dynamometer(const std::array<TorqueMuscleParams, 2>& s
                          cs.message + ")");
   if (!res.summary.converged)
     res.warnings.push_back("Ceres did not report convergence: " + res.summary.status + " (" + cs.message + ")");
+}
 
-  // --- residual statistics
+/// RMS residuals [N·m] overall and per active muscle, and the peaks; returns Σ r².
+double residual_statistics(const std::vector<Sample>& samples, const FitState& f, DynamometerFitSummary& res) {
   double ss = 0;
   std::array<double, 2> ss_m{}, n_m{};
-  for (long k = 0; k < n_data; ++k) {
-    const Sample& smp = samples[k];
-    const double r = muscles[0].joint_torque(x[0].data(), smp.q, smp.qdot, smp.a[0]) +
-                     muscles[1].joint_torque(x[1].data(), smp.q, smp.qdot, smp.a[1]) + g[0] * std::cos(smp.q) +
-                     g[1] * std::sin(smp.q) - smp.tau;
+  for (const Sample& smp : samples) {
+    const double r = f.muscles[0].joint_torque(f.x[0].data(), smp.q, smp.qdot, smp.a[0]) +
+                     f.muscles[1].joint_torque(f.x[1].data(), smp.q, smp.qdot, smp.a[1]) + f.g[0] * std::cos(smp.q) +
+                     f.g[1] * std::sin(smp.q) - smp.tau;
     ss += r * r;
     res.peak_torque_Nm = std::max(res.peak_torque_Nm, std::abs(smp.tau));
     if (smp.active >= 0) {
@@ -231,23 +236,34 @@ DynamometerFitSummary fit_dynamometer(const std::array<TorqueMuscleParams, 2>& s
       res.peak_by_muscle[smp.active] = std::max(res.peak_by_muscle[smp.active], std::abs(smp.tau));
     }
   }
+  const long n_data = static_cast<long>(samples.size());
   res.samples = n_data;
   res.rms_Nm = std::sqrt(ss / static_cast<double>(std::max<long>(n_data, 1)));
   for (int m = 0; m < 2; ++m) res.rms_by_muscle[m] = n_m[m] > 0 ? std::sqrt(ss_m[m] / n_m[m]) : 0;
+  return ss;
+}
 
-  // --- identifiability and standard errors (identify/fit_uncertainty.hpp)
-  // Residual spread: the data's own noise if larger than torque_sd; correlated samples inflate it further.
+/// Identifiability and standard errors (identify/fit_uncertainty.hpp). The
+/// residual spread is the data's own noise if larger than torque_sd, and
+/// correlated (filtered) samples inflate it further. Throws NumericalError for
+/// a parameter the data do not determine.
+detail::FitUncertainty uncertainty(const std::array<TorqueMuscleParams, 2>& start,
+                                   const std::vector<SessionInput>& sessions, const DynamometerFitOptions& o,
+                                   FitState& f, ceres::Problem& problem,
+                                   const std::vector<ceres::ResidualBlockId>& data_ids, double ss,
+                                   DynamometerFitSummary& res) {
+  const bool fit_gravity = o.gravity == GravitySource::Fit;
   std::vector<detail::FreeParameter> cols;
   for (int m = 0; m < 2; ++m)
     for (int i = 0; i < kN; ++i)
-      if (fit[m][i])
-        cols.push_back({x[m].data(), i, scale[m][i],
-                        o.prior_weight > 0 ? prior_abs[m][i] / std::sqrt(o.prior_weight) : 0.0,
+      if (f.fit[m][i])
+        cols.push_back({f.x[m].data(), i, f.scale[m][i],
+                        o.prior_weight > 0 ? f.prior_abs[m][i] / std::sqrt(o.prior_weight) : 0.0,
                         start[m].name + "." + muscle_param_names()[i]});
   if (fit_gravity)
-    for (int i = 0; i < 2; ++i) cols.push_back({g.data(), i, 10.0, 0.0, i == 0 ? "gravity_cos" : "gravity_sin"});
+    for (int i = 0; i < 2; ++i) cols.push_back({f.g.data(), i, 10.0, 0.0, i == 0 ? "gravity_cos" : "gravity_sin"});
   const int nc = static_cast<int>(cols.size());
-  const double dof = std::max<double>(1.0, static_cast<double>(n_data - nc));
+  const double dof = std::max<double>(1.0, static_cast<double>(res.samples - nc));
   const double chi2_red = ss / (o.torque_sd * o.torque_sd) / dof;
   double correlation = 1.0;
   for (const auto& s : sessions)
@@ -257,18 +273,25 @@ DynamometerFitSummary fit_dynamometer(const std::array<TorqueMuscleParams, 2>& s
   uo.se_factor = std::sqrt(std::max(1.0, chi2_red) * correlation);
   uo.rank_tolerance = o.rank_tolerance;
   uo.context = "dynamometer fit";
-  const detail::FitUncertainty u = detail::fit_uncertainty(problem, data_ids, cols, uo);
+  detail::FitUncertainty u = detail::fit_uncertainty(problem, data_ids, cols, uo);
   if (!u.undetermined_without_prior.empty())
     throw NumericalError("dynamometer fit: the data do not determine " + u.undetermined_without_prior +
                          " (rank-deficient or ill-conditioned Jacobian); fix these parameters or give them a prior" +
                          (fit_gravity ? " (gravity needs a passive session)" : ""));
   if (!u.from_prior.empty()) res.warnings.push_back("determined mostly by the priors, not the data: " + u.from_prior);
+  return u;
+}
+
+/// The fitted muscles and every value with its source and standard errors;
+/// q0's change moves into θpeak and ΔP so q0 stays the user's convention.
+void report_values(const std::array<TorqueMuscleParams, 2>& start, const DynamometerFitOptions& o, const FitState& f,
+                   const detail::FitUncertainty& u, DynamometerFitSummary& res) {
   auto covariance = [&](const double* block, int i, int j) {
     const auto it = u.covariance.find(block);
     return it == u.covariance.end() ? 0.0 : it->second(i, j);
   };
-
-  // --- results: move q0's change into θpeak and ΔP so q0 stays the user's convention
+  const auto& x = f.x;
+  const auto& x0 = f.x0;
   int c = 0;
   for (int m = 0; m < 2; ++m) {
     TorqueMuscleParams p = start[m];
@@ -289,7 +312,7 @@ DynamometerFitSummary fit_dynamometer(const std::array<TorqueMuscleParams, 2>& s
       v.name = muscle_param_names()[i];
       v.start = x0[m][i];
       v.value = x[m][i];
-      const bool fitted = fit[m][i];
+      const bool fitted = f.fit[m][i];
       v.source = fitted ? u.source[c] : "fixed";
       v.identifiable = !fitted || !u.rank_deficient[c];
       v.se = fitted ? u.se[c] : 0.0;
@@ -310,14 +333,15 @@ DynamometerFitSummary fit_dynamometer(const std::array<TorqueMuscleParams, 2>& s
       res.values.push_back(v);
     }
   }
-  res.gravity_cos = g[0];
-  res.gravity_sin = g[1];
+  const bool fit_gravity = o.gravity == GravitySource::Fit;
+  res.gravity_cos = f.g[0];
+  res.gravity_sin = f.g[1];
   for (int i = 0; i < 2; ++i) {
     FittedValue v;
     v.muscle = "gravity";
     v.name = i == 0 ? "gravity_cos" : "gravity_sin";
     v.start = i == 0 ? o.gravity_cos : o.gravity_sin;
-    v.value = g[i];
+    v.value = f.g[i];
     v.source = fit_gravity ? u.source[c] : "fixed";
     v.identifiable = !fit_gravity || !u.rank_deficient[c];
     v.se = fit_gravity ? u.se[c] : 0.0;
@@ -325,6 +349,42 @@ DynamometerFitSummary fit_dynamometer(const std::array<TorqueMuscleParams, 2>& s
     if (fit_gravity) ++c;
     res.values.push_back(v);
   }
+}
+
+}  // namespace
+
+DynamometerFitSummary fit_dynamometer(const std::array<TorqueMuscleParams, 2>& start,
+                                      const std::vector<SessionInput>& sessions, const DynamometerFitOptions& o) {
+  if (const std::string m = o.validate(); !m.empty()) throw InputError("dynamometer fit options: " + m);
+  if (sessions.empty()) throw InputError("dynamometer fit: no sessions given");
+  if (start[0].torque_sign == start[1].torque_sign)
+    throw InputError("dynamometer fit: muscles '" + start[0].name + "' and '" + start[1].name +
+                     "' have the same torque sign; a pair needs one of each");
+  FitState f = initial_state(start, o);
+  DynamometerFitSummary res;
+  const std::vector<Sample> samples = collect_samples(start, sessions, o, res);
+  warn_single_speed(o, res);
+  if (samples.empty())
+    throw InputError(sessions.front().session.source + ": no samples to fit (no repetition of the session's kind)");
+
+  ceres::Problem::Options po;
+  po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
+  std::unique_ptr<ceres::LossFunction> loss;
+  if (o.huber > 0) loss = std::make_unique<ceres::HuberLoss>(o.huber);
+  std::vector<ceres::ResidualBlockId> data_ids;
+  for (const Sample& smp : samples) {
+    auto* c = new ceres::AutoDiffCostFunction<SampleCost, 1, kN, kN, 2>(
+        new SampleCost{&f.muscles[0], &f.muscles[1], smp.q, smp.qdot, smp.tau, smp.a[0], smp.a[1], 1.0 / o.torque_sd});
+    data_ids.push_back(problem.AddResidualBlock(c, loss.get(), f.x[0].data(), f.x[1].data(), f.g.data()));
+  }
+  add_priors_and_bounds(o, f, problem);
+  if (o.gravity != GravitySource::Fit) problem.SetParameterBlockConstant(f.g.data());
+
+  solve(start, o, problem, res);
+  const double ss = residual_statistics(samples, f, res);
+  const detail::FitUncertainty u = uncertainty(start, sessions, o, f, problem, data_ids, ss, res);
+  report_values(start, o, f, u, res);
   for (int m = 0; m < 2; ++m) TorqueMuscle check(res.muscles[m]);  // throws ModelError if the fit left the valid set
   return res;
 }

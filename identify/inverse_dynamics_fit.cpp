@@ -125,17 +125,34 @@ double required_activation(const std::array<TorqueMuscle, 2>& m, double q, doubl
   return activation_of(m, s, 1e-3);
 }
 
-InverseDynamicsFitSummary fit_inverse_dynamics(const std::array<TorqueMuscleParams, 2>& start,
-                                               const std::vector<MotionTrial>& trials, int dof,
-                                               const InverseDynamicsFitOptions& o) {
-  if (const std::string m = o.validate(); !m.empty()) throw InputError("inverse-dynamics fit options: " + m);
-  if (start[0].torque_sign == start[1].torque_sign)
-    throw InputError("inverse-dynamics fit: muscles '" + start[0].name + "' and '" + start[1].name +
-                     "' have the same torque sign; a pair needs one of each");
-  std::array<TorqueMuscle, 2> muscles = {TorqueMuscle(start[0]), TorqueMuscle(start[1])};
-  std::array<TorqueMuscle::Params, 2> x = {muscles[0].param_array(), muscles[1].param_array()};
-  const auto x0 = x;
-  InverseDynamicsFitSummary res;
+namespace {
+
+/// The estimate: the pair (x, started at x0), the free entries of each muscle
+/// with their prior SDs (τiso relative to the population value) and the
+/// prior weight's square root.
+struct IdState {
+  std::array<TorqueMuscle, 2> muscles;
+  std::array<TorqueMuscle::Params, 2> x, x0;
+  std::array<std::vector<std::pair<int, double>>, 2> priors;
+  double w = 1;
+};
+
+IdState initial_state(const std::array<TorqueMuscleParams, 2>& start, const InverseDynamicsFitOptions& o) {
+  IdState f{{TorqueMuscle(start[0]), TorqueMuscle(start[1])}, {}, {}, {}, std::sqrt(o.prior_weight)};
+  f.x = {f.muscles[0].param_array(), f.muscles[1].param_array()};
+  f.x0 = f.x;
+  for (int m = 0; m < 2; ++m) {
+    f.priors[m] = {{P::kTauIso, o.tau_iso_prior_sd * f.x0[m][P::kTauIso]}};
+    if (o.fit_active_scale) f.priors[m].push_back({P::kActiveAngleScale, o.active_scale_prior_sd});
+    if (o.fit_passive_shift && !f.muscles[m].passive_curve().empty())
+      f.priors[m].push_back({P::kPassiveAngleShift, o.passive_shift_prior_sd});
+  }
+  return f;
+}
+
+/// Every frame of every trial at `dof`, assigned to the muscle whose torque sign it has.
+std::vector<Sample> collect_samples(const std::array<TorqueMuscleParams, 2>& start,
+                                    const std::vector<MotionTrial>& trials, int dof) {
   std::vector<Sample> samples;
   for (const MotionTrial& t : trials) {
     if (dof < 0 || dof >= t.q.cols())
@@ -147,65 +164,59 @@ InverseDynamicsFitSummary fit_inverse_dynamics(const std::array<TorqueMusclePara
     }
   }
   if (samples.empty()) throw InputError("inverse-dynamics fit: no samples");
+  return samples;
+}
 
-  ceres::Problem problem;
-  double penalty = o.penalty;
+/// Each muscle's parameter block (the entries without a prior held) and its prior residual.
+void add_parameter_blocks(IdState& f, ceres::Problem& pr) {
+  for (int m = 0; m < 2; ++m) {
+    std::vector<int> fixed;
+    for (int i = 0; i < kN; ++i)
+      if (std::none_of(f.priors[m].begin(), f.priors[m].end(), [&](const auto& p) { return p.first == i; }))
+        fixed.push_back(i);
+    pr.AddParameterBlock(f.x[m].data(), kN, new ceres::SubsetManifold(kN, fixed));
+    std::array<double, kN> weights{};
+    for (const auto& [i, sd] : f.priors[m]) weights[i] = f.w / sd;
+    pr.AddResidualBlock(new detail::PriorCost(f.x0[m], weights), nullptr, f.x[m].data());
+  }
+}
+
+/// The pair at the current estimate.
+std::array<TorqueMuscle, 2> muscles_at(const std::array<TorqueMuscleParams, 2>& start, const IdState& f) {
+  std::array<TorqueMuscle, 2> m = {TorqueMuscle(start[0]), TorqueMuscle(start[1])};
+  for (int i = 0; i < 2; ++i) m[i].set_param_array(f.x[i]);
+  return m;
+}
+
+/// The range of activations the samples need, and how many no activation can produce.
+void evaluate_activations(const std::array<TorqueMuscleParams, 2>& start, const IdState& f,
+                          const std::vector<Sample>& samples, const InverseDynamicsFitOptions& o,
+                          InverseDynamicsFitSummary& res) {
+  const std::array<TorqueMuscle, 2> m = muscles_at(start, f);
+  res.max_activation = -1e300;
+  res.min_activation = 1e300;
+  res.unreachable = 0;
   for (const Sample& s : samples) {
-    if (std::isnan(activation_of(muscles, s, o.min_gain))) continue;  // counted after the fit
-    const int g = s.agonist;
-    auto* c = new ceres::AutoDiffCostFunction<ActivationBoundCost, 2, kN, kN>(
-        new ActivationBoundCost{&muscles[g], &muscles[1 - g], s.q, s.qdot, s.tau, o.max_activation, &penalty});
-    problem.AddResidualBlock(c, nullptr, x[g].data(), x[1 - g].data());
-  }
-  // Free entries of each muscle and their prior SDs (τiso relative to the population value).
-  std::array<std::vector<std::pair<int, double>>, 2> priors;
-  for (int m = 0; m < 2; ++m) {
-    priors[m] = {{P::kTauIso, o.tau_iso_prior_sd * x0[m][P::kTauIso]}};
-    if (o.fit_active_scale) priors[m].push_back({P::kActiveAngleScale, o.active_scale_prior_sd});
-    if (o.fit_passive_shift && !muscles[m].passive_curve().empty())
-      priors[m].push_back({P::kPassiveAngleShift, o.passive_shift_prior_sd});
-  }
-  const double w = std::sqrt(o.prior_weight);
-  auto add_blocks = [&](ceres::Problem& pr) {
-    for (int m = 0; m < 2; ++m) {
-      std::vector<int> fixed;
-      for (int i = 0; i < kN; ++i)
-        if (std::none_of(priors[m].begin(), priors[m].end(), [&](const auto& p) { return p.first == i; }))
-          fixed.push_back(i);
-      pr.AddParameterBlock(x[m].data(), kN, new ceres::SubsetManifold(kN, fixed));
-      std::array<double, kN> weights{};
-      for (const auto& [i, sd] : priors[m]) weights[i] = w / sd;
-      pr.AddResidualBlock(new detail::PriorCost(x0[m], weights), nullptr, x[m].data());
+    const double a = activation_of(m, s, o.min_gain);
+    if (std::isnan(a)) {
+      ++res.unreachable;
+      continue;
     }
-  };
-  add_blocks(problem);
-  for (int m = 0; m < 2; ++m) {
-    problem.SetParameterLowerBound(x[m].data(), P::kTauIso, 0.05 * x0[m][P::kTauIso]);
-    problem.SetParameterUpperBound(x[m].data(), P::kTauIso, 20 * x0[m][P::kTauIso]);
-    problem.SetParameterLowerBound(x[m].data(), P::kActiveAngleScale, 0.3);
-    problem.SetParameterUpperBound(x[m].data(), P::kActiveAngleScale, 3.0);
+    res.max_activation = std::max(res.max_activation, a);
+    res.min_activation = std::min(res.min_activation, a);
   }
+}
 
+/// Solves with a penalty on a > a_max, ten times stiffer each round until
+/// every activation is within bounds; records Ceres' account of the last solve.
+void solve_rounds(const std::array<TorqueMuscleParams, 2>& start, const IdState& f, const std::vector<Sample>& samples,
+                  const InverseDynamicsFitOptions& o, ceres::Problem& problem, double& penalty,
+                  InverseDynamicsFitSummary& res) {
   ceres::Solver::Options so;
   so.linear_solver_type = ceres::DENSE_QR;
   so.max_num_iterations = 200;
   so.num_threads = 1;
-  auto evaluate = [&] {
-    std::array<TorqueMuscle, 2> m = {TorqueMuscle(start[0]), TorqueMuscle(start[1])};
-    for (int i = 0; i < 2; ++i) m[i].set_param_array(x[i]);
-    res.max_activation = -1e300;
-    res.min_activation = 1e300;
-    res.unreachable = 0;
-    for (const Sample& s : samples) {
-      const double a = activation_of(m, s, o.min_gain);
-      if (std::isnan(a)) {
-        ++res.unreachable;
-        continue;
-      }
-      res.max_activation = std::max(res.max_activation, a);
-      res.min_activation = std::min(res.min_activation, a);
-    }
-  };
+  auto evaluate = [&] { evaluate_activations(start, f, samples, o, res); };
   ceres::Solver::Summary cs;
   for (res.rounds = 1; res.rounds <= o.rounds; ++res.rounds) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -228,10 +239,15 @@ InverseDynamicsFitSummary fit_inverse_dynamics(const std::array<TorqueMusclePara
   res.summary.brief = cs.BriefReport();
   if (!res.summary.converged)
     res.warnings.push_back("Ceres did not report convergence: " + res.summary.status + " (" + cs.message + ")");
-  // Guarantee a <= a_max: τiso up to the smallest value that produces every required torque.
+}
+
+/// Guarantees a <= a_max: τiso up to the smallest value that produces every required torque.
+void raise_tau_iso_to_capacity(const std::array<TorqueMuscleParams, 2>& start, IdState& f,
+                               const std::vector<Sample>& samples, const InverseDynamicsFitOptions& o,
+                               InverseDynamicsFitSummary& res) {
+  auto& x = f.x;
   for (int g = 0; g < 2; ++g) {
-    std::array<TorqueMuscle, 2> m = {TorqueMuscle(start[0]), TorqueMuscle(start[1])};
-    for (int i = 0; i < 2; ++i) m[i].set_param_array(x[i]);
+    const std::array<TorqueMuscle, 2> m = muscles_at(start, f);
     TorqueMuscle::Params unit = x[g];
     unit[P::kTauIso] = 1.0;
     double need = 0;
@@ -248,50 +264,53 @@ InverseDynamicsFitSummary fit_inverse_dynamics(const std::array<TorqueMusclePara
       res.tau_iso_raised = true;
     }
   }
-  evaluate();
-  res.samples = static_cast<long>(samples.size());
-  if (res.unreachable > 0)
-    res.warnings.push_back(std::to_string(res.unreachable) + " of " + std::to_string(res.samples) +
-                           " samples lie where the agonist's active curve is ~0; no strength can produce them");
-  if (res.min_activation < -1e-6)
-    res.warnings.push_back(
-        "passive torque exceeds the required torque somewhere (a = " + std::to_string(res.min_activation) + ")");
-  // --- standard errors: the samples within capacity_band of a_max bind the
-  // strength (identify/fit_uncertainty.hpp; the fit's own penalty
-  // residuals vanish at the solution and carry no information).
+}
+
+/// Standard errors: the samples within capacity_band of a_max bind the
+/// strength (identify/fit_uncertainty.hpp; the fit's own penalty residuals
+/// vanish at the solution and carry no information). Fills `free` with the
+/// free parameters in the order of the result's columns.
+detail::FitUncertainty uncertainty(const std::array<TorqueMuscleParams, 2>& start, IdState& f,
+                                   const std::vector<Sample>& samples, const InverseDynamicsFitOptions& o,
+                                   std::vector<detail::FreeParameter>& free, InverseDynamicsFitSummary& res) {
   ceres::Problem uq;
   std::vector<ceres::ResidualBlockId> binding;
-  {
-    std::array<TorqueMuscle, 2> m = {TorqueMuscle(start[0]), TorqueMuscle(start[1])};
-    for (int i = 0; i < 2; ++i) m[i].set_param_array(x[i]);
-    add_blocks(uq);
-    for (const Sample& s : samples) {
-      const double a = activation_of(m, s, o.min_gain);
-      if (!(a >= o.max_activation - o.capacity_band)) continue;
-      const int g = s.agonist;
-      binding.push_back(uq.AddResidualBlock(
-          new ceres::AutoDiffCostFunction<CapacityCost, 1, kN, kN>(
-              new CapacityCost{&muscles[g], &muscles[1 - g], s.q, s.qdot, s.tau, o.max_activation, 1.0 / o.torque_sd}),
-          nullptr, x[g].data(), x[1 - g].data()));
-    }
+  const std::array<TorqueMuscle, 2> m = muscles_at(start, f);
+  add_parameter_blocks(f, uq);
+  for (const Sample& s : samples) {
+    const double a = activation_of(m, s, o.min_gain);
+    if (!(a >= o.max_activation - o.capacity_band)) continue;
+    const int g = s.agonist;
+    binding.push_back(uq.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<CapacityCost, 1, kN, kN>(new CapacityCost{
+            &f.muscles[g], &f.muscles[1 - g], s.q, s.qdot, s.tau, o.max_activation, 1.0 / o.torque_sd}),
+        nullptr, f.x[g].data(), f.x[1 - g].data()));
   }
   res.binding_samples = static_cast<long>(binding.size());
-  std::vector<detail::FreeParameter> free;
-  for (int m = 0; m < 2; ++m)
-    for (const auto& [i, sd] : priors[m])
+  for (int k = 0; k < 2; ++k)
+    for (const auto& [i, sd] : f.priors[k])
       free.push_back(
-          {x[m].data(), i, sd, o.prior_weight > 0 ? sd / w : 0.0, start[m].name + "." + muscle_param_names()[i]});
+          {f.x[k].data(), i, sd, o.prior_weight > 0 ? sd / f.w : 0.0, start[k].name + "." + muscle_param_names()[i]});
   detail::FitUncertaintyOptions uo;
   uo.residual_sd = o.torque_sd;
   uo.rank_tolerance = o.rank_tolerance;
   uo.context = "inverse-dynamics fit of '" + start[0].name + "'/'" + start[1].name + "'";
-  const detail::FitUncertainty u = detail::fit_uncertainty(uq, binding, free, uo);
+  detail::FitUncertainty u = detail::fit_uncertainty(uq, binding, free, uo);
   std::string unidentified;
   for (std::size_t c = 0; c < free.size(); ++c)
     if (u.rank_deficient[c]) unidentified += (unidentified.empty() ? "" : ", ") + free[c].label;
   if (!unidentified.empty())
     res.warnings.push_back("not identifiable from the motion data (" + std::to_string(binding.size()) +
                            " samples near capacity); value is the prior's: " + unidentified);
+  return u;
+}
+
+/// The fitted muscles and every value with its source and standard errors.
+void report_values(const std::array<TorqueMuscleParams, 2>& start, const IdState& f,
+                   const std::vector<detail::FreeParameter>& free, const detail::FitUncertainty& u,
+                   InverseDynamicsFitSummary& res) {
+  const auto& x = f.x;
+  const auto& x0 = f.x0;
   for (int m = 0; m < 2; ++m) {
     TorqueMuscleParams p = start[m];
     p.tau_iso = x[m][P::kTauIso];
@@ -320,6 +339,50 @@ InverseDynamicsFitSummary fit_inverse_dynamics(const std::array<TorqueMusclePara
       res.values.push_back(v);
     }
   }
+}
+
+}  // namespace
+
+InverseDynamicsFitSummary fit_inverse_dynamics(const std::array<TorqueMuscleParams, 2>& start,
+                                               const std::vector<MotionTrial>& trials, int dof,
+                                               const InverseDynamicsFitOptions& o) {
+  if (const std::string m = o.validate(); !m.empty()) throw InputError("inverse-dynamics fit options: " + m);
+  if (start[0].torque_sign == start[1].torque_sign)
+    throw InputError("inverse-dynamics fit: muscles '" + start[0].name + "' and '" + start[1].name +
+                     "' have the same torque sign; a pair needs one of each");
+  IdState f = initial_state(start, o);
+  InverseDynamicsFitSummary res;
+  const std::vector<Sample> samples = collect_samples(start, trials, dof);
+
+  ceres::Problem problem;
+  double penalty = o.penalty;
+  for (const Sample& s : samples) {
+    if (std::isnan(activation_of(f.muscles, s, o.min_gain))) continue;  // counted after the fit
+    const int g = s.agonist;
+    auto* c = new ceres::AutoDiffCostFunction<ActivationBoundCost, 2, kN, kN>(
+        new ActivationBoundCost{&f.muscles[g], &f.muscles[1 - g], s.q, s.qdot, s.tau, o.max_activation, &penalty});
+    problem.AddResidualBlock(c, nullptr, f.x[g].data(), f.x[1 - g].data());
+  }
+  add_parameter_blocks(f, problem);
+  for (int m = 0; m < 2; ++m) {
+    problem.SetParameterLowerBound(f.x[m].data(), P::kTauIso, 0.05 * f.x0[m][P::kTauIso]);
+    problem.SetParameterUpperBound(f.x[m].data(), P::kTauIso, 20 * f.x0[m][P::kTauIso]);
+    problem.SetParameterLowerBound(f.x[m].data(), P::kActiveAngleScale, 0.3);
+    problem.SetParameterUpperBound(f.x[m].data(), P::kActiveAngleScale, 3.0);
+  }
+  solve_rounds(start, f, samples, o, problem, penalty, res);
+  raise_tau_iso_to_capacity(start, f, samples, o, res);
+  evaluate_activations(start, f, samples, o, res);
+  res.samples = static_cast<long>(samples.size());
+  if (res.unreachable > 0)
+    res.warnings.push_back(std::to_string(res.unreachable) + " of " + std::to_string(res.samples) +
+                           " samples lie where the agonist's active curve is ~0; no strength can produce them");
+  if (res.min_activation < -1e-6)
+    res.warnings.push_back(
+        "passive torque exceeds the required torque somewhere (a = " + std::to_string(res.min_activation) + ")");
+  std::vector<detail::FreeParameter> free;
+  const detail::FitUncertainty u = uncertainty(start, f, samples, o, free, res);
+  report_values(start, f, free, u, res);
   return res;
 }
 

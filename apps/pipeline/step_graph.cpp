@@ -163,105 +163,107 @@ double since(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
-RunSummary run_steps(const std::vector<Step>& steps, const SubjectFile& subject, const RunOptions& options) {
-  if (const std::string err = options.validate(); !err.empty()) throw InputError(err);
-  check_steps(steps);
-  const auto t_start = std::chrono::steady_clock::now();
-  const fs::path root(options.out_dir);
-  ensure_directory(root.string());
-  const fs::path manifest_file = root / "manifest.json";
-  json manifest = load_manifest(manifest_file);
-  manifest["bodytwin_version"] = options.version;
-  manifest["subject_id"] = subject.id;
-  if (!manifest.contains("steps")) manifest["steps"] = json::object();
-  auto save_manifest = [&] { write_file_atomic(manifest_file.string(), manifest.dump(2) + "\n"); };
+namespace {
 
-  RunSummary summary;
-  std::map<std::string, std::string> output_digest;  // active upstream step -> digest of its outputs
-  bool stopped = false;
-  int active_total = 0, active_index = 0;
-  for (const auto& s : steps) active_total += !s.wanted || s.wanted(subject);
+/// One run over the steps: the output folder, its manifest and the digests
+/// of the outputs of the steps that ran or were cached so far.
+struct Run {
+  const std::vector<Step>& steps;
+  const SubjectFile& subject;
+  const RunOptions& options;
+  fs::path root;
+  fs::path manifest_file;
+  json manifest;
+  std::map<std::string, std::string> output_digest;  ///< active upstream step -> digest of its outputs
 
-  for (const Step& step : steps) {
+  void save_manifest() const { write_file_atomic(manifest_file.string(), manifest.dump(2) + "\n"); }
+  void log(const std::string& tag, const std::string& what) const {
+    if (options.progress) std::cerr << "bodytwin: " << tag << ": " << what << "\n";
+  }
+
+  /// The step's cache key: version, settings, input files' and active
+  /// upstream steps' digests; records them in the manifest entry.
+  std::string cache_key(const Step& step, const StepInputs& in, json& entry) const {
+    Digest key;
+    key.field("version", options.version).field("step", step.name).field("settings", in.settings.dump());
+    entry["inputs"] = json::array();
+    for (const auto& f : in.files) {
+      const std::string d = file_digest(f.path);
+      key.field("input:" + f.key, d);
+      entry["inputs"].push_back({{"key", f.key}, {"path", f.path}, {"digest", d}});
+    }
+    entry["upstream"] = json::object();
+    for (const auto& a : step.after) {
+      auto it = output_digest.find(a);
+      if (it == output_digest.end()) continue;  // upstream step not active for this subject
+      key.field("upstream:" + a, it->second);
+      entry["upstream"][a] = it->second;
+    }
+    entry["settings"] = in.settings;
+    entry["key"] = key.hex();
+    return key.hex();
+  }
+
+  /// True if the manifest holds a successful run with this key whose outputs are unchanged.
+  bool cached(const Step& step, const std::string& key, const fs::path& final_dir) {
+    const json& old = manifest["steps"].contains(step.name) ? manifest["steps"][step.name] : json();
+    if (options.force || !old.is_object() || old.value("status", "") != "ok" || old.value("key", "") != key ||
+        !old.contains("outputs") || json(digest_tree(final_dir)) != old["outputs"])
+      return false;
+    output_digest[step.name] = old.value("output_digest", "");
+    return true;
+  }
+
+  /// Runs the step into its partial folder, publishes it and records it.
+  void execute(const Step& step, const StepInputs& in, const std::string& tag, json& entry, StepReport& rep) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const fs::path final_dir = root / step.name, partial = root / ("." + step.name + ".partial");
+    log(tag, step.title + " ...");
+    fs::remove_all(partial);
+    fs::create_directories(partial);
+    StepContext ctx(subject, root.string(), partial.string(), in);
+    ctx.step_name = step.name;
+    ctx.version = options.version;
+    ctx.quiet = !options.progress;
+    for (const auto& t : steps) ctx.titles[t.name] = t.title;
+    for (const auto& a : step.after)
+      if (output_digest.count(a)) ctx.active_upstream.insert(a);
+    step.run(ctx);
+    const auto outputs = digest_tree(partial);
+    publish(partial, final_dir);
+    rep.status = StepStatus::Ran;
+    rep.seconds = since(t0);
+    entry["status"] = "ok";
+    entry["outputs"] = outputs;
+    entry["output_digest"] = combined(outputs);
+    entry["seconds"] = rep.seconds;
+    entry["message"] = "";
+    output_digest[step.name] = entry["output_digest"];
+    manifest["steps"][step.name] = entry;
+    save_manifest();
+    std::ostringstream t;
+    t << std::fixed << std::setprecision(2) << rep.seconds;
+    log(tag, "done in " + t.str() + " s (" + std::to_string(outputs.size()) + " files in " + final_dir.string() + ")");
+  }
+
+  /// Declares, checks the cache and runs one active step; a failure of the
+  /// user's input is recorded (rep.status Failed) with what to fix.
+  StepReport attempt(const Step& step, const std::string& tag) {
     StepReport rep;
     rep.name = step.name;
-    if (step.wanted && !step.wanted(subject)) {
-      rep.status = StepStatus::Skipped;
-      rep.message = "not requested by the subject file";
-      summary.steps.push_back(rep);
-      continue;
-    }
-    ++active_index;
-    if (stopped) {
-      rep.message = "an earlier step failed";
-      summary.steps.push_back(rep);
-      continue;
-    }
     const auto t0 = std::chrono::steady_clock::now();
-    std::ostringstream tag;
-    tag << "[" << active_index << "/" << active_total << "] " << step.name;
     StepInputs in;
     json entry = json::object();
     const fs::path final_dir = root / step.name, partial = root / ("." + step.name + ".partial");
     try {
       in = step.declare(subject);
-      Digest key;
-      key.field("version", options.version).field("step", step.name).field("settings", in.settings.dump());
-      entry["inputs"] = json::array();
-      for (const auto& f : in.files) {
-        const std::string d = file_digest(f.path);
-        key.field("input:" + f.key, d);
-        entry["inputs"].push_back({{"key", f.key}, {"path", f.path}, {"digest", d}});
-      }
-      entry["upstream"] = json::object();
-      for (const auto& a : step.after) {
-        auto it = output_digest.find(a);
-        if (it == output_digest.end()) continue;  // upstream step not active for this subject
-        key.field("upstream:" + a, it->second);
-        entry["upstream"][a] = it->second;
-      }
-      entry["settings"] = in.settings;
-      rep.key = key.hex();
-      entry["key"] = rep.key;
-
-      const json& old = manifest["steps"].contains(step.name) ? manifest["steps"][step.name] : json();
-      if (!options.force && old.is_object() && old.value("status", "") == "ok" && old.value("key", "") == rep.key &&
-          old.contains("outputs") && json(digest_tree(final_dir)) == old["outputs"]) {
+      rep.key = cache_key(step, in, entry);
+      if (cached(step, rep.key, final_dir)) {
         rep.status = StepStatus::Cached;
-        output_digest[step.name] = old.value("output_digest", "");
-        if (options.progress) std::cerr << "bodytwin: " << tag.str() << ": cached (" << rep.key << ")\n";
-        summary.steps.push_back(rep);
-        continue;
+        log(tag, "cached (" + rep.key + ")");
+        return rep;
       }
-      if (options.progress) std::cerr << "bodytwin: " << tag.str() << ": " << step.title << " ...\n";
-      fs::remove_all(partial);
-      fs::create_directories(partial);
-      StepContext ctx(subject, root.string(), partial.string(), in);
-      ctx.step_name = step.name;
-      ctx.version = options.version;
-      ctx.quiet = !options.progress;
-      for (const auto& t : steps) ctx.titles[t.name] = t.title;
-      for (const auto& a : step.after)
-        if (output_digest.count(a)) ctx.active_upstream.insert(a);
-      step.run(ctx);
-      const auto outputs = digest_tree(partial);
-      publish(partial, final_dir);
-      rep.status = StepStatus::Ran;
-      rep.seconds = since(t0);
-      entry["status"] = "ok";
-      entry["outputs"] = outputs;
-      entry["output_digest"] = combined(outputs);
-      entry["seconds"] = rep.seconds;
-      entry["message"] = "";
-      output_digest[step.name] = entry["output_digest"];
-      manifest["steps"][step.name] = entry;
-      save_manifest();
-      if (options.progress) {
-        std::ostringstream t;
-        t << std::fixed << std::setprecision(2) << rep.seconds;
-        std::cerr << "bodytwin: " << tag.str() << ": done in " << t.str() << " s (" << outputs.size() << " files in "
-                  << final_dir.string() << ")\n";
-      }
+      execute(step, in, tag, entry, rep);
     } catch (const fs::filesystem_error& e) {
       std::error_code ec;
       fs::remove_all(partial, ec);
@@ -279,9 +281,46 @@ RunSummary run_steps(const std::vector<Step>& steps, const SubjectFile& subject,
       entry["message"] = rep.message;
       manifest["steps"][step.name] = entry;
       save_manifest();
-      if (options.progress) std::cerr << "bodytwin: " << tag.str() << ": FAILED\n";
-      summary.message = rep.message;
-      stopped = true;
+      log(tag, "FAILED");
+    }
+    return rep;
+  }
+};
+
+}  // namespace
+
+RunSummary run_steps(const std::vector<Step>& steps, const SubjectFile& subject, const RunOptions& options) {
+  if (const std::string err = options.validate(); !err.empty()) throw InputError(err);
+  check_steps(steps);
+  const auto t_start = std::chrono::steady_clock::now();
+  Run run{steps, subject, options, fs::path(options.out_dir), fs::path(options.out_dir) / "manifest.json", {}, {}};
+  ensure_directory(run.root.string());
+  run.manifest = load_manifest(run.manifest_file);
+  run.manifest["bodytwin_version"] = options.version;
+  run.manifest["subject_id"] = subject.id;
+  if (!run.manifest.contains("steps")) run.manifest["steps"] = json::object();
+
+  RunSummary summary;
+  bool stopped = false;
+  int active_total = 0, active_index = 0;
+  for (const auto& s : steps) active_total += !s.wanted || s.wanted(subject);
+  for (const Step& step : steps) {
+    StepReport rep;
+    rep.name = step.name;
+    const bool active = !step.wanted || step.wanted(subject);
+    if (active) ++active_index;
+    if (!active) {
+      rep.status = StepStatus::Skipped;
+      rep.message = "not requested by the subject file";
+    } else if (stopped) {
+      rep.message = "an earlier step failed";
+    } else {
+      rep =
+          run.attempt(step, "[" + std::to_string(active_index) + "/" + std::to_string(active_total) + "] " + step.name);
+      if (rep.status == StepStatus::Failed) {
+        summary.message = rep.message;
+        stopped = true;
+      }
     }
     summary.steps.push_back(rep);
   }
