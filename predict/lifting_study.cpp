@@ -60,11 +60,8 @@ LiftingStudySummary run_lifting_study(const Model& subject, const MuscleSet& mus
     report(log, "solving lifting " + (with_exo ? "with the " + exo_name : std::string("without exo")));
     tasks.push_back(lifting_task(body, lo, with_exo ? device : Exoskeleton{}));
     const LiftingTask& task = tasks.back();
-    sols.push_back(solve(task.problem, o.solver, task.guess));
+    sols.push_back(solve_case(task.problem, o.solver, task.guess, nullptr, dir, tag, log));
     const Solution& sol = sols.back();
-    report_lines(log, sol.summary.brief() + "\n" + sol.diagnosis.report());
-    write_results_csv(task.problem, sol, dir + "trajectories_" + tag + ".csv");
-    write_results_json(task.problem, sol, dir + "solver_" + tag + ".json");
     const LiftingReport r = lifting_report(task, sol);
     summary[tag] = report_json(r);
     summary[tag]["device_peaks"] = device_peaks_json(r.device_peaks);
@@ -87,13 +84,7 @@ LiftingStudySummary run_lifting_study(const Model& subject, const MuscleSet& mus
     }
   }
   LiftingStudySummary result;
-  // The design is only an optimum if IPOPT reported one for both cases.
-  result.converged = sols[0].summary.converged() && sols[1].summary.converged();
-  for (const auto& s : sols)
-    if (!s.summary.converged() && result.failure.empty()) result.failure = s.summary.brief();
-  design["status"] = summary["exo"]["status"];
-  design["converged"] = result.converged;
-  design["report"] = summary;
+  result.converged = study_status(sols, summary, design, result.failure);
   write_file_atomic(dir + "design.json", design.dump(2) + "\n");
 
   const int ext = 2;

@@ -25,4 +25,27 @@ nlohmann::json device_peaks_json(const std::vector<std::pair<std::string, double
   return out;
 }
 
+Solution solve_case(const Problem& problem, const SolverOptions& solver, const InitialGuess& guess,
+                    const Solution* warm_start, const std::string& dir, const std::string& tag, const Progress& log) {
+  Solution sol = ocp::solve(problem, solver, guess, warm_start);
+  report_lines(log, sol.summary.brief() + "\n" + sol.diagnosis.report());
+  ocp::write_results_csv(problem, sol, dir + "trajectories_" + tag + ".csv");
+  ocp::write_results_json(problem, sol, dir + "solver_" + tag + ".json");
+  return sol;
+}
+
+bool study_status(const std::vector<Solution>& cases, const nlohmann::json& report, nlohmann::json& design,
+                  std::string& failure) {
+  bool converged = true;
+  failure.clear();
+  for (const auto& s : cases) {
+    converged = converged && s.summary.converged();
+    if (!s.summary.converged() && failure.empty()) failure = s.summary.brief();
+  }
+  design["status"] = report["exo"]["status"];
+  design["converged"] = converged;
+  design["report"] = report;
+  return converged;
+}
+
 }  // namespace bodytwin::predict

@@ -128,14 +128,11 @@ WalkingStudySummary run_walking_study(const Model& subject, const MuscleSet& mus
       for (const auto& sp : task.exo.springs)
         if (sp.stiffness.optimise) p[sp.stiffness.index] = std::max(0.0, sp.stiffness.lower);
       const Solution start = with_parameters(sols[0], p);
-      sols.push_back(solve(task.problem, o.solver, task.guess, &start));
+      sols.push_back(solve_case(task.problem, o.solver, task.guess, &start, dir, tag, log));
     } else {
-      sols.push_back(solve(task.problem, o.solver, task.guess));
+      sols.push_back(solve_case(task.problem, o.solver, task.guess, nullptr, dir, tag, log));
     }
     const Solution& sol = sols.back();
-    report_lines(log, sol.summary.brief() + "\n" + sol.diagnosis.report());
-    write_results_csv(task.problem, sol, dir + "trajectories_" + tag + ".csv");
-    write_results_json(task.problem, sol, dir + "solver_" + tag + ".json");
     const WalkingReport r = walking_report(task, sol);
     summary[tag] = report_json(r);
     summary[tag]["device_peaks"] = device_peaks_json(r.device_peaks);
@@ -149,13 +146,8 @@ WalkingStudySummary run_walking_study(const Model& subject, const MuscleSet& mus
     }
   }
   WalkingStudySummary result;
-  result.converged = sols[0].summary.converged() && sols[1].summary.converged();
-  for (const auto& s : sols)
-    if (!s.summary.converged() && result.failure.empty()) result.failure = s.summary.brief();
-  design["status"] = summary["exo"]["status"];
-  design["converged"] = result.converged;
+  result.converged = study_status(sols, summary, design, result.failure);
   design["speed_m_per_s"] = wo.speed;
-  design["report"] = summary;
   write_file_atomic(dir + "design.json", design.dump(2) + "\n");
 
   for (size_t k = 0; k < sols.size(); ++k)
