@@ -1,5 +1,8 @@
-// `bodytwin inspect` and `bodytwin convert`: motion recordings (C3D, TRC, CSV).
+// `bodytwin inspect` and `bodytwin convert`: motion recordings (C3D, TRC, CSV)
+// and OpenSim tables (.mot, .sto).
+#include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -9,6 +12,9 @@
 #include "calib/c3d.hpp"
 #include "calib/filter.hpp"
 #include "calib/gaps.hpp"
+#include "calib/lab_frame.hpp"
+#include "calib/opensim_loads.hpp"
+#include "calib/opensim_table.hpp"
 #include "calib/recording.hpp"
 #include "calib/trc.hpp"
 #include "core/error.hpp"
@@ -23,6 +29,40 @@ struct InspectOptions {
   bool json = false;
 };
 
+bool ends_with(const std::string& path, const std::string& ext) {
+  std::string lower = path;
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return lower.size() >= ext.size() && lower.compare(lower.size() - ext.size(), ext.size(), ext) == 0;
+}
+
+/// An OpenSim table (.mot motion, .sto storage) rather than a marker recording.
+bool is_opensim_table(const std::string& path) { return ends_with(path, ".mot") || ends_with(path, ".sto"); }
+
+void inspect_table(const InspectOptions& o) {
+  const OpenSimTable t = read_opensim_table(o.file);
+  const std::string degrees = !t.in_degrees ? "not stated" : *t.in_degrees ? "yes" : "no";
+  if (o.json) {
+    nlohmann::json j;
+    j["file"] = o.file;
+    j["format"] = "opensim";
+    j["name"] = t.name;
+    j["rows"] = t.time.size();
+    j["columns"] = t.labels;
+    j["time_s"] = {t.time.front(), t.time.back()};
+    j["in_degrees"] = degrees;
+    j["header"] = t.header;
+    j["warnings"] = t.warnings;
+    std::cout << j.dump(2) << "\n";
+    return;
+  }
+  for (const auto& w : t.warnings) std::cerr << "bodytwin: warning: " << w << "\n";
+  std::cout << o.file << " (OpenSim table '" << t.name << "')\n"
+            << "  rows: " << t.time.size() << " from " << std::fixed << std::setprecision(4) << t.time.front() << " to "
+            << t.time.back() << " s, inDegrees: " << degrees << "\n"
+            << "  columns: " << t.labels.size() << "\n";
+  for (const auto& l : t.labels) std::cout << "    " << l << "\n";
+}
+
 nlohmann::json plate_json(const Recording& rec, const ForcePlate& fp) {
   nlohmann::json ch = nlohmann::json::array();
   for (int c : fp.channels) ch.push_back(rec.analogs[static_cast<std::size_t>(c)].label);
@@ -36,6 +76,7 @@ nlohmann::json plate_json(const Recording& rec, const ForcePlate& fp) {
 }
 
 void run_inspect(const InspectOptions& o) {
+  if (is_opensim_table(o.file)) return inspect_table(o);
   const Recording rec = read_recording(o.file);
   const GapReport gaps = gap_report(rec);
   if (o.json) {
@@ -107,9 +148,31 @@ struct ConvertOptions {
   double resample_hz = 0;
   std::string units;
   std::string c3d_storage = "source";
+  std::string rotate;  ///< lab rotation, e.g. "x:90" (calib/lab_frame.hpp)
 };
 
+/// An OpenSim table in, the same table out in OpenSim 4's layout (an old
+/// SIMM header upgraded); nothing else applies to a table.
+void convert_table(const ConvertOptions& o) {
+  if (!is_opensim_table(o.output))
+    throw InputError(o.output + ": an OpenSim table converts to .mot or .sto; give such an output");
+  if (o.fill_gaps > 0 || !o.clusters.empty() || o.filter_hz > 0 || o.resample_hz > 0 || !o.rotate.empty())
+    throw InputError(o.input +
+                     ": --fill-gaps, --cluster, --filter, --resample and --rotate apply to recordings, "
+                     "not to OpenSim tables");
+  std::error_code ec;
+  if (std::filesystem::equivalent(o.input, o.output, ec))
+    throw InputError(o.output + ": is the input; write the converted table to another file");
+  const OpenSimTable t = read_opensim_table(o.input);
+  for (const auto& w : t.warnings) std::cerr << "bodytwin: warning: " << w << "\n";
+  write_opensim_table(t, o.output);
+  std::cerr << "bodytwin: wrote " << o.output << " (" << t.labels.size() << " columns, " << t.time.size() << " rows)\n";
+}
+
 void run_convert(const ConvertOptions& o) {
+  if (is_opensim_table(o.input)) return convert_table(o);
+  const Eigen::Matrix3d lab =
+      o.rotate.empty() ? Eigen::Matrix3d::Identity() : parse_lab_rotation(o.rotate, "--rotate");  // before any work
   Recording rec = read_recording(o.input);
   for (const auto& w : rec.warnings) std::cerr << "bodytwin: warning: " << w << "\n";
   if (o.fill_gaps > 0 || !o.clusters.empty()) {
@@ -137,14 +200,15 @@ void run_convert(const ConvertOptions& o) {
               << o.filter_order << ")\n";
   }
   if (o.resample_hz > 0) rec = resample(rec, o.resample_hz);
-  const std::string lower = [&] {
-    std::string s = o.output;
-    for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return s;
-  }();
-  auto ends = [&](const std::string& e) {
-    return lower.size() >= e.size() && lower.compare(lower.size() - e.size(), e.size(), e) == 0;
-  };
+  if (!o.rotate.empty()) rotate_lab(rec, lab);
+  auto ends = [&](const std::string& e) { return ends_with(o.output, e); };
+  if (is_opensim_table(o.output)) {
+    const OpenSimTable grf = ground_reaction_table(rec);
+    write_opensim_table(grf, o.output);
+    std::cerr << "bodytwin: wrote " << o.output << " (ground reactions of " << rec.force_plates.size() << " plates at "
+              << rec.analog_rate << " Hz, OpenSim external-loads layout)\n";
+    return;
+  }
   if (ends(".trc")) {
     TrcWriteOptions t;
     t.units = o.units;
@@ -168,8 +232,11 @@ void run_convert(const ConvertOptions& o) {
 void setup(CLI::App& app) {
   auto in = std::make_shared<InspectOptions>();
   CLI::App* ci = app.add_subcommand(
-      "inspect", "Summarise a motion recording (C3D, TRC or CSV): markers, gaps, analog, plates, events");
-  ci->add_option("file", in->file, "recording (.c3d, .trc, .csv)")->required()->check(CLI::ExistingFile);
+      "inspect",
+      "Summarise a motion recording (C3D, TRC or CSV: markers, gaps, analog, plates, events) or an OpenSim table");
+  ci->add_option("file", in->file, "recording (.c3d, .trc, .csv) or OpenSim table (.mot, .sto)")
+      ->required()
+      ->check(CLI::ExistingFile);
   ci->add_flag(
       "--json", in->json,
       "print JSON: points, frames, first_frame, point_rate (Hz), analog_channels, analog_rate (Hz), units (file "
@@ -180,9 +247,19 @@ void setup(CLI::App& app) {
 
   auto cv = std::make_shared<ConvertOptions>();
   CLI::App* cc = app.add_subcommand(
-      "convert", "Convert a recording between C3D, TRC and CSV, optionally filling gaps, filtering, resampling");
-  cc->add_option("input", cv->input, "input recording (.c3d, .trc, .csv)")->required()->check(CLI::ExistingFile);
-  cc->add_option("output", cv->output, "output recording (.c3d, .trc, .csv); never the input")->required();
+      "convert",
+      "Convert a recording between C3D, TRC and CSV (filling gaps, filtering, resampling, rotating the lab), or "
+      "write its ground reactions as an OpenSim .mot");
+  cc->add_option("input", cv->input, "input recording (.c3d, .trc, .csv) or OpenSim table (.mot, .sto)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cc->add_option("output", cv->output,
+                 "output: a recording (.c3d, .trc, .csv), or .mot/.sto: the ground reactions of a C3D's force plates "
+                 "as OpenSim external loads (N, m, N·m; an OpenSim table in: the same table); never the input")
+      ->required();
+  cc->add_option("--rotate", cv->rotate,
+                 "rotate the lab frame: rotations about the lab axes in degrees, in order, e.g. x:90 (y-up to z-up), "
+                 "x:-90 (z-up to OpenSim's y-up), z:180 (a walk along -x goes along +x)");
   cc->add_option("--fill-gaps", cv->fill_gaps, "bridge interior gaps up to N frames with cubic splines")
       ->check(CLI::NonNegativeNumber);
   cc->add_option(
@@ -200,6 +277,7 @@ void setup(CLI::App& app) {
   cc->footer(
       "Processing order: gap filling, filtering, resampling. CSV layout: see calib/csv_markers.hpp (metres).\n"
       "Example:\n  bodytwin convert data/c3d/walking5.c3d out/walking5.trc --fill-gaps 10 --filter 6\n"
+      "  bodytwin convert data/c3d/walking5.c3d out/walking5_grf.mot --rotate x:-90   (OpenSim external loads)\n"
       "  bodytwin convert trial.c3d trial.csv --cluster LASI,RASI,LPSI,RPSI --resample 100");
   cc->callback([cv] { run_convert(*cv); });
 }

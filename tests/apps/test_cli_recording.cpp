@@ -1,7 +1,11 @@
 // Black-box tests of `bodytwin inspect` and `bodytwin convert`.
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "tests/support/cli_run.hpp"
 
@@ -76,4 +80,38 @@ TEST(CliRecording, ErrorsAreOneLineWithExitCode1) {
   r = run_bodytwin("inspect " + data("trc/PROVENANCE.md"));
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_EQ(r.err_lines(), 1) << r.err;
+}
+
+TEST(CliRecording, GroundReactionsToOpenSimAndTablesInspected) {
+  const std::string dir = scratch_dir("cli_convert_opensim");
+  // walking5 (z-up lab) into OpenSim's y-up ground: the vertical force becomes ground_force_vy.
+  const auto r = run_bodytwin("convert " + data("c3d/walking5.c3d") + " '" + dir + "/grf.mot' --rotate x:-90");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("OpenSim external-loads layout"), std::string::npos) << r.err;
+  const auto j = nlohmann::json::parse(run_bodytwin("inspect '" + dir + "/grf.mot' --json").out);
+  EXPECT_EQ(j["format"], "opensim");
+  EXPECT_EQ(j["rows"], 8824);  // every analog sample at 2000 Hz
+  ASSERT_EQ(j["columns"].size(), 18u);
+  EXPECT_EQ(j["columns"][1], "ground_force_vy");
+  EXPECT_EQ(j["in_degrees"], "yes");
+  // An old SIMM IK file upgraded to OpenSim 4's header, and the text summary.
+  const auto c = run_bodytwin("convert " + data("opensim/subject01_walk1_ik.mot") + " '" + dir + "/ik.sto'");
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  EXPECT_NE(c.err.find("columns appear twice"), std::string::npos) << c.err;  // the old file's repeated GRF labels
+  const auto t = run_bodytwin("inspect '" + dir + "/ik.sto'");
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_NE(t.out.find("rows: 73 from 0.4000 to 1.6000 s"), std::string::npos) << t.out;
+  EXPECT_NE(t.out.find("knee_angle_r"), std::string::npos);
+  // Bad requests: one line each, nothing written.
+  for (const auto& [args, what] : std::vector<std::pair<std::string, std::string>>{
+           {"convert " + data("c3d/walking5.c3d") + " '" + dir + "/bad.mot' --rotate x90", "--rotate: 'x90'"},
+           {"convert " + data("c3d/sample01_Eb015pi.c3d") + " '" + dir + "/bad.trc' --rotate q:1", "--rotate: 'q:1'"},
+           {"convert " + data("opensim/subject01_walk1_ik.mot") + " '" + dir + "/bad.trc'", "converts to .mot or .sto"},
+           {"convert " + data("trc/exampleFormat.trc") + " '" + dir + "/bad.mot'", "no force plates"}}) {
+    const auto b = run_bodytwin(args);
+    EXPECT_EQ(b.exit_code, 1) << args;
+    EXPECT_EQ(b.err_lines(), 1) << b.err;
+    EXPECT_NE(b.err.find(what), std::string::npos) << b.err;
+  }
+  for (const char* f : {"bad.mot", "bad.trc"}) EXPECT_FALSE(std::filesystem::exists(dir + "/" + f)) << f;
 }

@@ -1,7 +1,11 @@
 // Force plates of real files: the ground reaction must be physically plausible.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
+
 #include "calib/c3d.hpp"
+#include "calib/opensim_table.hpp"
 
 using namespace bodytwin::calib;
 
@@ -61,4 +65,43 @@ TEST(ForcePlates, Sample02ForcesAreUpAndCopOnPlate) {
       }
     }
   }
+}
+
+// walking5 against OpenSim's own extraction of the same file
+// (data/opensim/std_cop_walking5_grfs.sto: force f, centre of pressure p [mm]
+// and free moment m [N·mm] per plate, every 0.05 s, from OpenSim's
+// C3DFileAdapter). Wherever a plate is loaded (Fz > 20 N) they must agree
+// within 1 N, 1 mm and 1 N·m; they agree to the .sto's 8 decimals (measured
+// 5e-9), so the test holds them to 1e-6: any difference in conventions
+// (plate frame, origin sign, COP formula) would show at the newton level.
+TEST(ForcePlates, Walking5AgreesWithOpenSimsExtraction) {
+  const Recording r = read_c3d(c3d("walking5.c3d"));
+  const OpenSimTable os = read_opensim_table(std::string(BODYTWIN_DATA_DIR) + "/opensim/std_cop_walking5_grfs.sto");
+  ASSERT_EQ(r.force_plates.size(), 2u);
+  int loaded = 0;
+  double worst_f = 0, worst_p = 0, worst_m = 0;
+  for (size_t row = 0; row < os.time.size(); ++row) {
+    const long s = std::lround(os.time[row] * r.analog_rate);
+    ASSERT_LT(s, r.analog_samples());
+    for (int p = 0; p < 2; ++p) {
+      const ForcePlate& fp = r.force_plates[p];
+      const std::string n = std::to_string(p + 1);
+      auto col = [&](const char* q, int axis) {
+        return os.values(static_cast<Eigen::Index>(row), os.column(std::string(q) + n + "_" + std::to_string(axis)));
+      };
+      if (col("f", 3) < 20) continue;  // unloaded: the COP is undefined
+      ++loaded;
+      for (int a = 0; a < 3; ++a) {
+        worst_f = std::max(worst_f, std::abs(fp.force(a, s) - col("f", a + 1)));
+        if (a < 2) worst_p = std::max(worst_p, std::abs(1e3 * fp.cop(a, s) - col("p", a + 1)));
+      }
+      worst_m = std::max(worst_m, std::abs(fp.moment(2, s) - 1e-3 * col("m", 3)));
+    }
+  }
+  std::printf("walking5 vs OpenSim at %d loaded samples: force %.3g N, COP %.3g mm, free moment %.3g N·m\n", loaded,
+              worst_f, worst_p, worst_m);
+  EXPECT_GT(loaded, 10);
+  EXPECT_LT(worst_f, 1e-6);
+  EXPECT_LT(worst_p, 1e-6);
+  EXPECT_LT(worst_m, 1e-6);
 }
