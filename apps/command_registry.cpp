@@ -17,9 +17,21 @@ namespace {
 // pipeline over them, then the MRI, optimal-control and exoskeleton commands.
 // The MRI helper program registers only mri-inertia and its hidden
 // pipeline-mri-step; names that a program does not register are skipped.
-const char* const kCommandOrder[] = {
-    "model", "model dynamics",   "scale",       "inspect", "joint-centre", "muscle",        "run",
-    "batch", "identify-muscles", "mri-inertia", "ocp",     "optimize-exo", "track-lifting", "pipeline-mri-step"};
+const char* const kCommandOrder[] = {"model",
+                                     "model dynamics",
+                                     "scale",
+                                     "inspect",
+                                     "joint-centre",
+                                     "ik",
+                                     "muscle",
+                                     "run",
+                                     "batch",
+                                     "identify-muscles",
+                                     "mri-inertia",
+                                     "ocp",
+                                     "optimize-exo",
+                                     "track-lifting",
+                                     "pipeline-mri-step"};
 
 std::vector<std::pair<std::string, CommandSetup>>& registry() {
   static std::vector<std::pair<std::string, CommandSetup>> r;

@@ -1,0 +1,158 @@
+// `bodytwin ik`: inverse kinematics of a motion trial on a scaled model
+// (calib/inverse_kinematics.hpp), written as OpenSim motion, SI CSV, marker
+// errors and their plot.
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "apps/command_registry.hpp"
+#include "calib/inverse_kinematics.hpp"
+#include "calib/opensim_table.hpp"
+#include "calib/recording.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/format.hpp"
+#include "core/svg_plot.hpp"
+#include "model/urdf.hpp"
+
+namespace bodytwin::app {
+namespace {
+
+constexpr double kDeg = 180.0 / 3.14159265358979323846;
+
+struct IkCliOptions {
+  std::string model, trial, weights, frames, out;
+  bool quiet = false;
+};
+
+/// Marker weights from a YAML map `NAME: weight` (dimensionless, >= 0).
+std::map<std::string, double> read_weights(const std::string& path) {
+  std::map<std::string, double> w;
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    throw ParseError(path, std::string("not valid YAML (") + e.what() + ")");
+  }
+  if (!root.IsMap()) throw ParseError(path, "give a map of marker names to weights, e.g. 'LASI: 10'");
+  for (const auto& kv : root) {
+    const std::string name = kv.first.as<std::string>();
+    double v = NAN;
+    try {
+      v = kv.second.as<double>();
+    } catch (const YAML::Exception&) {
+    }
+    if (!(v >= 0 && std::isfinite(v))) throw ParseError(path, name + ": the weight must be a number >= 0");
+    w[name] = v;
+  }
+  return w;
+}
+
+/// OpenSim's motion layout: rotations in degrees (inDegrees=yes), translations in m.
+calib::OpenSimTable motion_table(const Model& m, const calib::IkSummary& s) {
+  calib::OpenSimTable t;
+  t.name = "bodytwin inverse kinematics";
+  t.in_degrees = true;
+  t.labels = s.dofs;
+  t.values = s.q;
+  for (int j = 0; j < m.nv(); ++j)
+    if (m.joint_type[j] == JointType::Revolute) t.values.col(j) *= kDeg;
+  for (const auto& f : s.frames) t.time.push_back(f.time);
+  return t;
+}
+
+std::string si_csv(const calib::IkSummary& s) {
+  std::string out = "time";
+  for (const auto& d : s.dofs) out += "," + d;
+  out += "\n";
+  for (size_t f = 0; f < s.frames.size(); ++f) {
+    out += format_number(s.frames[f].time);
+    for (Eigen::Index j = 0; j < s.q.cols(); ++j) out += "," + format_number(s.q(static_cast<Eigen::Index>(f), j));
+    out += "\n";
+  }
+  return out;
+}
+
+std::string errors_csv(const calib::IkSummary& s) {
+  std::string out = "time,solved,markers,rms_m,max_m,worst_marker,iterations,converged\n";
+  for (const auto& f : s.frames)
+    out += format_number(f.time) + "," + (f.solved ? "1" : "0") + "," + std::to_string(f.markers) + "," +
+           format_number(f.solved ? f.rms : NAN) + "," + format_number(f.solved ? f.max : NAN) + "," + f.worst + "," +
+           std::to_string(f.iterations) + "," + (f.converged ? "1" : "0") + "\n";
+  return out;
+}
+
+std::string errors_svg(const calib::IkSummary& s) {
+  std::vector<double> t, rms, max;
+  for (const auto& f : s.frames)
+    if (f.solved) {
+      t.push_back(f.time);
+      rms.push_back(1e3 * f.rms);
+      max.push_back(1e3 * f.max);
+    }
+  SvgPlot plot("Inverse kinematics: marker errors", "time [s]", "error [mm]");
+  plot.add_line(t, rms, "RMS over markers");
+  plot.add_line(t, max, "largest marker", "", true);
+  return plot.to_svg();
+}
+
+void run(const IkCliOptions& o) {
+  calib::IkOptions io;
+  if (!o.weights.empty()) io.weights = read_weights(o.weights);
+  if (!o.frames.empty()) {
+    const std::vector<double> f = parse_number_list(o.frames, "--frames");
+    if (f.size() != 2 || !(f[0] >= 0 && f[1] >= f[0]) || f[0] != std::floor(f[0]) || f[1] != std::floor(f[1]))
+      throw InputError("--frames: give FIRST,LAST, whole numbers counted from 0 with FIRST <= LAST, e.g. 0,499");
+    io.first_frame = static_cast<long>(f[0]);
+    io.last_frame = static_cast<long>(f[1]);
+  }
+  std::vector<std::string> warnings;
+  const Model model = load_urdf(o.model, {}, &warnings);
+  const calib::Recording trial = calib::read_recording(o.trial);
+  for (const auto& w : trial.warnings) warnings.push_back(w);
+  for (const auto& w : warnings) std::cerr << "bodytwin: warning: " << w << "\n";
+  const calib::IkSummary s = calib::inverse_kinematics(model, trial, io, stderr_progress(o.quiet));
+  for (const auto& w : s.warnings) std::cerr << "bodytwin: warning: " << w << "\n";
+  if (s.solved == 0) throw NumericalError(o.trial + ": no frame had enough of the model's markers; nothing written");
+  std::filesystem::create_directories(o.out);
+  calib::write_opensim_table(motion_table(model, s), o.out + "/ik.mot");
+  write_file_atomic(o.out + "/ik.csv", si_csv(s));
+  write_file_atomic(o.out + "/marker_errors.csv", errors_csv(s));
+  write_file_atomic(o.out + "/marker_errors.svg", errors_svg(s));
+  nlohmann::json j = {{"frames", s.frames.size()}, {"solved", s.solved},           {"converged", s.converged},
+                      {"markers", s.markers},      {"median_rms_m", s.median_rms}, {"worst_rms_m", s.worst_rms},
+                      {"warnings", s.warnings}};
+  std::cout << j.dump(2) << "\n";
+}
+
+void setup(CLI::App& app) {
+  auto o = std::make_shared<IkCliOptions>();
+  CLI::App* c = app.add_subcommand(
+      "ik", "Inverse kinematics: fit a scaled model's markers to a motion trial, frame by frame (Ceres)");
+  c->add_option("--model", o->model, "scaled model with markers (the scale step's URDF)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  c->add_option("--trial", o->trial, "motion trial (.c3d, .trc, .csv)")->required()->check(CLI::ExistingFile);
+  c->add_option("--weights", o->weights, "YAML map of marker weights, e.g. 'LASI: 10' (default 1 each)")
+      ->check(CLI::ExistingFile);
+  c->add_option("--frames", o->frames, "FIRST,LAST frames to fit, 0-based inclusive (default: all)");
+  c->add_flag("-q,--quiet", o->quiet, "no progress lines");
+  c->add_option("-o,--output", o->out, "output folder")->required();
+  c->footer(
+      "Writes OUT/ik.mot (OpenSim motion: time and one column per DoF, rotations in degrees, translations\n"
+      "in m), OUT/ik.csv (the same in SI: rad, m), OUT/marker_errors.csv (per frame: markers used, RMS and\n"
+      "largest error [m] and which marker, Ceres iterations) and OUT/marker_errors.svg. Prints a JSON\n"
+      "summary (median and worst RMS [m]). A marker missing in a frame is left out of that frame; a frame\n"
+      "with fewer than 4 of the model's markers is not solved (NaN). Exits 1 if no frame can be solved.\n"
+      "Example:\n"
+      "  bodytwin ik --model out/scaling/model.urdf --trial data/c3d/walking5.c3d -o out/ik");
+  c->callback([o] { run(*o); });
+}
+
+const bool registered = register_command("ik", &setup);
+
+}  // namespace
+}  // namespace bodytwin::app

@@ -1,0 +1,260 @@
+#include "calib/inverse_kinematics.hpp"
+
+#include <ceres/ceres.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/error.hpp"
+#include "core/format.hpp"
+#include "model/kinematics.hpp"
+
+namespace bodytwin::calib {
+
+namespace {
+
+/// A model marker with the trial marker it is fitted to.
+struct Pair {
+  int model_marker = -1;
+  int trial_marker = -1;
+  double sqrt_weight = 1;
+};
+
+/// One visible marker of one frame.
+struct Target {
+  int body = -1;
+  Eigen::Vector3d local, measured;
+  double sqrt_weight = 1;
+};
+
+/// r = √w (p(q) − x) for every target, 3 rows each; the Jacobian is the
+/// point Jacobian (RBDA eq. 3.39, model/kinematics.hpp) times √w.
+class MarkerCost : public ceres::CostFunction {
+ public:
+  MarkerCost(const Model& model, Data& data, const std::vector<Target>& targets)
+      : model_(model), data_(data), targets_(targets) {
+    set_num_residuals(3 * static_cast<int>(targets.size()));
+    mutable_parameter_block_sizes()->push_back(model.nv());
+  }
+  bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
+    const int nv = model_.nv();
+    const Eigen::Map<const Eigen::VectorXd> q(parameters[0], nv);
+    forward_kinematics(model_, data_, q);
+    for (size_t k = 0; k < targets_.size(); ++k) {
+      const Target& t = targets_[k];
+      const Eigen::Vector3d r = t.sqrt_weight * (point_position(data_, t.body, t.local) - t.measured);
+      for (int a = 0; a < 3; ++a) residuals[3 * k + a] = r[a];
+      if (jacobians && jacobians[0]) {
+        point_jacobian6(model_, data_, t.body, Eigen::Vector3d(t.local), J6_);
+        for (int a = 0; a < 3; ++a)
+          for (int j = 0; j < nv; ++j) jacobians[0][(3 * k + a) * nv + j] = t.sqrt_weight * J6_(3 + a, j);
+      }
+    }
+    return true;
+  }
+
+ private:
+  const Model& model_;
+  Data& data_;
+  const std::vector<Target>& targets_;
+  mutable Eigen::MatrixXd J6_;
+};
+
+/// The model's markers that the trial has, with their weights.
+std::vector<Pair> pair_markers(const Model& model, const Recording& trial, const IkOptions& o,
+                               std::vector<std::string>& warnings) {
+  std::vector<Pair> pairs;
+  std::string unused;
+  for (const auto& m : trial.markers)
+    if (model.marker_index(m.name) < 0) unused += (unused.empty() ? "" : ", ") + m.name;
+  for (int i = 0; i < static_cast<int>(model.markers.size()); ++i) {
+    const int t = trial.find_marker(model.markers[i].name);
+    if (t < 0) continue;
+    const auto w = o.weights.find(model.markers[i].name);
+    pairs.push_back({i, t, std::sqrt(w == o.weights.end() ? o.default_weight : w->second)});
+  }
+  if (!unused.empty()) warnings.push_back(trial.source + ": markers not in the model, not fitted: " + unused);
+  if (static_cast<int>(pairs.size()) < o.min_markers) {
+    std::string model_names;
+    for (const auto& m : model.markers) model_names += (model_names.empty() ? "" : ", ") + m.name;
+    throw InputError(trial.source + ": only " + std::to_string(pairs.size()) + " of the model's markers (" +
+                     (model_names.empty() ? "none: scale the model with a marker set" : model_names) +
+                     ") are in the trial; IK needs at least " + std::to_string(o.min_markers) +
+                     " (rename the trial's markers or scale the model with the trial's marker set)");
+  }
+  return pairs;
+}
+
+std::vector<Target> frame_targets(const Model& model, const Recording& trial, const std::vector<Pair>& pairs,
+                                  Eigen::Index f) {
+  std::vector<Target> targets;
+  for (const Pair& p : pairs) {
+    const Marker& m = trial.markers[p.trial_marker];
+    if (!m.visible(f)) continue;
+    const auto& mk = model.markers[p.model_marker];
+    targets.push_back({mk.body, mk.position, m.at(f), p.sqrt_weight});
+  }
+  return targets;
+}
+
+struct Fit {
+  double cost = 0;
+  int iterations = 0;
+  bool converged = false;
+};
+
+/// One Ceres solve from q (updated in place), joint limits as bounds.
+Fit solve_frame(const Model& model, Data& data, const std::vector<Target>& targets, const IkOptions& o,
+                Eigen::VectorXd& q) {
+  ceres::Problem::Options po;
+  po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
+  ceres::Problem problem(po);
+  problem.AddResidualBlock(new MarkerCost(model, data, targets), nullptr, q.data());
+  for (int j = 0; j < model.nv(); ++j) {
+    if (std::isfinite(model.q_min[j])) problem.SetParameterLowerBound(q.data(), j, model.q_min[j]);
+    if (std::isfinite(model.q_max[j])) problem.SetParameterUpperBound(q.data(), j, model.q_max[j]);
+  }
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = o.max_iterations;
+  so.function_tolerance = 1e-12;
+  so.gradient_tolerance = 1e-12;
+  so.parameter_tolerance = 1e-10;
+  so.num_threads = 1;
+  so.logging_type = ceres::SILENT;
+  ceres::Solver::Summary s;
+  ceres::Solve(so, &problem, &s);
+  return {s.final_cost, static_cast<int>(s.iterations.size()) - 1, s.termination_type == ceres::CONVERGENCE};
+}
+
+/// The first frame's start: the pelvis on the markers' centroid, facing each
+/// of four headings (about the vertical root DoF); the best fit is kept.
+Fit solve_first_frame(const Model& model, Data& data, const std::vector<Target>& targets, const IkOptions& o,
+                      Eigen::VectorXd& q) {
+  const int tx = model.dof_index("root_tx"), ty = model.dof_index("root_ty"), tz = model.dof_index("root_tz");
+  const int yaw = model.dof_index("root_rotation");
+  Fit best{HUGE_VAL, 0, false};
+  Eigen::VectorXd best_q = q;
+  for (int heading = 0; heading < (yaw >= 0 ? 4 : 1); ++heading) {
+    Eigen::VectorXd start = q;
+    if (yaw >= 0) start[yaw] = heading * M_PI / 2;
+    if (tx >= 0 && ty >= 0 && tz >= 0) {
+      forward_kinematics(model, data, start);
+      Eigen::Vector3d shift = Eigen::Vector3d::Zero();
+      for (const Target& t : targets) shift += t.measured - point_position(data, t.body, t.local);
+      shift /= static_cast<double>(targets.size());
+      start[tx] += shift.x();
+      start[ty] += shift.y();
+      start[tz] += shift.z();
+    }
+    const Fit f = solve_frame(model, data, targets, o, start);
+    if (f.cost < best.cost) {
+      best = f;
+      best_q = start;
+    }
+  }
+  q = best_q;
+  return best;
+}
+
+void frame_errors(const Model& model, Data& data, const std::vector<Target>& targets,
+                  const std::vector<std::string>& names, const Eigen::VectorXd& q, IkFrame& out) {
+  forward_kinematics(model, data, q);
+  double ss = 0;
+  for (size_t k = 0; k < targets.size(); ++k) {
+    const double e = (point_position(data, targets[k].body, targets[k].local) - targets[k].measured).norm();
+    ss += e * e;
+    if (e >= out.max) {
+      out.max = e;
+      out.worst = names[k];
+    }
+  }
+  out.rms = std::sqrt(ss / static_cast<double>(targets.size()));
+}
+
+void summarise(IkSummary& s) {
+  std::vector<double> rms;
+  int unsolved = 0, unconverged = 0;
+  for (const auto& f : s.frames) {
+    if (!f.solved) {
+      ++unsolved;
+      continue;
+    }
+    rms.push_back(f.rms);
+    s.worst_rms = std::max(s.worst_rms, f.rms);
+    if (!f.converged) ++unconverged;
+  }
+  s.solved = static_cast<int>(rms.size());
+  s.converged = s.solved - unconverged;
+  if (!rms.empty()) {
+    std::nth_element(rms.begin(), rms.begin() + rms.size() / 2, rms.end());
+    s.median_rms = rms[rms.size() / 2];
+  }
+  if (unsolved > 0)
+    s.warnings.push_back(std::to_string(unsolved) + " frames had too few markers and were not solved (q is NaN)");
+  if (unconverged > 0)
+    s.warnings.push_back(std::to_string(unconverged) +
+                         " frames stopped at the iteration limit before Ceres reported convergence");
+}
+
+}  // namespace
+
+std::string IkOptions::validate() const {
+  if (!(default_weight > 0 && std::isfinite(default_weight))) return "default marker weight must be > 0";
+  for (const auto& [name, w] : weights)
+    if (!(w >= 0 && std::isfinite(w))) return "weight of marker '" + name + "' must be >= 0";
+  if (min_markers < 1) return "min_markers must be >= 1";
+  if (!(min_fraction >= 0 && min_fraction <= 1)) return "min_fraction must lie in [0, 1]";
+  if (first_frame < 0 || (last_frame >= 0 && last_frame < first_frame))
+    return "frames: give 0 <= first <= last (0-based)";
+  if (max_iterations < 1) return "max_iterations must be >= 1";
+  return "";
+}
+
+IkSummary inverse_kinematics(const Model& model, const Recording& trial, const IkOptions& o, const Progress& progress) {
+  if (const std::string bad = o.validate(); !bad.empty()) throw InputError("inverse kinematics: " + bad);
+  IkSummary s;
+  const std::vector<Pair> pairs = pair_markers(model, trial, o, s.warnings);
+  for (const Pair& p : pairs) s.markers.push_back(model.markers[p.model_marker].name);
+  const Eigen::Index last =
+      o.last_frame < 0 ? trial.frames() - 1 : std::min<Eigen::Index>(o.last_frame, trial.frames() - 1);
+  if (o.first_frame > last)
+    throw InputError(trial.source + ": frames from " + std::to_string(o.first_frame) + ": the trial has " +
+                     std::to_string(trial.frames()) + " frames (0-based)");
+  s.dofs = model.dof_name;
+  const Eigen::Index n = last - o.first_frame + 1;
+  s.q = Eigen::MatrixXd::Constant(n, model.nv(), NAN);
+  Data data(model);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(model.nv());
+  for (int j = 0; j < model.nv(); ++j) q[j] = std::clamp(0.0, model.q_min[j], model.q_max[j]);
+  bool started = false;
+  const int needed =
+      std::max(o.min_markers, static_cast<int>(std::ceil(o.min_fraction * static_cast<double>(pairs.size()))));
+  for (Eigen::Index r = 0; r < n; ++r) {
+    const Eigen::Index f = o.first_frame + r;
+    IkFrame fr;
+    fr.time = trial.time[f];
+    const std::vector<Target> targets = frame_targets(model, trial, pairs, f);
+    fr.markers = static_cast<int>(targets.size());
+    if (fr.markers >= needed) {
+      const Fit fit = started ? solve_frame(model, data, targets, o, q) : solve_first_frame(model, data, targets, o, q);
+      started = true;
+      fr.solved = true;
+      fr.iterations = fit.iterations;
+      fr.converged = fit.converged;
+      std::vector<std::string> names;
+      for (const Pair& p : pairs)
+        if (trial.markers[p.trial_marker].visible(f)) names.push_back(model.markers[p.model_marker].name);
+      frame_errors(model, data, targets, names, q, fr);
+      s.q.row(r) = q.transpose();
+    }
+    s.frames.push_back(fr);
+    if (progress && (r + 1) % std::max<Eigen::Index>(1, n / 10) == 0)
+      report(progress, "inverse kinematics: frame " + std::to_string(r + 1) + " of " + std::to_string(n) +
+                           ", marker RMS " + format_significant(1e3 * fr.rms, 3) + " mm");
+  }
+  summarise(s);
+  return s;
+}
+
+}  // namespace bodytwin::calib
