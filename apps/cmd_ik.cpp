@@ -10,6 +10,7 @@
 
 #include "apps/command_registry.hpp"
 #include "calib/inverse_kinematics.hpp"
+#include "calib/motion_table.hpp"
 #include "calib/opensim_table.hpp"
 #include "calib/recording.hpp"
 #include "core/atomic_file.hpp"
@@ -64,18 +65,6 @@ calib::OpenSimTable motion_table(const Model& m, const calib::IkSummary& s) {
   return t;
 }
 
-std::string si_csv(const calib::IkSummary& s) {
-  std::string out = "time";
-  for (const auto& d : s.dofs) out += "," + d;
-  out += "\n";
-  for (size_t f = 0; f < s.frames.size(); ++f) {
-    out += format_number(s.frames[f].time);
-    for (Eigen::Index j = 0; j < s.q.cols(); ++j) out += "," + format_number(s.q(static_cast<Eigen::Index>(f), j));
-    out += "\n";
-  }
-  return out;
-}
-
 std::string errors_csv(const calib::IkSummary& s) {
   std::string out = "time,solved,markers,rms_m,max_m,worst_marker,iterations,converged\n";
   for (const auto& f : s.frames)
@@ -119,7 +108,9 @@ void run(const IkCliOptions& o) {
   if (s.solved == 0) throw NumericalError(o.trial + ": no frame had enough of the model's markers; nothing written");
   std::filesystem::create_directories(o.out);
   calib::write_opensim_table(motion_table(model, s), o.out + "/ik.mot");
-  write_file_atomic(o.out + "/ik.csv", si_csv(s));
+  calib::OpenSimTable si = motion_table(model, s);
+  si.values = s.q;  // SI: rad, m
+  write_file_atomic(o.out + "/ik.csv", calib::motion_csv_text(si));
   write_file_atomic(o.out + "/marker_errors.csv", errors_csv(s));
   write_file_atomic(o.out + "/marker_errors.svg", errors_svg(s));
   nlohmann::json j = {{"frames", s.frames.size()}, {"solved", s.solved},           {"converged", s.converged},

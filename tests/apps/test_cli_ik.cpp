@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "calib/motion_table.hpp"
 #include "calib/opensim_table.hpp"
 #include "tests/support/cli_run.hpp"
 
@@ -47,10 +48,39 @@ TEST(CliIk, Walking5MarkersFitWithin2cmAndTheMotionIsOpenSimReadable) {
   const double knee_peak = mot.values.col(knee).maxCoeff();
   EXPECT_GT(knee_peak, 10.0);  // degrees: a walking knee bends
   EXPECT_LT(knee_peak, 80.0);
+  // The same motion in SI: radians in ik.csv.
+  const bodytwin::calib::OpenSimTable si = bodytwin::calib::read_motion_table(dir + "/ik/ik.csv");
+  ASSERT_EQ(si.labels, mot.labels);
+  EXPECT_NEAR(si.values(5, knee) * 180 / M_PI, mot.values(5, knee), 1e-9);
   std::ifstream errors(dir + "/ik/marker_errors.csv");
   std::string header;
   std::getline(errors, header);
   EXPECT_EQ(header, "time,solved,markers,rms_m,max_m,worst_marker,iterations,converged");
+  // Inverse dynamics of that motion with the trial's plates: OpenSim storage
+  // and the identify-muscles CSV, each plate on the foot standing on it (in
+  // this window the left foot pushes off plate 1 and the right foot lands on
+  // plate 2: data/opensim/std_walking5_grfs.sto).
+  const auto id = run_bodytwin("id --model '" + dir + "/subject/scaling/model.urdf' --motion '" + dir +
+                               "/ik/ik.mot' --forces " + data("c3d/walking5.c3d") + " -o '" + dir + "/id'");
+  ASSERT_EQ(id.exit_code, 0) << id.err;
+  const auto k = nlohmann::json::parse(id.out);
+  EXPECT_EQ(k["samples"], 80);
+  ASSERT_EQ(k["plates"].size(), 2u);
+  EXPECT_EQ(k["plates"][0]["body"], "foot_l");
+  EXPECT_EQ(k["plates"][1]["body"], "foot_r");
+  EXPECT_GT(k["plates"][0]["samples"].get<int>(), 10);  // the left foot leaves plate 1 at about 2.48 s
+  EXPECT_GT(k["plates"][1]["samples"].get<int>(), 40);
+  const bodytwin::calib::OpenSimTable sto = bodytwin::calib::read_opensim_table(dir + "/id/id.sto");
+  EXPECT_EQ(sto.labels.size(), 39u);
+  EXPECT_GE(sto.column("ankle_flexion_l_moment"), 0);
+  EXPECT_GE(sto.column("root_tz_force"), 0);
+  // Left stance: the plantarflexors hold the body (negative = plantarflexion in the template's signs).
+  EXPECT_LT(sto.values.col(sto.column("ankle_flexion_l_moment")).minCoeff(), -20.0);
+  std::ifstream csv(dir + "/id/id.csv");
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("time,q_root_tx,", 0), 0u) << header.substr(0, 60);
+  EXPECT_NE(header.find(",qdot_knee_flexion_r,"), std::string::npos);
+  EXPECT_NE(header.find(",tau_ankle_flexion_r"), std::string::npos);
   // A trial whose markers the model does not have: one line, exit 1, nothing written.
   const auto bad = run_bodytwin("ik --model '" + dir + "/subject/scaling/model.urdf' --trial " +
                                 data("trc/exampleFormat.trc") + " -o '" + dir + "/bad'");
