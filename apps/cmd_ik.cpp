@@ -9,20 +9,15 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/command_registry.hpp"
+#include "apps/pipeline/motion_outputs.hpp"
 #include "calib/inverse_kinematics.hpp"
-#include "calib/motion_table.hpp"
-#include "calib/opensim_table.hpp"
 #include "calib/recording.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
-#include "core/format.hpp"
-#include "core/svg_plot.hpp"
 #include "model/urdf.hpp"
 
 namespace bodytwin::app {
 namespace {
-
-constexpr double kDeg = 180.0 / 3.14159265358979323846;
 
 struct IkCliOptions {
   std::string model, trial, weights, frames, out;
@@ -52,42 +47,6 @@ std::map<std::string, double> read_weights(const std::string& path) {
   return w;
 }
 
-/// OpenSim's motion layout: rotations in degrees (inDegrees=yes), translations in m.
-calib::OpenSimTable motion_table(const Model& m, const calib::IkSummary& s) {
-  calib::OpenSimTable t;
-  t.name = "bodytwin inverse kinematics";
-  t.in_degrees = true;
-  t.labels = s.dofs;
-  t.values = s.q;
-  for (int j = 0; j < m.nv(); ++j)
-    if (m.joint_type[j] == JointType::Revolute) t.values.col(j) *= kDeg;
-  for (const auto& f : s.frames) t.time.push_back(f.time);
-  return t;
-}
-
-std::string errors_csv(const calib::IkSummary& s) {
-  std::string out = "time,solved,markers,rms_m,max_m,worst_marker,iterations,converged\n";
-  for (const auto& f : s.frames)
-    out += format_number(f.time) + "," + (f.solved ? "1" : "0") + "," + std::to_string(f.markers) + "," +
-           format_number(f.solved ? f.rms : NAN) + "," + format_number(f.solved ? f.max : NAN) + "," + f.worst + "," +
-           std::to_string(f.iterations) + "," + (f.converged ? "1" : "0") + "\n";
-  return out;
-}
-
-std::string errors_svg(const calib::IkSummary& s) {
-  std::vector<double> t, rms, max;
-  for (const auto& f : s.frames)
-    if (f.solved) {
-      t.push_back(f.time);
-      rms.push_back(1e3 * f.rms);
-      max.push_back(1e3 * f.max);
-    }
-  SvgPlot plot("Inverse kinematics: marker errors", "time [s]", "error [mm]");
-  plot.add_line(t, rms, "RMS over markers");
-  plot.add_line(t, max, "largest marker", "", true);
-  return plot.to_svg();
-}
-
 void run(const IkCliOptions& o) {
   calib::IkOptions io;
   if (!o.weights.empty()) io.weights = read_weights(o.weights);
@@ -107,16 +66,10 @@ void run(const IkCliOptions& o) {
   for (const auto& w : s.warnings) std::cerr << "bodytwin: warning: " << w << "\n";
   if (s.solved == 0) throw NumericalError(o.trial + ": no frame had enough of the model's markers; nothing written");
   std::filesystem::create_directories(o.out);
-  calib::write_opensim_table(motion_table(model, s), o.out + "/ik.mot");
-  calib::OpenSimTable si = motion_table(model, s);
-  si.values = s.q;  // SI: rad, m
-  write_file_atomic(o.out + "/ik.csv", calib::motion_csv_text(si));
-  write_file_atomic(o.out + "/marker_errors.csv", errors_csv(s));
-  write_file_atomic(o.out + "/marker_errors.svg", errors_svg(s));
-  nlohmann::json j = {{"frames", s.frames.size()}, {"solved", s.solved},           {"converged", s.converged},
-                      {"markers", s.markers},      {"median_rms_m", s.median_rms}, {"worst_rms_m", s.worst_rms},
-                      {"warnings", s.warnings}};
-  std::cout << j.dump(2) << "\n";
+  pipeline::write_ik_files(model, s, "", [&](const std::string& name, const std::string& text) {
+    write_file_atomic(o.out + "/" + name, text);
+  });
+  std::cout << pipeline::ik_json(s).dump(2) << "\n";
 }
 
 void setup(CLI::App& app) {

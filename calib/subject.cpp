@@ -146,7 +146,7 @@ SubjectDescription parse_subject(const std::string& yaml_text, const std::string
   try {
     r.only_keys(root, "",
                 {"subject", "measurements", "marker_set", "static_trial", "functional_trials", "mri", "dynamometer",
-                 "muscle_identification", "exoskeleton"});
+                 "muscle_identification", "exoskeleton", "motion_trials"});
 
     const YAML::Node subj = r.require(root, "subject", "");
     r.only_keys(subj, "subject", {"id", "mass_kg", "stature_m", "sex"});

@@ -96,7 +96,7 @@ Step export_step() {
 }
 
 std::vector<Step> standard_steps() {
-  return {joint_centres_step(), scaling_step(), mri_step(),         muscles_step(),
+  return {joint_centres_step(), scaling_step(), mri_step(),         motion_step(), muscles_step(),
           identify_step(),      export_step(),  exoskeleton_step(), report_step()};
 }
 

@@ -40,6 +40,7 @@ std::vector<Step> standard_steps();
 Step joint_centres_step();  ///< step_joint_centres.cpp
 Step scaling_step();        ///< step_scaling.cpp
 Step mri_step();            ///< step_mri.cpp
+Step motion_step();         ///< step_motion.cpp
 Step muscles_step();        ///< step_muscles.cpp
 Step identify_step();       ///< step_identify.cpp
 Step export_step();

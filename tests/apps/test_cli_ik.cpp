@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -91,3 +92,52 @@ TEST(CliIk, Walking5MarkersFitWithin2cmAndTheMotionIsOpenSimReadable) {
 }
 
 }  // namespace
+
+namespace {
+
+/// walking5.yaml with its trial path made absolute and `extra` appended, in `dir`.
+std::string subject_with(const std::string& dir, const std::string& extra) {
+  std::ifstream in(std::string(BODYTWIN_DATA_DIR) + "/subjects/walking5.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  const std::string rel = "../c3d/walking5.c3d", abs = std::string(BODYTWIN_DATA_DIR) + "/c3d/walking5.c3d";
+  for (size_t at = yaml.find(rel); at != std::string::npos; at = yaml.find(rel, at)) yaml.replace(at, rel.size(), abs);
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/walking5.yaml") << yaml << extra;
+  return dir + "/walking5.yaml";
+}
+
+}  // namespace
+
+// `bodytwin run` with a motion_trials section: the motion step runs IK and ID
+// of the trial on the scaled model (the same files as the commands), and a
+// second run is a cache hit.
+TEST(PipelineMotion, MotionTrialsGetIkAndIdAndAreCached) {
+  const std::string dir = scratch_dir("pipeline_motion");
+  const std::string abs = std::string(BODYTWIN_DATA_DIR) + "/c3d/walking5.c3d";
+  const std::string yaml =
+      subject_with(dir, "motion_trials:\n  - file: " + abs + "\n    frames: [600, 679]\n    filter_hz: 6\n");
+  const auto r = run_bodytwin("run '" + yaml + "' -o '" + dir + "/out' -q");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f :
+       {"0_walking5.ik.mot", "0_walking5.ik.csv", "0_walking5.marker_errors.csv", "0_walking5.marker_errors.svg",
+        "0_walking5.id.sto", "0_walking5.id.csv", "0_walking5.moments.svg", "motion.json"})
+    EXPECT_TRUE(std::filesystem::exists(dir + "/out/motion/" + f)) << f;
+  std::ifstream in(dir + "/out/motion/motion.json");
+  const auto j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["model"], "scaling/model.urdf");
+  ASSERT_EQ(j["trials"].size(), 1u);
+  EXPECT_EQ(j["trials"][0]["ik"]["solved"], 80);
+  EXPECT_LT(j["trials"][0]["ik"]["worst_rms_m"].get<double>(), 0.02);
+  EXPECT_EQ(j["trials"][0]["id"]["plates"][1]["body"], "foot_r");
+  const auto again = run_bodytwin("run '" + yaml + "' -o '" + dir + "/out'");
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_NE(again.err.find("motion: cached"), std::string::npos) << again.err;
+  // A typo in the section: one line naming the key, the step fails, nothing half-written.
+  const std::string bad = subject_with(dir + "/bad", "motion_trials:\n  - file: " + abs + "\n    frame: [1, 2]\n");
+  const auto b = run_bodytwin("run '" + bad + "' -o '" + dir + "/bad/out' -q");
+  EXPECT_EQ(b.exit_code, 1);
+  EXPECT_NE(b.err.find("motion_trials.0.frame: unknown key (use file, frames, filter_hz)"), std::string::npos) << b.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/bad/out/motion/motion.json"));
+}

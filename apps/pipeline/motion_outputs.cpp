@@ -1,0 +1,164 @@
+#include "apps/pipeline/motion_outputs.hpp"
+
+#include <cmath>
+
+#include "calib/motion_table.hpp"
+#include "core/error.hpp"
+#include "core/format.hpp"
+#include "core/svg_plot.hpp"
+
+namespace bodytwin::pipeline {
+
+namespace {
+
+constexpr double kDeg = 180.0 / 3.14159265358979323846;
+
+/// OpenSim's motion layout: rotations in degrees (inDegrees=yes), translations in m.
+calib::OpenSimTable motion_table(const Model& m, const calib::IkSummary& s) {
+  calib::OpenSimTable t;
+  t.name = "bodytwin inverse kinematics";
+  t.in_degrees = true;
+  t.labels = s.dofs;
+  t.values = s.q;
+  for (int j = 0; j < m.nv(); ++j)
+    if (m.joint_type[j] == JointType::Revolute) t.values.col(j) *= kDeg;
+  for (const auto& f : s.frames) t.time.push_back(f.time);
+  return t;
+}
+
+std::string errors_csv(const calib::IkSummary& s) {
+  std::string out = "time,solved,markers,rms_m,max_m,worst_marker,iterations,converged\n";
+  for (const auto& f : s.frames)
+    out += format_number(f.time) + "," + (f.solved ? "1" : "0") + "," + std::to_string(f.markers) + "," +
+           format_number(f.solved ? f.rms : NAN) + "," + format_number(f.solved ? f.max : NAN) + "," + f.worst + "," +
+           std::to_string(f.iterations) + "," + (f.converged ? "1" : "0") + "\n";
+  return out;
+}
+
+std::string errors_svg(const calib::IkSummary& s) {
+  std::vector<double> t, rms, max;
+  for (const auto& f : s.frames)
+    if (f.solved) {
+      t.push_back(f.time);
+      rms.push_back(1e3 * f.rms);
+      max.push_back(1e3 * f.max);
+    }
+  SvgPlot plot("Inverse kinematics: marker errors", "time [s]", "error [mm]");
+  plot.add_line(t, rms, "RMS over markers");
+  plot.add_line(t, max, "largest marker", "", true);
+  return plot.to_svg();
+}
+
+/// OpenSim's ID storage: `<dof>_moment` [N·m] for hinges, `<dof>_force` [N] for slides.
+calib::OpenSimTable storage(const Model& m, const calib::IdSummary& s) {
+  calib::OpenSimTable t;
+  t.name = "Inverse Dynamics";
+  t.in_degrees = false;
+  for (int j = 0; j < m.nv(); ++j)
+    t.labels.push_back(m.dof_name[j] + (m.joint_type[j] == JointType::Revolute ? "_moment" : "_force"));
+  t.time = s.time;
+  t.values = s.tau;
+  return t;
+}
+
+/// The `--inverse-dynamics` CSV of identify-muscles: time, q_DOF, qdot_DOF, tau_DOF (SI).
+std::string identify_csv(const calib::IdSummary& s) {
+  std::string out = "time";
+  for (const char* p : {"q_", "qdot_", "tau_"})
+    for (const auto& d : s.dofs) out += "," + std::string(p) + d;
+  out += "\n";
+  for (size_t r = 0; r < s.time.size(); ++r) {
+    out += format_number(s.time[r]);
+    for (const Eigen::MatrixXd* x : {&s.q, &s.qd, &s.tau})
+      for (Eigen::Index j = 0; j < x->cols(); ++j) out += "," + format_number((*x)(static_cast<Eigen::Index>(r), j));
+    out += "\n";
+  }
+  return out;
+}
+
+std::string moments_svg(const Model& m, const calib::IdSummary& s) {
+  SvgPlot plot("Inverse dynamics: joint moments (right leg, lumbar)", "time [s]", "moment [N·m]");
+  for (const char* dof : {"hip_flexion_r", "knee_flexion_r", "ankle_flexion_r", "lumbar_flexion"}) {
+    const int j = m.dof_index(dof);
+    if (j < 0) continue;
+    std::vector<double> y(s.tau.col(j).data(), s.tau.col(j).data() + s.tau.rows());
+    plot.add_line(s.time, y, dof);
+  }
+  return plot.to_svg();
+}
+
+}  // namespace
+
+calib::OpenSimTable ik_motion_si(const calib::IkSummary& s) {
+  calib::OpenSimTable t;
+  t.name = "bodytwin inverse kinematics";
+  t.in_degrees = false;
+  t.labels = s.dofs;
+  t.values = s.q;
+  for (const auto& f : s.frames) t.time.push_back(f.time);
+  return t;
+}
+
+void write_ik_files(const Model& model, const calib::IkSummary& ik, const std::string& prefix, const WriteFile& write) {
+  write(prefix + "ik.mot", calib::opensim_table_text(motion_table(model, ik)));
+  write(prefix + "ik.csv", calib::motion_csv_text(ik_motion_si(ik)));
+  write(prefix + "marker_errors.csv", errors_csv(ik));
+  write(prefix + "marker_errors.svg", errors_svg(ik));
+}
+
+void write_id_files(const Model& model, const calib::IdSummary& id, const std::string& prefix, const WriteFile& write) {
+  write(prefix + "id.sto", calib::opensim_table_text(storage(model, id)));
+  write(prefix + "id.csv", identify_csv(id));
+  write(prefix + "moments.svg", moments_svg(model, id));
+}
+
+nlohmann::json ik_json(const calib::IkSummary& s) {
+  return {{"frames", s.frames.size()}, {"solved", s.solved},           {"converged", s.converged},
+          {"markers", s.markers},      {"median_rms_m", s.median_rms}, {"worst_rms_m", s.worst_rms},
+          {"warnings", s.warnings}};
+}
+
+nlohmann::json id_json(const calib::IdSummary& s) {
+  nlohmann::json j = {{"samples", s.time.size()},
+                      {"residual_force_rms_N", s.residual_force_rms},
+                      {"residual_moment_rms_Nm", s.residual_moment_rms},
+                      {"residual_force_rms_percent_body_weight", 100 * s.residual_force_rms / s.body_weight},
+                      {"supported_samples", s.supported_samples},
+                      {"supported_residual_force_rms_N", s.supported_force_rms},
+                      {"supported_residual_moment_rms_Nm", s.supported_moment_rms},
+                      {"supported_residual_force_rms_percent_body_weight", 100 * s.supported_force_rms / s.body_weight},
+                      {"plates", nlohmann::json::array()},
+                      {"warnings", s.warnings}};
+  for (const auto& c : s.contacts)
+    j["plates"].push_back({{"plate", c.plate}, {"body", c.body}, {"samples", c.samples}, {"unassigned", c.unassigned}});
+  return j;
+}
+
+Eigen::MatrixXd solved_motion(const calib::OpenSimTable& t, const Model& m, const std::string& path,
+                              std::vector<double>& time, std::vector<std::string>& warnings) {
+  std::vector<int> col(m.nv());
+  for (int j = 0; j < m.nv(); ++j) {
+    col[j] = t.column(m.dof_name[j]);
+    if (col[j] < 0)
+      throw InputError(path + ": no column '" + m.dof_name[j] + "'; give the motion of this model (bodytwin ik)");
+  }
+  Eigen::Index best_start = 0, best_len = 0, start = 0;
+  for (Eigen::Index r = 0; r <= t.values.rows(); ++r) {
+    const bool ok = r < t.values.rows() && t.values.row(r).allFinite();
+    if (ok) continue;
+    if (r - start > best_len) best_start = start, best_len = r - start;
+    start = r + 1;
+  }
+  if (best_len < 5) throw InputError(path + ": fewer than 5 consecutive solved frames; nothing to differentiate");
+  if (best_len < t.values.rows())
+    warnings.push_back(path + ": " + std::to_string(t.values.rows() - best_len) +
+                       " rows outside the longest run of solved frames are left out");
+  Eigen::MatrixXd q(best_len, m.nv());
+  for (Eigen::Index r = 0; r < best_len; ++r) {
+    time.push_back(t.time[static_cast<size_t>(best_start + r)]);
+    for (int j = 0; j < m.nv(); ++j) q(r, j) = t.values(best_start + r, col[j]);
+  }
+  return q;
+}
+
+}  // namespace bodytwin::pipeline

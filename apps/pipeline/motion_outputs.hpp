@@ -1,0 +1,48 @@
+#pragma once
+/// \file
+/// The files of inverse kinematics and inverse dynamics, one writer for
+/// `bodytwin ik`, `bodytwin id` and the pipeline's motion step:
+///   <prefix>ik.mot   OpenSim motion: time, one column per DoF, rotations in
+///                    degrees (inDegrees=yes), translations in m
+///   <prefix>ik.csv   the same in SI (rad, m)
+///   <prefix>marker_errors.csv  per frame: solved, markers used, RMS and
+///                    largest marker error [m], which marker, Ceres iterations
+///   <prefix>marker_errors.svg
+///   <prefix>id.sto   OpenSim storage: <dof>_moment [N·m], <dof>_force [N]
+///   <prefix>id.csv   identify-muscles' --inverse-dynamics format: time,
+///                    q_DOF [rad], qdot_DOF [rad/s], tau_DOF [N·m | N]
+///   <prefix>moments.svg  hip, knee, ankle (right) and lumbar moments
+
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "calib/inverse_dynamics.hpp"
+#include "calib/inverse_kinematics.hpp"
+#include "calib/opensim_table.hpp"
+#include "model/model.hpp"
+
+namespace bodytwin::pipeline {
+
+/// Writes one named file (atomically, never over an input).
+using WriteFile = std::function<void(const std::string& name, const std::string& content)>;
+
+void write_ik_files(const Model& model, const calib::IkSummary& ik, const std::string& prefix, const WriteFile& write);
+void write_id_files(const Model& model, const calib::IdSummary& id, const std::string& prefix, const WriteFile& write);
+
+/// The summaries `bodytwin ik` / `bodytwin id` print and the motion step records.
+nlohmann::json ik_json(const calib::IkSummary& ik);
+nlohmann::json id_json(const calib::IdSummary& id);
+
+/// The IK solution as ID's input: the longest run of solved frames (q rows
+/// in model DoF order, times), with a warning for the rows left out. Throws
+/// InputError naming `source` when a model DoF has no column or fewer than 5
+/// consecutive frames were solved.
+Eigen::MatrixXd solved_motion(const calib::OpenSimTable& motion, const Model& model, const std::string& source,
+                              std::vector<double>& time, std::vector<std::string>& warnings);
+
+/// The IK summary as a motion table in SI (the columns of `bodytwin ik`'s ik.csv).
+calib::OpenSimTable ik_motion_si(const calib::IkSummary& ik);
+
+}  // namespace bodytwin::pipeline
