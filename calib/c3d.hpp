@@ -11,6 +11,9 @@
 /// there and adds a warning; when the parameter section is damaged it keeps
 /// the groups read so far and warns. It throws ParseError (file and byte
 /// offset in the message) only when no usable header or parameters exist.
+/// Every point gets a name of its own, with a warning: POINT<n> (n its number
+/// from 1) when its label is missing or blank, <label>_2 (_3, ...) when an
+/// earlier point has the same label.
 /// Allocations are bounded by the file size, never by a count in the file.
 
 #include <cstddef>

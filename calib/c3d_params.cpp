@@ -6,6 +6,7 @@
 
 #include "calib/detail/c3d_codec.hpp"
 #include "core/error.hpp"
+#include "core/text.hpp"
 
 namespace bodytwin::calib::detail {
 namespace {
@@ -16,6 +17,11 @@ std::string upper(std::string s) {
 }
 
 bool valid_type(int t) { return t == -1 || t == 1 || t == 2 || t == 4; }
+
+/// `n` bytes at `p` as UTF-8 (names and descriptions are 8-bit text).
+std::string text_at(const unsigned char* p, std::size_t n) {
+  return textio::to_utf8(std::string_view(reinterpret_cast<const char*>(p), n));
+}
 
 }  // namespace
 
@@ -50,7 +56,7 @@ ParameterSet parse_parameters(const unsigned char* data, std::size_t size, Proce
       warn(pos, "entry runs past the end of the section");
       break;
     }
-    std::string name(reinterpret_cast<const char*>(data + pos + 2), name_len);
+    const std::string name = text_at(data + pos + 2, name_len);
     const std::size_t offset = load_u16(data + offset_at, proc);
     const std::size_t next = offset_at + offset;
     std::size_t body = offset_at + 2;
@@ -67,7 +73,7 @@ ParameterSet parse_parameters(const unsigned char* data, std::size_t size, Proce
       if (need(1)) {
         const std::size_t dlen = data[body];
         ++body;
-        if (need(dlen)) g.description.assign(reinterpret_cast<const char*>(data + body), dlen);
+        if (need(dlen)) g.description = text_at(data + body, dlen);
         body += dlen;
       }
       if (groups.count(g.id)) {
@@ -110,7 +116,7 @@ ParameterSet parse_parameters(const unsigned char* data, std::size_t size, Proce
             if (need(1)) {
               const std::size_t dlen = data[body];
               ++body;
-              if (need(dlen)) p.description.assign(reinterpret_cast<const char*>(data + body), dlen);
+              if (need(dlen)) p.description = text_at(data + body, dlen);
               body += dlen;
             }
           } else {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <set>
 #if defined(__linux__)
 #include <sys/mman.h>
 #endif
@@ -13,6 +14,7 @@
 #include "calib/detail/c3d_codec.hpp"
 #include "calib/force_plate.hpp"
 #include "core/error.hpp"
+#include "core/text.hpp"
 
 namespace bodytwin::calib {
 namespace {
@@ -67,13 +69,14 @@ std::size_t count_of(const ParameterSet& ps, const char* g, const char* n, std::
   return v >= 0 && v <= 65535 ? static_cast<std::size_t>(v) : fallback;
 }
 
-/// Strings of GROUP:NAME, GROUP:NAME2, GROUP:NAME3, ... (C3D extends label lists past 255 that way).
+/// Strings of GROUP:NAME, GROUP:NAME2, GROUP:NAME3, ... (C3D extends label lists past 255 that way),
+/// as UTF-8 (the file's are 8-bit).
 std::vector<std::string> string_list(const ParameterSet& ps, const std::string& g, const std::string& n) {
   std::vector<std::string> out;
   for (int k = 1; k < 1000; ++k) {
     const Parameter* p = ps.find(g, k == 1 ? n : n + std::to_string(k));
     if (!p) break;
-    for (auto& s : p->strings()) out.push_back(s);
+    for (auto& s : p->strings()) out.push_back(textio::to_utf8(s));
   }
   return out;
 }
@@ -117,7 +120,7 @@ void read_events(Recording& rec, const unsigned char* h, Processor proc) {
     e.time = load_f32(h + 304 + 4 * i, proc);
     std::string label(reinterpret_cast<const char*>(h + 396 + 4 * i), 4);
     while (!label.empty() && (label.back() == ' ' || label.back() == '\0')) label.pop_back();
-    e.label = label;
+    e.label = textio::to_utf8(label);
     if (std::isfinite(e.time)) rec.events.push_back(e);
   }
 }
@@ -266,7 +269,7 @@ void point_layout(Reading& r, Layout& L) {
   rec.c3d.point_scale = L.scale;
 
   const Parameter* units = ps.find("POINT", "UNITS");
-  rec.source_units = units && !units->strings().empty() ? units->strings()[0] : "";
+  rec.source_units = units && !units->strings().empty() ? textio::to_utf8(units->strings()[0]) : "";
   L.unit = unit_to_metres(rec.source_units);
   if (L.unit == 0) {
     r.warn("POINT:UNITS is " + (units ? "'" + rec.source_units + "'" : std::string("missing")) +
@@ -356,20 +359,68 @@ void frame_range(Reading& r, Layout& L) {
   L.frames = static_cast<Eigen::Index>(declared);
 }
 
+/// `name`, or `name`_2, _3, ... if that is taken; the result is marked taken.
+std::string unique_name(const std::string& name, std::set<std::string>& taken) {
+  std::string unique = name;
+  for (int k = 2; taken.count(unique); ++k) unique = name + "_" + std::to_string(k);
+  taken.insert(unique);
+  return unique;
+}
+
+/// "a, b, c" of the first 10 of `names`, then "...".
+std::string first_names(const std::vector<std::string>& names) {
+  std::string s;
+  for (std::size_t i = 0; i < names.size() && i < 10; ++i) s += (i ? ", " : "") + names[i];
+  return names.size() > 10 ? s + ", ..." : s;
+}
+
+// The name of every point: its POINT:LABELS entry, or POINT<n> (n = its
+// number from 1) for a point whose label is missing or blank, since a blank
+// name could not be written to TRC or CSV, nor read back from them. A label
+// that an earlier point already has gets a suffix (RKNE_2), as BTK's Gait.c3d
+// needs: its points 23 to 30 repeat six labels of points 12 to 20 (RKNE at 12
+// and 23). Each point gets a name no other has, so a lookup by name never
+// picks one of two silently, and the warning says which point was renamed.
+std::vector<std::string> point_names(Reading& r, std::size_t points) {
+  auto labels = string_list(r.rec.parameters, "POINT", "LABELS");
+  if (labels.size() < points && points > 0)
+    r.warn("POINT:LABELS names " + std::to_string(labels.size()) + " of " + std::to_string(points) +
+           " points; the others are called POINT<n>");
+  const std::size_t labelled = std::min(labels.size(), points);
+  labels.resize(points);
+  std::set<std::string> taken;  // labels first, so that no renamed point takes a later point's label
+  for (const auto& l : labels)
+    if (!textio::trim(l).empty()) taken.insert(l);
+  std::set<std::string> seen;
+  std::vector<std::string> blank, renamed;  // for the warnings
+  for (std::size_t i = 0; i < points; ++i) {
+    std::string& l = labels[i];
+    if (textio::trim(l).empty()) {
+      l = unique_name("POINT" + std::to_string(i + 1), taken);
+      if (i < labelled) blank.push_back(l);
+    } else if (!seen.insert(l).second) {
+      const std::string again = unique_name(l, taken);
+      renamed.push_back("point " + std::to_string(i + 1) + " '" + l + "' is called " + again);
+      l = again;
+    }
+  }
+  if (!blank.empty())
+    r.warn("POINT:LABELS has " + std::to_string(blank.size()) +
+           " blank label(s); those points are called POINT<n> by their number (" + first_names(blank) + ")");
+  if (!renamed.empty())
+    r.warn("POINT:LABELS has " + std::to_string(renamed.size()) +
+           " label(s) of an earlier point; each is renamed with a suffix (" + first_names(renamed) + ")");
+  return labels;
+}
+
 // Markers and analog channels sized to the frames (bounded by the file:
 // frames * frame_bytes <= file size), with their names, units and scales;
 // `offset` and `factor` receive each channel's raw-count conversion.
 void allocate_outputs(Reading& r, const Layout& L, std::vector<double>& offset, std::vector<double>& factor) {
   Recording& rec = r.rec;
   const ParameterSet& ps = rec.parameters;
-  auto labels = string_list(ps, "POINT", "LABELS");
   const auto descriptions = string_list(ps, "POINT", "DESCRIPTIONS");
-  if (labels.size() < L.points && L.points > 0)
-    r.warn("POINT:LABELS names " + std::to_string(labels.size()) + " of " + std::to_string(L.points) +
-           " points; the others are called POINT<n>");
-  for (std::size_t i = labels.size(); i < L.points; ++i) labels.push_back("POINT" + std::to_string(i + 1));
-  labels.resize(L.points);
-  rec.allocate_markers(labels, L.frames, true, false);  // decode writes every value
+  rec.allocate_markers(point_names(r, L.points), L.frames, true, false);  // decode writes every value
   for (std::size_t i = 0; i < L.points && i < descriptions.size(); ++i) rec.markers[i].description = descriptions[i];
 
   auto alabels = string_list(ps, "ANALOG", "LABELS");

@@ -14,15 +14,16 @@ namespace {
 
 using textio::CellKind;
 using textio::parse_cell;
+using textio::to_utf8;
 using textio::trim;
 
-/// Value of `key=` in a comment line, or "".
+/// Value of `key=` in a comment line (as UTF-8), or "".
 std::string comment_value(std::string_view line, const std::string& key) {
   const auto at = line.find(key + "=");
   if (at == std::string_view::npos) return "";
   auto rest = line.substr(at + key.size() + 1);
   const auto end = rest.find_first_of(" \t,");
-  return std::string(rest.substr(0, end));
+  return to_utf8(rest.substr(0, end));
 }
 
 }  // namespace
@@ -58,7 +59,7 @@ Recording read_marker_csv_text(std::string_view text, const std::string& name) {
                      "header must be frame,time followed by <marker>_x,<marker>_y,<marker>_z columns");
   std::vector<std::string> names;
   for (std::size_t j = 2; j < head.size(); j += 3) {
-    const std::string x(trim(head[j])), y(trim(head[j + 1])), z(trim(head[j + 2]));
+    const std::string x = to_utf8(trim(head[j])), y = to_utf8(trim(head[j + 1])), z = to_utf8(trim(head[j + 2]));
     const std::string base = x.size() > 2 ? x.substr(0, x.size() - 2) : "";
     if (base.empty() || x != base + "_x" || y != base + "_y" || z != base + "_z")
       throw ParseError(name + ": line " + std::to_string(header_line) + ", column " + std::to_string(j + 1),

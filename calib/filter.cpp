@@ -8,6 +8,7 @@
 #include "calib/detail/spline.hpp"
 #include "calib/gaps.hpp"
 #include "core/error.hpp"
+#include "core/format.hpp"
 
 namespace bodytwin::calib {
 namespace {
@@ -121,13 +122,50 @@ void filter_recording(Recording& rec, const ButterworthOptions& o) {
   }
 }
 
+namespace {
+
+/// Bytes one frame of `rec` takes once resampled: time, marker positions,
+/// residuals and camera masks, analog samples (float) and plate outputs (9
+/// doubles per analog sample), plus the double copy of one channel that
+/// linear interpolation builds.
+double bytes_per_resampled_frame(const Recording& rec, Eigen::Index analog_per_frame) {
+  double bytes = sizeof(double);
+  for (const Marker& mk : rec.markers)
+    bytes += 3 * sizeof(float) + (mk.residual.size() ? sizeof(float) : 0) + (mk.cameras.empty() ? 0 : 1);
+  const double samples = static_cast<double>(analog_per_frame);
+  bytes += samples * (static_cast<double>(rec.analogs.size()) * sizeof(float) + sizeof(double));
+  bytes += samples * static_cast<double>(rec.force_plates.size()) * 9 * sizeof(double);
+  return bytes;
+}
+
+/// Refuses a rate whose resampled recording would not fit in memory: the
+/// frame count grows with the rate, and an unbounded one (--resample 1e7 on
+/// a minute-long trial) would exhaust the machine rather than fail.
+void check_resampled_size(const Recording& rec, double rate_hz, double frames, Eigen::Index analog_per_frame) {
+  const double per_frame = bytes_per_resampled_frame(rec, analog_per_frame);
+  if (frames * per_frame <= kMaxResampledBytes) return;
+  const double duration = rec.frames() > 1 ? rec.time[rec.frames() - 1] - rec.time[0] : 0.0;
+  const double max_rate = duration > 0 ? (kMaxResampledBytes / per_frame - 1) / duration : 0.0;
+  throw InputError("--resample " + format_significant(rate_hz, 6) + " Hz: the " + format_significant(duration, 4) +
+                   " s recording would have " + format_significant(frames, 15) + " frames of " +
+                   std::to_string(rec.markers.size()) + " markers and " + std::to_string(rec.analogs.size()) +
+                   " analog channels, about " + format_significant(frames * per_frame / 1e9, 3) + " GB (the limit is " +
+                   format_significant(kMaxResampledBytes / 1e9, 3) + " GB); choose a rate of at most " +
+                   format_significant(std::max(max_rate, 0.0), 3) + " Hz");
+}
+
+}  // namespace
+
 Recording resample(const Recording& rec, double rate_hz) {
   if (!(rate_hz > 0) || !std::isfinite(rate_hz))
     throw InputError("resample: the new rate must be a positive number of Hz");
-  Recording out = rec;
   const Eigen::Index n = rec.frames();
   const double t0 = n > 0 ? rec.time[0] : 0.0, t1 = n > 0 ? rec.time[n - 1] : 0.0;
-  const auto m = n > 0 ? static_cast<Eigen::Index>(std::floor((t1 - t0) * rate_hz + 1e-9)) + 1 : 0;
+  const double frames = n > 0 ? std::max(0.0, std::floor((t1 - t0) * rate_hz + 1e-9) + 1) : 0.0;
+  const Eigen::Index spf = n > 0 ? rec.analog_samples() / n : 0;
+  check_resampled_size(rec, rate_hz, frames, spf);
+  Recording out = rec;
+  const auto m = static_cast<Eigen::Index>(frames);
   out.point_rate = rate_hz;
   out.first_frame = static_cast<long>(std::lround(t0 * rate_hz)) + 1;
   out.time.resize(m);
@@ -158,7 +196,6 @@ Recording resample(const Recording& rec, double rate_hz) {
     }
   }
   // Analog and plates: linear interpolation, keeping samples per frame.
-  const Eigen::Index spf = n > 0 ? rec.analog_samples() / n : 0;
   out.analog_rate = rate_hz * static_cast<double>(spf);
   const Eigen::Index ms = m * spf;
   auto lin = [&](const auto& v) {

@@ -30,12 +30,20 @@ void butterworth_zero_lag(Eigen::Ref<Eigen::VectorXd> x, double rate_hz, const B
 /// Filters every marker coordinate (and analog channel if options.analogs) of `rec` in place.
 void filter_recording(Recording& rec, const ButterworthOptions& options);
 
+/// Memory a resampled recording may take: 8 GB. The frame count grows with
+/// the rate, so a mistyped rate (1e7 Hz for 100 Hz) would otherwise allocate
+/// until the machine runs out; 8 GB holds 10 minutes of 200 markers with
+/// 64 analog channels at 1 kHz, far beyond any motion-capture trial.
+constexpr double kMaxResampledBytes = 8e9;
+
 /// A copy of `rec` sampled at `rate_hz`: markers by natural cubic splines
 /// through each visible run (frames inside gaps stay missing), analog
 /// channels and plate outputs by linear interpolation at rate_hz times the
 /// original samples per frame, so the C3D layout stays valid. Events keep
 /// their times; residuals become 0 (interpolated). Throws InputError if
-/// rate_hz is not positive.
+/// rate_hz is not positive, or if the copy would take more than
+/// kMaxResampledBytes (the message names --resample, the size and the
+/// highest rate that fits).
 Recording resample(const Recording& rec, double rate_hz);
 
 }  // namespace bodytwin::calib

@@ -145,6 +145,9 @@ JointMethod parse_joint_method(const std::string& text, const std::string& what)
 
 std::string FunctionalJointOptions::validate() const {
   if (bootstrap_samples < 0) return "bootstrap_samples must be >= 0";
+  if (bootstrap_samples > kMaxBootstrapSamples)
+    return "bootstrap_samples is " + std::to_string(bootstrap_samples) + "; at most " +
+           std::to_string(kMaxBootstrapSamples) + " (200 gives the 95 % region to about 2 %)";
   if (bootstrap_block < 1) return "bootstrap_block must be >= 1";
   if (min_frames < 2) return "min_frames must be >= 2";
   if (!(min_conditioning >= 0)) return "min_conditioning must be >= 0";

@@ -41,8 +41,13 @@ struct FunctionalJointOptions {
   /// Sphere fit settings (bias compensation on by default).
   SphereFitOptions sphere_options;
   /// Bootstrap resamples for the 95 % region (0 disables it). 200 gives the
-  /// 95th percentile to about ±2 % relative.
+  /// 95th percentile to about ±2 % relative. At most kMaxBootstrapSamples.
   int bootstrap_samples = 200;
+  /// 100 000: each resample is a fit over the whole trial and its estimate is
+  /// kept for the percentiles, so a count near INT_MAX (a mistyped
+  /// --bootstrap) would run for days while its memory grew to tens of GB;
+  /// 10^5 already gives the percentile to about ±0.1 %.
+  static constexpr int kMaxBootstrapSamples = 100000;
   /// Block length (frames) of the moving-block bootstrap: consecutive frames
   /// of a motion capture trial are correlated, so resampling single frames
   /// would understate the uncertainty. 1 = classical bootstrap.

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <set>
 
+#include "calib/detail/yaml_keys.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "model/fullbody_template.hpp"
@@ -210,6 +211,7 @@ MarkerSet load_marker_set(const std::string& path) {
   if (!root.IsMap() || !root["marker_set"])
     throw ParseError(path, "expected a top-level key 'marker_set' (see data/marker_sets/plug_in_gait.yaml)");
   try {
+    detail::refuse_duplicate_keys(root, path);
     const std::string dir = std::filesystem::path(path).parent_path().string();
     return parse_marker_set(root["marker_set"], path + ": marker_set", dir.empty() ? "." : dir);
   } catch (const YAML::Exception& e) {

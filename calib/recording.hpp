@@ -14,6 +14,11 @@
 /// Readers never print: recoverable quirks of a file ("POINT:FRAMES says 450 but
 /// the file holds 400 frames; reading 400") are collected in `warnings`, and
 /// what cannot be read is thrown as ParseError naming the file and byte offset.
+///
+/// Text: every name, unit and description a reader returns is UTF-8 (the
+/// files' 8-bit text is read as Latin-1 where it is not UTF-8, see
+/// textio::to_utf8); C3D Char parameter values keep the file's bytes, since
+/// their layout is fixed-width. Marker names are unique and never blank.
 
 #include <Eigen/Core>
 #include <cmath>

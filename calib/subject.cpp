@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "calib/detail/yaml_keys.hpp"
 #include "calib/functional_joint.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -144,6 +145,7 @@ SubjectDescription parse_subject(const std::string& yaml_text, const std::string
   s.source = source;
   s.base_dir = base_dir;
   try {
+    detail::refuse_duplicate_keys(root, source);
     r.only_keys(root, "",
                 {"subject", "measurements", "marker_set", "static_trial", "functional_trials", "mri", "dynamometer",
                  "muscle_identification", "exoskeleton"});

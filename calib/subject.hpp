@@ -37,7 +37,8 @@
 ///
 /// Every error names the file and the field: "subject.yaml: subject.mass_kg:
 /// -3 is not a physical mass (kg, between 1 and 500)". Unknown keys are
-/// errors too (they are usually typos).
+/// errors too (they are usually typos), and so is a key given twice in one
+/// map anywhere in the file or in its marker-set file.
 
 #include <array>
 #include <optional>

@@ -16,11 +16,23 @@ using textio::CellKind;
 using textio::parse_cell;
 using textio::split_cells;
 using textio::split_lines;
+using textio::to_utf8;
 using textio::trim;
 
 std::string base_name(const std::string& path) {
   const auto s = path.find_last_of("/\\");
   return s == std::string::npos ? path : path.substr(s + 1);
+}
+
+// Two markers of one name: every later step (joint centres, scaling) would
+// silently use the first of them.
+void refuse_duplicate_names(const std::vector<std::string>& names, const std::string& file) {
+  std::map<std::string, std::size_t> marker_of;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (const auto [at, fresh] = marker_of.emplace(names[i], i); !fresh)
+      throw ParseError(file + ": line 4", "markers " + std::to_string(at->second + 1) + " and " +
+                                              std::to_string(i + 1) + " are both named '" + names[i] +
+                                              "'; rename one of them");
 }
 
 }  // namespace
@@ -45,9 +57,9 @@ Recording read_trc_text(std::string_view text, const std::string& name) {
   const auto values = split_cells(lines[2], sep);
   std::map<std::string, std::string> header;
   for (std::size_t i = 0; i < keys.size(); ++i) {
-    const std::string k(trim(keys[i]));
+    const std::string k = to_utf8(trim(keys[i]));
     if (k.empty()) continue;
-    const std::string v = i < values.size() ? std::string(trim(values[i])) : "";
+    const std::string v = i < values.size() ? to_utf8(trim(values[i])) : "";
     header[k] = v;
     rec.parameters.set("TRC", Parameter::make_strings(k, {v}));
   }
@@ -73,7 +85,7 @@ Recording read_trc_text(std::string_view text, const std::string& name) {
   std::vector<std::string> names;
   const auto name_cells = split_cells(lines[3], '\t');
   for (std::size_t i = 2; i < name_cells.size(); ++i)
-    if (!trim(name_cells[i]).empty()) names.emplace_back(trim(name_cells[i]));
+    if (!trim(name_cells[i]).empty()) names.push_back(to_utf8(trim(name_cells[i])));
   const double declared_markers = header_number("NumMarkers", -1);
 
   // Data rows: every non-blank line after line 5.
@@ -108,6 +120,7 @@ Recording read_trc_text(std::string_view text, const std::string& name) {
          " are named; the others are kept as Unnamed<k>");
     for (std::size_t k = names.size(); k < data_markers; ++k) names.push_back("Unnamed" + std::to_string(k + 1));
   }
+  refuse_duplicate_names(names, name);
   const double declared_frames = header_number("NumFrames", -1);
   if (declared_frames >= 0 && static_cast<double>(rows.size()) != declared_frames)
     warn("NumFrames is " + format_number(declared_frames) + " but the file has " + std::to_string(rows.size()) +

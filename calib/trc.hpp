@@ -12,6 +12,7 @@
 /// columns (taken in order), and rows shorter than the header (trailing
 /// blanks). Values beyond the named markers are kept as markers named
 /// "Unnamed<k>" with a warning. Units "mm", "cm", "m" are converted to metres.
+/// Two markers of one name are a ParseError.
 
 #include <string>
 #include <string_view>

@@ -1,9 +1,9 @@
 #pragma once
 /// \file
 /// Reading and writing text tables (TRC, CSV, dynamometer and motion CSV):
-/// line splitting that accepts LF, CRLF and lone CR, cell splitting, and
+/// line splitting that accepts LF, CRLF and lone CR, cell splitting,
 /// locale-independent number parsing that accepts every NaN spelling (NaN,
-/// nan, NAN, -nan) and exponent notation.
+/// nan, NAN, -nan) and exponent notation, and the UTF-8 form of 8-bit text.
 
 #include <cmath>
 #include <string>
@@ -20,6 +20,17 @@ std::vector<std::string_view> split_cells(std::string_view line, char sep);
 
 /// `s` without leading and trailing blanks (space, tab, CR).
 std::string_view trim(std::string_view s);
+
+/// `text` from an 8-bit file (C3D, TRC, CSV) as UTF-8, which every JSON, HTML
+/// and SVG writer downstream needs. Valid UTF-8 is kept as it is; any other
+/// string is Latin-1 (ISO 8859-1), the single-byte encoding lab software
+/// writes (c3d.org sample 35 stores the degree sign as the byte 0xB0), and
+/// each of its bytes becomes the code point of the same value. The whole
+/// string is converted, not only its invalid bytes: a file is written in one
+/// encoding, so a string with one byte that is not UTF-8 is Latin-1 throughout
+/// (its "Ã·", bytes C3 B7, must not become the "÷" those bytes are in UTF-8).
+/// Readers apply it to every name, unit and description they return.
+std::string to_utf8(std::string_view text);
 
 enum class CellKind { Number, Blank, Invalid };
 

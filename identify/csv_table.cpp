@@ -23,7 +23,7 @@ CsvTable read_csv_table(const std::string& path) {
   t.path = path;
   const std::string_view header = lines[first];
   t.sep = header.find(',') != std::string_view::npos ? ',' : header.find(';') != std::string_view::npos ? ';' : '\t';
-  for (auto c : textio::split_cells(header, t.sep)) t.names.emplace_back(textio::trim(c));
+  for (auto c : textio::split_cells(header, t.sep)) t.names.push_back(textio::to_utf8(textio::trim(c)));
   for (std::size_t l = first + 1; l < lines.size(); ++l) {
     if (textio::trim(lines[l]).empty()) continue;
     t.rows.emplace_back(lines[l]);

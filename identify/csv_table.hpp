@@ -12,7 +12,7 @@ namespace bodytwin::identify::detail {
 struct CsvTable {
   std::string path;
   char sep = ',';
-  std::vector<std::string> names;  ///< header cells, trimmed
+  std::vector<std::string> names;  ///< header cells, trimmed, as UTF-8 (textio::to_utf8)
   std::vector<std::string> rows;   ///< the non-blank lines after the header
   std::vector<long> line_numbers;  ///< 1-based file line of each row
 

@@ -25,9 +25,12 @@ double unit_factor(const std::string& kind, std::string unit) {
   unit = detail::lower_case(unit);
   unit.erase(std::remove(unit.begin(), unit.end(), ' '), unit.end());
   if (kind == "angle") {
-    // "\xB0" and "\xF8" are the degree sign in Latin-1 and code page 437, as
-    // single-byte C3D ANALOG:UNITS strings store it (c3d.org sample 35).
-    if (unit == "deg" || unit == "degree" || unit == "degrees" || unit == "°" || unit == "\xB0" || unit == "\xF8")
+    // The readers give units as UTF-8, reading single-byte text as Latin-1: a
+    // C3D's Latin-1 degree sign (c3d.org sample 35) arrives as "°", the code
+    // page 437 one (byte 0xF8) as "ø". The raw bytes "\xB0" and "\xF8" are
+    // what a channel unit given in a Latin-1 terminal holds.
+    if (unit == "deg" || unit == "degree" || unit == "degrees" || unit == "°" || unit == "ø" || unit == "\xB0" ||
+        unit == "\xF8")
       return kPi / 180.0;
     if (unit == "rad" || unit == "radian" || unit == "radians") return 1.0;
   } else if (kind == "velocity") {

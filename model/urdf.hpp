@@ -33,9 +33,12 @@ struct UrdfOptions {
 };
 
 /// Parses a URDF document. `source` names it in error messages (file path).
-/// Throws ParseError("<source>: ...") for malformed XML (with line number),
-/// URDF that urdfdom rejects (with urdfdom's reason), unsupported joint types,
-/// and non-physical inertias.
+/// Throws ParseError("<source>: ...") for malformed XML (with line number) or
+/// XML nested more than 1000 deep, URDF that urdfdom rejects or could only
+/// partly read (with urdfdom's reason), unsupported joint types, and
+/// non-physical inertias; ModelError("<source>: link '<name>': ...") for a
+/// mass or inertia that is not a finite number, is negative, or is implausible
+/// for one link (above 10 000 kg or 10^6 kg·m²).
 Model parse_urdf(const std::string& xml, const std::string& source, const UrdfOptions& options = {},
                  std::vector<std::string>* warnings = nullptr);
 

@@ -3,7 +3,9 @@
 #include <tinyxml.h>
 #include <urdf_parser/urdf_parser.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <mutex>
 #include <queue>
@@ -12,6 +14,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/text.hpp"
 #include "model/urdf.hpp"
 
 namespace bodytwin {
@@ -21,14 +24,126 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// Collects urdfdom's console messages so they end up in our error message
-/// instead of on stderr.
+/// instead of on stderr. urdfdom reports a value it cannot read (a mass
+/// "1e999", an attribute missing) as an error and goes on with 0 in its place,
+/// so its errors are kept apart: any of them makes the import fail.
 class CaptureHandler : public console_bridge::OutputHandler {
  public:
   void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
     if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) messages.push_back(text);
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_ERROR) errors.push_back(text);
   }
-  std::vector<std::string> messages;
+  std::vector<std::string> messages, errors;
 };
+
+/// Deepest element nesting accepted. A URDF nests 5 levels (robot, link,
+/// visual, geometry, box), a Gazebo plugin's settings a few more; TinyXML and
+/// urdfdom parse and free elements recursively, so a document nested tens of
+/// thousands deep would overflow the stack.
+constexpr int kMaxXmlDepth = 1000;
+
+/// Refuses XML nested deeper than kMaxXmlDepth before any parser sees it,
+/// counting start and end tags outside comments, CDATA sections,
+/// declarations and quoted attribute values.
+void check_nesting(const std::string& xml, const std::string& source) {
+  int depth = 0;
+  std::size_t i = 0;
+  const auto skip_past = [&](const char* end) {
+    const std::size_t at = xml.find(end, i);
+    i = at == std::string::npos ? xml.size() : at + std::strlen(end);
+  };
+  while ((i = xml.find('<', i)) != std::string::npos) {
+    if (xml.compare(i, 4, "<!--") == 0) {
+      skip_past("-->");
+    } else if (xml.compare(i, 9, "<![CDATA[") == 0) {
+      skip_past("]]>");
+    } else if (xml.compare(i, 2, "<?") == 0 || xml.compare(i, 2, "<!") == 0) {
+      skip_past(">");
+    } else {
+      const std::size_t tag = i;
+      char quote = 0;  // the quote of the attribute value being scanned, if any
+      for (++i; i < xml.size() && (quote || xml[i] != '>'); ++i) {
+        if (quote && xml[i] == quote)
+          quote = 0;
+        else if (!quote && (xml[i] == '"' || xml[i] == '\''))
+          quote = xml[i];
+      }
+      const bool end_tag = xml[tag + 1] == '/', empty_element = xml[i - 1] == '/';
+      if (end_tag) {
+        depth = std::max(depth - 1, 0);
+      } else if (!empty_element && ++depth > kMaxXmlDepth) {
+        const auto line = std::count(xml.begin(), xml.begin() + static_cast<std::ptrdiff_t>(tag), '\n') + 1;
+        throw ParseError(source + ": line " + std::to_string(line),
+                         "XML elements nested more than " + std::to_string(kMaxXmlDepth) +
+                             " deep (a URDF needs fewer than 10); the file is damaged or not a URDF");
+      }
+      ++i;
+    }
+  }
+}
+
+/// Heaviest link accepted, kg. A human segment weighs under 50 kg and an
+/// industrial robot's link under a tonne; 10 t per link is only reached by a
+/// unit mistake (grams for kilograms) or a damaged value, which would swamp
+/// the dynamics of every other body.
+constexpr double kMaxLinkMass = 1e4;
+/// Largest inertia entry accepted, kg·m²: the heaviest link (kMaxLinkMass)
+/// with a radius of gyration of 10 m.
+constexpr double kMaxLinkInertia = 1e6;
+
+/// Attribute `name` of `e` as a finite number; throws ModelError naming the
+/// link and the attribute otherwise (urdfdom would read such a value as 0).
+double finite_attribute(const TiXmlElement& e, const char* name, const std::string& where, const char* unit) {
+  const char* text = e.Attribute(name);
+  if (!text)
+    throw ModelError(where + ": <" + std::string(e.Value()) + "> has no " + name + " attribute; give it in " + unit);
+  double v = 0;
+  if (textio::parse_cell(text, v) != textio::CellKind::Number || !std::isfinite(v))
+    throw ModelError(where + ": " + std::string(e.Value()) + " " + name + "=\"" + std::string(text).substr(0, 40) +
+                     "\" is not a finite number; give it in " + unit);
+  return v;
+}
+
+/// Checks the mass and inertia of one <inertial> element as the file states
+/// them: numbers, finite, not negative and not implausibly large.
+void check_inertial(const TiXmlElement& inertial, const std::string& where) {
+  const TiXmlElement* mass = inertial.FirstChildElement("mass");
+  if (!mass) throw ModelError(where + ": <inertial> has no <mass value=...>; give the link's mass in kg");
+  const double m = finite_attribute(*mass, "value", where, "kg");
+  if (m < 0)
+    throw ModelError(where + ": mass " + std::string(mass->Attribute("value")) + " is negative; give it in kg");
+  if (m > kMaxLinkMass)
+    throw ModelError(where + ": mass " + std::string(mass->Attribute("value")) + " kg is more than " +
+                     std::to_string(static_cast<int>(kMaxLinkMass)) +
+                     " kg, implausible for one link; check the unit (URDF masses are in kg)");
+  const TiXmlElement* inertia = inertial.FirstChildElement("inertia");
+  if (!inertia) throw ModelError(where + ": <inertial> has no <inertia>; give ixx ixy ixz iyy iyz izz in kg·m²");
+  const char* const entries[6] = {"ixx", "iyy", "izz", "ixy", "ixz", "iyz"};  // moments first, then products
+  double value[6], largest = 0;
+  for (int k = 0; k < 6; ++k) {
+    value[k] = finite_attribute(*inertia, entries[k], where, "kg·m²");
+    if (std::abs(value[k]) > kMaxLinkInertia)
+      throw ModelError(where + ": inertia " + entries[k] + "=" + inertia->Attribute(entries[k]) + " kg·m² is beyond " +
+                       std::to_string(static_cast<int>(kMaxLinkInertia)) +
+                       ", implausible for one link; check the unit (URDF inertias are in kg·m²)");
+    largest = std::max(largest, std::abs(value[k]));
+  }
+  // A moment below zero by more than rounding (the tolerance of inertia_of's
+  // physical check); products of inertia may have either sign.
+  for (int k = 0; k < 3; ++k)
+    if (value[k] < -1e-9 * std::max(1e-12, largest))
+      throw ModelError(where + ": inertia " + entries[k] + "=" + inertia->Attribute(entries[k]) +
+                       " is negative; a moment of inertia is >= 0 kg·m²");
+}
+
+/// The <inertial> values of every link, checked before urdfdom reads them.
+void check_inertials(const TiXmlElement& robot, const std::string& source) {
+  for (const TiXmlElement* link = robot.FirstChildElement("link"); link; link = link->NextSiblingElement("link")) {
+    const std::string where = source + ": link '" + (link->Attribute("name") ? link->Attribute("name") : "") + "'";
+    for (const TiXmlElement* in = link->FirstChildElement("inertial"); in; in = in->NextSiblingElement("inertial"))
+      check_inertial(*in, where);
+  }
+}
 
 std::mutex g_urdfdom_mutex;  // console_bridge's handler is process-global
 
@@ -238,15 +353,17 @@ void read_extension(const TiXmlElement* robot, Model& m, const std::string& sour
 
 Model parse_urdf(const std::string& xml, const std::string& source, const UrdfOptions& options,
                  std::vector<std::string>* warnings) {
+  check_nesting(xml, source);
   TiXmlDocument doc;
   doc.Parse(xml.c_str());
   if (doc.Error())
     throw ParseError(source, "not well-formed XML at line " + std::to_string(doc.ErrorRow()) + ": " + doc.ErrorDesc());
   const TiXmlElement* robot = doc.FirstChildElement("robot");
   if (!robot) throw ParseError(source, "no <robot> element: this is not a URDF file");
+  check_inertials(*robot, source);
 
   urdf::ModelInterfaceSharedPtr urdf_model;
-  std::vector<std::string> messages;
+  std::vector<std::string> messages, errors;
   {
     std::lock_guard<std::mutex> lock(g_urdfdom_mutex);
     CaptureHandler capture;
@@ -255,9 +372,14 @@ Model parse_urdf(const std::string& xml, const std::string& source, const UrdfOp
     urdf_model = urdf::parseURDF(xml);
     console_bridge::useOutputHandler(previous);
     messages = capture.messages;
+    errors = capture.errors;
   }
-  if (!urdf_model) {
+  if (!urdf_model || !errors.empty()) {
     std::string why = messages.empty() ? "urdfdom rejected it" : messages.back();
+    if (urdf_model) {  // what urdfdom read as 0, and the element it was in
+      why.clear();
+      for (const auto& e : errors) why += (why.empty() ? "" : "; ") + e;
+    }
     for (auto& c : why)
       if (c == '\n') c = ' ';
     throw ParseError(source, "invalid URDF: " + why);

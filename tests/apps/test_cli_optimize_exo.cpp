@@ -169,6 +169,17 @@ TEST(CliOptimizeExo, BadInputIsOneLineAndNonZero) {
     EXPECT_NE(r.err.find("bodytwin: error: " + message), std::string::npos) << r.err;
   }
   {
+    // Walking's interval counts are bounded like lifting's: 1e12 would size every array of the NLP.
+    const auto r = run_bodytwin("optimize-exo --model '" + dir + "/model.urdf' --muscles '" + dir +
+                                "/muscles.json' --task walking --intervals 1e12,6 -o '" + dir + "/out'");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_EQ(r.err_lines(), 1) << r.err;
+    EXPECT_NE(r.err.find("bodytwin: error: --intervals: walking needs 2 whole numbers from 1 to 1000 (single, double "
+                         "support), e.g. 20,6; got '1e12,6'"),
+              std::string::npos)
+        << r.err;
+  }
+  {
     // The strap is quasi-static: a damping flag would do nothing, so there is none.
     const auto r = run_bodytwin(base_args(dir) + "--attachment compliant --cuff-damping 30 -o '" + dir + "/out'");
     EXPECT_EQ(r.exit_code, 1);

@@ -5,8 +5,10 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <nlohmann/json.hpp>
 
 #include "calib/c3d.hpp"
+#include "calib/csv_markers.hpp"
 #include "core/error.hpp"
 
 using namespace bodytwin;
@@ -15,6 +17,12 @@ using namespace bodytwin::calib;
 namespace {
 
 std::string c3d(const std::string& name) { return std::string(BODYTWIN_DATA_DIR) + "/c3d/" + name; }
+
+/// `rec` written to C3D and read back (a file with what `rec` holds).
+Recording reread(const Recording& rec) {
+  const std::string bytes = c3d_bytes(rec);
+  return read_c3d_memory(bytes.data(), bytes.size(), "edited.c3d");
+}
 
 // Positions are in metres; the published values are in the files' mm.
 double mm(const Recording& r, int marker, int frame, int axis) {
@@ -208,4 +216,59 @@ TEST(C3DRead, MissingOrForeignFilesThrowOneLineErrors) {
     EXPECT_NE(std::string(e.what()).find("not a C3D file"), std::string::npos) << e.what();
     EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
   }
+}
+
+// c3d.org sample 35 stores Angle's unit as the Latin-1 degree sign (the byte
+// 0xB0); `inspect --json` failed on it (nlohmann::json refuses invalid UTF-8).
+// Every text the reader returns, and every parameter name and description,
+// must now dump, and the unit must be the UTF-8 degree sign.
+TEST(C3DRead, Latin1TextComesOutAsUtf8AndDumpsAsJson) {
+  const Recording r = read_c3d(std::string(BODYTWIN_DATA_DIR) + "/dynamometer/s35_MegaIsokinetic_EMG_Angle_Torque.c3d");
+  const int angle = r.find_analog("Angle");
+  ASSERT_GE(angle, 0);
+  EXPECT_EQ(r.analogs[static_cast<std::size_t>(angle)].unit, "\u00B0");
+  nlohmann::json j;  // what `bodytwin inspect --json` writes, and every parameter's text
+  j["units"] = r.source_units;
+  for (const auto& m : r.markers) j["markers"].push_back({m.name, m.description});
+  for (const auto& a : r.analogs) j["analog"].push_back({a.label, a.unit, a.description});
+  for (const auto& e : r.events) j["events"].push_back({e.label, e.context, e.description, e.subject});
+  for (const auto& g : r.parameters.groups) {
+    j["groups"].push_back({g.name, g.description});
+    for (const auto& p : g.parameters) j["parameters"].push_back({p.name, p.description});
+  }
+  j["warnings"] = r.warnings;
+  std::string text;
+  EXPECT_NO_THROW(text = j.dump());
+  EXPECT_NE(text.find("\u00B0"), std::string::npos) << "the degree sign, not a replacement";
+}
+
+// A C3D point with a blank label became a CSV column "_x" that `inspect` then
+// rejected, and two points of one label made every lookup pick the first:
+// each point now gets a name of its own, with a warning, and converts.
+TEST(C3DRead, BlankAndRepeatedLabelsGetNamesOfTheirOwn) {
+  Recording rec = read_c3d(c3d("walking5.c3d"));
+  const std::string first = rec.markers[0].name;
+  rec.markers[2].name = "";
+  rec.markers[3].name = first;
+  const Recording r = reread(rec);
+  EXPECT_EQ(r.markers[2].name, "POINT3");
+  EXPECT_EQ(r.markers[3].name, first + "_2");
+  EXPECT_TRUE(has_warning(r,
+                          "edited.c3d: POINT:LABELS has 1 blank label(s); those points are called POINT<n> by "
+                          "their number (POINT3)"));
+  EXPECT_TRUE(has_warning(r,
+                          "edited.c3d: POINT:LABELS has 1 label(s) of an earlier point; each is renamed with a "
+                          "suffix (point 4 '" +
+                              first + "' is called " + first + "_2)"));
+  const Recording csv = read_marker_csv_text(marker_csv_text(r), "converted.csv");
+  EXPECT_EQ(csv.markers[2].name, "POINT3");
+  EXPECT_EQ(csv.markers[3].name, first + "_2");
+}
+
+// BTK's Gait.c3d labels points 12 and 23 both RKNE.
+TEST(C3DRead, GaitRepeatedLabelIsRenamed) {
+  const Recording r = read_c3d(c3d("Gait.c3d"));
+  EXPECT_EQ(r.markers[11].name, "RKNE");
+  EXPECT_EQ(r.markers[22].name, "RKNE_2");
+  EXPECT_TRUE(has_warning(r, "point 23 'RKNE' is called RKNE_2"));
 }

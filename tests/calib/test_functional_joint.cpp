@@ -171,6 +171,9 @@ TEST(FunctionalJoint, OptionsAreValidatedAndMethodsParsed) {
   EXPECT_EQ(fo.validate(), "");
   fo.bootstrap_block = 0;
   EXPECT_NE(fo.validate(), "");
+  fo.bootstrap_block = 10;
+  fo.bootstrap_samples = 2000000000;  // --bootstrap 2e9 ran for days while its memory grew
+  EXPECT_EQ(fo.validate(), "bootstrap_samples is 2000000000; at most 100000 (200 gives the 95 % region to about 2 %)");
   EXPECT_EQ(bc::parse_joint_method("sara", "--method"), bc::JointMethod::Sara);
   EXPECT_THROW(bc::parse_joint_method("pivot", "--method"), bodytwin::InputError);
 }

@@ -196,3 +196,19 @@ TEST(Resample, Walking5To100HzMatchesTheOriginalAtCommonTimes) {
   EXPECT_GT(compared, 4000);
   EXPECT_THROW(resample(raw, 0.0), InputError);
 }
+
+// --resample 1e7 on walking5 (4.4 s) asked for 44 million frames and grew
+// until the machine ran out of memory; it is refused before allocating.
+TEST(Resample, ARateBeyondTheMemoryLimitIsRefusedWithTheHighestRateThatFits) {
+  const Recording raw = walking5();
+  try {
+    resample(raw, 1e7);
+    FAIL() << "44 million frames of 40 markers and 8 analog samples each";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("--resample 1e+07 Hz: the 4.408 s recording would have 44080001 frames of 40 markers", 0), 0u)
+        << what;
+    EXPECT_NE(what.find("GB (the limit is 8 GB); choose a rate of at most "), std::string::npos) << what;
+  }
+  EXPECT_EQ(resample(raw, 1000.0).frames(), 4409) << "a high but sensible rate still works";
+}

@@ -91,6 +91,22 @@ TEST(Subject, UnknownKeysLandmarksAndSegmentsNameTheField) {
   EXPECT_NE(error_of("subject: [1, 2\n").find("subject.yaml: line"), std::string::npos);  // YAML syntax error
 }
 
+// yaml-cpp keeps both entries of a key given twice and `node[key]` returns
+// the first: a mass corrected further down the file was silently ignored.
+TEST(Subject, AKeyGivenTwiceInAnyMapNamesTheKeyAndBothLines) {
+  EXPECT_EQ(error_of(std::string(kMinimal) + "subject: {id: s2}\n"),
+            "subject.yaml: subject: given twice (lines 1 and 6); keep one of them");
+  EXPECT_EQ(error_of(edited("mass_kg: 70", "mass_kg: 70, mass_kg: 80")),
+            "subject.yaml: subject.mass_kg: given twice on line 1; keep one of them");
+  EXPECT_EQ(error_of(edited("frames: [10, 20]}",
+                            "frames: [10, 20]}\nmuscle_identification:\n  knee:\n"
+                            "    joint: knee_r\n    joint: knee_l")),
+            "subject.yaml: muscle_identification.knee.joint: given twice (lines 8 and 9); keep one of them");
+  const std::string trial = "functional_trials:\n  - {file: a.c3d, joint: hip_l, file: b.c3d}\n";
+  EXPECT_EQ(error_of(std::string(kMinimal) + trial),
+            "subject.yaml: functional_trials[0].file: given twice on line 7; keep one of them");
+}
+
 TEST(Subject, FunctionalTrialsDefaultToTheClustersAndCheckJointAndMethod) {
   const std::string trial = "functional_trials:\n  - {file: hip.c3d, joint: hip_l, child_markers: [A, B, C]}\n";
   const auto s = parse_subject(std::string(kMinimal) + trial, "subject.yaml", "/base");

@@ -231,3 +231,31 @@ TEST(MarkerCsvRead, BadRateDuplicateMarkersAndExtremeCellsAreErrors) {
   EXPECT_NE(e.find("column 6"), std::string::npos) << e;
   EXPECT_NE(e.find("is not a lab coordinate"), std::string::npos) << e;
 }
+
+namespace {
+/// A TRC file of one frame with markers `a` and `b` (as bytes).
+std::string two_marker_trc(const std::string& a, const std::string& b) {
+  return "PathFileType\t4\t(X/Y/Z)\tx.trc\nDataRate\tCameraRate\tNumFrames\tNumMarkers\tUnits\n100\t100\t1\t2\tmm\n"
+         "Frame#\tTime\t" +
+         a + "\t\t\t" + b + "\t\t\nX1\tY1\tZ1\tX2\tY2\tZ2\n\n1\t0\t1\t2\t3\t4\t5\t6\n";
+}
+}  // namespace
+
+// A marker name written in Latin-1 (Knée with the byte 0xE9) made `inspect --json`
+// fail on invalid UTF-8: names come out as UTF-8, and UTF-8 ones unchanged.
+TEST(TRCRead, Latin1MarkerNamesComeOutAsUtf8) {
+  const Recording r = read_trc_text(two_marker_trc("Kn\351e", "H\u00FCfte"), "latin1.trc");  // \351 = 0xE9
+  ASSERT_EQ(r.markers.size(), 2u);
+  EXPECT_EQ(r.markers[0].name, "Kn\u00E9e");
+  EXPECT_EQ(r.markers[1].name, "H\u00FCfte") << "valid UTF-8 is kept";
+  EXPECT_EQ(read_trc_text(trc_text(r, "x.trc"), "again.trc").markers[0].name, r.markers[0].name);
+}
+
+TEST(TRCRead, DuplicateMarkerNamesAreRefused) {
+  try {
+    read_trc_text(two_marker_trc("LASI", "LASI"), "twice.trc");
+    FAIL() << "two markers named LASI";
+  } catch (const ParseError& e) {
+    EXPECT_EQ(std::string(e.what()), "twice.trc: line 4: markers 1 and 2 are both named 'LASI'; rename one of them");
+  }
+}

@@ -2,6 +2,7 @@
 // malformed files rejected with a clear message.
 #include <gtest/gtest.h>
 
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "model/fullbody_template.hpp"
 #include "model/kinematics.hpp"
@@ -162,4 +163,63 @@ TEST(Urdf, JointLoopsAndTwoParentsAreRejectedNotWalkedForever) {
   const std::string two_parents = error_of(std::string(kHeader) + "<robot name='r'>" + links + joint("ab", "a", "b") +
                                            joint("ac", "a", "c") + joint("bc", "b", "c") + "</robot>");
   EXPECT_FALSE(two_parents.empty());
+}
+
+namespace {
+/// r2d2.urdf with `from` (first occurrence, in base_link) replaced by `to`, imported; the error, or "".
+std::string r2d2_error(const std::string& from, const std::string& to) {
+  std::string xml = bodytwin::read_file(kData + "/urdf/r2d2.urdf");
+  const auto at = xml.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  try {
+    parse_urdf(xml.replace(at, from.size(), to), "r2d2.urdf");
+  } catch (const Error& e) {
+    EXPECT_NE(dynamic_cast<const ModelError*>(&e), nullptr) << e.what();
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+// urdfdom reads a mass or inertia it cannot parse as 0 and goes on: r2d2's
+// base_link with mass "nan" became massless and the base turned fixed.
+TEST(Urdf, NonNumericNegativeAndImplausibleMassesAndInertiasNameTheLink) {
+  const std::string mass = "<mass value=\"10\"/>";
+  for (const char* bad : {"nan", "inf", "ten", "1e999", ""}) {
+    const std::string e = r2d2_error(mass, std::string("<mass value=\"") + bad + "\"/>");
+    EXPECT_EQ(e, std::string("r2d2.urdf: link 'base_link': mass value=\"") + bad +
+                     "\" is not a finite number; give it in kg");
+  }
+  EXPECT_EQ(r2d2_error(mass, "<mass value=\"-1\"/>"),
+            "r2d2.urdf: link 'base_link': mass -1 is negative; give it in kg");
+  EXPECT_EQ(r2d2_error(mass, "<mass value=\"1e12\"/>"),
+            "r2d2.urdf: link 'base_link': mass 1e12 kg is more than 10000 kg, implausible for one link; check the "
+            "unit (URDF masses are in kg)");
+  EXPECT_EQ(r2d2_error(mass, "<mass/>"), "r2d2.urdf: link 'base_link': <mass> has no value attribute; give it in kg");
+  const std::string ixx = "ixx=\"1.0\"";
+  EXPECT_EQ(r2d2_error(ixx, "ixx=\"nan\""),
+            "r2d2.urdf: link 'base_link': inertia ixx=\"nan\" is not a finite number; give it in kg·m²");
+  EXPECT_EQ(r2d2_error(ixx, "ixx=\"-1\""),
+            "r2d2.urdf: link 'base_link': inertia ixx=-1 is negative; a moment of inertia is >= 0 kg·m²");
+  EXPECT_EQ(r2d2_error(ixx, "ixx=\"1e9\""),
+            "r2d2.urdf: link 'base_link': inertia ixx=1e9 kg·m² is beyond 1000000, implausible for one link; check "
+            "the unit (URDF inertias are in kg·m²)");
+  EXPECT_EQ(r2d2_error(ixx, ""), "r2d2.urdf: link 'base_link': <inertia> has no ixx attribute; give it in kg·m²");
+  EXPECT_EQ(r2d2_error(mass, "<mass value=\"10000\"/>"), "") << "the limit itself is accepted";
+}
+
+// 50 000 nested elements overflowed the stack of TinyXML's recursive parser.
+TEST(Urdf, DeeplyNestedXmlIsRefusedBeforeParsing) {
+  std::string xml = std::string(kHeader) + "<robot name='r'>\n<link name='a'/>";
+  for (int i = 0; i < 50000; ++i) xml += "<a>";
+  for (int i = 0; i < 50000; ++i) xml += "</a>";
+  xml += "</robot>\n";
+  EXPECT_EQ(error_of(xml),
+            "broken.urdf: line 3: XML elements nested more than 1000 deep (a URDF needs fewer than 10); the file is "
+            "damaged or not a URDF");
+  std::string fine = std::string(kHeader) + "<robot name='r'><link name='a'/><!-- <<<<< -->" +
+                     "<link name='b' note='<x>'><visual><geometry><box size='1 1 1'/></geometry></visual></link>";
+  for (int i = 0; i < 999; ++i) fine += "<a>";  // 1000 with <robot>: the limit itself
+  for (int i = 0; i < 999; ++i) fine += "</a>";
+  EXPECT_EQ(error_of(fine + "</robot>").find("nested"), std::string::npos);
 }
