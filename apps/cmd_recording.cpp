@@ -35,9 +35,6 @@ bool ends_with(const std::string& path, const std::string& ext) {
   return lower.size() >= ext.size() && lower.compare(lower.size() - ext.size(), ext.size(), ext) == 0;
 }
 
-/// An OpenSim table (.mot motion, .sto storage) rather than a marker recording.
-bool is_opensim_table(const std::string& path) { return ends_with(path, ".mot") || ends_with(path, ".sto"); }
-
 void inspect_table(const InspectOptions& o) {
   const OpenSimTable t = read_opensim_table(o.file);
   const std::string degrees = !t.in_degrees ? "not stated" : *t.in_degrees ? "yes" : "no";
@@ -76,7 +73,7 @@ nlohmann::json plate_json(const Recording& rec, const ForcePlate& fp) {
 }
 
 void run_inspect(const InspectOptions& o) {
-  if (is_opensim_table(o.file)) return inspect_table(o);
+  if (is_opensim_table_path(o.file)) return inspect_table(o);
   const Recording rec = read_recording(o.file);
   const GapReport gaps = gap_report(rec);
   if (o.json) {
@@ -154,7 +151,7 @@ struct ConvertOptions {
 /// An OpenSim table in, the same table out in OpenSim 4's layout (an old
 /// SIMM header upgraded); nothing else applies to a table.
 void convert_table(const ConvertOptions& o) {
-  if (!is_opensim_table(o.output))
+  if (!is_opensim_table_path(o.output))
     throw InputError(o.output + ": an OpenSim table converts to .mot or .sto; give such an output");
   if (o.fill_gaps > 0 || !o.clusters.empty() || o.filter_hz > 0 || o.resample_hz > 0 || !o.rotate.empty())
     throw InputError(o.input +
@@ -170,7 +167,7 @@ void convert_table(const ConvertOptions& o) {
 }
 
 void run_convert(const ConvertOptions& o) {
-  if (is_opensim_table(o.input)) return convert_table(o);
+  if (is_opensim_table_path(o.input)) return convert_table(o);
   const Eigen::Matrix3d lab =
       o.rotate.empty() ? Eigen::Matrix3d::Identity() : parse_lab_rotation(o.rotate, "--rotate");  // before any work
   Recording rec = read_recording(o.input);
@@ -202,7 +199,7 @@ void run_convert(const ConvertOptions& o) {
   if (o.resample_hz > 0) rec = resample(rec, o.resample_hz);
   if (!o.rotate.empty()) rotate_lab(rec, lab);
   auto ends = [&](const std::string& e) { return ends_with(o.output, e); };
-  if (is_opensim_table(o.output)) {
+  if (is_opensim_table_path(o.output)) {
     const OpenSimTable grf = ground_reaction_table(rec);
     write_opensim_table(grf, o.output);
     std::cerr << "bodytwin: wrote " << o.output << " (ground reactions of " << rec.force_plates.size() << " plates at "

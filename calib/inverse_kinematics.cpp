@@ -22,6 +22,7 @@ struct Pair {
 
 /// One visible marker of one frame.
 struct Target {
+  std::string name;  ///< the model marker's
   int body = -1;
   Eigen::Vector3d local, measured;
   double sqrt_weight = 1;
@@ -92,7 +93,7 @@ std::vector<Target> frame_targets(const Model& model, const Recording& trial, co
     const Marker& m = trial.markers[p.trial_marker];
     if (!m.visible(f)) continue;
     const auto& mk = model.markers[p.model_marker];
-    targets.push_back({mk.body, mk.position, m.at(f), p.sqrt_weight});
+    targets.push_back({mk.name, mk.body, mk.position, m.at(f), p.sqrt_weight});
   }
   return targets;
 }
@@ -157,8 +158,8 @@ Fit solve_first_frame(const Model& model, Data& data, const std::vector<Target>&
   return best;
 }
 
-void frame_errors(const Model& model, Data& data, const std::vector<Target>& targets,
-                  const std::vector<std::string>& names, const Eigen::VectorXd& q, IkFrame& out) {
+void frame_errors(const Model& model, Data& data, const std::vector<Target>& targets, const Eigen::VectorXd& q,
+                  IkFrame& out) {
   forward_kinematics(model, data, q);
   double ss = 0;
   for (size_t k = 0; k < targets.size(); ++k) {
@@ -166,7 +167,7 @@ void frame_errors(const Model& model, Data& data, const std::vector<Target>& tar
     ss += e * e;
     if (e >= out.max) {
       out.max = e;
-      out.worst = names[k];
+      out.worst = targets[k].name;
     }
   }
   out.rms = std::sqrt(ss / static_cast<double>(targets.size()));
@@ -242,10 +243,7 @@ IkSummary inverse_kinematics(const Model& model, const Recording& trial, const I
       fr.solved = true;
       fr.iterations = fit.iterations;
       fr.converged = fit.converged;
-      std::vector<std::string> names;
-      for (const Pair& p : pairs)
-        if (trial.markers[p.trial_marker].visible(f)) names.push_back(model.markers[p.model_marker].name);
-      frame_errors(model, data, targets, names, q, fr);
+      frame_errors(model, data, targets, q, fr);
       s.q.row(r) = q.transpose();
     }
     s.frames.push_back(fr);

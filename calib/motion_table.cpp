@@ -11,11 +11,6 @@ namespace bodytwin::calib {
 
 namespace {
 
-bool is_opensim(const std::string& path) {
-  auto ends = [&](const char* e) { return path.size() >= 4 && path.compare(path.size() - 4, 4, e) == 0; };
-  return ends(".mot") || ends(".sto") || ends(".MOT") || ends(".STO");
-}
-
 OpenSimTable parse_motion_csv(const std::string& text, const std::string& path) {
   const auto lines = textio::split_lines(text);
   if (lines.empty()) throw ParseError(path, "empty; give the ik.csv that bodytwin ik writes");
@@ -52,7 +47,7 @@ OpenSimTable parse_motion_csv(const std::string& text, const std::string& path) 
 }  // namespace
 
 OpenSimTable read_motion_table(const std::string& path) {
-  return is_opensim(path) ? read_opensim_table(path) : parse_motion_csv(read_file(path), path);
+  return is_opensim_table_path(path) ? read_opensim_table(path) : parse_motion_csv(read_file(path), path);
 }
 
 std::string motion_csv_text(const OpenSimTable& t) {

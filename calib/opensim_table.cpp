@@ -1,6 +1,7 @@
 #include "calib/opensim_table.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <set>
 
@@ -183,6 +184,13 @@ std::string opensim_table_text(const OpenSimTable& t) {
     out += "\n";
   }
   return out;
+}
+
+bool is_opensim_table_path(const std::string& path) {
+  if (path.size() < 4) return false;
+  std::string ext = path.substr(path.size() - 4);
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".mot" || ext == ".sto";
 }
 
 void write_opensim_table(const OpenSimTable& table, const std::string& path) {

@@ -55,6 +55,9 @@ OpenSimTable read_opensim_table(const std::string& path);
 /// back exactly (NaN for missing). Throws InputError for labels and values
 /// of different sizes or labels with blanks.
 std::string opensim_table_text(const OpenSimTable& table);
+/// True for a path ending in .mot or .sto (any case): an OpenSim table.
+bool is_opensim_table_path(const std::string& path);
+
 /// Writes opensim_table_text atomically (a temporary file renamed over `path`).
 void write_opensim_table(const OpenSimTable& table, const std::string& path);
 

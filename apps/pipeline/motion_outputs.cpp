@@ -15,14 +15,10 @@ constexpr double kDeg = 180.0 / 3.14159265358979323846;
 
 /// OpenSim's motion layout: rotations in degrees (inDegrees=yes), translations in m.
 calib::OpenSimTable motion_table(const Model& m, const calib::IkSummary& s) {
-  calib::OpenSimTable t;
-  t.name = "bodytwin inverse kinematics";
+  calib::OpenSimTable t = ik_motion_si(s);
   t.in_degrees = true;
-  t.labels = s.dofs;
-  t.values = s.q;
   for (int j = 0; j < m.nv(); ++j)
     if (m.joint_type[j] == JointType::Revolute) t.values.col(j) *= kDeg;
-  for (const auto& f : s.frames) t.time.push_back(f.time);
   return t;
 }
 

@@ -47,13 +47,14 @@ std::string known_tissues(const std::map<std::string, double>& d) {
 
 // Densities of adult tissues at body temperature [kg/m³]:
 // - cortical_bone 1920, red_marrow 1030, yellow_marrow 980, muscle 1050,
-//   adipose 950, skin 1090, soft_tissue 1030: ICRU 46 (1992), "Photon,
+//   adipose 950, skin 1090, soft_tissue 1030: ICRU (1992), "Photon,
 //   electron, proton and neutron interaction data for body tissues", with the
 //   compositions of White, Woodard & Hammond (1987), Br. J. Radiol. 60:907-913
-//   (also the media densities of ICRP Publication 110, 2009, Annex B).
+//   (also the media densities of ICRP's adult reference computational
+//   phantoms, 2009).
 // - whole_bone 1330: a whole bone with its marrow, as a CT segmentation label
 //   covers it: the femur whole-specimen value of the Woodard & White (1986)
-//   tables, Br. J. Radiol. 59:1209-1218 (reproduced in ICRU 46); this figure
+//   tables, Br. J. Radiol. 59:1209-1218 (reproduced in the ICRU 1992 report); this figure
 //   was not re-checked against the printed table here. Bone-mineral variation
 //   between people is large: override it for a given patient when known.
 // - water 1000 (reference; 993 at 37 °C), for fluid-filled labels.
