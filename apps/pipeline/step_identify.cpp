@@ -12,7 +12,9 @@
 //     dynamometer:             # sessions (C3D analog channels or CSV): FILE or {file: FILE, kind: K}
 //       - file: knee.c3d
 //         kind: isokinetic     # isokinetic (default) | isometric | passive
-//     inverse_dynamics: [lift1.csv]  # instead of dynamometer: time, q_DOF, qdot_DOF, tau_DOF (s, rad, rad/s, N·m)
+//     inverse_dynamics: [lift1.csv]  # instead of dynamometer: time, q_DOF, qdot_DOF, tau_DOF (s, rad, rad/s, N·m),
+//                                    # or `motion`: every motion_trials trial with force plates (the motion step's
+//                                    id.csv)
 //     angle_channel: Angle     # channel / column names and units (dynamometer)
 //     torque_channel: Torque
 //     velocity_channel: ""     # empty: differentiate the angle
@@ -37,6 +39,7 @@
 #include <vector>
 
 #include "apps/pipeline/steps.hpp"
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "identify/identification_job.hpp"
 
@@ -77,10 +80,39 @@ std::string field(const SubjectFile& subj, const std::string& key) {
   return subj.path + ": " + kSection + (key.empty() ? "" : "." + key);
 }
 
+/// True when the section fits the motion step's inverse dynamics
+/// (`inverse_dynamics: motion`) instead of files of its own.
+bool from_motion_step(const SubjectFile& subj) {
+  const YAML::Node n = subj.node(std::string(kSection) + ".inverse_dynamics");
+  return n.IsScalar() && n.Scalar() == "motion";
+}
+
+/// The motion step's inverse-dynamics files (id.csv of every trial that had
+/// force plates), from its motion.json.
+std::vector<std::string> motion_step_trials(const StepContext& ctx) {
+  const std::string manifest = ctx.upstream("motion", "motion.json");
+  json j;
+  try {
+    j = json::parse(read_file(manifest));
+  } catch (const json::exception& e) {
+    throw ParseError(manifest, std::string("not valid JSON: ") + e.what() + " (rerun with --force)");
+  }
+  std::vector<std::string> files;
+  for (const auto& t : j.at("trials"))
+    if (t.contains("id")) files.push_back(ctx.upstream("motion", t.at("files_prefix").get<std::string>() + "id.csv"));
+  if (files.empty())
+    throw InputError(ctx.subject.path + ": " + kSection +
+                     ".inverse_dynamics: 'motion', but no motion trial has force plates: add a trial with plates, "
+                     "or give inverse-dynamics CSVs");
+  return files;
+}
+
 /// The job the section asks for; with `files`, also collects the declared
 /// inputs (keys "<section>.dynamometer.I[.file]" / ".inverse_dynamics.I").
-/// Unset keys take the CLI's defaults.
-identify::IdentificationJob job_of(const SubjectFile& subj, std::vector<StepInput>* files) {
+/// With `inverse_dynamics: motion` the trials are `motion_trials` (none yet
+/// when declaring). Unset keys take the CLI's defaults.
+identify::IdentificationJob job_of(const SubjectFile& subj, std::vector<StepInput>* files,
+                                   const std::vector<std::string>& motion_trials = {}) {
   const YAML::Node sec = subj.node(kSection);
   if (!sec.IsMap())
     throw InputError(field(subj, "") + ": expected a map (joint, side, dynamometer or inverse_dynamics, ...)");
@@ -122,9 +154,21 @@ identify::IdentificationJob job_of(const SubjectFile& subj, std::vector<StepInpu
   const YAML::Node dyn = sec["dynamometer"], mot = sec["inverse_dynamics"];
   if (dyn.IsDefined() == mot.IsDefined())
     throw InputError(field(subj, "") + ": give dynamometer (sessions) or inverse_dynamics (motion CSVs), one of them");
+  if (from_motion_step(subj)) {
+    if (!subj.has("motion_trials"))
+      throw InputError(field(subj, "inverse_dynamics") +
+                       ": 'motion' fits the motion trials' inverse dynamics: add a motion_trials section");
+    job.inverse_dynamics = motion_trials;
+    if (motion_trials.empty()) job.inverse_dynamics = {"motion"};  // declaring: validate the rest
+    if (const std::string m = job.validate(); !m.empty()) throw InputError(field(subj, "") + ": " + m);
+    job.inverse_dynamics = motion_trials;
+    return job;
+  }
   const YAML::Node& list = dyn.IsDefined() ? dyn : mot;
   const std::string name = dyn.IsDefined() ? "dynamometer" : "inverse_dynamics";
-  if (!list.IsSequence() || list.size() == 0) throw InputError(field(subj, name) + ": expected a list of files");
+  if (!list.IsSequence() || list.size() == 0)
+    throw InputError(field(subj, name) + ": expected a list of files" +
+                     (dyn.IsDefined() ? "" : ", or 'motion' (the motion trials)"));
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string key = std::string(kSection) + "." + name + "." + std::to_string(i);
     const std::string item = name + "[" + std::to_string(i) + "]";
@@ -163,6 +207,7 @@ StepInputs declare(const SubjectFile& subj) {
   for (const auto& key : kKeys)
     if (key != "dynamometer" && key != "inverse_dynamics")
       in.settings[key] = subj.canonical(std::string(kSection) + "." + key);
+  if (from_motion_step(subj)) in.settings["inverse_dynamics"] = "motion";  // its files enter as the upstream digest
   const YAML::Node dyn = subj.node(std::string(kSection) + ".dynamometer");
   for (std::size_t i = 0; dyn.IsSequence() && i < dyn.size(); ++i)
     in.settings["kinds"].push_back(dyn[i].IsMap() && dyn[i]["kind"] ? dyn[i]["kind"].as<std::string>() : "isokinetic");
@@ -177,13 +222,17 @@ Step identify_step() {
   s.title = "identify the subject's torque-muscle pair (Ceres fit to dynamometer or inverse-dynamics data)";
   s.wanted = [](const SubjectFile& subj) { return subj.has(kSection); };
   s.wanted_key = kSection;
+  s.after = {"motion"};
   s.declare = declare;
   s.run = [](StepContext& ctx) {
-    const identify::IdentificationJob job = job_of(ctx.subject, nullptr);
+    const bool motion = from_motion_step(ctx.subject);
+    const identify::IdentificationJob job =
+        job_of(ctx.subject, nullptr, motion ? motion_step_trials(ctx) : std::vector<std::string>{});
     // Outputs and messages name the files as the subject file spells them, so a
     // copied subject folder gives byte-identical results.
     std::vector<std::pair<std::string, std::string>> written;
     for (const auto& f : ctx.inputs.files) written.emplace_back(f.path, ctx.subject.node(f.key).as<std::string>());
+    if (motion) written.emplace_back(ctx.upstream("motion", ""), "motion/");
     auto as_written = [&](std::string text) {
       for (const auto& [resolved, rel] : written)
         for (auto at = text.find(resolved); at != std::string::npos; at = text.find(resolved, at + rel.size()))

@@ -111,13 +111,15 @@ std::string subject_with(const std::string& dir, const std::string& extra) {
 }  // namespace
 
 // `bodytwin run` with a motion_trials section: the motion step runs IK and ID
-// of the trial on the scaled model (the same files as the commands), and a
-// second run is a cache hit.
-TEST(PipelineMotion, MotionTrialsGetIkAndIdAndAreCached) {
+// of the trial on the scaled model (the same files as the commands), the
+// muscle identification fits the trial's knee torques
+// (`inverse_dynamics: motion`), and a second run is a cache hit.
+TEST(PipelineMotion, MotionTrialsGetIkAndIdFeedTheIdentificationAndAreCached) {
   const std::string dir = scratch_dir("pipeline_motion");
   const std::string abs = std::string(BODYTWIN_DATA_DIR) + "/c3d/walking5.c3d";
+  const std::string identify = "muscle_identification:\n  joint: knee\n  inverse_dynamics: motion\n";
   const std::string yaml =
-      subject_with(dir, "motion_trials:\n  - file: " + abs + "\n    frames: [600, 679]\n    filter_hz: 6\n");
+      subject_with(dir, "motion_trials:\n  - file: " + abs + "\n    frames: [600, 679]\n    filter_hz: 6\n" + identify);
   const auto r = run_bodytwin("run '" + yaml + "' -o '" + dir + "/out' -q");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* f :
@@ -131,6 +133,13 @@ TEST(PipelineMotion, MotionTrialsGetIkAndIdAndAreCached) {
   EXPECT_EQ(j["trials"][0]["ik"]["solved"], 80);
   EXPECT_LT(j["trials"][0]["ik"]["worst_rms_m"].get<double>(), 0.02);
   EXPECT_EQ(j["trials"][0]["id"]["plates"][1]["body"], "foot_r");
+  // The identification read the motion step's torques, and the export ships its set.
+  std::ifstream fit_in(dir + "/out/muscle_identification/muscles.json");
+  const auto fit = nlohmann::json::parse(fit_in)["identification"];
+  EXPECT_EQ(fit["method"], "inverse_dynamics");
+  EXPECT_EQ(fit["data_source"], "inverse dynamics: motion/0_walking5.id.csv");
+  EXPECT_EQ(fit["samples"], 80);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/out/muscle_identification/inverse_dynamics.svg"));
   const auto again = run_bodytwin("run '" + yaml + "' -o '" + dir + "/out'");
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_NE(again.err.find("motion: cached"), std::string::npos) << again.err;
@@ -140,4 +149,11 @@ TEST(PipelineMotion, MotionTrialsGetIkAndIdAndAreCached) {
   EXPECT_EQ(b.exit_code, 1);
   EXPECT_NE(b.err.find("motion_trials.0.frame: unknown key (use file, frames, filter_hz)"), std::string::npos) << b.err;
   EXPECT_FALSE(std::filesystem::exists(dir + "/bad/out/motion/motion.json"));
+  // `inverse_dynamics: motion` without trials to take them from.
+  const auto n = run_bodytwin("run '" + subject_with(dir + "/none", identify) + "' -o '" + dir + "/none/out' -q");
+  EXPECT_EQ(n.exit_code, 1);
+  EXPECT_NE(n.err.find("muscle_identification.inverse_dynamics: 'motion' fits the motion trials' inverse dynamics: "
+                       "add a motion_trials section"),
+            std::string::npos)
+      << n.err;
 }
