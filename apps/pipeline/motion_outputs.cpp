@@ -1,5 +1,6 @@
 #include "apps/pipeline/motion_outputs.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "calib/motion_table.hpp"
@@ -42,6 +43,23 @@ std::string errors_svg(const calib::IkSummary& s) {
   SvgPlot plot("Inverse kinematics: marker errors", "time [s]", "error [mm]");
   plot.add_line(t, rms, "RMS over markers");
   plot.add_line(t, max, "largest marker", "", true);
+  return plot.to_svg();
+}
+
+/// The sagittal angles people check first: right hip, knee, ankle and the lumbar joint [deg].
+std::string angles_svg(const Model& m, const calib::IkSummary& s) {
+  SvgPlot plot("Inverse kinematics: joint angles (right leg, lumbar)", "time [s]", "angle [deg]");
+  for (const char* dof : {"hip_flexion_r", "knee_flexion_r", "ankle_flexion_r", "lumbar_flexion"}) {
+    const int j = m.dof_index(dof);
+    if (j < 0) continue;
+    std::vector<double> t, y;
+    for (size_t f = 0; f < s.frames.size(); ++f)
+      if (s.frames[f].solved) {
+        t.push_back(s.frames[f].time);
+        y.push_back(kDeg * s.q(static_cast<Eigen::Index>(f), j));
+      }
+    plot.add_line(t, y, dof);
+  }
   return plot.to_svg();
 }
 
@@ -100,6 +118,38 @@ void write_ik_files(const Model& model, const calib::IkSummary& ik, const std::s
   write(prefix + "ik.csv", calib::motion_csv_text(ik_motion_si(ik)));
   write(prefix + "marker_errors.csv", errors_csv(ik));
   write(prefix + "marker_errors.svg", errors_svg(ik));
+  write(prefix + "angles.svg", angles_svg(model, ik));
+}
+
+nlohmann::json ik_playback_json(const calib::IkSummary& ik, const calib::Recording& trial, long first_frame,
+                                int max_frames) {
+  // Rounded to 0.1 mm and 1e-4 rad: far below what the eye sees, and it keeps
+  // the report small.
+  const auto round4 = [](double v) { return std::isfinite(v) ? std::round(v * 1e4) / 1e4 : 0.0; };
+  nlohmann::json j = {{"units", "s, rad | m (q, in dofs order), m (measured markers, lab frame)"},
+                      {"dofs", ik.dofs},
+                      {"markers", ik.markers},
+                      {"time", nlohmann::json::array()},
+                      {"q", nlohmann::json::array()},
+                      {"measured_m", nlohmann::json::array()}};
+  std::vector<int> index;
+  for (const auto& name : ik.markers) index.push_back(trial.find_marker(name));
+  const size_t n = ik.frames.size(), stride = std::max<size_t>(1, (n + max_frames - 1) / std::max(1, max_frames));
+  for (size_t f = 0; f < n; f += stride) {
+    if (!ik.frames[f].solved) continue;
+    j["time"].push_back(ik.frames[f].time);
+    nlohmann::json q = nlohmann::json::array(), xyz = nlohmann::json::array();
+    for (Eigen::Index c = 0; c < ik.q.cols(); ++c) q.push_back(round4(ik.q(static_cast<Eigen::Index>(f), c)));
+    const Eigen::Index frame = first_frame + static_cast<Eigen::Index>(f);
+    for (int m : index)
+      for (int k = 0; k < 3; ++k) {
+        const double v = m < 0 || frame >= trial.frames() ? NAN : trial.markers[m].position(k, frame);
+        xyz.push_back(std::isfinite(v) ? nlohmann::json(round4(v)) : nlohmann::json());
+      }
+    j["q"].push_back(q);
+    j["measured_m"].push_back(xyz);
+  }
+  return j;
 }
 
 void write_id_files(const Model& model, const calib::IdSummary& id, const std::string& prefix, const WriteFile& write) {

@@ -8,6 +8,7 @@
 ///   <prefix>marker_errors.csv  per frame: solved, markers used, RMS and
 ///                    largest marker error [m], which marker, Ceres iterations
 ///   <prefix>marker_errors.svg
+///   <prefix>angles.svg   hip, knee, ankle (right) and lumbar angles [deg]
 ///   <prefix>id.sto   OpenSim storage: <dof>_moment [N·m], <dof>_force [N]
 ///   <prefix>id.csv   identify-muscles' --inverse-dynamics format: time,
 ///                    q_DOF [rad], qdot_DOF [rad/s], tau_DOF [N·m | N]
@@ -21,6 +22,7 @@
 #include "calib/inverse_dynamics.hpp"
 #include "calib/inverse_kinematics.hpp"
 #include "calib/opensim_table.hpp"
+#include "calib/recording.hpp"
 #include "model/model.hpp"
 
 namespace bodytwin::pipeline {
@@ -30,6 +32,13 @@ using WriteFile = std::function<void(const std::string& name, const std::string&
 
 void write_ik_files(const Model& model, const calib::IkSummary& ik, const std::string& prefix, const WriteFile& write);
 void write_id_files(const Model& model, const calib::IdSummary& id, const std::string& prefix, const WriteFile& write);
+
+/// The IK motion for the report's 3D view: at most max_frames solved frames
+/// (every k-th), q per frame in `dofs` order, and the measured positions of
+/// the fitted markers in the same frames (null where the marker is missing).
+/// `first_frame` is the trial frame of the summary's first frame.
+nlohmann::json ik_playback_json(const calib::IkSummary& ik, const calib::Recording& trial, long first_frame,
+                                int max_frames = 200);
 
 /// The summaries `bodytwin ik` / `bodytwin id` print and the motion step records.
 nlohmann::json ik_json(const calib::IkSummary& ik);

@@ -59,6 +59,14 @@ std::string json_safe(const json& j) {
   return out;
 }
 
+/// The IK playback of the first motion trial (motion/<prefix>playback.json), or null.
+json first_playback(const ReportData& d) {
+  const std::string key = "motion/";
+  for (auto it = d.outputs.lower_bound(key); it != d.outputs.end() && it->first.compare(0, key.size(), key) == 0; ++it)
+    if (it->first.size() > 14 && it->first.compare(it->first.size() - 14, 14, ".playback.json") == 0) return it->second;
+  return nullptr;
+}
+
 }  // namespace
 
 std::string render_report(const ReportData& d) {
@@ -77,6 +85,7 @@ std::string render_report(const ReportData& d) {
   if (auto s = segment_section(d); !s.empty()) sections.push_back({"segments", s});
   if (auto s = mri_section(d); !s.empty()) sections.push_back({"mri", s});
   if (auto s = muscle_section(d); !s.empty()) sections.push_back({"muscles", s});
+  if (auto s = motion_section(d); !s.empty()) sections.push_back({"motion", s});
   if (auto s = identification_section(d); !s.empty()) sections.push_back({"identification", s});
   if (auto s = exoskeleton_section(d); !s.empty()) sections.push_back({"exoskeleton", s});
   if (!d.urdf.empty()) sections.push_back({"view", view_section(d)});
@@ -90,7 +99,8 @@ std::string render_report(const ReportData& d) {
 
   if (!d.urdf.empty()) {
     json blob = {{"urdf", d.urdf},
-                 {"model", d.outputs.count("export/model.json") ? d.outputs.at("export/model.json") : json()}};
+                 {"model", d.outputs.count("export/model.json") ? d.outputs.at("export/model.json") : json()},
+                 {"motion", first_playback(d)}};
     h << "<script type=\"application/json\" id=\"bodytwin-data\">" << json_safe(blob) << "</script>\n";
     h << "<script>/* three.js and its OrbitControls (MIT, notice at the end of this script); urdf-loader "
          "(Apache-2.0, Copyright 2020 California Institute of Technology); bundled by apps/report_assets/regenerate "

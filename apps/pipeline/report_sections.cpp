@@ -31,6 +31,7 @@ std::string section_title(const std::string& anchor) {
   if (anchor == "mri") return "Segment inertia from MRI";
   if (anchor == "muscles") return "Torque muscles";
   if (anchor == "identification") return "Identified torque muscles";
+  if (anchor == "motion") return "Motion trials";
   if (anchor == "exoskeleton") return "Exoskeleton";
   if (anchor == "view") return "3D model";
   return anchor;

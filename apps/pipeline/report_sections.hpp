@@ -21,6 +21,7 @@ std::string segment_section(const ReportData& d);
 std::string mri_section(const ReportData& d);
 std::string view_section(const ReportData& d);
 std::string exoskeleton_section(const ReportData& d);  ///< report_exoskeleton.cpp
+std::string motion_section(const ReportData& d);       ///< report_motion.cpp
 
 /// The step SVGs "STEP/PREFIX*.svg" (name order) inlined in a <div class="plots">
 /// (XML declarations removed); "" if there are none.

@@ -21,7 +21,8 @@ Step report_step() {
   Step s;
   s.name = "report";
   s.title = "write the HTML report";
-  s.after = {"joint_centres", "scaling", "mri_inertia", "muscles", "muscle_identification", "export", "exoskeleton"};
+  s.after = {"joint_centres",         "scaling", "mri_inertia", "motion", "muscles",
+             "muscle_identification", "export",  "exoskeleton"};
   s.declare = [](const SubjectFile& subj) {
     StepInputs in;
     in.settings = {{"id", subj.id},

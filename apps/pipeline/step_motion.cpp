@@ -10,7 +10,8 @@
 //       filter_hz: 6        # optional: motion and plate low-pass [Hz], 0 = none
 // Outputs (OUTDIR/motion/): per trial i the files of
 // apps/pipeline/motion_outputs.hpp prefixed "<i>_<file stem>." (ID only when
-// the trial has force plates), and motion.json: per trial the file, the IK
+// the trial has force plates), <prefix>playback.json (the IK motion and the
+// measured markers for the report's 3D view), and motion.json: per trial the file, the IK
 // summary (frames solved, marker RMS [m]) and the ID summary (plates and the
 // feet they went to, root residuals).
 #include <cmath>
@@ -86,6 +87,7 @@ json analyse(StepContext& ctx, const Model& model, size_t i, const json& t, cons
   const std::string p = prefix(i, file);
   const WriteFile write = [&](const std::string& name, const std::string& text) { ctx.write(name, text); };
   write_ik_files(model, ik, p, write);
+  write(p + "playback.json", ik_playback_json(ik, trial, io.first_frame).dump() + "\n");
   json entry = {{"file", t["file"]}, {"ik", ik_json(ik)}, {"files_prefix", p}};
   if (trial.force_plates.empty()) return entry;
   std::vector<double> time;

@@ -3,10 +3,16 @@
 // a bone from each link's origin to each child joint, a ball at each segment's
 // centre of mass (volume proportional to mass), the joint centres and the
 // markers. Rotate with the left mouse button, zoom with the wheel, pan with
-// the right button. Needs window.BodytwinThree (three-urdf.min.js) and the
-// JSON data block #bodytwin-data ({"urdf": text, "model": model.json}).
-// Status for tests and readers: <body data-view3d="rendered|unavailable|error">
-// and data-view3d-pixels (how many canvas pixels differ from the background).
+// the right button. With a motion trial it plays the inverse kinematics: the
+// model moves through the fitted poses, its markers (red) with it, beside the
+// measured markers (green); play/pause and a scrub bar pick the frame.
+// Needs window.BodytwinThree (three-urdf.min.js) and the JSON data block
+// #bodytwin-data ({"urdf": text, "model": model.json, "motion": playback or
+// null, see apps/pipeline/motion_outputs.hpp}).
+// Status for tests and readers: <body data-view3d="rendered|unavailable|error">,
+// data-view3d-pixels (how many canvas pixels differ from the background) and,
+// with a motion, data-view3d-frames and data-view3d-frame-rms-mm (the RMS
+// distance between model and measured markers as drawn in the first frame).
 (function () {
   'use strict';
   const T = window.BodytwinThree;
@@ -85,11 +91,17 @@
     s.position.set(jc.world_m[0], jc.world_m[1], jc.world_m[2]);
     add(world, s);
   }
+  // Model markers ride on their links (marker_<NAME>), so they follow the motion.
+  const modelMarker = {};
   for (const mk of data.model.markers) {
     const s = new T.Mesh(new T.SphereGeometry(0.009, 12, 8), markerMat);
-    s.position.set(mk.world_m[0], mk.world_m[1], mk.world_m[2]);
-    add(world, s);
+    const link = robot.links['marker_' + mk.name];
+    if (link) add(link, s);
+    else s.position.set(mk.world_m[0], mk.world_m[1], mk.world_m[2]), add(world, s);
+    modelMarker[mk.name] = s;
   }
+  const motion = data.motion && data.motion.time && data.motion.time.length ? data.motion : null;
+  const player = motion ? makePlayer(motion) : null;
 
   scene.updateMatrixWorld(true);
   const box = new T.Box3().setFromObject(world);
@@ -114,7 +126,69 @@
   for (let i = 0; i < px.length; i += 4)
     if (Math.abs(px[i] - bg[0]) + Math.abs(px[i + 1] - bg[1]) + Math.abs(px[i + 2] - bg[2]) > 30) drawn++;
   document.body.dataset.view3dPixels = String(drawn);
-  status('rendered', meshes + ' shapes: ' + data.model.segments.length + ' segments, ' +
+  if (player) player.attach(render);
+  status('rendered', (player ? 'Inverse kinematics of the first motion trial, ' + motion.time.length +
+    ' frames: model markers red, measured markers green. ' : '') + meshes + ' shapes: ' + data.model.segments.length + ' segments, ' +
     data.model.joint_centres.length + ' joint centres (yellow), ' + data.model.markers.length +
     ' markers (red). Drag to rotate, wheel to zoom, right-drag to pan.');
+
+  // The IK playback: poses the model at frame k (q in motion.dofs order,
+  // joints named as the DoFs) and moves the measured markers there.
+  function makePlayer(m) {
+    for (const name of Object.keys(robot.joints)) robot.joints[name].ignoreLimits = true;
+    const measuredMat = new T.MeshStandardMaterial({ color: 0x2a9d55, roughness: 0.4 });
+    const measured = m.markers.map(() => add(world, new T.Mesh(new T.SphereGeometry(0.011, 12, 8), measuredMat)));
+    const show = (k) => {
+      m.dofs.forEach((dof, j) => robot.setJointValue(dof, m.q[k][j]));
+      m.markers.forEach((name, i) => {
+        const p = m.measured_m[k].slice(3 * i, 3 * i + 3);
+        measured[i].visible = p.every((v) => v !== null);
+        if (measured[i].visible) measured[i].position.set(p[0], p[1], p[2]);
+      });
+      scene.updateMatrixWorld(true);
+    };
+    // Model-to-measured marker distances as drawn: checks the pose mapping.
+    const frameRms = () => {
+      let sum = 0, n = 0;
+      const a = new T.Vector3(), b = new T.Vector3();
+      m.markers.forEach((name, i) => {
+        const s = modelMarker[name];
+        if (!s || !measured[i].visible) return;
+        s.getWorldPosition(a);
+        measured[i].getWorldPosition(b);
+        sum += a.distanceToSquared(b);
+        n++;
+      });
+      return n ? Math.sqrt(sum / n) : NaN;
+    };
+    show(0);
+    return {
+      attach(render) {
+        document.body.dataset.view3dFrames = String(m.time.length);
+        document.body.dataset.view3dFrameRmsMm = (frameRms() * 1000).toFixed(2);
+        const bar = document.createElement('div');
+        bar.className = 'player';
+        bar.innerHTML = '<button type="button">play</button> <input type="range" min="0" value="0" ' +
+          'style="width:60%"> <span></span>';
+        host.appendChild(bar);
+        const [button, slider, label] = [bar.children[0], bar.children[1], bar.children[2]];
+        slider.max = String(m.time.length - 1);
+        let timer = null;
+        const go = (k) => {
+          show(k);
+          slider.value = String(k);
+          label.textContent = 't = ' + m.time[k].toFixed(3) + ' s (frame ' + (k + 1) + ' of ' + m.time.length + ')';
+          render();
+        };
+        const step = m.time.length > 1 ? 1000 * (m.time[m.time.length - 1] - m.time[0]) / (m.time.length - 1) : 40;
+        slider.addEventListener('input', () => go(+slider.value));
+        button.addEventListener('click', () => {
+          if (timer) { clearInterval(timer); timer = null; button.textContent = 'play'; return; }
+          button.textContent = 'pause';
+          timer = setInterval(() => go((+slider.value + 1) % m.time.length), Math.max(step, 15));
+        });
+        go(0);
+      }
+    };
+  }
 })();

@@ -12,6 +12,7 @@
 #include "calib/motion_table.hpp"
 #include "calib/opensim_table.hpp"
 #include "tests/support/cli_run.hpp"
+#include "tests/support/pipeline_fixture.hpp"
 
 using bodytwin::testing::run_bodytwin;
 using bodytwin::testing::scratch_dir;
@@ -93,22 +94,7 @@ TEST(CliIk, Walking5MarkersFitWithin2cmAndTheMotionIsOpenSimReadable) {
 
 }  // namespace
 
-namespace {
-
-/// walking5.yaml with its trial path made absolute and `extra` appended, in `dir`.
-std::string subject_with(const std::string& dir, const std::string& extra) {
-  std::ifstream in(std::string(BODYTWIN_DATA_DIR) + "/subjects/walking5.yaml");
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string yaml = text.str();
-  const std::string rel = "../c3d/walking5.c3d", abs = std::string(BODYTWIN_DATA_DIR) + "/c3d/walking5.c3d";
-  for (size_t at = yaml.find(rel); at != std::string::npos; at = yaml.find(rel, at)) yaml.replace(at, rel.size(), abs);
-  std::filesystem::create_directories(dir);
-  std::ofstream(dir + "/walking5.yaml") << yaml << extra;
-  return dir + "/walking5.yaml";
-}
-
-}  // namespace
+using bodytwin::testing::walking5_subject;
 
 // `bodytwin run` with a motion_trials section: the motion step runs IK and ID
 // of the trial on the scaled model (the same files as the commands), the
@@ -118,8 +104,8 @@ TEST(PipelineMotion, MotionTrialsGetIkAndIdFeedTheIdentificationAndAreCached) {
   const std::string dir = scratch_dir("pipeline_motion");
   const std::string abs = std::string(BODYTWIN_DATA_DIR) + "/c3d/walking5.c3d";
   const std::string identify = "muscle_identification:\n  joint: knee\n  inverse_dynamics: motion\n";
-  const std::string yaml =
-      subject_with(dir, "motion_trials:\n  - file: " + abs + "\n    frames: [600, 679]\n    filter_hz: 6\n" + identify);
+  const std::string yaml = walking5_subject(
+      dir, "motion_trials:\n  - file: " + abs + "\n    frames: [600, 679]\n    filter_hz: 6\n" + identify);
   const auto r = run_bodytwin("run '" + yaml + "' -o '" + dir + "/out' -q");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* f :
@@ -144,13 +130,13 @@ TEST(PipelineMotion, MotionTrialsGetIkAndIdFeedTheIdentificationAndAreCached) {
   ASSERT_EQ(again.exit_code, 0) << again.err;
   EXPECT_NE(again.err.find("motion: cached"), std::string::npos) << again.err;
   // A typo in the section: one line naming the key, the step fails, nothing half-written.
-  const std::string bad = subject_with(dir + "/bad", "motion_trials:\n  - file: " + abs + "\n    frame: [1, 2]\n");
+  const std::string bad = walking5_subject(dir + "/bad", "motion_trials:\n  - file: " + abs + "\n    frame: [1, 2]\n");
   const auto b = run_bodytwin("run '" + bad + "' -o '" + dir + "/bad/out' -q");
   EXPECT_EQ(b.exit_code, 1);
   EXPECT_NE(b.err.find("motion_trials.0.frame: unknown key (use file, frames, filter_hz)"), std::string::npos) << b.err;
   EXPECT_FALSE(std::filesystem::exists(dir + "/bad/out/motion/motion.json"));
   // `inverse_dynamics: motion` without trials to take them from.
-  const auto n = run_bodytwin("run '" + subject_with(dir + "/none", identify) + "' -o '" + dir + "/none/out' -q");
+  const auto n = run_bodytwin("run '" + walking5_subject(dir + "/none", identify) + "' -o '" + dir + "/none/out' -q");
   EXPECT_EQ(n.exit_code, 1);
   EXPECT_NE(n.err.find("muscle_identification.inverse_dynamics: 'motion' fits the motion trials' inverse dynamics: "
                        "add a motion_trials section"),

@@ -1,11 +1,13 @@
 // The sample subject's report in headless Chromium (Debian `chromium`, see
 // scripts/install-deps): it renders without script errors, the 3D view draws
-// the model, a screenshot is not blank, and nothing is fetched from a network.
+// the model, a screenshot is not blank, and nothing is fetched from a network;
+// with a motion trial the 3D view plays its inverse kinematics.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
 #include <regex>
 #include <set>
+#include <sstream>
 
 #include "tests/support/cli_run.hpp"
 #include "tests/support/pipeline_fixture.hpp"
@@ -107,4 +109,42 @@ TEST_F(ReportInBrowser, IsSelfContained) {
   EXPECT_EQ(html.find("<link"), std::string::npos);
   EXPECT_EQ(html.find("<img"), std::string::npos);
   EXPECT_NE(html.find("Three.js Authors"), std::string::npos) << "three.js licence notice missing";
+}
+
+// walking5 with a motion trial: the report's 3D view poses the model in the
+// IK frames. The distance it draws between model and measured markers in the
+// first frame must be the IK's own RMS for that frame (marker_errors.csv):
+// a DoF applied to the wrong joint, with the wrong sign or in the wrong
+// units would move the drawn markers by centimetres. 0.2 mm: the playback
+// rounds positions to 0.1 mm and angles to 1e-4 rad (0.1 mm at 1 m).
+TEST(ReportMotionInBrowser, PlaysTheInverseKinematicsWithTheFittedPoses) {
+  if (chromium_path().empty()) FAIL() << "chromium not found: install it with scripts/install-deps";
+  const std::string dir = bodytwin::testing::scratch_dir("report_motion");
+  const std::string yaml =
+      bodytwin::testing::walking5_subject(dir, "motion_trials:\n  - file: " + std::string(BODYTWIN_DATA_DIR) +
+                                                   "/c3d/walking5.c3d\n    frames: [600, 679]\n");
+  const auto r = run_bodytwin("run '" + yaml + "' -o '" + dir + "/out' -q");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string html = slurp(dir + "/out/report/report.html");
+  EXPECT_NE(html.find("<h2>Motion trials</h2>"), std::string::npos);
+  for (const char* svg : {"angles.svg", "marker_errors.svg", "moments.svg"})
+    EXPECT_NE(html.find(std::string("<figure data-src=\"motion/0_walking5.") + svg + "\"><svg"), std::string::npos)
+        << svg;
+  ASSERT_EQ(run_chromium("--dump-dom", "file://" + dir + "/out/report/report.html", dir, dir + "/dom.html"), 0)
+      << slurp(dir + "/chromium.err");
+  const std::string dom = slurp(dir + "/dom.html");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(dom, m, std::regex("<html[^>]*data-js-errors=\"(\\d+)\""))) << dom.substr(0, 400);
+  EXPECT_EQ(m[1], "0") << (std::regex_search(dom, m, std::regex("id=\"js-errors\">([^<]*)<")) ? m[1].str() : "?");
+  ASSERT_TRUE(std::regex_search(dom, m, std::regex("data-view3d-frames=\"(\\d+)\""))) << dom.substr(0, 2000);
+  EXPECT_EQ(m[1], "80");
+  ASSERT_TRUE(std::regex_search(dom, m, std::regex("data-view3d-frame-rms-mm=\"([0-9.]+)\"")));
+  const double drawn_mm = std::stod(m[1]);
+  std::istringstream errors(slurp(dir + "/out/motion/0_walking5.marker_errors.csv"));
+  std::string header, first;
+  std::getline(errors, header), std::getline(errors, first);  // time,solved,markers,rms_m,...
+  std::vector<std::string> cells;
+  for (std::istringstream row(first); std::getline(row, header, ',');) cells.push_back(header);
+  ASSERT_GE(cells.size(), 4u) << first;
+  EXPECT_NEAR(drawn_mm, 1e3 * std::stod(cells[3]), 0.2);
 }

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <functional>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,20 @@ inline SubjectCopy copy_sample_subject(const std::string& name, bool exoskeleton
   c.out = root + "/out";
   if (!exoskeleton) remove_yaml_section(c.yaml, "exoskeleton");
   return c;
+}
+
+/// data/subjects/walking5.yaml with its trial paths made absolute and `extra`
+/// (more subject-file sections) appended, written to `dir`; returns its path.
+inline std::string walking5_subject(const std::string& dir, const std::string& extra) {
+  std::ifstream in(std::string(BODYTWIN_DATA_DIR) + "/subjects/walking5.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  const std::string rel = "../c3d/walking5.c3d", abs = std::string(BODYTWIN_DATA_DIR) + "/c3d/walking5.c3d";
+  for (size_t at = yaml.find(rel); at != std::string::npos; at = yaml.find(rel, at)) yaml.replace(at, rel.size(), abs);
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/walking5.yaml") << yaml << extra;
+  return dir + "/walking5.yaml";
 }
 
 /// Replaces the first `from` in a file by `to` (the text must be there).
