@@ -88,10 +88,10 @@ void setup(CLI::App& app) {
   c->footer(
       "Writes OUT/ik.mot (OpenSim motion: time and one column per DoF, rotations in degrees, translations\n"
       "in m), OUT/ik.csv (the same in SI: rad, m), OUT/marker_errors.csv (per frame: markers used, RMS and\n"
-      "largest error [m] and which marker, Ceres iterations) , OUT/marker_errors.svg and OUT/angles.svg (right hip, "
-      "knee, ankle and lumbar [deg]). Prints a JSON\n"
-      "summary (median and worst RMS [m]). A marker missing in a frame is left out of that frame; a frame\n"
-      "with fewer than 4 of the model's markers is not solved (NaN). Exits 1 if no frame can be solved.\n"
+      "largest error [m] and which marker, Ceres iterations), OUT/marker_errors.svg and OUT/angles.svg\n"
+      "(right hip, knee, ankle and lumbar [deg]). Prints a JSON summary (median and worst RMS [m]). A\n"
+      "marker missing in a frame is left out of that frame; a frame with fewer than 4 of the model's\n"
+      "markers is not solved (NaN). Exits 1 if no frame can be solved.\n"
       "Example:\n"
       "  bodytwin ik --model out/scaling/model.urdf --trial data/c3d/walking5.c3d -o out/ik");
   c->callback([o] { run(*o); });
