@@ -19,7 +19,7 @@ namespace bodytwin::app {
 namespace {
 
 struct IdCliOptions {
-  std::string model, motion, forces, out;
+  std::string model, motion, forces, out, opensim_names;
   double filter_hz = 6.0;
 };
 
@@ -27,9 +27,12 @@ void run(const IdCliOptions& o) {
   calib::IdOptions io;
   io.filter_hz = o.filter_hz;
   if (const std::string bad = io.validate(); !bad.empty()) throw InputError("--filter: " + bad);
+  pipeline::OpenSimNames names;
+  if (!o.opensim_names.empty()) names = calib::parse_opensim_gait_model(o.opensim_names, "--opensim-names");
   std::vector<std::string> warnings;
   const Model model = load_urdf(o.model, {}, &warnings);
   calib::OpenSimTable motion = calib::read_motion_table(o.motion);
+  if (names) motion = calib::from_opensim_names(std::move(motion), *names);
   calib::to_radians(motion, model);
   std::vector<double> time;
   const Eigen::MatrixXd q = pipeline::solved_motion(motion, model, o.motion, time, warnings);
@@ -39,9 +42,9 @@ void run(const IdCliOptions& o) {
   for (const auto& w : s.warnings) warnings.push_back(w);
   for (const auto& w : warnings) std::cerr << "bodytwin: warning: " << w << "\n";
   std::filesystem::create_directories(o.out);
-  pipeline::write_id_files(model, s, "", [&](const std::string& name, const std::string& text) {
-    write_file_atomic(o.out + "/" + name, text);
-  });
+  pipeline::write_id_files(
+      model, s, "",
+      [&](const std::string& name, const std::string& text) { write_file_atomic(o.out + "/" + name, text); }, names);
   std::cout << pipeline::id_json(s).dump(2) << "\n";
 }
 
@@ -58,6 +61,9 @@ void setup(CLI::App& app) {
   c->add_option("--forces", o->forces, "the trial with the force plates (.c3d)")->required()->check(CLI::ExistingFile);
   c->add_option("--filter", o->filter_hz, "zero-lag low-pass cut-off of motion and plates [Hz], 0 = none")
       ->capture_default_str();
+  c->add_option("--opensim-names", o->opensim_names,
+                "id.sto columns (and a .mot motion's, when read) under the coordinate names and signs of an OpenSim "
+                "model: gait2392 or rajagopal2015 (calib/opensim_names.hpp; id.csv keeps bodytwin's)");
   c->add_option("-o,--output", o->out, "output folder")->required();
   c->footer(
       "Writes OUT/id.sto (OpenSim storage: <dof>_moment [N·m], <dof>_force [N]), OUT/id.csv (the\n"

@@ -20,7 +20,7 @@ namespace bodytwin::app {
 namespace {
 
 struct IkCliOptions {
-  std::string model, trial, weights, frames, out;
+  std::string model, trial, weights, frames, out, opensim_names;
   bool quiet = false;
 };
 
@@ -48,6 +48,8 @@ std::map<std::string, double> read_weights(const std::string& path) {
 }
 
 void run(const IkCliOptions& o) {
+  pipeline::OpenSimNames names;
+  if (!o.opensim_names.empty()) names = calib::parse_opensim_gait_model(o.opensim_names, "--opensim-names");
   calib::IkOptions io;
   if (!o.weights.empty()) io.weights = read_weights(o.weights);
   if (!o.frames.empty()) {
@@ -66,9 +68,9 @@ void run(const IkCliOptions& o) {
   for (const auto& w : s.warnings) std::cerr << "bodytwin: warning: " << w << "\n";
   if (s.solved == 0) throw NumericalError(o.trial + ": no frame had enough of the model's markers; nothing written");
   std::filesystem::create_directories(o.out);
-  pipeline::write_ik_files(model, s, "", [&](const std::string& name, const std::string& text) {
-    write_file_atomic(o.out + "/" + name, text);
-  });
+  pipeline::write_ik_files(
+      model, s, "",
+      [&](const std::string& name, const std::string& text) { write_file_atomic(o.out + "/" + name, text); }, names);
   std::cout << pipeline::ik_json(s).dump(2) << "\n";
 }
 
@@ -84,6 +86,9 @@ void setup(CLI::App& app) {
       ->check(CLI::ExistingFile);
   c->add_option("--frames", o->frames, "FIRST,LAST frames to fit, 0-based inclusive (default: all)");
   c->add_flag("-q,--quiet", o->quiet, "no progress lines");
+  c->add_option("--opensim-names", o->opensim_names,
+                "ik.mot columns under the coordinate names and signs of an OpenSim model: gait2392 or rajagopal2015 "
+                "(calib/opensim_names.hpp; ik.csv keeps bodytwin's)");
   c->add_option("-o,--output", o->out, "output folder")->required();
   c->footer(
       "Writes OUT/ik.mot (OpenSim motion: time and one column per DoF, rotations in degrees, translations\n"

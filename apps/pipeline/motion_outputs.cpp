@@ -101,6 +101,11 @@ std::string moments_svg(const Model& m, const calib::IdSummary& s) {
   return plot.to_svg();
 }
 
+/// The table under OpenSim names when asked for.
+calib::OpenSimTable named(calib::OpenSimTable t, const OpenSimNames& names) {
+  return names ? calib::to_opensim_names(std::move(t), *names) : t;
+}
+
 }  // namespace
 
 calib::OpenSimTable ik_motion_si(const calib::IkSummary& s) {
@@ -113,8 +118,9 @@ calib::OpenSimTable ik_motion_si(const calib::IkSummary& s) {
   return t;
 }
 
-void write_ik_files(const Model& model, const calib::IkSummary& ik, const std::string& prefix, const WriteFile& write) {
-  write(prefix + "ik.mot", calib::opensim_table_text(motion_table(model, ik)));
+void write_ik_files(const Model& model, const calib::IkSummary& ik, const std::string& prefix, const WriteFile& write,
+                    const OpenSimNames& names) {
+  write(prefix + "ik.mot", calib::opensim_table_text(named(motion_table(model, ik), names)));
   write(prefix + "ik.csv", calib::motion_csv_text(ik_motion_si(ik)));
   write(prefix + "marker_errors.csv", errors_csv(ik));
   write(prefix + "marker_errors.svg", errors_svg(ik));
@@ -152,8 +158,9 @@ nlohmann::json ik_playback_json(const calib::IkSummary& ik, const calib::Recordi
   return j;
 }
 
-void write_id_files(const Model& model, const calib::IdSummary& id, const std::string& prefix, const WriteFile& write) {
-  write(prefix + "id.sto", calib::opensim_table_text(storage(model, id)));
+void write_id_files(const Model& model, const calib::IdSummary& id, const std::string& prefix, const WriteFile& write,
+                    const OpenSimNames& names) {
+  write(prefix + "id.sto", calib::opensim_table_text(named(storage(model, id), names)));
   write(prefix + "id.csv", identify_csv(id));
   write(prefix + "moments.svg", moments_svg(model, id));
 }

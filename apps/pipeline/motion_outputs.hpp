@@ -3,7 +3,9 @@
 /// The files of inverse kinematics and inverse dynamics, one writer for
 /// `bodytwin ik`, `bodytwin id` and the pipeline's motion step:
 ///   <prefix>ik.mot   OpenSim motion: time, one column per DoF, rotations in
-///                    degrees (inDegrees=yes), translations in m
+///                    degrees (inDegrees=yes), translations in m; under an
+///                    OpenSim model's coordinate names when asked (ik.csv
+///                    and id.csv keep bodytwin's)
 ///   <prefix>ik.csv   the same in SI (rad, m)
 ///   <prefix>marker_errors.csv  per frame: solved, markers used, RMS and
 ///                    largest marker error [m], which marker, Ceres iterations
@@ -16,11 +18,13 @@
 
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "calib/inverse_dynamics.hpp"
 #include "calib/inverse_kinematics.hpp"
+#include "calib/opensim_names.hpp"
 #include "calib/opensim_table.hpp"
 #include "calib/recording.hpp"
 #include "model/model.hpp"
@@ -29,9 +33,14 @@ namespace bodytwin::pipeline {
 
 /// Writes one named file (atomically, never over an input).
 using WriteFile = std::function<void(const std::string& name, const std::string& content)>;
+/// The OpenSim model whose coordinate names ik.mot and id.sto use
+/// (calib/opensim_names.hpp); none: bodytwin's DoF names.
+using OpenSimNames = std::optional<calib::OpenSimGaitModel>;
 
-void write_ik_files(const Model& model, const calib::IkSummary& ik, const std::string& prefix, const WriteFile& write);
-void write_id_files(const Model& model, const calib::IdSummary& id, const std::string& prefix, const WriteFile& write);
+void write_ik_files(const Model& model, const calib::IkSummary& ik, const std::string& prefix, const WriteFile& write,
+                    const OpenSimNames& names = {});
+void write_id_files(const Model& model, const calib::IdSummary& id, const std::string& prefix, const WriteFile& write,
+                    const OpenSimNames& names = {});
 
 /// The IK motion for the report's 3D view: at most max_frames solved frames
 /// (every k-th), q per frame in `dofs` order, and the measured positions of

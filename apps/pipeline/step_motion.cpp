@@ -8,6 +8,8 @@
 //     - file: walk1.c3d     # markers, and force plates for inverse dynamics
 //       frames: [600, 679]  # optional: first and last frame, 0-based
 //       filter_hz: 6        # optional: motion and plate low-pass [Hz], 0 = none
+//       opensim_names: gait2392  # optional: .mot/.sto columns under an OpenSim
+//                                # model's names (gait2392 | rajagopal2015)
 // Outputs (OUTDIR/motion/): per trial i the files of
 // apps/pipeline/motion_outputs.hpp prefixed "<i>_<file stem>." (ID only when
 // the trial has force plates), <prefix>playback.json (the IK motion and the
@@ -37,8 +39,9 @@ json trial_settings(const SubjectFile& subj, size_t i, StepInputs& in) {
   if (!n.IsMap()) throw InputError(subj.path + ": " + base + ": give a map with at least 'file'");
   for (const auto& kv : n) {
     const std::string k = kv.first.as<std::string>();
-    if (k != "file" && k != "frames" && k != "filter_hz")
-      throw InputError(subj.path + ": " + base + "." + k + ": unknown key (use file, frames, filter_hz)");
+    if (k != "file" && k != "frames" && k != "filter_hz" && k != "opensim_names")
+      throw InputError(subj.path + ": " + base + "." + k +
+                       ": unknown key (use file, frames, filter_hz, opensim_names)");
   }
   const std::string file = subj.input_path(base + ".file");
   in.files.push_back({base + ".file", file});
@@ -65,6 +68,11 @@ json trial_settings(const SubjectFile& subj, size_t i, StepInputs& in) {
                        "': give the cut-off in Hz (>= 0; 0 = no filtering)");
     t["filter_hz"] = hz;
   }
+  if (const YAML::Node f = n["opensim_names"]; f.IsDefined() && !f.IsNull()) {
+    const std::string name = f.IsScalar() ? f.Scalar() : "a list or map";
+    calib::parse_opensim_gait_model(name, subj.path + ": " + base + ".opensim_names");
+    t["opensim_names"] = name;
+  }
   return t;
 }
 
@@ -86,7 +94,9 @@ json analyse(StepContext& ctx, const Model& model, size_t i, const json& t, cons
     throw NumericalError(ctx.subject.as_written(file) + ": no frame had enough of the model's markers");
   const std::string p = prefix(i, file);
   const WriteFile write = [&](const std::string& name, const std::string& text) { ctx.write(name, text); };
-  write_ik_files(model, ik, p, write);
+  OpenSimNames names;
+  if (t.contains("opensim_names")) names = calib::parse_opensim_gait_model(t["opensim_names"], "opensim_names");
+  write_ik_files(model, ik, p, write, names);
   write(p + "playback.json", ik_playback_json(ik, trial, io.first_frame).dump() + "\n");
   json entry = {{"file", t["file"]}, {"ik", ik_json(ik)}, {"files_prefix", p}};
   if (trial.force_plates.empty()) return entry;
@@ -96,7 +106,7 @@ json analyse(StepContext& ctx, const Model& model, size_t i, const json& t, cons
   calib::IdOptions ido;
   ido.filter_hz = t["filter_hz"];
   const calib::IdSummary id = calib::inverse_dynamics(model, time, q, trial, ido);
-  write_id_files(model, id, p, write);
+  write_id_files(model, id, p, write, names);
   entry["id"] = id_json(id);
   for (const auto& w : warnings) entry["id"]["warnings"].push_back(w);
   return entry;

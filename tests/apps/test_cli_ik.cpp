@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <tuple>
 
 #include "calib/motion_table.hpp"
 #include "calib/opensim_table.hpp"
@@ -90,6 +91,37 @@ TEST(CliIk, Walking5MarkersFitWithin2cmAndTheMotionIsOpenSimReadable) {
   EXPECT_EQ(bad.err_lines(), 1) << bad.err;
   EXPECT_NE(bad.err.find("exampleFormat.trc: only 0 of the model's markers"), std::string::npos) << bad.err;
   EXPECT_FALSE(std::filesystem::exists(dir + "/bad/ik.mot"));
+
+  // Under gait2392's names (docs/opensim.md): the same numbers, renamed and
+  // sign-flipped where the conventions differ, and `id` reads them back to
+  // the very same joint torques.
+  const std::string os = " --opensim-names gait2392";
+  const auto ik2 = run_bodytwin("ik --model '" + dir + "/subject/scaling/model.urdf' --trial " +
+                                data("c3d/walking5.c3d") + " --frames 600,679 -q" + os + " -o '" + dir + "/ik_os'");
+  ASSERT_EQ(ik2.exit_code, 0) << ik2.err;
+  const bodytwin::calib::OpenSimTable named = bodytwin::calib::read_opensim_table(dir + "/ik_os/ik.mot");
+  for (const auto& [dof, coordinate, sign] :
+       std::vector<std::tuple<std::string, std::string, double>>{{"knee_flexion_r", "knee_angle_r", -1},
+                                                                 {"root_ty", "pelvis_tz", -1},
+                                                                 {"root_tz", "pelvis_ty", 1},
+                                                                 {"lumbar_flexion", "lumbar_extension", -1},
+                                                                 {"hip_flexion_l", "hip_flexion_l", 1}}) {
+    ASSERT_GE(named.column(coordinate), 0) << coordinate;
+    EXPECT_EQ(named.values.col(named.column(coordinate)), sign * mot.values.col(mot.column(dof))) << coordinate;
+  }
+  EXPECT_LT(named.column("knee_flexion_r"), 0);
+  const auto id2 = run_bodytwin("id --model '" + dir + "/subject/scaling/model.urdf' --motion '" + dir +
+                                "/ik_os/ik.mot' --forces " + data("c3d/walking5.c3d") + os + " -o '" + dir + "/id_os'");
+  ASSERT_EQ(id2.exit_code, 0) << id2.err;
+  EXPECT_EQ(bodytwin::testing::slurp(dir + "/id_os/id.csv"), bodytwin::testing::slurp(dir + "/id/id.csv"));
+  const bodytwin::calib::OpenSimTable sto2 = bodytwin::calib::read_opensim_table(dir + "/id_os/id.sto");
+  EXPECT_EQ(sto2.values.col(sto2.column("knee_angle_r_moment")), -sto.values.col(sto.column("knee_flexion_r_moment")));
+  const auto typo =
+      run_bodytwin("id --model '" + dir + "/subject/scaling/model.urdf' --motion '" + dir + "/ik_os/ik.mot' --forces " +
+                   data("c3d/walking5.c3d") + " --opensim-names gait2354 -o '" + dir + "/id_typo'");
+  EXPECT_EQ(typo.exit_code, 1);
+  EXPECT_NE(typo.err.find("--opensim-names: 'gait2354': choose gait2392 or rajagopal2015"), std::string::npos)
+      << typo.err;
 }
 
 }  // namespace
@@ -133,7 +165,9 @@ TEST(PipelineMotion, MotionTrialsGetIkAndIdFeedTheIdentificationAndAreCached) {
   const std::string bad = walking5_subject(dir + "/bad", "motion_trials:\n  - file: " + abs + "\n    frame: [1, 2]\n");
   const auto b = run_bodytwin("run '" + bad + "' -o '" + dir + "/bad/out' -q");
   EXPECT_EQ(b.exit_code, 1);
-  EXPECT_NE(b.err.find("motion_trials.0.frame: unknown key (use file, frames, filter_hz)"), std::string::npos) << b.err;
+  EXPECT_NE(b.err.find("motion_trials.0.frame: unknown key (use file, frames, filter_hz, opensim_names)"),
+            std::string::npos)
+      << b.err;
   EXPECT_FALSE(std::filesystem::exists(dir + "/bad/out/motion/motion.json"));
   // `inverse_dynamics: motion` without trials to take them from.
   const auto n = run_bodytwin("run '" + walking5_subject(dir + "/none", identify) + "' -o '" + dir + "/none/out' -q");
