@@ -49,6 +49,10 @@ const std::map<std::string, Example>& examples() {
        {20, "12-DoF planar body, squat to stand in 1.2 s (least-squares effort)",
         [](int n, ocp::InitialGuess* g) { return ex::squat_to_stand_least_squares(n, 1.2, g); },
         ocp::HessianApproximation::GaussNewton, 1e-6, 1}},
+      {"squat-effort",
+       {20, "12-DoF planar body, squat to stand in 1.2 s (effort integral)",
+        [](int n, ocp::InitialGuess* g) { return ex::squat_to_stand(n, 1.2, g); }, ocp::HessianApproximation::BlockSr1,
+        1e-6, 1}},
   };
   return all;
 }
@@ -73,8 +77,10 @@ void run_example(const OcpExampleOptions& o) {
     so.hessian = ocp::HessianApproximation::Exact;
   else if (o.hessian == "gauss-newton")
     so.hessian = ocp::HessianApproximation::GaussNewton;
+  else if (o.hessian == "block-sr1")
+    so.hessian = ocp::HessianApproximation::BlockSr1;
   else
-    throw InputError("--hessian: '" + o.hessian + "' is not one of auto, lbfgs, exact, gauss-newton");
+    throw InputError("--hessian: '" + o.hessian + "' is not one of auto, lbfgs, exact, gauss-newton, block-sr1");
   so.max_iterations = o.max_iterations;
   so.tolerance = o.tolerance > 0 ? o.tolerance : ex.tolerance;
   so.integrator.substeps = ex.substeps;
@@ -95,7 +101,8 @@ void run_example(const OcpExampleOptions& o) {
             << "iterations: " << sol.summary.iterations << "\n"
             << "objective: " << sol.objective << "\n"
             << "max constraint violation: " << sol.summary.constraint_violation << "\n"
-            << "wall time [s]: " << sol.summary.wall_time << "\n";
+            << "wall time [s]: " << sol.summary.wall_time << "\n"
+            << "time: " << sol.summary.time_breakdown() << "\n";
   for (int i = 0; i < pb.np(); ++i)
     std::cout << "parameter " << pb.parameter_names[i] << ": " << sol.parameters[i] << "\n";
   std::cout << sol.diagnosis.report();
@@ -114,26 +121,31 @@ void setup(CLI::App& app) {
   c->add_option("-o,--output", o->outdir, "output directory (created if missing)")->required();
   c->add_option("--intervals", o->intervals, "shooting intervals (default: the example's; pendulum-spring: even)")
       ->check(CLI::Range(1, 100000));
-  c->add_option("--hessian", o->hessian,
-                "auto (the example's: gauss-newton for squat, else lbfgs), lbfgs (IPOPT's L-BFGS), exact "
-                "(second-order AD) or gauss-newton (least-squares objectives only: squat)")
+  c->add_option(
+       "--hessian", o->hessian,
+       "auto (the example's: gauss-newton for squat, block-sr1 for squat-effort, else lbfgs), lbfgs "
+       "(IPOPT's L-BFGS), exact (second-order AD), gauss-newton (least-squares objectives only: squat) or "
+       "block-sr1 (an SR1 block per shooting interval and constraint, convexified: MUSCOD-II's partitioned update)")
       ->capture_default_str();
   c->add_option("--max-iterations", o->max_iterations, "IPOPT max_iter")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  c->add_option("--tolerance", o->tolerance, "IPOPT tol (scaled optimality error; default 1e-8, squat 1e-6)")
+  c->add_option("--tolerance", o->tolerance,
+                "IPOPT tol (scaled optimality error; default 1e-8, squat and squat-effort 1e-6)")
       ->check(CLI::PositiveNumber);
   c->add_flag("--quiet", o->quiet, "no per-iteration progress on stderr");
   c->footer(
       "Writes OUTDIR/results.csv (stage,time,states,controls; SI units), OUTDIR/results.json (status,\n"
-      "IPOPT status, iterations, objective, parameters, diagnosis) and OUTDIR/results.svg (states and\n"
-      "controls over time). Prints IPOPT's status and iteration count; exits 1 naming the status if IPOPT\n"
+      "IPOPT status, iterations, objective, parameters, diagnosis, where the time went) and\n"
+      "OUTDIR/results.svg (states and controls over time). Prints IPOPT's status, iteration count and the\n"
+      "time in function values, sensitivities, Hessian and IPOPT+MUMPS; exits 1 naming the status if IPOPT\n"
       "did not report success (the files are still written). Examples (ocp/examples.hpp):\n"
       "  cartpole           swing-up of Kelly (2017): 4 states, 1 force, 2 s, min integral of F^2\n"
       "  double-integrator  rest to rest over 1 m in 1 s, min integral of u^2 (u = 6 - 12 t)\n"
       "  bryson-denham      Bryson & Ho (1975) with the state constraint x <= 1/9\n"
       "  pendulum-spring    optimal parallel-spring stiffness (a global parameter)\n"
       "  squat              12-DoF planar body (De Leva), squat to stand, 12 torques (~40 iterations)\n"
+      "  squat-effort       the same with the effort integral of (tau/tau_max)^2 as its objective\n"
       "Example:\n"
       "  bodytwin ocp example cartpole -o out/cartpole --hessian exact");
   c->callback([o] { run_example(*o); });

@@ -56,6 +56,29 @@ std::string Summary::brief() const {
   return buf;
 }
 
+const char* to_string(HessianApproximation h) {
+  switch (h) {
+    case HessianApproximation::LimitedMemory:
+      return "lbfgs";
+    case HessianApproximation::GaussNewton:
+      return "gauss-newton";
+    case HessianApproximation::Exact:
+      return "exact";
+    case HessianApproximation::BlockSr1:
+      return "block-sr1";
+  }
+  return "?";
+}
+
+std::string Summary::time_breakdown() const {
+  char line[200];
+  std::snprintf(line, sizeof line,
+                "values %.3g s (%d), sensitivities %.3g s (%d), Hessian %.3g s (%d), IPOPT+MUMPS %.3g s", values_time,
+                value_evaluations, sensitivities_time, sensitivity_evaluations, hessian_time, hessian_evaluations,
+                ipopt_time);
+  return line;
+}
+
 std::string Diagnosis::report() const {
   std::ostringstream os;
   os << "active bounds: " << active_bound_count;
@@ -193,6 +216,14 @@ std::string results_json(const Problem& pb, const Solution& sol) {
   j["objective"] = num(sol.objective);
   j["constraint_violation"] = num(s.constraint_violation);
   j["wall_time_s"] = s.wall_time;
+  j["hessian"] = s.hessian;
+  j["time_s"] = {{"values", s.values_time},
+                 {"sensitivities", s.sensitivities_time},
+                 {"hessian", s.hessian_time},
+                 {"ipopt_and_linear_solver", s.ipopt_time}};
+  j["evaluations"] = {{"values", s.value_evaluations},
+                      {"sensitivities", s.sensitivity_evaluations},
+                      {"hessian", s.hessian_evaluations}};
   j["variables"] = s.variables;
   j["constraints"] = s.constraints;
   json params = json::object();

@@ -8,9 +8,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <memory>
 #include <sstream>
 
 #include "core/error.hpp"
+#include "ocp/block_sr1.hpp"
 #include "ocp/transcription.hpp"
 
 namespace bodytwin::ocp {
@@ -72,15 +74,21 @@ const char* app_status_name(Ipopt::ApplicationReturnStatus s) {
 class ShootingNlp : public Ipopt::TNLP {
  public:
   ShootingNlp(Transcription& tr, const SolverOptions& opt, std::vector<double> z0, const Solution* warm)
-      : tr_(tr), opt_(opt), z0_(std::move(z0)), warm_(warm), start_(Clock::now()) {}
+      : tr_(tr), opt_(opt), z0_(std::move(z0)), warm_(warm), start_(Clock::now()) {
+    if (opt.hessian == HessianApproximation::BlockSr1) {
+      block_sr1_ = std::make_unique<BlockSr1>(tr);
+      element_objective_.assign(static_cast<size_t>(tr.element_objective_size()), 0.0);
+    }
+  }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h, IndexStyleEnum& style) override {
     n = tr_.n();
     m = tr_.m();
     nnz_jac = tr_.nnz_jacobian();
     nnz_h = opt_.hessian == HessianApproximation::GaussNewton ? tr_.nnz_hessian()
-            : opt_.hessian == HessianApproximation::Exact     ? tr_.nnz_exact_hessian()
-                                                              : 0;
+            : opt_.hessian == HessianApproximation::Exact || opt_.hessian == HessianApproximation::BlockSr1
+                ? tr_.nnz_exact_hessian()
+                : 0;
     style = C_STYLE;
     return true;
   }
@@ -146,14 +154,24 @@ class ShootingNlp : public Ipopt::TNLP {
               Index* cols, Number* values) override {
     const bool exact = opt_.hessian == HessianApproximation::Exact;
     if (!values) {
-      if (exact)
+      if (exact || block_sr1_)
         tr_.exact_hessian_structure(rows, cols);
       else
         tr_.hessian_structure(rows, cols);
       return true;
     }
-    if (exact) return guarded([&] { return tr_.eval_exact_hessian(x, obj_factor, lambda, values); });
-    return guarded([&] { return tr_.eval_gauss_newton(x, obj_factor, values); });
+    if (block_sr1_) {
+      if (!derivatives(x)) return false;
+      const Clock::time_point t0 = Clock::now();
+      block_sr1_->update(x, obj_factor, lambda, jac_.data(), element_objective_.data(), values);
+      timing.add_hessian(t0);
+      return true;
+    }
+    const Clock::time_point t0 = Clock::now();
+    const bool ok = exact ? guarded([&] { return tr_.eval_exact_hessian(x, obj_factor, lambda, values); })
+                          : guarded([&] { return tr_.eval_gauss_newton(x, obj_factor, values); });
+    timing.add_hessian(t0);
+    return ok;
   }
 
   void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* zl, const Number* zu, Index m,
@@ -191,6 +209,16 @@ class ShootingNlp : public Ipopt::TNLP {
 
   double elapsed() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
 
+  /// Time and counts per kind of evaluation (Summary::time_breakdown).
+  struct Timing {
+    double values = 0, sensitivities = 0, hessian = 0;
+    int value_count = 0, sensitivity_count = 0, hessian_count = 0;
+    static double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+    void add_values(Clock::time_point t0) { values += since(t0), ++value_count; }
+    void add_sensitivities(Clock::time_point t0) { sensitivities += since(t0), ++sensitivity_count; }
+    void add_hessian(Clock::time_point t0) { hessian += since(t0), ++hessian_count; }
+  } timing;
+
   std::vector<double> final_z, final_zl, final_zu, final_lambda;
   int iterations = 0;
   bool wall_time_hit = false;
@@ -213,7 +241,9 @@ class ShootingNlp : public Ipopt::TNLP {
     if (same(zv_, x)) return values_ok_;
     zv_.assign(x, x + tr_.n());
     g_.assign(tr_.m(), 0.0);
+    const Clock::time_point t0 = Clock::now();
     values_ok_ = guarded([&] { return tr_.eval(x, f_, g_.data()); });
+    timing.add_values(t0);
     return values_ok_;
   }
   bool derivatives(const Number* x) {
@@ -221,7 +251,11 @@ class ShootingNlp : public Ipopt::TNLP {
     zd_.assign(x, x + tr_.n());
     grad_.assign(tr_.n(), 0.0);
     jac_.assign(tr_.nnz_jacobian(), 0.0);
-    derivs_ok_ = guarded([&] { return tr_.eval_derivatives(x, grad_.data(), jac_.data()); });
+    const Clock::time_point t0 = Clock::now();
+    derivs_ok_ = guarded([&] {
+      return tr_.eval_derivatives(x, grad_.data(), jac_.data(), block_sr1_ ? element_objective_.data() : nullptr);
+    });
+    timing.add_sensitivities(t0);
     return derivs_ok_;
   }
 
@@ -230,7 +264,8 @@ class ShootingNlp : public Ipopt::TNLP {
   std::vector<double> z0_;
   const Solution* warm_;
   Clock::time_point start_;
-  std::vector<double> zv_, zd_, g_, grad_, jac_;
+  std::vector<double> zv_, zd_, g_, grad_, jac_, element_objective_;
+  std::unique_ptr<BlockSr1> block_sr1_;
   double f_ = 0;
   bool values_ok_ = false, derivs_ok_ = false;
 };
@@ -443,6 +478,15 @@ Solution solve(const Problem& pb, const SolverOptions& opt, const InitialGuess& 
   Ipopt::SmartPtr<ShootingNlp> nlp = new ShootingNlp(tr, opt, z0, warm);
   if (st == Ipopt::Solve_Succeeded) st = app->OptimizeTNLP(Ipopt::GetRawPtr(nlp));
   sum.wall_time = nlp->elapsed();
+  sum.hessian = to_string(opt.hessian);
+  sum.values_time = nlp->timing.values;
+  sum.sensitivities_time = nlp->timing.sensitivities;
+  sum.hessian_time = nlp->timing.hessian;
+  sum.ipopt_time = std::max(0.0, sum.wall_time - sum.values_time - sum.sensitivities_time - sum.hessian_time);
+  sum.value_evaluations = nlp->timing.value_count;
+  sum.sensitivity_evaluations = nlp->timing.sensitivity_count;
+  sum.hessian_evaluations = nlp->timing.hessian_count;
+  if (opt.progress) opt.progress("ocp: time: " + sum.time_breakdown());
   sum.ipopt_status = app_status_name(st);
   sum.status = map_status(st, nlp->wall_time_hit);
   sum.iterations = nlp->iterations;

@@ -33,7 +33,16 @@ enum class HessianApproximation {
   /// a Jacobian pass per interval (cheap for small problems, the dominant cost
   /// for a 12-DoF body).
   Exact,
+  /// One dense SR1 block per element of the Lagrangian (per shooting
+  /// interval, path/point/link constraint and objective term), each updated
+  /// with its own gradient differences and handed over convexified
+  /// (ocp/block_sr1.hpp): the structure IPOPT's L-BFGS ignores, with first
+  /// derivatives only. Converges the 12-DoF effort-integral squat, where
+  /// L-BFGS stalls; slower than L-BFGS on small, strongly nonlinear swings.
+  BlockSr1,
 };
+/// "lbfgs", "gauss-newton", "exact", "block-sr1".
+const char* to_string(HessianApproximation h);
 
 struct SolverOptions {
   IntegratorOptions integrator;
@@ -85,6 +94,15 @@ struct Summary {
   double constraint_violation = std::numeric_limits<double>::quiet_NaN();  ///< max |violation|, unscaled
   double wall_time = 0;                                                    ///< [s]
   int variables = 0, constraints = 0, jacobian_nonzeros = 0;
+  /// Where the wall time went [s]: objective and constraint values (the
+  /// integrations), their first derivatives (sensitivities), the Hessian
+  /// (AD, Gauss–Newton or block updates) and the rest: IPOPT itself with its
+  /// linear solver (MUMPS). Counts of each evaluation beside them.
+  double values_time = 0, sensitivities_time = 0, hessian_time = 0, ipopt_time = 0;
+  int value_evaluations = 0, sensitivity_evaluations = 0, hessian_evaluations = 0;
+  std::string hessian;  ///< the approximation used (to_string(HessianApproximation))
+  /// One line: "values 0.12 s (40), sensitivities 1.3 s (31), Hessian 0.02 s (30), IPOPT+MUMPS 0.4 s".
+  std::string time_breakdown() const;
 
   bool converged() const { return status == Status::Optimal; }
   /// Optimal or acceptable: a solution one may use (still check the diagnosis).

@@ -195,17 +195,40 @@ void Transcription::build_gauss_newton_pattern() {
 void Transcription::collect_elements() {
   const Problem& pb = pb_;
   const int S = static_cast<int>(pb.stages.size());
+  block_element_.assign(blocks_.size(), -1);
+  auto objective_share = [this](Element& e) {
+    e.objective0 = element_objective_size_;
+    element_objective_size_ += static_cast<int>(e.cols.size());
+  };
   for (size_t i = 0; i < blocks_.size(); ++i) {
     if (blocks_[i].cols.empty()) continue;
+    block_element_[i] = static_cast<int>(elements_.size());
     elements_.push_back({static_cast<int>(i), blocks_[i].cols, -1, -1, {}});
+    const Block& b = blocks_[i];
+    if (b.kind == Kind::Continuity && !pb.stages[b.stage].lagrange.empty()) objective_share(elements_.back());
   }
   for (int s = 0; s < S; ++s) {
     if (pb.stages[s].mayer.empty()) continue;
     elements_.push_back({-1, node_cols(s, pb.stages[s].intervals), s, -1, {}});
+    objective_share(elements_.back());
   }
   for (size_t i = 0; i < residuals_.size(); ++i) {
     elements_.push_back({-1, residuals_[i].cols, -1, static_cast<int>(i), {}});
+    objective_share(elements_.back());
   }
+}
+
+Transcription::ElementFirstOrder Transcription::element_first_order(int e) const {
+  const Element& el = elements_[e];
+  ElementFirstOrder d;
+  d.objective0 = el.objective0;
+  if (el.block >= 0) {
+    const Block& b = blocks_[el.block];
+    d.jac0 = b.jac0;
+    d.row0 = b.row0;
+    d.rows = b.dim;
+  }
+  return d;
 }
 
 int Transcription::x_index(int s, int k) const {
@@ -357,11 +380,20 @@ bool Transcription::eval(const double* z, double& f, double* g) {
   return std::isfinite(f) && all_finite(g, m_);
 }
 
-bool Transcription::eval_derivatives(const double* z, double* grad, double* jac) {
+bool Transcription::eval_derivatives(const double* z, double* grad, double* jac, double* element_objective) {
   std::fill(grad, grad + n_, 0.0);
   std::vector<double> val(std::max(nx_, 1)), J;
   IntervalResult ir;
-  for (const Block& b : blocks_) {
+  // An element's own share of grad f, when asked for.
+  double sink = 0;
+  auto share = [&](int element, int c) -> double* {
+    const int o = element < 0 || !element_objective ? -1 : elements_[element].objective0;
+    return o < 0 ? &sink : element_objective + o + c;
+  };
+  int mayer_element = 0, residual_element = 0;
+  for (const Element& el : elements_) mayer_element += el.block >= 0 ? 1 : 0;
+  for (size_t bi = 0; bi < blocks_.size(); ++bi) {
+    const Block& b = blocks_[bi];
     double* jb = jac + b.jac0;
     const Stage& st = pb_.stages[b.stage];
     const size_t dense = static_cast<size_t>(b.dim) * b.cols.size();
@@ -374,7 +406,10 @@ bool Transcription::eval_derivatives(const double* z, double* grad, double* jac)
           return false;
         std::copy(ir.dx1.begin(), ir.dx1.end(), jb);
         if (!st.lagrange.empty())
-          for (size_t c = 0; c < b.cols.size(); ++c) grad[b.cols[c]] += ir.dq[c];
+          for (size_t c = 0; c < b.cols.size(); ++c) {
+            grad[b.cols[c]] += ir.dq[c];
+            *share(block_element_[bi], static_cast<int>(c)) = ir.dq[c];
+          }
         break;
       }
       case Kind::Transition:
@@ -407,15 +442,25 @@ bool Transcription::eval_derivatives(const double* z, double* grad, double* jac)
     const std::vector<int> cols = node_cols(s, st.intervals);
     double m = 0;
     node_eval(st.mayer, z, s, st.intervals, &m, &J);
-    for (size_t c = 0; c < cols.size(); ++c) grad[cols[c]] += J[c];
+    for (size_t c = 0; c < cols.size(); ++c) {
+      grad[cols[c]] += J[c];
+      *share(mayer_element, static_cast<int>(c)) = J[c];
+    }
+    ++mayer_element;
   }
+  residual_element = mayer_element;
   for (const Residual& r : residuals_) {
     const NodeFunction& fn = pb_.stages[r.stage].residual;
     const int dim = fn.dim(), nc = static_cast<int>(r.cols.size());
     val.resize(dim);
     node_eval(fn, z, r.stage, r.node, val.data(), &J);
-    for (int i = 0; i < dim; ++i)  // gradient of 1/2 |r|^2: J^T r
-      for (int c = 0; c < nc; ++c) grad[r.cols[c]] += val[i] * J[i * nc + c];
+    for (int c = 0; c < nc; ++c) {  // gradient of 1/2 |r|^2: J^T r
+      double g = 0;
+      for (int i = 0; i < dim; ++i) g += val[i] * J[i * nc + c];
+      grad[r.cols[c]] += g;
+      *share(residual_element, c) = g;
+    }
+    ++residual_element;
   }
   return all_finite(grad, n_) && all_finite(jac, nnz_jac_);
 }

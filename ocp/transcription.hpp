@@ -54,7 +54,10 @@ class Transcription {
 
   // --- evaluation (false: an integration failed or a value was not finite) ---
   bool eval(const double* z, double& f, double* g);
-  bool eval_derivatives(const double* z, double* grad_f, double* jac_values);
+  /// Gradient of f and the Jacobian values (jacobian_structure order). With
+  /// `element_objective` (element_objective_size() values) also each
+  /// element's own share of grad f, w.r.t. its columns (see element_first_order).
+  bool eval_derivatives(const double* z, double* grad_f, double* jac_values, double* element_objective = nullptr);
 
   int nnz_jacobian() const { return nnz_jac_; }
   void jacobian_structure(int* rows, int* cols) const;
@@ -71,6 +74,22 @@ class Transcription {
   /// Hessian is a sum of small dense blocks, which eval_exact_hessian fills one by one.
   int element_count() const { return static_cast<int>(elements_.size()); }
   const std::vector<int>& element_columns(int e) const { return elements_[e].cols; }
+
+  /// Where element e's first derivatives are after eval_derivatives: its
+  /// constraint rows' dense Jacobian (row-major, rows × columns) in the
+  /// Jacobian values, and its share of grad f in `element_objective`. The
+  /// gradient of the element's part of σ f + λᵀ g is then
+  /// Jᵀ λ[row0 .. row0+rows) + σ · objective share.
+  struct ElementFirstOrder {
+    int jac0 = -1;  ///< first Jacobian value, -1: no constraint rows
+    int row0 = 0, rows = 0;
+    int objective0 = -1;  ///< first value in element_objective, -1: no objective share
+  };
+  ElementFirstOrder element_first_order(int e) const;
+  /// cols² (row-major) indices of element e's entries in the exact Hessian
+  /// values (exact_hessian_structure), -1 above the diagonal.
+  const std::vector<int>& element_hessian_entries(int e) const { return elements_[e].entry; }
+  int element_objective_size() const { return element_objective_size_; }
 
   /// Exact Hessian of σ f + λᵀ g (lower triangle, row >= col) by second-order
   /// AD (ocp/jet2.hpp) of every element; needs Problem::first_without_second_order()
@@ -99,6 +118,7 @@ class Transcription {
     int mayer_stage = -1;    // objective only: Mayer term of this stage, or
     int residual = -1;       // the residual term residuals_[residual]
     std::vector<int> entry;  // cols²: index into the exact Hessian values, -1 above the diagonal
+    int objective0 = -1;     // offset of its grad-f share in element_objective, -1 if none
   };
   struct Residual {
     int stage, node;
@@ -136,6 +156,8 @@ class Transcription {
   std::vector<Residual> residuals_;
   std::vector<std::pair<int, int>> hess_entries_;
   std::vector<Element> elements_;
+  std::vector<int> block_element_;  // per constraint block: its element, -1 if none
+  int element_objective_size_ = 0;
   std::vector<std::pair<int, int>> exact_entries_;
   std::vector<std::string> var_names_, con_names_;
   std::vector<double> zero_;  // nu zeros / padding

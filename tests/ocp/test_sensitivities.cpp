@@ -281,6 +281,36 @@ void check_nlp(ControlInterpolation ci) {
     }
 }
 
+// The element shares of grad f (what the block quasi-Newton Hessian of
+// ocp/block_sr1.hpp differences) add up to grad f, on the problem with every
+// kind of objective term (Lagrange, Mayer, residual).
+TEST(OcpSensitivities, ElementObjectiveSharesAddUpToTheGradient) {
+  Problem pb = full_problem(ControlInterpolation::PiecewiseLinear);
+  pb.stages[0].residual = test_residual();
+  pb.validate();
+  Transcription tr(pb, IntegratorOptions{});
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(-0.8, 0.8);
+  std::vector<double> z(tr.n());
+  for (double& v : z) v = U(rng);
+  z[tr.p_index()] = 2.0;
+  z[tr.duration_index(0)] = 0.9;
+  std::vector<double> grad(tr.n()), jac(tr.nnz_jacobian()), shares(tr.element_objective_size(), NAN);
+  ASSERT_GT(tr.element_objective_size(), 0);
+  ASSERT_TRUE(tr.eval_derivatives(z.data(), grad.data(), jac.data(), shares.data()));
+  std::vector<double> sum(tr.n(), 0.0);
+  int with_share = 0;
+  for (int e = 0; e < tr.element_count(); ++e) {
+    const auto at = tr.element_first_order(e);
+    if (at.objective0 < 0) continue;
+    ++with_share;
+    const auto& cols = tr.element_columns(e);
+    for (size_t c = 0; c < cols.size(); ++c) sum[cols[c]] += shares[at.objective0 + c];
+  }
+  EXPECT_GE(with_share, 3);  // Lagrange intervals, the Mayer term and the residual nodes
+  for (int i = 0; i < tr.n(); ++i) EXPECT_NEAR(sum[i], grad[i], 1e-12 * (1 + std::abs(grad[i]))) << i;
+}
+
 TEST(OcpSensitivities, WholeNlpPiecewiseLinear) { check_nlp(ControlInterpolation::PiecewiseLinear); }
 TEST(OcpSensitivities, WholeNlpPiecewiseConstant) { check_nlp(ControlInterpolation::PiecewiseConstant); }
 

@@ -196,9 +196,11 @@ TEST(OcpSolver, OneProgressLinePerIterationAndNothingPrinted) {
   solve(min_energy(), silent);
   const std::string out = ::testing::internal::GetCapturedStdout();
   const std::string err = ::testing::internal::GetCapturedStderr();
-  EXPECT_EQ(static_cast<int>(lines.size()), sol.summary.iterations + 2);  // header + iterations 0..n
+  // header + iterations 0..n + where the time went
+  EXPECT_EQ(static_cast<int>(lines.size()), sol.summary.iterations + 3);
   ASSERT_FALSE(lines.empty());
   EXPECT_NE(lines.front().find("inf_pr"), std::string::npos) << lines.front();
+  EXPECT_EQ(lines.back(), "ocp: time: " + sol.summary.time_breakdown());
   for (const auto& l : lines) EXPECT_EQ(l.rfind("ocp: ", 0), 0u) << l;
   EXPECT_EQ(err, "") << "the solver reports through SolverOptions::progress, never on stderr";
   EXPECT_EQ(out, "");
