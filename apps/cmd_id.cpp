@@ -10,6 +10,7 @@
 #include "apps/pipeline/motion_outputs.hpp"
 #include "calib/inverse_dynamics.hpp"
 #include "calib/motion_table.hpp"
+#include "calib/plate_table.hpp"
 #include "calib/recording.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -19,8 +20,8 @@ namespace bodytwin::app {
 namespace {
 
 struct IdCliOptions {
-  std::string model, motion, forces, out;
-  double filter_hz = 6.0;
+  std::string model, motion, forces, plates, loads, out;
+  double filter_hz = 6.0, plates_offset = 0;
 };
 
 void run(const IdCliOptions& o) {
@@ -33,9 +34,15 @@ void run(const IdCliOptions& o) {
   calib::to_radians(motion, model);
   std::vector<double> time;
   const Eigen::MatrixXd q = pipeline::solved_motion(motion, model, o.motion, time, warnings);
-  const calib::Recording forces = calib::read_recording(o.forces);
+  if (o.forces.empty() == o.plates.empty())
+    throw InputError("give the force plates: --forces FILE.c3d or --plates FILE.csv");
+  calib::Recording forces = o.plates.empty() ? calib::read_recording(o.forces) : calib::read_plate_table(o.plates);
+  if (!std::isfinite(o.plates_offset)) throw InputError("--plates-offset: give seconds");
+  forces.time.array() += o.plates_offset;
   for (const auto& w : forces.warnings) warnings.push_back(w);
-  const calib::IdSummary s = calib::inverse_dynamics(model, time, q, forces, io);
+  const std::vector<calib::CarriedLoad> loads =
+      o.loads.empty() ? std::vector<calib::CarriedLoad>{} : calib::read_carried_loads(o.loads);
+  const calib::IdSummary s = calib::inverse_dynamics(model, time, q, forces, io, loads);
   for (const auto& w : s.warnings) warnings.push_back(w);
   for (const auto& w : warnings) std::cerr << "bodytwin: warning: " << w << "\n";
   std::filesystem::create_directories(o.out);
@@ -55,7 +62,14 @@ void setup(CLI::App& app) {
   c->add_option("--motion", o->motion, "motion from bodytwin ik: ik.csv (SI) or ik.mot (OpenSim, degrees)")
       ->required()
       ->check(CLI::ExistingFile);
-  c->add_option("--forces", o->forces, "the trial with the force plates (.c3d)")->required()->check(CLI::ExistingFile);
+  c->add_option("--forces", o->forces, "the trial with the force plates (.c3d)")->check(CLI::ExistingFile);
+  c->add_option("--plates", o->plates,
+                "force plates as a table instead (.csv: time, then Fx Fy Fz COPx COPy COPz per plate)")
+      ->check(CLI::ExistingFile);
+  c->add_option("--plates-offset", o->plates_offset,
+                "seconds added to the plates' times to put them on the motion's clock (default 0)");
+  c->add_option("--loads", o->loads, "carried objects (YAML: mass and trajectory of a box, held by the hands)")
+      ->check(CLI::ExistingFile);
   c->add_option("--filter", o->filter_hz, "zero-lag low-pass cut-off of motion and plates [Hz], 0 = none")
       ->capture_default_str();
   c->add_option("-o,--output", o->out, "output folder")->required();
@@ -65,9 +79,28 @@ void setup(CLI::App& app) {
       "[N·m]) and OUT/moments.svg. Each plate is applied to the foot whose heel/toe contact point is\n"
       "nearest its centre of pressure; the JSON summary says which, and the root residuals (RMS, N and\n"
       "N·m, and in % of body weight). The motion's longest run of solved frames is used.\n"
-      "Example:\n"
+      "--plates reads plates from a table, one row per sample, comma separated, no header: time [s], then\n"
+      "per plate the force on the subject [N] and the centre of pressure [m], lab frame, z up (free moment\n"
+      "0; calib/plate_table.hpp). A plate pushing down (Fz < 20 N, e.g. one zeroed under a box) is unused.\n"
+      "--plates-offset shifts the plates' clock onto the motion's (lifting2017: -12.4 for stoop 1: its\n"
+      "tables count from the capture's start, its C3D from the trial's first frame).\n"
+      "--loads adds carried objects (calib/carried_load.hpp), a YAML file:\n"
+      "  carried_loads:\n"
+      "    - name: box\n"
+      "      mass_kg: 15\n"
+      "      trajectory: box.csv          # no header; columns below, relative to this file\n"
+      "      columns: [time, x, z, angle] # time [s], x y z [m] lab frame; others ignored (default shown)\n"
+      "      bodies: [hand_l, hand_r]     # share the load equally (default shown)\n"
+      "      lift_height_m: 0.01          # carried while this much above its first height (default)\n"
+      "      carried_s: [2.1, 3.6]        # optional: carried between these times instead\n"
+      "      time_offset_s: -12.4         # optional: added to the trajectory's times\n"
+      "The hands then hold m (g - a) through the object's path, a from the filtered path; the summary\n"
+      "reports when each load was carried and its peak force.\n"
+      "Examples:\n"
       "  bodytwin id --model out/scaling/model.urdf --motion out/ik/ik.csv --forces data/c3d/walking5.c3d "
-      "-o out/id");
+      "-o out/id\n"
+      "  bodytwin id --model stoop1.urdf --motion out/ik/ik.csv --plates stoop1_F1Cop1F2Cop2_2D.csv \\\n"
+      "      --plates-offset -12.4 --loads stoop1_box.yaml -o out/id");
   c->callback([o] { run(*o); });
 }
 

@@ -20,7 +20,8 @@ namespace bodytwin::app {
 namespace {
 
 struct IkCliOptions {
-  std::string model, trial, weights, frames, out;
+  std::string model, trial, weights, frames, out, plane = "3d";
+  long place = -1;  ///< frame to place the markers at; -1: keep the model's
   bool quiet = false;
 };
 
@@ -49,6 +50,8 @@ std::map<std::string, double> read_weights(const std::string& path) {
 
 void run(const IkCliOptions& o) {
   calib::IkOptions io;
+  if (o.plane != "3d" && o.plane != "sagittal") throw InputError("--plane: give 3d or sagittal");
+  io.sagittal = o.plane == "sagittal";
   if (!o.weights.empty()) io.weights = read_weights(o.weights);
   if (!o.frames.empty()) {
     const std::vector<double> f = parse_number_list(o.frames, "--frames");
@@ -58,18 +61,31 @@ void run(const IkCliOptions& o) {
     io.last_frame = static_cast<long>(f[1]);
   }
   std::vector<std::string> warnings;
-  const Model model = load_urdf(o.model, {}, &warnings);
+  Model model = load_urdf(o.model, {}, &warnings);
   const calib::Recording trial = calib::read_recording(o.trial);
   for (const auto& w : trial.warnings) warnings.push_back(w);
   for (const auto& w : warnings) std::cerr << "bodytwin: warning: " << w << "\n";
+  nlohmann::json placed;
+  if (o.place >= 0) {
+    const calib::MarkerPlacement p = calib::place_markers(model, trial, o.place, io);
+    model = p.model;
+    placed = {{"frame", o.place},
+              {"moved", p.moved},
+              {"rms_before_m", p.before.rms},
+              {"largest_move_m", p.largest},
+              {"largest_move_marker", p.largest_marker}};
+  }
   const calib::IkSummary s = calib::inverse_kinematics(model, trial, io, stderr_progress(o.quiet));
   for (const auto& w : s.warnings) std::cerr << "bodytwin: warning: " << w << "\n";
   if (s.solved == 0) throw NumericalError(o.trial + ": no frame had enough of the model's markers; nothing written");
   std::filesystem::create_directories(o.out);
+  if (o.place >= 0) save_urdf(model, o.out + "/model.urdf", {o.model, o.trial});
   pipeline::write_ik_files(model, s, "", [&](const std::string& name, const std::string& text) {
     write_file_atomic(o.out + "/" + name, text);
   });
-  std::cout << pipeline::ik_json(s).dump(2) << "\n";
+  nlohmann::json j = pipeline::ik_json(s);
+  if (o.place >= 0) j["placed_markers"] = placed;
+  std::cout << j.dump(2) << "\n";
 }
 
 void setup(CLI::App& app) {
@@ -83,6 +99,12 @@ void setup(CLI::App& app) {
   c->add_option("--weights", o->weights, "YAML map of marker weights, e.g. 'LASI: 10' (default 1 each)")
       ->check(CLI::ExistingFile);
   c->add_option("--frames", o->frames, "FIRST,LAST frames to fit, 0-based inclusive (default: all)");
+  c->add_option("--plane", o->plane,
+                "3d, or sagittal for a 2-D trial (lateral y = 0): fit x and z only, out-of-plane DoFs held at 0")
+      ->capture_default_str();
+  c->add_option(
+      "--place-markers", o->place,
+      "FRAME (0-based, standing): first move the model's markers onto the trial there; writes OUT/model.urdf");
   c->add_flag("-q,--quiet", o->quiet, "no progress lines");
   c->add_option("-o,--output", o->out, "output folder")->required();
   c->footer(
@@ -91,8 +113,18 @@ void setup(CLI::App& app) {
       "largest error [m] and which marker, Ceres iterations) and OUT/marker_errors.svg. Prints a JSON\n"
       "summary (median and worst RMS [m]). A marker missing in a frame is left out of that frame; a frame\n"
       "with fewer than 4 of the model's markers is not solved (NaN). Exits 1 if no frame can be solved.\n"
-      "Example:\n"
-      "  bodytwin ik --model out/scaling/model.urdf --trial data/c3d/walking5.c3d -o out/ik");
+      "--plane sagittal is for a planar recording (every marker's lateral y is 0, x forward, z up, such\n"
+      "as data/lifting2017/mocap): only x and z are fitted, and the DoFs that leave the x-z plane (root_ty,\n"
+      "root_list, root_rotation, bendings, rotations, adductions, pronations, inversions) stay 0; the\n"
+      "summary lists them as held_dofs. Marker errors are then in-plane distances.\n"
+      "--place-markers FRAME is the marker placement of OpenSim's Scale tool, for a model without a static\n"
+      "calibration (bodytwin model template): the model is fitted at FRAME, then each of its markers seen\n"
+      "there is moved in its body's frame onto the measured position (sagittal: in x and z). The placed model\n"
+      "is written as OUT/model.urdf: give it to bodytwin id.\n"
+      "Examples:\n"
+      "  bodytwin ik --model out/scaling/model.urdf --trial data/c3d/walking5.c3d -o out/ik\n"
+      "  bodytwin ik --model stoop1.urdf --trial data/lifting2017/mocap/stoop1_t169_f620f800_2D.c3d \\\n"
+      "      --plane sagittal --place-markers 0 -o out/ik");
   c->callback([o] { run(*o); });
 }
 

@@ -6,6 +6,8 @@
 #include <sstream>
 
 #include "apps/command_registry.hpp"
+#include "calib/plate_table.hpp"
+#include "calib/trial_anthropometry.hpp"
 #include "core/error.hpp"
 #include "model/fullbody_template.hpp"
 #include "model/urdf.hpp"
@@ -105,9 +107,30 @@ struct TemplateOptions {
   std::string output;
   double stature = 1.75, mass = 75.0;
   std::string sex = "male";
+  std::string stature_from, mass_from, standing = "";
 };
 
-void run_template(const TemplateOptions& o) {
+/// Stature and mass from a trial where asked (calib/trial_anthropometry.hpp).
+void read_off_trial(TemplateOptions& o) {
+  if (!o.stature_from.empty()) {
+    o.stature = calib::stature_from_head_markers(calib::read_recording(o.stature_from), 0);
+    std::cerr << "bodytwin: stature " << std::fixed << std::setprecision(3) << o.stature
+              << " m from the head markers of " << o.stature_from << " (frame 0)\n";
+  }
+  if (o.mass_from.empty()) return;
+  const bool table = o.mass_from.size() > 4 && o.mass_from.compare(o.mass_from.size() - 4, 4, ".csv") == 0;
+  const calib::Recording plates = table ? calib::read_plate_table(o.mass_from) : calib::read_recording(o.mass_from);
+  const double t0 = plates.time.size() > 0 ? plates.time[0] : 0.0;
+  std::vector<double> span = {t0, t0 + 0.2};
+  if (!o.standing.empty()) span = parse_number_list(o.standing, "--standing");
+  if (span.size() != 2 || !(span[1] > span[0])) throw InputError("--standing: give FROM,TO in seconds, FROM < TO");
+  o.mass = calib::mass_from_plates(plates, span[0], span[1], 9.81);
+  std::cerr << "bodytwin: mass " << std::fixed << std::setprecision(2) << o.mass << " kg from the plates of "
+            << o.mass_from << " (" << span[0] << "-" << span[1] << " s)\n";
+}
+
+void run_template(TemplateOptions o) {
+  read_off_trial(o);
   const Model m = build_fullbody_model(generic_dimensions(o.stature, o.mass, parse_sex(o.sex)));
   save_urdf(m, o.output);
   std::cerr << "bodytwin: wrote " << o.output << " (" << m.nv() << " DoFs, " << m.markers.size() << " markers, "
@@ -133,7 +156,24 @@ void setup(CLI::App& app) {
   ct->add_option("--stature", tpl->stature, "stature [m]")->capture_default_str();
   ct->add_option("--mass", tpl->mass, "body mass [kg]")->capture_default_str();
   ct->add_option("--sex", tpl->sex, "male or female (De Leva 1996 table)")->capture_default_str();
-  ct->footer("Example:\n  bodytwin model template -o out/template.urdf --stature 1.80 --mass 82");
+  ct->add_option("--stature-from", tpl->stature_from,
+                 "trial (.c3d, .trc, .csv) whose first frame stands upright: stature from its head markers")
+      ->check(CLI::ExistingFile)
+      ->excludes("--stature");
+  ct->add_option("--mass-from", tpl->mass_from,
+                 "force plates (.c3d, or a --plates table .csv of bodytwin id) of quiet standing: mass = weight / g")
+      ->check(CLI::ExistingFile)
+      ->excludes("--mass");
+  ct->add_option("--standing", tpl->standing, "FROM,TO [s] of quiet standing on the plates (default: the first 0.2 s)");
+  ct->footer(
+      "Segment lengths are De Leva's mean proportions scaled by stature. Without a static trial (for a\n"
+      "2-D trial, whose lateral coordinates are 0, landmark scaling cannot work) stature and mass can be\n"
+      "read off the motion trial itself: stature from the head markers (LFHD, RFHD, LBHD, RBHD) in its first\n"
+      "frame, over the floor at z = 0, against their height in the template; mass from the plates' vertical\n"
+      "force over quiet standing.\n"
+      "Examples:\n  bodytwin model template -o out/template.urdf --stature 1.80 --mass 82\n"
+      "  bodytwin model template -o stoop1.urdf --stature-from data/lifting2017/mocap/stoop1_t169_f620f800_2D.c3d \\\n"
+      "      --mass-from data/lifting2017/mocap/stoop1_F1Cop1F2Cop2_2D.csv");
   ct->callback([tpl] { run_template(*tpl); });
 }
 

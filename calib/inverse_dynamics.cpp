@@ -109,6 +109,36 @@ double residual_rms(const Model& m, const Eigen::MatrixXd& tau, const std::vecto
   return n == 0 ? 0.0 : std::sqrt(ss / n);
 }
 
+/// Each load's samples at the motion's times, checked against the model's bodies.
+std::vector<LoadSamples> load_samples(const Model& model, const std::vector<double>& time,
+                                      const std::vector<CarriedLoad>& loads, const IdOptions& o, IdSummary& s,
+                                      std::vector<std::vector<int>>& bodies) {
+  std::vector<LoadSamples> out;
+  for (const CarriedLoad& l : loads) {
+    std::vector<int> b;
+    for (const auto& name : l.bodies) {
+      const int i = model.body_index(name);
+      if (i < 0)
+        throw InputError(l.source + ".bodies: the model has no body '" + name +
+                         "' (give bodies of the model, e.g. hand_l, hand_r)");
+      b.push_back(i);
+    }
+    bodies.push_back(b);
+    out.push_back(sample_load(l, time, model.gravity, o.filter_hz, o.filter_order));
+    LoadReport r{l.name, l.bodies};
+    for (size_t k = 0; k < time.size(); ++k) {
+      if (!out.back().carried[k]) continue;
+      if (r.samples++ == 0) r.from = time[k];
+      r.to = time[k];
+      r.peak_force = std::max(r.peak_force, out.back().force.col(static_cast<Eigen::Index>(k)).norm());
+    }
+    if (r.samples == 0)
+      s.warnings.push_back(l.source + " (" + l.name + "): never carried during the motion; no load applied");
+    s.loads.push_back(r);
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string IdOptions::validate() const {
@@ -120,7 +150,7 @@ std::string IdOptions::validate() const {
 }
 
 IdSummary inverse_dynamics(const Model& model, const std::vector<double>& time, const Eigen::MatrixXd& q_in,
-                           const Recording& forces, const IdOptions& o) {
+                           const Recording& forces, const IdOptions& o, const std::vector<CarriedLoad>& loads) {
   if (const std::string bad = o.validate(); !bad.empty()) throw InputError("inverse dynamics: " + bad);
   check_inputs(model, time, q_in);
   IdSummary s;
@@ -139,6 +169,8 @@ IdSummary inverse_dynamics(const Model& model, const std::vector<double>& time, 
   }
   if (!forces.force_plates.empty() && points.empty())
     s.warnings.push_back("the model has no *HEEL_CONTACT/*TOE_CONTACT markers: plates are applied to no body");
+  std::vector<std::vector<int>> load_bodies;
+  const std::vector<LoadSamples> load = load_samples(model, time, loads, o, s, load_bodies);
   const double t0 = forces.time.size() > 0 ? forces.time[0] : 0.0;
   s.tau.resize(s.q.rows(), model.nv());
   Data data(model);
@@ -166,6 +198,15 @@ IdSummary inverse_dynamics(const Model& model, const std::vector<double>& time, 
       carried += w[5];
       s.contacts[p].body = model.body_name[body];
       ++s.contacts[p].samples;
+    }
+    for (size_t l = 0; l < load.size(); ++l) {
+      if (!load[l].carried[static_cast<size_t>(r)]) continue;
+      const Eigen::Vector3d F = load[l].force.col(r) / static_cast<double>(load_bodies[l].size());
+      const Eigen::Vector3d p = load[l].point.col(r);
+      for (const int b : load_bodies[l]) {
+        f_ext[static_cast<size_t>(b)].head<3>() += p.cross(F);
+        f_ext[static_cast<size_t>(b)].tail<3>() += F;
+      }
     }
     s.tau.row(r) = rnea(model, data, q, qd, qdd, f_ext).transpose();
     supported[static_cast<size_t>(r)] = carried >= 0.8 * s.body_weight;

@@ -20,12 +20,17 @@
 /// - What the root's six DoFs need beyond the measured loads is the residual
 ///   force and moment (OpenSim's pelvis residuals): ideally zero, large when
 ///   the model's mass, the markers or the plates disagree.
+/// - Carried objects (calib/carried_load.hpp: a box from its trajectory) are
+///   external loads on the bodies that hold them, m (g − a) through the
+///   object's centre, shared equally.
 /// Units: SI in and out (rad, m, N, N·m, s).
 
 #include <Eigen/Core>
+#include <cmath>
 #include <string>
 #include <vector>
 
+#include "calib/carried_load.hpp"
 #include "calib/recording.hpp"
 #include "model/model.hpp"
 
@@ -47,11 +52,21 @@ struct PlateContact {
   int unassigned = 0;  ///< loaded samples with no body near the centre of pressure
 };
 
+/// A carried object as applied.
+struct LoadReport {
+  std::string name;
+  std::vector<std::string> bodies;
+  int samples = 0;              ///< motion samples it was carried
+  double from = NAN, to = NAN;  ///< [s] first and last carried sample
+  double peak_force = 0;        ///< [N] largest |F| on the bodies together
+};
+
 struct IdSummary {
   std::vector<std::string> dofs;
   std::vector<double> time;         ///< [s]
   Eigen::MatrixXd q, qd, qdd, tau;  ///< samples × nv; SI
   std::vector<PlateContact> contacts;
+  std::vector<LoadReport> loads;
   double residual_force_rms = 0;   ///< [N] RMS of |root translational residual| over samples
   double residual_moment_rms = 0;  ///< [N·m] RMS of |root rotational residual|
   /// The same over the samples the plates carry the body (applied vertical
@@ -65,10 +80,12 @@ struct IdSummary {
 
 /// `time` [s] and `q` (rows = samples, uniformly spaced, finite; columns =
 /// model DoFs) from inverse kinematics; `forces` the recording with the
-/// force plates (may have none: then only gravity and inertia). Throws
-/// InputError for fewer than 5 samples, non-uniform or non-increasing time,
-/// NaN, or a q whose columns are not the model's.
+/// force plates (may have none: then only gravity and inertia); `loads`
+/// the carried objects. Throws InputError for fewer than 5 samples,
+/// non-uniform or non-increasing time, NaN, a q whose columns are not the
+/// model's, or a load held by a body the model does not have.
 IdSummary inverse_dynamics(const Model& model, const std::vector<double>& time, const Eigen::MatrixXd& q,
-                           const Recording& forces, const IdOptions& options = {});
+                           const Recording& forces, const IdOptions& options = {},
+                           const std::vector<CarriedLoad>& loads = {});
 
 }  // namespace bodytwin::calib

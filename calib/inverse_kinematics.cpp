@@ -28,27 +28,30 @@ struct Target {
   double sqrt_weight = 1;
 };
 
-/// r = √w (p(q) − x) for every target, 3 rows each; the Jacobian is the
-/// point Jacobian (RBDA eq. 3.39, model/kinematics.hpp) times √w.
+/// r = √w (p(q) − x) for every target, 3 rows each (sagittal: the x and z
+/// rows only); the Jacobian is the point Jacobian (RBDA eq. 3.39,
+/// model/kinematics.hpp) times √w.
 class MarkerCost : public ceres::CostFunction {
  public:
-  MarkerCost(const Model& model, Data& data, const std::vector<Target>& targets)
+  MarkerCost(const Model& model, Data& data, const std::vector<Target>& targets, bool sagittal)
       : model_(model), data_(data), targets_(targets) {
-    set_num_residuals(3 * static_cast<int>(targets.size()));
+    axes_ = sagittal ? std::vector<int>{0, 2} : std::vector<int>{0, 1, 2};
+    set_num_residuals(static_cast<int>(axes_.size() * targets.size()));
     mutable_parameter_block_sizes()->push_back(model.nv());
   }
   bool Evaluate(double const* const* parameters, double* residuals, double** jacobians) const override {
     const int nv = model_.nv();
     const Eigen::Map<const Eigen::VectorXd> q(parameters[0], nv);
     forward_kinematics(model_, data_, q);
+    const size_t na = axes_.size();
     for (size_t k = 0; k < targets_.size(); ++k) {
       const Target& t = targets_[k];
       const Eigen::Vector3d r = t.sqrt_weight * (point_position(data_, t.body, t.local) - t.measured);
-      for (int a = 0; a < 3; ++a) residuals[3 * k + a] = r[a];
+      for (size_t a = 0; a < na; ++a) residuals[na * k + a] = r[axes_[a]];
       if (jacobians && jacobians[0]) {
         point_jacobian6(model_, data_, t.body, Eigen::Vector3d(t.local), J6_);
-        for (int a = 0; a < 3; ++a)
-          for (int j = 0; j < nv; ++j) jacobians[0][(3 * k + a) * nv + j] = t.sqrt_weight * J6_(3 + a, j);
+        for (size_t a = 0; a < na; ++a)
+          for (int j = 0; j < nv; ++j) jacobians[0][(na * k + a) * nv + j] = t.sqrt_weight * J6_(3 + axes_[a], j);
       }
     }
     return true;
@@ -58,6 +61,7 @@ class MarkerCost : public ceres::CostFunction {
   const Model& model_;
   Data& data_;
   const std::vector<Target>& targets_;
+  std::vector<int> axes_;  ///< the lab axes fitted
   mutable Eigen::MatrixXd J6_;
 };
 
@@ -104,13 +108,15 @@ struct Fit {
   bool converged = false;
 };
 
-/// One Ceres solve from q (updated in place), joint limits as bounds.
+/// One Ceres solve from q (updated in place), joint limits as bounds, the
+/// `held` DoFs constant.
 Fit solve_frame(const Model& model, Data& data, const std::vector<Target>& targets, const IkOptions& o,
-                Eigen::VectorXd& q) {
+                const std::vector<int>& held, Eigen::VectorXd& q) {
   ceres::Problem::Options po;
   po.cost_function_ownership = ceres::TAKE_OWNERSHIP;
   ceres::Problem problem(po);
-  problem.AddResidualBlock(new MarkerCost(model, data, targets), nullptr, q.data());
+  problem.AddResidualBlock(new MarkerCost(model, data, targets, o.sagittal), nullptr, q.data());
+  if (!held.empty()) problem.SetManifold(q.data(), new ceres::SubsetManifold(model.nv(), held));
   for (int j = 0; j < model.nv(); ++j) {
     if (std::isfinite(model.q_min[j])) problem.SetParameterLowerBound(q.data(), j, model.q_min[j]);
     if (std::isfinite(model.q_max[j])) problem.SetParameterUpperBound(q.data(), j, model.q_max[j]);
@@ -130,10 +136,11 @@ Fit solve_frame(const Model& model, Data& data, const std::vector<Target>& targe
 
 /// The first frame's start: the pelvis on the markers' centroid, facing each
 /// of four headings (about the vertical root DoF); the best fit is kept.
+/// A sagittal fit keeps the one heading that faces +x.
 Fit solve_first_frame(const Model& model, Data& data, const std::vector<Target>& targets, const IkOptions& o,
-                      Eigen::VectorXd& q) {
+                      const std::vector<int>& held, Eigen::VectorXd& q) {
   const int tx = model.dof_index("root_tx"), ty = model.dof_index("root_ty"), tz = model.dof_index("root_tz");
-  const int yaw = model.dof_index("root_rotation");
+  const int yaw = o.sagittal ? -1 : model.dof_index("root_rotation");
   Fit best{HUGE_VAL, 0, false};
   Eigen::VectorXd best_q = q;
   for (int heading = 0; heading < (yaw >= 0 ? 4 : 1); ++heading) {
@@ -145,10 +152,10 @@ Fit solve_first_frame(const Model& model, Data& data, const std::vector<Target>&
       for (const Target& t : targets) shift += t.measured - point_position(data, t.body, t.local);
       shift /= static_cast<double>(targets.size());
       start[tx] += shift.x();
-      start[ty] += shift.y();
+      if (!o.sagittal) start[ty] += shift.y();
       start[tz] += shift.z();
     }
-    const Fit f = solve_frame(model, data, targets, o, start);
+    const Fit f = solve_frame(model, data, targets, o, held, start);
     if (f.cost < best.cost) {
       best = f;
       best_q = start;
@@ -158,12 +165,15 @@ Fit solve_first_frame(const Model& model, Data& data, const std::vector<Target>&
   return best;
 }
 
+/// Marker errors of the fit; a sagittal fit's errors are in the x–z plane.
 void frame_errors(const Model& model, Data& data, const std::vector<Target>& targets, const Eigen::VectorXd& q,
-                  IkFrame& out) {
+                  bool sagittal, IkFrame& out) {
   forward_kinematics(model, data, q);
   double ss = 0;
   for (size_t k = 0; k < targets.size(); ++k) {
-    const double e = (point_position(data, targets[k].body, targets[k].local) - targets[k].measured).norm();
+    Eigen::Vector3d d = point_position(data, targets[k].body, targets[k].local) - targets[k].measured;
+    if (sagittal) d.y() = 0;
+    const double e = d.norm();
     ss += e * e;
     if (e >= out.max) {
       out.max = e;
@@ -200,6 +210,46 @@ void summarise(IkSummary& s) {
 
 }  // namespace
 
+MarkerPlacement place_markers(const Model& model, const Recording& trial, long frame, const IkOptions& options) {
+  IkOptions o = options;
+  o.first_frame = o.last_frame = frame;
+  const IkSummary fit = inverse_kinematics(model, trial, o);
+  if (!fit.frames.at(0).solved)
+    throw InputError(trial.source + ": frame " + std::to_string(frame) +
+                     " has too few markers to place the model's markers; give a standing frame that sees them");
+  MarkerPlacement p;
+  p.model = model;
+  p.before = fit.frames[0];
+  Data data(model);
+  forward_kinematics(model, data, Eigen::VectorXd(fit.q.row(0).transpose()));
+  for (auto& mk : p.model.markers) {
+    const int t = trial.find_marker(mk.name);
+    if (t < 0 || mk.body < 0 || !trial.markers[t].visible(frame)) continue;
+    const Eigen::Vector3d now = point_position(data, mk.body, mk.position);
+    Eigen::Vector3d target = trial.markers[t].at(frame);
+    if (o.sagittal) target.y() = now.y();
+    const double move = (target - now).norm();
+    if (move > p.largest) p.largest = move, p.largest_marker = mk.name;
+    mk.position = data.X_0[mk.body].E * (target - data.X_0[mk.body].r);  // world -> body frame
+    ++p.moved;
+  }
+  return p;
+}
+
+std::vector<int> out_of_plane_dofs(const Model& model) {
+  Data data(model);
+  forward_kinematics(model, data, Eigen::VectorXd::Zero(model.nv()));
+  std::vector<int> out;
+  for (int j = 0; j < model.nv(); ++j) {
+    const Eigen::Vector3d a = data.X_0[j].E.transpose() * model.axis[j];  // world axis at q = 0
+    // A hinge about y, or a slide in the x–z plane, keeps points in their plane.
+    const bool planar =
+        model.joint_type[j] == JointType::Revolute ? std::abs(a.y()) > 1 - 1e-9 : std::abs(a.y()) < 1e-9;
+    if (!planar) out.push_back(j);
+  }
+  return out;
+}
+
 std::string IkOptions::validate() const {
   if (!(default_weight > 0 && std::isfinite(default_weight))) return "default marker weight must be > 0";
   for (const auto& [name, w] : weights)
@@ -228,6 +278,14 @@ IkSummary inverse_kinematics(const Model& model, const Recording& trial, const I
   Data data(model);
   Eigen::VectorXd q = Eigen::VectorXd::Zero(model.nv());
   for (int j = 0; j < model.nv(); ++j) q[j] = std::clamp(0.0, model.q_min[j], model.q_max[j]);
+  const std::vector<int> held = o.sagittal ? out_of_plane_dofs(model) : std::vector<int>{};
+  for (const int j : held) {
+    q[j] = 0;  // a limit range that excludes 0 would not be planar: refuse it
+    if (!(model.q_min[j] <= 0 && model.q_max[j] >= 0))
+      throw InputError("inverse kinematics: sagittal plane: DoF '" + model.dof_name[j] +
+                       "' must be held at 0 but its limits exclude 0 (widen them in the model)");
+    s.held.push_back(model.dof_name[j]);
+  }
   bool started = false;
   const int needed =
       std::max(o.min_markers, static_cast<int>(std::ceil(o.min_fraction * static_cast<double>(pairs.size()))));
@@ -238,12 +296,13 @@ IkSummary inverse_kinematics(const Model& model, const Recording& trial, const I
     const std::vector<Target> targets = frame_targets(model, trial, pairs, f);
     fr.markers = static_cast<int>(targets.size());
     if (fr.markers >= needed) {
-      const Fit fit = started ? solve_frame(model, data, targets, o, q) : solve_first_frame(model, data, targets, o, q);
+      const Fit fit =
+          started ? solve_frame(model, data, targets, o, held, q) : solve_first_frame(model, data, targets, o, held, q);
       started = true;
       fr.solved = true;
       fr.iterations = fit.iterations;
       fr.converged = fit.converged;
-      frame_errors(model, data, targets, q, fr);
+      frame_errors(model, data, targets, q, o.sagittal, fr);
       s.q.row(r) = q.transpose();
     }
     s.frames.push_back(fr);

@@ -19,6 +19,17 @@
 /// fewer than `min_markers` usable markers, or less than `min_fraction` of
 /// them, is not solved (its row of q is NaN, with a warning). Units: SI
 /// (m, rad) in and out.
+///
+/// Sagittal plane (`IkOptions::sagittal`): for a 2-D trial (every marker's
+/// lateral coordinate y = 0, x forward, z up: a single camera view, or a
+/// recording projected on the sagittal plane) the lateral coordinate carries
+/// no information, and fitting it would pull left and right markers onto
+/// each other. Only x and z are fitted, and every DoF that moves a point out
+/// of the x–z plane at q = 0 (a revolute axis not along y, a slide with a
+/// y component: root_ty, root_list, root_rotation, bending, rotations,
+/// adductions, pronation, inversion) is held at 0, so the model moves as a
+/// planar linkage (the planar model of Millard, Sreenivasa & Mombaur 2017,
+/// Front Robot AI 4:41, fitted the same way).
 
 #include <Eigen/Core>
 #include <map>
@@ -45,6 +56,8 @@ struct IkOptions {
   long first_frame = 0;  ///< 0-based, inclusive
   long last_frame = -1;  ///< 0-based, inclusive; -1 = the last
   int max_iterations = 100;
+  /// Fit only x and z and hold the out-of-plane DoFs at 0 (see above).
+  bool sagittal = false;
   /// "" if usable, else one line naming the bad option.
   std::string validate() const;
 };
@@ -66,6 +79,7 @@ struct IkSummary {
   Eigen::MatrixXd q;              ///< frames × nv [rad | m]; NaN rows for unsolved frames
   std::vector<IkFrame> frames;
   std::vector<std::string> markers;      ///< model markers found in the trial
+  std::vector<std::string> held;         ///< DoFs held at 0 (sagittal fits)
   std::vector<std::string> warnings;     ///< markers not in the model, unsolved or unconverged frames
   int solved = 0, converged = 0;         ///< frame counts
   double median_rms = 0, worst_rms = 0;  ///< [m] over solved frames
@@ -77,5 +91,25 @@ struct IkSummary {
 /// and for bad options.
 IkSummary inverse_kinematics(const Model& model, const Recording& trial, const IkOptions& options = {},
                              const Progress& progress = {});
+
+/// Marker placement, the last step of OpenSim's Scale tool (its
+/// MarkerPlacer): the model is fitted to the trial's `frame` (a standing
+/// frame), then each of the model's markers seen there is moved, in its
+/// body's frame, onto the measured position, so that the model's markers
+/// describe where this person's markers sit rather than the template's
+/// averages. A sagittal fit moves them in x and z only (their lateral
+/// offset stays). The model's other markers (contact points) are unchanged.
+struct MarkerPlacement {
+  Model model;         ///< the model with its markers moved
+  IkFrame before;      ///< the fit at `frame` before placement
+  int moved = 0;       ///< markers moved
+  double largest = 0;  ///< [m] the largest move
+  std::string largest_marker;
+};
+MarkerPlacement place_markers(const Model& model, const Recording& trial, long frame, const IkOptions& options = {});
+
+/// The DoFs a sagittal fit holds at 0: those whose motion at q = 0 leaves
+/// the x–z plane (see above).
+std::vector<int> out_of_plane_dofs(const Model& model);
 
 }  // namespace bodytwin::calib

@@ -12,7 +12,8 @@ set(RECORDING_SOURCES
   ${ROOT}/calib/recording.cpp ${ROOT}/calib/byte_source.cpp ${ROOT}/calib/c3d_params.cpp
   ${ROOT}/calib/c3d_reader.cpp ${ROOT}/calib/c3d_writer.cpp ${ROOT}/calib/force_plate.cpp
   ${ROOT}/core/text.cpp ${ROOT}/core/format.cpp ${ROOT}/calib/trc.cpp ${ROOT}/calib/csv_markers.cpp
-  ${ROOT}/calib/gaps.cpp ${ROOT}/calib/filter.cpp ${ROOT}/core/atomic_file.cpp ${ROOT}/calib/opensim_table.cpp)
+  ${ROOT}/calib/gaps.cpp ${ROOT}/calib/filter.cpp ${ROOT}/core/atomic_file.cpp ${ROOT}/calib/opensim_table.cpp
+  ${ROOT}/calib/plate_table.cpp)
 set(SAN -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
 
 add_library(recording_fuzz STATIC ${RECORDING_SOURCES})
@@ -20,7 +21,7 @@ target_include_directories(recording_fuzz PUBLIC ${ROOT})
 target_link_libraries(recording_fuzz PUBLIC Eigen3::Eigen)
 target_compile_options(recording_fuzz PUBLIC ${SAN} -fsanitize=fuzzer-no-link)
 
-foreach(h c3d trc csv opensim)
+foreach(h c3d trc csv opensim plates)
   add_executable(fuzz_${h} fuzz_${h}.cpp)
   target_link_libraries(fuzz_${h} PRIVATE recording_fuzz)
   target_link_options(fuzz_${h} PRIVATE ${SAN} -fsanitize=fuzzer)

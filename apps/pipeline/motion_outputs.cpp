@@ -111,7 +111,7 @@ void write_id_files(const Model& model, const calib::IdSummary& id, const std::s
 nlohmann::json ik_json(const calib::IkSummary& s) {
   return {{"frames", s.frames.size()}, {"solved", s.solved},           {"converged", s.converged},
           {"markers", s.markers},      {"median_rms_m", s.median_rms}, {"worst_rms_m", s.worst_rms},
-          {"warnings", s.warnings}};
+          {"held_dofs", s.held},       {"warnings", s.warnings}};
 }
 
 nlohmann::json id_json(const calib::IdSummary& s) {
@@ -124,9 +124,17 @@ nlohmann::json id_json(const calib::IdSummary& s) {
                       {"supported_residual_moment_rms_Nm", s.supported_moment_rms},
                       {"supported_residual_force_rms_percent_body_weight", 100 * s.supported_force_rms / s.body_weight},
                       {"plates", nlohmann::json::array()},
+                      {"loads", nlohmann::json::array()},
                       {"warnings", s.warnings}};
   for (const auto& c : s.contacts)
     j["plates"].push_back({{"plate", c.plate}, {"body", c.body}, {"samples", c.samples}, {"unassigned", c.unassigned}});
+  for (const auto& l : s.loads)
+    j["loads"].push_back({{"name", l.name},
+                          {"bodies", l.bodies},
+                          {"samples", l.samples},
+                          {"carried_from_s", l.samples > 0 ? nlohmann::json(l.from) : nlohmann::json()},
+                          {"carried_to_s", l.samples > 0 ? nlohmann::json(l.to) : nlohmann::json()},
+                          {"peak_force_N", l.peak_force}});
   return j;
 }
 

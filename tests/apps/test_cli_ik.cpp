@@ -95,6 +95,56 @@ TEST(CliIk, Walking5MarkersFitWithin2cmAndTheMotionIsOpenSimReadable) {
 
 namespace {
 
+// The documented route for a 2-D lifting trial (data/lifting2017/mocap,
+// stoop 1): the model scaled from the trial, sagittal IK with the markers
+// placed at the standing frame, ID with the plate table and the box's load
+// file. The peak lumbar extension moment must lie within 10 % of the
+// study's inverse dynamics (199.6 N·m; tests/calib/test_lifting_stoops.cpp
+// checks all three lifts against all three references).
+TEST(CliIk, StoopLiftFromTheTrialItselfWithPlateTableAndBox) {
+  const std::string dir = scratch_dir("cli_stoop");
+  const std::string c3d = data("lifting2017/mocap/stoop1_t169_f620f800_2D.c3d");
+  const std::string plates = data("lifting2017/mocap/stoop1_F1Cop1F2Cop2_2D.csv");
+  const auto m =
+      run_bodytwin("model template -o '" + dir + "/s1.urdf' --stature-from " + c3d + " --mass-from " + plates);
+  ASSERT_EQ(m.exit_code, 0) << m.err;
+  const auto ik = run_bodytwin("ik --model '" + dir + "/s1.urdf' --trial " + c3d +
+                               " --plane sagittal --place-markers 0 -q -o '" + dir + "/ik'");
+  ASSERT_EQ(ik.exit_code, 0) << ik.err;
+  const auto j = nlohmann::json::parse(ik.out);
+  EXPECT_EQ(j["solved"], 181);
+  EXPECT_EQ(j["held_dofs"].size(), 21u);
+  EXPECT_LT(j["worst_rms_m"].get<double>(), 0.025);  // the study's 2-D fit: 13.4 ± 6.6 mm
+  const std::string id_args = "id --model '" + dir + "/ik/model.urdf' --motion '" + dir + "/ik/ik.csv' --plates " +
+                              plates + " --plates-offset -12.4 ";
+  const auto id =
+      run_bodytwin(id_args + "--loads " + data("lifting2017/mocap/stoop1_box.yaml") + " -o '" + dir + "/id'");
+  ASSERT_EQ(id.exit_code, 0) << id.err;
+  const auto k = nlohmann::json::parse(id.out);
+  ASSERT_EQ(k["loads"].size(), 1u);
+  EXPECT_NEAR(k["loads"][0]["carried_from_s"].get<double>(), 2.22, 0.03);  // 1 cm above its rest height
+  EXPECT_EQ(k["plates"][0]["samples"], 0);  // the plate under the box never pushes on the subject
+  EXPECT_EQ(k["plates"][1]["samples"], 181);
+  const bodytwin::calib::OpenSimTable sto = bodytwin::calib::read_opensim_table(dir + "/id/id.sto");
+  const double peak = -sto.values.col(sto.column("lumbar_flexion_moment")).minCoeff();
+  std::printf("stoop 1 through the CLI: peak lumbar extension %.1f N·m\n", peak);
+  EXPECT_NEAR(peak, 199.6, 0.10 * 199.6);
+  // A typo in the load file and plates given twice: one line each, exit 1.
+  std::ofstream(dir + "/bad.yaml") << "carried_loads:\n  - mass_kg: 15\n    trajectori: box.csv\n";
+  const auto bad = run_bodytwin(id_args + "--loads '" + dir + "/bad.yaml' -o '" + dir + "/bad'");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_EQ(bad.err_lines(), 1) << bad.err;
+  EXPECT_NE(bad.err.find("bad.yaml: carried_loads.0.trajectori: unknown key"), std::string::npos) << bad.err;
+  const auto both = run_bodytwin(id_args + "--forces " + c3d + " -o '" + dir + "/both'");
+  EXPECT_EQ(both.exit_code, 1);
+  EXPECT_NE(both.err.find("give the force plates: --forces FILE.c3d or --plates FILE.csv"), std::string::npos)
+      << both.err;
+}
+
+}  // namespace
+
+namespace {
+
 /// walking5.yaml with its trial path made absolute and `extra` appended, in `dir`.
 std::string subject_with(const std::string& dir, const std::string& extra) {
   std::ifstream in(std::string(BODYTWIN_DATA_DIR) + "/subjects/walking5.yaml");

@@ -100,5 +100,39 @@ TEST(InverseKinematics, TooFewMarkersAreNamedAndFramesWithoutThemAreNotSolved) {
   EXPECT_THROW(inverse_kinematics(m, trial, bad), InputError);
 }
 
+// A 2-D trial: the same kind of motion kept in the sagittal plane (every DoF
+// that leaves it held at 0), its markers projected onto y = 0, so left and
+// right coincide. The sagittal fit recovers the planar motion exactly, keeps
+// the other DoFs at 0, and marker placement on a model whose markers are
+// 2 cm off makes its standing frame fit exactly.
+TEST(InverseKinematics, SagittalFitOfAProjectedPlanarMotionAndMarkerPlacement) {
+  const Model m = observed_model();
+  const std::vector<int> out = out_of_plane_dofs(m);
+  EXPECT_EQ(out.size(), 21u);  // 39 DoFs: 18 planar (tx, tz, tilt, 15 flexions)
+  Eigen::MatrixXd truth = truth_motion(m, 20, 100);
+  for (const int j : out) truth.col(j).setZero();
+  Recording trial = observe(m, truth, 100, 0.0);
+  for (auto& mk : trial.markers) mk.position.row(1).setZero();
+  IkOptions o;
+  o.sagittal = true;
+  const IkSummary s = inverse_kinematics(m, trial, o);
+  ASSERT_EQ(s.solved, 20);
+  EXPECT_EQ(s.held.size(), out.size());
+  const Errors e = errors(m, truth, s.q);
+  EXPECT_LT(e.worst_deg, 1e-3) << e.worst_dof;  // float marker storage: ~1e-7 m
+  EXPECT_LT(e.worst_mm, 1e-3);
+  for (const int j : out) EXPECT_EQ(s.q.col(j).cwiseAbs().maxCoeff(), 0.0) << m.dof_name[j];
+  // The same fit in 3-D pulls left and right markers together: it cannot hold.
+  const IkSummary full = inverse_kinematics(m, trial);
+  EXPECT_GT(full.median_rms, 1e-3);
+  Model off = m;
+  for (auto& mk : off.markers) mk.position += Eigen::Vector3d(0.02, 0, -0.01);
+  const MarkerPlacement p = place_markers(off, trial, 0, o);
+  EXPECT_GT(p.before.rms, 1e-3);
+  EXPECT_EQ(p.moved, static_cast<int>(trial.markers.size()));
+  o.last_frame = 0;
+  EXPECT_LT(inverse_kinematics(p.model, trial, o).frames[0].rms, 1e-5);
+}
+
 }  // namespace
 }  // namespace bodytwin::calib
