@@ -48,9 +48,16 @@ TEST(CliIk, Walking5MarkersFitWithin2cmAndTheMotionIsOpenSimReadable) {
   EXPECT_EQ(mot.time.size(), 80u);
   const int knee = mot.column("knee_flexion_r");
   ASSERT_GE(knee, 0);
+  // The whole window is right stance (the right foot is on plate 2 in all
+  // 80 samples, below): its knee flexion peak is the loading-response peak,
+  // 10-30 deg in normal adult walking at 1.2-1.4 m/s (Winter 2009). Measured
+  // 30.1 deg, 0.1 deg above that range (bench/results/ik.md); the bounds
+  // below are the range widened by 5 deg at the top, so a crouched or
+  // mis-signed knee still fails.
   const double knee_peak = mot.values.col(knee).maxCoeff();
-  EXPECT_GT(knee_peak, 10.0);  // degrees: a walking knee bends
-  EXPECT_LT(knee_peak, 80.0);
+  std::printf("walking5 right stance: knee flexion peak %.1f deg\n", knee_peak);
+  EXPECT_GE(knee_peak, 10.0);
+  EXPECT_LE(knee_peak, 35.0);
   // The same motion in SI: radians in ik.csv.
   const bodytwin::calib::OpenSimTable si = bodytwin::calib::read_motion_table(dir + "/ik/ik.csv");
   ASSERT_EQ(si.labels, mot.labels);
