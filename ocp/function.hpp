@@ -56,6 +56,14 @@ struct SecondOrder {};
 
 template <typename T>
 using NodeSignature = void(const T& t, const T* x, const T* u, const T* p, T* out);
+
+/// An analytic Jacobian of a node function: writes the dim values `out` and
+/// J (dim × (nx + nu + np + 1), row-major, columns x | u | p | t) at one
+/// point, np being the problem's parameter count. The fixed-step integrators
+/// then propagate sensitivities with it instead of running the function on
+/// Jets (ocp/integrator.hpp).
+using NodeJacobian =
+    std::function<void(double t, const double* x, const double* u, const double* p, int np, double* out, double* J)>;
 template <typename T>
 using LinkSignature = void(const T* xa, const T* xb, const T* p, T* out);
 
@@ -77,6 +85,15 @@ class NodeFunction {
   void operator()(const double& t, const double* x, const double* u, const double* p, double* out) const {
     d_(t, x, u, p, out);
   }
+  /// Attaches an analytic Jacobian (see NodeJacobian); it must agree with the function.
+  NodeFunction& with_jacobian(NodeJacobian j) {
+    jac_ = std::move(j);
+    return *this;
+  }
+  bool has_jacobian() const { return static_cast<bool>(jac_); }
+  void jacobian(double t, const double* x, const double* u, const double* p, int np, double* out, double* J) const {
+    jac_(t, x, u, p, np, out, J);
+  }
   void operator()(const Jet& t, const Jet* x, const Jet* u, const Jet* p, Jet* out) const { j_(t, x, u, p, out); }
   /// Only if second_order().
   void operator()(const Jet2& t, const Jet2* x, const Jet2* u, const Jet2* p, Jet2* out) const { h_(t, x, u, p, out); }
@@ -86,6 +103,7 @@ class NodeFunction {
   std::function<NodeSignature<double>> d_;
   std::function<NodeSignature<Jet>> j_;
   std::function<NodeSignature<Jet2>> h_;
+  NodeJacobian jac_;
 };
 
 /// out (dim values) = g(xa, xb, p), callable with double and Jet.

@@ -1,5 +1,6 @@
 #include "ocp/integrator.hpp"
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 
@@ -145,6 +146,93 @@ void rk_step(IntervalOde<T>& ode, const Tableau& tb, double tau, double dtau, co
   }
 }
 
+/// Value and Jacobian (dim × (nx + nu + np + 1), columns x | u | p | t,
+/// row-major) of a node function at one point: its analytic Jacobian if it
+/// has one, else kJetSize-direction Jet passes.
+void node_jacobian(const NodeFunction& fn, int nx, int nu, int np, double t, const double* x, const double* u,
+                   const double* p, double* out, std::vector<double>& J) {
+  const int dim = fn.dim(), nin = nx + nu + np + 1;
+  J.assign(static_cast<size_t>(dim) * nin, 0.0);
+  if (fn.has_jacobian()) {
+    fn.jacobian(t, x, u, p, np, out, J.data());
+    return;
+  }
+  std::vector<Jet> in(nin), res(dim);
+  for (int c0 = 0; c0 < nin; c0 += kJetSize) {
+    for (int c = 0; c < nin; ++c) {
+      const double v = c < nx ? x[c] : c < nx + nu ? u[c - nx] : c < nx + nu + np ? p[c - nx - nu] : t;
+      in[c] = Jet(v);
+      if (c >= c0 && c < c0 + kJetSize) in[c].v[c - c0] = 1.0;
+    }
+    fn(in[nin - 1], in.data(), in.data() + nx, np ? in.data() + nx + nu : nullptr, res.data());
+    for (int r = 0; r < dim; ++r) {
+      out[r] = res[r].a;
+      for (int c = c0; c < std::min(nin, c0 + kJetSize); ++c) J[static_cast<size_t>(r) * nin + c] = res[r].v[c - c0];
+    }
+  }
+}
+
+/// Sensitivities of a fixed-step RK interval by the chain rule through each
+/// stage, with the right-hand side's Jacobians (node_jacobian): the same
+/// discrete derivatives as the Jet run of integrate_with_sensitivities
+/// ("internal numerical differentiation"), at the cost of one Jacobian of f
+/// per stage instead of ncols/kJetSize Jet passes. Rows of Z: z = [x; q];
+/// columns: [x0 | u_a | u_b | p | T].
+bool sensitivities_by_jacobians(const IntervalSpec& spec, const IntegratorOptions& opt, const double* x0,
+                                const double* ua, const double* ub, const double* p, double duration,
+                                bool with_duration, IntervalResult& out) {
+  using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const int nx = spec.nx, nu = spec.nu, np = spec.np, ncols = out.ncols;
+  const bool quad = spec.lagrange && !spec.lagrange->empty();
+  const int nz = nx + (quad ? 1 : 0), nin = nx + nu + np + 1;
+  const int cub = nx + nu, cp = nx + nu + (spec.piecewise_linear ? nu : 0), cT = with_duration ? ncols - 1 : -1;
+  const Tableau& tb = tableau(opt.method);
+  const double h = duration / spec.intervals, dtau = 1.0 / opt.substeps;
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(nz), zi(nz), u(nu), f(nx), l(1);
+  Mat Z = Mat::Zero(nz, ncols), Zi(nz, ncols), D(nin, ncols);  // D: d(x, u, p, t)/d columns at a stage
+  for (int i = 0; i < nx; ++i) z[i] = x0[i], Z(i, i) = 1.0;
+  std::vector<Eigen::VectorXd> K(tb.s, Eigen::VectorXd(nz));
+  std::vector<Mat> dK(tb.s, Mat(nz, ncols));
+  std::vector<double> F, G;
+  for (int n = 0; n < opt.substeps; ++n) {
+    for (int i = 0; i < tb.s; ++i) {
+      const double tau = (n + tb.c[i]) * dtau;
+      zi = z, Zi = Z;
+      for (int j = 0; j < i; ++j)
+        if (tb.a[i][j] != 0) zi += (dtau * tb.a[i][j]) * K[j], Zi += (dtau * tb.a[i][j]) * dK[j];
+      D.setZero();
+      D.topRows(nx) = Zi.topRows(nx);
+      for (int k = 0; k < nu; ++k) {
+        u[k] = spec.piecewise_linear ? ua[k] * (1 - tau) + ub[k] * tau : ua[k];
+        D(nx + k, nx + k) = spec.piecewise_linear ? 1 - tau : 1.0;
+        if (spec.piecewise_linear) D(nx + k, cub + k) = tau;
+      }
+      for (int k = 0; k < np; ++k) D(nx + nu + k, cp + k) = 1.0;
+      if (cT >= 0) D(nin - 1, cT) = (spec.interval + tau) / spec.intervals;  // t = h (k + τ), h = T/N
+      const double t = h * (spec.interval + tau);
+      node_jacobian(*spec.dynamics, nx, nu, np, t, zi.data(), u.data(), p, f.data(), F);
+      K[i].head(nx) = h * f;
+      dK[i].topRows(nx).noalias() = h * Eigen::Map<const Mat>(F.data(), nx, nin) * D;
+      if (quad) {
+        node_jacobian(*spec.lagrange, nx, nu, np, t, zi.data(), u.data(), p, l.data(), G);
+        K[i][nx] = h * l[0];
+        dK[i].row(nx).noalias() = h * Eigen::Map<const Mat>(G.data(), 1, nin) * D;
+      }
+      if (cT >= 0) dK[i].col(cT) += K[i] / duration;  // ∂h/∂T = 1/N: K = h·(…)
+    }
+    for (int i = 0; i < tb.s; ++i)
+      if (tb.b[i] != 0) z += (dtau * tb.b[i]) * K[i], Z += (dtau * tb.b[i]) * dK[i];
+    if (!z.allFinite()) return false;
+  }
+  for (int r = 0; r < nx; ++r) {
+    out.x1[r] = z[r];
+    for (int c = 0; c < ncols; ++c) out.dx1[static_cast<size_t>(r) * ncols + c] = Z(r, c);
+  }
+  out.q = quad ? z[nx] : 0.0;
+  for (int c = 0; c < ncols && quad; ++c) out.dq[c] = Z(nx, c);
+  return Z.allFinite();
+}
+
 }  // namespace
 
 std::string IntegratorOptions::validate() const {
@@ -224,6 +312,8 @@ bool integrate_with_sensitivities(const IntervalSpec& spec, const IntegratorOpti
   out.x1.assign(nx, 0.0);
   out.dx1.assign(static_cast<size_t>(nx) * ncols, 0.0);
   out.dq.assign(ncols, 0.0);
+  if (spec.dynamics->has_jacobian() && opt.method != IntegratorMethod::RKF45)
+    return sensitivities_by_jacobians(spec, opt, x0, ua, ub, p, duration, with_duration, out);
 
   std::vector<Jet> xj(nx), uaj(nu), ubj(nu), pj(np), x1j(nx);
   Jet Tj, qj;

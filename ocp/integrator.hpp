@@ -16,7 +16,11 @@
 /// of kJetSize directions. The adaptive method chooses its steps from the value
 /// part only, so every chunk follows the same step sequence as the plain run;
 /// the derivative of the step-size choice itself is neglected (it is of the
-/// order of the tolerance).
+/// order of the tolerance). When the ODE's NodeFunction has an analytic
+/// Jacobian (NodeFunction::with_jacobian, e.g. ModelDynamics' ABA
+/// derivatives), the fixed-step methods get the same derivatives by the chain
+/// rule through each RK stage instead, one Jacobian per stage (the Lagrange
+/// integrand's by Jets at the stage point).
 
 #include <string>
 #include <vector>

@@ -8,7 +8,11 @@
 ///
 /// with the articulated-body algorithm of model/aba.hpp (forward dynamics,
 /// gravity from model.gravity). It keeps one Model/Data copy per scalar type
-/// (double and ocp::Jet) so the solver differentiates the dynamics exactly.
+/// (double and ocp::Jet) so the solver differentiates the dynamics exactly,
+/// and gives its function the analytic Jacobian of the ABA
+/// (model/aba_derivatives.hpp: ∂q̈/∂q = −M⁻¹ ∂ID/∂q, ∂q̈/∂q̇ = −M⁻¹ ∂ID/∂q̇,
+/// ∂q̈/∂τ = M⁻¹; Carpentier & Mansard 2018), which the fixed-step integrators
+/// use for the sensitivities instead of Jet passes.
 ///
 ///     ocp::ModelDynamics body(model);            // every DoF actuated
 ///     stage.dynamics = body.function();
@@ -42,8 +46,12 @@ class ModelDynamics {
   const std::vector<int>& actuated() const { return actuated_; }
   std::vector<std::string> state_names() const;
   std::vector<std::string> control_names() const;
-  /// Second order (usable with HessianApproximation::Exact).
-  NodeFunction function() const { return NodeFunction(nx(), *this, SecondOrder{}); }
+  /// Second order (usable with HessianApproximation::Exact), with the
+  /// analytic Jacobian attached (NodeFunction::with_jacobian).
+  NodeFunction function() const;
+  /// The analytic Jacobian alone: out = ẋ, J = [∂ẋ/∂x | ∂ẋ/∂u | ∂ẋ/∂p | ∂ẋ/∂t]
+  /// (2nv × (2nv + nu + np + 1), row-major; p and t do not enter: 0).
+  NodeJacobian jacobian() const;
 
   template <typename T>
   void operator()(const T&, const T* x, const T* u, const T*, T* xdot) const {
@@ -87,6 +95,8 @@ class ModelDynamics {
     std::unique_ptr<Work<Jet2>> model;
   };
   std::shared_ptr<Lazy2> work2_;
+  struct JacobianWork;
+  std::shared_ptr<JacobianWork> jac_work_;
 };
 
 }  // namespace bodytwin::ocp

@@ -76,6 +76,43 @@ TEST(OcpModelDynamics, PlanarBodySensitivitiesMatchCentralDifferences) {
   EXPECT_LE(err, 1e-6);
 }
 
+// The analytic ABA Jacobian (ModelDynamics::function) gives the sensitivities
+// the Jet run of the same RK scheme gives — the same discrete derivatives by
+// another route, so equal to rounding (1e-9 of the largest entry) — with a
+// Lagrange integrand (differentiated by Jets inside the chain rule), a
+// global parameter column, the duration column and both control
+// interpolations.
+TEST(OcpModelDynamics, AnalyticAbaSensitivitiesEqualTheJetOnes) {
+  const Model model = examples::planar_body_model();
+  ModelDynamics dyn(model, {0, 1, 2, 3, 4, 5});
+  const NodeFunction analytic = dyn.function(), jets(dyn.nx(), dyn, SecondOrder{});
+  ASSERT_TRUE(analytic.has_jacobian());
+  ASSERT_FALSE(jets.has_jacobian());
+  const NodeFunction effort(1, [](const auto& t, const auto* x, const auto* u, const auto* p, auto* o) {
+    o[0] = p[0] * (u[0] * u[0] + u[5] * u[5]) + x[13] * x[13] * t;
+  });
+  for (bool linear : {true, false}) {
+    IntervalSpec a{&analytic, &effort, linear, 24, 6, 1, 3, 10}, j{&jets, &effort, linear, 24, 6, 1, 3, 10};
+    IntegratorOptions opt;
+    opt.substeps = 3;
+    std::vector<double> x0(24), ua(6), ub(6), p = {0.7};
+    for (int i = 0; i < 24; ++i) x0[i] = 0.2 * std::sin(2.0 + i);
+    for (int i = 0; i < 6; ++i) ua[i] = 8.0 * std::cos(i), ub[i] = 3.0 - i;
+    IntervalResult ra, rj;
+    ASSERT_TRUE(integrate_with_sensitivities(a, opt, x0.data(), ua.data(), ub.data(), p.data(), 0.9, true, ra));
+    ASSERT_TRUE(integrate_with_sensitivities(j, opt, x0.data(), ua.data(), ub.data(), p.data(), 0.9, true, rj));
+    ASSERT_EQ(ra.ncols, rj.ncols);
+    ASSERT_EQ(ra.ncols, 24 + 6 + (linear ? 6 : 0) + 1 + 1);
+    double scale = 0, worst = 0;
+    for (double v : rj.dx1) scale = std::max(scale, std::abs(v));
+    for (size_t i = 0; i < rj.dx1.size(); ++i) worst = std::max(worst, std::abs(ra.dx1[i] - rj.dx1[i]));
+    EXPECT_LE(worst, 1e-9 * scale) << (linear ? "piecewise linear" : "piecewise constant");
+    for (int c = 0; c < ra.ncols; ++c) EXPECT_NEAR(ra.dq[c], rj.dq[c], 1e-9 * (1 + std::abs(rj.dq[c]))) << c;
+    for (int i = 0; i < 24; ++i) EXPECT_NEAR(ra.x1[i], rj.x1[i], 1e-12 * (1 + std::abs(rj.x1[i])));
+    EXPECT_NEAR(ra.q, rj.q, 1e-12 * (1 + std::abs(rj.q)));
+  }
+}
+
 TEST(OcpModelDynamics, SquatToStandGuessHoldsPosturesAgainstGravity) {
   InitialGuess g;
   const Problem pb = examples::squat_to_stand(10, 1.2, &g);
