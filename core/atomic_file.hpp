@@ -11,9 +11,13 @@
 namespace bodytwin {
 
 /// Writes `content` to `path` atomically (temporary file + rename). Creates the
-/// parent directory if missing. Throws InputError if `path` is one of
-/// `inputs` (same file after resolving), or on any I/O failure; on failure the
-/// old `path` (if any) is left untouched and no temporary file remains.
+/// parent directory if missing. A symbolic link is followed: its target is
+/// replaced and the link kept. Throws InputError if `path` is one of `inputs`
+/// (same file after resolving), if it is (or links to) something other than
+/// a regular file — a directory, FIFO or device such as /dev/null or
+/// /dev/stdout, which a rename would swap out — or on any I/O failure; on
+/// failure the old `path` (if any) is left untouched and no temporary file
+/// remains.
 void write_file_atomic(const std::string& path, const std::string& content,
                        const std::vector<std::string>& inputs = {});
 

@@ -1,6 +1,10 @@
 // Black-box tests of `bodytwin model ...`: exit codes, output and errors.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
+#include <filesystem>
+
 #include <nlohmann/json.hpp>
 
 #include "tests/support/cli_run.hpp"
@@ -46,6 +50,18 @@ TEST(CliModel, ErrorsAreOneLineAndNonZero) {
     EXPECT_EQ(r.exit_code, 1);
     EXPECT_EQ(r.err_lines(), 1) << r.err;
     EXPECT_NE(r.err.find("missing.urdf"), std::string::npos) << r.err;
+  }
+  {
+    // An output that a rename would swap out (here a FIFO; /dev/null and
+    // /dev/stdout alike): refused, and the FIFO is still there.
+    std::filesystem::remove(dir + "/pipe.urdf");
+    ASSERT_EQ(std::system(("mkfifo '" + dir + "/pipe.urdf'").c_str()), 0);
+    const auto r = run_bodytwin("model template -o '" + dir + "/pipe.urdf'");
+    EXPECT_EQ(r.exit_code, 1);
+    EXPECT_EQ(r.err_lines(), 1) << r.err;
+    EXPECT_NE(r.err.find("pipe.urdf: the output is a FIFO, which bodytwin does not replace"), std::string::npos)
+        << r.err;
+    EXPECT_TRUE(std::filesystem::is_fifo(dir + "/pipe.urdf"));
   }
   {
     const auto r = run_bodytwin("model template -o '" + dir + "/x.urdf' --frobnicate");
