@@ -83,9 +83,12 @@ std::vector<BatchEntry> read_batch_csv(const std::string& path) {
     if (!fs::is_regular_file(e.subject)) throw ParseError(where, "subject file '" + e.subject + "' does not exist");
     e.id = id_col >= 0 && static_cast<int>(cells.size()) > id_col ? cells[id_col] : "";
     if (e.id.empty()) e.id = load_subject_file(e.subject).id;
+    // logs/, slurm/, batch.csv and batch.json are the batch's own outputs beside the subjects' folders.
     if (e.id.find_first_of("/\\ \t'\"") != std::string::npos || e.id == "." || e.id == ".." || e.id == "logs" ||
-        e.id == "slurm")
-      throw ParseError(where, "id '" + e.id + "' cannot name a folder (no slashes, spaces, quotes; not logs/slurm)");
+        e.id == "slurm" || e.id == "batch.csv" || e.id == "batch.json")
+      throw ParseError(where, "id '" + e.id +
+                                  "' cannot name a folder (no slashes, spaces, quotes; not logs, slurm, batch.csv or "
+                                  "batch.json, the batch's own outputs)");
     if (!ids.insert(e.id).second) throw ParseError(where, "id '" + e.id + "' appears twice");
     out.push_back(e);
   }

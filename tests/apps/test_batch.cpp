@@ -122,6 +122,7 @@ TEST(Batch, BadCohortListsGiveOneLineErrors) {
       {"id,subject\na,nowhere.yaml\n", "line 2: subject file"},
       {"id,subject\n", "no subjects"},
       {"id,subject\n../x,s/subject.yaml\n", "cannot name a folder"},
+      {"id,subject\nbatch.csv,s/subject.yaml\n", "id 'batch.csv' cannot name a folder"},  // the summary's name
   };
   for (const auto& [csv, needle] : cases) {
     std::ofstream(dir + "/c.csv") << csv;
