@@ -136,6 +136,13 @@ void run(const TrackLiftingOptions& o) {
   write_file_atomic(o.out + "/identified.json", j.dump(2) + "\n");
   ocp::write_results_csv(task.problem, fit.solution, o.out + "/tracked.csv");
   write_plot(task, motion, fit.solution, o.out + "/tracking.svg");
+  // No parameters or tracking error on stdout for a solve IPOPT did not finish:
+  // they would read as a fit.
+  if (!fit.solution.summary.converged())
+    throw NumericalError(
+        "track-lifting: IPOPT did not report success (" + fit.solution.summary.brief() + "); " + o.out +
+        " holds its last iterate, not a fit: try the default --intervals 15,12,15, --strength fixed or a "
+        "larger --max-iterations");
   std::cout << "status: " << j["status"].get<std::string>() << " (IPOPT " << fit.solution.summary.ipopt_status << ", "
             << fit.solution.summary.iterations << " iterations)\n";
   for (const auto& [name, p] : j["parameters"].items())
@@ -143,9 +150,6 @@ void run(const TrackLiftingOptions& o) {
               << (p["determined"].get<bool>() ? "" : " (not determined: " + p["reason"].get<std::string>() + ")")
               << "\n";
   std::cout << "tracking RMS: lumbar " << fit.rms[0] * kDeg << " deg, thoracic " << fit.rms[1] * kDeg << " deg\n";
-  if (!fit.solution.summary.converged())
-    throw NumericalError("track-lifting: IPOPT did not report success (" + fit.solution.summary.brief() + "); see " +
-                         o.out + "/identified.json, try a coarser --intervals or a larger --max-iterations");
 }
 
 void setup(CLI::App& app) {

@@ -51,6 +51,19 @@ TEST(CliTrackLifting, TracksStoop1WithTheSpringAndWritesTheIdentification) {
   EXPECT_EQ(rows, 1 + 7 + 6 + 7);
 }
 
+// A solve IPOPT does not finish (here cut at 2 iterations) exits 1 with
+// IPOPT's status, and prints no parameters or tracking error that would
+// read as a fit.
+TEST(CliTrackLifting, AnUnfinishedSolvePrintsNoFit) {
+  const std::string dir = lifting2017_subject_dir("cli_track_unfinished");
+  const auto r = run_bodytwin(base_args(dir) + "--motion '" + kMotion +
+                              "' --strength fixed --intervals 6,5,6 --max-iterations 2 -o '" + dir + "/out'");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_EQ(r.out.find("tracking RMS"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("IPOPT did not report success (max_iterations"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("holds its last iterate, not a fit"), std::string::npos) << r.err;
+}
+
 TEST(CliTrackLifting, BadInputIsOneLineAndNonZero) {
   const std::string dir = lifting2017_subject_dir("cli_track_err");
   {
