@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "core/error.hpp"
+#include "core/format.hpp"
 #include "identify/fit_uncertainty.hpp"
 #include "identify/prior_cost.hpp"
 
@@ -282,6 +283,40 @@ detail::FitUncertainty uncertainty(const std::array<TorqueMuscleParams, 2>& star
   return u;
 }
 
+/// A session whose torque has no content (peak |τ| below 1 N·m, far below
+/// any joint's strength) would be "fitted" by the priors alone: refuse it.
+void require_torque_content(const std::vector<SessionInput>& sessions, const std::vector<Sample>& samples) {
+  double peak = 0;
+  for (const Sample& s : samples) peak = std::max(peak, std::abs(s.tau));
+  if (peak < 1.0)
+    throw InputError(sessions.front().session.source + ": the torque has no content (largest |torque| " +
+                     format_significant(peak, 3) + " N*m over " + std::to_string(samples.size()) +
+                     " samples): check the torque channel and torque_unit");
+}
+
+/// Strength and speed fitted onto their bounds mean the data cannot be the
+/// joint's torque in the stated units (e.g. N·m read as kN·m): a failure,
+/// not a fit.
+void require_strength_inside_bounds(const DynamometerFitOptions& o, const std::vector<SessionInput>& sessions,
+                                    const DynamometerFitSummary& res) {
+  for (const FittedValue& v : res.values) {
+    if (v.source == "fixed") continue;
+    double lo = 0, hi = 0;
+    if (v.name == "tau_iso")
+      lo = o.bounds.tau_iso_min, hi = o.bounds.tau_iso_max;
+    else if (v.name == "omega_max")
+      lo = o.bounds.omega_max_min, hi = o.bounds.omega_max_max;
+    else
+      continue;
+    const double tol = 1e-6 * hi;
+    if (v.value <= lo + tol || v.value >= hi - tol)
+      throw NumericalError(
+          sessions.front().session.source + ": " + v.muscle + "." + v.name + " was fitted onto its " +
+          (v.value <= lo + tol ? "lower" : "upper") + " bound " + format_number(v.value <= lo + tol ? lo : hi) +
+          ": the data do not look like this joint's torque; check torque_unit, the channels and their signs");
+  }
+}
+
 /// The fitted muscles and every value with its source and standard errors;
 /// q0's change moves into θpeak and ΔP so q0 stays the user's convention.
 void report_values(const std::array<TorqueMuscleParams, 2>& start, const DynamometerFitOptions& o, const FitState& f,
@@ -366,6 +401,7 @@ DynamometerFitSummary fit_dynamometer(const std::array<TorqueMuscleParams, 2>& s
   warn_single_speed(o, res);
   if (samples.empty())
     throw InputError(sessions.front().session.source + ": no samples to fit (no repetition of the session's kind)");
+  require_torque_content(sessions, samples);
 
   ceres::Problem::Options po;
   po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
@@ -385,6 +421,7 @@ DynamometerFitSummary fit_dynamometer(const std::array<TorqueMuscleParams, 2>& s
   const double ss = residual_statistics(samples, f, res);
   const detail::FitUncertainty u = uncertainty(start, sessions, o, f, problem, data_ids, ss, res);
   report_values(start, o, f, u, res);
+  require_strength_inside_bounds(o, sessions, res);
   for (int m = 0; m < 2; ++m) TorqueMuscle check(res.muscles[m]);  // throws ModelError if the fit left the valid set
   return res;
 }

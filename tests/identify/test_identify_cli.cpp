@@ -1,6 +1,8 @@
 // Black-box tests of `bodytwin identify-muscles`.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include <nlohmann/json.hpp>
 
 #include "../support/cli_run.hpp"
@@ -61,6 +63,29 @@ TEST(IdentifyCli, MissingChannelIsOneLineError) {
   EXPECT_EQ(r.err_lines(), 2) << r.err;  // "reading FILE" progress, then the error
   EXPECT_NE(r.err.find("bodytwin: error: "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("no analog channel 'Moment'"), std::string::npos) << r.err;
+}
+
+// The real session read in the wrong torque unit: in N·mm it has no content
+// (peak 0.11 N·m), in kN·m the strengths run onto their 5000 N·m bound. Both
+// are failures with the file named and the unit to check, and nothing is
+// written.
+TEST(IdentifyCli, ATorqueInTheWrongUnitIsAFailureNotAFit) {
+  const std::string out = scratch_dir("identify_units");
+  const std::string args =
+      "identify-muscles --subject '" + kSubject + "' --dynamometer '" + kS35 + "'" + kS35Flags + " --torque-unit ";
+  const auto small = run_bodytwin(args + "Nmm -o '" + out + "/nmm'");
+  EXPECT_EQ(small.exit_code, 1);
+  EXPECT_NE(small.err.find("s35_MegaIsokinetic_EMG_Angle_Torque.c3d: the torque has no content (largest |torque| "
+                           "0.113 N*m over 1900 samples): check the torque channel and torque_unit"),
+            std::string::npos)
+      << small.err;
+  const auto large = run_bodytwin(args + "kNm -o '" + out + "/knm'");
+  EXPECT_EQ(large.exit_code, 1);
+  EXPECT_NE(large.err.find("tau_iso was fitted onto its upper bound 5000: the data do not look like this joint's "
+                           "torque; check torque_unit"),
+            std::string::npos)
+      << large.err;
+  EXPECT_FALSE(std::filesystem::exists(out + "/knm/muscles.json"));
 }
 
 TEST(IdentifyCli, HelpHasAnExample) {
