@@ -181,7 +181,24 @@ std::string subject_section(const ReportData& d) {
     h << "<tr><th>BMI</th><td class=\"num\">" << fixed(bmi, 1) << " kg/m&sup2;</td></tr>";
   }
   if (s.contains("sex")) h << "<tr><th>sex</th><td>" << xml_escape(s["sex"].get<std::string>()) << "</td></tr>";
-  h << "</table>\n<p class=\"note\">Steps in this report: ";
+  // The model's own total beside the measured mass: other sources (MRI
+  // segments) can change it, and a model that no longer weighs what the
+  // person weighs changes every joint torque.
+  const json* model = output(d, "export/model.json");
+  double model_mass = 0;
+  if (model && model->contains("total_mass_kg") && (*model)["total_mass_kg"].is_number()) {
+    model_mass = (*model)["total_mass_kg"].get<double>();
+    h << "<tr><th>model total mass</th>" << num_cell(d, "export/model.json", "/total_mass_kg", 2) << "</tr>";
+  }
+  h << "</table>\n";
+  if (model_mass > 0 && s.contains("mass_kg")) {
+    const double measured = s["mass_kg"].get<double>(), off = 100 * (model_mass - measured) / measured;
+    if (std::abs(off) > 2.0)
+      h << "<p class=\"bad\">warning: the model weighs " << fixed(model_mass, 2) << " kg, " << fixed(off, 1)
+        << " % off the measured " << fixed(measured, 2)
+        << " kg (see the segment sources below): joint torques computed with it scale with that error.</p>\n";
+  }
+  h << "<p class=\"note\">Steps in this report: ";
   for (size_t i = 0; i < d.steps.size(); ++i)
     h << (i ? "; " : "") << "<b>" << xml_escape(d.steps[i].first) << "</b> (" << xml_escape(d.steps[i].second) << ")";
   h << ".</p>\n";

@@ -102,6 +102,18 @@ TEST_F(ReportInBrowser, ScreenshotIsNotBlank) {
   EXPECT_NEAR(img.rgb[top + 2], 0x5f, 8);
 }
 
+// The sample subject's MRI pelvis replaces De Leva's: the model weighs
+// 57.03 kg for the 60 kg person, and the report says so beside the mass.
+TEST_F(ReportInBrowser, WarnsWhenTheModelDoesNotWeighWhatThePersonWeighs) {
+  const std::string html = slurp(report());
+  EXPECT_NE(html.find("<th>model total mass</th>"), std::string::npos);
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(html, m, std::regex("warning: the model weighs ([0-9.]+) kg, (-?[0-9.]+) % off")))
+      << "no mass warning";
+  EXPECT_NEAR(std::stod(m[1]), 57.03, 0.01);
+  EXPECT_NEAR(std::stod(m[2]), -5.0, 0.05);
+}
+
 TEST_F(ReportInBrowser, IsSelfContained) {
   const std::string html = slurp(report());
   // No resource is loaded from elsewhere: no external src/href, no module imports.
