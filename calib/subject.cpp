@@ -235,11 +235,18 @@ SubjectDescription parse_subject(const std::string& yaml_text, const std::string
     }
 
     if (const YAML::Node mri = root["mri"]) {
-      r.only_keys(mri, "mri", {"labels", "label_map", "clean"});
+      r.only_keys(mri, "mri", {"labels", "label_map", "clean", "total_mass"});
       s.mri = MriSpec{r.path_of(r.require(mri, "labels", "mri"), "mri.labels"),
                       r.path_of(r.require(mri, "label_map", "mri"), "mri.label_map")};
       if (const YAML::Node clean = mri["clean"]; clean && !YAML::convert<bool>::decode(clean, s.mri->clean))
         throw InputError(r.field("mri.clean") + ": expected true or false");
+      if (const YAML::Node tm = mri["total_mass"]; tm) {
+        s.mri->total_mass = tm.IsScalar() ? tm.Scalar() : "";
+        if (s.mri->total_mass != "keep" && s.mri->total_mass != "scan")
+          throw InputError(r.field("mri.total_mass") + ": '" + s.mri->total_mass +
+                           "': choose keep (rescale the segments the scan does not cover to the measured mass) or "
+                           "scan");
+      }
     }
     if (const YAML::Node dyn = root["dynamometer"]) {
       if (!dyn.IsSequence()) throw InputError(r.field("dynamometer") + ": expected a list of tests");

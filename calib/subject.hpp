@@ -74,6 +74,10 @@ struct MriSpec {
   std::string labels;     ///< resolved path of the label volume (NIfTI)
   std::string label_map;  ///< resolved path of the label-map YAML
   bool clean = true;      ///< slice-wise clean-up of the labels (mri-inertia's --no-clean turns it off)
+  /// "keep" (default): the segments the scan does not cover are rescaled so
+  /// the model keeps the measured mass; "scan": the total is what the scan
+  /// gives (calib/mri/model_merge.hpp).
+  std::string total_mass = "keep";
 };
 
 struct DynamometerSpec {

@@ -23,6 +23,7 @@ namespace {
 
 struct MriOptions {
   std::string labels, map, model, subject, outdir = "mri_inertia";
+  std::string total_mass;  ///< empty: the subject file's mri.total_mass, else keep
   std::string spacing_mm, slice_order = "ascending";
   bool no_clean = false, no_outliers = false, no_pcl_check = false, quiet = false;
   // Defaults are the library's (Options structs), shown in --help.
@@ -75,6 +76,7 @@ calib::SubjectDescription subject_inputs(MriOptions& o) {
     if (o.labels.empty()) o.labels = subject.mri->labels;
     if (o.map.empty()) o.map = subject.mri->label_map;
   }
+  if (o.total_mass.empty() && subject.mri) o.total_mass = subject.mri->total_mass;
   return subject;
 }
 
@@ -159,7 +161,10 @@ void run(MriOptions o) {
             << " segments, " << std::setprecision(2) << s.seconds << " s)\n";
 
   if (has_model) {
-    const mri::MergeReport rep = mri::merge_mri_inertia(model, s.segments);
+    mri::MergeOptions mo;
+    mo.total_mass = mri::parse_total_mass(o.total_mass.empty() ? "keep" : o.total_mass, "--total-mass");
+    const mri::MergeReport rep = mri::merge_mri_inertia(model, s.segments, mo);
+    for (const auto& w : rep.warnings) std::cerr << "bodytwin: warning: " << w << "\n";
     const std::string urdf = (std::filesystem::path(o.outdir) / "model.urdf").string();
     const std::string table = (std::filesystem::path(o.outdir) / "merge.csv").string();
     save_urdf(model, urdf, inputs);
@@ -170,6 +175,8 @@ void run(MriOptions o) {
       if (r.source == "mri")
         std::cout << "merged " << r.segment << ": mass " << std::setprecision(3) << r.mass_before << " -> "
                   << r.mass_after << " kg, COM shift " << std::setprecision(1) << r.com_shift() * 1e3 << " mm\n";
+    std::cout << "total mass: " << std::setprecision(4) << rep.total_before << " -> " << rep.total_after << " kg ("
+              << mri::to_string(rep.total_mass) << ", the other segments scaled by " << rep.rescale_factor << ")\n";
     std::cerr << "bodytwin: wrote " << urdf << " (" << rep.replaced() << " segments from MRI) and " << table << "\n";
   }
 }
@@ -203,6 +210,10 @@ void setup(CLI::App& app) {
   c->add_option("--spacing-mm", o->spacing_mm, "image stacks only: voxel spacing SX,SY,SZ [mm] (column, row, slice)");
   c->add_option("--slice-order", o->slice_order, "image stacks only: ascending (first image = slice 0) or descending")
       ->capture_default_str();
+  c->add_option("--total-mass", o->total_mass,
+                "with --model/--subject: keep (the segments the scan does not cover are rescaled so the model keeps "
+                "its total mass, the person's measured mass; the default, unless --subject's mri.total_mass says "
+                "otherwise) or scan (the total becomes what the scan gives)");
   c->add_flag("--no-clean", o->no_clean, "skip the slice-wise clean-up (island removal, hole filling)");
   c->add_option("--min-island-mm2", o->min_island_mm2, "clean-up: remove in-slice islands smaller than this [mm^2]")
       ->capture_default_str();

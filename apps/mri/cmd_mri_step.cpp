@@ -22,7 +22,7 @@ namespace {
 using nlohmann::json;
 
 struct StepOptions {
-  std::string labels, map, model, labels_name, map_name, outdir;
+  std::string labels, map, model, labels_name, map_name, outdir, total_mass = "keep";
   bool clean = true;
 };
 
@@ -37,7 +37,14 @@ json merge_json(const mri::MergeReport& rep) {
                     {"mass_change_kg", r.mass_change()},
                     {"com_shift_m", r.com_shift()},
                     {"inertia_change_rel", r.inertia_change()}});
-  return {{"segments", rows}, {"unmatched", rep.unmatched}, {"replaced", rep.replaced()}};
+  return {{"segments", rows},
+          {"unmatched", rep.unmatched},
+          {"replaced", rep.replaced()},
+          {"total_mass", mri::to_string(rep.total_mass)},
+          {"total_before_kg", rep.total_before},
+          {"total_after_kg", rep.total_after},
+          {"rescale_factor", rep.rescale_factor},
+          {"warnings", rep.warnings}};
 }
 
 /// Replaces every `path` in `w` by `name`, the subject file's spelling, so a
@@ -67,7 +74,10 @@ void run(const StepOptions& o) {
     respell(w, o.map, o.map_name);
     std::cerr << "warning: " << w << std::endl;
   }
-  const mri::MergeReport rep = mri::merge_mri_inertia(model, sum.segments);
+  mri::MergeOptions mo;
+  mo.total_mass = mri::parse_total_mass(o.total_mass, "mri.total_mass");
+  const mri::MergeReport rep = mri::merge_mri_inertia(model, sum.segments, mo);
+  for (const auto& w : rep.warnings) std::cerr << "warning: " << w << std::endl;
   if (rep.replaced() == 0)
     throw InputError(o.map +
                      ": no scanned segment replaced a model segment (name MRI segments like the model's, e.g. "
@@ -93,6 +103,7 @@ void setup(CLI::App& app) {
   c->add_option("--labels-name", o->labels_name, "the subject file's spelling of --labels")->required();
   c->add_option("--map-name", o->map_name, "the subject file's spelling of --map")->required();
   c->add_option("--clean", o->clean, "slice-wise clean-up")->required();
+  c->add_option("--total-mass", o->total_mass, "keep or scan (calib/mri/model_merge.hpp)");
   c->add_option("-o,--output-dir", o->outdir, "existing folder for the outputs")->required();
   c->callback([o] { run(*o); });
 }

@@ -256,6 +256,20 @@ std::string mri_section(const ReportData& d) {
   h << "<p>Segments measured in the scan (" << xml_escape((*segs).value("volume", "")) << ", label map "
     << xml_escape((*segs).value("label_map", "")) << ") replace the De Leva values of the model segment of the same "
     << "name when their landmarks registered them into the segment frame.</p>\n";
+  if ((*merge).contains("total_after_kg")) {
+    const bool keep = (*merge).value("total_mass", "") == "keep";
+    h << "<p>"
+      << (keep ? "Total mass kept (mri.total_mass: keep): the segments the scan does not cover are scaled by "
+                 "one factor so the model weighs what it weighed before, the measured mass."
+               : "Total mass as scanned (mri.total_mass: scan): the model weighs what the scanned and the "
+                 "other segments add up to.")
+      << "</p>\n<table><tr><th>total before [kg]</th><th>total after [kg]</th><th>factor on the other "
+         "segments</th></tr><tr>"
+      << num_cell(d, file, "/total_before_kg", 2) << num_cell(d, file, "/total_after_kg", 2)
+      << num_cell(d, file, "/rescale_factor", 4) << "</tr></table>\n";
+  }
+  for (const auto& w : (*merge).value("warnings", json::array()))
+    h << "<p class=\"bad\">warning: " << xml_escape(w.get<std::string>()) << "</p>\n";
   h << "<table><tr><th>scanned segment</th><th>voxels</th><th>volume [m&sup3;]</th><th>mass [kg]</th>"
        "<th>registration RMS [m]</th></tr>\n";
   for (size_t i = 0; i < (*segs)["segments"].size(); ++i) {

@@ -43,6 +43,8 @@ void run_mri_helper(StepContext& ctx) {
                                          ctx.subject.node("mri.label_map").as<std::string>(),
                                          "--clean",
                                          ctx.inputs.settings["clean"].get<bool>() ? "1" : "0",
+                                         "--total-mass",
+                                         ctx.inputs.settings["total_mass"].get<std::string>(),
                                          "-o",
                                          std::filesystem::path(ctx.output("x")).parent_path().string()};
   std::vector<std::string> other;
@@ -85,7 +87,7 @@ Step mri_step() {
     if (!ends_with(in.files[0].path, ".nii") && !ends_with(in.files[0].path, ".nii.gz"))
       throw InputError(subj.path + ": mri.labels: '" + in.files[0].path +
                        "' is not a NIfTI file (.nii/.nii.gz); convert image stacks with bodytwin mri-inertia first");
-    in.settings = {{"clean", subj.description.mri->clean}};
+    in.settings = {{"clean", subj.description.mri->clean}, {"total_mass", subj.description.mri->total_mass}};
     return in;
   };
   s.run = [](StepContext& ctx) { run_mri_helper(ctx); };

@@ -106,12 +106,20 @@ TEST(MriCli, SubjectFileGivesTheScanAndTheScaledModelToUpdate) {
   const nlohmann::json scaled = nlohmann::json::parse(a.out), merged = nlohmann::json::parse(b.out);
   EXPECT_EQ(merged["markers"], scaled["markers"]);  // the subject's markers, placed by the scaler
   EXPECT_FALSE(merged["markers"].empty());
+  // --total-mass keep (the default): every other segment is scaled by one
+  // factor so the model keeps the scaled model's (the person's) total.
+  const double total = scaled["total_mass_kg"], pelvis = mri["segments"][0]["mass_kg"];
+  const double factor = (total - pelvis) / (total - segment_mass(scaled, "pelvis"));
+  EXPECT_NEAR(merged["total_mass_kg"].get<double>(), total, 1e-9 * total);
+  const auto at = r.out.find("(keep, the other segments scaled by ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  EXPECT_NEAR(std::stod(r.out.substr(at + 36)), factor, 1e-3) << r.out;  // printed with 4 digits
   for (const auto& s : scaled["segments"]) {
     const std::string name = s["name"];
     if (name == "pelvis") continue;
-    EXPECT_NEAR(segment_mass(merged, name), s["mass_kg"].get<double>(), 1e-9) << name;
+    EXPECT_NEAR(segment_mass(merged, name), factor * s["mass_kg"].get<double>(), 1e-9) << name;
   }
-  EXPECT_NEAR(segment_mass(merged, "pelvis"), mri["segments"][0]["mass_kg"].get<double>(), 1e-9);
+  EXPECT_NEAR(segment_mass(merged, "pelvis"), pelvis, 1e-9);
   EXPECT_GT(std::abs(segment_mass(merged, "pelvis") - segment_mass(scaled, "pelvis")), 0.1);
 }
 

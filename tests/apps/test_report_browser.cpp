@@ -102,16 +102,21 @@ TEST_F(ReportInBrowser, ScreenshotIsNotBlank) {
   EXPECT_NEAR(img.rgb[top + 2], 0x5f, 8);
 }
 
-// The sample subject's MRI pelvis replaces De Leva's: the model weighs
-// 57.03 kg for the 60 kg person, and the report says so beside the mass.
-TEST_F(ReportInBrowser, WarnsWhenTheModelDoesNotWeighWhatThePersonWeighs) {
+// The sample subject's MRI pelvis (3.73 kg) replaces De Leva's 6.70 kg: the
+// other segments are rescaled (mri.total_mass: keep, the default) so the
+// model still weighs the person's 60 kg, and the report says so, shows the
+// model's total beside the mass, and flags the pelvis (44 % below its
+// regression). With mri.total_mass: scan the model would weigh 57.03 kg and
+// the subject table would warn (the scan test of tests/calib/test_mri_pipeline.cpp).
+TEST_F(ReportInBrowser, TheModelKeepsThePersonsMassAndFlagsTheScannedPelvis) {
   const std::string html = slurp(report());
-  EXPECT_NE(html.find("<th>model total mass</th>"), std::string::npos);
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(html, m, std::regex("warning: the model weighs ([0-9.]+) kg, (-?[0-9.]+) % off")))
-      << "no mass warning";
-  EXPECT_NEAR(std::stod(m[1]), 57.03, 0.01);
-  EXPECT_NEAR(std::stod(m[2]), -5.0, 0.05);
+  ASSERT_TRUE(std::regex_search(html, m, std::regex("<th>model total mass</th><td class=\"num\"[^>]*>([0-9.]+)<")));
+  EXPECT_EQ(m[1], "60.00");
+  EXPECT_EQ(html.find("warning: the model weighs"), std::string::npos);
+  EXPECT_NE(html.find("Total mass kept (mri.total_mass: keep)"), std::string::npos);
+  EXPECT_NE(html.find("warning: pelvis: the scan gives 3.729 kg, -44.37 % off the model's 6.702 kg"),
+            std::string::npos);
 }
 
 TEST_F(ReportInBrowser, IsSelfContained) {

@@ -172,8 +172,12 @@ TEST(MriPipeline, TwoTissueLimbEndToEndWithRegistrationAndMerge) {
   SegmentResult stranger = r;
   stranger.name = "tail";
   results.push_back(stranger);
-  const MergeReport rep = merge_mri_inertia(model, results);
+  Model kept = model;  // the same merge with the default total_mass = keep, below
+  MergeOptions scan;
+  scan.total_mass = TotalMass::Scan;
+  const MergeReport rep = merge_mri_inertia(model, results, scan);
   EXPECT_EQ(rep.replaced(), 1);
+  EXPECT_EQ(rep.rescale_factor, 1.0);
   ASSERT_EQ(rep.unmatched.size(), 1u);
   EXPECT_EQ(rep.unmatched[0], "tail");
   for (const auto& row : rep.segments) {
@@ -196,6 +200,23 @@ TEST(MriPipeline, TwoTissueLimbEndToEndWithRegistrationAndMerge) {
   EXPECT_LT((model.I[body].inertia_about_com() - r.segment.inertia_com).norm(), 1e-12);
   EXPECT_NEAR(model.total_mass(), total_before - thigh_before + r.segment.mass, 1e-9);
   EXPECT_NE(merge_csv(rep).find("thigh_r,mri,"), std::string::npos);
+
+  // Keep (the default): the scanned thigh as before, every other segment
+  // scaled by one factor so the model still weighs what it weighed.
+  const MergeReport keep = merge_mri_inertia(kept, results);
+  EXPECT_NEAR(kept.total_mass(), total_before, 1e-9 * total_before);
+  EXPECT_NEAR(keep.total_before, total_before, 1e-9);
+  EXPECT_NEAR(keep.total_after, total_before, 1e-9 * total_before);
+  const double f = (total_before - r.segment.mass) / (total_before - thigh_before);
+  EXPECT_NEAR(keep.rescale_factor, f, 1e-12);
+  EXPECT_NEAR(kept.I[body].m, r.segment.mass, 1e-12);
+  const int shank = kept.segments[kept.segment_index("shank_r")].body;
+  EXPECT_NEAR(kept.I[shank].m, f * fullbody_template().I[shank].m, 1e-12);
+  EXPECT_LT((kept.I[shank].com() - fullbody_template().I[shank].com()).norm(), 1e-12);  // COM unchanged
+  for (const auto& row : keep.segments)
+    if (row.source == "model") EXPECT_NE(row.note.find("rescaled to keep the total mass"), std::string::npos);
+  EXPECT_EQ(parse_total_mass("scan", "x"), TotalMass::Scan);
+  EXPECT_THROW(parse_total_mass("kept", "mri.total_mass"), bodytwin::InputError);
 
   // Landmarks given as marker names need the model, and the marker must be on the segment.
   LabelMap by_marker = frustum_map();
