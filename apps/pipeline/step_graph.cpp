@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "apps/pipeline/digest.hpp"
+#include "apps/pipeline/folder_lock.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 
@@ -295,6 +296,7 @@ RunSummary run_steps(const std::vector<Step>& steps, const SubjectFile& subject,
   const auto t_start = std::chrono::steady_clock::now();
   Run run{steps, subject, options, fs::path(options.out_dir), fs::path(options.out_dir) / "manifest.json", {}, {}};
   ensure_directory(run.root.string());
+  const FolderLock lock(run.root.string());  // before the manifest is read: a second run must not see it half-done
   run.manifest = load_manifest(run.manifest_file);
   run.manifest["bodytwin_version"] = options.version;
   run.manifest["subject_id"] = subject.id;

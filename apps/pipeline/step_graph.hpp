@@ -16,6 +16,8 @@
 /// (write_file_atomic). A step that throws leaves every other folder as it was,
 /// its own previous outputs included; the manifest marks it failed and the
 /// error names the step and the input to fix. Downstream steps do not run.
+/// One run at a time writes a folder: run_steps holds OUTDIR/.bodytwin.lock
+/// (folder_lock.hpp) and a second run on the same folder refuses.
 ///
 /// manifest.json: {"bodytwin_version", "subject_id", "steps": {NAME: {"key",
 /// "status" ("ok"|"failed"), "inputs": [{"key", "path", "digest"}],

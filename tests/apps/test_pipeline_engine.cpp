@@ -200,3 +200,37 @@ TEST(PipelineEngine, MalformedStepListIsAProgrammingError) {
   o.progress = false;
   EXPECT_THROW(run_steps(steps, t.subject(), o), std::logic_error);
 }
+
+// A second run on a folder that a run is writing refuses in one line, before
+// it reads the manifest or writes anything; the first run finishes whole.
+// (The second run starts from inside a step of the first, so the overlap is
+// certain, not a race the test might miss.)
+TEST(PipelineEngine, ASecondRunOnAFolderInUseRefusesAndTheFirstFinishes) {
+  Toy t("engine_lock");
+  std::string refusal;
+  auto steps = t.steps();
+  const auto run_d = steps[3].run;
+  steps[3].run = [&](StepContext& ctx) {
+    try {
+      t.run();
+    } catch (const InputError& e) {
+      refusal = e.what();
+    }
+    run_d(ctx);
+  };
+  RunOptions o;
+  o.out_dir = t.dir + "/out";
+  o.progress = false;
+  o.version = "test";
+  const auto s = run_steps(steps, t.subject(), o);
+  ASSERT_TRUE(s.success) << s.message;
+  EXPECT_EQ(statuses(s), (V{"ran", "ran", "ran", "ran"}));
+  EXPECT_NE(refusal.find(o.out_dir + ": another bodytwin run is writing this output folder (pid "), std::string::npos)
+      << refusal;
+  EXPECT_NE(refusal.find("give another output folder"), std::string::npos) << refusal;
+  EXPECT_EQ(refusal.find('\n'), std::string::npos);
+  EXPECT_EQ(t.runs["a"], 1);  // the refused run ran nothing
+  // The lock file left behind by a finished (or killed) run does not block the next one.
+  ASSERT_TRUE(fs::exists(o.out_dir + "/.bodytwin.lock"));
+  EXPECT_EQ(statuses(t.run()), (V{"cached", "cached", "cached", "cached"}));
+}
