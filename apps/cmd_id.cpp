@@ -25,6 +25,7 @@ struct IdCliOptions {
 };
 
 void run(const IdCliOptions& o) {
+  check_output_folder(o.out);  // -o FILE is refused before the work, not after it
   calib::IdOptions io;
   io.filter_hz = o.filter_hz;
   if (const std::string bad = io.validate(); !bad.empty()) throw InputError("--filter: " + bad);
@@ -48,7 +49,7 @@ void run(const IdCliOptions& o) {
   const calib::IdSummary s = calib::inverse_dynamics(model, time, q, forces, io, loads);
   for (const auto& w : s.warnings) warnings.push_back(w);
   for (const auto& w : warnings) std::cerr << "bodytwin: warning: " << w << "\n";
-  std::filesystem::create_directories(o.out);
+  ensure_directory(o.out);
   pipeline::write_id_files(
       model, s, "",
       [&](const std::string& name, const std::string& text) { write_file_atomic(o.out + "/" + name, text); }, names);

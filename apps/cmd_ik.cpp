@@ -49,6 +49,7 @@ std::map<std::string, double> read_weights(const std::string& path) {
 }
 
 void run(const IkCliOptions& o) {
+  check_output_folder(o.out);  // -o FILE is refused before the work, not after it
   pipeline::OpenSimNames names;
   if (!o.opensim_names.empty()) names = calib::parse_opensim_gait_model(o.opensim_names, "--opensim-names");
   calib::IkOptions io;
@@ -80,7 +81,7 @@ void run(const IkCliOptions& o) {
   const calib::IkSummary s = calib::inverse_kinematics(model, trial, io, stderr_progress(o.quiet));
   for (const auto& w : s.warnings) std::cerr << "bodytwin: warning: " << w << "\n";
   if (s.solved == 0) throw NumericalError(o.trial + ": no frame had enough of the model's markers; nothing written");
-  std::filesystem::create_directories(o.out);
+  ensure_directory(o.out);
   if (o.place >= 0) save_urdf(model, o.out + "/model.urdf", {o.model, o.trial});
   pipeline::write_ik_files(
       model, s, "",

@@ -13,6 +13,7 @@
 #include "apps/task_flags.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/format.hpp"
 #include "devices/catalogue.hpp"
 #include "model/muscle_set.hpp"
 #include "model/urdf.hpp"
@@ -96,7 +97,7 @@ void run_walking(const OptimizeExoOptions& o) {
     for (int k = 0; k < 2; ++k) study.walking.intervals[k] = static_cast<int>(std::lround(iv[k]));
   }
   if (!(o.speed >= 0.3 && o.speed <= 2.5))
-    throw InputError("--speed: " + std::to_string(o.speed) +
+    throw InputError("--speed: " + format_number(o.speed) +
                      " m/s is outside [0.3, 2.5]; give the walking speed in m/s");
   study.walking.speed = o.speed;
   apply_solver_flags(o.solver, "optimize-exo", study.solver);
@@ -104,7 +105,7 @@ void run_walking(const OptimizeExoOptions& o) {
   const Model subject = load_urdf(o.model, {}, &warnings);
   for (const auto& w : warnings) std::cerr << "bodytwin: warning: " << w << "\n";
   const MuscleSet set = load_muscle_set(o.muscles);
-  std::filesystem::create_directories(o.out);
+  ensure_directory(o.out);
   const predict::WalkingStudySummary r = predict::run_walking_study(subject, set, study, o.out, study_progress());
   std::cout << r.design["report"].dump(2) << "\n";
   if (!r.converged)
@@ -113,6 +114,7 @@ void run_walking(const OptimizeExoOptions& o) {
 }
 
 void run(const OptimizeExoOptions& o) {
+  check_output_folder(o.out);  // -o FILE is refused before the work, not after it
   if (o.task == "walking") return run_walking(o);
   predict::LiftingStudyOptions study;
   study.device = device(o);
@@ -128,7 +130,7 @@ void run(const OptimizeExoOptions& o) {
   for (const auto& w : warnings) std::cerr << "bodytwin: warning: " << w << "\n";
   const MuscleSet set = load_muscle_set(o.muscles);
   apply_solver_flags(o.solver, "optimize-exo", study.solver);
-  std::filesystem::create_directories(o.out);
+  ensure_directory(o.out);
   const predict::LiftingStudySummary r = predict::run_lifting_study(subject, set, study, o.out, study_progress());
   std::cout << r.design["report"].dump(2) << "\n";
   if (!r.converged)

@@ -20,6 +20,7 @@ struct ScaleOptions {
 void run(const ScaleOptions& o) {
   calib::SubjectDescription subject = calib::load_subject(o.subject);
   if (o.no_functional) subject.functional_trials.clear();
+  calib::check_scaling_outputs(subject, o.outdir);  // before the scaling: a refusal costs nothing
   calib::ScalingOptions opt;
   opt.max_asymmetry = o.max_asymmetry;
   const auto progress = [](const std::string& line) { std::cerr << "bodytwin: " << line << "\n"; };

@@ -95,6 +95,7 @@ void write_plot(const predict::LiftingTrackingTask& task, const predict::Measure
 }
 
 void run(const TrackLiftingOptions& o) {
+  check_output_folder(o.out);  // -o FILE is refused before the work, not after it
   predict::LiftingTrackingOptions to;
   if (const std::string bad =
           predict::lifting_intervals(parse_number_list(o.intervals, "--intervals"), to.lifting.intervals);
@@ -131,7 +132,7 @@ void run(const TrackLiftingOptions& o) {
             << " parameters\n";
   const predict::TrackingSummary fit = predict::fit_lifting_tracking(task, so);
   std::cerr << "track-lifting: " << fit.solution.summary.brief() << "\n" << fit.solution.diagnosis.report();
-  std::filesystem::create_directories(o.out);
+  ensure_directory(o.out);
   const nlohmann::json j = identified_json(task, fit, o);
   write_file_atomic(o.out + "/identified.json", j.dump(2) + "\n");
   ocp::write_results_csv(task.problem, fit.solution, o.out + "/tracked.csv");

@@ -1,7 +1,9 @@
 #include "calib/scale_inputs.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <vector>
 
 #include "calib/functional_joint.hpp"
 #include "calib/segment_pose.hpp"
@@ -128,12 +130,29 @@ std::map<std::string, KnownJointCentre> functional_joint_centres(const SubjectDe
   return out;
 }
 
+void check_static_extent(const SubjectDescription& subject, const StaticMarkers& means) {
+  std::vector<Eigen::Vector3d> p;
+  for (const auto& [name, x] : means)
+    if (x.allFinite()) p.push_back(x);
+  double widest = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = i + 1; j < p.size(); ++j) widest = std::max(widest, (p[i] - p[j]).norm());
+  const double h = subject.stature_m;
+  if (p.size() < 2 || !(h > 0) || (widest <= 3 * h && widest >= 0.02 * h)) return;
+  const bool large = widest > 3 * h;
+  throw InputError(subject.static_trial.file + ": the static markers span " + format_significant(widest, 3) +
+                   " m for a person of " + format_significant(h, 3) + " m (" + subject.field("subject.stature_m") +
+                   "): the file's length unit looks wrong (" + (large ? "mm labelled as m?" : "m labelled as mm?") +
+                   "); fix the unit in its header (TRC Units, C3D POINT:UNITS)");
+}
+
 ScaledSubject scale_subject_files(const SubjectDescription& subject, const ScalingOptions& options,
                                   const Progress& progress) {
   if (progress) progress("reading static trial " + subject.static_trial.file);
   const Recording st = read_recording(subject.static_trial.file);
   const StaticMarkers means =
       static_marker_means(st, subject.static_trial.frames, subject.field("static_trial.frames"));
+  check_static_extent(subject, means);
   const auto known = functional_joint_centres(subject, st, means, progress);
   return scale_subject(subject, means, known, options);
 }

@@ -31,6 +31,13 @@ namespace bodytwin::calib {
 /// InputError if the range lies outside the recording.
 StaticMarkers static_marker_means(const Recording& rec, const FrameRange& frames, const std::string& field);
 
+/// Throws InputError if the static markers cannot be a person of the subject's
+/// stature in metres: the widest distance between two of them is over 3
+/// statures (a file in mm labelled as metres gives ~1000) or under 2 % of
+/// it (metres labelled as mm). The message names the static trial and the
+/// unit to fix; it comes before any segment falls back to defaults.
+void check_static_extent(const SubjectDescription& subject, const StaticMarkers& means);
+
 /// One functional trial's fit: the estimator's full result (per-frame
 /// residuals, diagnostics; frames as in functional_joint.hpp, parent frame =
 /// lab axes at the static trial, origin at the static centroid of the parent

@@ -93,11 +93,11 @@ std::string scaling_json(const SubjectDescription& subject, const ScaledSubject&
             {"factors",
              {{"stature",
                {{"value", sc.stature_factor},
-                {"source", "subject.stature_m / De Leva 1996 reference stature " + std::to_string(ref.stature_m) +
+                {"source", "subject.stature_m / De Leva 1996 reference stature " + format_number(ref.stature_m) +
                                " m (" + to_string(subject.sex) + ")"}}},
               {"mass",
                {{"value", sc.mass_factor},
-                {"source", "subject.mass_kg / De Leva 1996 reference mass " + std::to_string(ref.mass_kg) +
+                {"source", "subject.mass_kg / De Leva 1996 reference mass " + format_number(ref.mass_kg) +
                                " kg; segment masses are the table's percentages of subject.mass_kg"}}}}},
             {"lengths", lengths},
             {"joint_centres", centers},
@@ -149,16 +149,29 @@ std::string model_svg(const ScaledSubject& sc) {
   return plot.to_svg();
 }
 
+std::vector<std::string> scaling_output_files(const std::string& outdir) {
+  std::vector<std::string> files;
+  for (const char* name : {"model.urdf", "segments.csv", "segments.json", "scaling.json", "markers.csv", "model.svg"})
+    files.push_back((std::filesystem::path(outdir) / name).string());
+  return files;
+}
+
+void check_scaling_outputs(const SubjectDescription& subject, const std::string& outdir) {
+  check_output_folder(outdir);
+  check_outputs(scaling_output_files(outdir), subject.input_files());
+}
+
 void write_scaling_outputs(const SubjectDescription& subject, const ScaledSubject& scaled, const std::string& outdir) {
+  check_scaling_outputs(subject, outdir);
   ensure_directory(outdir);
   const auto inputs = subject.input_files();
-  const std::filesystem::path dir(outdir);
-  save_urdf(scaled.model, (dir / "model.urdf").string(), inputs);
-  write_file_atomic((dir / "segments.csv").string(), segments_csv(scaled), inputs);
-  write_file_atomic((dir / "segments.json").string(), segments_json(scaled), inputs);
-  write_file_atomic((dir / "scaling.json").string(), scaling_json(subject, scaled), inputs);
-  write_file_atomic((dir / "markers.csv").string(), markers_csv(scaled), inputs);
-  write_file_atomic((dir / "model.svg").string(), model_svg(scaled), inputs);
+  const std::vector<std::string> files = scaling_output_files(outdir);
+  save_urdf(scaled.model, files[0], inputs);
+  write_file_atomic(files[1], segments_csv(scaled), inputs);
+  write_file_atomic(files[2], segments_json(scaled), inputs);
+  write_file_atomic(files[3], scaling_json(subject, scaled), inputs);
+  write_file_atomic(files[4], markers_csv(scaled), inputs);
+  write_file_atomic(files[5], model_svg(scaled), inputs);
 }
 
 }  // namespace bodytwin::calib

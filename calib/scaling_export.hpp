@@ -16,6 +16,7 @@
 ///   centres joined by segment lines, and the markers.
 
 #include <string>
+#include <vector>
 
 #include "calib/scaling.hpp"
 #include "calib/subject.hpp"
@@ -28,8 +29,16 @@ std::string scaling_json(const SubjectDescription& subject, const ScaledSubject&
 std::string markers_csv(const ScaledSubject& scaled);
 std::string model_svg(const ScaledSubject& scaled);
 
-/// Writes the six files into `outdir` (created if missing) atomically;
-/// refuses to overwrite any of the subject's input files.
+/// The six files write_scaling_outputs writes into `outdir`.
+std::vector<std::string> scaling_output_files(const std::string& outdir);
+
+/// Throws InputError, before any work, if `outdir` is a file or one of the six
+/// outputs would overwrite one of the subject's input files (or is not a
+/// regular file).
+void check_scaling_outputs(const SubjectDescription& subject, const std::string& outdir);
+
+/// Writes the six files into `outdir` (created if missing) atomically; checks
+/// all six first (check_scaling_outputs), so a refusal writes none of them.
 void write_scaling_outputs(const SubjectDescription& subject, const ScaledSubject& scaled, const std::string& outdir);
 
 }  // namespace bodytwin::calib

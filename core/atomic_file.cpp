@@ -21,6 +21,12 @@ bool same_file(const fs::path& a, const fs::path& b) {
   return fs::equivalent(a, b, ec);
 }
 
+void refuse_inputs(const std::string& path, const std::vector<std::string>& inputs) {
+  for (const auto& in : inputs)
+    if (same_file(path, in))
+      throw InputError(path + ": refusing to overwrite an input file; choose another output path");
+}
+
 /// The file a write to `path` must replace: `path` itself, or through a
 /// symbolic link (chains too) its target, so the link stays a link. Throws
 /// InputError if that file exists and is not a regular file (a directory,
@@ -49,18 +55,30 @@ fs::path write_target(const std::string& path) {
 }
 }  // namespace
 
+void check_output_folder(const std::string& dir) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(dir, ec);
+  if (fs::exists(st) && !fs::is_directory(st))
+    throw InputError(dir + ": exists and is not a folder; give an output folder (created if missing)");
+}
+
+void check_outputs(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs) {
+  for (const auto& path : outputs) {
+    refuse_inputs(path, inputs);
+    write_target(path);
+  }
+}
+
 void ensure_directory(const std::string& dir) {
   if (dir.empty()) return;
+  check_output_folder(dir);
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw InputError(dir + ": cannot create directory (" + ec.message() + ")");
 }
 
 void write_file_atomic(const std::string& path, const std::string& content, const std::vector<std::string>& inputs) {
-  for (const auto& in : inputs) {
-    if (same_file(path, in))
-      throw InputError(path + ": refusing to overwrite an input file; choose another output path");
-  }
+  refuse_inputs(path, inputs);
   const fs::path target = write_target(path);
   if (target.has_parent_path()) ensure_directory(target.parent_path().string());
   const std::string tmp = target.string() + ".tmp." + std::to_string(::getpid());

@@ -24,7 +24,19 @@ void write_file_atomic(const std::string& path, const std::string& content,
 /// Reads a whole file; throws InputError("<path>: cannot open ...") if it is missing.
 std::string read_file(const std::string& path);
 
-/// Creates `dir` and its parents; throws InputError naming `dir` on failure.
+/// Creates `dir` and its parents; throws InputError naming `dir` on failure
+/// (as check_output_folder when `dir` is a file).
 void ensure_directory(const std::string& dir);
+
+/// Throws InputError if `dir` exists and is not a folder (or a link to one).
+/// Commands call it before their work, so that `-o FILE` is refused before a
+/// long solve rather than after it.
+void check_output_folder(const std::string& dir);
+
+/// The checks write_file_atomic makes on each of `outputs` (it is not one of
+/// `inputs`, and it is a regular file or absent), made before anything is
+/// written: a command that writes several files calls it first, so that a
+/// refusal leaves none of them behind.
+void check_outputs(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs);
 
 }  // namespace bodytwin

@@ -100,10 +100,17 @@ void run(MriOptions o) {
   if (o.labels.empty() || o.map.empty())
     throw InputError(std::string(o.labels.empty() ? "--labels" : "--map") +
                      " is required (or --subject with an mri section)");
+  const bool has_model = !o.model.empty() || subject;
+  inputs.insert(inputs.end(), {o.labels, o.map, o.model});
+  const auto out = [&](const char* name) { return (std::filesystem::path(o.outdir) / name).string(); };
+  std::vector<std::string> outputs{out("segments.json"), out("segments.csv"), out("mass_profile.svg")};
+  if (has_model) outputs.insert(outputs.end(), {out("model.urdf"), out("merge.csv")});
+  // All outputs checked before any is written (or any volume read): a refusal leaves nothing behind.
+  check_output_folder(o.outdir);
+  check_outputs(outputs, inputs);
   // Volume and map first: their errors come before the slower scaling.
   mri::LabelVolume volume = load_labels(o, warnings);
   const mri::LabelMap map = mri::load_label_map(o.map);
-  const bool has_model = !o.model.empty() || subject;
   Model model;
   if (!o.model.empty()) model = load_urdf(o.model, UrdfOptions{}, &warnings);
   if (subject) model = scaled_model(*subject, o);
@@ -125,11 +132,10 @@ void run(MriOptions o) {
   s.warnings.insert(s.warnings.begin(), warnings.begin(), warnings.end());
   for (const auto& w : s.warnings) std::cerr << "bodytwin: warning: " << w << "\n";
 
-  inputs.insert(inputs.end(), {o.labels, o.map, o.model});
   ensure_directory(o.outdir);
   const std::string base = (std::filesystem::path(o.outdir) / "segments").string();
-  write_file_atomic(base + ".json", mri::to_json(s), inputs);
-  write_file_atomic(base + ".csv", mri::to_csv(s), inputs);
+  write_file_atomic(outputs[0], mri::to_json(s), inputs);
+  write_file_atomic(outputs[1], mri::to_csv(s), inputs);
 
   SvgPlot plot("Mass along each segment's long axis (first principal axis)", "position from the COM [mm]",
                "linear mass density [kg/m]");
@@ -138,7 +144,7 @@ void run(MriOptions o) {
     for (double x : r.profile_position) mm.push_back(x * 1e3);
     plot.add_line(mm, r.profile_density, r.name);
   }
-  write_file_atomic((std::filesystem::path(o.outdir) / "mass_profile.svg").string(), plot.to_svg(), inputs);
+  write_file_atomic(outputs[2], plot.to_svg(), inputs);
 
   std::cout << std::left << std::setw(16) << "segment" << std::right << std::setw(9) << "voxels" << std::setw(12)
             << "volume cm3" << std::setw(10) << "mass kg" << std::setw(30) << "COM scanner [mm]" << std::setw(12)
@@ -165,8 +171,8 @@ void run(MriOptions o) {
     mo.total_mass = mri::parse_total_mass(o.total_mass.empty() ? "keep" : o.total_mass, "--total-mass");
     const mri::MergeReport rep = mri::merge_mri_inertia(model, s.segments, mo);
     for (const auto& w : rep.warnings) std::cerr << "bodytwin: warning: " << w << "\n";
-    const std::string urdf = (std::filesystem::path(o.outdir) / "model.urdf").string();
-    const std::string table = (std::filesystem::path(o.outdir) / "merge.csv").string();
+    const std::string& urdf = outputs[3];
+    const std::string& table = outputs[4];
     save_urdf(model, urdf, inputs);
     write_file_atomic(table, mri::merge_csv(rep), inputs);
     for (const auto& u : rep.unmatched)

@@ -109,6 +109,7 @@ Step joint_centres_step() {
     const calib::Recording st = calib::read_recording(d.static_trial.file);
     const calib::StaticMarkers means =
         calib::static_marker_means(st, d.static_trial.frames, d.field("static_trial.frames"));
+    calib::check_static_extent(d, means);
     const std::vector<calib::FunctionalTrialFit> fits = calib::fit_functional_trials(d, st, means, say);
     json trials = json::array();
     for (std::size_t i = 0; i < fits.size(); ++i) {

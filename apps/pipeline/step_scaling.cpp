@@ -75,6 +75,7 @@ Step scaling_step() {
     const calib::Recording st = calib::read_recording(d.static_trial.file);
     const calib::StaticMarkers means =
         calib::static_marker_means(st, d.static_trial.frames, d.field("static_trial.frames"));
+    calib::check_static_extent(d, means);
     const auto known = ctx.has_upstream("joint_centres")
                            ? known_centres(ctx.upstream("joint_centres", "joint_centres.json"))
                            : std::map<std::string, calib::KnownJointCentre>{};

@@ -87,3 +87,45 @@ TEST(CliScale, BadSubjectFilesGiveOneLineErrorsNamingTheField) {
   EXPECT_EQ(help.exit_code, 0);
   EXPECT_NE(help.out.find("Example:"), std::string::npos);
 }
+
+// The static trial sits in the output folder under the name of an output
+// (markers.csv): refused before the scaling, and none of the six files is
+// written (model.urdf used to be written before the refusal).
+TEST(CliScale, AnOutputThatWouldOverwriteTheStaticTrialWritesNothing) {
+  const std::string out = scratch_dir("cli_scale_overwrite");
+  ASSERT_EQ(run_bodytwin("convert " + kData + "/c3d/walking5.c3d '" + out + "/markers.csv'").exit_code, 0);
+  const std::string subject = edited_walking5(out, kData + "/c3d/walking5.c3d", out + "/markers.csv");
+  const std::string before = slurp(out + "/markers.csv");
+  const auto r = run_bodytwin("scale '" + subject + "' -o '" + out + "'");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("bodytwin: error: " + out +
+                       "/markers.csv: refusing to overwrite an input file; choose another output path\n"),
+            std::string::npos)
+      << r.err;
+  for (const char* f : {"model.urdf", "segments.csv", "segments.json", "scaling.json", "model.svg"})
+    EXPECT_FALSE(std::filesystem::exists(out + "/" + f)) << f;
+  EXPECT_EQ(slurp(out + "/markers.csv"), before);
+}
+
+// A static trial whose header says metres while the numbers are millimetres:
+// an error naming the file and the unit, not a model whose segments all fell
+// back to stature defaults with markers ~100 m from them.
+TEST(CliScale, AStaticTrialInTheWrongUnitIsAnError) {
+  const std::string out = scratch_dir("cli_scale_unit");
+  ASSERT_EQ(run_bodytwin("convert " + kData + "/c3d/walking5.c3d '" + out + "/static.trc'").exit_code, 0);
+  std::string trc = slurp(out + "/static.trc");
+  const auto units = trc.find("\tmm\t");
+  ASSERT_NE(units, std::string::npos);
+  trc.replace(units, 4, "\tm\t");
+  std::ofstream(out + "/static.trc", std::ios::binary) << trc;
+  const std::string subject = edited_walking5(out, kData + "/c3d/walking5.c3d", out + "/static.trc");
+  const auto r = run_bodytwin("scale '" + subject + "' -o '" + out + "/model'");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.err.find("bodytwin: error: " + out + "/static.trc: the static markers span "), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find(" m for a person of 1.77 m (" + subject +
+                       ": subject.stature_m): the file's length unit looks wrong (mm labelled as m?)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out + "/model/model.urdf"));
+}

@@ -154,4 +154,26 @@ TEST(MriCli, ErrorsAreOneLineWithExitCode1) {
   EXPECT_NE(both.err.find("--model"), std::string::npos) << both.err;
 }
 
+// The model to update sits in the output folder under the name of an output:
+// refused before anything is written (segments.*, mass_profile.svg included)
+// and before the volume is read.
+TEST(MriCli, AnOutputThatWouldOverwriteTheInputModelWritesNothing) {
+  const std::string dir = bodytwin::testing::scratch_dir("mri_cli_overwrite");
+  ASSERT_EQ(run("model template -o " + dir + "/model.urdf").code, 0);
+  put(dir + "/map.yaml", "labels:\n  88: {segment: thigh_l, tissue: whole_bone}\n");
+  const std::string before = slurp(dir + "/model.urdf");
+  const CliRun r =
+      run("mri-inertia -q --labels " + kSeg + " --map " + dir + "/map.yaml --model " + dir + "/model.urdf -o " + dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err, "bodytwin: error: " + dir +
+                       "/model.urdf: refusing to overwrite an input file; choose another output path\n");
+  for (const char* f : {"segments.json", "segments.csv", "mass_profile.svg", "merge.csv"})
+    EXPECT_FALSE(std::filesystem::exists(dir + "/" + f)) << f;
+  EXPECT_EQ(slurp(dir + "/model.urdf"), before);
+  // -o naming a file is refused the same way, before any work.
+  const CliRun f = run("mri-inertia -q --labels " + kSeg + " --map " + dir + "/map.yaml -o " + dir + "/map.yaml");
+  EXPECT_EQ(f.code, 1);
+  EXPECT_NE(f.err.find(dir + "/map.yaml: exists and is not a folder"), std::string::npos) << f.err;
+}
+
 }  // namespace
