@@ -77,11 +77,47 @@ nlohmann::json mat(const Eigen::Matrix3d& M) {
 }
 nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
+/// Throws if the voxel spacing is outside the options' range (a unit error).
+void check_spacing(const LabelVolume& volume, const MriInertiaOptions& o) {
+  const Eigen::Vector3d sp = volume.spacing();
+  if (sp.minCoeff() >= o.min_voxel_spacing && sp.maxCoeff() <= o.max_voxel_spacing) return;
+  const auto mm = [](double m) { return format_significant(m * 1e3, 4); };
+  throw InputError(volume.source + ": voxel spacing " + mm(sp.x()) + " x " + mm(sp.y()) + " x " + mm(sp.z()) +
+                   " mm is outside " + mm(o.min_voxel_spacing) + "-" + mm(o.max_voxel_spacing) +
+                   " mm, which no body scan has; check the header's pixdim and units (or --spacing-mm)");
+}
+
+/// RMS distance of the points from their centroid [m].
+double spread(const std::vector<Eigen::Vector3d>& p) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (const auto& x : p) c += x;
+  c /= static_cast<double>(p.size());
+  double ss = 0;
+  for (const auto& x : p) ss += (x - c).squaredNorm();
+  return std::sqrt(ss / static_cast<double>(p.size()));
+}
+
+/// Throws if a registration's residual is beyond the limit, with the likely cause.
+void check_registration(const RigidFit& fit, const Pairs& pairs, const std::string& where, double max_rms) {
+  if (fit.rms_residual <= max_rms) return;
+  const double ratio = spread(pairs.first) / spread(pairs.second);
+  std::string cause = "check that each scanner_m point pairs with the same model_m point";
+  if (ratio > 5 || ratio < 0.2)
+    cause = "the scanner points spread " + format_significant(ratio, 4) +
+            " times as far as the model points: give both in metres (mm given as m?)";
+  throw InputError(where + ": rigid registration RMS residual " + format_significant(fit.rms_residual * 1e3, 3) +
+                   " mm exceeds " + format_significant(max_rms * 1e3, 3) + " mm; " + cause);
+}
+
 }  // namespace
 
 std::string MriInertiaOptions::validate() const {
   if (std::string w = cleanup.validate(); !w.empty()) return "cleanup: " + w;
   if (std::string w = cloud.validate(); !w.empty()) return "cloud: " + w;
+  if (!(min_voxel_spacing > 0 && max_voxel_spacing > min_voxel_spacing))
+    return "voxel spacing limits must satisfy 0 < min_voxel_spacing < max_voxel_spacing";
+  if (!(max_registration_rms > 0)) return "max_registration_rms must be > 0";
+  if (!(max_segment_mass > 0)) return "max_segment_mass must be > 0";
   return "";
 }
 
@@ -98,6 +134,18 @@ MriInertiaSummary compute_mri_inertia(LabelVolume& volume, const LabelMap& map, 
     o.progress("[" + format_fixed(t, 2) + " s] " + msg);
   };
   const std::map<std::string, Pairs> landmarks = resolve_landmarks(map, model);
+  check_spacing(volume, o);
+  // Registrations first: a landmark error costs no clean-up or outlier removal.
+  std::map<std::string, RigidFit> fits;
+  for (const auto& [segment, pairs] : landmarks) {
+    const std::string where = map.source + ": landmarks/" + segment;
+    try {
+      fits[segment] = fit_rigid(pairs.first, pairs.second);
+    } catch (const InputError& e) {
+      throw InputError(where + ": " + e.what());
+    }
+    check_registration(fits[segment], pairs, where, o.max_registration_rms);
+  }
   if (o.clean) {
     std::vector<std::int32_t> labels;
     for (const auto& kv : map.labels) labels.push_back(kv.first);
@@ -125,6 +173,11 @@ MriInertiaSummary compute_mri_inertia(LabelVolume& volume, const LabelMap& map, 
     r.outliers_removed = remove_outliers(volume, map, c, o.cloud);
     say(c.name + ": outlier removal done");
     r.scanner = voxel_inertia(volume, c.voxels, density);
+    if (!(r.scanner.mass <= o.max_segment_mass))
+      throw InputError(volume.source + ": segment " + c.name + " weighs " + format_significant(r.scanner.mass, 3) +
+                       " kg (over " + format_significant(o.max_segment_mass, 3) +
+                       " kg, more than any body segment); check the voxel spacing and the tissue densities in " +
+                       map.source);
     std::vector<std::size_t> per_slot(slot_of.size(), 0);
     for (const std::uint32_t v : c.voxels) ++per_slot[slot_of(volume.labels[v])];
     std::map<std::string, std::size_t> per_tissue;
@@ -135,12 +188,8 @@ MriInertiaSummary compute_mri_inertia(LabelVolume& volume, const LabelMap& map, 
     mass_profile(volume, c.voxels, density, r);
     say(c.name + ": mass properties done");
     r.pcl = pcl_cross_check(volume, c.voxels, density, r.scanner, o.cloud);
-    if (const auto lm = landmarks.find(c.name); lm != landmarks.end()) {
-      try {
-        r.registration = fit_rigid(lm->second.first, lm->second.second);
-      } catch (const InputError& e) {
-        throw InputError(map.source + ": landmarks/" + c.name + ": " + e.what());
-      }
+    if (const auto fit = fits.find(c.name); fit != fits.end()) {
+      r.registration = fit->second;
       r.segment = transformed(r.scanner, r.registration);
       r.registered = true;
     }

@@ -26,6 +26,19 @@ struct MriInertiaOptions {
   CleanupOptions cleanup;
   CloudOptions cloud;  ///< outlier removal and PCL cross-check
   Progress progress;   ///< one line per stage ("[0.42 s] clean-up removed ..."); empty: none
+  // Plausibility limits. A value beyond one means wrong units or mismatched
+  // landmarks, not a person: compute_mri_inertia throws InputError naming the file.
+  /// [m] Voxel spacing range: MRI and CT of the body use 0.1-10 mm; 0.01-20 mm
+  /// leaves room for thin micro-CT and thick slices, and refuses a factor of
+  /// 1000 either way (a header in metres read as mm, or the reverse).
+  double min_voxel_spacing = 1e-5, max_voxel_spacing = 0.02;
+  /// [m] Largest landmark registration RMS residual. Picking a bony landmark on
+  /// MRI and on the body is repeatable to a few mm; 20 mm still accepts
+  /// soft-tissue landmarks, and refuses landmarks in mm given as m.
+  double max_registration_rms = 0.02;
+  /// [kg] Heaviest plausible segment: the trunk is ~43 % of body mass (De Leva
+  /// 1996), so 200 kg covers a person of 450 kg.
+  double max_segment_mass = 200;
   /// Empty if valid, else a message naming the field.
   std::string validate() const;
 };

@@ -233,5 +233,58 @@ TEST(MriPipeline, TwoTissueLimbEndToEndWithRegistrationAndMerge) {
   }
 }
 
+// Wrong units are refused, not merged: landmarks in mm where metres are
+// expected (the registration residual), voxels 1000 times too large (the
+// spacing), and a segment heavier than a body segment can be. Each message
+// names the file and the likely cause.
+TEST(MriPipeline, ImplausibleUnitsAreRefusedWithTheCause) {
+  const test::Phantom ph = test::two_tissue_frustum(0.05, 0.035, 0.25, 0.01, 1050, 1920);
+  const LabelVolume v = test::voxelize(ph, 4e-3);
+  const auto error_of = [](LabelVolume vol, const LabelMap& map, const MriInertiaOptions& opt) {
+    try {
+      compute_mri_inertia(vol, map, opt);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  const auto with_landmarks = [](double scanner_unit, bool swap) {
+    LabelMap map = frustum_map();
+    std::vector<Eigen::Vector3d> q{{0, 0, 0}, {0.05, 0, 0}, {0, 0.04, 0.25}, {-0.03, 0.01, 0.1}};
+    for (std::size_t i = 0; i < q.size(); ++i) {
+      Landmark l;
+      l.scanner = (test::phantom_rotation() * q[i] + test::phantom_offset()) * scanner_unit;
+      l.model = q[swap && i < 2 ? 1 - i : i];
+      l.has_model_point = true;
+      map.landmarks["thigh_r"].push_back(l);
+    }
+    return map;
+  };
+  const MriInertiaOptions opt;
+  const std::string mm = error_of(v, with_landmarks(1000, false), opt);
+  EXPECT_NE(mm.find("map.yaml: landmarks/thigh_r: rigid registration RMS residual "), std::string::npos) << mm;
+  EXPECT_NE(mm.find(" mm exceeds 20 mm; the scanner points spread 1000 times as far as the model points"),
+            std::string::npos)
+      << mm;
+  const std::string swapped = error_of(v, with_landmarks(1, true), opt);
+  EXPECT_NE(swapped.find("exceeds 20 mm; check that each scanner_m point pairs with the same model_m point"),
+            std::string::npos)
+      << swapped;
+  EXPECT_EQ(error_of(v, with_landmarks(1, false), opt), "accepted");  // the same landmarks in metres register
+
+  LabelVolume metres_as_mm = v;  // 4 mm voxels read as 4 m
+  metres_as_mm.source = "seg.nii";
+  metres_as_mm.index_to_scanner.topLeftCorner<3, 3>() *= 1000;
+  EXPECT_EQ(error_of(metres_as_mm, frustum_map(), opt),
+            "seg.nii: voxel spacing 4000 x 4000 x 4000 mm is outside 0.01-20 mm, which no body scan has; check the "
+            "header's pixdim and units (or --spacing-mm)");
+  MriInertiaOptions light = opt;
+  light.max_segment_mass = 1.0;  // the frustum weighs ~1.5 kg
+  const std::string heavy = error_of(v, frustum_map(), light);
+  EXPECT_NE(heavy.find(": segment thigh_r weighs 1.5"), std::string::npos) << heavy;
+  EXPECT_NE(heavy.find("kg (over 1 kg, more than any body segment); check the voxel spacing"), std::string::npos)
+      << heavy;
+}
+
 }  // namespace
 }  // namespace bodytwin::mri
