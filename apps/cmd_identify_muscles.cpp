@@ -37,7 +37,7 @@ void print_values(const std::vector<identify::FittedValue>& values) {
       std::cout << v.se;
     else
       std::cout << "n/a";
-    std::cout << "  " << v.source << (v.identifiable ? "" : " (not identifiable)") << "\n";
+    std::cout << "  " << v.source << " (" << v.test << ")\n";
   }
 }
 

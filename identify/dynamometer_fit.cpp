@@ -350,6 +350,7 @@ void report_values(const std::array<TorqueMuscleParams, 2>& start, const Dynamom
       const bool fitted = f.fit[m][i];
       v.source = fitted ? u.source[c] : "fixed";
       v.identifiable = !fitted || !u.rank_deficient[c];
+      v.test = fitted ? u.test[c] : "";
       v.se = fitted ? u.se[c] : 0.0;
       v.data_se = fitted ? u.data_se[c] : 0.0;
       if (i == P::kAngleOffset) {  // reported as the peak angle
@@ -379,6 +380,7 @@ void report_values(const std::array<TorqueMuscleParams, 2>& start, const Dynamom
     v.value = f.g[i];
     v.source = fit_gravity ? u.source[c] : "fixed";
     v.identifiable = !fit_gravity || !u.rank_deficient[c];
+    v.test = fit_gravity ? u.test[c] : "";
     v.se = fit_gravity ? u.se[c] : 0.0;
     v.data_se = fit_gravity ? u.data_se[c] : 0.0;
     if (fit_gravity) ++c;

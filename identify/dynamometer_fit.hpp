@@ -107,6 +107,7 @@ struct FittedValue {
   double data_se = 0;        ///< from the data alone; infinity when not identifiable
   std::string source;        ///< "fit", "prior" (data do not determine it) or "fixed"
   bool identifiable = true;  ///< false: in the null space of the data Jacobian (rank deficiency)
+  std::string test;          ///< the identifiability test that decided `source`, with its numbers ("" when fixed)
 };
 
 /// Ceres' report, as Ceres gave it.

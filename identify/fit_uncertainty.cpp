@@ -6,8 +6,49 @@
 #include <limits>
 
 #include "core/error.hpp"
+#include "core/format.hpp"
 
 namespace bodytwin::identify::detail {
+
+namespace {
+/// Which test decides a parameter's source, in words with its numbers (the
+/// order of the checks in fit_uncertainty).
+std::string identifiability_test(bool rank_deficient, double data_se, const FreeParameter& f) {
+  if (rank_deficient)
+    return "rank-deficient: the data determine it only in combination with other parameters; the prior "
+           "sets the rest";
+  const auto num = [](double v) { return format_significant(v, 3); };
+  if (!(data_se <= f.scale)) return "weak: data SE " + num(data_se) + " > typical change " + num(f.scale);
+  if (f.prior_sd > 0 && data_se > f.prior_sd)
+    return "prior-dominated: data SE " + num(data_se) + " > prior SD " + num(f.prior_sd);
+  return "determined by the data: data SE " + num(data_se) +
+         (f.prior_sd > 0 ? " <= prior SD " + num(f.prior_sd) : " <= typical change " + num(f.scale));
+}
+/// A value with a prior whose direction the data reach: labelled by how far
+/// the data narrowed it. The data-only marginal SE would call a value weak
+/// when it trades off with others although their priors break the trade-off,
+/// so the posterior SE is compared with the prior SD instead: at or below half
+/// of it (the data carry at least 3x the prior's precision) the value is
+/// "fit", above it "prior".
+void label_by_posterior(const std::vector<FreeParameter>& free, const std::vector<bool>& rank_deficient,
+                        FitUncertainty& u) {
+  constexpr double kDataShare = 0.5;
+  u.from_prior.clear();
+  for (std::size_t c = 0; c < free.size(); ++c) {
+    const double sd = free[c].prior_sd;
+    if (!rank_deficient[c] && sd > 0) {
+      const double ratio = u.se[c] / sd;
+      const bool fitted = ratio <= kDataShare;
+      u.source[c] = fitted ? "fit" : "prior";
+      u.test[c] = std::string(fitted ? "determined by the data" : "prior-dominated") + ": posterior SE " +
+                  format_significant(u.se[c], 3) + " is " + format_significant(100 * ratio, 2) + " % of the prior SD " +
+                  format_significant(sd, 3);
+    }
+    if (u.source[c] == "prior") u.from_prior += (u.from_prior.empty() ? "" : ", ") + free[c].label;
+  }
+}
+
+}  // namespace
 
 FitUncertainty fit_uncertainty(ceres::Problem& problem, const std::vector<ceres::ResidualBlockId>& data,
                                const std::vector<FreeParameter>& free, const FitUncertaintyOptions& o) {
@@ -17,6 +58,7 @@ FitUncertainty fit_uncertainty(ceres::Problem& problem, const std::vector<ceres:
   u.data_se.assign(nc, std::numeric_limits<double>::infinity());
   u.undetermined.assign(nc, false);
   u.source.assign(nc, "fit");
+  u.test.assign(nc, "");
   if (nc == 0) return u;
 
   // --- data-only Jacobian, columns scaled (raw cost functions: no loss, ambient coordinates)
@@ -70,6 +112,7 @@ FitUncertainty fit_uncertainty(ceres::Problem& problem, const std::vector<ceres:
   }
   auto append = [](std::string& list, const std::string& label) { list += (list.empty() ? "" : ", ") + label; };
   u.rank_deficient = null;
+  for (int c = 0; c < nc; ++c) u.test[c] = identifiability_test(null[c], u.data_se[c], free[c]);
   for (int c = 0; c < nc; ++c) {
     u.undetermined[c] = null[c] || !(u.data_se[c] <= free[c].scale);
     if (u.undetermined[c] && free[c].prior_sd <= 0) append(u.undetermined_without_prior, free[c].label);
@@ -102,6 +145,7 @@ FitUncertainty fit_uncertainty(ceres::Problem& problem, const std::vector<ceres:
   }
   for (int c = 0; c < nc; ++c)
     u.se[c] = std::sqrt(std::max(0.0, u.covariance[free[c].block](free[c].index, free[c].index)));
+  label_by_posterior(free, null, u);
   return u;
 }
 

@@ -10,7 +10,13 @@
 ///    such a direction is undetermined (data_se = ∞). Otherwise
 ///    data_se = sqrt(Σ_k V_ck²/σ_k²)·scale·residual_sd·se_factor.
 ///    A parameter is also undetermined when data_se > scale. Its source is
-///    "prior" when undetermined or when data_se > its prior SD, else "fit".
+///    "prior" when undetermined or when data_se > its prior SD, else "fit";
+///    `test` names the test that decided it, with its numbers.
+/// 3. Once the posterior covariance exists, a parameter with a prior that is
+///    not rank-deficient is relabelled by its posterior SE: "fit" when it is
+///    at most half the prior SD (the data carry >= 3x the prior's precision),
+///    else "prior" — its marginal data-only SE overstates the uncertainty
+///    when the priors on the parameters it trades off with break the trade-off.
 /// 2. Posterior covariance: Ceres' covariance (dense SVD) of the whole problem
 ///    (data + priors) for every non-constant block of a free parameter, times
 ///    se_factor², in the blocks' ambient coordinates.
@@ -41,11 +47,14 @@ struct FitUncertaintyOptions {
 };
 
 struct FitUncertainty {
-  std::vector<double> se;                  ///< posterior standard error per free parameter
-  std::vector<double> data_se;             ///< data-only; infinity when undetermined
-  std::vector<bool> rank_deficient;        ///< in the null space of the data Jacobian
-  std::vector<bool> undetermined;          ///< rank-deficient, or data_se > scale
-  std::vector<std::string> source;         ///< "fit" or "prior"
+  std::vector<double> se;            ///< posterior standard error per free parameter
+  std::vector<double> data_se;       ///< data-only; infinity when undetermined
+  std::vector<bool> rank_deficient;  ///< in the null space of the data Jacobian
+  std::vector<bool> undetermined;    ///< rank-deficient, or data_se > scale
+  std::vector<std::string> source;   ///< "fit" or "prior"
+  /// Per parameter, the identifiability test that decided `source`, e.g.
+  /// "prior-dominated: data SE 0.81 > prior SD 0.35" or "rank-deficient: ..."
+  std::vector<std::string> test;
   std::string undetermined_without_prior;  ///< comma-separated labels
   std::string from_prior;                  ///< comma-separated labels of source "prior"
   /// Posterior covariance (ambient, kN × kN) of every non-constant block.

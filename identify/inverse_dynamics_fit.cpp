@@ -300,8 +300,9 @@ detail::FitUncertainty uncertainty(const std::array<TorqueMuscleParams, 2>& star
   for (std::size_t c = 0; c < free.size(); ++c)
     if (u.rank_deficient[c]) unidentified += (unidentified.empty() ? "" : ", ") + free[c].label;
   if (!unidentified.empty())
-    res.warnings.push_back("not identifiable from the motion data (" + std::to_string(binding.size()) +
-                           " samples near capacity); value is the prior's: " + unidentified);
+    res.warnings.push_back("not separately identifiable from the motion data (" + std::to_string(binding.size()) +
+                           " samples near capacity): " + unidentified +
+                           "; their values follow the prior and the combination the data determine");
   return u;
 }
 
@@ -328,13 +329,13 @@ void report_values(const std::array<TorqueMuscleParams, 2>& start, const IdState
         if (free[c].block != x[m].data() || free[c].index != i) continue;
         v.source = u.source[c];
         v.identifiable = !u.rank_deficient[c];
+        v.test = u.test[c];
         v.data_se = u.data_se[c];
-        // Not identifiable: no standard error (NaN, written as null). Without
-        // priors on a poorly determined value no Ceres covariance exists: the
-        // data-only SE is the posterior one then.
-        v.se = !v.identifiable                        ? std::numeric_limits<double>::quiet_NaN()
-               : u.undetermined_without_prior.empty() ? u.se[c]
-                                                      : u.data_se[c];
+        // The posterior SE (data + prior), as the dynamometer fit reports it;
+        // without priors on a poorly determined value no Ceres covariance
+        // exists: the data-only SE then (infinite, written as null, when the
+        // data leave it undetermined).
+        v.se = u.undetermined_without_prior.empty() ? u.se[c] : u.data_se[c];
       }
       res.values.push_back(v);
     }

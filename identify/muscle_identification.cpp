@@ -25,6 +25,7 @@ json value_json(const FittedValue& v) {
   j["data_se"] = std::isfinite(v.data_se) ? json(v.data_se) : json(nullptr);
   j["source"] = v.source;
   j["identifiable"] = v.identifiable;
+  j["identifiability"] = v.test;
   return j;
 }
 

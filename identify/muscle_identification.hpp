@@ -3,12 +3,15 @@
 /// Putting identified muscles into a person's muscle set and its JSON file
 /// (model/muscle_set.hpp, "bodytwin-muscles" v1). Every identified muscle gets
 ///   "identification": {"data_source": "...",
-///       "values": {"tau_iso_Nm": {"value", "start", "se", "data_se", "source", "identifiable"}, ...}}
-/// (units as in the key; "se" is the posterior standard error, or null for a
-/// value the motion data do not identify; "data_se" the data-only one or null
+///       "values": {"tau_iso_Nm": {"value", "start", "se", "data_se", "source", "identifiable",
+///                                 "identifiability"}, ...}}
+/// (units as in the key; "se" is the posterior standard error (data + prior),
+/// null only when no covariance exists; "data_se" the data-only one or null
 /// when the data do not determine it; "source" is "fit", "prior" or "fixed";
 /// "identifiable" false when the data leave it undetermined — rank
-/// deficiency — so its value is the prior's), and the file gets a top-level
+/// deficiency — so the prior and the parameters it trades off with set it;
+/// "identifiability" the test that decided "source", with its numbers, e.g.
+/// "prior-dominated: data SE 0.81 > prior SD 0.35"), and the file gets a top-level
 /// "identification" object with the Ceres summary, RMS error and warnings.
 /// Readers of the muscle-set format ignore these extra keys.
 

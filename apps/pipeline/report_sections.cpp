@@ -151,10 +151,10 @@ std::string identification_section(const ReportData& d) {
     for (const auto& [key, v] : ms[i]["identification"]["values"].items()) {
       if (v.value("source", "") == "fixed") continue;
       const std::string p = "/muscles/" + std::to_string(i) + "/identification/values/" + key;
-      const bool identifiable = v.value("identifiable", true);
+      const std::string test = v.value("identifiability", "");
       h << "<tr><td>" << xml_escape(ms[i].value("name", "")) << "</td><td>" << xml_escape(key) << "</td>"
         << num_cell(d, file, p + "/start", 3) << num_cell(d, file, p + "/value", 3) << num_cell(d, file, p + "/se", 3)
-        << "<td>" << xml_escape(v.value("source", "")) << (identifiable ? "" : " (not identifiable from these data)")
+        << "<td>" << xml_escape(v.value("source", "")) << (test.empty() ? "" : ": " + xml_escape(test))
         << "</td></tr>\n";
     }
   }

@@ -88,8 +88,11 @@ TEST(IdentifyMotionCli, StoopLiftsGiveActivationsWithinBoundsAndStandardErrors) 
   EXPECT_GE(id["binding_samples"].get<long>(), 1);
   EXPECT_NE(id["data_source"].get<std::string>().find("stoop3_hip_flexion_r.csv"), std::string::npos);
 
-  // Every fitted value has an SE exactly when it is identifiable; the hip
-  // extensors work at capacity in the lifts, so their τiso has one.
+  // Every fitted value has its posterior SE (data + prior) and names the
+  // identifiability test that decided its source: a value the data leave
+  // undetermined may still move (with the parameters it trades off with), so
+  // it is labelled by that test, not by where it ended. The hip extensors
+  // work at capacity in the lifts, so their τiso is determined by the data.
   int identified = 0;
   for (const auto& m : j["muscles"]) {
     if (!m.contains("identification")) continue;
@@ -97,10 +100,11 @@ TEST(IdentifyMotionCli, StoopLiftsGiveActivationsWithinBoundsAndStandardErrors) 
     EXPECT_EQ(m["dof"], "hip_flexion_r");
     for (const auto& [key, v] : m["identification"]["values"].items()) {
       if (v["source"] == "fixed") continue;
-      EXPECT_EQ(v["se"].is_null(), !v["identifiable"].get<bool>()) << m["name"] << "." << key;
-      if (!v["se"].is_null()) {
-        EXPECT_GT(v["se"].get<double>(), 0.0) << m["name"] << "." << key;
-      }
+      ASSERT_TRUE(v["se"].is_number()) << m["name"] << "." << key;
+      EXPECT_GT(v["se"].get<double>(), 0.0) << m["name"] << "." << key;
+      const std::string test = v["identifiability"];
+      EXPECT_EQ(test.rfind("rank-deficient: ", 0) == 0, !v["identifiable"].get<bool>()) << test;
+      EXPECT_EQ(test.rfind("determined by the data: ", 0) == 0, v["source"] == "fit") << test;
     }
   }
   EXPECT_EQ(identified, 2);
@@ -108,6 +112,7 @@ TEST(IdentifyMotionCli, StoopLiftsGiveActivationsWithinBoundsAndStandardErrors) 
     if (m["name"] == "hip_flexion_r.extensor") {
       const auto& tau = m["identification"]["values"]["tau_iso_Nm"];
       EXPECT_TRUE(tau["identifiable"].get<bool>());
+      EXPECT_EQ(tau["source"], "fit");
       EXPECT_GT(tau["value"].get<double>(), tau["start"].get<double>());     // the population strength is too small
       EXPECT_LT(tau["se"].get<double>(), 0.3 * tau["start"].get<double>());  // the data narrowed the 30 % prior
     }
@@ -143,12 +148,15 @@ TEST(IdentifyMotionCli, LumbarPairFromTheStoopLifts) {
       EXPECT_EQ(m["dof"], "lumbar_flexion");
       for (const auto& [key, v] : m["identification"]["values"].items()) {
         EXPECT_FALSE(v["identifiable"].get<bool>()) << m["name"] << "." << key;
-        EXPECT_TRUE(v["se"].is_null()) << m["name"] << "." << key;
+        EXPECT_EQ(v["source"], "prior") << m["name"] << "." << key;
+        EXPECT_EQ(v["identifiability"].get<std::string>().rfind("rank-deficient: ", 0), 0u) << v["identifiability"];
+        EXPECT_TRUE(v["se"].is_number()) << m["name"] << "." << key;  // the prior's, as no datum narrows it
       }
     }
   EXPECT_EQ(identified, 2);
   EXPECT_EQ(j["identification"]["binding_samples"].get<long>(), 0);
-  EXPECT_NE(r.err.find("warning: not identifiable from the motion data"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("warning: not separately identifiable from the motion data"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("prior (rank-deficient: "), std::string::npos) << r.out;
   const double worst = worst_activation(dir + "/out/muscles.json", "lumbar_flexion", kLumbar, 1);
   EXPECT_LE(worst, 1.0 + 1e-6);
   EXPECT_GT(worst, 0.2);  // the lifts do load the extensor (≈ 200 of ≈ 690 N·m)

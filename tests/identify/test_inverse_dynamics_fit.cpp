@@ -47,8 +47,7 @@ TEST_P(StoopLifts, FittedStrengthKeepsActivationsWithinBounds) {
   std::cout << c.joint << ": " << r.summary.brief << " rounds " << r.rounds << "\n";
   for (const auto& v : r.values)
     std::cout << "  " << v.muscle << "." << v.name << " " << v.start << " -> " << v.value << " (se " << v.se
-              << ", data-only " << v.data_se << ", " << v.source << (v.identifiable ? "" : ", not identifiable")
-              << ")\n";
+              << ", data-only " << v.data_se << ", " << v.source << ": " << v.test << ")\n";
   std::cout << "  activation " << r.min_activation << " .. " << r.max_activation << ", unreachable " << r.unreachable
             << "\n";
   for (const auto& w : r.warnings) std::cout << "  warning: " << w << "\n";
@@ -63,11 +62,14 @@ TEST_P(StoopLifts, FittedStrengthKeepsActivationsWithinBounds) {
     for (Eigen::Index k = 0; k < t.q.rows(); ++k)
       worst = std::max(worst, required_activation(fitted, t.q(k, c.column), t.qdot(k, c.column), t.tau(k, c.column)));
   EXPECT_LE(worst, 1.0 + 1e-9);
-  // Standard errors: a number exactly for the values the binding samples
-  // identify; with no sample near capacity nothing is identifiable.
+  // Standard errors: the posterior one (data + prior) for every value, and
+  // the test that decided its source; with no sample near capacity nothing
+  // is identifiable.
   for (const auto& v : r.values) {
     if (v.source == "fixed") continue;
-    EXPECT_EQ(std::isfinite(v.se), v.identifiable) << v.muscle << "." << v.name;
+    EXPECT_TRUE(std::isfinite(v.se) && v.se > 0) << v.muscle << "." << v.name;
+    EXPECT_EQ(v.test.rfind("rank-deficient: ", 0) == 0, !v.identifiable) << v.test;
+    EXPECT_EQ(v.source == "fit", v.test.rfind("determined by the data: ", 0) == 0) << v.test;
     if (r.binding_samples == 0) {
       EXPECT_FALSE(v.identifiable) << v.muscle << "." << v.name;
     }
