@@ -85,7 +85,7 @@ void run_eval(const EvalOptions& o) {
   finite("--qdot", o.qdot, "rad/s");
   finite("--torque", o.torque, "N*m");
   if (!(o.activation >= 0 && o.activation <= 1))
-    throw InputError("--activation: " + std::to_string(o.activation) + " is outside [0, 1]");
+    throw InputError("--activation: " + format_number(o.activation) + " is outside [0, 1]");
   const TorqueMuscle m = chosen_muscle(o.choice);
   const TorqueMuscleEval e = m.evaluate(o.q, o.qdot, o.activation);
   nlohmann::json j;

@@ -1,5 +1,7 @@
 // The `bodytwin` command-line program: subcommands register themselves
 // (command_registry.hpp); this file parses and reports errors.
+#include <glog/logging.h>
+
 #include <iostream>
 
 #include "apps/command_registry.hpp"
@@ -46,6 +48,14 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("bodytwin ") + BODYTWIN_VERSION);
   app.require_subcommand(1);
   app.footer("Run 'bodytwin COMMAND --help' for a command's options and an example.");
+  // Ceres logs through glog: its warnings (evaluation failures listing raw
+  // parameter-block addresses, "Logging before InitGoogleLogging()") would
+  // reach the terminal beside bodytwin's own one-line messages. Every solve's
+  // outcome is reported from its Summary instead, so glog keeps only fatal
+  // errors, on stderr, and writes no log files.
+  FLAGS_logtostderr = true;
+  FLAGS_minloglevel = google::GLOG_FATAL;
+  google::InitGoogleLogging("bodytwin");
   bodytwin::app::setup_all_commands(app);
   try {
     app.parse(argc, argv);

@@ -14,6 +14,7 @@
 #include "calib/detail/c3d_codec.hpp"
 #include "calib/force_plate.hpp"
 #include "core/error.hpp"
+#include "core/format.hpp"
 #include "core/text.hpp"
 
 namespace bodytwin::calib {
@@ -303,7 +304,7 @@ void analog_layout(Reading& r, Layout& L) {
   rec.analog_rate = rec.point_rate * static_cast<double>(L.samples_per_frame);
   if (L.channels > 0 && analog_rate_param > 0 && std::abs(analog_rate_param - rec.analog_rate) > 1e-3 * rec.analog_rate)
     r.warn("ANALOG:RATE (" + std::to_string(analog_rate_param) + " Hz) is not samples per frame x POINT:RATE (" +
-           std::to_string(rec.analog_rate) + " Hz); using the latter, which the data layout implies");
+           format_number(rec.analog_rate) + " Hz); using the latter, which the data layout implies");
   const Parameter* fmt = ps.find("ANALOG", "FORMAT");
   L.analog_unsigned = fmt && !fmt->strings().empty() && fmt->strings()[0].rfind("UNSIGNED", 0) == 0;
 }

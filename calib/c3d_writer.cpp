@@ -10,6 +10,7 @@
 #include "calib/detail/c3d_codec.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/format.hpp"
 
 namespace bodytwin::calib {
 namespace {
@@ -232,7 +233,7 @@ void append_data(std::string& out, const Recording& rec, const Plan& p) {
     } else {
       const double r = std::round(v);
       if (!(r >= -32768 && r <= (p.analog_unsigned ? 65535 : 32767)))
-        throw InputError("C3D output: value " + std::to_string(v) +
+        throw InputError("C3D output: value " + format_number(v) +
                          " does not fit 16-bit integer storage; write float storage or choose a larger scale");
       store_i16(q, static_cast<std::int16_t>(static_cast<long>(r) > 32767 ? static_cast<long>(r) - 65536
                                                                           : static_cast<long>(r)));

@@ -67,11 +67,11 @@ std::vector<Gap> visible_runs(const Marker& m) {
 std::string ButterworthOptions::validate(double rate_hz) const {
   if (order < 2 || order > 16 || order % 2) return "order must be even, 2..16 (got " + std::to_string(order) + ")";
   if (!(cutoff_hz > 0) || !(cutoff_hz < 0.5 * rate_hz))
-    return "cut-off must be > 0 and below half the sampling rate (" + std::to_string(0.5 * rate_hz) + " Hz)";
+    return "cut-off must be > 0 and below half the sampling rate (" + format_number(0.5 * rate_hz) + " Hz)";
   // The per-pass corrected cut-off must also stay below Nyquist.
   const double corrected = cutoff_hz / std::pow(std::sqrt(2.0) - 1.0, 1.0 / order);
   if (!(corrected < 0.5 * rate_hz))
-    return "cut-off " + std::to_string(cutoff_hz) + " Hz is too close to half the sampling rate for a zero-lag filter";
+    return "cut-off " + format_number(cutoff_hz) + " Hz is too close to half the sampling rate for a zero-lag filter";
   return "";
 }
 

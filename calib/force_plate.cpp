@@ -1,4 +1,5 @@
 #include "calib/force_plate.hpp"
+#include "core/format.hpp"
 
 #include <Eigen/Geometry>
 #include <cctype>
@@ -206,7 +207,7 @@ void compute_force_plates(Recording& rec, const ForcePlateOptions& options, doub
     if (fp.origin.z() > 0) {
       // Vicon writes ORIGIN.z > 0 (c3d.org sample02 readme): by the C3D definition that puts the
       // transducer above the surface, which no plate has. Use the physical (negative) sign.
-      rec.warnings.push_back(plate(i) + "FORCE_PLATFORM:ORIGIN z is " + std::to_string(fp.origin.z() / length_unit) +
+      rec.warnings.push_back(plate(i) + "FORCE_PLATFORM:ORIGIN z is " + format_number(fp.origin.z() / length_unit) +
                              " (> 0, the Vicon convention); using its negative, transducer below the surface");
       fp.origin.z() = -fp.origin.z();
     }

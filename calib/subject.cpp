@@ -12,6 +12,7 @@
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
+#include "model/fullbody_template.hpp"
 
 namespace bodytwin::calib {
 
@@ -154,17 +155,21 @@ SubjectDescription parse_subject(const std::string& yaml_text, const std::string
     r.only_keys(subj, "subject", {"id", "mass_kg", "stature_m", "sex"});
     s.id = r.text(r.require(subj, "id", "subject"), "subject.id");
     s.mass_kg = r.number(r.require(subj, "mass_kg", "subject"), "subject.mass_kg");
-    if (!(s.mass_kg >= 1 && s.mass_kg <= 500))
-      throw InputError(r.field("subject.mass_kg") + ": " + num(s.mass_kg) +
-                       " is not a physical mass (kg, between 1 and 500)");
+    // The template's bounds (model/fullbody_template.hpp), so that a value
+    // accepted here never fails later without naming this file.
+    if (!(s.mass_kg >= kMinMass && s.mass_kg <= kMaxMass))
+      throw InputError(r.field("subject.mass_kg") + ": " + num(s.mass_kg) + " is not a physical mass (kg, between " +
+                       num(kMinMass) + " and " + num(kMaxMass) + ")");
     s.stature_m = r.number(r.require(subj, "stature_m", "subject"), "subject.stature_m");
-    if (!(s.stature_m >= 0.3 && s.stature_m <= 2.8))
-      throw InputError(r.field("subject.stature_m") + ": " + num(s.stature_m) +
-                       " is not a physical stature (metres, between 0.3 and 2.8" +
-                       (s.stature_m > 30 && s.stature_m < 280 ? "; centimetres given?)" : ")"));
+    if (!(s.stature_m >= kMinStature && s.stature_m <= kMaxStature))
+      throw InputError(
+          r.field("subject.stature_m") + ": " + num(s.stature_m) + " is not a physical stature (metres, between " +
+          num(kMinStature) + " and " + num(kMaxStature) +
+          (s.stature_m > 100 * kMinStature && s.stature_m < 100 * kMaxStature ? "; centimetres given?)" : ")"));
+    const std::string sex = r.text(r.require(subj, "sex", "subject"), "subject.sex");
     try {
-      s.sex = parse_sex(r.text(r.require(subj, "sex", "subject"), "subject.sex"));
-    } catch (const InputError& e) {
+      s.sex = parse_sex(sex);
+    } catch (const InputError& e) {  // parse_sex names the value, not the file
       throw InputError(r.field("subject.sex") + ": " + e.what());
     }
 

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/format.hpp"
 
 namespace bodytwin {
 
@@ -116,8 +117,13 @@ void apply_deleva_inertia(FullBodyDimensions& d) {
 }
 
 FullBodyDimensions generic_dimensions(double stature, double mass, Sex sex) {
-  if (!(stature > 0.5 && stature < 2.6)) throw InputError("stature " + std::to_string(stature) + " m is not plausible");
-  if (!(mass > 5 && mass < 400)) throw InputError("mass " + std::to_string(mass) + " kg is not plausible");
+  if (!(stature >= kMinStature && stature <= kMaxStature))
+    throw InputError("stature " + format_significant(stature, 4) + " m is outside " +
+                     format_significant(kMinStature, 2) + "-" + format_significant(kMaxStature, 2) +
+                     " m, the range of the De Leva template; give it in metres");
+  if (!(mass >= kMinMass && mass <= kMaxMass))
+    throw InputError("mass " + format_significant(mass, 4) + " kg is outside " + format_significant(kMinMass, 2) + "-" +
+                     format_significant(kMaxMass, 3) + " kg, the range of the De Leva template");
   FullBodyDimensions d;
   d.stature = stature;
   d.mass = mass;

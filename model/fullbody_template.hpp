@@ -79,9 +79,17 @@ struct FullBodyDimensions {
 /// The 16 segment names in model order.
 const std::array<const char*, 16>& fullbody_segment_names();
 
+/// The body sizes the template is built for (De Leva 1996's proportions are
+/// adults'; these bounds keep every segment length and mass positive and
+/// plausible): stature [m] and mass [kg]. The subject file and every command
+/// that builds a template check against these same bounds.
+inline constexpr double kMinStature = 0.5, kMaxStature = 2.6;
+inline constexpr double kMinMass = 5, kMaxMass = 400;
+
 /// Generic dimensions for a person: De Leva 1996 mean segment lengths scaled
 /// by stature, other widths by stature proportions (documented in the .cpp),
-/// and De Leva inertia for those lengths.
+/// and De Leva inertia for those lengths. Throws InputError outside
+/// [kMinStature, kMaxStature] or [kMinMass, kMaxMass].
 FullBodyDimensions generic_dimensions(double stature_m = 1.75, double mass_kg = 75.0, Sex sex = Sex::Male);
 
 /// Fills `dims.inertial` from De Leva 1996 for the lengths in `dims` (total

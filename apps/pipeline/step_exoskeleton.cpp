@@ -29,6 +29,7 @@
 
 #include "apps/pipeline/steps.hpp"
 #include "core/error.hpp"
+#include "core/format.hpp"
 #include "devices/catalogue.hpp"
 #include "model/muscle_set.hpp"
 #include "model/urdf.hpp"
@@ -50,9 +51,10 @@ double number_at(const SubjectFile& subj, const std::string& key, double fallbac
     v = n.as<double>();
   } catch (const YAML::Exception&) {
   }
+  const std::string where = subj.path + ": " + key + ": '" + subj.canonical(key) + "' ";
+  if (!std::isfinite(v)) throw InputError(where + "is not a number");
   if (!(v >= lo && v <= hi))
-    throw InputError(subj.path + ": " + key + ": '" + subj.canonical(key) + "' is not a number" +
-                     (std::isfinite(lo) ? " in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]" + unit : ""));
+    throw InputError(where + "is outside [" + format_number(lo) + ", " + format_number(hi) + "]" + unit);
   return v;
 }
 

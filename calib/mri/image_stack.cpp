@@ -9,6 +9,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/format.hpp"
 
 namespace bodytwin::mri {
 namespace {
@@ -50,8 +51,8 @@ void append_slice(const cv::Mat& img, const std::string& where, LabelVolume& vol
 LabelVolume read_label_stack(const std::vector<std::string>& files, const Eigen::Vector3d& spacing, SliceOrder order) {
   if (files.empty()) throw InputError("label image stack: no image files given");
   if (!(spacing.minCoeff() > 0) || !spacing.allFinite())
-    throw InputError("label image stack: the voxel spacing must be positive (got " + std::to_string(spacing.x()) +
-                     ", " + std::to_string(spacing.y()) + ", " + std::to_string(spacing.z()) + " m)");
+    throw InputError("label image stack: the voxel spacing must be positive (got " + format_number(spacing.x()) + ", " +
+                     format_number(spacing.y()) + ", " + format_number(spacing.z()) + " m)");
   LabelVolume vol;
   vol.source = files.size() == 1 ? files[0] : std::filesystem::path(files[0]).parent_path().string();
   std::vector<std::vector<std::int32_t>> slices;

@@ -102,6 +102,9 @@ TEST(PipelineExoskeleton, BadSettingsNameTheKeyAndKeepEarlierOutputs) {
             "exoskeleton.cuff_stiffness_N_per_m", "-1 N/m is outside (0, 1e+06]"},
            {"exoskeleton:\n  task: lifting\n  box_mass: 40\n", "exoskeleton.box_mass",
             "unknown key (use task, device, box_mass_kg"},
+           {"exoskeleton:\n  task: lifting\n  max_time_s: 0.2\n", "exoskeleton.max_time_s",
+            "'0.2' is outside [1, 86400] s"},
+           {"exoskeleton:\n  task: lifting\n  max_time_s: soon\n", "exoskeleton.max_time_s", "'soon' is not a number"},
            {"exoskeleton: yes\n", "exoskeleton", "give a map"}}) {
     std::ofstream(subj.yaml, std::ios::binary) << plain << c.section;
     const auto r = run_bodytwin("run '" + subj.yaml + "' -o '" + subj.out + "' -q");

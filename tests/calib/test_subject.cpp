@@ -56,10 +56,10 @@ TEST(Subject, ParsesTheMinimalFileAndResolvesPaths) {
 
 TEST(Subject, NonPhysicalValuesNameTheField) {
   EXPECT_EQ(error_of(edited("mass_kg: 70", "mass_kg: -3")),
-            "subject.yaml: subject.mass_kg: -3 is not a physical mass (kg, between 1 and 500)");
+            "subject.yaml: subject.mass_kg: -3 is not a physical mass (kg, between 5 and 400)");
   EXPECT_NE(error_of(edited("stature_m: 1.75", "stature_m: 175"))
                 .find("subject.yaml: subject.stature_m: 175 is not a "
-                      "physical stature (metres, between 0.3 and 2.8; "
+                      "physical stature (metres, between 0.5 and 2.6; "
                       "centimetres given?)"),
             std::string::npos);
   EXPECT_NE(error_of(edited("stature_m: 1.75", "stature_m: tall")).find("subject.stature_m: 'tall' is not a number"),
@@ -67,6 +67,12 @@ TEST(Subject, NonPhysicalValuesNameTheField) {
   EXPECT_NE(error_of(edited("sex: female", "sex: x")).find("subject.yaml: subject.sex: sex 'x'"), std::string::npos);
   EXPECT_NE(error_of(edited("mass_kg: 70, ", "")).find("subject.yaml: subject.mass_kg: missing (required)"),
             std::string::npos);
+  // Within the template's bounds or refused here, naming the file: 1.5 kg used
+  // to pass this check and fail later in the scaling without the file's name.
+  EXPECT_EQ(error_of(edited("mass_kg: 70", "mass_kg: 1.5")),
+            "subject.yaml: subject.mass_kg: 1.5 is not a physical mass (kg, between 5 and 400)");
+  // Said once: "<file>: subject.sex: missing (required)", not the field twice.
+  EXPECT_EQ(error_of(edited(", sex: female", "")), "subject.yaml: subject.sex: missing (required)");
   EXPECT_NE(error_of(edited("frames: [10, 20]", "frames: [20, 10]"))
                 .find("static_trial.frames: [20, 10] is not a frame range"),
             std::string::npos);
