@@ -9,8 +9,11 @@
 /// pointers, and the parameter section's counts. When the counts promise more
 /// data than the file holds (a truncated file), it reads the frames that are
 /// there and adds a warning; when the parameter section is damaged it keeps
-/// the groups read so far and warns. It throws ParseError (file and byte
-/// offset in the message) only when no usable header or parameters exist.
+/// the groups read so far and warns. A parameter section without any group
+/// (c3d.org sample 20) is read from the header alone, with a warning: points
+/// M001, M002, ..., analog channels A001, ... in raw counts, lengths in mm.
+/// It throws ParseError (file and byte offset in the message) only when
+/// neither the parameters nor the header describe usable data.
 /// Every point gets a name of its own, with a warning: POINT<n> (n its number
 /// from 1) when its label is missing or blank, <label>_2 (_3, ...) when an
 /// earlier point has the same label.

@@ -204,6 +204,7 @@ struct Reading {
   unsigned char h[kBlock] = {};  // the header block
   Processor proc = Processor::Intel;
   std::size_t data_block = 0;  // header word 9: first block of the data section (1-based)
+  bool header_only = false;    // the parameter section has no groups: the header alone describes the data
 
   void warn(const std::string& w) { rec.warnings.push_back(where + ": " + w); }
 };
@@ -246,8 +247,23 @@ void read_parameter_section(Reading& r) {
   std::vector<unsigned char> pbuf(pend - poffset);
   r.src.read(poffset, pbuf.size(), pbuf.data());
   r.rec.parameters = detail::parse_parameters(pbuf.data(), pbuf.size(), r.proc, poffset, r.where, r.rec.warnings);
-  if (r.rec.parameters.groups.empty())
-    throw ParseError(r.where + ": byte " + std::to_string(poffset), "no parameter groups could be read");
+  if (!r.rec.parameters.groups.empty()) return;
+  // Some writers (c3d.org sample 20, PhaseSpace) leave the parameter section
+  // without groups. The header's words 2-12 still describe the point and
+  // analog data completely; read from those unless they describe nothing.
+  const std::size_t points = load_u16(r.h + 2, r.proc), analog = load_u16(r.h + 4, r.proc);
+  const long first = load_u16(r.h + 6, r.proc), last = load_u16(r.h + 8, r.proc);
+  if ((points == 0 && analog == 0) || last < first || r.data_block == 0)
+    throw ParseError(r.where + ": byte " + std::to_string(poffset),
+                     "no parameter groups could be read, and the header declares no data (" + std::to_string(points) +
+                         " points, " + std::to_string(analog) + " analog values per frame, frames " +
+                         std::to_string(first) + ".." + std::to_string(last) + ", data block " +
+                         std::to_string(r.data_block) + ")");
+  r.header_only = true;
+  r.warn("the parameter section (byte " + std::to_string(poffset) +
+         ") has no groups; the data are read from the header alone: markers are unnamed (M001, M002, ...), " +
+         (analog > 0 ? "analog channels unnamed (A001, ...) in raw counts, " : "") +
+         "lengths assumed in mm (the C3D default without POINT:UNITS)");
 }
 
 // Points: count, storage (float or scaled integers), length unit and rate.
@@ -272,8 +288,9 @@ void point_layout(Reading& r, Layout& L) {
   rec.source_units = units && !units->strings().empty() ? textio::to_utf8(units->strings()[0]) : "";
   L.unit = unit_to_metres(rec.source_units);
   if (L.unit == 0) {
-    r.warn("POINT:UNITS is " + (units ? "'" + rec.source_units + "'" : std::string("missing")) +
-           "; assuming mm (the C3D default)");
+    if (!r.header_only)  // else said by the header-only warning
+      r.warn("POINT:UNITS is " + (units ? "'" + rec.source_units + "'" : std::string("missing")) +
+             "; assuming mm (the C3D default)");
     rec.source_units = "mm";
     L.unit = 1e-3;
   }
@@ -367,6 +384,16 @@ std::string unique_name(const std::string& name, std::set<std::string>& taken) {
   return unique;
 }
 
+/// `prefix`001, `prefix`002, ... (`count` names, at least three digits each).
+std::vector<std::string> numbered_names(const std::string& prefix, std::size_t count) {
+  std::vector<std::string> names(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::string n = std::to_string(i + 1);
+    names[i] = prefix + std::string(n.size() < 3 ? 3 - n.size() : 0, '0') + n;
+  }
+  return names;
+}
+
 /// "a, b, c" of the first 10 of `names`, then "...".
 std::string first_names(const std::vector<std::string>& names) {
   std::string s;
@@ -382,6 +409,7 @@ std::string first_names(const std::vector<std::string>& names) {
 // and 23). Each point gets a name no other has, so a lookup by name never
 // picks one of two silently, and the warning says which point was renamed.
 std::vector<std::string> point_names(Reading& r, std::size_t points) {
+  if (r.header_only) return numbered_names("M", points);
   auto labels = string_list(r.rec.parameters, "POINT", "LABELS");
   if (labels.size() < points && points > 0)
     r.warn("POINT:LABELS names " + std::to_string(labels.size()) + " of " + std::to_string(points) +
@@ -429,7 +457,8 @@ void allocate_outputs(Reading& r, const Layout& L, std::vector<double>& offset, 
   const Parameter* ascale = ps.find("ANALOG", "SCALE");
   const Parameter* aoffset = ps.find("ANALOG", "OFFSET");
   const double gen_scale = first_number(ps, "ANALOG", "GEN_SCALE", 1.0);
-  if (L.channels > 0 &&
+  if (r.header_only) alabels = numbered_names("A", L.channels);
+  if (L.channels > 0 && !r.header_only &&
       (!ascale || ascale->numbers.size() < L.channels || !aoffset || aoffset->numbers.size() < L.channels))
     r.warn("ANALOG:SCALE or ANALOG:OFFSET has fewer than " + std::to_string(L.channels) +
            " values; missing scales are 1 and missing offsets 0");

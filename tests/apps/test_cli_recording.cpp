@@ -1,7 +1,10 @@
 // Black-box tests of `bodytwin inspect` and `bodytwin convert`.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
@@ -114,4 +117,35 @@ TEST(CliRecording, GroundReactionsToOpenSimAndTablesInspected) {
     EXPECT_NE(b.err.find(what), std::string::npos) << b.err;
   }
   for (const char* f : {"bad.mot", "bad.trc"}) EXPECT_FALSE(std::filesystem::exists(dir + "/" + f)) << f;
+}
+
+// A C3D whose parameter section has no groups (c3d.org sample 20) is read
+// from its header: `inspect` succeeds and warns that the markers are unnamed.
+TEST(CliRecording, InspectReadsAC3DWithoutParameterGroups) {
+  const std::string dir = scratch_dir("cli_no_parameters");
+  std::ifstream in(std::string(BODYTWIN_DATA_DIR) + "/c3d/sample02_pc_real.c3d", std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(bytes.size(), 1024u);
+  const std::size_t pblock = static_cast<unsigned char>(bytes[0]);
+  const std::size_t dblock = static_cast<unsigned char>(bytes[16]) | static_cast<unsigned char>(bytes[17]) << 8;
+  ASSERT_GT(dblock, pblock);
+  ASSERT_GE(pblock, 2u);
+  std::fill(bytes.begin() + static_cast<long>((pblock - 1) * 512),
+            bytes.begin() + static_cast<long>((dblock - 1) * 512), '\0');
+  std::ofstream(dir + "/blank.c3d", std::ios::binary) << bytes;
+  const auto r = run_bodytwin("inspect '" + dir + "/blank.c3d'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: " + dir + "/blank.c3d: the parameter section (byte 512) has no groups"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("markers are unnamed (M001, M002, ...)"), std::string::npos) << r.err;
+  const auto original =
+      nlohmann::json::parse(run_bodytwin("inspect " + data("c3d/sample02_pc_real.c3d") + " --json").out);
+  const auto j = nlohmann::json::parse(run_bodytwin("inspect '" + dir + "/blank.c3d' --json").out);
+  EXPECT_EQ(j["points"], original["points"]);
+  EXPECT_EQ(j["frames"], original["frames"]);
+  EXPECT_EQ(j["point_rate"], original["point_rate"]);
+  EXPECT_EQ(j["marker_names"][0], "M001");
+  EXPECT_EQ(j["units"], "mm");
+  EXPECT_TRUE(j["force_plates"].empty());
 }

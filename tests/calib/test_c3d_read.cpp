@@ -2,6 +2,7 @@
 // BTK, py-c3d and OpenSim assert about them (data/c3d/PROVENANCE.md).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iterator>
@@ -271,4 +272,68 @@ TEST(C3DRead, GaitRepeatedLabelIsRenamed) {
   EXPECT_EQ(r.markers[11].name, "RKNE");
   EXPECT_EQ(r.markers[22].name, "RKNE_2");
   EXPECT_TRUE(has_warning(r, "point 23 'RKNE' is called RKNE_2"));
+}
+
+// c3d.org sample 20 (PhaseSpace) has a parameter section without groups; the
+// header alone describes its data. A real float file with its parameter
+// blocks zeroed (header and data kept) must read as the original does, with
+// unnamed markers and one warning saying so.
+TEST(C3DRead, ParameterSectionWithoutGroupsIsReadFromTheHeader) {
+  const std::string name = "s01_Eb015pr.c3d";
+  const Recording original = read_c3d(c3d(name));
+  ASSERT_EQ(original.source_units, "mm");
+  ASSERT_TRUE(original.c3d.is_float);
+  std::ifstream in(c3d(name), std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(bytes.size(), 1024u);
+  const std::size_t pblock = static_cast<unsigned char>(bytes[0]);
+  const std::size_t dblock = static_cast<unsigned char>(bytes[16]) | static_cast<unsigned char>(bytes[17]) << 8;
+  ASSERT_GE(pblock, 2u);
+  ASSERT_GT(dblock, pblock);
+  std::fill(bytes.begin() + static_cast<long>((pblock - 1) * 512),
+            bytes.begin() + static_cast<long>((dblock - 1) * 512), '\0');
+  const std::string path = std::string(BODYTWIN_TEST_TMP) + "/no_parameter_groups.c3d";
+  std::ofstream(path, std::ios::binary) << bytes;
+
+  const Recording r = read_c3d(path);
+  EXPECT_TRUE(r.parameters.groups.empty());
+  EXPECT_TRUE(has_warning(r, "has no groups; the data are read from the header alone: markers are unnamed"));
+  EXPECT_TRUE(has_warning(r, "lengths assumed in mm"));
+  EXPECT_TRUE(has_warning(r, "assuming Intel")) << "the processor byte was zeroed too";
+  EXPECT_EQ(r.source_units, "mm");
+  ASSERT_EQ(original.markers.size(), 26u);
+  ASSERT_EQ(r.markers.size(), 26u);
+  EXPECT_EQ(r.markers[0].name, "M001");
+  EXPECT_EQ(r.markers[1].name, "M002");
+  EXPECT_EQ(r.markers[25].name, "M026");
+  ASSERT_EQ(r.frames(), original.frames());
+  EXPECT_EQ(r.first_frame, original.first_frame);
+  EXPECT_DOUBLE_EQ(r.point_rate, original.point_rate);
+  for (std::size_t m = 0; m < r.markers.size(); ++m)
+    for (Eigen::Index f = 0; f < r.frames(); ++f) {
+      const Eigen::Vector3f a = r.markers[m].position.col(f), b = original.markers[m].position.col(f);
+      ASSERT_TRUE(a == b || (a.array().isNaN().all() && b.array().isNaN().all()))
+          << "marker " << m << " frame " << f << ": " << a.transpose() << " vs " << b.transpose();
+    }
+  // Analog channels: unnamed, in raw counts (no ANALOG:SCALE/OFFSET).
+  ASSERT_EQ(r.analogs.size(), original.analogs.size());
+  ASSERT_GT(r.analogs.size(), 0u);
+  EXPECT_EQ(r.analogs[0].label, "A001");
+  EXPECT_DOUBLE_EQ(r.analog_rate, original.analog_rate);
+  for (std::size_t c = 0; c < r.analogs.size(); ++c) {
+    const AnalogChannel &raw = r.analogs[c], &a = original.analogs[c];
+    ASSERT_EQ(raw.values.size(), a.values.size());
+    for (Eigen::Index s = 0; s < raw.values.size(); ++s)
+      ASSERT_NEAR((raw.values[s] - a.offset) * a.scale, a.values[s], 1e-5 * (1 + std::abs(a.values[s])))
+          << "channel " << c << " sample " << s;
+  }
+
+  // A header that declares no data as well is still refused.
+  bytes[2] = bytes[3] = bytes[4] = bytes[5] = '\0';  // header words 2 and 3: no points, no analog values
+  try {
+    read_c3d_memory(bytes.data(), bytes.size(), "empty.c3d");
+    FAIL() << "a file without parameters nor data must not read";
+  } catch (const ParseError& e) {
+    EXPECT_NE(std::string(e.what()).find("no parameter groups"), std::string::npos) << e.what();
+  }
 }
