@@ -170,7 +170,7 @@ void setup(CLI::App& app) {
       "2-D trial, whose lateral coordinates are 0, landmark scaling cannot work) stature and mass can be\n"
       "read off the motion trial itself: stature from the head markers (LFHD, RFHD, LBHD, RBHD) in its first\n"
       "frame, over the floor at z = 0, against their height in the template; mass from the plates' vertical\n"
-      "force over quiet standing.\n"
+      "force (along each plate's surface normal) over quiet standing.\n"
       "Examples:\n  bodytwin model template -o out/template.urdf --stature 1.80 --mass 82\n"
       "  bodytwin model template -o stoop1.urdf --stature-from data/lifting2017/mocap/stoop1_t169_f620f800_2D.c3d \\\n"
       "      --mass-from data/lifting2017/mocap/stoop1_F1Cop1F2Cop2_2D.csv");

@@ -69,7 +69,8 @@ nlohmann::json plate_json(const Recording& rec, const ForcePlate& fp) {
           {"channels", ch},
           {"corners_m", corners},
           {"origin_m", {fp.origin.x(), fp.origin.y(), fp.origin.z()}},
-          {"peak_vertical_force_N", fp.force.cols() ? fp.force.row(2).maxCoeff() : 0.0}};
+          {"normal", {fp.normal.x(), fp.normal.y(), fp.normal.z()}},
+          {"peak_vertical_force_N", fp.peak_normal_force()}};
 }
 
 void run_inspect(const InspectOptions& o) {
@@ -238,7 +239,8 @@ void setup(CLI::App& app) {
       "--json", in->json,
       "print JSON: points, frames, first_frame, point_rate (Hz), analog_channels, analog_rate (Hz), units (file "
       "length unit), marker_names, analog, events [{label, context, time (s)}], force_plates (corners/origin in m, "
-      "peak vertical force in N), missing_point_frames (missing marker samples), gaps, warnings");
+      "normal: the plate's upward unit normal in the lab, peak vertical force in N along that normal), "
+      "missing_point_frames (missing marker samples), gaps, warnings");
   ci->footer("Example:\n  bodytwin inspect data/c3d/walking5.c3d\n  bodytwin inspect data/trc/Knee.trc --json");
   ci->callback([in] { run_inspect(*in); });
 

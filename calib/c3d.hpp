@@ -28,8 +28,9 @@ namespace bodytwin::calib {
 
 /// Force-plate processing while reading.
 struct ForcePlateOptions {
-  /// Vertical force (N) below which the centre of pressure is undefined (NaN). Default 10 N:
-  /// below that the COP of a plate's noise wanders far outside the plate.
+  /// Force normal to the plate (N, in magnitude) below which the centre of pressure is
+  /// undefined (NaN). Default 10 N: below that the COP of a plate's noise wanders far
+  /// outside the plate.
   double cop_threshold = 10.0;
   std::string validate() const;
 };

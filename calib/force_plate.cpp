@@ -215,6 +215,7 @@ void compute_force_plates(Recording& rec, const ForcePlateOptions& options, doub
       rec.warnings.push_back(plate(i) + "FORCE_PLATFORM:CORNERS are degenerate (all corners on a line); plate skipped");
       continue;
     }
+    fp.normal = -frame->R.col(2);  // the plate's z axis points down into it (C3D)
     plate_outputs(fp, rec, *frame, channel_factors(fp, rec, length_unit), options.cop_threshold);
     rec.force_plates.push_back(std::move(fp));
   }

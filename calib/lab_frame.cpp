@@ -39,6 +39,7 @@ void rotate_lab(Recording& rec, const Eigen::Matrix3d& R) {
   for (auto& m : rec.markers) m.position = Rf * m.position;  // NaN (missing) stays NaN
   for (auto& fp : rec.force_plates) {
     fp.corners = R * fp.corners;
+    fp.normal = R * fp.normal;
     fp.force = R * fp.force;
     fp.moment = R * fp.moment;
     fp.cop = R * fp.cop;

@@ -47,6 +47,7 @@ Recording parse_plate_table(std::string_view text, const std::string& name, doub
   const int plates = static_cast<int>((width - 1) / 6);
   for (int p = 0; p < plates; ++p) {
     ForcePlate fp;
+    fp.normal = Eigen::Vector3d::UnitZ();  // the table's lab frame is z up
     fp.force.resize(3, n);
     fp.cop.resize(3, n);
     fp.moment = Eigen::Matrix3Xd::Zero(3, n);
@@ -63,7 +64,7 @@ Recording parse_plate_table(std::string_view text, const std::string& name, doub
         fp.force(a, r) = row[1 + 6 * p + a];
         fp.cop(a, r) = row[4 + 6 * p + a];
       }
-      if (!(fp.force(2, r) > cop_threshold)) fp.cop.col(r).setConstant(NAN);
+      if (!(fp.normal_force(r) > cop_threshold)) fp.cop.col(r).setConstant(NAN);
     }
   }
   const double h = (rec.time[n - 1] - rec.time[0]) / static_cast<double>(n - 1);

@@ -122,17 +122,29 @@ struct Event {
 /// A force plate (C3D FORCE_PLATFORM), with its wrench computed from the analog
 /// channels at every analog sample. Outputs are the ground reaction on the
 /// subject (equal and opposite to the load applied to the plate), in the lab frame:
-/// for a person standing on a level plate in a z-up lab, force.z ≈ +body weight.
+/// for a person standing on the plate, normal·force ≈ +body weight (force.z in a
+/// z-up lab, force.y in a y-up one).
 struct ForcePlate {
   int type = 0;               ///< C3D plate type 1..4
   std::vector<int> channels;  ///< 0-based indices into Recording::analogs (6 for types 1, 2, 4; 8 for 3)
   Eigen::Matrix<double, 3, 4> corners = Eigen::Matrix<double, 3, 4>::Zero();  ///< m, lab frame, C3D order
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();                           ///< m, plate frame: FORCE_PLATFORM:ORIGIN
   Eigen::MatrixXd cal_matrix;  ///< type 4 only: [F; M] = cal_matrix * channels
+  /// Lab frame, unit: the plate's surface normal pointing up out of the surface, the
+  /// direction of a standing person's ground reaction; its "vertical". From the
+  /// corners (C3D: minus the plate's z axis, which points down into the plate);
+  /// +z for plates without corners (plate tables, plates built in memory).
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
 
   Eigen::Matrix3Xd force;   ///< N, lab frame, on the subject, per analog sample
   Eigen::Matrix3Xd moment;  ///< N·m, lab frame, free moment on the subject about the COP (NaN where COP is)
-  Eigen::Matrix3Xd cop;     ///< m, lab frame, centre of pressure; NaN while |Fz| < ForcePlateOptions threshold
+  Eigen::Matrix3Xd
+      cop;  ///< m, lab frame, centre of pressure; NaN while the normal force is below the threshold (C3D: in magnitude)
+
+  /// N, the force along `normal` at analog sample `s` (the vertical ground reaction).
+  double normal_force(Eigen::Index s) const { return normal.dot(force.col(s)); }
+  /// N, the largest normal_force over the samples (0 without samples).
+  double peak_normal_force() const { return force.cols() ? (normal.transpose() * force).maxCoeff() : 0.0; }
 };
 
 /// How a C3D file stored its data, so that writing it back reproduces it.

@@ -55,7 +55,7 @@ double mass_from_plates(const Recording& plates, double from, double to, double 
   for (Eigen::Index s = 0; s < samples; ++s) {
     const double t = t0 + static_cast<double>(s) / plates.analog_rate;
     if (t < from - 1e-9 || t > to + 1e-9) continue;
-    for (const auto& fp : plates.force_plates) sum += fp.force(2, s);
+    for (const auto& fp : plates.force_plates) sum += fp.normal_force(s);
     ++n;
   }
   if (n == 0)

@@ -29,7 +29,8 @@ namespace bodytwin::calib {
 double stature_from_head_markers(const Recording& trial, Eigen::Index frame, double floor_z = 0,
                                  const std::vector<std::string>& names = {"LFHD", "RFHD", "LBHD", "RBHD"});
 
-/// [kg] Mass from the plates' summed vertical force over [from, to] seconds
+/// [kg] Mass from the plates' summed vertical force (along each plate's
+/// normal, ForcePlate::normal_force) over [from, to] seconds
 /// (plates' clock) divided by `g`. Throws InputError when the span holds no
 /// sample or the force is not a plausible body weight (1–500 kg).
 double mass_from_plates(const Recording& plates, double from, double to, double g = 9.81);

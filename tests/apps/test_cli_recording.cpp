@@ -149,3 +149,25 @@ TEST(CliRecording, InspectReadsAC3DWithoutParameterGroups) {
   EXPECT_EQ(j["units"], "mm");
   EXPECT_TRUE(j["force_plates"].empty());
 }
+
+// In a y-up lab the peak vertical force is along each plate's normal: walking5
+// turned into a y-up lab reports the same peaks as the z-up original.
+TEST(CliRecording, InspectPeakVerticalForceInAYUpLab) {
+  const std::string dir = scratch_dir("cli_y_up");
+  const auto c = run_bodytwin("convert " + data("c3d/walking5.c3d") + " '" + dir + "/y_up.c3d' --rotate x:-90");
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  const auto o = nlohmann::json::parse(run_bodytwin("inspect " + data("c3d/walking5.c3d") + " --json").out);
+  const auto y = nlohmann::json::parse(run_bodytwin("inspect '" + dir + "/y_up.c3d' --json").out);
+  ASSERT_EQ(o["force_plates"].size(), 2u);
+  ASSERT_EQ(y["force_plates"].size(), 2u);
+  for (int p = 0; p < 2; ++p) {
+    const double peak = o["force_plates"][p]["peak_vertical_force_N"].get<double>();
+    EXPECT_GT(peak, 500.0) << "plate " << p + 1;
+    EXPECT_NEAR(y["force_plates"][p]["peak_vertical_force_N"].get<double>(), peak, 1e-6 * peak) << "plate " << p + 1;
+    EXPECT_NEAR(o["force_plates"][p]["normal"][2].get<double>(), 1.0, 1e-6);
+    EXPECT_NEAR(y["force_plates"][p]["normal"][1].get<double>(), 1.0, 1e-6);
+  }
+  const auto t = run_bodytwin("inspect '" + dir + "/y_up.c3d'");
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_NE(t.out.find("peak vertical force"), std::string::npos) << t.out;
+}

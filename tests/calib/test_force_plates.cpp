@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "calib/c3d.hpp"
+#include "calib/force_plate.hpp"
 #include "calib/opensim_table.hpp"
 
 using namespace bodytwin::calib;
@@ -104,4 +105,69 @@ TEST(ForcePlates, Walking5AgreesWithOpenSimsExtraction) {
   EXPECT_LT(worst_f, 1e-6);
   EXPECT_LT(worst_p, 1e-6);
   EXPECT_LT(worst_m, 1e-6);
+}
+
+// A y-up lab (as ezc3d's BTS.c3d: plates in the lab's x-z plane): the vertical
+// is each plate's upward surface normal, from its corners, not lab z.
+// walking5 turned into a y-up lab (y' = z, z' = -y) by rotating its plate
+// corners and recomputing the plates from the same analog channels must give
+// the same plates, rotated: forces and COPs R times the originals, normals
+// along +y, and the same vertical force.
+TEST(ForcePlates, YUpLabGivesRotatedPlatesAndTheSameVerticalForce) {
+  const Recording o = read_c3d(c3d("walking5.c3d"));
+  ASSERT_EQ(o.force_plates.size(), 2u);
+  Eigen::Matrix3d R;
+  R << 1, 0, 0, 0, 0, 1, 0, -1, 0;  // a quarter turn about x: lab y' = z, z' = -y
+  Recording r = o;
+  Parameter corners = *r.parameters.find("FORCE_PLATFORM", "CORNERS");
+  for (std::size_t i = 0; i + 2 < corners.numbers.size(); i += 3) {
+    const Eigen::Vector3d c = R * Eigen::Vector3d(corners.numbers[i], corners.numbers[i + 1], corners.numbers[i + 2]);
+    for (int a = 0; a < 3; ++a) corners.numbers[i + static_cast<std::size_t>(a)] = c[a];
+  }
+  r.parameters.set("FORCE_PLATFORM", corners);
+  r.force_plates.clear();
+  compute_force_plates(r, {}, unit_to_metres(o.source_units));
+  ASSERT_EQ(r.force_plates.size(), 2u);
+  for (std::size_t p = 0; p < 2; ++p) {
+    SCOPED_TRACE("plate " + std::to_string(p + 1));
+    const ForcePlate &a = o.force_plates[p], &b = r.force_plates[p];
+    EXPECT_NEAR((a.normal - Eigen::Vector3d::UnitZ()).norm(), 0, 1e-6) << "walking5's plates are level, z up";
+    EXPECT_NEAR((b.normal - Eigen::Vector3d::UnitY()).norm(), 0, 1e-6) << "y up after the turn";
+    EXPECT_NEAR((b.normal - R * a.normal).norm(), 0, 1e-12);
+    ASSERT_EQ(b.force.cols(), a.force.cols());
+    for (Eigen::Index s = 0; s < a.force.cols(); ++s) {
+      const Eigen::Vector3d f = R * a.force.col(s);
+      ASSERT_LE((b.force.col(s) - f).norm(), 1e-9 * f.norm() + 1e-12) << "sample " << s;
+      ASSERT_EQ(std::isnan(b.cop(0, s)), std::isnan(a.cop(0, s))) << "sample " << s;
+      if (std::isnan(a.cop(0, s))) continue;
+      const Eigen::Vector3d c = R * a.cop.col(s);
+      ASSERT_LE((b.cop.col(s) - c).norm(), 1e-9 * c.norm() + 1e-12) << "sample " << s;
+      ASSERT_NEAR(b.normal_force(s), a.normal_force(s), 1e-9 * std::abs(a.normal_force(s)) + 1e-12);
+    }
+    const double peak = a.peak_normal_force();
+    EXPECT_GT(peak, 500.0) << "N: a person steps on each plate";
+    EXPECT_NEAR(peak, a.force.row(2).maxCoeff(), 1e-6 * peak) << "in the z-up lab the vertical is z";
+    EXPECT_NEAR(b.peak_normal_force(), peak, 1e-9 * peak);
+    EXPECT_LT(b.force.row(2).maxCoeff(), 0.5 * peak) << "lab z of the y-up lab is horizontal";
+  }
+}
+
+// Every shipped C3D with plates is a z-up lab with level plates: the plates'
+// corners (C3D: plate z down into the plate, normal = -z) give the normal +z,
+// and the ground reaction on the subject points along it.
+TEST(ForcePlates, NormalsOfTheShippedPlatesPointUp) {
+  int plates = 0;
+  for (const char* f : {"walking5.c3d", "Gait.c3d", "sample01_Eb015pi.c3d", "sample02_pc_real.c3d",
+                        "sample02_DEC_INT.C3D", "sample02_sgi_int.c3d"}) {
+    SCOPED_TRACE(f);
+    const Recording r = read_c3d(c3d(f));
+    EXPECT_FALSE(r.force_plates.empty());
+    for (const auto& fp : r.force_plates) {
+      ++plates;
+      EXPECT_NEAR(fp.normal.norm(), 1.0, 1e-12);
+      EXPECT_GT(fp.normal.z(), 0.999);
+      EXPECT_GT(fp.peak_normal_force(), 500.0) << "N: a person on the plate, pushed up";
+    }
+  }
+  EXPECT_GE(plates, 12);
 }

@@ -8,6 +8,7 @@
 #include "calib/c3d.hpp"
 #include "calib/lab_frame.hpp"
 #include "calib/opensim_loads.hpp"
+#include "calib/trial_anthropometry.hpp"
 #include "core/error.hpp"
 
 namespace bodytwin::calib {
@@ -55,6 +56,8 @@ TEST(LabFrame, RotatingTheLabMovesMarkersPlatesAndTheirCorners) {
   for (size_t p = 0; p < o.force_plates.size(); ++p) {
     EXPECT_EQ(r.force_plates[p].force.row(1), o.force_plates[p].force.row(2));  // vertical force now along y
     EXPECT_EQ(r.force_plates[p].corners.row(1), o.force_plates[p].corners.row(2));
+    EXPECT_EQ(r.force_plates[p].normal, parse_lab_rotation("x:-90", "--rotate") * o.force_plates[p].normal);
+    EXPECT_GT(r.force_plates[p].normal.y(), 0.999) << "up is y now";
   }
   const Parameter* before = o.parameters.find("FORCE_PLATFORM", "CORNERS");
   const Parameter* after = r.parameters.find("FORCE_PLATFORM", "CORNERS");
@@ -66,6 +69,28 @@ TEST(LabFrame, RotatingTheLabMovesMarkersPlatesAndTheirCorners) {
                   r.markers[3].position.array().isNaN().count() ==
               o.markers[3].position.size());
   EXPECT_THROW(rotate_lab(r, Eigen::Matrix3d::Identity() * 2), InputError);
+}
+
+// The mass from the plates is their force along their normals: the same in a
+// y-up lab (walking5 turned so, and the C3D written and read back: the plates
+// recomputed from the rotated corners) as in the z-up original. Over 0.3 s of
+// single support on plate 1 the plates carry about one body weight.
+TEST(LabFrame, MassFromPlatesIsTheSameInAYUpLab) {
+  const Recording& o = walking5();
+  Recording y_up = o;
+  rotate_lab(y_up, parse_lab_rotation("x:-90", "--rotate"));  // z-up to y-up: z becomes y
+  const std::string bytes = c3d_bytes(y_up);
+  const Recording r = read_c3d_memory(bytes.data(), bytes.size(), "y_up.c3d");
+  ASSERT_EQ(r.force_plates.size(), 2u);
+  EXPECT_GT(r.force_plates[0].normal.y(), 0.999);
+  const ForcePlate& fp = o.force_plates[0];
+  Eigen::Index peak = 0;
+  fp.force.row(2).maxCoeff(&peak);
+  const double t = o.time[0] + static_cast<double>(peak) / o.analog_rate;
+  const double mass = mass_from_plates(o, t - 0.15, t + 0.15);
+  EXPECT_GT(mass, 40);
+  EXPECT_LT(mass, 120);
+  EXPECT_NEAR(mass_from_plates(r, t - 0.15, t + 0.15), mass, 1e-6 * mass);
 }
 
 TEST(OpenSimLoads, GroundReactionsInOpenSimsExternalLoadsLayout) {
