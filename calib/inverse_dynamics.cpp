@@ -66,13 +66,15 @@ std::vector<ContactPoint> contact_points(const Model& m) {
   return out;
 }
 
-/// The body whose contact point is nearest to `cop`, -1 if none within `max_distance`.
+/// The body whose contact point is nearest to `cop` on the plate's plane (normal
+/// `up`), -1 if none within `max_distance`.
 int nearest_body(const Data& data, const std::vector<ContactPoint>& points, const Eigen::Vector3d& cop,
-                 double max_distance) {
+                 const Eigen::Vector3d& up, double max_distance) {
   int best = -1;
   double best_d = max_distance;
   for (const auto& p : points) {
-    const double d = (point_position(data, p.body, p.local) - cop).head<2>().norm();  // on the floor plane
+    const Eigen::Vector3d v = point_position(data, p.body, p.local) - cop;
+    const double d = (v - up * up.dot(v)).norm();  // on the floor plane
     if (d < best_d) {
       best_d = d;
       best = p.body;
@@ -186,16 +188,17 @@ IdSummary inverse_dynamics(const Model& model, const std::vector<double>& time, 
       const long a = std::lround((time[r] - t0) * forces.analog_rate);
       if (a < 0 || a >= wrenches[p].rows()) continue;
       const Eigen::Matrix<double, 6, 1> w = wrenches[p].row(a).transpose();
-      if (!(w[5] > o.contact_force)) continue;
       const ForcePlate& fp = forces.force_plates[p];
+      const double up = fp.normal.dot(w.tail<3>());  // the plate's vertical force
+      if (!(up > o.contact_force)) continue;
       const Eigen::Vector3d cop = fp.cop.col(a);
-      const int body = std::isnan(cop.x()) ? -1 : nearest_body(data, points, cop, o.max_cop_distance);
+      const int body = std::isnan(cop.x()) ? -1 : nearest_body(data, points, cop, fp.normal, o.max_cop_distance);
       if (body < 0) {
         ++s.contacts[p].unassigned;
         continue;
       }
       f_ext[static_cast<size_t>(body)] += w;
-      carried += w[5];
+      carried += up;
       s.contacts[p].body = model.body_name[body];
       ++s.contacts[p].samples;
     }

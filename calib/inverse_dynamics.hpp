@@ -12,7 +12,7 @@
 ///   strike (Kristianslund, Krosshaug & van den Bogert 2012, J Biomech
 ///   45:666).
 /// - A plate sample is a contact when its force on the subject exceeds
-///   `contact_force` along the plate's normal (the lab's vertical here); it
+///   `contact_force` along the plate's upward normal (ForcePlate::normal); it
 ///   goes to the model body whose contact markers (`*HEEL_CONTACT`,
 ///   `*TOE_CONTACT`, else the body origin) are nearest to its centre of
 ///   pressure, if within `max_cop_distance`; otherwise it is left out and
@@ -39,7 +39,7 @@ namespace bodytwin::calib {
 struct IdOptions {
   double filter_hz = 6.0;  ///< cut-off of motion and plates [Hz]; 0 = no filtering
   int filter_order = 4;
-  double contact_force = 20.0;     ///< [N] vertical force above which a plate is in contact
+  double contact_force = 20.0;     ///< [N] force along the plate's normal above which it is in contact
   double max_cop_distance = 0.25;  ///< [m] COP to the nearest contact point of the body it is applied to
   std::string validate() const;
 };
