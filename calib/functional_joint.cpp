@@ -124,25 +124,6 @@ double rms_finite(const Eigen::VectorXd& r, int& count) {
 
 }  // namespace
 
-std::string to_string(JointMethod m) {
-  switch (m) {
-    case JointMethod::Score:
-      return "score";
-    case JointMethod::Sphere:
-      return "sphere";
-    case JointMethod::Sara:
-      return "sara";
-  }
-  return "score";
-}
-
-JointMethod parse_joint_method(const std::string& text, const std::string& what) {
-  if (text == "score") return JointMethod::Score;
-  if (text == "sphere") return JointMethod::Sphere;
-  if (text == "sara") return JointMethod::Sara;
-  throw InputError(what + ": '" + text + "' is not one of score, sphere, sara");
-}
-
 std::string FunctionalJointOptions::validate() const {
   if (bootstrap_samples < 0) return "bootstrap_samples must be >= 0";
   if (bootstrap_samples > kMaxBootstrapSamples)

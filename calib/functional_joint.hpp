@@ -20,17 +20,10 @@
 
 #include "calib/joint_centre.hpp"
 #include "calib/joint_centre_refine.hpp"
+#include "calib/joint_method.hpp"
 #include "calib/segment_pose.hpp"
 
 namespace bodytwin::calib {
-
-/// Estimator of the joint.
-enum class JointMethod { Score, Sphere, Sara };
-
-/// "score", "sphere" or "sara".
-std::string to_string(JointMethod m);
-/// Parses "score" | "sphere" | "sara"; throws InputError naming `what` otherwise.
-JointMethod parse_joint_method(const std::string& text, const std::string& what);
 
 /// Options of estimate_functional_joint.
 struct FunctionalJointOptions {

@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "calib/detail/yaml_keys.hpp"
-#include "calib/functional_joint.hpp"
+#include "calib/joint_method.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
