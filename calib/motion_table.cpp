@@ -9,9 +9,7 @@
 
 namespace bodytwin::calib {
 
-namespace {
-
-OpenSimTable parse_motion_csv(const std::string& text, const std::string& path) {
+OpenSimTable parse_motion_csv(std::string_view text, const std::string& path) {
   const auto lines = textio::split_lines(text);
   if (lines.empty()) throw ParseError(path, "empty; give the ik.csv that bodytwin ik writes");
   const auto head = textio::split_cells(lines[0], ',');
@@ -43,8 +41,6 @@ OpenSimTable parse_motion_csv(const std::string& text, const std::string& path) 
       t.values(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = cells[r * w + c + 1];
   return t;
 }
-
-}  // namespace
 
 OpenSimTable read_motion_table(const std::string& path) {
   return is_opensim_table_path(path) ? read_opensim_table(path) : parse_motion_csv(read_file(path), path);

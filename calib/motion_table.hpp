@@ -6,6 +6,7 @@
 /// held as an OpenSimTable (calib/opensim_table.hpp).
 
 #include <string>
+#include <string_view>
 
 #include "calib/opensim_table.hpp"
 #include "model/model.hpp"
@@ -16,6 +17,10 @@ namespace bodytwin::calib {
 /// the line for a missing `time` column, a short row or a cell that is not a
 /// number (NaN is allowed: a frame IK did not solve).
 OpenSimTable read_motion_table(const std::string& path);
+
+/// Parses the text of a motion CSV (`time,<dof>,...`); `source` names it in
+/// messages. Throws ParseError as read_motion_table does.
+OpenSimTable parse_motion_csv(std::string_view text, const std::string& source);
 
 /// The CSV text: `time,<label>,...`, one row per sample, numbers that read back exactly.
 std::string motion_csv_text(const OpenSimTable& motion);

@@ -13,8 +13,9 @@ std::string lower_case(std::string s) {
   return s;
 }
 
-CsvTable read_csv_table(const std::string& path) {
-  const std::string text = read_file(path);
+CsvTable read_csv_table(const std::string& path) { return parse_csv_table(read_file(path), path); }
+
+CsvTable parse_csv_table(std::string_view text, const std::string& path) {
   const auto lines = textio::split_lines(text);
   std::size_t first = 0;
   while (first < lines.size() && textio::trim(lines[first]).empty()) ++first;

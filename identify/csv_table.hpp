@@ -5,6 +5,7 @@
 /// or tab) is taken from the header row; blank lines are skipped.
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace bodytwin::identify::detail {
@@ -31,5 +32,7 @@ std::string lower_case(std::string s);
 
 /// Reads `path`; throws InputError for an empty file.
 CsvTable read_csv_table(const std::string& path);
+/// The table in `text`; `path` names it in messages.
+CsvTable parse_csv_table(std::string_view text, const std::string& path);
 
 }  // namespace bodytwin::identify::detail

@@ -84,8 +84,8 @@ RawChannels read_c3d_channels(const std::string& path, const DynamometerChannels
   return raw;
 }
 
-RawChannels read_csv_channels(const std::string& path, const DynamometerChannels& ch) {
-  const detail::CsvTable table = detail::read_csv_table(path);
+RawChannels read_csv_channels(const detail::CsvTable& table, const DynamometerChannels& ch) {
+  const std::string& path = table.path;
   const int ia = table.column(ch.angle, "choose one with --angle-channel");
   const int it = table.column(ch.torque, "choose one with --torque-channel");
   const int iv = ch.velocity.empty() ? -1 : table.column(ch.velocity, "choose one with --velocity-channel");
@@ -155,6 +155,24 @@ void add_holds(const DynamometerSession& s, const SegmentOptions& o, Eigen::Inde
     }
     k = e;
   }
+}
+
+/// The session of channels as a file stores them: units, signs and offset applied.
+DynamometerSession session_of(const std::string& path, const RawChannels& raw, const DynamometerChannels& ch,
+                              int min_samples) {
+  const std::string au = !ch.angle_unit.empty() ? ch.angle_unit : !raw.angle_unit.empty() ? raw.angle_unit : "deg";
+  const std::string tu = !ch.torque_unit.empty() ? ch.torque_unit : !raw.torque_unit.empty() ? raw.torque_unit : "Nm";
+  Eigen::VectorXd q = raw.angle * (ch.angle_sign * checked_factor(path, ch.angle, "angle", au));
+  q.array() -= ch.angle_offset;
+  Eigen::VectorXd tau = raw.torque * (ch.torque_sign * checked_factor(path, ch.torque, "torque", tu));
+  Eigen::VectorXd qdot;
+  if (raw.velocity.size()) {
+    const std::string vu = !ch.velocity_unit.empty()    ? ch.velocity_unit
+                           : !raw.velocity_unit.empty() ? raw.velocity_unit
+                                                        : "deg/s";
+    qdot = raw.velocity * (ch.angle_sign * checked_factor(path, ch.velocity, "velocity", vu));
+  }
+  return make_dynamometer_session(path, raw.rate, std::move(q), std::move(tau), ch, min_samples, std::move(qdot));
 }
 
 }  // namespace
@@ -234,23 +252,17 @@ DynamometerSession read_dynamometer_session(const std::string& path, const Dynam
   if (ext == "c3d") {
     raw = read_c3d_channels(path, ch);
   } else if (ext == "csv" || ext == "txt" || ext == "tsv") {
-    raw = read_csv_channels(path, ch);
+    raw = read_csv_channels(detail::read_csv_table(path), ch);
   } else {
     throw InputError(path + ": unknown dynamometer file type '." + ext + "'; expected .c3d or .csv");
   }
-  const std::string au = !ch.angle_unit.empty() ? ch.angle_unit : !raw.angle_unit.empty() ? raw.angle_unit : "deg";
-  const std::string tu = !ch.torque_unit.empty() ? ch.torque_unit : !raw.torque_unit.empty() ? raw.torque_unit : "Nm";
-  Eigen::VectorXd q = raw.angle * (ch.angle_sign * checked_factor(path, ch.angle, "angle", au));
-  q.array() -= ch.angle_offset;
-  Eigen::VectorXd tau = raw.torque * (ch.torque_sign * checked_factor(path, ch.torque, "torque", tu));
-  Eigen::VectorXd qdot;
-  if (raw.velocity.size()) {
-    const std::string vu = !ch.velocity_unit.empty()    ? ch.velocity_unit
-                           : !raw.velocity_unit.empty() ? raw.velocity_unit
-                                                        : "deg/s";
-    qdot = raw.velocity * (ch.angle_sign * checked_factor(path, ch.velocity, "velocity", vu));
-  }
-  return make_dynamometer_session(path, raw.rate, std::move(q), std::move(tau), ch, min_samples, std::move(qdot));
+  return session_of(path, raw, ch, min_samples);
+}
+
+DynamometerSession parse_dynamometer_csv(std::string_view text, const std::string& source,
+                                         const DynamometerChannels& ch, int min_samples) {
+  if (const std::string m = ch.validate(); !m.empty()) throw InputError(source + ": " + m);
+  return session_of(source, read_csv_channels(detail::parse_csv_table(text, source), ch), ch, min_samples);
 }
 
 std::string SegmentOptions::validate() const {

@@ -18,6 +18,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace bodytwin::identify {
@@ -53,6 +54,11 @@ struct DynamometerSession {
 /// unknown unit, constant angle, fewer than `min_samples` samples, non-finite values.
 DynamometerSession read_dynamometer_session(const std::string& path, const DynamometerChannels& channels = {},
                                             int min_samples = 50);
+
+/// Parses the text of a dynamometer CSV (the layout above) as
+/// read_dynamometer_session reads a .csv file; `source` names it in messages.
+DynamometerSession parse_dynamometer_csv(std::string_view text, const std::string& source,
+                                         const DynamometerChannels& channels = {}, int min_samples = 50);
 
 /// Builds a session from arrays (already in q/τ convention, SI), applying the
 /// same checks, filtering and resampling; `source` names it in messages.

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "identify/csv_table.hpp"
 #include "identify/inverse_dynamics_fit.hpp"
@@ -11,10 +12,15 @@
 namespace bodytwin::identify {
 
 MotionTrial read_inverse_dynamics_csv(const std::string& path, const std::string& dof, const MotionColumns& mc) {
+  return parse_inverse_dynamics_csv(read_file(path), path, dof, mc);
+}
+
+MotionTrial parse_inverse_dynamics_csv(std::string_view text, const std::string& path, const std::string& dof,
+                                       const MotionColumns& mc) {
   if (std::abs(mc.angle_sign) != 1 || std::abs(mc.torque_sign) != 1)
     throw InputError(path + ": angle and torque signs must be +1 or -1");
   if (!std::isfinite(mc.angle_offset)) throw InputError(path + ": the angle offset must be a finite number [rad]");
-  const detail::CsvTable table = detail::read_csv_table(path);
+  const detail::CsvTable table = detail::parse_csv_table(text, path);
   const std::string hint = "expected time [s], q_" + dof + " [rad], qdot_" + dof + " [rad/s] and tau_" + dof +
                            " [N*m] for DoF '" + dof + "'";
   const std::array<std::string, 4> names = {"time", "q_" + dof, "qdot_" + dof, "tau_" + dof};

@@ -28,6 +28,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "identify/dynamometer_fit.hpp"
@@ -68,6 +69,9 @@ struct MotionColumns {
 /// min_samples rows, or an angle range below min_range_rad.
 MotionTrial read_inverse_dynamics_csv(const std::string& path, const std::string& dof,
                                       const MotionColumns& columns = {});
+/// The same for CSV text; `source` names it in messages.
+MotionTrial parse_inverse_dynamics_csv(std::string_view text, const std::string& source, const std::string& dof,
+                                       const MotionColumns& columns = {});
 
 struct InverseDynamicsFitOptions {
   double max_activation = 1.0;          ///< a_max. Default 1.
