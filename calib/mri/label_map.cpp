@@ -74,13 +74,9 @@ double LabelMap::density(const std::string& tissue) const {
   return it->second;
 }
 
-LabelMap parse_label_map(const std::string& yaml, const std::string& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::Exception& e) {
-    throw ParseError(source, "line " + std::to_string(e.mark.line + 1) + ": " + e.msg);
-  }
+namespace {
+
+LabelMap parse_document(const YAML::Node& root, const std::string& source) {
   if (!root.IsMap()) throw ParseError(source, "expected a YAML mapping with 'labels:' at the top");
   LabelMap map;
   map.source = source;
@@ -169,6 +165,18 @@ LabelMap parse_label_map(const std::string& yaml, const std::string& source) {
     }
   }
   return map;
+}
+
+}  // namespace
+
+LabelMap parse_label_map(const std::string& yaml, const std::string& source) {
+  // yaml-cpp throws for what the checks above do not expect: a key that is a
+  // list or a map, a scalar where a map is read, ...
+  try {
+    return parse_document(YAML::Load(yaml), source);
+  } catch (const YAML::Exception& e) {
+    throw ParseError(source, (e.mark.is_null() ? "" : "line " + std::to_string(e.mark.line + 1) + ": ") + e.msg);
+  }
 }
 
 LabelIndex::LabelIndex(const LabelMap& map) {

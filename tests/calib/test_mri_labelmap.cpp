@@ -68,6 +68,15 @@ TEST(MriLabelMap, ErrorsNameTheEntry) {
             std::string::npos);
 }
 
+// yaml-cpp threw its own exceptions (not bodytwin errors) out of the parser
+// for a key that is a list and for a landmark that is a scalar.
+TEST(MriLabelMap, MalformedYamlShapesAreParseErrors) {
+  EXPECT_NE(error_of("[a]: 1").find("line 1"), std::string::npos);
+  EXPECT_NE(error_of("labels: {[1]: {segment: a, tissue: muscle}}").find("line 1"), std::string::npos);
+  EXPECT_NE(error_of("labels: {1: {segment: a, tissue: muscle}}\nlandmarks: {a: [1]}").find("line 2"),
+            std::string::npos);
+}
+
 TEST(MriRegistration, RecoversRigidMotionAndReportsResidual) {
   const Eigen::Matrix3d R = Eigen::AngleAxisd(1.1, Eigen::Vector3d(0.3, -1, 0.4).normalized()).toRotationMatrix();
   const Eigen::Vector3d t(0.2, -0.4, 1.0);
