@@ -222,6 +222,9 @@ LabelVolume parse_nifti(const std::string& bytes, const std::string& source, std
   if (!(vox_offset >= 348) || vox_offset != std::floor(vox_offset))
     throw ParseError(source,
                      "vox_offset " + std::to_string(vox_offset) + " is invalid (must be a whole number >= 352)");
+  if (vox_offset > static_cast<double>(bytes.size()))  // also keeps the conversion below in range
+    throw ParseError(source, "truncated: the voxels start at vox_offset " + std::to_string(vox_offset) +
+                                 " but the file has " + std::to_string(bytes.size()) + " bytes");
   const std::size_t offset = static_cast<std::size_t>(vox_offset);
   const std::size_t nvox = vol.size();
   const std::size_t need = offset + nvox * bpv;

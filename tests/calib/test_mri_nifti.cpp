@@ -185,5 +185,16 @@ TEST(MriNifti, CorruptAndUnsupportedFilesGiveClearErrors) {
   EXPECT_THROW(read_nifti(kTmp + "does-not-exist.nii"), InputError);
 }
 
+// Found by the NIfTI fuzzer: a vox_offset beyond the file (here 1.7e38) was
+// converted to a byte offset before the size check (undefined behaviour; a
+// value near 2^64 would have wrapped the check and read outside the file).
+TEST(MriNifti, AVoxelOffsetBeyondTheFileIsTruncation) {
+  std::string b = to_nifti(LabelVolume::zeros(2, 2, 2, Eigen::Vector3d::Constant(1e-3)), NiftiType::UInt8);
+  for (const float offset : {1.7014118e38f, 1.8446744e19f, 4096.0f}) {
+    poke<float>(b, 108, offset);
+    EXPECT_NE(error_of(b, "offset.nii").find("truncated: the voxels start at vox_offset"), std::string::npos) << offset;
+  }
+}
+
 }  // namespace
 }  // namespace bodytwin::mri
