@@ -354,8 +354,13 @@ void read_extension(const TiXmlElement* robot, Model& m, const std::string& sour
 Model parse_urdf(const std::string& xml, const std::string& source, const UrdfOptions& options,
                  std::vector<std::string>* warnings) {
   check_nesting(xml, source);
+  // TinyXML (here and inside urdfdom) steps over a UTF-8 lead byte's whole
+  // sequence without looking for the end of the text: a truncated sequence in
+  // the last bytes would make it read past the string. NULs after the text
+  // end it for TinyXML just the same and keep those reads inside the buffer.
+  const std::string padded = xml + std::string(4, '\0');
   TiXmlDocument doc;
-  doc.Parse(xml.c_str());
+  doc.Parse(padded.c_str());
   if (doc.Error())
     throw ParseError(source, "not well-formed XML at line " + std::to_string(doc.ErrorRow()) + ": " + doc.ErrorDesc());
   const TiXmlElement* robot = doc.FirstChildElement("robot");
@@ -369,7 +374,7 @@ Model parse_urdf(const std::string& xml, const std::string& source, const UrdfOp
     CaptureHandler capture;
     console_bridge::OutputHandler* previous = console_bridge::getOutputHandler();
     console_bridge::useOutputHandler(&capture);
-    urdf_model = urdf::parseURDF(xml);
+    urdf_model = urdf::parseURDF(padded);
     console_bridge::useOutputHandler(previous);
     messages = capture.messages;
     errors = capture.errors;

@@ -223,3 +223,14 @@ TEST(Urdf, DeeplyNestedXmlIsRefusedBeforeParsing) {
   for (int i = 0; i < 999; ++i) fine += "</a>";
   EXPECT_EQ(error_of(fine + "</robot>").find("nested"), std::string::npos);
 }
+
+// Found by the URDF fuzzer: TinyXML steps over a UTF-8 lead byte's whole
+// sequence, so a document ending in a truncated sequence (here the lead byte
+// of a 4-byte one) made it read past the end of the text, wherever the next
+// zero byte happened to be. Now a clear error (the elements are not closed).
+TEST(Urdf, ATruncatedUtf8SequenceAtTheEndIsAnError) {
+  for (const char* tail : {"\xf3", "\xf3 ", "\xe2\x82", "<a\xf3"}) {
+    const std::string text = std::string(kHeader) + "<robot name='r'><link name='a'/>" + tail;
+    EXPECT_NE(error_of(text).find("broken.urdf: not well-formed XML"), std::string::npos) << text;
+  }
+}
