@@ -21,6 +21,10 @@ namespace fs = std::filesystem;
 
 std::string num(double v) { return format_significant(v, 6); }
 
+/// Largest frame number accepted (11 days at 1 kHz); a larger one is a typo,
+/// and beyond 2^63 it would not even convert to a frame index.
+constexpr double kMaxFrame = 1e9;
+
 /// Reads one part of the file with the field path at hand for messages.
 class Reader {
  public:
@@ -67,8 +71,9 @@ class Reader {
     if (!n.IsSequence() || n.size() != 2)
       throw InputError(field(path) + ": expected [first, last] (0-based frame numbers, inclusive)");
     const double a = number(n[0], path + "[0]"), b = number(n[1], path + "[1]");
-    if (a < 0 || b < a || a != std::floor(a) || b != std::floor(b))
-      throw InputError(field(path) + ": [" + num(a) + ", " + num(b) + "] is not a frame range (0 <= first <= last)");
+    if (a < 0 || b < a || a != std::floor(a) || b != std::floor(b) || b > kMaxFrame)
+      throw InputError(field(path) + ": [" + num(a) + ", " + num(b) +
+                       "] is not a frame range (0 <= first <= last <= 1e9)");
     r.first = static_cast<long>(a);
     r.last = static_cast<long>(b);
     return r;

@@ -75,6 +75,14 @@ TEST(Subject, NonPhysicalValuesNameTheField) {
       std::string::npos);
 }
 
+// A frame number too large for any frame index (here 1e300) was converted
+// to one anyway (undefined behaviour).
+TEST(Subject, AFrameNumberBeyondAnyTrialIsRefused) {
+  EXPECT_NE(error_of(edited("frames: [10, 20]", "frames: [10, 1e300]"))
+                .find("static_trial.frames: [10, 1e+300] is not a frame range"),
+            std::string::npos);
+}
+
 TEST(Subject, UnknownKeysLandmarksAndSegmentsNameTheField) {
   EXPECT_NE(error_of(edited("mass_kg", "mass")).find("subject.yaml: subject.mass: unknown key"), std::string::npos);
   EXPECT_NE(error_of(std::string(kMinimal) + "dynamometr: []\n").find("subject.yaml: dynamometr: unknown key"),
