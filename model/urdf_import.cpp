@@ -145,6 +145,38 @@ void check_inertials(const TiXmlElement& robot, const std::string& source) {
   }
 }
 
+/// Refuses a link that is the child of two joints and joints that form a
+/// loop, before urdfdom sees them: urdfdom links a parent to its children by
+/// shared_ptr while it builds its tree, and when it then gives up (on another
+/// error) a loop built so far is never freed.
+void check_tree(const TiXmlElement& robot, const std::string& source) {
+  const auto link_of = [](const TiXmlElement& joint, const char* role) -> const char* {
+    const TiXmlElement* e = joint.FirstChildElement(role);
+    return e ? e->Attribute("link") : nullptr;
+  };
+  std::map<std::string, std::pair<std::string, std::string>> parent_of;  // child link -> (parent link, joint)
+  for (const TiXmlElement* j = robot.FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+    const char *parent = link_of(*j, "parent"), *child = link_of(*j, "child");
+    if (!parent || !child) continue;  // urdfdom names what is missing
+    const std::string name = j->Attribute("name") ? j->Attribute("name") : "";
+    const auto [at, fresh] = parent_of.emplace(child, std::make_pair(std::string(parent), name));
+    if (!fresh)
+      throw ParseError(source, "link '" + std::string(child) + "' is the child of joints '" + at->second.second +
+                                   "' and '" + name + "'; a URDF is a tree: give each link exactly one parent joint");
+  }
+  for (const auto& [start, up] : parent_of) {
+    std::string link = up.first;
+    for (std::size_t steps = 0; steps <= parent_of.size(); ++steps) {
+      if (link == start)
+        throw ParseError(source, "joint '" + up.second + "' closes a loop of joints through link '" + start +
+                                     "'; a URDF is a tree: give each link exactly one parent joint");
+      const auto it = parent_of.find(link);
+      if (it == parent_of.end()) break;
+      link = it->second.first;
+    }
+  }
+}
+
 std::mutex g_urdfdom_mutex;  // console_bridge's handler is process-global
 
 Eigen::Matrix3d rotation_of(const urdf::Rotation& q) {
@@ -366,6 +398,7 @@ Model parse_urdf(const std::string& xml, const std::string& source, const UrdfOp
   const TiXmlElement* robot = doc.FirstChildElement("robot");
   if (!robot) throw ParseError(source, "no <robot> element: this is not a URDF file");
   check_inertials(*robot, source);
+  check_tree(*robot, source);
 
   urdf::ModelInterfaceSharedPtr urdf_model;
   std::vector<std::string> messages, errors;
@@ -379,6 +412,19 @@ Model parse_urdf(const std::string& xml, const std::string& source, const UrdfOp
     messages = capture.messages;
     errors = capture.errors;
   }
+  // urdfdom links hold their children by shared_ptr, so a loop in the file
+  // (rejected below, or by the errors urdfdom reported) would keep its links
+  // alive: cut every link's child lists when leaving, whatever happens.
+  struct CutChildLists {
+    urdf::ModelInterface* model;
+    ~CutChildLists() {
+      if (!model) return;
+      for (auto& [name, link] : model->links_) {
+        link->child_links.clear();
+        link->child_joints.clear();
+      }
+    }
+  } cut{urdf_model.get()};
   if (!urdf_model || !errors.empty()) {
     std::string why = messages.empty() ? "urdfdom rejected it" : messages.back();
     if (urdf_model) {  // what urdfdom read as 0, and the element it was in
@@ -389,18 +435,6 @@ Model parse_urdf(const std::string& xml, const std::string& source, const UrdfOp
       if (c == '\n') c = ' ';
     throw ParseError(source, "invalid URDF: " + why);
   }
-  // urdfdom links hold their children by shared_ptr, so a loop in the file
-  // (rejected below) would keep its links alive: cut every link's child lists
-  // when leaving, whatever happens.
-  struct CutChildLists {
-    urdf::ModelInterface& model;
-    ~CutChildLists() {
-      for (auto& [name, link] : model.links_) {
-        link->child_links.clear();
-        link->child_joints.clear();
-      }
-    }
-  } cut{*urdf_model};
   Importer imp{*urdf_model, source, {}, warnings, Model(), {}, {}};
   int k = 0;
   for (const TiXmlElement* j = robot->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint"))

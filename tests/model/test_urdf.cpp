@@ -163,6 +163,13 @@ TEST(Urdf, JointLoopsAndTwoParentsAreRejectedNotWalkedForever) {
   const std::string two_parents = error_of(std::string(kHeader) + "<robot name='r'>" + links + joint("ab", "a", "b") +
                                            joint("ac", "a", "c") + joint("bc", "b", "c") + "</robot>");
   EXPECT_FALSE(two_parents.empty());
+  // Found by the URDF fuzzer: a loop with a malformed joint after it. urdfdom
+  // had linked the loop when it gave up on that joint, and never freed it (a
+  // leak under LeakSanitizer); the loop is now refused before urdfdom reads it.
+  const std::string leaky =
+      error_of(std::string(kHeader) + "<robot name='r'>" + links + joint("ab", "a", "b") + joint("bc", "b", "c") +
+               joint("ca", "c", "a") + "<joint name='z' type='fixed'><parent link='a'/></joint></robot>");
+  EXPECT_NE(leaky.find("broken.urdf: joint 'ca' closes a loop of joints through link 'a'"), std::string::npos) << leaky;
 }
 
 namespace {
