@@ -163,6 +163,13 @@ TEST(Urdf, JointLoopsAndTwoParentsAreRejectedNotWalkedForever) {
   const std::string two_parents = error_of(std::string(kHeader) + "<robot name='r'>" + links + joint("ab", "a", "b") +
                                            joint("ac", "a", "c") + joint("bc", "b", "c") + "</robot>");
   EXPECT_FALSE(two_parents.empty());
+  // Found by the URDF fuzzer: a loop with a malformed joint after it. urdfdom
+  // had linked the loop when it gave up on that joint, and never freed it (a
+  // leak under LeakSanitizer); the loop is now refused before urdfdom reads it.
+  const std::string leaky =
+      error_of(std::string(kHeader) + "<robot name='r'>" + links + joint("ab", "a", "b") + joint("bc", "b", "c") +
+               joint("ca", "c", "a") + "<joint name='z' type='fixed'><parent link='a'/></joint></robot>");
+  EXPECT_NE(leaky.find("broken.urdf: joint 'ca' closes a loop of joints through link 'a'"), std::string::npos) << leaky;
 }
 
 namespace {
@@ -222,4 +229,15 @@ TEST(Urdf, DeeplyNestedXmlIsRefusedBeforeParsing) {
   for (int i = 0; i < 999; ++i) fine += "<a>";  // 1000 with <robot>: the limit itself
   for (int i = 0; i < 999; ++i) fine += "</a>";
   EXPECT_EQ(error_of(fine + "</robot>").find("nested"), std::string::npos);
+}
+
+// Found by the URDF fuzzer: TinyXML steps over a UTF-8 lead byte's whole
+// sequence, so a document ending in a truncated sequence (here the lead byte
+// of a 4-byte one) made it read past the end of the text, wherever the next
+// zero byte happened to be. Now a clear error (the elements are not closed).
+TEST(Urdf, ATruncatedUtf8SequenceAtTheEndIsAnError) {
+  for (const char* tail : {"\xf3", "\xf3 ", "\xe2\x82", "<a\xf3"}) {
+    const std::string text = std::string(kHeader) + "<robot name='r'><link name='a'/>" + tail;
+    EXPECT_NE(error_of(text).find("broken.urdf: not well-formed XML"), std::string::npos) << text;
+  }
 }
