@@ -5,7 +5,8 @@
 /// while it writes there, so two runs on one folder cannot interleave their
 /// step folders and manifests: the second refuses in one line. The kernel
 /// releases the lock when the process ends, killed or not, so a stale lock
-/// file never blocks a later run.
+/// file never blocks a later run. The file stays empty: two runs of the same
+/// inputs leave identical folders.
 
 #include <string>
 
@@ -13,8 +14,8 @@ namespace bodytwin::pipeline {
 
 class FolderLock {
  public:
-  /// Locks `dir` (which must exist) or throws InputError naming the folder,
-  /// the process that holds it (as written in the lock file) and what to do.
+  /// Locks `dir` (which must exist) or throws InputError naming the folder
+  /// and what to do.
   explicit FolderLock(const std::string& dir);
   ~FolderLock();
   FolderLock(const FolderLock&) = delete;

@@ -225,7 +225,7 @@ TEST(PipelineEngine, ASecondRunOnAFolderInUseRefusesAndTheFirstFinishes) {
   const auto s = run_steps(steps, t.subject(), o);
   ASSERT_TRUE(s.success) << s.message;
   EXPECT_EQ(statuses(s), (V{"ran", "ran", "ran", "ran"}));
-  EXPECT_NE(refusal.find(o.out_dir + ": another bodytwin run is writing this output folder (pid "), std::string::npos)
+  EXPECT_NE(refusal.find(o.out_dir + ": another bodytwin run is writing this output folder; "), std::string::npos)
       << refusal;
   EXPECT_NE(refusal.find("give another output folder"), std::string::npos) << refusal;
   EXPECT_EQ(refusal.find('\n'), std::string::npos);
