@@ -66,9 +66,10 @@ void setup(CLI::App& app) {
   c->add_flag("--wait", o->batch.wait, "with --slurm: wait for the job to end, then print the summary");
   c->add_option("--partition", o->batch.partition, "with --slurm: partition (default: the cluster's)");
   c->footer(
-      "SUBJECTS.csv example:\n  id,subject\n  s01,s01/subject.yaml\n  s02,s02/subject.yaml\n"
-      "Example:\n  bodytwin batch cohort.csv -o out/cohort -j 2\n  bodytwin batch cohort.csv -o out/cohort --slurm "
-      "--wait");
+      "SUBJECTS.csv example (data/subjects/cohort.csv; paths relative to the CSV):\n  id,subject\n"
+      "  sample,../sample_subject/subject.yaml\n  walking5,walking5.yaml\n"
+      "Example:\n  bodytwin batch data/subjects/cohort.csv -o out/cohort -j 2\n"
+      "  bodytwin batch data/subjects/cohort.csv -o out/cohort --slurm --wait");
   c->callback([o] { run(*o); });
 }
 

@@ -104,10 +104,11 @@ void setup(CLI::App& app) {
       "The hands then hold m (g - a) through the object's path, a from the filtered path; the summary\n"
       "reports when each load was carried and its peak force.\n"
       "Examples:\n"
-      "  bodytwin id --model out/scaling/model.urdf --motion out/ik/ik.csv --forces data/c3d/walking5.c3d "
-      "-o out/id\n"
-      "  bodytwin id --model stoop1.urdf --motion out/ik/ik.csv --plates stoop1_F1Cop1F2Cop2_2D.csv \\\n"
-      "      --plates-offset -12.4 --loads stoop1_box.yaml -o out/id");
+      "  bodytwin id --model out/walking5/model.urdf --motion out/walking5/ik/ik.csv --forces data/c3d/walking5.c3d "
+      "-o out/walking5/id\n"
+      "  bodytwin id --model out/stoop1.urdf --motion out/stoop1/ik/ik.csv \\\n"
+      "      --plates data/lifting2017/mocap/stoop1_F1Cop1F2Cop2_2D.csv --plates-offset -12.4 \\\n"
+      "      --loads data/lifting2017/mocap/stoop1_box.yaml -o out/stoop1/id");
   c->callback([o] { run(*o); });
 }
 

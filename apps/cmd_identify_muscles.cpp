@@ -163,10 +163,11 @@ void setup(CLI::App& app) {
       "--angle-offset-deg and --torque-sign map the file's angles onto flexion-positive q). The pair DOF.extensor /\n"
       "DOF.flexor (start and "
       "prior: --set's JOINT_extension / JOINT_flexion) gets the smallest strength that produces every torque with\n"
-      "activation <= 1 and passive <= required torque; writes muscles.json (SE null where the motion does not\n"
-      "identify a value) and inverse_dynamics.svg (required vs producible torque, activation over time). Example:\n"
-      "  bodytwin identify-muscles --subject data/sample_subject/subject.yaml --joint knee \\\n"
-      "      --inverse-dynamics stoop1.csv stoop2.csv -o out/identify-motion");
+      "activation <= 1 and passive <= required torque; writes muscles.json (each value's posterior SE and\n"
+      "the identifiability test that decided its source) and inverse_dynamics.svg (required vs producible torque, "
+      "activation over time). Example:\n"
+      "  bodytwin identify-muscles --subject data/subjects/walking5.yaml --joint knee \\\n"
+      "      --inverse-dynamics out/walking5/id/id.csv -o out/walking5/identify");
   c->callback([o] { run(*o); });
 }
 

@@ -129,9 +129,9 @@ void setup(CLI::App& app) {
       "there is moved in its body's frame onto the measured position (sagittal: in x and z). The placed model\n"
       "is written as OUT/model.urdf: give it to bodytwin id.\n"
       "Examples:\n"
-      "  bodytwin ik --model out/scaling/model.urdf --trial data/c3d/walking5.c3d -o out/ik\n"
-      "  bodytwin ik --model stoop1.urdf --trial data/lifting2017/mocap/stoop1_t169_f620f800_2D.c3d \\\n"
-      "      --plane sagittal --place-markers 0 -o out/ik");
+      "  bodytwin ik --model out/walking5/model.urdf --trial data/c3d/walking5.c3d -o out/walking5/ik\n"
+      "  bodytwin ik --model out/stoop1.urdf --trial data/lifting2017/mocap/stoop1_t169_f620f800_2D.c3d \\\n"
+      "      --plane sagittal --place-markers 0 -o out/stoop1/ik");
   c->callback([o] { run(*o); });
 }
 

@@ -236,9 +236,10 @@ void setup(CLI::App& app) {
       "Output: centre in the parent and child segment frames (origin at the reference marker centroid, axes = lab\n"
       "axes at the reference: --static trial or the first fully visible frame) and mean lab position, in mm.\n"
       "Example:\n"
-      "  bodytwin joint-centre --trial FunctionalLHip.c3d --parent LASI,RASI,LPSI,RPSI \\\n"
+      "  bodytwin joint-centre --trial data/functional/FunctionalLHip.c3d --parent LASI,RASI,LPSI,RPSI \\\n"
       "      --child LF01,LF02,LF03,LF04,LF05 --method score -o out/hip\n"
-      "  bodytwin joint-centre --trial knee.trc --parent T1,T2,T3,T4 --child S1,S2,S3 --method sara --json");
+      "  bodytwin joint-centre --trial data/functional/FunctionalLHip.c3d --parent LASI,RASI,LPSI,RPSI \\\n"
+      "      --child LF01,LF02,LF03,LF04,LF05 --method sphere --json");
   cmd->callback([o] { run(*o); });
 }
 

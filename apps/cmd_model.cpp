@@ -147,7 +147,9 @@ void setup(CLI::App& app) {
       ->capture_default_str();
   ci->add_flag("--json", info->json,
                "print JSON (keys: name, nv, dof_names, bodies, total_mass_kg, markers, segments, groups)");
-  ci->footer("Example:\n  bodytwin model info out/model.urdf\n  bodytwin model info robot.urdf --base floating --json");
+  ci->footer(
+      "Example:\n  bodytwin model info out/walking5/model.urdf\n  bodytwin model info data/urdf/r2d2.urdf --base "
+      "floating --json");
   ci->callback([info] { run_info(*info); });
 
   auto tpl = std::make_shared<TemplateOptions>();
@@ -172,7 +174,8 @@ void setup(CLI::App& app) {
       "frame, over the floor at z = 0, against their height in the template; mass from the plates' vertical\n"
       "force (along each plate's surface normal) over quiet standing.\n"
       "Examples:\n  bodytwin model template -o out/template.urdf --stature 1.80 --mass 82\n"
-      "  bodytwin model template -o stoop1.urdf --stature-from data/lifting2017/mocap/stoop1_t169_f620f800_2D.c3d \\\n"
+      "  bodytwin model template -o out/stoop1.urdf --stature-from data/lifting2017/mocap/stoop1_t169_f620f800_2D.c3d "
+      "\\\n"
       "      --mass-from data/lifting2017/mocap/stoop1_F1Cop1F2Cop2_2D.csv");
   ct->callback([tpl] { run_template(*tpl); });
 }

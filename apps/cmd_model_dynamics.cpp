@@ -83,8 +83,8 @@ void setup(CLI::App& app) {
       "(with --tau); values in SI units in the DoF order of `bodytwin model info FILE --json`.\n"
       "Gravity is -9.81 m/s² along world z.\n"
       "Example:\n"
-      "  bodytwin model dynamics arm.urdf --q 0.1,0.2 --qdot 0,0 --qddot 1,0\n"
-      "  bodytwin model dynamics arm.urdf --q -0.1,0.2 --qdot 0,0 --tau 0,0");
+      "  bodytwin model dynamics data/urdf/two_link_arm.urdf --q 0.1,0.2 --qdot 0,0 --qddot 1,0\n"
+      "  bodytwin model dynamics data/urdf/two_link_arm.urdf --q -0.1,0.2 --qdot 0,0 --tau 0,0");
   c->callback([o] {
     if (o->qddot.empty() == o->tau.empty())
       throw InputError("model dynamics: give exactly one of --qddot (inverse dynamics) or --tau (forward dynamics)");

@@ -185,7 +185,8 @@ void setup(CLI::App& app) {
       "Angles follow Anderson 2007: hip/knee flexion and ankle dorsiflexion positive.\n"
       "Example:\n  bodytwin muscle eval --set anderson2007 --muscle hip_extension --mass 80 --height 1.8 \\\n"
       "      --q 0.9 --qdot -2 --activation 1\n"
-      "  bodytwin muscle eval --from out/model.muscles.json --muscle knee_flexion_r.extensor --q 1 --torque -100");
+      "  bodytwin muscle eval --from out/walking5/model.muscles.json --muscle knee_flexion_r.extensor --q 1 --torque "
+      "-100");
   ce->callback([ev] { run_eval(*ev); });
 
   auto pl = std::make_shared<PlotOptions>();
@@ -216,7 +217,8 @@ void setup(CLI::App& app) {
       "With --urdf the subject's mass is the model's total mass (--mass overrides it); a URDF does not\n"
       "record stature, so give --height.\n"
       "Example:\n  bodytwin muscle set --mass 80 --height 1.8 -o out/muscles.json\n"
-      "  bodytwin muscle set --height 1.8 --urdf out/model.urdf   # writes out/model.muscles.json");
+      "  bodytwin muscle set --height 1.77 --urdf out/walking5/model.urdf   # writes out/walking5/model.muscles.json\n"
+      "  bodytwin muscle set --height 1.73 --urdf out/stoop1.urdf   # writes out/stoop1.muscles.json");
   cs->callback([st, cs] {
     st->mass_given = cs->count("--mass") > 0;
     st->height_given = cs->count("--height") > 0;

@@ -193,16 +193,16 @@ void setup(CLI::App& app) {
       "ankle_spring_r_torque_Nm), <segment>_fx_N/_fz_N/_my_Nm (lifting; e.g. exo_trunk_frame_fx_N), and\n"
       "their peaks under report.exo.device_peaks in design.json.\n"
       "Example:\n"
-      "  bodytwin optimize-exo --model out/model.urdf --muscles out/model.muscles.json \\\n"
+      "  bodytwin optimize-exo --model out/walking5/model.urdf --muscles out/walking5/model.muscles.json \\\n"
       "      --task lifting --exo back-spring --box-mass 15 -o out/exo\n"
-      "  bodytwin optimize-exo --model out/model.urdf --muscles out/model.muscles.json \\\n"
+      "  bodytwin optimize-exo --model out/walking5/model.urdf --muscles out/walking5/model.muscles.json \\\n"
       "      --attachment compliant --cuff-stiffness 5000 -o out/exo_strap\n"
       "Walking (--task walking --exo ankle-spring) writes the same trajectories/solver/design files\n"
       "(design: ankle spring stiffness [N·m/rad], rest angle [rad], peak ankle moments [N·m]) and\n"
       "OUT/ankle_figure2_{no_exo,exo}.svg, ankle_moment.svg (predict/walking_study.hpp):\n"
-      "  bodytwin optimize-exo --model out/model.urdf --muscles out/model.muscles.json \\\n"
+      "  bodytwin optimize-exo --model out/walking5/model.urdf --muscles out/walking5/model.muscles.json \\\n"
       "      --task walking --exo ankle-spring --speed 1.2 -o out/walk\n"
-      "  bodytwin optimize-exo --model out/model.urdf --muscles out/model.muscles.json \\\n"
+      "  bodytwin optimize-exo --model out/walking5/model.urdf --muscles out/walking5/model.muscles.json \\\n"
       "      --task walking --exo hip-spring -o out/walk_hip");
   c->callback([o, c] {
     o->intervals_given = c->count("--intervals") > 0;

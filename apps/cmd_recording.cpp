@@ -277,7 +277,7 @@ void setup(CLI::App& app) {
       "Processing order: gap filling, filtering, resampling. CSV layout: see calib/csv_markers.hpp (metres).\n"
       "Example:\n  bodytwin convert data/c3d/walking5.c3d out/walking5.trc --fill-gaps 10 --filter 6\n"
       "  bodytwin convert data/c3d/walking5.c3d out/walking5_grf.mot --rotate x:-90   (OpenSim external loads)\n"
-      "  bodytwin convert trial.c3d trial.csv --cluster LASI,RASI,LPSI,RPSI --resample 100");
+      "  bodytwin convert data/c3d/walking5.c3d out/walking5.csv --cluster LASI,RASI,LPSI,RPSI --resample 100");
   cc->callback([cv] { run_convert(*cv); });
 }
 

@@ -82,7 +82,7 @@ void setup(CLI::App& app) {
             "\nA step marked (with KEY) runs only when the subject file has KEY.\n"
             "A rerun redoes only steps whose inputs, settings or upstream outputs changed.\n"
             "Example:\n  bodytwin run data/sample_subject/subject.yaml -o out/sample\n"
-            "  bodytwin run subject.yaml -o out/s01 --force --json");
+            "  bodytwin run data/subjects/walking5.yaml -o out/walking5_run --force --json");
   c->callback([o] { run(*o); });
 }
 

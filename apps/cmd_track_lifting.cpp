@@ -181,8 +181,8 @@ void setup(CLI::App& app) {
       "OUT/tracking.svg (measured vs tracked angles). Exits 1 unless IPOPT reports success.\n"
       "Strength is not identifiable from kinematics (see ocp/README.md): expect it flagged.\n"
       "Example:\n"
-      "  bodytwin track-lifting --model out/model.urdf --muscles out/model.muscles.json \\\n"
-      "      --motion qIK_stoop1_2D.csv --exo back-spring -o out/track");
+      "  bodytwin track-lifting --model out/stoop1.urdf --muscles out/stoop1.muscles.json \\\n"
+      "      --motion data/lifting2017/ik/qIK_stoop1_2D.csv --exo back-spring -o out/stoop1/track");
   c->callback([o] { run(*o); });
 }
 

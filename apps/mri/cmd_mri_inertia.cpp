@@ -234,9 +234,10 @@ void setup(CLI::App& app) {
   c->footer(
       "Units: JSON/CSV in SI (m, m^3, kg, kg*m^2); scanner frame = the NIfTI world frame.\n"
       "Examples:\n"
-      "  bodytwin mri-inertia --labels seg.nii.gz --map labels.yaml -o out/mri\n"
-      "  bodytwin mri-inertia --labels slices/ --spacing-mm 0.8,0.8,2 --map labels.yaml --model out/model.urdf -o "
-      "out/mri\n"
+      "  bodytwin mri-inertia --labels data/sample_subject/mri/labels.nii.gz \\\n"
+      "      --map data/sample_subject/mri/label_map.yaml -o out/mri\n"
+      "  bodytwin mri-inertia --labels data/sample_subject/mri/labels.nii.gz \\\n"
+      "      --map data/sample_subject/mri/label_map.yaml --model out/scale/model.urdf -o out/mri_merged\n"
       "  bodytwin mri-inertia --subject data/sample_subject/subject.yaml -o out/mri");
   c->callback([o] { run(*o); });
 }
