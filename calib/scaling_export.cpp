@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "core/atomic_file.hpp"
@@ -122,16 +123,30 @@ std::string model_svg(const ScaledSubject& sc) {
   const Model& m = sc.model;
   Data d(m);
   forward_kinematics(m, d, Eigen::VectorXd::Zero(m.nv()));
-  // Segment lines: every massive body's origin joined to its parent segment's origin.
+  // Segment lines: every massive body's origin joined to its parent segment's
+  // origin; a segment no other segment hangs from (head, hands, feet) is drawn
+  // its own length from its origin through its centre of mass, so the figure
+  // reaches the vertex and the soles instead of ending at the neck and ankles.
   std::vector<double> y, z;
   auto origin = [&](int body) { return body_pose(d, body).p; };
-  for (const auto& s : m.segments) {
-    int p = m.parent[s.body];
+  auto segment_parent = [&](int body) {
+    int p = m.parent[body];
     while (p >= 0 && !(m.I[p].m > 0)) p = m.parent[p];
-    if (p < 0) continue;
-    const Eigen::Vector3d a = origin(p), b = origin(s.body);
+    return p;
+  };
+  std::set<int> parents;
+  for (const auto& s : m.segments) parents.insert(segment_parent(s.body));
+  auto line = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
     y.insert(y.end(), {a.y(), b.y(), std::nan("")});
     z.insert(z.end(), {a.z(), b.z(), std::nan("")});
+  };
+  for (const auto& s : m.segments) {
+    if (const int p = segment_parent(s.body); p >= 0) line(origin(p), origin(s.body));
+    if (parents.count(s.body)) continue;
+    const auto X = body_pose(d, s.body);
+    const Eigen::Vector3d towards_com = X.R * m.I[s.body].com();
+    for (const auto& r : sc.segments)
+      if (r.segment == s.name && towards_com.norm() > 0) line(X.p, X.p + r.length * towards_com.normalized());
   }
   std::vector<double> my, mz;
   for (const auto& mk : m.markers) {
@@ -140,8 +155,7 @@ std::string model_svg(const ScaledSubject& sc) {
     mz.push_back(p.z());
   }
   const double half = 0.35 * sc.dims.stature;  // arms and hands fit at q = 0
-  SvgPlot plot("Scaled model, front view at q = 0 (" + std::to_string(sc.default_segments.size()) +
-                   " segment lengths are defaults)",
+  SvgPlot plot("Front view at q = 0, " + std::to_string(sc.default_segments.size()) + " default lengths",
                "y (left) [m]", "z (up) [m]");
   plot.add_line(y, z, "segments (joint centre to joint centre)");
   plot.add_points(my, mz, "markers");

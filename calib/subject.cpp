@@ -245,7 +245,7 @@ SubjectDescription parse_subject(const std::string& yaml_text, const std::string
     }
 
     if (const YAML::Node mri = root["mri"]) {
-      r.only_keys(mri, "mri", {"labels", "label_map", "clean", "total_mass"});
+      r.only_keys(mri, "mri", {"labels", "label_map", "clean", "total_mass", "provenance"});
       s.mri = MriSpec{r.path_of(r.require(mri, "labels", "mri"), "mri.labels"),
                       r.path_of(r.require(mri, "label_map", "mri"), "mri.label_map")};
       if (const YAML::Node clean = mri["clean"]; clean && !YAML::convert<bool>::decode(clean, s.mri->clean))

@@ -46,7 +46,10 @@ std::string exoskeleton_section(const ReportData& d) {
       << num_cell(d, file, p + "/peak_interaction_force_N", 1) << num_cell(d, file, p + "/peak_exo_torque_Nm", 1)
       << "</tr>\n";
   }
-  h << "</table>\n" << inline_plots(d, "exoskeleton", "");
+  h << "</table>\n<p class=\"note\">objective: the effort the prediction minimises, the time integral over the "
+       "motion of the squared muscle activations summed over the muscles (activations are 0..1, so the unit is "
+       "seconds); lower means less muscular effort for the same task.</p>\n"
+    << inline_plots(d, "exoskeleton", "");
   return h.str();
 }
 

@@ -120,6 +120,12 @@ std::string muscle_section(const ReportData& d) {
   return h.str();
 }
 
+std::string provenance_note(const ReportData& d, const std::string& step) {
+  const json::json_pointer p("/provenance/" + step);
+  if (!d.subject.contains(p) || !d.subject.at(p).is_string()) return "";
+  return "<p class=\"bad\">Data: " + xml_escape(d.subject.at(p).get<std::string>()) + "</p>\n";
+}
+
 std::string identification_section(const ReportData& d) {
   const std::string file = "muscle_identification/muscles.json";
   const json* j = output(d, file);
@@ -127,6 +133,7 @@ std::string identification_section(const ReportData& d) {
   const json& id = (*j)["identification"];
   const bool motion = id.value("method", "") == "inverse_dynamics";
   std::ostringstream h;
+  h << provenance_note(d, "muscle_identification");
   h << "<p>Fitted to " << xml_escape(id.value("data_source", ""))
     << " (Ceres: " << xml_escape(id["ceres"].value("status", "")) << ", " << id["ceres"].value("iterations", 0)
     << " iterations). ";
@@ -223,13 +230,20 @@ std::string segment_section(const ReportData& d) {
     << " segments. Centre of mass (COM) and inertia about the COM are in the segment frame (x anterior, y left, z up "
        "at "
        "the neutral pose; origin at the proximal joint centre).</p>\n";
-  h << "<table><tr><th>segment</th><th>mass [kg]</th><th>COM x [m]</th><th>COM y [m]</th><th>COM z [m]</th>"
+  h << "<table><tr><th>segment</th><th>length [m]</th><th>mass [kg]</th><th>COM x [m]</th><th>COM y [m]</th><th>COM z "
+       "[m]</th>"
        "<th>I<sub>xx</sub> [kg&middot;m&sup2;]</th><th>I<sub>yy</sub></th><th>I<sub>zz</sub></th><th>source</th>"
        "<th>&Delta; mass vs De Leva [kg]</th></tr>\n";
   const json& segs = (*m)["segments"];
   for (size_t i = 0; i < segs.size(); ++i) {
     const std::string p = "/segments/" + std::to_string(i);
-    h << "<tr><td>" << xml_escape(segs[i].value("name", "")) << "</td>" << num_cell(d, file, p + "/mass_kg", 3);
+    // The length the scaling gave the segment (joint centre to joint centre, or its stated default).
+    std::string length = "<td class=\"num\">&ndash;</td>";
+    for (size_t k = 0; base && base->contains("segments") && k < (*base)["segments"].size(); ++k)
+      if ((*base)["segments"][k].value("segment", "") == segs[i].value("name", ""))
+        length = num_cell(d, "scaling/segments.json", "/segments/" + std::to_string(k) + "/length_m/value", 3);
+    h << "<tr><td>" << xml_escape(segs[i].value("name", "")) << "</td>" << length
+      << num_cell(d, file, p + "/mass_kg", 3);
     for (int k = 0; k < 3; ++k) h << num_cell(d, file, p + "/com_m/" + std::to_string(k), 4);
     for (int k = 0; k < 3; ++k)
       h << num_cell(d, file, p + "/inertia_com_kgm2/" + std::to_string(k) + "/" + std::to_string(k), 5);
@@ -253,6 +267,7 @@ std::string mri_section(const ReportData& d) {
   const json* segs = output(d, seg_file);
   if (!merge || !segs) return "";
   std::ostringstream h;
+  h << provenance_note(d, "mri_inertia");
   h << "<p>Segments measured in the scan (" << xml_escape((*segs).value("volume", "")) << ", label map "
     << xml_escape((*segs).value("label_map", "")) << ") replace the De Leva values of the model segment of the same "
     << "name when their landmarks registered them into the segment frame.</p>\n";

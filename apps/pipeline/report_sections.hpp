@@ -23,6 +23,10 @@ std::string view_section(const ReportData& d);
 std::string exoskeleton_section(const ReportData& d);  ///< report_exoskeleton.cpp
 std::string motion_section(const ReportData& d);       ///< report_motion.cpp
 
+/// The subject file's `provenance` note of a step's data (mri.provenance,
+/// muscle_identification.provenance) as a highlighted line, "" without one.
+std::string provenance_note(const ReportData& d, const std::string& step);
+
 /// The step SVGs "STEP/PREFIX*.svg" (name order) inlined in a <div class="plots">
 /// (XML declarations removed); "" if there are none.
 std::string inline_plots(const ReportData& d, const std::string& step, const std::string& prefix);

@@ -30,6 +30,15 @@ Step report_step() {
                    {"stature_m", subj.stature_m},
                    {"sex", sex_name(subj.sex)},
                    {"subject_file", fs::path(subj.path).filename().string()}};
+    // Where the scan and the muscle data come from, shown beside their results
+    // (another person's data must say so where it is used).
+    for (const auto& [step, key] : {std::pair<const char*, const char*>{"mri_inertia", "mri.provenance"},
+                                    {"muscle_identification", "muscle_identification.provenance"}}) {
+      const YAML::Node n = subj.node(key);
+      if (!n.IsDefined() || n.IsNull()) continue;
+      if (!n.IsScalar()) throw InputError(subj.path + ": " + key + ": give the data's origin as one line of text");
+      in.settings["provenance"][step] = n.as<std::string>();
+    }
     return in;
   };
   s.run = [after = s.after](StepContext& ctx) {

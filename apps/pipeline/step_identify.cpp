@@ -74,7 +74,8 @@ const std::set<std::string> kKeys = {"joint",
                                      "prior_weight",
                                      "torque_sd",
                                      "fix",
-                                     "max_iterations"};
+                                     "max_iterations",
+                                     "provenance"};
 
 std::string field(const SubjectFile& subj, const std::string& key) {
   return subj.path + ": " + kSection + (key.empty() ? "" : "." + key);
@@ -204,8 +205,8 @@ StepInputs declare(const SubjectFile& subj) {
   // inputs, not their names) and what the priors are scaled by.
   in.settings = {
       {"mass_kg", subj.mass_kg}, {"stature_m", subj.stature_m}, {"sex", subj.sex == Sex::Male ? "male" : "female"}};
-  for (const auto& key : kKeys)
-    if (key != "dynamometer" && key != "inverse_dynamics")
+  for (const auto& key : kKeys)  // provenance is a note for the report, not a setting of the fit
+    if (key != "dynamometer" && key != "inverse_dynamics" && key != "provenance")
       in.settings[key] = subj.canonical(std::string(kSection) + "." + key);
   if (from_motion_step(subj)) in.settings["inverse_dynamics"] = "motion";  // its files enter as the upstream digest
   const YAML::Node dyn = subj.node(std::string(kSection) + ".dynamometer");

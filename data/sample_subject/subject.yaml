@@ -56,6 +56,7 @@ functional_trials:
 mri:
   labels: mri/labels.nii.gz
   label_map: mri/label_map.yaml
+  provenance: "DEMONSTRATION ONLY: another person's CT (TotalSegmentator example), not this subject's"
 
 # Muscle identification (`bodytwin run`'s muscle_identification step,
 # apps/pipeline/step_identify.cpp): the right knee extensor/flexor pair fitted
@@ -65,6 +66,7 @@ mri:
 # angle/torque signs and offset). With motion data instead:
 #   inverse_dynamics: [lift.csv]   # columns time, q_knee_flexion_r, qdot_..., tau_... (s, rad, rad/s, N*m)
 muscle_identification:
+  provenance: "DEMONSTRATION ONLY: c3d.org sample 35, another person's isokinetic test, not this subject's"
   joint: knee
   side: right
   dynamometer:

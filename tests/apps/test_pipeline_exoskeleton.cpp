@@ -64,6 +64,7 @@ TEST(PipelineExoskeleton, IsOptimizeExoOnTheExportedModelAndRerunsOnlyForItsSett
   // The report shows the design and the lumbar-moment plot.
   const std::string html = slurp(subj.out + "/report/report.html");
   EXPECT_NE(html.find("<section id=\"exoskeleton\">"), std::string::npos);
+  EXPECT_NE(html.find("objective: the effort the prediction minimises, the time integral"), std::string::npos);
   EXPECT_NE(html.find("data-src=\"exoskeleton/lumbar_moment.svg\""), std::string::npos);
   EXPECT_NE(html.find("exoskeleton/design.json#/values/back_spring.stiffness/value"), std::string::npos);
 

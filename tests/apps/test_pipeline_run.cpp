@@ -146,6 +146,14 @@ TEST(PipelineRun, ReportNumbersEqualTheJsonOutputs) {
   }
   EXPECT_GE(checked, 16 * 7);  // the segment table at least
   for (const auto& f : bodytwin::testing::sample_subject_report_sources(true)) EXPECT_TRUE(sources.count(f)) << f;
+  // The sample's scan and dynamometer session are other people's: the
+  // subject file's provenance notes stand beside those results.
+  const auto mri = html.find("<p class=\"bad\">Data: DEMONSTRATION ONLY: another person");
+  const auto dyn = html.find("<p class=\"bad\">Data: DEMONSTRATION ONLY: c3d.org sample 35");
+  EXPECT_NE(mri, std::string::npos);
+  EXPECT_NE(dyn, std::string::npos);
+  EXPECT_LT(html.rfind("id=\"mri\"", mri), mri);
+  EXPECT_LT(html.rfind("id=\"identification\"", dyn), dyn);
 }
 
 // The scaling step is `bodytwin scale`'s code path: the same static trial,

@@ -188,7 +188,8 @@ inline std::vector<Corruption> sample_subject_corruptions() {
 inline std::vector<std::string> sample_subject_report_sources(bool exoskeleton = false) {
   std::vector<std::string> s = {"export/model.json",         "mri_inertia/merge.json",
                                 "mri_inertia/segments.json", "joint_centres/joint_centres.json",
-                                "muscles/muscles.json",      "muscle_identification/muscles.json"};
+                                "muscles/muscles.json",      "muscle_identification/muscles.json",
+                                "scaling/segments.json"};  // the segment lengths
   if (exoskeleton) s.push_back("exoskeleton/design.json");
   return s;
 }
