@@ -37,16 +37,19 @@ std::string section_title(const std::string& anchor) {
   return anchor;
 }
 
-std::string num_cell(const ReportData& d, const std::string& file, const std::string& pointer, int decimals) {
+std::string num_cell(const ReportData& d, const std::string& file, const std::string& pointer, int decimals,
+                     double scale) {
   const json* j = output(d, file);
   if (!j) return "<td class=\"num\">&ndash;</td>";
   const json::json_pointer p(pointer);
   if (!j->contains(p) || !j->at(p).is_number()) return "<td class=\"num\">&ndash;</td>";
   const double v = j->at(p).get<double>();
-  char full[64];
+  char full[64], factor[64];
   std::snprintf(full, sizeof full, "%.17g", v);
-  return "<td class=\"num\" data-src=\"" + xml_escape(file + "#" + pointer) + "\" data-value=\"" + full + "\">" +
-         fixed(v, decimals) + "</td>";
+  std::snprintf(factor, sizeof factor, "%.17g", scale);
+  return std::string("<td class=\"num\"") + (scale != 1 ? std::string(" data-scale=\"") + factor + "\"" : "") +
+         " data-src=\"" + xml_escape(file + "#" + pointer) + "\" data-value=\"" + full + "\">" +
+         fixed(v * scale, decimals) + "</td>";
 }
 
 std::string inline_plots(const ReportData& d, const std::string& step, const std::string& prefix) {
@@ -67,22 +70,26 @@ std::string joint_centre_section(const ReportData& d) {
   std::ostringstream h;
   h << "<p>Joint centres fitted to the functional trials (segment frames from the static trial "
     << xml_escape(j->value("static_trial", "")) << "); the scaling step uses them instead of the landmark "
-    << "regressions. Centres in the static trial's lab frame; the residual is the distance between the centre "
-    << "as seen from the parent and from the child segment in each frame.</p>\n";
-  h << "<table><tr><th>joint</th><th>method</th><th>trial</th><th>frames used</th><th>RMS residual [m]</th>"
-       "<th>95 % radius [m]</th><th>centre x [m]</th><th>centre y [m]</th><th>centre z [m]</th>"
-       "<th>range of motion x, y, z [rad]</th></tr>\n";
+    << "regressions. The parent frame has its origin at the parent markers' centroid and the lab's axes in the "
+    << "static trial (as <code>bodytwin joint-centre</code> prints it); the lab centre is the mean over the trial. "
+    << "The residual is the distance between the centre as seen from the parent and from the child segment in each "
+    << "frame.</p>\n";
+  h << "<table><tr><th>joint</th><th>method</th><th>trial</th><th>frames used</th><th>RMS residual [mm]</th>"
+       "<th>95 % radius [mm]</th><th>centre in parent x, y, z [mm]</th><th></th><th></th>"
+       "<th>centre in lab x, y, z [mm]</th><th></th><th></th><th>range of motion x, y, z [deg]</th><th></th><th></th>"
+       "</tr>\n";
+  constexpr double kMm = 1000, kDeg = 180 / M_PI;
   const json& trials = (*j)["trials"];
   for (size_t i = 0; i < trials.size(); ++i) {
     const std::string p = "/trials/" + std::to_string(i);
     h << "<tr><td>" << xml_escape(trials[i].value("joint", "")) << "</td><td>"
       << xml_escape(trials[i].value("method", "")) << "</td><td>" << xml_escape(trials[i].value("file", "")) << "</td>"
-      << num_cell(d, file, p + "/frames_used", 0) << num_cell(d, file, p + "/rms_residual_m", 5)
-      << num_cell(d, file, p + "/ci95_radius_m", 5);
-    for (int k = 0; k < 3; ++k) h << num_cell(d, file, p + "/centre_lab_m/" + std::to_string(k), 4);
-    h << "<td class=\"num\">";
-    for (int k = 0; k < 3; ++k) h << (k ? ", " : "") << fixed(trials[i]["range_of_motion_rad"][k].get<double>(), 2);
-    h << "</td></tr>\n";
+      << num_cell(d, file, p + "/frames_used", 0) << num_cell(d, file, p + "/rms_residual_m", 2, kMm)
+      << num_cell(d, file, p + "/ci95_radius_m", 2, kMm);
+    for (const char* key : {"/centre_parent_m/", "/centre_lab_m/"})
+      for (int k = 0; k < 3; ++k) h << num_cell(d, file, p + key + std::to_string(k), 1, kMm);
+    for (int k = 0; k < 3; ++k) h << num_cell(d, file, p + "/range_of_motion_rad/" + std::to_string(k), 1, kDeg);
+    h << "</tr>\n";
   }
   h << "</table>\n";
   for (const auto& t : trials)

@@ -32,7 +32,10 @@ std::string provenance_note(const ReportData& d, const std::string& step);
 std::string inline_plots(const ReportData& d, const std::string& step, const std::string& prefix);
 
 /// A table cell with a number from an output: <td class="num" data-src=
-/// "FILE#POINTER" data-value="%.17g">%.<decimals>f</td>; "–" if absent.
-std::string num_cell(const ReportData& d, const std::string& file, const std::string& pointer, int decimals);
+/// "FILE#POINTER" data-value="%.17g">%.<decimals>f</td>; "–" if absent. With
+/// `scale` (e.g. 1000 for m -> mm) the cell shows value × scale and says so
+/// in data-scale; data-value stays the file's number.
+std::string num_cell(const ReportData& d, const std::string& file, const std::string& pointer, int decimals,
+                     double scale = 1);
 
 }  // namespace bodytwin::pipeline

@@ -37,6 +37,7 @@ json trial_json(const SubjectFile& subj, const calib::FunctionalTrialFit& f) {
             {"file", subj.as_written(f.file)},
             {"method", calib::to_string(r.method)},
             {"centre_lab_m", vec(f.center.lab)},
+            {"centre_parent_m", vec(r.centre_parent)},
             {"source", subj.as_written(f.center.source)},
             {"rms_residual_m", r.rms_residual},
             {"ci95_radius_m", r.ci95.radius},
@@ -116,7 +117,10 @@ Step joint_centres_step() {
       trials.push_back(trial_json(ctx.subject, fits[i]));
       ctx.write(residual_plot_name(i, fits[i].joint), residual_svg(ctx.subject, fits[i]));
     }
-    const json j = {{"units", "m, rad; centres in the static trial's lab frame; residuals per frame of each trial"},
+    const json j = {{"units",
+                     "m, rad; centre_lab_m in the static trial's lab frame, centre_parent_m in the parent frame "
+                     "(origin at the parent markers' centroid, lab axes, in the static trial); residuals per frame "
+                     "of each trial"},
                     {"static_trial", ctx.subject.as_written(d.static_trial.file)},
                     {"trials", trials}};
     ctx.write("joint_centres.json", j.dump(2) + "\n");

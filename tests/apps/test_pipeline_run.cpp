@@ -127,15 +127,18 @@ TEST(PipelineRun, ReportNumbersEqualTheJsonOutputs) {
   const auto subj = bodytwin::testing::copy_sample_subject("run_numbers", true);
   run_json(subj.yaml, subj.out);
   const std::string html = slurp(subj.out + "/report/report.html");
-  const std::regex cell("data-src=\"([^\"#]+)#([^\"]+)\" data-value=\"([^\"]+)\">([^<]+)<");
+  // A cell may show the value in another unit (m as mm): data-scale says by how much.
+  const std::regex cell(
+      "(?:data-scale=\"([^\"]+)\" )?data-src=\"([^\"#]+)#([^\"]+)\" data-value=\"([^\"]+)\">([^<]+)<");
   std::map<std::string, json> files;
   int checked = 0;
   std::set<std::string> sources;
   for (auto it = std::sregex_iterator(html.begin(), html.end(), cell); it != std::sregex_iterator(); ++it) {
-    const std::string file = (*it)[1], pointer = (*it)[2], shown = (*it)[4];
+    const std::string file = (*it)[2], pointer = (*it)[3], shown = (*it)[5];
+    const double scale = (*it)[1].matched ? std::stod((*it)[1]) : 1.0;
     if (!files.count(file)) files[file] = json::parse(slurp(subj.out + "/" + file));
-    const double truth = files[file].at(json::json_pointer(pointer)).get<double>();
-    EXPECT_EQ(std::stod((*it)[3]), truth) << file << "#" << pointer;
+    const double value = files[file].at(json::json_pointer(pointer)).get<double>(), truth = value * scale;
+    EXPECT_EQ(std::stod((*it)[4]), value) << file << "#" << pointer;
     // The shown text is the value rounded to the shown decimals.
     const auto dot = shown.find('.');
     const int decimals = dot == std::string::npos ? 0 : static_cast<int>(shown.size() - dot - 1);
