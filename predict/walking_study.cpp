@@ -72,7 +72,8 @@ std::string figure2(const WalkingTask& task, const Solution& s, const std::strin
   std::vector<SvgPlot> panels;
   SvgPlot e("Excitations", "time [s]", "excitation [-]");
   SvgPlot a("Activations", "time [s]", "activation [-]");
-  SvgPlot m("Muscle torques at the ankle", "time [s]", "torque [N·m] (+ dorsiflexion)");
+  // Plantarflexion positive, as in ankle_moment.svg and the clinical (Plug-in-Gait) convention.
+  SvgPlot m("Muscle torques at the ankle", "time [s]", "torque [N·m] (+ plantarflexion)");
   for (const char* role : {"extensor", "flexor"}) {
     const std::string r = std::string("ankle_flexion_r.") + role, l = std::string("ankle_flexion_l.") + role;
     const std::string label = std::string(role) == "extensor" ? "plantarflexors (extensor)" : "dorsiflexors (flexor)";
@@ -85,15 +86,15 @@ std::string figure2(const WalkingTask& task, const Solution& s, const std::strin
                label);
     add_series(m, s,
                Column{Column::Output, find(task.output_names, std::string("ankle_") + role + "_torque_r_Nm"),
-                      find(task.output_names, std::string("ankle_") + role + "_torque_l_Nm")},
+                      find(task.output_names, std::string("ankle_") + role + "_torque_l_Nm"), -1.0},
                label);
   }
   add_series(m, s,
              Column{Column::Output, find(task.output_names, "ankle_moment_r_Nm"),
-                    find(task.output_names, "ankle_moment_l_Nm")},
+                    find(task.output_names, "ankle_moment_l_Nm"), -1.0},
              "net muscle moment", true);
   if (const int r = find(task.output_names, "ankle_spring_r_torque_Nm"); r >= 0)
-    add_series(m, s, Column{Column::Output, r, find(task.output_names, "ankle_spring_l_torque_Nm")}, "exo spring",
+    add_series(m, s, Column{Column::Output, r, find(task.output_names, "ankle_spring_l_torque_Nm"), -1.0}, "exo spring",
                true);
   e.y_range(0, 1);
   a.y_range(0, 1);

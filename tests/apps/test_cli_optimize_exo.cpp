@@ -250,8 +250,11 @@ TEST(CliOptimizeExo, CoarseWalkWritesTheFigureTwoSvgAndTheAnkleSpringDesign) {
   // Figure 2: three panels (excitation, activation, torque) with the stage changes marked.
   const std::string svg = slurp(dir + "/out/ankle_figure2_exo.svg");
   for (const char* text : {"Excitations", "Activations", "Muscle torques at the ankle", "heel strike L", "toe off R",
-                           "plantarflexors (extensor)", "exo spring"})
+                           "plantarflexors (extensor)", "exo spring", "(+ plantarflexion)"})
     EXPECT_NE(svg.find(text), std::string::npos) << text;
+  // One sign convention for ankle moments across the walking figures (ankle_moment.svg too).
+  EXPECT_EQ(svg.find("(+ dorsiflexion)"), std::string::npos);
+  EXPECT_NE(slurp(dir + "/out/ankle_moment.svg").find("(+ plantarflexion)"), std::string::npos);
   // One header plus one row per node per stage (the boundary twice): 7 + 3.
   std::ifstream csv(dir + "/out/trajectories_exo.csv");
   int rows = 0;
