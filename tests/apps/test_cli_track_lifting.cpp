@@ -85,3 +85,23 @@ TEST(CliTrackLifting, BadInputIsOneLineAndNonZero) {
 }
 
 }  // namespace
+
+// -o naming a file: refused in one line before the model is read or the
+// solve starts (it was an internal filesystem error after a 12 s solve), and
+// the same for optimize-exo.
+TEST(CliTrackLifting, AnOutputThatIsAFileIsRefusedBeforeTheSolve) {
+  const std::string dir = bodytwin::testing::scratch_dir("track_out_file");
+  const std::string file = dir + "/taken";
+  std::ofstream(file) << "x";
+  const std::string arm = std::string(BODYTWIN_DATA_DIR) + "/urdf/two_link_arm.urdf";
+  for (const std::string& cmd :
+       {"track-lifting --model '" + arm + "' --muscles '" + arm + "' --motion '" + kMotion + "'",
+        "optimize-exo --model '" + arm + "' --muscles '" + arm + "'"}) {
+    const auto r = run_bodytwin(cmd + " -o '" + file + "'");
+    EXPECT_EQ(r.exit_code, 1) << cmd;
+    EXPECT_EQ(r.err,
+              "bodytwin: error: " + file + ": exists and is not a folder; give an output folder (created if missing)\n")
+        << cmd;
+    EXPECT_EQ(slurp(file), "x");
+  }
+}
