@@ -54,9 +54,9 @@ std::string known_tissues(const std::map<std::string, double>& d) {
 //   phantoms, 2009).
 // - whole_bone 1330: a whole bone with its marrow, as a CT segmentation label
 //   covers it: the femur whole-specimen value of the Woodard & White (1986)
-//   tables, Br. J. Radiol. 59:1209-1218 (reproduced in the ICRU 1992 report); this figure
-//   was not re-checked against the printed table here. Bone-mineral variation
-//   between people is large: override it for a given patient when known.
+//   tables, Br. J. Radiol. 59:1209-1218, as the ICRU (1992) compilation
+//   reproduces them. Bone-mineral variation between people is large: override
+//   it for a given patient when known.
 // - water 1000 (reference; 993 at 37 °C), for fluid-filled labels.
 const std::map<std::string, double>& default_tissue_densities() {
   static const std::map<std::string, double> d = {
