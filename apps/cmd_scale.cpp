@@ -35,8 +35,13 @@ void run(const ScaleOptions& o) {
     std::cout << "  " << std::left << std::setw(14) << s.segment << std::right << std::setw(10) << std::setprecision(3)
               << s.length << std::setw(11) << s.inertial.mass << "  " << s.length_source << "\n";
   std::cout << "  joint centres:\n";
-  for (const auto& j : sc.joint_centres)
-    std::cout << "    " << std::left << std::setw(11) << j.joint << std::right << j.source << "\n";
+  for (const auto& j : sc.joint_centres) {
+    std::cout << "    " << std::left << std::setw(11) << j.joint << std::right << j.source;
+    if (j.has_regression && j.source != j.regression_source)
+      std::cout << "; " << std::setprecision(1) << (j.lab - j.regression_lab).norm() * 1e3 << " mm from the "
+                << j.regression_source;
+    std::cout << "\n";
+  }
   std::cout << "  total mass " << std::setprecision(3) << sc.model.total_mass() << " kg; " << sc.markers.size()
             << " markers placed; " << sc.default_segments.size() << " of 16 segment lengths are stature defaults\n";
   std::cout << "wrote " << o.outdir

@@ -110,6 +110,11 @@ class Scaler {
     const std::string side = joint.substr(joint.size() - 2), base = joint.substr(0, joint.size() - 2);
     const std::string virt = base + "_center" + side;
     JointCentreReport r{joint, V3::Zero(), ""};
+    if (estimate) {
+      r.has_regression = true;
+      r.regression_lab = *estimate;
+      r.regression_source = estimate_source;
+    }
     if (auto it = known_.find(joint); it != known_.end()) {
       r.lab = it->second.lab;
       r.source = it->second.source;

@@ -95,6 +95,12 @@ struct JointCentreReport {
   std::string joint;                              ///< e.g. "hip_l"
   Eigen::Vector3d lab = Eigen::Vector3d::Zero();  ///< [m] static-trial lab frame
   std::string source;
+  /// The landmark/regression estimate (e.g. Harrington 2007 for the hips)
+  /// even when a functional centre or virtual marker was used instead, so its
+  /// distance from `lab` can be reported; false when the landmarks give none.
+  bool has_regression = false;
+  Eigen::Vector3d regression_lab = Eigen::Vector3d::Zero();  ///< [m] static-trial lab frame
+  std::string regression_source;
 };
 
 struct PlacedMarker {

@@ -79,8 +79,15 @@ std::string scaling_json(const SubjectDescription& subject, const ScaledSubject&
                        {"measured", l.measured},
                        {"source", l.source}});
   json centers = json::array();
-  for (const auto& c : sc.joint_centres)
-    centers.push_back({{"joint", c.joint}, {"lab_m", vec(c.lab)}, {"source", c.source}});
+  for (const auto& c : sc.joint_centres) {
+    json jc = {{"joint", c.joint}, {"lab_m", vec(c.lab)}, {"source", c.source}};
+    if (c.has_regression) {
+      jc["regression_lab_m"] = vec(c.regression_lab);
+      jc["regression_source"] = c.regression_source;
+      jc["distance_from_regression_m"] = (c.lab - c.regression_lab).norm();
+    }
+    centers.push_back(jc);
+  }
   json functional = json::array();
   for (const auto& f : subject.functional_trials)
     functional.push_back({{"file", f.file}, {"joint", f.joint}, {"method", f.method}});

@@ -1,10 +1,12 @@
 #include "core/svg_plot.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <sstream>
+#include <string_view>
 
 #include "core/format.hpp"
 
@@ -13,8 +15,34 @@ namespace bodytwin {
 namespace {
 const char* kPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd", "#8c564b", "#e377c2", "#17becf"};
 
+using Legend = std::vector<std::pair<std::string, std::string>>;  // label, colour
+
 std::string fmt(double v) { return format_significant(v, 4); }  // tick labels
 std::string px(double v) { return format_fixed(v, 2); }         // drawing coordinates
+
+// The legend in the plot's top-right corner, as wide as its longest label
+// (labels wider than the plot wrap), so no label runs past the edge.
+std::string legend_svg(const Legend& legend, double L, double T, double W) {
+  const double swatch = 17, max_text = std::max(40.0, W - swatch - 12);
+  std::vector<std::vector<std::string>> lines;
+  double widest = 0;
+  for (const auto& entry : legend) {
+    lines.push_back(wrap_text(entry.first, max_text, 12));
+    for (const auto& l : lines.back()) widest = std::max(widest, text_width_px(l, 12));
+  }
+  const double x = std::max(L + 4, L + W - 8 - swatch - widest);
+  std::ostringstream o;
+  double y = T + 14;
+  for (std::size_t i = 0; i < legend.size(); ++i) {
+    o << "<rect x=\"" << px(x) << "\" y=\"" << px(y - 9) << "\" width=\"12\" height=\"10\" fill=\"" << legend[i].second
+      << "\"/>\n";
+    for (const auto& l : lines[i]) {
+      o << "<text x=\"" << px(x + swatch) << "\" y=\"" << px(y) << "\">" << xml_escape(l) << "</text>\n";
+      y += 16;
+    }
+  }
+  return o.str();
+}
 }  // namespace
 
 std::string xml_escape(const std::string& s) {
@@ -39,6 +67,42 @@ std::string xml_escape(const std::string& s) {
     }
   }
   return o;
+}
+
+double text_width_px(const std::string& text, double font_px) {
+  double em = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    if ((c & 0xC0) == 0x80) continue;  // UTF-8 continuation byte: counted with its lead byte
+    if (c >= 0x80)
+      em += 0.65;  // a non-ASCII character (°, ², ·, Greek): about a capital's width
+    else if (std::string_view(" .,:;'!|()[]ijlft").find(static_cast<char>(c)) != std::string_view::npos)
+      em += 0.35;
+    else if (c == 'm' || c == 'w' || c == 'M' || c == 'W' || c == '%')
+      em += 0.95;
+    else if (std::isupper(c))
+      em += 0.72;
+    else
+      em += 0.62;
+  }
+  return em * font_px;
+}
+
+std::vector<std::string> wrap_text(const std::string& text, double max_px, double font_px) {
+  std::vector<std::string> lines;
+  std::string line, word;
+  std::istringstream words(text);
+  while (words >> word) {
+    const std::string longer = line.empty() ? word : line + " " + word;
+    if (!line.empty() && text_width_px(longer, font_px) > max_px) {
+      lines.push_back(line);
+      line = word;
+    } else {
+      line = longer;
+    }
+  }
+  if (!line.empty() || lines.empty()) lines.push_back(line);
+  return lines;
 }
 
 std::vector<double> nice_ticks(double lo, double hi, int target) {
@@ -132,7 +196,9 @@ std::string SvgPlot::to_svg_element() const {
     if (!fixed_x_) xl = ax, xh = bx;
     if (!fixed_y_) yl = ay - py, yh = by + py;
   }
-  const double L = 70, R = 20, T = 36, B = 50;
+  // A title wider than the plot wraps onto more lines, which push the axes down.
+  const std::vector<std::string> title = wrap_text(title_, width_ - 16, 14);
+  const double L = 70, R = 20, T = 36 + 17 * static_cast<double>(title.size() - 1), B = 50;
   const double W = width_ - L - R, H = height_ - T - B;
   auto sx = [&](double x) { return L + (x - xl) / (xh - xl) * W; };
   auto sy = [&](double y) { return T + (yh - y) / (yh - yl) * H; };
@@ -141,8 +207,9 @@ std::string SvgPlot::to_svg_element() const {
   o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width_ << "\" height=\"" << height_
     << "\" viewBox=\"0 0 " << width_ << " " << height_ << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
   o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  o << "<text x=\"" << px(L + W / 2) << "\" y=\"20\" text-anchor=\"middle\" font-size=\"14\" font-weight=\"bold\">"
-    << xml_escape(title_) << "</text>\n";
+  for (std::size_t i = 0; i < title.size(); ++i)
+    o << "<text x=\"" << px(width_ / 2.0) << "\" y=\"" << 20 + 17 * i
+      << "\" text-anchor=\"middle\" font-size=\"14\" font-weight=\"bold\">" << xml_escape(title[i]) << "</text>\n";
   for (double t : nice_ticks(xl, xh)) {
     o << "<line x1=\"" << px(sx(t)) << "\" y1=\"" << px(T) << "\" x2=\"" << px(sx(t)) << "\" y2=\"" << px(T + H)
       << "\" stroke=\"#eee\"/>\n";
@@ -171,7 +238,7 @@ std::string SvgPlot::to_svg_element() const {
         << "</text>\n";
   }
   int k = 0;
-  std::vector<std::pair<std::string, std::string>> legend;
+  Legend legend;
   for (const auto& s : series_) {
     const std::string color = s.color.empty() ? kPalette[k++ % 8] : s.color;
     const size_t n = std::min(s.x.size(), s.y.size());
@@ -198,19 +265,21 @@ std::string SvgPlot::to_svg_element() const {
     if (!s.label.empty()) legend.emplace_back(s.label, color);
   }
   o << "</g>\n";
-  for (size_t i = 0; i < legend.size(); ++i) {
-    const double y = T + 14 + 16 * static_cast<double>(i);
-    o << "<rect x=\"" << px(L + W - 150) << "\" y=\"" << px(y - 9) << "\" width=\"12\" height=\"10\" fill=\""
-      << legend[i].second << "\"/>\n";
-    o << "<text x=\"" << px(L + W - 133) << "\" y=\"" << px(y) << "\">" << xml_escape(legend[i].first) << "</text>\n";
-  }
+  o << legend_svg(legend, L, T, W);
   o << "</svg>\n";
   return o.str();
 }
 
 std::string svg_figure(const std::string& title, const std::vector<SvgPlot>& panels, int columns) {
   const std::size_t per_row = columns > 0 ? static_cast<std::size_t>(columns) : std::max<std::size_t>(1, panels.size());
-  const int top = 30;
+  int panels_width = 200;
+  for (std::size_t i = 0; i < panels.size(); i += per_row) {
+    int row = 0;
+    for (std::size_t k = i; k < std::min(panels.size(), i + per_row); ++k) row += panels[k].width();
+    panels_width = std::max(panels_width, row);
+  }
+  const std::vector<std::string> lines = wrap_text(title, panels_width - 16, 15);
+  const int top = 30 + 18 * static_cast<int>(lines.size() - 1);
   // Panel positions: rows as tall as their tallest panel.
   std::vector<std::pair<int, int>> at;
   int width = 0, y = top, row_h = 0, x = 0;
@@ -227,8 +296,9 @@ std::string svg_figure(const std::string& title, const std::vector<SvgPlot>& pan
   o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\"" << height << "\" viewBox=\"0 0 "
     << width << " " << height << "\" font-family=\"sans-serif\" font-size=\"12\">\n";
   o << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  o << "<text x=\"" << width / 2 << "\" y=\"20\" text-anchor=\"middle\" font-size=\"15\" font-weight=\"bold\">"
-    << xml_escape(title) << "</text>\n";
+  for (std::size_t i = 0; i < lines.size(); ++i)
+    o << "<text x=\"" << width / 2 << "\" y=\"" << 20 + 18 * i
+      << "\" text-anchor=\"middle\" font-size=\"15\" font-weight=\"bold\">" << xml_escape(lines[i]) << "</text>\n";
   for (std::size_t i = 0; i < panels.size(); ++i)
     o << "<g transform=\"translate(" << at[i].first << "," << at[i].second << ")\">\n"
       << panels[i].to_svg_element() << "</g>\n";

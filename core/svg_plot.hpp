@@ -74,6 +74,16 @@ std::string svg_figure(const std::string& title, const std::vector<SvgPlot>& pan
 /// "Nice" tick positions covering [lo, hi] (about `target` ticks, steps of 1, 2 or 5 × 10^k).
 std::vector<double> nice_ticks(double lo, double hi, int target = 6);
 
+/// Width [px] that `text` takes in a sans-serif font of `font_px`, estimated
+/// from character classes (narrow punctuation, digits, capitals) on the wide
+/// side of common fonts (DejaVu Sans, Liberation Sans, Arial), so text laid
+/// out with it is not cut off by the figure's edge.
+double text_width_px(const std::string& text, double font_px);
+
+/// `text` broken at spaces into lines no wider than `max_px` (a single word
+/// wider than that stays on its own line).
+std::vector<std::string> wrap_text(const std::string& text, double max_px, double font_px);
+
 /// Escapes &, <, >, " for XML text and attributes.
 std::string xml_escape(const std::string& s);
 

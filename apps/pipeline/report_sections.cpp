@@ -63,6 +63,23 @@ std::string inline_plots(const ReportData& d, const std::string& step, const std
   return out.empty() ? out : "<div class=\"plots\">\n" + out + "</div>\n";
 }
 
+namespace {
+
+constexpr const char* kScalingFile = "scaling/scaling.json";
+
+/// JSON pointer of `joint`'s entry in the scaling step's joint_centres, or
+/// "/none" (an absent cell) when the scaling did not run or has no such joint.
+std::string scaling_centre_pointer(const ReportData& d, const std::string& joint) {
+  const json* s = output(d, kScalingFile);
+  if (!s || !s->contains("joint_centres")) return "/none";
+  const json& c = (*s)["joint_centres"];
+  for (size_t k = 0; k < c.size(); ++k)
+    if (c[k].value("joint", "") == joint) return "/joint_centres/" + std::to_string(k);
+  return "/none";
+}
+
+}  // namespace
+
 std::string joint_centre_section(const ReportData& d) {
   const std::string file = "joint_centres/joint_centres.json";
   const json* j = output(d, file);
@@ -73,11 +90,13 @@ std::string joint_centre_section(const ReportData& d) {
     << "regressions. The parent frame has its origin at the parent markers' centroid and the lab's axes in the "
     << "static trial (as <code>bodytwin joint-centre</code> prints it); the lab centre is the mean over the trial. "
     << "The residual is the distance between the centre as seen from the parent and from the child segment in each "
-    << "frame.</p>\n";
+    << "frame. The last column is how far the centre the scaling used lies from the landmark estimate it replaced "
+    << "(hips: the Harrington 2007 regression; knees, ankles, elbows: the epicondyle or malleolus mid-point); "
+    << "functional and regression hip centres commonly differ by 10&ndash;20 mm.</p>\n";
   h << "<table><tr><th>joint</th><th>method</th><th>trial</th><th>frames used</th><th>RMS residual [mm]</th>"
        "<th>95 % radius [mm]</th><th>centre in parent x, y, z [mm]</th><th></th><th></th>"
        "<th>centre in lab x, y, z [mm]</th><th></th><th></th><th>range of motion x, y, z [deg]</th><th></th><th></th>"
-       "</tr>\n";
+       "<th>distance from the landmark estimate [mm]</th></tr>\n";
   constexpr double kMm = 1000, kDeg = 180 / M_PI;
   const json& trials = (*j)["trials"];
   for (size_t i = 0; i < trials.size(); ++i) {
@@ -89,6 +108,8 @@ std::string joint_centre_section(const ReportData& d) {
     for (const char* key : {"/centre_parent_m/", "/centre_lab_m/"})
       for (int k = 0; k < 3; ++k) h << num_cell(d, file, p + key + std::to_string(k), 1, kMm);
     for (int k = 0; k < 3; ++k) h << num_cell(d, file, p + "/range_of_motion_rad/" + std::to_string(k), 1, kDeg);
+    h << num_cell(d, kScalingFile,
+                  scaling_centre_pointer(d, trials[i].value("joint", "")) + "/distance_from_regression_m", 1, kMm);
     h << "</tr>\n";
   }
   h << "</table>\n";

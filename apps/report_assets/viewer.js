@@ -10,7 +10,8 @@
 // #bodytwin-data ({"urdf": text, "model": model.json, "motion": playback or
 // null, see apps/pipeline/motion_outputs.hpp}).
 // Status for tests and readers: <body data-view3d="rendered|unavailable|error">,
-// data-view3d-pixels (how many canvas pixels differ from the background) and,
+// data-view3d-pixels (how many canvas pixels differ from the background),
+// data-view3d-fits ("yes" when the whole model is inside the first view) and,
 // with a motion, data-view3d-frames and data-view3d-frame-rms-mm (the RMS
 // distance between model and measured markers as drawn in the first frame).
 (function () {
@@ -107,12 +108,27 @@
   const box = new T.Box3().setFromObject(world);
   const centre = box.getCenter(new T.Vector3());
   const size = box.getSize(new T.Vector3());
-  const camera = new T.PerspectiveCamera(35, W / H, 0.01, 100);
-  const dist = 0.85 * Math.max(size.y, size.x, 0.5) / (2 * Math.tan((35 * Math.PI / 180) / 2));
-  camera.position.set(centre.x + dist * 0.55, centre.y + 0.1 * size.y, centre.z + dist * 0.85);
+  // Far enough that the sphere around the whole model (head to feet, arms
+  // out) fits the narrower of the two fields of view with a 10 % margin, from
+  // any direction the reader orbits to.
+  const fovY = 35 * Math.PI / 180, fovX = 2 * Math.atan(Math.tan(fovY / 2) * W / H);
+  const radius = Math.max(0.5 * size.length(), 0.25);
+  const dist = 1.1 * radius / Math.sin(Math.min(fovX, fovY) / 2);
+  const camera = new T.PerspectiveCamera(35, W / H, 0.01, 10 * dist);
+  const view = new T.Vector3(0.55, 0.1, 0.85).normalize();
+  camera.position.copy(centre).addScaledVector(view, dist);
   const controls = new T.OrbitControls(camera, renderer.domElement);
   controls.target.copy(centre);
   controls.update();
+  camera.updateMatrixWorld(true);
+  // Whether every corner of the model's box projects inside the canvas.
+  let fits = true;
+  for (let c = 0; c < 8; c++) {
+    const p = new T.Vector3(c & 1 ? box.max.x : box.min.x, c & 2 ? box.max.y : box.min.y,
+      c & 4 ? box.max.z : box.min.z).project(camera);
+    if (Math.abs(p.x) > 1 || Math.abs(p.y) > 1) fits = false;
+  }
+  document.body.dataset.view3dFits = fits ? 'yes' : 'no';
   const render = () => renderer.render(scene, camera);
   controls.addEventListener('change', render);
   render();

@@ -5,6 +5,7 @@
 // JSON outputs' numbers.
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -189,6 +190,13 @@ TEST(PipelineRun, ScalingIsTheSameAsBodytwinScale) {
     if (c["joint"] == "hip_l") {
       hip = true;
       EXPECT_EQ(c["lab_m"], jc["trials"][0]["centre_lab_m"]);
+      // The report's distance column: functional centre to the Harrington estimate it replaced.
+      ASSERT_TRUE(c.contains("distance_from_regression_m")) << c;
+      const Eigen::Vector3d lab(c["lab_m"][0], c["lab_m"][1], c["lab_m"][2]),
+          reg(c["regression_lab_m"][0], c["regression_lab_m"][1], c["regression_lab_m"][2]);
+      EXPECT_DOUBLE_EQ(c["distance_from_regression_m"].get<double>(), (lab - reg).norm());
+      EXPECT_GT((lab - reg).norm(), 0.0);
+      EXPECT_LT((lab - reg).norm(), 0.05);
       EXPECT_NE(c["source"].get<std::string>().find("functional score from ../functional/FunctionalLHip.c3d"),
                 std::string::npos)
           << c["source"];
@@ -219,6 +227,9 @@ TEST(PipelineRun, ReportShowsResidualAndTorquePlotsInline) {
   EXPECT_EQ(html.find("href=\"http"), std::string::npos);
   EXPECT_NE(html.find("id=\"joint-centres\""), std::string::npos);
   EXPECT_NE(html.find("id=\"muscles\""), std::string::npos);
+  // The functional hip's distance from the regression estimate, from the scaling's JSON.
+  EXPECT_NE(html.find("data-src=\"scaling/scaling.json#/joint_centres/"), std::string::npos);
+  EXPECT_NE(html.find("/distance_from_regression_m\""), std::string::npos);
 }
 
 TEST(PipelineRun, HelpAndUsageErrors) {

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <unistd.h>
+#include <fstream>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -75,6 +76,9 @@ TEST_F(ReportInBrowser, RendersWithoutScriptErrorsAndDrawsThe3DView) {
   EXPECT_EQ(m[1], "rendered");
   ASSERT_TRUE(std::regex_search(dom, m, std::regex("data-view3d-pixels=\"(\\d+)\"")));
   EXPECT_GT(std::stoi(m[1]), 5000) << "the 3D canvas is (almost) empty";
+  // The first view shows the whole person, head to feet.
+  ASSERT_TRUE(std::regex_search(dom, m, std::regex("<body[^>]*data-view3d-fits=\"([a-z]+)\"")));
+  EXPECT_EQ(m[1], "yes");
   EXPECT_NE(dom.find("16 segments"), std::string::npos);
 }
 
@@ -108,6 +112,37 @@ TEST_F(ReportInBrowser, ScreenshotIsNotBlank) {
 // model's total beside the mass, and flags the pelvis (44 % below its
 // regression). With mri.total_mass: scan the model would weigh 57.03 kg and
 // the subject table would warn (the scan test of tests/calib/test_mri_pipeline.cpp).
+// Every title, label and legend entry of every figure lies inside its SVG, as
+// Chromium lays the text out (a fixed legend position cut labels off). The
+// check runs on a copy of the report with a measuring script appended.
+TEST_F(ReportInBrowser, NoFigureTextIsCutOff) {
+  std::string html = slurp(report());
+  const std::string measure =
+      "<script>(function(){document.querySelectorAll('details').forEach(function(d){d.open=true;});"
+      "var bad=[],n=0;document.querySelectorAll('svg text').forEach(function(t){"
+      "var s=t.ownerSVGElement,a=t.getBoundingClientRect(),b=s.getBoundingClientRect();if(!a.width)return;n++;"
+      "if(a.left<b.left-1||a.right>b.right+1||a.top<b.top-1||a.bottom>b.bottom+1){"
+      "var f=t.closest('figure');bad.push((f?f.dataset.src:'?')+': '+t.textContent);}});"
+      "document.documentElement.dataset.svgTexts=n;document.documentElement.dataset.svgCut=bad.length;"
+      "var p=document.createElement('pre');p.id='svg-cut';p.textContent=bad.join('\\n');"
+      "document.body.appendChild(p);})();</script>";
+  const auto end = html.rfind("</body>");
+  ASSERT_NE(end, std::string::npos);
+  html.insert(end, measure);
+  const std::string copy = subj_->out + "/report/report_measured.html";
+  std::ofstream(copy) << html;
+  const std::string dom_file = subj_->out + "/dom_measured.html";
+  ASSERT_EQ(run_chromium("--dump-dom", "file://" + copy, subj_->out, dom_file), 0)
+      << slurp(subj_->out + "/chromium.err");
+  const std::string dom = slurp(dom_file);
+  std::smatch texts, cut, list;
+  ASSERT_TRUE(std::regex_search(dom, texts, std::regex("data-svg-texts=\"(\\d+)\""))) << dom.substr(0, 400);
+  EXPECT_GT(std::stoi(texts[1]), 300) << "too few figure texts measured: are the figures in the report?";
+  ASSERT_TRUE(std::regex_search(dom, cut, std::regex("data-svg-cut=\"(\\d+)\"")));
+  std::regex_search(dom, list, std::regex("id=\"svg-cut\">([^<]*)<"));
+  EXPECT_EQ(cut[1], "0") << "texts outside their figure:\n" << (list.size() > 1 ? list[1].str() : "?");
+}
+
 TEST_F(ReportInBrowser, TheModelKeepsThePersonsMassAndFlagsTheScannedPelvis) {
   const std::string html = slurp(report());
   std::smatch m;

@@ -78,6 +78,17 @@ TEST(ScalingReal, SampleSubjectUsesTheFunctionallyFittedHipCentre) {
       local.x(), local.y(), local.z(), (local - gamage).norm(), (local - score).norm());
   EXPECT_LT((local - gamage).norm(), 15.0);
   EXPECT_LT((local - score).norm(), 15.0);
+  // The functional centre keeps the Harrington 2007 estimate it replaced, for the report's distance
+  // column: recomputed here from the single-variable equations in the same pelvis frame.
+  const double PW = (lasi - rasi).norm(), PD = (o - mpsi).norm();
+  const Vector3d harrington = o + X * (-0.24 * PD - 0.0099) + Z * (-0.30 * PW - 0.0109) + Y * (0.33 * PW + 0.0073);
+  ASSERT_TRUE(hip.has_regression);
+  EXPECT_EQ(hip.regression_source.rfind("Harrington 2007", 0), 0u) << hip.regression_source;
+  EXPECT_LT((hip.regression_lab - harrington).norm(), 1e-9);
+  std::printf("sample01 left hip: functional centre %.1f mm from the Harrington 2007 estimate\n",
+              (hip.lab - hip.regression_lab).norm() * 1000);
+  const auto& hip_r = joint(sc, "hip_r");
+  EXPECT_EQ(hip_r.regression_lab, hip_r.lab);  // the regression itself was used
   // Plug-in-Gait's own femur/tibia lengths (PROCESSING group of the static trial) and knee/ankle centres.
   const double pig_femur = 0.3922906, pig_tibia_l = 0.3987205;
   std::printf("sample01 left thigh %.1f mm (Plug-in-Gait femur %.1f), shank %.1f mm (Plug-in-Gait tibia %.1f)\n",

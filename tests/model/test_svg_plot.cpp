@@ -49,3 +49,34 @@ TEST(SvgPlot, FixedRangesMapDataLinearly) {
   EXPECT_NE(svg.find("cx=\"70.00\" cy=\"100.00\""), std::string::npos) << svg;
   EXPECT_NE(svg.find("cx=\"150.00\" cy=\"36.00\""), std::string::npos) << svg;
 }
+
+// Long legend labels and titles stay inside the plot: the legend moves left
+// by its longest label, a label wider than the plot wraps, and a long title
+// wraps onto lines that each fit. Widths use the module's own estimate; the
+// report's browser test measures the real layout.
+TEST(SvgPlot, LongLegendLabelsAndTitlesStayInside) {
+  const std::string label = "ankle_flexion_r.extensor (passive, at the identified slack angle)";
+  const std::string title = "Interaction: lumbar moment of the person against the exoskeleton's moment over the lift";
+  SvgPlot plot(title, "time [s]", "moment [N·m]");
+  plot.add_line({0, 1}, {0, 1}, label).add_line({0, 1}, {1, 0}, "short").size(360, 300);
+  const std::string svg = plot.to_svg();
+  const std::regex text("<text x=\"([0-9.]+)\" y=\"[0-9.]+\"( text-anchor=\"middle\")?[^>]*>([^<]*)</text>");
+  int title_lines = 0;
+  bool saw_label_start = false;
+  for (std::sregex_iterator it(svg.begin(), svg.end(), text), end; it != end; ++it) {
+    const double x = std::stod((*it)[1]);
+    const bool middle = (*it)[2].matched;
+    const std::string s = (*it)[3];
+    const double w = text_width_px(s, s.empty() || title.find(s) == std::string::npos ? 12 : 14);
+    const double left = middle ? x - w / 2 : x, right = middle ? x + w / 2 : x + w;
+    EXPECT_GE(left, 0) << s;
+    EXPECT_LE(right, 360) << s;
+    if (title.find(s) != std::string::npos && !s.empty()) ++title_lines;
+    if (label.rfind(s, 0) == 0 && !s.empty()) saw_label_start = true;
+  }
+  EXPECT_GE(title_lines, 2);
+  EXPECT_TRUE(saw_label_start);
+  EXPECT_EQ(wrap_text("a b c", 1000, 12), (std::vector<std::string>{"a b c"}));
+  EXPECT_EQ(wrap_text("", 10, 12), (std::vector<std::string>{""}));
+  EXPECT_GT(text_width_px("WWW", 12), text_width_px("iii", 12));
+}
