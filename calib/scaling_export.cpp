@@ -126,7 +126,7 @@ std::string markers_csv(const ScaledSubject& sc) {
   return o.str();
 }
 
-std::string model_svg(const ScaledSubject& sc) {
+FrontView model_front_view(const ScaledSubject& sc) {
   const Model& m = sc.model;
   Data d(m);
   forward_kinematics(m, d, Eigen::VectorXd::Zero(m.nv()));
@@ -134,7 +134,8 @@ std::string model_svg(const ScaledSubject& sc) {
   // origin; a segment no other segment hangs from (head, hands, feet) is drawn
   // its own length from its origin through its centre of mass, so the figure
   // reaches the vertex and the soles instead of ending at the neck and ankles.
-  std::vector<double> y, z;
+  FrontView v;
+  std::vector<double>&y = v.line_y, &z = v.line_z;
   auto origin = [&](int body) { return body_pose(d, body).p; };
   auto segment_parent = [&](int body) {
     int p = m.parent[body];
@@ -155,17 +156,21 @@ std::string model_svg(const ScaledSubject& sc) {
     for (const auto& r : sc.segments)
       if (r.segment == s.name && towards_com.norm() > 0) line(X.p, X.p + r.length * towards_com.normalized());
   }
-  std::vector<double> my, mz;
   for (const auto& mk : m.markers) {
     const Eigen::Vector3d p = point_position(d, mk.body, mk.position);
-    my.push_back(p.y());
-    mz.push_back(p.z());
+    v.marker_y.push_back(p.y());
+    v.marker_z.push_back(p.z());
   }
+  return v;
+}
+
+std::string model_svg(const ScaledSubject& sc) {
+  const FrontView v = model_front_view(sc);
   const double half = 0.35 * sc.dims.stature;  // arms and hands fit at q = 0
   SvgPlot plot("Front view at q = 0, " + std::to_string(sc.default_segments.size()) + " default lengths",
                "y (left) [m]", "z (up) [m]");
-  plot.add_line(y, z, "segments (joint centre to joint centre)");
-  plot.add_points(my, mz, "markers");
+  plot.add_line(v.line_y, v.line_z, "segments (joint centre to joint centre)");
+  plot.add_points(v.marker_y, v.marker_z, "markers");
   plot.x_range(-half, half).y_range(0, sc.dims.stature * 1.05).size(520, 720);
   return plot.to_svg();
 }

@@ -27,6 +27,14 @@ std::string segments_csv(const ScaledSubject& scaled);
 std::string segments_json(const ScaledSubject& scaled);
 std::string scaling_json(const SubjectDescription& subject, const ScaledSubject& scaled);
 std::string markers_csv(const ScaledSubject& scaled);
+
+/// The front view model_svg draws, at q = 0 in the model frame [m]: segment
+/// lines as (y, z) polylines separated by NaN, and the markers.
+struct FrontView {
+  std::vector<double> line_y, line_z, marker_y, marker_z;
+};
+FrontView model_front_view(const ScaledSubject& scaled);
+/// model.svg: the front view with the scaled person's stature as its height.
 std::string model_svg(const ScaledSubject& scaled);
 
 /// The six files write_scaling_outputs writes into `outdir`.

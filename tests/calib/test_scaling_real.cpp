@@ -2,10 +2,13 @@
 // markers) and the BTKData functional hip calibration (the sample subject).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include "calib/recording.hpp"
 #include "calib/scale_inputs.hpp"
+#include "calib/scaling_export.hpp"
 #include "model/deleva1996.hpp"
 
 using namespace bodytwin;
@@ -120,4 +123,21 @@ TEST(ScalingReal, AFunctionalTrialFrameRangePastTheFileNamesTheTrialsFramesKey) 
     EXPECT_NE(m.find("functional_trials[0].frames: ["), std::string::npos) << m;
     EXPECT_EQ(m.find("markers.frames"), std::string::npos) << "the key is the trial's, not its marker list's: " << m;
   }
+}
+
+// The front view (model.svg) spans the whole person: from the soles to the
+// vertex, not from the ankles to the neck (the head, hands and feet are drawn
+// their own length past their origin). 5 % of stature: the head segment ends
+// at De Leva's vertex and the sole at the foot's length below the ankle.
+TEST(ScalingReal, TheFrontViewReachesFromTheSolesToTheVertex) {
+  const auto subject = load_subject(kData + "/sample_subject/subject.yaml");
+  const ScaledSubject sc = scale_subject_files(subject);
+  const FrontView v = model_front_view(sc);
+  double top = -INFINITY, bottom = INFINITY;
+  for (double z : v.line_z)
+    if (std::isfinite(z)) top = std::max(top, z), bottom = std::min(bottom, z);
+  std::printf("sample01 front view: %.3f m to %.3f m for a %.3f m person\n", bottom, top, subject.stature_m);
+  EXPECT_NEAR(top - bottom, subject.stature_m, 0.05 * subject.stature_m);
+  EXPECT_NEAR(bottom, 0.0, 0.05 * subject.stature_m);
+  EXPECT_FALSE(v.marker_z.empty());
 }
