@@ -43,6 +43,20 @@ void mark_stages(SvgPlot& plot, const Solution& s) {
   for (size_t k = 1; k < s.stages.size(); ++k) plot.add_vertical(s.stages[k].start_time, s.stages[k].name);
 }
 
+void write_activation_plots(const std::vector<LiftingTask>& tasks, const std::vector<Solution>& sols,
+                            const std::string& dir) {
+  for (size_t k = 0; k < sols.size(); ++k) {
+    SvgPlot act(std::string("Muscle activations ") + (k == 0 ? "without exo" : "with exo"), "time [s]",
+                "activation [-]");
+    for (int m = 0; m < tasks[k].problem.nu(); ++m) {
+      const Series s = column(sols[k], m, true);
+      act.add_line(s.t, s.y, tasks[k].problem.control_names[m]);
+    }
+    mark_stages(act, sols[k]);
+    write_file_atomic(dir + (k == 0 ? "activations_no_exo.svg" : "activations_exo.svg"), act.to_svg());
+  }
+}
+
 }  // namespace
 
 LiftingStudySummary run_lifting_study(const Model& subject, const MuscleSet& muscles, const LiftingStudyOptions& o,
@@ -66,6 +80,7 @@ LiftingStudySummary run_lifting_study(const Model& subject, const MuscleSet& mus
     summary[tag] = report_json(r);
     summary[tag]["device_peaks"] = device_peaks_json(r.device_peaks);
     add_solve_json(sol, summary[tag]);
+    if (!with_exo && !sol.summary.converged()) break;  // the comparison needs the no-exo optimum
     if (with_exo) {
       design["values"] = design_values_json(task.exo, sol);
       design["exoskeleton"] = exo_name;
@@ -85,6 +100,7 @@ LiftingStudySummary run_lifting_study(const Model& subject, const MuscleSet& mus
   }
   LiftingStudySummary result;
   result.converged = study_status(sols, summary, design, result.failure);
+  design["task"] = "lifting";
   write_file_atomic(dir + "design.json", design.dump(2) + "\n");
 
   const int ext = 2;
@@ -96,6 +112,9 @@ LiftingStudySummary run_lifting_study(const Model& subject, const MuscleSet& mus
   }
   mark_stages(lumbar, sols[0]);
   write_file_atomic(dir + "lumbar_moment.svg", lumbar.to_svg());
+  write_activation_plots(tasks, sols, dir);
+  result.design = design;
+  if (sols.size() < 2) return result;
   // The exo's load on the trunk; with a compliant attachment the strap's (the
   // same wrench, from its spring–damper law).
   const std::vector<std::string>& out_names = tasks[1].output_names;
@@ -114,17 +133,6 @@ LiftingStudySummary run_lifting_study(const Model& subject, const MuscleSet& mus
   }
   mark_stages(inter, sols[1]);
   write_file_atomic(dir + "interaction.svg", inter.to_svg());
-  for (size_t k = 0; k < sols.size(); ++k) {
-    SvgPlot act(std::string("Muscle activations ") + (k == 0 ? "without exo" : "with exo"), "time [s]",
-                "activation [-]");
-    for (int m = 0; m < tasks[k].problem.nu(); ++m) {
-      const Series s = column(sols[k], m, true);
-      act.add_line(s.t, s.y, tasks[k].problem.control_names[m]);
-    }
-    mark_stages(act, sols[k]);
-    write_file_atomic(dir + (k == 0 ? "activations_no_exo.svg" : "activations_exo.svg"), act.to_svg());
-  }
-  result.design = design;
   return result;
 }
 

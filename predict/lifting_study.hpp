@@ -21,6 +21,9 @@
 ///                                  peak interaction and strap loads, wall time)
 ///   lumbar_moment.svg, interaction.svg (the exo's force and moment on the
 ///   trunk: the strap's with a compliant cuff), activations_{no_exo,exo}.svg
+/// When the solve without exo does not converge the study stops there: only
+/// the no-exo files and design.json (with "stopped" saying why) are written,
+/// since the with-exo result would have nothing to be compared with.
 
 #include <functional>
 #include <nlohmann/json.hpp>

@@ -42,10 +42,15 @@ bool study_status(const std::vector<Solution>& cases, const nlohmann::json& repo
     converged = converged && s.summary.converged();
     if (!s.summary.converged() && failure.empty()) failure = s.summary.brief();
   }
-  design["status"] = report["exo"]["status"];
-  design["converged"] = converged;
+  // Without the with-exo case the no-exo solve failed and the study stopped there.
+  design["status"] = report.contains("exo") ? report["exo"]["status"] : report["no_exo"]["status"];
+  if (!report.contains("exo")) {
+    design["stopped"] = "the solve without exo did not converge, so the one with exo was not attempted";
+    failure = "without exo: " + failure;
+  }
+  design["converged"] = converged && report.contains("exo");
   design["report"] = report;
-  return converged;
+  return converged && report.contains("exo");
 }
 
 }  // namespace bodytwin::predict

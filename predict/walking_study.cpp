@@ -138,6 +138,7 @@ WalkingStudySummary run_walking_study(const Model& subject, const MuscleSet& mus
     summary[tag] = report_json(r);
     summary[tag]["device_peaks"] = device_peaks_json(r.device_peaks);
     add_solve_json(sol, summary[tag]);
+    if (!with_exo && !sol.summary.converged()) break;  // the comparison needs the no-exo optimum
     if (with_exo) {
       design["values"] = design_values_json(task.exo, sol);
       design["exoskeleton"] = exo_name;
@@ -148,6 +149,7 @@ WalkingStudySummary run_walking_study(const Model& subject, const MuscleSet& mus
   }
   WalkingStudySummary result;
   result.converged = study_status(sols, summary, design, result.failure);
+  design["task"] = "walking";
   design["speed_m_per_s"] = wo.speed;
   write_file_atomic(dir + "design.json", design.dump(2) + "\n");
 
@@ -156,6 +158,8 @@ WalkingStudySummary run_walking_study(const Model& subject, const MuscleSet& mus
         dir + (k == 0 ? "ankle_figure2_no_exo.svg" : "ankle_figure2_exo.svg"),
         figure2(tasks[k], sols[k],
                 "Right ankle over one stride " + (k == 0 ? std::string("without exo") : "with the " + exo_name)));
+  result.design = design;
+  if (sols.size() < 2) return result;
   SvgPlot moment("Ankle plantarflexion moment over one stride", "time [s]", "moment [N·m] (+ plantarflexion)");
   const auto& names = tasks[1].output_names;
   const Column human{Column::Output, find(names, "ankle_moment_r_Nm"), find(names, "ankle_moment_l_Nm"), -1.0};
@@ -166,7 +170,6 @@ WalkingStudySummary run_walking_study(const Model& subject, const MuscleSet& mus
                true);
   mark_events(moment, sols[0]);
   write_file_atomic(dir + "ankle_moment.svg", moment.to_svg());
-  result.design = design;
   return result;
 }
 

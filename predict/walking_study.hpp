@@ -26,6 +26,9 @@
 ///                                  heel strikes and toe-offs marked
 ///   ankle_moment.svg               human ankle plantarflexion moment with/without
 ///                                  the device and the spring torque over the stride
+/// When the solve without exo does not converge the study stops there: only
+/// the no-exo files and design.json (with "stopped" saying why) are written,
+/// since the with-exo result would have nothing to be compared with.
 
 #include <functional>
 #include <nlohmann/json.hpp>

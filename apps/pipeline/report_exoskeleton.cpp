@@ -1,23 +1,42 @@
-// The report's exoskeleton section: the design the lifting study found and
-// the with/without comparison, from exoskeleton/design.json, with its plots.
+// The report's exoskeleton section: the design the lifting or walking study
+// found and the with/without comparison, from exoskeleton/design.json, with
+// its plots.
 #include "apps/pipeline/report_sections.hpp"
 
+#include <cstdio>
 #include <sstream>
+#include <vector>
 
 #include "core/svg_plot.hpp"
 
 namespace bodytwin::pipeline {
 using nlohmann::json;
 
+namespace {
+/// A number of `j` at `key` as text with `decimals`, "?" if absent.
+std::string num_text(const json& j, const char* key, int decimals) {
+  if (!j.contains(key) || !j[key].is_number()) return "?";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, j[key].get<double>());
+  return buf;
+}
+}  // namespace
+
 std::string exoskeleton_section(const ReportData& d) {
   const std::string file = "exoskeleton/design.json";
   const auto it = d.outputs.find(file);
   if (it == d.outputs.end() || !it->second.is_object()) return "";
   const json& j = it->second;
+  const bool walking = j.value("task", "lifting") == "walking";
   std::ostringstream h;
-  h << "<p>Stoop lift of a box predicted by optimal control (minimum squared muscle activations, stages bend / pause "
-       "/ lift) on this subject's model, without and with a "
-    << xml_escape(j.value("exoskeleton", "")) << " exoskeleton "
+  if (walking)
+    h << "<p>Walking at " << num_text(j, "speed_m_per_s", 2)
+      << " m/s predicted by optimal control (minimum squared muscle activations; one periodic step, single and "
+         "double support, mirrored into the stride) on this subject's sagittal model, without and with a ";
+  else
+    h << "<p>Stoop lift of a box predicted by optimal control (minimum squared muscle activations, stages bend / "
+         "pause / lift) on this subject's model, without and with a ";
+  h << xml_escape(j.value("exoskeleton", "")) << " exoskeleton "
     << "whose design values marked optimised were chosen for this person. IPOPT status of the with-exo solve: <b>"
     << xml_escape(j.value("status", "")) << "</b>.</p>\n";
   h << "<table><tr><th>design value</th><th>value</th><th>optimised</th><th>lower bound</th><th>upper "
@@ -32,19 +51,31 @@ std::string exoskeleton_section(const ReportData& d) {
       << num_cell(d, file, p + "/bounds/1", 2) << "</tr>\n";
   }
   h << "</table>\n<p class=\"note\">" << xml_escape(j.value("units", "")) << "</p>\n";
-  h << "<table><tr><th></th><th>status</th><th>iterations</th><th>objective [s]</th><th>peak lumbar extension "
-       "[N&middot;m]</th><th>cumulative lumbar extension [N&middot;m&middot;s]</th><th>peak interaction force [N]</th>"
-       "<th>peak exo torque [N&middot;m]</th></tr>\n";
+  // The task's own figures, by design.json's report keys (predict/{lifting,walking}_study.cpp).
+  const std::vector<std::pair<const char*, const char*>> columns =
+      walking
+          ? std::vector<std::pair<const char*, const char*>>{{"peak_ankle_plantarflexion_Nm",
+                                                              "peak ankle plantarflexion [N&middot;m]"},
+                                                             {"peak_spring_torque_Nm",
+                                                              "peak spring torque [N&middot;m]"},
+                                                             {"min_normal_force_N", "least ground normal force [N]"},
+                                                             {"step_length_m", "step length [m]"}}
+          : std::vector<std::pair<const char*, const char*>>{
+                {"peak_lumbar_extension_Nm", "peak lumbar extension [N&middot;m]"},
+                {"cumulative_lumbar_extension_Nms", "cumulative lumbar extension [N&middot;m&middot;s]"},
+                {"peak_interaction_force_N", "peak interaction force [N]"},
+                {"peak_exo_torque_Nm", "peak exo torque [N&middot;m]"}};
+  h << "<table><tr><th></th><th>status</th><th>iterations</th><th>objective [s]</th>";
+  for (const auto& c : columns) h << "<th>" << c.second << "</th>";
+  h << "</tr>\n";
   for (const char* tag : {"no_exo", "exo"}) {
     const std::string p = std::string("/report/") + tag;
     const json::json_pointer status(p + "/status");
     h << "<tr><td>" << (std::string(tag) == "exo" ? "with exoskeleton" : "without") << "</td><td>"
       << xml_escape(j.contains(status) ? j.at(status).get<std::string>() : "") << "</td>"
-      << num_cell(d, file, p + "/iterations", 0) << num_cell(d, file, p + "/objective_s", 4)
-      << num_cell(d, file, p + "/peak_lumbar_extension_Nm", 1)
-      << num_cell(d, file, p + "/cumulative_lumbar_extension_Nms", 1)
-      << num_cell(d, file, p + "/peak_interaction_force_N", 1) << num_cell(d, file, p + "/peak_exo_torque_Nm", 1)
-      << "</tr>\n";
+      << num_cell(d, file, p + "/iterations", 0) << num_cell(d, file, p + "/objective_s", 4);
+    for (const auto& c : columns) h << num_cell(d, file, p + "/" + c.first, walking ? 2 : 1);
+    h << "</tr>\n";
   }
   h << "</table>\n<p class=\"note\">objective: the effort the prediction minimises, the time integral over the "
        "motion of the squared muscle activations summed over the muscles (activations are 0..1, so the unit is "

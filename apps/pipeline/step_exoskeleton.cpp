@@ -1,24 +1,29 @@
-// The exoskeleton step: the stoop-lifting study (predict/lifting_study.hpp) on the
-// exported personalised model and its muscle set — the lifting motion
-// predicted without and with a back-support spring, the spring optimised for
-// this person. The same code path as `bodytwin optimize-exo`.
+// The exoskeleton step: a study of `bodytwin optimize-exo` on the exported
+// personalised model and its muscle set, by the same code path: the task
+// predicted without and with a device whose design values are optimised for
+// this person. Tasks: the stoop-lifting study (predict/lifting_study.hpp) and
+// the walking study (predict/walking_study.hpp).
 //
 // Subject file (all keys but `task` optional):
 //   exoskeleton:
-//     task: lifting            # stoop lift of a box (the only task so far)
+//     task: lifting            # or walking (one periodic step, then the stride)
 //     device: back-spring      # a catalogue device (devices/catalogue.hpp) that
-//                              # fits the lifter's joints: back-spring
-//     box_mass_kg: 15          # [kg], 0 to 100
-//     intervals: [15, 12, 15]  # shooting intervals of bend, pause, lift
+//                              # fits the task's joints; default back-spring for
+//                              # lifting, ankle-spring for walking
+//     box_mass_kg: 15          # lifting: [kg], 0 to 100
+//     intervals: [15, 12, 15]  # lifting: shooting intervals of bend, pause, lift;
+//                              # walking: [20, 6] of single, double support
+//     speed_m_per_s: 1.2       # walking: average forward speed [m/s], 0.3 to 2.5
 //     tolerance: 1.0e-6        # IPOPT tolerance and constraint tolerance
 //     max_time_s: 600          # wall-time limit per solve [s]
-//     attachment: rigid        # or compliant: the trunk frame on a strap
+//     attachment: rigid        # lifting: or compliant, the trunk frame on a strap
 //     cuff_stiffness_N_per_m: 3000              # compliant only; defaults and
 //     cuff_rotational_stiffness_Nm_per_rad: 240 # their sources in devices/catalogue.hpp
 //   (the strap is quasi-static: no damping keys, its damping would have no effect)
-// Outputs (OUTDIR/exoskeleton/): the files of run_lifting_study —
-// trajectories_{no_exo,exo}.csv, solver_{no_exo,exo}.json, design.json,
-// lumbar_moment.svg, interaction.svg, activations_{no_exo,exo}.svg.
+// Outputs (OUTDIR/exoskeleton/): the files of the study —
+// trajectories_{no_exo,exo}.csv, solver_{no_exo,exo}.json, design.json, and
+// lifting: lumbar_moment.svg, interaction.svg, activations_{no_exo,exo}.svg;
+// walking: ankle_figure2_{no_exo,exo}.svg, ankle_moment.svg.
 // A solve IPOPT does not report as converged fails the step (no design is
 // presented as optimal that the solver did not find).
 #include <algorithm>
@@ -34,6 +39,7 @@
 #include "model/muscle_set.hpp"
 #include "model/urdf.hpp"
 #include "predict/lifting_study.hpp"
+#include "predict/walking_study.hpp"
 
 namespace bodytwin::pipeline {
 using nlohmann::json;
@@ -83,8 +89,8 @@ const std::vector<std::string> kRemovedCuffKeys = {"cuff_damping_Ns_per_m", "cuf
 /// Refuses a key of the exoskeleton section that no setting reads: a typo such
 /// as `box_mass: 40` would otherwise leave the 15 kg default in silence.
 void refuse_unknown_keys(const SubjectFile& subj, const devices::DeviceDescription& defaults) {
-  std::vector<std::string> known = {"task",      "device",     "box_mass_kg", "intervals",
-                                    "tolerance", "max_time_s", "attachment"};
+  std::vector<std::string> known = {"task",          "device",    "box_mass_kg", "intervals",
+                                    "speed_m_per_s", "tolerance", "max_time_s",  "attachment"};
   for (const auto& kv : cuff_keys(defaults)) known.push_back(kv.first);
   for (const auto& kv : subj.node("exoskeleton")) {
     const std::string key = kv.first.as<std::string>();
@@ -116,12 +122,73 @@ devices::DeviceDescription device_description(const json& settings) {
   return d;
 }
 
+/// A key of the other task, refused by name (a walking study with
+/// box_mass_kg would otherwise ignore it in silence).
+void refuse_other_task_keys(const SubjectFile& subj, const std::string& task) {
+  const std::vector<std::string> lifting_only = {"box_mass_kg", "attachment", "cuff_stiffness_N_per_m",
+                                                 "cuff_rotational_stiffness_Nm_per_rad"};
+  const std::vector<std::string> walking_only = {"speed_m_per_s"};
+  for (const auto& key : task == "walking" ? lifting_only : walking_only)
+    if (subj.has("exoskeleton." + key))
+      throw InputError(subj.path + ": exoskeleton." + key + ": only the " +
+                       (task == "walking" ? "lifting" : "walking") +
+                       " task reads it; remove it or set task: " + (task == "walking" ? "lifting" : "walking"));
+}
+
+/// exoskeleton.intervals as whole numbers (NaN where one is not a number).
+std::vector<double> interval_counts(const SubjectFile& subj) {
+  std::vector<double> counts;
+  const YAML::Node n = subj.node("exoskeleton.intervals");
+  for (size_t k = 0; n.IsSequence() && k < n.size(); ++k) {
+    double v = NAN;  // not a number: the task's check names it
+    try {
+      v = n[k].as<double>();
+    } catch (const YAML::Exception&) {
+    }
+    counts.push_back(v);
+  }
+  return counts;
+}
+
+/// The walking study's settings: device, intervals and speed.
+void declare_walking(const SubjectFile& subj, json& settings) {
+  settings["device"] =
+      text_at(subj, "exoskeleton.device", "ankle-spring", devices::devices_fitting(predict::walking_dofs()));
+  std::array<int, 2> intervals = predict::WalkingOptions{}.intervals;
+  if (const YAML::Node n = subj.node("exoskeleton.intervals"); n.IsDefined() && !n.IsNull()) {
+    const std::vector<double> c = interval_counts(subj);
+    const auto whole = [](double v) { return v >= 1 && v <= 1000 && v == std::floor(v); };
+    if (c.size() != 2 || !whole(c[0]) || !whole(c[1]))
+      throw InputError(subj.path + ": exoskeleton.intervals: '" + subj.canonical("exoskeleton.intervals") +
+                       "': walking needs 2 whole numbers from 1 to 1000 (single, double support), e.g. [20, 6]");
+    intervals = {static_cast<int>(c[0]), static_cast<int>(c[1])};
+  }
+  settings["intervals"] = intervals;
+  settings["speed_m_per_s"] = number_at(subj, "exoskeleton.speed_m_per_s", predict::WalkingOptions{}.speed, 0.3, 2.5,
+                                        " m/s; give the walking speed in m/s");
+  if (const std::string bad = devices::describe(settings["device"].get<std::string>()).validate({}); !bad.empty())
+    throw InputError(subj.path + ": exoskeleton.device: " + bad);
+}
+
+/// Runs the walking study of the step's settings; false (with the reason) if a solve failed.
+predict::WalkingStudySummary run_walking(StepContext& ctx, const Model& model, const MuscleSet& muscles) {
+  const json& set = ctx.inputs.settings;
+  predict::WalkingStudyOptions o;
+  o.device = devices::describe(set["device"].get<std::string>());
+  for (int k = 0; k < 2; ++k) o.walking.intervals[k] = set["intervals"][k];
+  o.walking.speed = set["speed_m_per_s"];
+  o.solver.tolerance = o.solver.constraint_tolerance = set["tolerance"];
+  o.solver.max_wall_time = set["max_time_s"];
+  return predict::run_walking_study(model, muscles, o, ctx.output(""),
+                                    [&](const std::string& line) { ctx.progress(line); });
+}
+
 }  // namespace
 
 Step exoskeleton_step() {
   Step s;
   s.name = "exoskeleton";
-  s.title = "predict lifting with and without a back-support exoskeleton and optimise its spring";
+  s.title = "predict lifting or walking with and without an exoskeleton and optimise its design values";
   s.after = {"export"};
   s.mem_mb = 1000;
   s.minutes = 30;
@@ -129,28 +196,25 @@ Step exoskeleton_step() {
   s.wanted_key = "exoskeleton";
   s.declare = [](const SubjectFile& subj) {
     if (!subj.node("exoskeleton").IsMap())
-      throw InputError(subj.path + ": exoskeleton: give a map with at least 'task: lifting'");
+      throw InputError(subj.path + ": exoskeleton: give a map with at least 'task: lifting' or 'task: walking'");
     const devices::DeviceDescription defaults = devices::describe("back-spring");
     refuse_unknown_keys(subj, defaults);
     StepInputs in;
-    in.settings["task"] = text_at(subj, "exoskeleton.task", "lifting", {"lifting"});
+    const std::string task = text_at(subj, "exoskeleton.task", "lifting", {"lifting", "walking"});
+    refuse_other_task_keys(subj, task);
+    in.settings["task"] = task;
+    in.settings["tolerance"] = number_at(subj, "exoskeleton.tolerance", 1e-6, 1e-12, 1e-2, "");
+    in.settings["max_time_s"] = number_at(subj, "exoskeleton.max_time_s", 600.0, 1.0, 86400.0, " s");
+    if (task == "walking") {
+      declare_walking(subj, in.settings);
+      return in;
+    }
     in.settings["device"] =
         text_at(subj, "exoskeleton.device", "back-spring", devices::devices_fitting(predict::lifting_dofs()));
     in.settings["box_mass_kg"] = number_at(subj, "exoskeleton.box_mass_kg", 15.0);
-    in.settings["tolerance"] = number_at(subj, "exoskeleton.tolerance", 1e-6, 1e-12, 1e-2, "");
-    in.settings["max_time_s"] = number_at(subj, "exoskeleton.max_time_s", 600.0, 1.0, 86400.0, " s");
     std::array<int, 3> intervals{15, 12, 15};
     if (const YAML::Node n = subj.node("exoskeleton.intervals"); n.IsDefined() && !n.IsNull()) {
-      std::vector<double> counts;
-      for (size_t k = 0; n.IsSequence() && k < n.size(); ++k) {
-        double v = NAN;  // not a number: lifting_intervals names it
-        try {
-          v = n[k].as<double>();
-        } catch (const YAML::Exception&) {
-        }
-        counts.push_back(v);
-      }
-      if (const std::string bad = predict::lifting_intervals(counts, intervals); !bad.empty())
+      if (const std::string bad = predict::lifting_intervals(interval_counts(subj), intervals); !bad.empty())
         throw InputError(subj.path + ": exoskeleton.intervals: '" + subj.canonical("exoskeleton.intervals") +
                          "': " + bad);
     }
@@ -187,6 +251,13 @@ Step exoskeleton_step() {
     if (!std::filesystem::exists(muscle_file))
       throw InputError(ctx.subject.path + ": exoskeleton: needs the muscles step's muscle set (" + muscle_file + ")");
     const MuscleSet muscles = load_muscle_set(muscle_file);
+    if (set["task"] == "walking") {
+      const predict::WalkingStudySummary r = run_walking(ctx, model, muscles);
+      if (!r.converged)
+        throw NumericalError("exoskeleton: a walking solve did not converge (" + r.failure + "); in " +
+                             ctx.subject.path + " try other exoskeleton.intervals or a larger exoskeleton.max_time_s");
+      return;
+    }
     predict::LiftingStudyOptions o;
     o.lifting = lifting_options(set);
     o.device = device_description(set);

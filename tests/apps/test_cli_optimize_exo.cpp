@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "apps/pipeline/report.hpp"
 #include "predict/lifting.hpp"
 #include "predict/walking.hpp"
 #include "tests/support/cli_run.hpp"
@@ -102,6 +103,12 @@ TEST(CliOptimizeExo, AnUnconvergedSolveIsReportedAsSuchAndExitsOne) {
   const auto design = read_json(dir + "/out/design.json");
   EXPECT_NE(design["status"], "optimal");
   EXPECT_FALSE(design["converged"].get<bool>());
+  // The no-exo solve failed: the study stops there instead of solving with the exo.
+  EXPECT_NE(r.err.find("did not converge (without exo: "), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("with the back-spring"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out/solver_exo.json"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out/trajectories_exo.csv"));
+  EXPECT_NE(design.value("stopped", "").find("not attempted"), std::string::npos) << design.dump();
 }
 
 /// "15,12,15": intervals as --intervals takes them.
@@ -260,6 +267,22 @@ TEST(CliOptimizeExo, CoarseWalkWritesTheFigureTwoSvgAndTheAnkleSpringDesign) {
   int rows = 0;
   for (std::string line; std::getline(csv, line);) rows += !line.empty();
   EXPECT_EQ(rows, 1 + 7 + 3);
+  // The report's exoskeleton section (bodytwin run with exoskeleton.task: walking) on these
+  // outputs: the walking text, the walking figures from design.json, and the plots inline.
+  bodytwin::pipeline::ReportData data;
+  data.outputs["exoskeleton/design.json"] = design;
+  for (const char* f : {"ankle_figure2_exo.svg", "ankle_figure2_no_exo.svg", "ankle_moment.svg"})
+    data.svgs[std::string("exoskeleton/") + f] = slurp(dir + "/out/" + f);
+  const std::string html = bodytwin::pipeline::render_report(data);
+  EXPECT_NE(html.find("Walking at 1.20 m/s"), std::string::npos);
+  EXPECT_EQ(html.find("Stoop lift"), std::string::npos);
+  for (const char* key : {"peak_ankle_plantarflexion_Nm", "peak_spring_torque_Nm", "step_length_m"}) {
+    const std::string cell = std::string("data-src=\"exoskeleton/design.json#/report/exo/") + key + "\" data-value=\"";
+    const auto at = html.find(cell);
+    ASSERT_NE(at, std::string::npos) << key;
+    EXPECT_NEAR(std::stod(html.substr(at + cell.size(), 30)), design["report"]["exo"][key].get<double>(), 1e-12) << key;
+  }
+  EXPECT_NE(html.find("<figure data-src=\"exoskeleton/ankle_figure2_exo.svg\"><svg"), std::string::npos);
 }
 
 }  // namespace

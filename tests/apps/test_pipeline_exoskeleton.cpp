@@ -87,7 +87,17 @@ TEST(PipelineExoskeleton, BadSettingsNameTheKeyAndKeepEarlierOutputs) {
     std::string section, key, detail;
   };
   for (const Case& c : std::vector<Case>{
-           {"exoskeleton:\n  task: walking\n", "exoskeleton.task", "use one of: lifting"},
+           {"exoskeleton:\n  task: running\n", "exoskeleton.task", "use one of: lifting, walking"},
+           {"exoskeleton:\n  task: walking\n  box_mass_kg: 10\n", "exoskeleton.box_mass_kg",
+            "only the lifting task reads it"},
+           {"exoskeleton:\n  task: lifting\n  speed_m_per_s: 1\n", "exoskeleton.speed_m_per_s",
+            "only the walking task reads it"},
+           {"exoskeleton:\n  task: walking\n  intervals: [6, 5, 6]\n", "exoskeleton.intervals",
+            "walking needs 2 whole numbers"},
+           {"exoskeleton:\n  task: walking\n  device: back-spring\n", "exoskeleton.device",
+            "use one of: ankle-spring, hip-spring"},
+           {"exoskeleton:\n  task: walking\n  speed_m_per_s: 12\n", "exoskeleton.speed_m_per_s",
+            "give the walking speed in m/s"},
            {"exoskeleton:\n  task: lifting\n  intervals: [0, 5, 6]\n", "exoskeleton.intervals", "3 whole numbers"},
            {"exoskeleton:\n  task: lifting\n  intervals: [6, x, 6]\n", "exoskeleton.intervals",
             "entry 2 is not a number"},
@@ -117,4 +127,23 @@ TEST(PipelineExoskeleton, BadSettingsNameTheKeyAndKeepEarlierOutputs) {
     EXPECT_EQ(slurp(subj.out + "/export/model.urdf"), urdf);
     EXPECT_FALSE(fs::exists(subj.out + "/exoskeleton")) << c.section;
   }
+}
+
+// exoskeleton.task: walking runs the walking study (the same call as
+// `optimize-exo --task walking`) on the exported model. Its converged solve
+// takes minutes under the sanitizers and is tested through optimize-exo
+// (CliOptimizeExo.CoarseWalk*, which also renders this step's report section);
+// here a 1 s wall-time limit shows the step reaches the walking solver, reports
+// IPOPT's status, stops after the failed no-exo solve and keeps no output.
+TEST(PipelineExoskeleton, WalkingRunsTheWalkingStudyAndReportsAFailedSolveAsSuch) {
+  const auto subj = bodytwin::testing::copy_sample_subject("exo_walk");
+  std::ofstream(subj.yaml, std::ios::app) << "exoskeleton:\n  task: walking\n  intervals: [6, 2]\n  max_time_s: 1\n";
+  const auto r = run_bodytwin("run '" + subj.yaml + "' -o '" + subj.out + "' -q");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  EXPECT_NE(r.err.find("step exoskeleton failed"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("a walking solve did not converge (without exo: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("IPOPT "), std::string::npos) << r.err;  // the solver's own status
+  EXPECT_EQ(r.err.find("Solve_Succeeded"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(subj.out + "/exoskeleton"));  // a failed step leaves nothing half-written
+  EXPECT_TRUE(fs::exists(subj.out + "/export/model.urdf"));
 }
