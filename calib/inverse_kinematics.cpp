@@ -215,7 +215,7 @@ MarkerPlacement place_markers(const Model& model, const Recording& trial, long f
   o.first_frame = o.last_frame = frame;
   const IkSummary fit = inverse_kinematics(model, trial, o);
   if (!fit.frames.at(0).solved)
-    throw InputError(trial.source + ": frame " + std::to_string(frame) +
+    throw InputError(trial.source + ": " + frame_text(frame) +
                      " has too few markers to place the model's markers; give a standing frame that sees them");
   MarkerPlacement p;
   p.model = model;

@@ -35,15 +35,15 @@ double template_head_fraction(const std::vector<std::string>& names) {
 double stature_from_head_markers(const Recording& trial, Eigen::Index frame, double floor_z,
                                  const std::vector<std::string>& names) {
   if (frame < 0 || frame >= trial.frames())
-    throw InputError(trial.source + ": frame " + std::to_string(frame) + " is outside the trial");
+    throw InputError(trial.source + ": " + frame_text(frame) + " is outside the trial (" +
+                     std::to_string(trial.frames()) + " frames)");
   double sum = 0;
   int n = 0;
   for (const auto& name : names)
     if (const int i = trial.find_marker(name); i >= 0 && trial.markers[i].visible(frame))
       sum += trial.markers[i].at(frame).z(), ++n;
   if (n == 0)
-    throw InputError(trial.source + ": no head marker visible in frame " + std::to_string(frame) +
-                     "; give the stature instead");
+    throw InputError(trial.source + ": no head marker visible in " + frame_text(frame) + "; give the stature instead");
   return (sum / n - floor_z) / template_head_fraction(names);
 }
 

@@ -25,4 +25,8 @@ std::string format_fixed(double v, int decimals) {
   return buf;
 }
 
+std::string frame_text(long index) {
+  return "frame " + std::to_string(index) + " (0-based; " + std::to_string(index + 1) + " in Nexus)";
+}
+
 }  // namespace bodytwin

@@ -19,4 +19,9 @@ std::string format_significant(double v, int digits);
 /// coordinates in SVG drawings.
 std::string format_fixed(double v, int decimals);
 
+/// "frame N (0-based; N + 1 in Nexus and the C3D's own count)": how messages
+/// show a frame index, since bodytwin's frame keys count from 0 while C3D
+/// files and Vicon Nexus count from 1.
+std::string frame_text(long index);
+
 }  // namespace bodytwin

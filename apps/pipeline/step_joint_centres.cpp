@@ -62,7 +62,7 @@ std::string residual_svg(const SubjectFile& subj, const calib::FunctionalTrialFi
   char rms[32];
   std::snprintf(rms, sizeof rms, "%.2f", r.rms_residual * 1e3);
   SvgPlot plot(f.joint + ": " + calib::to_string(r.method) + " residual per frame (" + subj.as_written(f.file) + ")",
-               "frame of the trial", "model residual [mm]");
+               "frame of the trial (0-based)", "model residual [mm]");
   plot.add_line(frame, mm, "residual");
   if (!frame.empty())
     plot.add_line({frame.front(), frame.back()}, {r.rms_residual * 1e3, r.rms_residual * 1e3},

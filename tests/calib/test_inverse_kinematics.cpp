@@ -9,6 +9,7 @@
 
 #include "calib/inverse_kinematics.hpp"
 #include "core/error.hpp"
+#include "core/format.hpp"
 #include "model/fullbody_template.hpp"
 #include "model/kinematics.hpp"
 #include "tests/support/ik_synthetic.hpp"
@@ -132,6 +133,16 @@ TEST(InverseKinematics, SagittalFitOfAProjectedPlanarMotionAndMarkerPlacement) {
   EXPECT_EQ(p.moved, static_cast<int>(trial.markers.size()));
   o.last_frame = 0;
   EXPECT_LT(inverse_kinematics(p.model, trial, o).frames[0].rms, 1e-5);
+  // A frame with too few markers is named as bodytwin counts it and as Nexus shows it.
+  for (auto& mk : trial.markers) mk.position.col(3).setConstant(NAN);
+  try {
+    place_markers(off, trial, 3, o);
+    ADD_FAILURE() << "no error for a frame without markers";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("frame 3 (0-based; 4 in Nexus) has too few markers"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(frame_text(599), "frame 599 (0-based; 600 in Nexus)");
 }
 
 }  // namespace
