@@ -20,8 +20,9 @@ namespace bodytwin::app {
 namespace {
 
 struct IdCliOptions {
-  std::string model, motion, forces, plates, loads, out, opensim_names;
+  std::string model, motion, forces, plates, loads, out, opensim_names, gait_cycle;
   double filter_hz = 6.0, plates_offset = 0;
+  bool clinical = false;
 };
 
 void run(const IdCliOptions& o) {
@@ -49,11 +50,19 @@ void run(const IdCliOptions& o) {
   const calib::IdSummary s = calib::inverse_dynamics(model, time, q, forces, io, loads);
   for (const auto& w : s.warnings) warnings.push_back(w);
   for (const auto& w : warnings) std::cerr << "bodytwin: warning: " << w << "\n";
+  pipeline::MotionPlotOptions plot;
+  plot.clinical = o.clinical;
+  if (!o.gait_cycle.empty())
+    plot.cycle =
+        calib::first_gait_cycle(o.plates.empty() ? &forces : nullptr, model, s.time, s.q, o.gait_cycle, o.motion);
   ensure_directory(o.out);
   pipeline::write_id_files(
       model, s, "",
-      [&](const std::string& name, const std::string& text) { write_file_atomic(o.out + "/" + name, text); }, names);
-  std::cout << pipeline::id_json(s).dump(2) << "\n";
+      [&](const std::string& name, const std::string& text) { write_file_atomic(o.out + "/" + name, text); }, names,
+      plot);
+  nlohmann::json j = pipeline::id_json(s);
+  if (plot.cycle) j["gait_cycle"] = pipeline::gait_cycle_json(*plot.cycle);
+  std::cout << j.dump(2) << "\n";
 }
 
 void setup(CLI::App& app) {
@@ -79,8 +88,17 @@ void setup(CLI::App& app) {
   c->add_option("--opensim-names", o->opensim_names,
                 "id.sto columns (and a .mot motion's, when read) under the coordinate names and signs of an OpenSim "
                 "model: gait2392 or rajagopal2015 (calib/opensim_names.hpp; id.csv keeps bodytwin's)");
+  c->add_option("--gait-cycle", o->gait_cycle,
+                "left or right: moments.svg over % of that foot's first gait cycle (heel strike to heel strike: "
+                "the --forces trial's Foot Strike events, else the heel's lead over the pelvis, Zeni 2008)")
+      ->transform([](std::string v) { return calib::parse_gait_side(v, "--gait-cycle"); });
+  c->add_flag("--clinical", o->clinical,
+              "moments.svg in the clinical convention (Plug-in-Gait's: extensor and plantarflexor moments "
+              "positive, N·m/kg of model mass) and OUT/moments_clinical.csv; id.sto and id.csv keep bodytwin's");
   c->add_option("-o,--output", o->out, "output folder")->required();
   c->footer(
+      "Moments are net internal moments, positive in their DoF's direction (hip, knee, lumbar flexion;\n"
+      "ankle dorsiflexion); --clinical negates the sagittal ones (extensor, plantarflexor positive).\n"
       "Writes OUT/id.sto (OpenSim storage: <dof>_moment [N·m], <dof>_force [N]), OUT/id.csv (the\n"
       "--inverse-dynamics format of identify-muscles: time, q_DOF [rad], qdot_DOF [rad/s], tau_DOF\n"
       "[N·m]) and OUT/moments.svg. Each plate is applied to the foot whose heel/toe contact point is\n"

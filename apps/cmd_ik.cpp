@@ -20,7 +20,7 @@ namespace bodytwin::app {
 namespace {
 
 struct IkCliOptions {
-  std::string model, trial, weights, frames, out, opensim_names, plane = "3d";
+  std::string model, trial, weights, frames, out, opensim_names, gait_cycle, plane = "3d";
   long place = -1;  ///< frame to place the markers at; -1: keep the model's
   bool quiet = false;
 };
@@ -83,10 +83,18 @@ void run(const IkCliOptions& o) {
   if (s.solved == 0) throw NumericalError(o.trial + ": no frame had enough of the model's markers; nothing written");
   ensure_directory(o.out);
   if (o.place >= 0) save_urdf(model, o.out + "/model.urdf", {o.model, o.trial});
+  pipeline::MotionPlotOptions plot;
+  if (!o.gait_cycle.empty()) {
+    std::vector<double> time;
+    for (const auto& f : s.frames) time.push_back(f.time);
+    plot.cycle = calib::first_gait_cycle(&trial, model, time, s.q, o.gait_cycle, o.trial);
+  }
   pipeline::write_ik_files(
       model, s, "",
-      [&](const std::string& name, const std::string& text) { write_file_atomic(o.out + "/" + name, text); }, names);
+      [&](const std::string& name, const std::string& text) { write_file_atomic(o.out + "/" + name, text); }, names,
+      plot);
   nlohmann::json j = pipeline::ik_json(s);
+  if (plot.cycle) j["gait_cycle"] = pipeline::gait_cycle_json(*plot.cycle);
   if (o.place >= 0) j["placed_markers"] = placed;
   std::cout << j.dump(2) << "\n";
 }
@@ -112,6 +120,10 @@ void setup(CLI::App& app) {
   c->add_option("--opensim-names", o->opensim_names,
                 "ik.mot columns under the coordinate names and signs of an OpenSim model: gait2392 or rajagopal2015 "
                 "(calib/opensim_names.hpp; ik.csv keeps bodytwin's)");
+  c->add_option("--gait-cycle", o->gait_cycle,
+                "left or right: angles.svg over % of that foot's first gait cycle (heel strike to heel strike: the "
+                "trial's Foot Strike events, else the heel's lead over the pelvis, Zeni 2008)")
+      ->transform([](std::string v) { return calib::parse_gait_side(v, "--gait-cycle"); });
   c->add_option("-o,--output", o->out, "output folder")->required();
   c->footer(
       "Writes OUT/ik.mot (OpenSim motion: time and one column per DoF, rotations in degrees, translations\n"

@@ -46,19 +46,53 @@ std::string errors_svg(const calib::IkSummary& s) {
   return plot.to_svg();
 }
 
+/// The time axis of the angle and moment plots: seconds, or % of the gait cycle.
+std::string time_axis(const MotionPlotOptions& o) {
+  if (!o.cycle) return "time [s]";
+  return "% of the " + o.cycle->side + " gait cycle (heel strikes at " + format_significant(o.cycle->start, 4) +
+         " s and " + format_significant(o.cycle->end, 4) + " s)";
+}
+
+/// A series on that axis: samples outside the cycle are left out.
+void add_motion_line(SvgPlot& plot, const std::vector<double>& t, const std::vector<double>& y,
+                     const std::string& label, const MotionPlotOptions& o) {
+  if (!o.cycle) {
+    plot.add_line(t, y, label);
+    return;
+  }
+  std::vector<double> pct, v;
+  for (size_t k = 0; k < t.size(); ++k)
+    if (const double c = o.cycle->percent(t[k]); c >= -1e-9 && c <= 100 + 1e-9) pct.push_back(c), v.push_back(y[k]);
+  plot.add_line(pct, v, label);
+}
+
+/// The sagittal DoFs of the plots and of the clinical table, with the
+/// clinical name of their negated moment (Plug-in-Gait: extensor positive).
+const std::vector<std::pair<const char*, const char*>>& sagittal_dofs() {
+  static const std::vector<std::pair<const char*, const char*>> dofs = {
+      {"hip_flexion_r", "hip_extensor_r"},          {"hip_flexion_l", "hip_extensor_l"},
+      {"knee_flexion_r", "knee_extensor_r"},        {"knee_flexion_l", "knee_extensor_l"},
+      {"ankle_flexion_r", "ankle_plantarflexor_r"}, {"ankle_flexion_l", "ankle_plantarflexor_l"},
+      {"lumbar_flexion", "lumbar_extensor"}};
+  return dofs;
+}
+
+bool plotted(const std::string& dof) { return dof.back() != 'l'; }  // the right leg and the lumbar joint
+
 /// The sagittal angles people check first: right hip, knee, ankle and the lumbar joint [deg].
-std::string angles_svg(const Model& m, const calib::IkSummary& s) {
-  SvgPlot plot("Inverse kinematics: joint angles (right leg, lumbar)", "time [s]", "angle [deg]");
-  for (const char* dof : {"hip_flexion_r", "knee_flexion_r", "ankle_flexion_r", "lumbar_flexion"}) {
+std::string angles_svg(const Model& m, const calib::IkSummary& s, const MotionPlotOptions& o) {
+  SvgPlot plot("Inverse kinematics: joint angles (right leg, lumbar)", time_axis(o),
+               "angle [deg] (+ flexion, dorsiflexion)");
+  for (const auto& [dof, clinical] : sagittal_dofs()) {
     const int j = m.dof_index(dof);
-    if (j < 0) continue;
+    if (j < 0 || !plotted(dof)) continue;
     std::vector<double> t, y;
     for (size_t f = 0; f < s.frames.size(); ++f)
       if (s.frames[f].solved) {
         t.push_back(s.frames[f].time);
         y.push_back(kDeg * s.q(static_cast<Eigen::Index>(f), j));
       }
-    plot.add_line(t, y, dof);
+    add_motion_line(plot, t, y, dof, o);
   }
   return plot.to_svg();
 }
@@ -90,15 +124,40 @@ std::string identify_csv(const calib::IdSummary& s) {
   return out;
 }
 
-std::string moments_svg(const Model& m, const calib::IdSummary& s) {
-  SvgPlot plot("Inverse dynamics: joint moments (right leg, lumbar)", "time [s]", "moment [N·m]");
-  for (const char* dof : {"hip_flexion_r", "knee_flexion_r", "ankle_flexion_r", "lumbar_flexion"}) {
+std::string moments_svg(const Model& m, const calib::IdSummary& s, const MotionPlotOptions& o) {
+  const double mass = m.total_mass();
+  SvgPlot plot(o.clinical ? "Inverse dynamics: joint moments, clinical convention (right leg, lumbar)"
+                          : "Inverse dynamics: joint moments (right leg, lumbar)",
+               time_axis(o),
+               o.clinical ? "internal moment [N·m/kg] (+ extensor, plantarflexor)"
+                          : "internal moment [N·m] (+ flexion, dorsiflexion)");
+  for (const auto& [dof, clinical] : sagittal_dofs()) {
     const int j = m.dof_index(dof);
-    if (j < 0) continue;
+    if (j < 0 || !plotted(dof)) continue;
     std::vector<double> y(s.tau.col(j).data(), s.tau.col(j).data() + s.tau.rows());
-    plot.add_line(s.time, y, dof);
+    if (o.clinical)
+      for (double& v : y) v = -v / mass;
+    add_motion_line(plot, s.time, y, o.clinical ? clinical : dof, o);
   }
   return plot.to_svg();
+}
+
+/// moments_clinical.csv: the sagittal moments negated, per kg of model mass.
+std::string clinical_csv(const Model& m, const calib::IdSummary& s, const MotionPlotOptions& o) {
+  std::vector<std::pair<int, std::string>> cols;
+  for (const auto& [dof, clinical] : sagittal_dofs())
+    if (const int j = m.dof_index(dof); j >= 0) cols.emplace_back(j, clinical);
+  std::string out = o.cycle ? "time,gait_cycle_pct" : "time";
+  for (const auto& c : cols) out += "," + c.second + "_moment_Nm_per_kg";
+  out += "\n";
+  const double mass = m.total_mass();
+  for (size_t r = 0; r < s.time.size(); ++r) {
+    out += format_number(s.time[r]);
+    if (o.cycle) out += "," + format_number(o.cycle->percent(s.time[r]));
+    for (const auto& c : cols) out += "," + format_number(-s.tau(static_cast<Eigen::Index>(r), c.first) / mass);
+    out += "\n";
+  }
+  return out;
 }
 
 /// The table under OpenSim names when asked for.
@@ -119,12 +178,12 @@ calib::OpenSimTable ik_motion_si(const calib::IkSummary& s) {
 }
 
 void write_ik_files(const Model& model, const calib::IkSummary& ik, const std::string& prefix, const WriteFile& write,
-                    const OpenSimNames& names) {
+                    const OpenSimNames& names, const MotionPlotOptions& plot) {
   write(prefix + "ik.mot", calib::opensim_table_text(named(motion_table(model, ik), names)));
   write(prefix + "ik.csv", calib::motion_csv_text(ik_motion_si(ik)));
   write(prefix + "marker_errors.csv", errors_csv(ik));
   write(prefix + "marker_errors.svg", errors_svg(ik));
-  write(prefix + "angles.svg", angles_svg(model, ik));
+  write(prefix + "angles.svg", angles_svg(model, ik, plot));
 }
 
 nlohmann::json ik_playback_json(const calib::IkSummary& ik, const calib::Recording& trial, long first_frame,
@@ -159,10 +218,15 @@ nlohmann::json ik_playback_json(const calib::IkSummary& ik, const calib::Recordi
 }
 
 void write_id_files(const Model& model, const calib::IdSummary& id, const std::string& prefix, const WriteFile& write,
-                    const OpenSimNames& names) {
+                    const OpenSimNames& names, const MotionPlotOptions& plot) {
   write(prefix + "id.sto", calib::opensim_table_text(named(storage(model, id), names)));
   write(prefix + "id.csv", identify_csv(id));
-  write(prefix + "moments.svg", moments_svg(model, id));
+  write(prefix + "moments.svg", moments_svg(model, id, plot));
+  if (plot.clinical) write(prefix + "moments_clinical.csv", clinical_csv(model, id, plot));
+}
+
+nlohmann::json gait_cycle_json(const calib::GaitCycle& c) {
+  return {{"side", c.side}, {"start_s", c.start}, {"end_s", c.end}, {"source", c.source}};
 }
 
 nlohmann::json ik_json(const calib::IkSummary& s) {

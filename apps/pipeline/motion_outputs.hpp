@@ -15,6 +15,17 @@
 ///   <prefix>id.csv   identify-muscles' --inverse-dynamics format: time,
 ///                    q_DOF [rad], qdot_DOF [rad/s], tau_DOF [N·m | N]
 ///   <prefix>moments.svg  hip, knee, ankle (right) and lumbar moments
+///   <prefix>moments_clinical.csv  with MotionPlotOptions::clinical: time [s]
+///                    (and gait_cycle_pct), then the sagittal moments in the
+///                    clinical convention, per kg of model mass [N·m/kg]:
+///                    hip_extensor_{r,l}, knee_extensor_{r,l},
+///                    ankle_plantarflexor_{r,l}, lumbar_extensor
+///
+/// Sign convention: every moment is the net internal moment about the DoF's
+/// axis, positive in the DoF's own direction (hip/knee/lumbar flexion, ankle
+/// dorsiflexion), in id.sto, id.csv and moments.svg alike. The clinical option
+/// (Plug-in-Gait's convention) negates the sagittal ones, so that extensor
+/// and plantarflexor moments are positive, and divides by the model's mass.
 
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -22,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "calib/gait_cycle.hpp"
 #include "calib/inverse_dynamics.hpp"
 #include "calib/inverse_kinematics.hpp"
 #include "calib/opensim_names.hpp"
@@ -37,10 +49,21 @@ using WriteFile = std::function<void(const std::string& name, const std::string&
 /// (calib/opensim_names.hpp); none: bodytwin's DoF names.
 using OpenSimNames = std::optional<calib::OpenSimGaitModel>;
 
+/// How angles.svg and moments.svg show time and moments.
+struct MotionPlotOptions {
+  /// Time axes in % of this gait cycle, only the samples inside it; none: time [s].
+  std::optional<calib::GaitCycle> cycle;
+  /// moments.svg in the clinical convention (see above) and moments_clinical.csv.
+  bool clinical = false;
+};
+
 void write_ik_files(const Model& model, const calib::IkSummary& ik, const std::string& prefix, const WriteFile& write,
-                    const OpenSimNames& names = {});
+                    const OpenSimNames& names = {}, const MotionPlotOptions& plot = {});
 void write_id_files(const Model& model, const calib::IdSummary& id, const std::string& prefix, const WriteFile& write,
-                    const OpenSimNames& names = {});
+                    const OpenSimNames& names = {}, const MotionPlotOptions& plot = {});
+
+/// {"side", "start_s", "end_s", "source"}: the cycle a summary reports.
+nlohmann::json gait_cycle_json(const calib::GaitCycle& cycle);
 
 /// The IK motion for the report's 3D view: at most max_frames solved frames
 /// (every k-th), q per frame in `dofs` order, and the measured positions of

@@ -10,6 +10,9 @@
 //       filter_hz: 6        # optional: motion and plate low-pass [Hz], 0 = none
 //       opensim_names: gait2392  # optional: .mot/.sto columns under an OpenSim
 //                                # model's names (gait2392 | rajagopal2015)
+//       gait_cycle: right   # optional: plots over % of that foot's first gait cycle
+//       clinical_moments: true   # optional: moments.svg extensor-positive per kg,
+//                                # and <prefix>moments_clinical.csv
 // Outputs (OUTDIR/motion/): per trial i the files of
 // apps/pipeline/motion_outputs.hpp prefixed "<i>_<file stem>." (ID only when
 // the trial has force plates), <prefix>playback.json (the IK motion and the
@@ -39,9 +42,10 @@ json trial_settings(const SubjectFile& subj, size_t i, StepInputs& in) {
   if (!n.IsMap()) throw InputError(subj.path + ": " + base + ": give a map with at least 'file'");
   for (const auto& kv : n) {
     const std::string k = kv.first.as<std::string>();
-    if (k != "file" && k != "frames" && k != "filter_hz" && k != "opensim_names")
+    if (k != "file" && k != "frames" && k != "filter_hz" && k != "opensim_names" && k != "gait_cycle" &&
+        k != "clinical_moments")
       throw InputError(subj.path + ": " + base + "." + k +
-                       ": unknown key (use file, frames, filter_hz, opensim_names)");
+                       ": unknown key (use file, frames, filter_hz, opensim_names, gait_cycle, clinical_moments)");
   }
   const std::string file = subj.input_path(base + ".file");
   in.files.push_back({base + ".file", file});
@@ -73,6 +77,16 @@ json trial_settings(const SubjectFile& subj, size_t i, StepInputs& in) {
     calib::parse_opensim_gait_model(name, subj.path + ": " + base + ".opensim_names");
     t["opensim_names"] = name;
   }
+  if (const YAML::Node f = n["gait_cycle"]; f.IsDefined() && !f.IsNull())
+    t["gait_cycle"] =
+        calib::parse_gait_side(f.IsScalar() ? f.Scalar() : "a list or map", subj.path + ": " + base + ".gait_cycle");
+  if (const YAML::Node f = n["clinical_moments"]; f.IsDefined() && !f.IsNull()) {
+    bool clinical = false;
+    if (!f.IsScalar() || !YAML::convert<bool>::decode(f, clinical))
+      throw InputError(subj.path + ": " + base + ".clinical_moments: '" + subj.canonical(base + ".clinical_moments") +
+                       "': give true or false");
+    if (clinical) t["clinical_moments"] = true;  // false is the default: the cache key stays as it was
+  }
   return t;
 }
 
@@ -96,9 +110,18 @@ json analyse(StepContext& ctx, const Model& model, size_t i, const json& t, cons
   const WriteFile write = [&](const std::string& name, const std::string& text) { ctx.write(name, text); };
   OpenSimNames names;
   if (t.contains("opensim_names")) names = calib::parse_opensim_gait_model(t["opensim_names"], "opensim_names");
-  write_ik_files(model, ik, p, write, names);
+  MotionPlotOptions plot;
+  plot.clinical = t.value("clinical_moments", false);
+  if (t.contains("gait_cycle")) {
+    std::vector<double> frame_times;
+    for (const auto& f : ik.frames) frame_times.push_back(f.time);
+    plot.cycle =
+        calib::first_gait_cycle(&trial, model, frame_times, ik.q, t["gait_cycle"], ctx.subject.as_written(file));
+  }
+  write_ik_files(model, ik, p, write, names, plot);
   write(p + "playback.json", ik_playback_json(ik, trial, io.first_frame).dump() + "\n");
   json entry = {{"file", t["file"]}, {"ik", ik_json(ik)}, {"files_prefix", p}};
+  if (plot.cycle) entry["gait_cycle"] = gait_cycle_json(*plot.cycle);
   if (trial.force_plates.empty()) return entry;
   std::vector<double> time;
   std::vector<std::string> warnings;
@@ -106,7 +129,7 @@ json analyse(StepContext& ctx, const Model& model, size_t i, const json& t, cons
   calib::IdOptions ido;
   ido.filter_hz = t["filter_hz"];
   const calib::IdSummary id = calib::inverse_dynamics(model, time, q, trial, ido);
-  write_id_files(model, id, p, write, names);
+  write_id_files(model, id, p, write, names, plot);
   entry["id"] = id_json(id);
   for (const auto& w : warnings) entry["id"]["warnings"].push_back(w);
   return entry;

@@ -193,13 +193,14 @@ TEST(PipelineMotion, MotionTrialsGetIkAndIdFeedTheIdentificationAndAreCached) {
   const std::string dir = scratch_dir("pipeline_motion");
   const std::string abs = std::string(BODYTWIN_DATA_DIR) + "/c3d/walking5.c3d";
   const std::string identify = "muscle_identification:\n  joint: knee\n  inverse_dynamics: motion\n";
-  const std::string yaml = walking5_subject(
-      dir, "motion_trials:\n  - file: " + abs + "\n    frames: [600, 679]\n    filter_hz: 6\n" + identify);
+  const std::string yaml =
+      walking5_subject(dir, "motion_trials:\n  - file: " + abs +
+                                "\n    frames: [600, 679]\n    filter_hz: 6\n    clinical_moments: true\n" + identify);
   const auto r = run_bodytwin("run '" + yaml + "' -o '" + dir + "/out' -q");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* f :
-       {"0_walking5.ik.mot", "0_walking5.ik.csv", "0_walking5.marker_errors.csv", "0_walking5.marker_errors.svg",
-        "0_walking5.id.sto", "0_walking5.id.csv", "0_walking5.moments.svg", "motion.json"})
+  for (const char* f : {"0_walking5.ik.mot", "0_walking5.ik.csv", "0_walking5.marker_errors.csv",
+                        "0_walking5.marker_errors.svg", "0_walking5.id.sto", "0_walking5.id.csv",
+                        "0_walking5.moments.svg", "0_walking5.moments_clinical.csv", "motion.json"})
     EXPECT_TRUE(std::filesystem::exists(dir + "/out/motion/" + f)) << f;
   std::ifstream in(dir + "/out/motion/motion.json");
   const auto j = nlohmann::json::parse(in);
@@ -222,10 +223,24 @@ TEST(PipelineMotion, MotionTrialsGetIkAndIdFeedTheIdentificationAndAreCached) {
   const std::string bad = walking5_subject(dir + "/bad", "motion_trials:\n  - file: " + abs + "\n    frame: [1, 2]\n");
   const auto b = run_bodytwin("run '" + bad + "' -o '" + dir + "/bad/out' -q");
   EXPECT_EQ(b.exit_code, 1);
-  EXPECT_NE(b.err.find("motion_trials.0.frame: unknown key (use file, frames, filter_hz, opensim_names)"),
+  EXPECT_NE(b.err.find("motion_trials.0.frame: unknown key (use file, frames, filter_hz, opensim_names, gait_cycle, "
+                       "clinical_moments)"),
             std::string::npos)
       << b.err;
   EXPECT_FALSE(std::filesystem::exists(dir + "/bad/out/motion/motion.json"));
+  // gait_cycle: a side, and a window with a whole stride of that foot (80 frames are 0.32 s).
+  for (const auto& [value, message] : std::vector<std::pair<std::string, std::string>>{
+           {"up", "motion_trials.0.gait_cycle: 'up' is not a side; use left or right"},
+           {"right",
+            "found 0 right heel strikes (from the right heel marker RCAL's lead over the pelvis (Zeni 2008)), "
+            "a gait cycle needs two"}}) {
+    const std::string g =
+        walking5_subject(dir + "/gait_" + value, "motion_trials:\n  - file: " + abs +
+                                                     "\n    frames: [600, 679]\n    gait_cycle: " + value + "\n");
+    const auto gr = run_bodytwin("run '" + g + "' -o '" + dir + "/gait_" + value + "/out' -q");
+    EXPECT_EQ(gr.exit_code, 1) << value;
+    EXPECT_NE(gr.err.find(message), std::string::npos) << gr.err;
+  }
   // `inverse_dynamics: motion` without trials to take them from.
   const auto n = run_bodytwin("run '" + walking5_subject(dir + "/none", identify) + "' -o '" + dir + "/none/out' -q");
   EXPECT_EQ(n.exit_code, 1);
