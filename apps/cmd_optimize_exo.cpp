@@ -110,7 +110,8 @@ void run_walking(const OptimizeExoOptions& o) {
   std::cout << r.design["report"].dump(2) << "\n";
   if (!r.converged)
     throw NumericalError("optimize-exo: a solve did not converge (" + r.failure + "); see " + o.out +
-                         "/solver_*.json, try a coarser --intervals or a larger --max-time");
+                         "/solver_*.json; try the default --intervals 20,6 (coarser walking grids need more "
+                         "iterations, not fewer) or a larger --max-time");
 }
 
 void run(const OptimizeExoOptions& o) {
@@ -135,7 +136,7 @@ void run(const OptimizeExoOptions& o) {
   std::cout << r.design["report"].dump(2) << "\n";
   if (!r.converged)
     throw NumericalError("optimize-exo: a solve did not converge (" + r.failure + "); see " + o.out +
-                         "/solver_*.json, try a coarser --intervals or a larger --max-time");
+                         "/solver_*.json; try the default --intervals 15,12,15 or a larger --max-time");
 }
 
 void setup(CLI::App& app) {

@@ -254,8 +254,10 @@ Step exoskeleton_step() {
     if (set["task"] == "walking") {
       const predict::WalkingStudySummary r = run_walking(ctx, model, muscles);
       if (!r.converged)
-        throw NumericalError("exoskeleton: a walking solve did not converge (" + r.failure + "); in " +
-                             ctx.subject.path + " try other exoskeleton.intervals or a larger exoskeleton.max_time_s");
+        throw NumericalError(
+            "exoskeleton: a walking solve did not converge (" + r.failure + "); in " + ctx.subject.path +
+            " try exoskeleton.intervals [20, 6] (the default; coarser walking grids need more iterations) or a "
+            "larger exoskeleton.max_time_s");
       return;
     }
     predict::LiftingStudyOptions o;
@@ -268,7 +270,7 @@ Step exoskeleton_step() {
         model, muscles, o, ctx.output(""), [&](const std::string& line) { ctx.progress(line); });
     if (!r.converged)
       throw NumericalError("exoskeleton: a lifting solve did not converge (" + r.failure + "); in " + ctx.subject.path +
-                           " try coarser exoskeleton.intervals or a larger exoskeleton.max_time_s");
+                           " try exoskeleton.intervals [15, 12, 15] (the default) or a larger exoskeleton.max_time_s");
   };
   return s;
 }
