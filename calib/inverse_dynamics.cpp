@@ -141,6 +141,55 @@ std::vector<LoadSamples> load_samples(const Model& model, const std::vector<doub
   return out;
 }
 
+/// What the whole body's vertical balance needs at one motion sample.
+struct SampleBalance {
+  double up_force = 0;     ///< [N] vertical external force: plates applied plus carried loads
+  double com_up = 0;       ///< [m] height of the whole-body centre of mass
+  bool accounted = false;  ///< every foot on a plate applied to it, or off the floor, and one on a plate
+};
+
+/// Height [m] of the plates' surface along `up`: the mean of the centre of
+/// pressure's height over the loaded samples (NaN if no plate is loaded).
+double floor_height(const Recording& forces, const std::vector<Eigen::MatrixXd>& wrenches, const Eigen::Vector3d& up,
+                    const IdOptions& o) {
+  double sum = 0;
+  long n = 0;
+  for (size_t p = 0; p < wrenches.size(); ++p)
+    for (Eigen::Index a = 0; a < wrenches[p].rows(); ++a) {
+      const Eigen::Vector3d cop = forces.force_plates[p].cop.col(a);
+      if (forces.force_plates[p].normal.dot(wrenches[p].row(a).tail<3>()) > o.contact_force && cop.allFinite())
+        sum += up.dot(cop), ++n;
+    }
+  return n > 0 ? sum / static_cast<double>(n) : NAN;
+}
+
+/// Whether every body with contact points is on a plate (`on_plate`) or has
+/// all of them more than 2 cm above the floor, with at least one on a plate:
+/// then the plates measure every contact with the ground.
+bool feet_accounted(const Data& data, const std::vector<ContactPoint>& points, const std::vector<bool>& on_plate,
+                    double floor, const Eigen::Vector3d& up) {
+  if (!std::isfinite(floor) || std::find(on_plate.begin(), on_plate.end(), true) == on_plate.end()) return false;
+  for (const ContactPoint& c : points)
+    if (!on_plate[static_cast<size_t>(c.body)] && up.dot(point_position(data, c.body, c.local)) - floor <= 0.02)
+      return false;
+  return true;
+}
+
+/// The mass the plates imply (Newton's second law for the whole body along
+/// the vertical, F = m (g + a_com), least squares over the accounted samples
+/// with a central-difference COM acceleration); NaN without such samples.
+double plate_mass(const std::vector<SampleBalance>& b, double h, double g, int& samples) {
+  double fa = 0, aa = 0;
+  samples = 0;
+  for (size_t k = 1; k + 1 < b.size(); ++k) {
+    if (!b[k].accounted) continue;
+    const double a = (b[k + 1].com_up - 2 * b[k].com_up + b[k - 1].com_up) / (h * h);
+    fa += b[k].up_force * (g + a), aa += (g + a) * (g + a);
+    ++samples;
+  }
+  return samples > 0 && aa > 0 ? fa / aa : NAN;
+}
+
 }  // namespace
 
 std::string IdOptions::validate() const {
@@ -177,20 +226,24 @@ IdSummary inverse_dynamics(const Model& model, const std::vector<double>& time, 
   s.tau.resize(s.q.rows(), model.nv());
   Data data(model);
   std::vector<Vec6<double>> f_ext(static_cast<size_t>(model.nv()), Vec6<double>::Zero());
-  s.body_weight = model.total_mass() * model.gravity.norm();
+  s.model_mass = model.total_mass();
+  s.body_weight = s.model_mass * model.gravity.norm();
+  const Eigen::Vector3d up = -model.gravity.normalized();
+  const double floor = floor_height(forces, wrenches, up, o);
   std::vector<bool> all(static_cast<size_t>(s.q.rows()), true), supported(all.size(), false);
+  std::vector<SampleBalance> balance(all.size());
   for (Eigen::Index r = 0; r < s.q.rows(); ++r) {
     const Eigen::VectorXd q = s.q.row(r).transpose(), qd = s.qd.row(r).transpose(), qdd = s.qdd.row(r).transpose();
     forward_kinematics(model, data, q);
     std::fill(f_ext.begin(), f_ext.end(), Vec6<double>::Zero());
-    double carried = 0;  // [N] vertical force applied
+    std::vector<bool> on_plate(static_cast<size_t>(model.nv()), false);
+    SampleBalance& b = balance[static_cast<size_t>(r)];
     for (size_t p = 0; p < wrenches.size(); ++p) {
       const long a = std::lround((time[r] - t0) * forces.analog_rate);
       if (a < 0 || a >= wrenches[p].rows()) continue;
       const Eigen::Matrix<double, 6, 1> w = wrenches[p].row(a).transpose();
       const ForcePlate& fp = forces.force_plates[p];
-      const double up = fp.normal.dot(w.tail<3>());  // the plate's vertical force
-      if (!(up > o.contact_force)) continue;
+      if (!(fp.normal.dot(w.tail<3>()) > o.contact_force)) continue;  // the plate's vertical force
       const Eigen::Vector3d cop = fp.cop.col(a);
       const int body = std::isnan(cop.x()) ? -1 : nearest_body(data, points, cop, fp.normal, o.max_cop_distance);
       if (body < 0) {
@@ -198,7 +251,8 @@ IdSummary inverse_dynamics(const Model& model, const std::vector<double>& time, 
         continue;
       }
       f_ext[static_cast<size_t>(body)] += w;
-      carried += up;
+      on_plate[static_cast<size_t>(body)] = true;
+      b.up_force += up.dot(w.tail<3>());
       s.contacts[p].body = model.body_name[body];
       ++s.contacts[p].samples;
     }
@@ -206,21 +260,30 @@ IdSummary inverse_dynamics(const Model& model, const std::vector<double>& time, 
       if (!load[l].carried[static_cast<size_t>(r)]) continue;
       const Eigen::Vector3d F = load[l].force.col(r) / static_cast<double>(load_bodies[l].size());
       const Eigen::Vector3d p = load[l].point.col(r);
-      for (const int b : load_bodies[l]) {
-        f_ext[static_cast<size_t>(b)].head<3>() += p.cross(F);
-        f_ext[static_cast<size_t>(b)].tail<3>() += F;
+      for (const int k : load_bodies[l]) {
+        f_ext[static_cast<size_t>(k)].head<3>() += p.cross(F);
+        f_ext[static_cast<size_t>(k)].tail<3>() += F;
       }
+      b.up_force += up.dot(F) * static_cast<double>(load_bodies[l].size());
     }
     s.tau.row(r) = rnea(model, data, q, qd, qdd, f_ext).transpose();
-    supported[static_cast<size_t>(r)] = carried >= 0.8 * s.body_weight;
-    s.supported_samples += supported[static_cast<size_t>(r)];
+    b.com_up = up.dot(center_of_mass(model, data));
+    b.accounted = feet_accounted(data, points, on_plate, floor, up);
+    supported[static_cast<size_t>(r)] = b.accounted;
+    s.supported_samples += b.accounted;
   }
+  s.plate_mass = plate_mass(balance, h, model.gravity.norm(), s.plate_mass_samples);
   const std::vector<std::string> slides = {"root_tx", "root_ty", "root_tz"};
   const std::vector<std::string> turns = {"root_tilt", "root_list", "root_rotation"};
   s.residual_force_rms = residual_rms(model, s.tau, slides, all);
   s.residual_moment_rms = residual_rms(model, s.tau, turns, all);
   s.supported_force_rms = residual_rms(model, s.tau, slides, supported);
   s.supported_moment_rms = residual_rms(model, s.tau, turns, supported);
+  if (const double m = model.total_mass(); std::abs(s.plate_mass - m) > 0.05 * m)
+    s.warnings.push_back("the plates carry the body as if it weighed " + format_significant(s.plate_mass, 3) +
+                         " kg (over " + std::to_string(s.plate_mass_samples) +
+                         " samples with every foot on a plate or in the air), the model weighs " +
+                         format_significant(m, 3) + " kg: check the subject's mass (the subject file's mass_kg)");
   for (const auto& c : s.contacts)
     if (c.unassigned > 0)
       s.warnings.push_back("force plate " + std::to_string(c.plate) + ": " + std::to_string(c.unassigned) +

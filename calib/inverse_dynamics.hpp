@@ -69,12 +69,23 @@ struct IdSummary {
   std::vector<LoadReport> loads;
   double residual_force_rms = 0;   ///< [N] RMS of |root translational residual| over samples
   double residual_moment_rms = 0;  ///< [N·m] RMS of |root rotational residual|
-  /// The same over the samples the plates carry the body (applied vertical
-  /// force ≥ 80 % of body weight): elsewhere a foot on the floor beside the
-  /// plates is missing from the loads and the residual is its reaction.
+  /// The same over the samples in which the plates measure every contact
+  /// with the ground: each foot (each body with contact points) is on a plate
+  /// applied to it or has all its contact points more than 2 cm above the
+  /// plates' surface, and one is on a plate. Elsewhere a foot on the floor
+  /// beside the plates is missing from the loads and the residual is its
+  /// reaction.
   double supported_force_rms = 0, supported_moment_rms = 0;
   int supported_samples = 0;
+  /// [kg] The mass the plates imply over those samples: the vertical external
+  /// force against g plus the model's centre-of-mass acceleration, least
+  /// squares (F = m (g + a)); NaN without such samples. A warning says so
+  /// when it differs from the model's mass by more than 5 %, a wrong mass
+  /// being the commonest cause of a large residual.
+  double plate_mass = NAN;
+  int plate_mass_samples = 0;
   double body_weight = 0;  ///< [N] model mass × g, to read the residual against
+  double model_mass = 0;   ///< [kg] the model's total mass
   std::vector<std::string> warnings;
 };
 

@@ -244,6 +244,9 @@ nlohmann::json id_json(const calib::IdSummary& s) {
                       {"supported_residual_force_rms_N", s.supported_force_rms},
                       {"supported_residual_moment_rms_Nm", s.supported_moment_rms},
                       {"supported_residual_force_rms_percent_body_weight", 100 * s.supported_force_rms / s.body_weight},
+                      {"model_mass_kg", s.model_mass},
+                      {"plate_mass_kg", std::isfinite(s.plate_mass) ? nlohmann::json(s.plate_mass) : nlohmann::json()},
+                      {"plate_mass_samples", s.plate_mass_samples},
                       {"plates", nlohmann::json::array()},
                       {"loads", nlohmann::json::array()},
                       {"warnings", s.warnings}};

@@ -47,11 +47,17 @@ std::string id_tables(const ReportData& d, const std::string& file, const std::s
        "<th>force RMS [% body weight]</th><th>moment RMS [N&middot;m]</th></tr>\n<tr><td>all</td>"
     << num_cell(d, file, p + "/id/samples", 0) << num_cell(d, file, p + "/id/residual_force_rms_N", 1)
     << num_cell(d, file, p + "/id/residual_force_rms_percent_body_weight", 1)
-    << num_cell(d, file, p + "/id/residual_moment_rms_Nm", 1) << "</tr>\n<tr><td>a foot on a plate</td>"
-    << num_cell(d, file, p + "/id/supported_samples", 0)
+    << num_cell(d, file, p + "/id/residual_moment_rms_Nm", 1)
+    << "</tr>\n<tr><td>every foot on a plate or in the air</td>" << num_cell(d, file, p + "/id/supported_samples", 0)
     << num_cell(d, file, p + "/id/supported_residual_force_rms_N", 1)
     << num_cell(d, file, p + "/id/supported_residual_force_rms_percent_body_weight", 1)
     << num_cell(d, file, p + "/id/supported_residual_moment_rms_Nm", 1) << "</tr></table>\n";
+  h << "<table><tr><th>model mass [kg]</th><th>mass the plates imply [kg]</th><th>from samples</th></tr>\n<tr>"
+    << num_cell(d, file, p + "/id/model_mass_kg", 2) << num_cell(d, file, p + "/id/plate_mass_kg", 2)
+    << num_cell(d, file, p + "/id/plate_mass_samples", 0)
+    << "</tr></table>\n<p class=\"note\">The plates' mass is Newton's law for the whole body, vertical force = "
+       "m (g + centre-of-mass acceleration), over the samples in which the plates measure every foot on the "
+       "ground; a model mass far from it shows in the residual.</p>\n";
   return h.str();
 }
 

@@ -6,7 +6,8 @@
 #
 # Mass and stature are not recorded in the file. Stature 1.77 m is an estimate:
 # the C7 marker is 1.53 m high in mid-stance, and cervicale height is about
-# 0.86 of stature in adult anthropometric surveys. Mass 75 kg is assumed.
+# 0.86 of stature in adult anthropometric surveys. Mass 75 kg is assumed (`bodytwin id`
+# on the trial says its plates imply about 54 kg: bench/results/ik.md).
 subject:
   id: walking5
   mass_kg: 75.0

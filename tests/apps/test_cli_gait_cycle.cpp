@@ -52,19 +52,26 @@ std::vector<std::string> split(const std::string& line) {
 // both plate contacts and the next strike of each foot.
 TEST(CliGaitCycle, HeelStrikesFromTheMotionMatchThePlatesAndTheClinicalMomentsAreNegatedPerKg) {
   const std::string dir = scratch_dir("cli_gait_cycle");
-  const auto scaled = run_bodytwin("run '" + data("subjects/walking5.yaml") + "' -o '" + dir + "/subject' -q");
+  const auto scaled = run_bodytwin("scale '" + data("subjects/walking5.yaml") + "' -o '" + dir + "/scale'");
   ASSERT_EQ(scaled.exit_code, 0) << scaled.err;
-  const std::string model = dir + "/subject/scaling/model.urdf";
+  const std::string model = dir + "/scale/model.urdf";
   const bodytwin::calib::Recording trial = bodytwin::calib::read_recording(data("c3d/walking5.c3d"));
   ASSERT_EQ(trial.force_plates.size(), 2u);
   const double onset[2] = {plate_onset(trial, 0), plate_onset(trial, 1)};
   double cycle_end[2] = {NAN, NAN}, strike[2] = {NAN, NAN};
+  // One IK run (its plot over the right cycle); the left cycle from `id` on the same motion, which
+  // finds it in the --forces trial's markers the same way.
+  const auto ik = run_bodytwin("ik --model '" + model + "' --trial '" + data("c3d/walking5.c3d") +
+                               "' --frames 375,924 --gait-cycle right -q -o '" + dir + "/ik'");
+  ASSERT_EQ(ik.exit_code, 0) << ik.err;
+  EXPECT_NE(slurp(dir + "/ik/angles.svg").find("% of the right gait cycle"), std::string::npos);
+  const std::string id_args =
+      "id --model '" + model + "' --motion '" + dir + "/ik/ik.csv' --forces '" + data("c3d/walking5.c3d") + "' ";
+  const auto left = run_bodytwin(id_args + "--gait-cycle left -o '" + dir + "/id_left'");
+  ASSERT_EQ(left.exit_code, 0) << left.err;
   for (int side = 0; side < 2; ++side) {
     const std::string name = side == 0 ? "left" : "right";
-    const auto r = run_bodytwin("ik --model '" + model + "' --trial '" + data("c3d/walking5.c3d") +
-                                "' --frames 375,924 --gait-cycle " + name + " -q -o '" + dir + "/ik_" + name + "'");
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    const auto c = nlohmann::json::parse(r.out)["gait_cycle"];
+    const auto c = nlohmann::json::parse(side == 0 ? left.out : ik.out)["gait_cycle"];
     std::printf("walking5 %s heel strike %.3f s from the motion, plate %d loaded from %.3f s; next strike %.3f s\n",
                 name.c_str(), c["start_s"].get<double>(), side + 1, onset[side], c["end_s"].get<double>());
     EXPECT_EQ(c["side"], name);
@@ -75,13 +82,11 @@ TEST(CliGaitCycle, HeelStrikesFromTheMotionMatchThePlatesAndTheClinicalMomentsAr
     EXPECT_GT(stride, 0.8) << name;  // adult strides at walking speed: about 1 s
     EXPECT_LT(stride, 1.4) << name;
     cycle_end[side] = c["end_s"];
-    EXPECT_NE(slurp(dir + "/ik_" + name + "/angles.svg").find("% of the " + name + " gait cycle"), std::string::npos);
   }
   const double half_stride = 0.5 * (cycle_end[1] - strike[1]);
   EXPECT_NEAR(strike[1] - strike[0], half_stride, 0.1 * half_stride);
   // Inverse dynamics over the right cycle in the clinical convention.
-  const auto id = run_bodytwin("id --model '" + model + "' --motion '" + dir + "/ik_right/ik.csv' --forces '" +
-                               data("c3d/walking5.c3d") + "' --gait-cycle right --clinical -o '" + dir + "/id'");
+  const auto id = run_bodytwin(id_args + "--gait-cycle right --clinical -o '" + dir + "/id'");
   ASSERT_EQ(id.exit_code, 0) << id.err;
   const auto summary = nlohmann::json::parse(id.out);
   EXPECT_NEAR(summary["gait_cycle"]["end_s"].get<double>(), cycle_end[1], 0.02);

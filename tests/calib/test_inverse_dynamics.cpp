@@ -100,6 +100,58 @@ TEST(InverseDynamics, RecoversTheTorquesOfAKnownMotionAndGroundReaction) {
   for (int k : {100, 250, 400}) EXPECT_NEAR(r.tau(k, tz) - s.tau(k, tz), fp.force(2, k), 1e-6 * fp.force(2, k)) << k;
 }
 
+// Two plates, one under each heel, that carry the body exactly: their
+// vertical forces add up to M (g + a_com) of the template's motion (the COM
+// acceleration by a 0.1 ms central difference of the exact motion). The mass
+// the plates imply is then the model's, to the 1 ms differencing of ID
+// (0.1 %); a model built 20 % lighter on the same motion hears of it.
+TEST(InverseDynamics, ThePlatesImplyTheMassTheyCarry) {
+  const Model m = build_fullbody_model(generic_dimensions(1.75, 75.0));
+  const Motion mo = motion(m);
+  const double rate = 1000, T = 0.5, g = m.gravity.norm();
+  const int n = static_cast<int>(T * rate) + 1;
+  Recording plates;
+  plates.source = "synthetic.c3d";
+  plates.analog_rate = rate;
+  plates.time = Eigen::VectorXd::Zero(1);
+  std::vector<double> time;
+  Eigen::MatrixXd q(n, m.nv());
+  Data d(m);
+  const auto com_z = [&](double t) {
+    forward_kinematics(m, d, mo.q(t));
+    return center_of_mass(m, d).z();
+  };
+  for (const char* side : {"r", "l"}) {
+    ForcePlate fp;
+    fp.force.resize(3, n), fp.moment = Eigen::Matrix3Xd::Zero(3, n), fp.cop.resize(3, n);
+    const int foot = m.require_body(std::string("foot_") + side);
+    const int heel = m.marker_index(std::string(side) == "r" ? "RHEEL_CONTACT" : "LHEEL_CONTACT");
+    for (int k = 0; k < n; ++k) {
+      const double t = k / rate, dt = 1e-4;
+      const double a = (com_z(t + dt) - 2 * com_z(t) + com_z(t - dt)) / (dt * dt);
+      const double share = std::string(side) == "r" ? 0.3 + 0.4 * t / T : 0.7 - 0.4 * t / T;
+      forward_kinematics(m, d, mo.q(t));
+      fp.cop.col(k) = point_position(d, foot, m.markers[heel].position);
+      fp.force.col(k) = Eigen::Vector3d(5, 0, share * m.total_mass() * (g + a));
+      if (std::string(side) == "r") time.push_back(t), q.row(k) = mo.q(t).transpose();
+    }
+    plates.force_plates.push_back(fp);
+  }
+  IdOptions o;
+  o.filter_hz = 0;
+  const IdSummary s = inverse_dynamics(m, time, q, plates, o);
+  EXPECT_EQ(s.plate_mass_samples, n - 2);  // every interior sample: both feet on their plates
+  EXPECT_EQ(s.supported_samples, n);
+  EXPECT_NEAR(s.plate_mass, 75.0, 0.075);
+  for (const auto& w : s.warnings) EXPECT_EQ(w.find("as if it weighed"), std::string::npos) << w;
+  const Model light = build_fullbody_model(generic_dimensions(1.75, 60.0));
+  const IdSummary l = inverse_dynamics(light, time, q, plates, o);
+  EXPECT_NEAR(l.plate_mass, 75.0, 0.075);  // the same COM path: the plates' answer does not change
+  bool warned = false;
+  for (const auto& w : l.warnings) warned = warned || w.find("as if it weighed 75 kg") != std::string::npos;
+  EXPECT_TRUE(warned);
+}
+
 TEST(InverseDynamics, BadMotionsAreRefused) {
   const Model m = build_fullbody_model(generic_dimensions(1.75, 75.0));
   const Recording none;
