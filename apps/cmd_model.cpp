@@ -10,6 +10,7 @@
 #include "calib/trial_anthropometry.hpp"
 #include "core/error.hpp"
 #include "model/fullbody_template.hpp"
+#include "model/model_info.hpp"
 #include "model/urdf.hpp"
 
 namespace bodytwin::app {
@@ -23,14 +24,7 @@ struct InfoOptions {
 
 UrdfOptions urdf_options(const std::string& base) {
   UrdfOptions o;
-  if (base == "auto")
-    o.base = UrdfOptions::Base::Auto;
-  else if (base == "fixed")
-    o.base = UrdfOptions::Base::Fixed;
-  else if (base == "floating")
-    o.base = UrdfOptions::Base::Floating;
-  else
-    throw InputError("--base: '" + base + "' is not one of auto, fixed, floating");
+  o.base = parse_urdf_base(base, "--base");
   return o;
 }
 
@@ -64,24 +58,7 @@ void run_info(const InfoOptions& o) {
   const Model m = load_urdf(o.file, urdf_options(o.base), &warnings);
   for (const auto& w : warnings) std::cerr << "bodytwin: warning: " << w << "\n";
   if (o.json) {
-    nlohmann::json j;
-    j["name"] = m.name;
-    j["nv"] = m.nv();
-    j["dof_names"] = m.dof_name;
-    j["bodies"] = m.body_name;
-    j["total_mass_kg"] = m.total_mass();
-    j["markers"] = nlohmann::json::array();
-    for (const auto& mk : m.markers) j["markers"].push_back(mk.name);
-    j["segments"] = nlohmann::json::array();
-    for (const auto& s : m.segments)
-      j["segments"].push_back({{"name", s.name}, {"link", m.body_name[s.body]}, {"mass_kg", m.I[s.body].m}});
-    j["groups"] = nlohmann::json::array();
-    for (const auto& g : m.groups) {
-      std::vector<std::string> d;
-      for (int i : g.dofs) d.push_back(m.dof_name[i]);
-      j["groups"].push_back({{"name", g.name}, {"dofs", d}, {"order", g.rotation_order}});
-    }
-    std::cout << j.dump(2) << "\n";
+    std::cout << model_info_json(m).dump(2) << "\n";
     return;
   }
   int rot = 0, trans = 0;

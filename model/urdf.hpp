@@ -32,6 +32,10 @@ struct UrdfOptions {
   enum class Base { Auto, Fixed, Floating } base = Base::Auto;
 };
 
+/// "auto", "fixed" or "floating" as a Base; `option` names the setting in the
+/// InputError for any other text ("--base: 'x' is not one of auto, fixed, floating").
+UrdfOptions::Base parse_urdf_base(const std::string& text, const std::string& option);
+
 /// Parses a URDF document. `source` names it in error messages (file path).
 /// Throws ParseError("<source>: ...") for malformed XML (with line number) or
 /// XML nested more than 1000 deep, URDF that urdfdom rejects or could only

@@ -383,6 +383,13 @@ void read_extension(const TiXmlElement* robot, Model& m, const std::string& sour
 
 }  // namespace
 
+UrdfOptions::Base parse_urdf_base(const std::string& text, const std::string& option) {
+  if (text == "auto") return UrdfOptions::Base::Auto;
+  if (text == "fixed") return UrdfOptions::Base::Fixed;
+  if (text == "floating") return UrdfOptions::Base::Floating;
+  throw InputError(option + ": '" + text + "' is not one of auto, fixed, floating");
+}
+
 Model parse_urdf(const std::string& xml, const std::string& source, const UrdfOptions& options,
                  std::vector<std::string>* warnings) {
   check_nesting(xml, source);
