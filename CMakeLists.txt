@@ -52,6 +52,7 @@ add_subdirectory(ocp)
 add_subdirectory(devices)
 add_subdirectory(predict)
 add_subdirectory(apps)
+add_subdirectory(python)
 
 if(BODYTWIN_TESTS)
   enable_testing()

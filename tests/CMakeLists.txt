@@ -26,3 +26,8 @@ foreach(suite test_model test_calib)  # test_calib: the scaled subjects' URDF
     target_link_libraries(${suite} PRIVATE ${KDL_PARSER_LIBRARY} PkgConfig::OROCOS_KDL)
   endif()
 endforeach()
+
+# The Python bindings' pytest suites, when the module is built (python/).
+if(TARGET _bodytwin)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/python/tests ${CMAKE_BINARY_DIR}/python/tests)
+endif()

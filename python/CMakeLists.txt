@@ -1,0 +1,35 @@
+# python/: the `bodytwin` Python package. A pybind11 extension `_bodytwin`
+# (src/*.cpp) plus the pure-Python package bodytwin/, both placed in
+# ${CMAKE_BINARY_DIR}/python/bodytwin/ so that PYTHONPATH=<build>/python makes
+# `import bodytwin` work without installing anything (docs/python.md).
+option(BODYTWIN_PYTHON "Build the Python bindings (needs pybind11-dev and python3-dev)" ON)
+if(NOT BODYTWIN_PYTHON)
+  return()
+endif()
+# Python first, so that pybind11 uses CMake's FindPython (the interpreter given
+# by -DPython3_EXECUTABLE, e.g. Debian's /usr/bin/python3 that has numpy).
+find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+if(Python3_FOUND)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
+if(NOT Python3_FOUND OR NOT pybind11_FOUND)
+  message(STATUS "bodytwin: Python bindings skipped (python3-dev or pybind11-dev not found; scripts/install-deps)")
+  return()
+endif()
+
+set(BODYTWIN_PYTHON_DIR "${CMAKE_BINARY_DIR}/python/bodytwin")
+file(GLOB py_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
+pybind11_add_module(_bodytwin MODULE ${py_srcs})
+target_link_libraries(_bodytwin PRIVATE bodytwin_calib bodytwin_model bodytwin_core)
+set_target_properties(_bodytwin PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${BODYTWIN_PYTHON_DIR}")
+# pybind11 hides symbols and may add -flto / -Os in some configurations; keep
+# the project's flags (sanitizers, -O1 in the test build).
+set_target_properties(_bodytwin PROPERTIES INTERPROCEDURAL_OPTIMIZATION OFF)
+
+# The pure-Python part, copied beside the extension (re-copied when edited).
+file(GLOB py_files CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bodytwin/*.py")
+foreach(f ${py_files})
+  get_filename_component(name "${f}" NAME)
+  configure_file("${f}" "${BODYTWIN_PYTHON_DIR}/${name}" COPYONLY)
+endforeach()
+# Its pytest suites are registered from tests/CMakeLists.txt, after enable_testing().

@@ -1,0 +1,42 @@
+# pytest suites of the Python bindings, one ctest test per test_*.py (so ctest
+# runs them in parallel), plus the C++ program that gives them reference values.
+execute_process(COMMAND ${Python3_EXECUTABLE} -c "import numpy, pytest" RESULT_VARIABLE py_test_deps OUTPUT_QUIET
+                ERROR_QUIET)
+if(NOT py_test_deps EQUAL 0)
+  message(STATUS "bodytwin: Python tests skipped (${Python3_EXECUTABLE} lacks numpy or pytest: python3-numpy, "
+                 "python3-pytest)")
+  return()
+endif()
+
+# The reference values (dynamics, muscles, a recording) computed by C++ alone.
+add_executable(python_reference reference.cpp)
+target_link_libraries(python_reference PRIVATE bodytwin_calib bodytwin_model nlohmann_json::nlohmann_json)
+bodytwin_glue_target(python_reference)
+
+set(env
+    "PYTHONPATH=${CMAKE_BINARY_DIR}/python"
+    "BODYTWIN_DATA_DIR=${BODYTWIN_DATA_DIR}"
+    "BODYTWIN_PYTHON_REFERENCE=$<TARGET_FILE:python_reference>"
+    "BODYTWIN_TEST_TMP=${CMAKE_BINARY_DIR}/test-tmp"
+    # pytest's cache would be written into the source tree.
+    "PYTHONDONTWRITEBYTECODE=1")
+if(BODYTWIN_SANITIZE)
+  # The extension is instrumented but python3 is not: the sanitizer runtime
+  # must be loaded first. CPython keeps its allocations until exit, which
+  # LeakSanitizer would report as leaks.
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    set(runtime_name libclang_rt.asan-x86_64.so)
+  else()
+    set(runtime_name libasan.so)
+  endif()
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=${runtime_name} OUTPUT_VARIABLE asan_runtime
+                  OUTPUT_STRIP_TRAILING_WHITESPACE)
+  list(APPEND env "LD_PRELOAD=${asan_runtime}" "ASAN_OPTIONS=detect_leaks=0")
+endif()
+
+file(GLOB test_files CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.py")
+foreach(f ${test_files})
+  get_filename_component(name "${f}" NAME_WE)
+  add_test(NAME python.${name} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider "${f}")
+  set_tests_properties(python.${name} PROPERTIES ENVIRONMENT "${env}" TIMEOUT 300)
+endforeach()

@@ -1,0 +1,129 @@
+// Reference values for the Python tests, computed by the C++ library alone
+// and printed as JSON (17 significant digits: doubles read back exactly).
+//   python_reference dynamics            the 39-DoF template at a fixed state
+//   python_reference recording FILE      a recording's markers and plates at a few samples
+#include <cmath>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "calib/recording.hpp"
+#include "model/aba_derivatives.hpp"
+#include "model/fullbody_template.hpp"
+#include "model/muscle_set.hpp"
+#include "model/nle.hpp"
+
+namespace {
+
+using bodytwin::Model;
+using Json = nlohmann::json;
+
+std::vector<double> vec(const Eigen::VectorXd& v) { return {v.data(), v.data() + v.size()}; }
+Json mat(const Eigen::MatrixXd& m) {
+  Json rows = Json::array();
+  for (Eigen::Index r = 0; r < m.rows(); ++r) rows.push_back(vec(m.row(r).transpose()));
+  return rows;
+}
+/// A smooth, non-symmetric state: every DoF different, no special angles.
+Eigen::VectorXd wave(int n, double amplitude, double phase) {
+  Eigen::VectorXd v(n);
+  for (int i = 0; i < n; ++i) v[i] = amplitude * std::sin(1.7 * i + phase);
+  return v;
+}
+
+Json dynamics() {
+  const Model model = bodytwin::build_fullbody_model(bodytwin::generic_dimensions(1.8, 80.0, bodytwin::Sex::Female));
+  bodytwin::Data data(model);
+  const int n = model.nv();
+  const Eigen::VectorXd q = wave(n, 0.4, 0.3), qd = wave(n, 1.1, 1.2), qdd = wave(n, 2.3, 2.1),
+                        tau = wave(n, 30.0, 0.7);
+  std::vector<bodytwin::Vec6<double>> f_ext(n);
+  Eigen::MatrixXd f(n, 6);
+  for (int i = 0; i < n; ++i) {
+    f_ext[i] = wave(6, 5.0, 0.1 * i);
+    f.row(i) = f_ext[i].transpose();
+  }
+  Json j;
+  j["q"] = vec(q);
+  j["qdot"] = vec(qd);
+  j["qddot"] = vec(qdd);
+  j["tau_in"] = vec(tau);
+  j["f_ext"] = mat(f);
+  j["rnea"] = vec(bodytwin::rnea(model, data, q, qd, qdd));
+  j["rnea_f_ext"] = vec(bodytwin::rnea(model, data, q, qd, qdd, f_ext));
+  j["crba"] = mat(bodytwin::crba(model, data, q));
+  j["aba"] = vec(bodytwin::aba(model, data, q, qd, tau));
+  j["aba_f_ext"] = vec(bodytwin::aba(model, data, q, qd, tau, f_ext));
+  j["nle"] = vec(bodytwin::nonlinear_effects(model, data, q, qd));
+  j["gravity"] = vec(bodytwin::gravity_torques(model, data, q));
+  bodytwin::AbaDerivatives w(model);
+  bodytwin::forward_dynamics_derivatives(model, w, q, qd, tau);
+  j["dqddot_dq"] = mat(w.dqdd_dq);
+  j["dqddot_dqdot"] = mat(w.dqdd_dqd);
+  j["dqddot_dtau"] = mat(w.dqdd_dtau);
+  j["total_mass"] = model.total_mass();
+
+  bodytwin::FullBodyMuscleOptions o;
+  o.mass_kg = 80.0;
+  o.height_m = 1.8;
+  const bodytwin::MuscleSet set = bodytwin::fullbody_muscle_set(o);
+  const Eigen::VectorXd a = (wave(set.size(), 0.5, 0.9).array() + 0.5).matrix();
+  bodytwin::MuscleSetEval e;
+  bodytwin::evaluate_muscle_set(set, bodytwin::muscle_dofs(set, model.dof_name), q, qd, a, e);
+  j["activation"] = vec(a);
+  j["muscle_tau"] = vec(e.tau);
+  j["muscle_dtau_dq"] = vec(e.dtau_dq);
+  j["muscle_dtau_dqdot"] = vec(e.dtau_dqdot);
+  j["muscle_dtau_da"] = vec(e.dtau_da);
+  return j;
+}
+
+Json recording(const std::string& path) {
+  const bodytwin::calib::Recording r = bodytwin::calib::read_recording(path);
+  Json j;
+  j["frames"] = r.frames();
+  j["point_rate"] = r.point_rate;
+  j["analog_rate"] = r.analog_rate;
+  Json names = Json::array(), samples = Json::array();
+  const std::vector<Eigen::Index> frames = {0, r.frames() / 2, r.frames() - 1};
+  for (const auto& m : r.markers) {
+    names.push_back(m.name);
+    Json per = Json::array();
+    for (Eigen::Index f : frames) {
+      const Eigen::Vector3d p = m.at(f);  // NaN (missing) becomes null
+      per.push_back({std::isnan(p.x()) ? Json() : Json(p.x()), std::isnan(p.y()) ? Json() : Json(p.y()),
+                     std::isnan(p.z()) ? Json() : Json(p.z())});
+    }
+    samples.push_back(per);
+  }
+  j["marker_names"] = names;
+  j["sample_frames"] = frames;
+  j["marker_samples"] = samples;
+  Json plates = Json::array();
+  for (const auto& p : r.force_plates) {
+    const Eigen::Index s = p.force.cols() / 2;
+    plates.push_back({{"sample", s}, {"force", vec(p.force.col(s))}, {"peak_normal_force", p.peak_normal_force()}});
+  }
+  j["plates"] = plates;
+  j["events"] = r.events.size();
+  return j;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string mode = argc > 1 ? argv[1] : "";
+  try {
+    if (mode == "dynamics") {
+      std::cout << dynamics().dump() << "\n";
+    } else if (mode == "recording" && argc == 3) {
+      std::cout << recording(argv[2]).dump() << "\n";
+    } else {
+      std::cerr << "usage: python_reference dynamics | recording FILE\n";
+      return 2;
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "python_reference: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
