@@ -1,4 +1,5 @@
-"""bodytwin from Python: models and dynamics, torque muscles, recordings.
+"""bodytwin from Python: models and dynamics, torque muscles, recordings,
+joint centres, scaling, inverse kinematics and dynamics.
 
 SI units throughout (m, kg, s, rad, N, N*m), as in the C++ library; every
 function's docstring states its units. Errors are one-line exceptions of the
@@ -38,6 +39,11 @@ from ._bodytwin import (
     resample,
     OpenSimTable,
     read_opensim_table,
+    # calibration and motion analysis
+    joint_centre,
+    scale,
+    inverse_kinematics,
+    inverse_dynamics,
 )
 
 __all__ = [name for name in dir() if not name.startswith("_")]

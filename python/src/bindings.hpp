@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,8 @@ void bind_model(py::module_& m);
 void bind_muscles(py::module_& m);
 void bind_recording(py::module_& m);
 void bind_processing(py::module_& m);
+void bind_calibration(py::module_& m);
+void bind_motion(py::module_& m);
 
 /// nlohmann JSON as Python objects and back (through Python's json module:
 /// one parser for every nesting and number type).
@@ -35,6 +38,10 @@ std::vector<std::string> names_of(const std::vector<T>& items, std::string T::*m
   for (const auto& item : items) out.push_back(item.*member);
   return out;
 }
+
+/// A Python callable (or None) as a library Progress: each line is passed to
+/// it with the GIL held, so it may be called from a section that released it.
+std::function<void(const std::string&)> python_progress(const py::object& callback);
 
 /// Warnings a reader collected, given to Python's `warnings.warn` (category
 /// UserWarning) so that a script sees them as the CLI user does on stderr.

@@ -10,6 +10,18 @@ nlohmann::json from_python(const py::object& o) {
   return nlohmann::json::parse(py::module_::import("json").attr("dumps")(o).cast<std::string>());
 }
 
+std::function<void(const std::string&)> python_progress(const py::object& callback) {
+  if (callback.is_none()) return {};
+  // A handle, not an object: the library may copy the function while the GIL
+  // is released, and copying a handle touches no reference count. The caller's
+  // argument keeps the callable alive for the call.
+  const py::handle h = callback;
+  return [h](const std::string& line) {
+    py::gil_scoped_acquire gil;
+    h(line);
+  };
+}
+
 }  // namespace bodytwin::python
 
 PYBIND11_MODULE(_bodytwin, m) {
@@ -21,4 +33,6 @@ PYBIND11_MODULE(_bodytwin, m) {
   bodytwin::python::bind_muscles(m);
   bodytwin::python::bind_recording(m);
   bodytwin::python::bind_processing(m);
+  bodytwin::python::bind_calibration(m);
+  bodytwin::python::bind_motion(m);
 }

@@ -2,15 +2,21 @@
 // and printed as JSON (17 significant digits: doubles read back exactly).
 //   python_reference dynamics            the 39-DoF template at a fixed state
 //   python_reference recording FILE      a recording's markers and plates at a few samples
+//   python_reference motion SUBJECT TRIAL FIRST LAST
+//                                        the subject scaled, IK of the trial's frames, ID with its plates
 #include <cmath>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "calib/inverse_dynamics.hpp"
+#include "calib/inverse_kinematics.hpp"
 #include "calib/recording.hpp"
+#include "calib/scale_inputs.hpp"
 #include "model/aba_derivatives.hpp"
 #include "model/fullbody_template.hpp"
 #include "model/muscle_set.hpp"
 #include "model/nle.hpp"
+#include "model/urdf.hpp"
 
 namespace {
 
@@ -108,6 +114,26 @@ Json recording(const std::string& path) {
   return j;
 }
 
+Json motion(const std::string& subject, const std::string& trial_path, long first, long last) {
+  namespace bc = bodytwin::calib;
+  const bc::ScaledSubject scaled = bc::scale_subject_files(bc::load_subject(subject));
+  const bc::Recording trial = bc::read_recording(trial_path);
+  bc::IkOptions o;
+  o.first_frame = first;
+  o.last_frame = last;
+  const bc::IkSummary ik = bc::inverse_kinematics(scaled.model, trial, o);
+  std::vector<double> time;
+  for (const auto& f : ik.frames) time.push_back(f.time);
+  const bc::IdSummary id = bc::inverse_dynamics(scaled.model, time, ik.q, trial);
+  Json j;
+  j["urdf"] = bodytwin::to_urdf(scaled.model);
+  j["ik_q"] = mat(ik.q);
+  j["ik_median_rms"] = ik.median_rms;
+  j["id_tau"] = mat(id.tau);
+  j["id_residual_force_rms"] = id.residual_force_rms;
+  return j;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -115,10 +141,12 @@ int main(int argc, char** argv) {
   try {
     if (mode == "dynamics") {
       std::cout << dynamics().dump() << "\n";
+    } else if (mode == "motion" && argc == 6) {
+      std::cout << motion(argv[2], argv[3], std::stol(argv[4]), std::stol(argv[5])).dump() << "\n";
     } else if (mode == "recording" && argc == 3) {
       std::cout << recording(argv[2]).dump() << "\n";
     } else {
-      std::cerr << "usage: python_reference dynamics | recording FILE\n";
+      std::cerr << "usage: python_reference dynamics | recording FILE | motion SUBJECT TRIAL FIRST LAST\n";
       return 2;
     }
   } catch (const std::exception& e) {
