@@ -3,6 +3,9 @@
 #include <pybind11/eigen.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
+#include <chrono>
+
 #include "model/crba.hpp"
 #include "model/fullbody_template.hpp"
 #include "model/model_info.hpp"
@@ -135,6 +138,17 @@ void bind_dynamics(py::class_<PyModel>& c) {
        "[rad | m], velocities qdot [rad/s | m/s] and accelerations qddot [rad/s^2 | m/s^2] (each (nv,), model "
        "order). f_ext: None or (nv, 6), one external spatial force per body, [moment about the world origin "
        "(N*m); force (N)] in the world frame.")
+      .def(
+          "_time_rnea",
+          [](PyModel& p, const VecIn& q, const VecIn& qd, const VecIn& qdd, int calls) {
+            const auto start = std::chrono::steady_clock::now();
+            for (int k = 0; k < calls; ++k) rnea(p.model, p.data, q, qd, qdd);
+            const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
+            return elapsed.count() / std::max(calls, 1);
+          },
+          py::arg("q"), py::arg("qdot"), py::arg("qddot"), py::arg("calls"),
+          "Seconds per rnea call timed in a C++ loop (no Python in between): the baseline of "
+          "bench/bench_python_rnea.py, which subtracts it from the time per call from Python.")
       .def(
           "crba", [](PyModel& p, const VecIn& q) { return Eigen::MatrixXd(crba(p.model, p.data, q)); }, py::arg("q"),
           "Joint-space mass matrix M(q) (nv, nv), symmetric positive definite [kg, kg*m, kg*m^2], for "
