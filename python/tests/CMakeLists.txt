@@ -40,3 +40,12 @@ foreach(f ${test_files})
   add_test(NAME python.${name} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider "${f}")
   set_tests_properties(python.${name} PROPERTIES ENVIRONMENT "${env}" TIMEOUT 300)
 endforeach()
+
+# The worked example of docs/python.md, so that the documented session keeps running.
+file(GLOB examples CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/python/examples/*.py")
+foreach(f ${examples})
+  get_filename_component(name "${f}" NAME_WE)
+  add_test(NAME python.example_${name} COMMAND ${Python3_EXECUTABLE} -W ignore::UserWarning "${f}" "${BODYTWIN_DATA_DIR}"
+                                               "${CMAKE_BINARY_DIR}/test-tmp/${name}.png")
+  set_tests_properties(python.example_${name} PROPERTIES ENVIRONMENT "${env}" TIMEOUT 300)
+endforeach()
