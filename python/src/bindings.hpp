@@ -1,8 +1,8 @@
 #pragma once
 /// \file
-/// The parts of the `_bodytwin` extension module, one function per source file,
-/// called in this order by module.cpp (errors first: later parts' docstrings
-/// and translators refer to the exception types).
+/// The parts of the `_bodytwin` extension module, one bind function per
+/// source file, called in this order by module.cpp (errors first: the later
+/// parts raise them), and the helpers they share.
 
 #include <pybind11/pybind11.h>
 

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "model/aba_derivatives.hpp"
 #include "model/crba.hpp"
 #include "model/fullbody_template.hpp"
 #include "model/model_info.hpp"
@@ -15,6 +16,10 @@
 #include "python/src/py_model.hpp"
 
 namespace bodytwin::python {
+
+PyModel::PyModel(Model m) : model(std::move(m)), data(model) {}
+PyModel::~PyModel() = default;
+
 namespace {
 
 // Read-only views: numpy float64 1-D arrays pass without a copy; lists and
