@@ -1,5 +1,5 @@
 """bodytwin from Python: models and dynamics, torque muscles, recordings,
-joint centres, scaling, inverse kinematics and dynamics.
+joint centres, scaling, inverse kinematics and dynamics, muscle identification.
 
 SI units throughout (m, kg, s, rad, N, N*m), as in the C++ library; every
 function's docstring states its units. Errors are one-line exceptions of the
@@ -44,6 +44,8 @@ from ._bodytwin import (
     scale,
     inverse_kinematics,
     inverse_dynamics,
+    # torque-muscle identification
+    identify_muscles,
 )
 
 __all__ = [name for name in dir() if not name.startswith("_")]

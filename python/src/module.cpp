@@ -96,4 +96,5 @@ PYBIND11_MODULE(_bodytwin, m) {
   bodytwin::python::bind_processing(m);
   bodytwin::python::bind_calibration(m);
   bodytwin::python::bind_motion(m);
+  bodytwin::python::bind_identification(m);
 }

@@ -4,6 +4,9 @@
 //   python_reference recording FILE      a recording's markers and plates at a few samples
 //   python_reference motion SUBJECT TRIAL FIRST LAST
 //                                        the subject scaled, IK of the trial's frames, ID with its plates
+//   python_reference identify SUBJECT SESSION
+//                                        the right knee pair fitted to an isokinetic session (sample subject's
+//                                        settings)
 #include <cmath>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -12,6 +15,7 @@
 #include "calib/inverse_kinematics.hpp"
 #include "calib/recording.hpp"
 #include "calib/scale_inputs.hpp"
+#include "identify/identification_job.hpp"
 #include "model/aba_derivatives.hpp"
 #include "model/fullbody_template.hpp"
 #include "model/muscle_set.hpp"
@@ -134,6 +138,23 @@ Json motion(const std::string& subject, const std::string& trial_path, long firs
   return j;
 }
 
+Json identification(const std::string& subject, const std::string& session) {
+  namespace bi = bodytwin::identify;
+  bi::IdentificationJob job;
+  bi::DynamometerChannels ch;
+  ch.angle_unit = "deg";
+  ch.angle_sign = -1;
+  ch.angle_offset = -M_PI / 2;
+  ch.torque_sign = -1;
+  job.sessions.push_back({session, bi::SessionKind::Isokinetic, ch});
+  job.fix = {"omega_max"};
+  const bi::IdentificationOutput out = bi::run_identification(bodytwin::calib::load_subject(subject), job);
+  Json values = Json::array();
+  for (const auto& v : out.values)
+    values.push_back({{"muscle", v.muscle}, {"name", v.name}, {"value", v.value}, {"se", v.se}, {"source", v.source}});
+  return {{"values", values}, {"lines", out.lines}};
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -143,10 +164,13 @@ int main(int argc, char** argv) {
       std::cout << dynamics().dump() << "\n";
     } else if (mode == "motion" && argc == 6) {
       std::cout << motion(argv[2], argv[3], std::stol(argv[4]), std::stol(argv[5])).dump() << "\n";
+    } else if (mode == "identify" && argc == 4) {
+      std::cout << identification(argv[2], argv[3]).dump() << "\n";
     } else if (mode == "recording" && argc == 3) {
       std::cout << recording(argv[2]).dump() << "\n";
     } else {
-      std::cerr << "usage: python_reference dynamics | recording FILE | motion SUBJECT TRIAL FIRST LAST\n";
+      std::cerr << "usage: python_reference dynamics | recording FILE | motion SUBJECT TRIAL FIRST LAST | identify "
+                   "SUBJECT SESSION\n";
       return 2;
     }
   } catch (const std::exception& e) {
