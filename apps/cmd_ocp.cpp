@@ -4,7 +4,6 @@
 // without writing C++.
 #include <filesystem>
 #include <iostream>
-#include <map>
 
 #include "apps/command_registry.hpp"
 #include "core/atomic_file.hpp"
@@ -23,69 +22,17 @@ struct OcpExampleOptions {
   bool quiet = false;
 };
 
-struct Example {
-  int default_intervals;
-  std::string title;
-  std::function<ocp::Problem(int, ocp::InitialGuess*)> make;
-  ocp::HessianApproximation hessian = ocp::HessianApproximation::LimitedMemory;  ///< for --hessian auto
-  double tolerance = 1e-8;
-  int substeps = 4;  ///< RK4 sub-steps per interval
-};
-
-const std::map<std::string, Example>& examples() {
-  namespace ex = ocp::examples;
-  static const std::map<std::string, Example> all = {
-      {"cartpole",
-       {50, "Cart-pole swing-up (Kelly 2017)", [](int n, ocp::InitialGuess*) { return ex::cart_pole_swing_up(n); }}},
-      {"double-integrator",
-       {20, "Minimum-energy double integrator (J* = 12)",
-        [](int n, ocp::InitialGuess*) { return ex::min_energy_double_integrator(n); }}},
-      {"bryson-denham",
-       {90, "Bryson-Denham, x <= 1/9 (J* = 4)", [](int n, ocp::InitialGuess*) { return ex::bryson_denham(n); }}},
-      {"pendulum-spring",
-       {40, "Pendulum with a parallel spring (k* = I (2 pi / P)^2, J* = 0)",
-        [](int n, ocp::InitialGuess* g) { return ex::spring_pendulum(n, g); }}},
-      {"squat",
-       {20, "12-DoF planar body, squat to stand in 1.2 s (least-squares effort)",
-        [](int n, ocp::InitialGuess* g) { return ex::squat_to_stand_least_squares(n, 1.2, g); },
-        ocp::HessianApproximation::GaussNewton, 1e-6, 1}},
-      {"squat-effort",
-       {20, "12-DoF planar body, squat to stand in 1.2 s (effort integral)",
-        [](int n, ocp::InitialGuess* g) { return ex::squat_to_stand(n, 1.2, g); }, ocp::HessianApproximation::BlockSr1,
-        1e-6, 1}},
-  };
-  return all;
-}
-
 std::string example_names() {
   std::string s;
-  for (const auto& [name, e] : examples()) s += (s.empty() ? "" : ", ") + name;
+  for (const auto& [name, e] : ocp::examples::worked_examples()) s += (s.empty() ? "" : ", ") + name;
   return s;
 }
 
 void run_example(const OcpExampleOptions& o) {
-  const auto it = examples().find(o.name);
-  if (it == examples().end())
-    throw InputError("ocp example: unknown example '" + o.name + "'; choose one of " + example_names());
-  const Example& ex = it->second;
-  ocp::SolverOptions so;
-  if (o.hessian == "auto")
-    so.hessian = ex.hessian;
-  else if (o.hessian == "lbfgs")
-    so.hessian = ocp::HessianApproximation::LimitedMemory;
-  else if (o.hessian == "exact")
-    so.hessian = ocp::HessianApproximation::Exact;
-  else if (o.hessian == "gauss-newton")
-    so.hessian = ocp::HessianApproximation::GaussNewton;
-  else if (o.hessian == "block-sr1")
-    so.hessian = ocp::HessianApproximation::BlockSr1;
-  else
-    throw InputError("--hessian: '" + o.hessian + "' is not one of auto, lbfgs, exact, gauss-newton, block-sr1");
-  so.max_iterations = o.max_iterations;
-  so.tolerance = o.tolerance > 0 ? o.tolerance : ex.tolerance;
-  so.integrator.substeps = ex.substeps;
+  const ocp::examples::WorkedExample& ex = ocp::examples::worked_example(o.name);
+  ocp::SolverOptions so =
+      ocp::examples::worked_example_options(ex, o.hessian, o.max_iterations, o.tolerance, "--hessian");
   so.progress = stderr_progress(o.quiet);
-  if (const std::string msg = so.validate(); !msg.empty()) throw InputError("ocp example: " + msg);
   const int intervals = o.intervals > 0 ? o.intervals : ex.default_intervals;
   ocp::InitialGuess guess;
   const ocp::Problem pb = ex.make(intervals, &guess);

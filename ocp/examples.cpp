@@ -267,4 +267,54 @@ Problem squat_to_stand_least_squares(int intervals, double duration, InitialGues
   return pb;
 }
 
+const std::map<std::string, WorkedExample>& worked_examples() {
+  static const std::map<std::string, WorkedExample> all = {
+      {"cartpole", {50, "Cart-pole swing-up (Kelly 2017)", [](int n, InitialGuess*) { return cart_pole_swing_up(n); }}},
+      {"double-integrator",
+       {20, "Minimum-energy double integrator (J* = 12)",
+        [](int n, InitialGuess*) { return min_energy_double_integrator(n); }}},
+      {"bryson-denham",
+       {90, "Bryson-Denham, x <= 1/9 (J* = 4)", [](int n, InitialGuess*) { return bryson_denham(n); }}},
+      {"pendulum-spring",
+       {40, "Pendulum with a parallel spring (k* = I (2 pi / P)^2, J* = 0)",
+        [](int n, InitialGuess* g) { return spring_pendulum(n, g); }}},
+      {"squat",
+       {20, "12-DoF planar body, squat to stand in 1.2 s (least-squares effort)",
+        [](int n, InitialGuess* g) { return squat_to_stand_least_squares(n, 1.2, g); },
+        HessianApproximation::GaussNewton, 1e-6, 1}},
+      {"squat-effort",
+       {20, "12-DoF planar body, squat to stand in 1.2 s (effort integral)",
+        [](int n, InitialGuess* g) { return squat_to_stand(n, 1.2, g); }, HessianApproximation::BlockSr1, 1e-6, 1}},
+  };
+  return all;
+}
+
+const WorkedExample& worked_example(const std::string& name) {
+  const auto it = worked_examples().find(name);
+  if (it != worked_examples().end()) return it->second;
+  std::string names;
+  for (const auto& [n, e] : worked_examples()) names += (names.empty() ? "" : ", ") + n;
+  throw InputError("ocp example: unknown example '" + name + "'; choose one of " + names);
+}
+
+HessianApproximation parse_hessian(const std::string& text, HessianApproximation automatic, const std::string& option) {
+  if (text == "auto") return automatic;
+  if (text == "lbfgs") return HessianApproximation::LimitedMemory;
+  if (text == "exact") return HessianApproximation::Exact;
+  if (text == "gauss-newton") return HessianApproximation::GaussNewton;
+  if (text == "block-sr1") return HessianApproximation::BlockSr1;
+  throw InputError(option + ": '" + text + "' is not one of auto, lbfgs, exact, gauss-newton, block-sr1");
+}
+
+SolverOptions worked_example_options(const WorkedExample& ex, const std::string& hessian, int max_iterations,
+                                     double tolerance, const std::string& option) {
+  SolverOptions so;
+  so.hessian = parse_hessian(hessian, ex.hessian, option);
+  so.max_iterations = max_iterations;
+  so.tolerance = tolerance > 0 ? tolerance : ex.tolerance;
+  so.integrator.substeps = ex.substeps;
+  if (const std::string msg = so.validate(); !msg.empty()) throw InputError("ocp example: " + msg);
+  return so;
+}
+
 }  // namespace bodytwin::ocp::examples

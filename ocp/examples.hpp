@@ -3,6 +3,10 @@
 /// Reference problems built with the public API: worked examples for users of
 /// ocp/ and the problems the tests and benchmarks solve.
 
+#include <functional>
+#include <map>
+#include <string>
+
 #include "model/model.hpp"
 #include "ocp/problem.hpp"
 #include "ocp/solver.hpp"
@@ -87,5 +91,30 @@ Problem squat_to_stand(int intervals, double duration, InitialGuess* guess = nul
 /// otherwise lacks: without it IPOPT's steps oscillate and stall.
 Problem squat_to_stand_least_squares(int intervals, double duration, InitialGuess* guess = nullptr,
                                      double velocity_weight = 1e-4);
+
+/// A worked example as `bodytwin ocp example NAME` and the Python module's
+/// `ocp_example` solve it: the problem for a number of intervals (filling an
+/// initial guess where it has one) and the solver settings it needs.
+struct WorkedExample {
+  int default_intervals = 0;
+  std::string title;
+  std::function<Problem(int intervals, InitialGuess* guess)> make;
+  HessianApproximation hessian = HessianApproximation::LimitedMemory;  ///< for hessian "auto"
+  double tolerance = 1e-8;                                             ///< IPOPT tol unless one is given
+  int substeps = 4;                                                    ///< RK4 sub-steps per interval
+};
+/// By name: cartpole, double-integrator, bryson-denham, pendulum-spring, squat, squat-effort.
+const std::map<std::string, WorkedExample>& worked_examples();
+/// The example `name`; InputError("ocp example: unknown example 'x'; choose one of ...") otherwise.
+const WorkedExample& worked_example(const std::string& name);
+/// "auto" (gives `automatic`), "lbfgs", "exact", "gauss-newton" or "block-sr1";
+/// InputError("<option>: 'x' is not one of ...") otherwise.
+HessianApproximation parse_hessian(const std::string& text, HessianApproximation automatic, const std::string& option);
+/// The solver settings `ex` is solved with: the Hessian by name (parse_hessian;
+/// `option` names the setting in errors), IPOPT max_iter, tol (0: the
+/// example's) and the example's RK4 sub-steps; no progress. Throws
+/// InputError("ocp example: ...") for settings SolverOptions::validate refuses.
+SolverOptions worked_example_options(const WorkedExample& ex, const std::string& hessian, int max_iterations,
+                                     double tolerance, const std::string& option);
 
 }  // namespace bodytwin::ocp::examples
