@@ -1,5 +1,5 @@
 """bodytwin from Python: models and dynamics, torque muscles, recordings,
-joint centres, scaling, inverse kinematics and dynamics, muscle identification.
+joint centres, scaling, inverse kinematics and dynamics, muscle identification, optimal control.
 
 SI units throughout (m, kg, s, rad, N, N*m), as in the C++ library; every
 function's docstring states its units. Errors are one-line exceptions of the
@@ -46,6 +46,9 @@ from ._bodytwin import (
     inverse_dynamics,
     # torque-muscle identification
     identify_muscles,
+    # optimal control
+    ocp_examples,
+    ocp_example,
 )
 
 __all__ = [name for name in dir() if not name.startswith("_")]

@@ -10,7 +10,7 @@ endif()
 
 # The reference values (dynamics, muscles, a recording) computed by C++ alone.
 add_executable(python_reference reference.cpp)
-target_link_libraries(python_reference PRIVATE bodytwin_identify bodytwin_calib bodytwin_model nlohmann_json::nlohmann_json)
+target_link_libraries(python_reference PRIVATE bodytwin_ocp bodytwin_identify bodytwin_calib bodytwin_model nlohmann_json::nlohmann_json)
 bodytwin_glue_target(python_reference)
 
 set(env

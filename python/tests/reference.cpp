@@ -21,6 +21,7 @@
 #include "model/muscle_set.hpp"
 #include "model/nle.hpp"
 #include "model/urdf.hpp"
+#include "ocp/examples.hpp"
 
 namespace {
 
@@ -155,6 +156,20 @@ Json identification(const std::string& subject, const std::string& session) {
   return {{"values", values}, {"lines", out.lines}};
 }
 
+Json optimal_control(const std::string& name) {
+  namespace ex = bodytwin::ocp::examples;
+  const ex::WorkedExample& e = ex::worked_example(name);
+  bodytwin::ocp::InitialGuess guess;
+  const bodytwin::ocp::Problem pb = e.make(e.default_intervals, &guess);
+  const bodytwin::ocp::Solution sol =
+      bodytwin::ocp::solve(pb, ex::worked_example_options(e, "auto", 3000, 0, "hessian"), guess);
+  Json j = Json::parse(bodytwin::ocp::results_json(pb, sol));
+  Json states = Json::array();
+  for (const auto& row : sol.stages.front().states) states.push_back(row);
+  j["first_stage_states"] = states;
+  return j;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -166,6 +181,8 @@ int main(int argc, char** argv) {
       std::cout << motion(argv[2], argv[3], std::stol(argv[4]), std::stol(argv[5])).dump() << "\n";
     } else if (mode == "identify" && argc == 4) {
       std::cout << identification(argv[2], argv[3]).dump() << "\n";
+    } else if (mode == "ocp" && argc == 3) {
+      std::cout << optimal_control(argv[2]).dump() << "\n";
     } else if (mode == "recording" && argc == 3) {
       std::cout << recording(argv[2]).dump() << "\n";
     } else {
