@@ -119,3 +119,11 @@ def test_scale_errors(scratch):
     bad.write_text("subject: {id: x, mass_kg: -3, stature_m: 1.7, sex: male}\n")
     with pytest.raises(bt.InputError, match=r"subject.mass_kg: -3 is not a physical mass"):
         bt.scale(str(bad))
+
+
+def test_an_exception_in_the_progress_callable_stops_the_call():
+    def stop(line):
+        raise ValueError("stopped at: " + line)
+
+    with pytest.raises(ValueError, match="^stopped at: "):
+        bt.scale(data("sample_subject", "subject.yaml"), progress=stop)
