@@ -20,11 +20,9 @@ endif()
 set(BODYTWIN_PYTHON_DIR "${CMAKE_BINARY_DIR}/python/bodytwin")
 file(GLOB py_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
 pybind11_add_module(_bodytwin MODULE ${py_srcs})
-target_link_libraries(_bodytwin PRIVATE bodytwin_ocp bodytwin_identify bodytwin_calib bodytwin_model bodytwin_core)
+target_link_libraries(_bodytwin PRIVATE bodytwin_ocp bodytwin_identify bodytwin_calib bodytwin_model
+                                        bodytwin_core)
 set_target_properties(_bodytwin PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${BODYTWIN_PYTHON_DIR}")
-# pybind11 hides symbols and may add -flto / -Os in some configurations; keep
-# the project's flags (sanitizers, -O1 in the test build).
-set_target_properties(_bodytwin PROPERTIES INTERPROCEDURAL_OPTIMIZATION OFF)
 
 # The pure-Python part, copied beside the extension (re-copied when edited).
 file(GLOB py_files CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bodytwin/*.py")
@@ -32,4 +30,5 @@ foreach(f ${py_files})
   get_filename_component(name "${f}" NAME)
   configure_file("${f}" "${BODYTWIN_PYTHON_DIR}/${name}" COPYONLY)
 endforeach()
+
 # Its pytest suites are registered from tests/CMakeLists.txt, after enable_testing().

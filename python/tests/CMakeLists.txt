@@ -8,9 +8,11 @@ if(NOT py_test_deps EQUAL 0)
   return()
 endif()
 
-# The reference values (dynamics, muscles, a recording) computed by C++ alone.
+# The reference values computed by the C++ library alone (reference.cpp: dynamics,
+# muscles, a recording, scaling, IK and ID, identification, an IPOPT solve).
 add_executable(python_reference reference.cpp)
-target_link_libraries(python_reference PRIVATE bodytwin_ocp bodytwin_identify bodytwin_calib bodytwin_model nlohmann_json::nlohmann_json)
+target_link_libraries(python_reference PRIVATE bodytwin_ocp bodytwin_identify bodytwin_calib bodytwin_model
+                                               nlohmann_json::nlohmann_json)
 bodytwin_glue_target(python_reference)
 
 set(env
