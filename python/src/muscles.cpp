@@ -173,7 +173,7 @@ TorqueMuscle muscle_at(const MuscleSet& s, const py::object& key) {
 
 void bind_muscle_set(py::module_& m) {
   py::class_<MuscleSet>(m, "MuscleSet", "Torque muscles for a model's DoFs (the 39-DoF template: 66).")
-      .def("__len__", &MuscleSet::size)
+      .def("__len__", &MuscleSet::size, "Number of muscles.")
       .def("__getitem__", &muscle_at, py::arg("key"), "A muscle (a copy) by name or index.")
       .def_property_readonly(
           "names",
