@@ -17,6 +17,9 @@ if(NOT Python3_FOUND OR NOT pybind11_FOUND)
   return()
 endif()
 
+# FindPython's result is a variable of this folder; the tests (registered from
+# tests/) run the same interpreter.
+set(BODYTWIN_PYTHON_INTERPRETER "${Python3_EXECUTABLE}" CACHE INTERNAL "python3 the bindings are built for")
 set(BODYTWIN_PYTHON_DIR "${CMAKE_BINARY_DIR}/python/bodytwin")
 file(GLOB py_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
 pybind11_add_module(_bodytwin MODULE ${py_srcs})

@@ -1,10 +1,10 @@
 # pytest suites of the Python bindings, one ctest test per test_*.py (so ctest
 # runs them in parallel), plus the C++ program that gives them reference values.
-execute_process(COMMAND ${Python3_EXECUTABLE} -c "import numpy, pytest" RESULT_VARIABLE py_test_deps OUTPUT_QUIET
+execute_process(COMMAND ${BODYTWIN_PYTHON_INTERPRETER} -c "import numpy, pytest" RESULT_VARIABLE py_test_deps OUTPUT_QUIET
                 ERROR_QUIET)
 if(NOT py_test_deps EQUAL 0)
-  message(STATUS "bodytwin: Python tests skipped (${Python3_EXECUTABLE} lacks numpy or pytest: python3-numpy, "
-                 "python3-pytest)")
+  message(STATUS "bodytwin: Python tests skipped (${BODYTWIN_PYTHON_INTERPRETER} lacks numpy or pytest; Debian's "
+                 "python3-numpy and python3-pytest serve -DPython3_EXECUTABLE=/usr/bin/python3)")
   return()
 endif()
 
@@ -39,7 +39,7 @@ endif()
 file(GLOB test_files CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/test_*.py")
 foreach(f ${test_files})
   get_filename_component(name "${f}" NAME_WE)
-  add_test(NAME python.${name} COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider "${f}")
+  add_test(NAME python.${name} COMMAND ${BODYTWIN_PYTHON_INTERPRETER} -m pytest -q -p no:cacheprovider "${f}")
   set_tests_properties(python.${name} PROPERTIES ENVIRONMENT "${env}" TIMEOUT 300)
 endforeach()
 
@@ -47,7 +47,7 @@ endforeach()
 file(GLOB examples CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/python/examples/*.py")
 foreach(f ${examples})
   get_filename_component(name "${f}" NAME_WE)
-  add_test(NAME python.example_${name} COMMAND ${Python3_EXECUTABLE} -W ignore::UserWarning "${f}" "${BODYTWIN_DATA_DIR}"
+  add_test(NAME python.example_${name} COMMAND ${BODYTWIN_PYTHON_INTERPRETER} -W ignore::UserWarning "${f}" "${BODYTWIN_DATA_DIR}"
                                                "${CMAKE_BINARY_DIR}/test-tmp/${name}.png")
   set_tests_properties(python.example_${name} PROPERTIES ENVIRONMENT "${env}" TIMEOUT 300)
 endforeach()
