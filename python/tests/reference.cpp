@@ -115,7 +115,14 @@ Json recording(const std::string& path) {
     plates.push_back({{"sample", s}, {"force", vec(p.force.col(s))}, {"peak_normal_force", p.peak_normal_force()}});
   }
   j["plates"] = plates;
-  j["events"] = r.events.size();
+  Json events = Json::array();
+  for (const auto& e : r.events) events.push_back({{"label", e.label}, {"context", e.context}, {"time", e.time}});
+  j["events"] = events;
+  Json analogs = Json::array();
+  for (const auto& a : r.analogs)
+    analogs.push_back(
+        {{"label", a.label}, {"unit", a.unit}, {"middle", a.values.size() ? a.values[a.values.size() / 2] : 0.0f}});
+  j["analogs"] = analogs;
   return j;
 }
 

@@ -16,21 +16,29 @@ def walking5():
         return bt.read_recording(WALKING5)
 
 
-def test_walking5_equals_cpp(walking5):
-    ref = reference("recording", WALKING5)
-    r = walking5
-    assert r.format == "c3d" and r.source == WALKING5
+# walking5: Intel floats, two plates; s02_dec_real: DEC floats, nine events.
+@pytest.mark.filterwarnings("ignore:.*ORIGIN z is")
+@pytest.mark.parametrize("path", [WALKING5, data("c3d", "s02_dec_real.c3d")])
+def test_reading_equals_cpp(path):
+    ref = reference("recording", path)
+    r = bt.read_recording(path)
+    assert r.format == "c3d" and r.source == path
     assert r.frames == ref["frames"] and r.point_rate == ref["point_rate"] and r.analog_rate == ref["analog_rate"]
     assert r.marker_names == ref["marker_names"]
     markers = r.markers
     assert markers.shape == (ref["frames"], len(ref["marker_names"]), 3) and markers.dtype == np.float64
     expected = np.array(ref["marker_samples"], dtype=float).transpose(1, 0, 2)  # None (missing) -> NaN
     np.testing.assert_array_equal(markers[ref["sample_frames"]], expected)
-    assert len(r.force_plates) == len(ref["plates"]) == 2
+    assert len(r.force_plates) == len(ref["plates"])
     for plate, p in zip(r.force_plates, ref["plates"]):
         np.testing.assert_array_equal(plate.force[p["sample"]], p["force"])
         assert plate.peak_normal_force() == p["peak_normal_force"]
-    assert len(r.events) == ref["events"]
+    assert [(e["label"], e["context"], e["time"]) for e in r.events] == [
+        (e["label"], e["context"], e["time"]) for e in ref["events"]]
+    assert r.analog_labels == [a["label"] for a in ref["analogs"]]
+    assert r.analog_units == [a["unit"] for a in ref["analogs"]]
+    if ref["analogs"]:
+        np.testing.assert_array_equal(r.analogs[len(r.analogs) // 2], [a["middle"] for a in ref["analogs"]])
 
 
 def test_walking5_plates_equal_opensims_extraction(walking5):
