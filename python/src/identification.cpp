@@ -13,28 +13,10 @@ namespace {
 
 using identify::SessionKind;
 
-py::dict identify_muscles(const std::string& subject_path, const std::string& joint, const std::string& side,
-                          const std::vector<std::string>& isokinetic, const std::vector<std::string>& isometric,
-                          const std::vector<std::string>& passive, const std::vector<std::string>& inverse_dynamics,
-                          const identify::DynamometerChannels& channels, const std::string& gravity,
-                          double prior_weight, double torque_sd, const std::vector<std::string>& fix,
-                          const std::string& set, const py::object& progress) {
+/// Runs `job` for the subject file and returns the result as a dict (see the docstring).
+py::dict identification(const std::string& subject_path, const identify::IdentificationJob& job,
+                        const py::object& progress) {
   const calib::SubjectDescription subject = calib::load_subject(subject_path);
-  identify::IdentificationJob job;
-  job.joint = joint;
-  job.side = side;
-  job.set = set;
-  job.gravity = gravity;
-  job.prior_weight = prior_weight;
-  job.torque_sd = torque_sd;
-  job.fix = fix;
-  job.inverse_dynamics = inverse_dynamics;
-  job.motion.angle_sign = channels.angle_sign;
-  job.motion.torque_sign = channels.torque_sign;
-  job.motion.angle_offset = channels.angle_offset;
-  for (const auto& f : isokinetic) job.sessions.push_back({f, SessionKind::Isokinetic, channels});
-  for (const auto& f : isometric) job.sessions.push_back({f, SessionKind::Isometric, channels});
-  for (const auto& f : passive) job.sessions.push_back({f, SessionKind::Passive, channels});
   if (job.sessions.empty() == job.inverse_dynamics.empty())
     throw InputError(
         "identify_muscles: give dynamometer sessions (isokinetic, isometric, passive) or "
@@ -64,20 +46,6 @@ py::dict identify_muscles(const std::string& subject_path, const std::string& jo
   return d;
 }
 
-identify::DynamometerChannels channels(const std::string& angle, const std::string& torque,
-                                       const std::string& angle_unit, const std::string& torque_unit, int angle_sign,
-                                       double angle_offset, int torque_sign) {
-  identify::DynamometerChannels c;
-  c.angle = angle;
-  c.torque = torque;
-  c.angle_unit = angle_unit;
-  c.torque_unit = torque_unit;
-  c.angle_sign = angle_sign;
-  c.angle_offset = angle_offset;
-  c.torque_sign = torque_sign;
-  return c;
-}
-
 }  // namespace
 
 void bind_identification(py::module_& m) {
@@ -90,10 +58,30 @@ void bind_identification(py::module_& m) {
          const std::string& torque_unit, int angle_sign, double angle_offset, int torque_sign,
          const std::string& gravity, double prior_weight, double torque_sd, const std::vector<std::string>& fix,
          const std::string& set, const py::object& progress) {
-        return identify_muscles(
-            subject, joint, side, isokinetic, isometric, passive, inverse_dynamics,
-            channels(angle_channel, torque_channel, angle_unit, torque_unit, angle_sign, angle_offset, torque_sign),
-            gravity, prior_weight, torque_sd, fix, set, progress);
+        identify::DynamometerChannels ch;
+        ch.angle = angle_channel;
+        ch.torque = torque_channel;
+        ch.angle_unit = angle_unit;
+        ch.torque_unit = torque_unit;
+        ch.angle_sign = angle_sign;
+        ch.angle_offset = angle_offset;
+        ch.torque_sign = torque_sign;
+        identify::IdentificationJob job;
+        job.joint = joint;
+        job.side = side;
+        job.set = set;
+        job.gravity = gravity;
+        job.prior_weight = prior_weight;
+        job.torque_sd = torque_sd;
+        job.fix = fix;
+        job.inverse_dynamics = inverse_dynamics;
+        job.motion.angle_sign = angle_sign;
+        job.motion.torque_sign = torque_sign;
+        job.motion.angle_offset = angle_offset;
+        for (const auto& f : isokinetic) job.sessions.push_back({f, SessionKind::Isokinetic, ch});
+        for (const auto& f : isometric) job.sessions.push_back({f, SessionKind::Isometric, ch});
+        for (const auto& f : passive) job.sessions.push_back({f, SessionKind::Passive, ch});
+        return identification(subject, job, progress);
       },
       py::arg("subject"), py::arg("joint") = "knee", py::arg("side") = "right",
       py::arg("isokinetic") = std::vector<std::string>{}, py::arg("isometric") = std::vector<std::string>{},
