@@ -87,6 +87,9 @@ py::dict id(const PyModel& model, const std::vector<double>& time, const Eigen::
   d["supported_moment_rms"] = s.supported_moment_rms;
   d["supported_samples"] = s.supported_samples;
   d["body_weight"] = s.body_weight;
+  d["model_mass"] = s.model_mass;
+  d["plate_mass"] = s.plate_mass;
+  d["plate_mass_samples"] = s.plate_mass_samples;
   d["warnings"] = s.warnings;
   return d;
 }
@@ -113,7 +116,10 @@ void bind_motion(py::module_& m) {
         "max_cop_distance [m], above contact_force [N]); motion and plates low-passed at filter_hz [Hz] "
         "(0 = none). Returns a dict dofs, time, q, qdot, qddot, tau (samples, nv) [SI], contacts (plate, body, "
         "samples, unassigned), residual_force_rms [N], residual_moment_rms [N*m] (the root's residuals), "
-        "supported_force_rms, supported_moment_rms, supported_samples, body_weight [N], warnings.");
+        "supported_force_rms [N], supported_moment_rms [N*m] and supported_samples (over the samples in which "
+        "the plates see every foot on the ground), body_weight [N], model_mass [kg], plate_mass [kg] (the mass "
+        "the plates imply over those samples, F = m (g + a_com); NaN without them), plate_mass_samples, "
+        "warnings.");
 }
 
 }  // namespace bodytwin::python

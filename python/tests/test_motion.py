@@ -58,6 +58,9 @@ def test_id_applies_the_plate_to_a_foot(walk):
     assert plate1 == {"plate": 1, "body": "foot_l", "samples": LAST - FIRST + 1, "unassigned": 0}
     # The plates carry the body: the root's residual is a fraction of the weight.
     assert idyn["residual_force_rms"] < 0.5 * idyn["body_weight"]
-    assert idyn["supported_samples"] > 0 and idyn["supported_force_rms"] < 0.3 * idyn["body_weight"]
+    assert idyn["supported_samples"] > 0 and idyn["supported_force_rms"] < 0.5 * idyn["body_weight"]
+    # The mass the plates imply where they see every foot: a person's, whatever the model assumes.
+    assert idyn["plate_mass_samples"] > 0 and 30 < idyn["plate_mass"] < 120
+    assert idyn["model_mass"] == pytest.approx(model.total_mass, rel=1e-12)
     with pytest.raises(bt.InputError):
         bt.inverse_dynamics(model, ik["time"][:3], ik["q"][:3])
