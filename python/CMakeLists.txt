@@ -23,9 +23,15 @@ set(BODYTWIN_PYTHON_INTERPRETER "${Python3_EXECUTABLE}" CACHE INTERNAL "python3 
 set(BODYTWIN_PYTHON_DIR "${CMAKE_BINARY_DIR}/python/bodytwin")
 file(GLOB py_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp")
 pybind11_add_module(_bodytwin MODULE ${py_srcs})
-target_link_libraries(_bodytwin PRIVATE bodytwin_ocp bodytwin_identify bodytwin_calib bodytwin_model
-                                        bodytwin_core)
+target_link_libraries(_bodytwin PRIVATE bodytwin_predict bodytwin_devices bodytwin_ocp bodytwin_identify bodytwin_calib
+                                        bodytwin_model bodytwin_core)
 set_target_properties(_bodytwin PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${BODYTWIN_PYTHON_DIR}")
+
+# MRI inertia in a module of its own: it links OpenCV and PCL (bodytwin_mri),
+# which `import bodytwin` must not load; bodytwin.mri_inertia imports it when called.
+pybind11_add_module(_bodytwin_mri MODULE "${CMAKE_CURRENT_SOURCE_DIR}/src/mri/mri_module.cpp")
+target_link_libraries(_bodytwin_mri PRIVATE bodytwin_mri bodytwin_model bodytwin_core)
+set_target_properties(_bodytwin_mri PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${BODYTWIN_PYTHON_DIR}")
 
 # The pure-Python part, copied beside the extension (re-copied when edited).
 file(GLOB py_files CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/bodytwin/*.py")

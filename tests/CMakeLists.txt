@@ -10,7 +10,7 @@ bodytwin_test_suite(test_predict predict DEPS bodytwin_predict
   ONE_PROCESS OcpLifting LiftingTracking
   FIRST OcpWalking.NoExoWalk* OcpLiftingCuff.*Converges*)
 bodytwin_test_suite(test_apps apps DEPS bodytwin_model bodytwin_pipeline
-  ONE_PROCESS ReportInBrowser
+  ONE_PROCESS ReportInBrowser PipelineRunExo
   FIRST CliOptimizeExo.CoarseWalk* PipelineExoskeleton.IsOptimizeExo* Batch.Slurm*)
 
 # Independent oracle for the dynamics tests: orocos KDL's tree inverse

@@ -1,5 +1,6 @@
 """bodytwin from Python: models and dynamics, torque muscles, recordings,
-joint centres, scaling, inverse kinematics and dynamics, muscle identification, optimal control.
+joint centres, scaling, inverse kinematics and dynamics, muscle identification, optimal control,
+the lifting and walking studies with their exoskeleton designs.
 
 SI units throughout (m, kg, s, rad, N, N*m), as in the C++ library; every
 function's docstring states its units. Errors are one-line exceptions of the
@@ -49,6 +50,28 @@ from ._bodytwin import (
     # optimal control
     ocp_examples,
     ocp_example,
+    # predictive studies and exoskeleton design
+    lifting_study,
+    walking_study,
 )
+
+
+
+def mri_inertia(labels, label_map, model=None, clean=True, progress=None):
+    """Segment inertia from a segmented MRI/CT label volume, as `bodytwin mri-inertia`.
+
+    labels: a NIfTI file (.nii or .nii.gz; spacing and orientation from its
+    header, metres); label_map: the YAML mapping labels to segments, tissues
+    and densities [kg/m^3], with optional registration landmarks (model: a
+    Model whose markers they name); clean: the slice-wise clean-up first.
+    Returns segments.json as a dict (per segment mass_kg, volume_m3,
+    com_scanner_m, inertia_com_scanner_kgm2 about the COM [kg*m^2], principal
+    moments and axes, and in the model's segment frame when registered).
+    OpenCV and PCL are loaded on the first call only (bodytwin._bodytwin_mri).
+    """
+    from . import _bodytwin_mri
+
+    return _bodytwin_mri.mri_inertia(labels, label_map, model, clean, progress)
+
 
 __all__ = [name for name in dir() if not name.startswith("_")]

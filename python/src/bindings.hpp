@@ -25,6 +25,7 @@ void bind_calibration(py::module_& m);
 void bind_motion(py::module_& m);
 void bind_identification(py::module_& m);
 void bind_optimal_control(py::module_& m);
+void bind_studies(py::module_& m);
 
 /// nlohmann JSON as Python objects and back (through Python's json module:
 /// one parser for every nesting and number type).

@@ -98,4 +98,5 @@ PYBIND11_MODULE(_bodytwin, m) {
   bodytwin::python::bind_motion(m);
   bodytwin::python::bind_identification(m);
   bodytwin::python::bind_optimal_control(m);
+  bodytwin::python::bind_studies(m);
 }

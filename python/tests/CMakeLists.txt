@@ -19,6 +19,7 @@ set(env
     "PYTHONPATH=${CMAKE_BINARY_DIR}/python"
     "BODYTWIN_DATA_DIR=${BODYTWIN_DATA_DIR}"
     "BODYTWIN_PYTHON_REFERENCE=$<TARGET_FILE:python_reference>"
+    "BODYTWIN_CLI=$<TARGET_FILE:bodytwin>"
     "BODYTWIN_TEST_TMP=${CMAKE_BINARY_DIR}/test-tmp"
     # pytest's cache would be written into the source tree.
     "PYTHONDONTWRITEBYTECODE=1")

@@ -46,11 +46,30 @@ std::set<std::string> with_status(const json& summary, const std::string& want) 
   return out;
 }
 
+/// One run of the sample subject with its exoskeleton step (about 45 s under
+/// the sanitizers), shared by the tests that only read its outputs and, last,
+/// by the one that reruns it (ctest runs the suite as one process).
+class PipelineRunExo : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    subj_ = new bodytwin::testing::SubjectCopy(bodytwin::testing::copy_sample_subject("run_exo", true));
+    first_ = new json(run_json(subj_->yaml, subj_->out));
+  }
+  static void TearDownTestSuite() {
+    delete subj_;
+    delete first_;
+  }
+  static bodytwin::testing::SubjectCopy* subj_;
+  static json* first_;
+};
+bodytwin::testing::SubjectCopy* PipelineRunExo::subj_ = nullptr;
+json* PipelineRunExo::first_ = nullptr;
+
 }  // namespace
 
-TEST(PipelineRun, EveryOutputExistsAndParses) {
-  const auto subj = bodytwin::testing::copy_sample_subject("run_outputs", true);
-  const json s = run_json(subj.yaml, subj.out);
+TEST_F(PipelineRunExo, EveryOutputExistsAndParses) {
+  const auto& subj = *subj_;
+  const json& s = *first_;
   ASSERT_TRUE(s.value("success", false));
   for (const auto& step : bodytwin::testing::sample_subject_steps(true)) EXPECT_EQ(status_of(s)[step], "ran") << step;
   const json manifest = json::parse(slurp(subj.out + "/manifest.json"));
@@ -83,18 +102,6 @@ TEST(PipelineRun, EveryOutputExistsAndParses) {
   EXPECT_EQ(model.nv(), 39);
 }
 
-TEST(PipelineRun, SecondRunIsACacheHitAndForceRedoesAll) {
-  const auto subj = bodytwin::testing::copy_sample_subject("run_cache", true);
-  const json s1 = run_json(subj.yaml, subj.out);
-  const std::string report = slurp(subj.out + "/report/report.html");
-  const json s2 = run_json(subj.yaml, subj.out);
-  EXPECT_TRUE(with_status(s2, "ran").empty()) << s2.dump();
-  EXPECT_EQ(with_status(s2, "cached"), with_status(s1, "ran"));
-  EXPECT_EQ(slurp(subj.out + "/report/report.html"), report);
-  const json s3 = run_json(subj.yaml, subj.out, "--force");
-  EXPECT_EQ(with_status(s3, "ran"), with_status(s1, "ran"));
-}
-
 TEST(PipelineRun, ChangingOneInputRerunsExactlyTheDependentSteps) {
   const auto subj = bodytwin::testing::copy_sample_subject("run_dependents");
   run_json(subj.yaml, subj.out);
@@ -124,9 +131,8 @@ TEST(PipelineRun, CorruptInputStopsWithAClearMessageAndKeepsEarlierOutputs) {
   }
 }
 
-TEST(PipelineRun, ReportNumbersEqualTheJsonOutputs) {
-  const auto subj = bodytwin::testing::copy_sample_subject("run_numbers", true);
-  run_json(subj.yaml, subj.out);
+TEST_F(PipelineRunExo, ReportNumbersEqualTheJsonOutputs) {
+  const auto& subj = *subj_;
   const std::string html = slurp(subj.out + "/report/report.html");
   // A cell may show the value in another unit (m as mm): data-scale says by how much.
   const std::regex cell(
@@ -158,6 +164,19 @@ TEST(PipelineRun, ReportNumbersEqualTheJsonOutputs) {
   EXPECT_NE(dyn, std::string::npos);
   EXPECT_LT(html.rfind("id=\"mri\"", mri), mri);
   EXPECT_LT(html.rfind("id=\"identification\"", dyn), dyn);
+}
+
+// Last of the suite: it reruns the shared folder (the same outputs: cached, then forced).
+TEST_F(PipelineRunExo, SecondRunIsACacheHitAndForceRedoesAll) {
+  const auto& subj = *subj_;
+  const json& s1 = *first_;
+  const std::string report = slurp(subj.out + "/report/report.html");
+  const json s2 = run_json(subj.yaml, subj.out);
+  EXPECT_TRUE(with_status(s2, "ran").empty()) << s2.dump();
+  EXPECT_EQ(with_status(s2, "cached"), with_status(s1, "ran"));
+  EXPECT_EQ(slurp(subj.out + "/report/report.html"), report);
+  const json s3 = run_json(subj.yaml, subj.out, "--force");
+  EXPECT_EQ(with_status(s3, "ran"), with_status(s1, "ran"));
 }
 
 // The scaling step is `bodytwin scale`'s code path: the same static trial,
