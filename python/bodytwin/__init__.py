@@ -51,10 +51,56 @@ from ._bodytwin import (
     ocp_examples,
     ocp_example,
     # predictive studies and exoskeleton design
-    lifting_study,
-    walking_study,
+    lifting_study as _lifting_study,
+    walking_study as _walking_study,
 )
 
+
+
+def _read_trajectories(path):
+    """trajectories_*.csv as {"columns": names after stage and time, "stage": (rows,) names,
+    "time": (rows,) [s], "values": (rows, columns) array in SI}."""
+    import numpy as np
+
+    with open(path) as f:
+        header = f.readline().rstrip("\n").split(",")
+        rows = [line.rstrip("\n").split(",") for line in f if line.strip()]
+    values = np.array([[float(x) for x in r[2:]] for r in rows]).reshape(len(rows), len(header) - 2)
+    return {
+        "columns": header[2:],
+        "stage": [r[0] for r in rows],
+        "time": np.array([float(r[1]) for r in rows]),
+        "values": values,
+    }
+
+
+def _with_trajectories(result, out_dir):
+    import os
+
+    result["trajectories"] = {}
+    for case in ("no_exo", "exo"):
+        path = os.path.join(out_dir, "trajectories_" + case + ".csv")
+        if os.path.exists(path):
+            result["trajectories"][case] = _read_trajectories(path)
+    return result
+
+
+def lifting_study(model, muscles, out_dir, **options):
+    return _with_trajectories(_lifting_study(model, muscles, out_dir, **options), out_dir)
+
+
+def walking_study(model, muscles, out_dir, **options):
+    return _with_trajectories(_walking_study(model, muscles, out_dir, **options), out_dir)
+
+
+_TRAJECTORIES_DOC = """
+
+Also returns trajectories: per solved case ("no_exo", and "exo" when it was
+solved) the rows of trajectories_<case>.csv: stage (names), time (rows,) [s]
+and values (rows, columns) under columns (states, controls and outputs in SI:
+rad, rad/s, m, N, N*m)."""
+lifting_study.__doc__ = _lifting_study.__doc__ + _TRAJECTORIES_DOC
+walking_study.__doc__ = _walking_study.__doc__ + _TRAJECTORIES_DOC
 
 
 def mri_inertia(labels, label_map, model=None, clean=True, progress=None):

@@ -37,6 +37,12 @@ def test_an_unconverged_solve_is_reported_and_stops_the_study(subject, scratch, 
     with open(scratch / "out" / "solver_no_exo.json") as f:
         assert json.load(f)["status"] == "max_iterations"
     assert not os.path.exists(scratch / "out" / "solver_exo.json")
+    # The solved case's trajectories as arrays, the CSV's columns after stage and time.
+    assert list(r["trajectories"]) == ["no_exo"]
+    t = r["trajectories"]["no_exo"]
+    assert t["values"].shape == (len(t["time"]), len(t["columns"]))
+    assert t["time"][0] == 0 and all(b >= a for a, b in zip(t["time"], t["time"][1:]))
+    assert set(t["stage"]) >= ({"bend", "lift"} if study == "lifting" else set())
     assert any("solving " + study in line for line in lines)
 
 
