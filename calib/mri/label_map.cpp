@@ -47,16 +47,14 @@ std::string known_tissues(const std::map<std::string, double>& d) {
 
 // Densities of adult tissues at body temperature [kg/m³]:
 // - cortical_bone 1920, red_marrow 1030, yellow_marrow 980, muscle 1050,
-//   adipose 950, skin 1090, soft_tissue 1030: ICRU (1992), "Photon,
-//   electron, proton and neutron interaction data for body tissues", with the
-//   compositions of White, Woodard & Hammond (1987), Br. J. Radiol. 60:907-913
-//   (also the media densities of ICRP's adult reference computational
-//   phantoms, 2009).
+//   adipose 950, skin 1090, soft_tissue 1030: the ICRU 1992 compilation of
+//   body-tissue interaction data, with the compositions of White, Woodard and
+//   Hammond 1987 (Br J Radiol 60:907-913); ICRP's 2009 adult reference
+//   phantoms use the same media densities.
 // - whole_bone 1330: a whole bone with its marrow, as a CT segmentation label
-//   covers it: the femur whole-specimen value of the Woodard & White (1986)
-//   tables, Br. J. Radiol. 59:1209-1218, as the ICRU (1992) compilation
-//   reproduces them. Bone-mineral variation between people is large: override
-//   it for a given patient when known.
+//   covers it: the whole femur of Woodard and White 1986 (Br J Radiol
+//   59:1209-1218), as the ICRU 1992 compilation reproduces it. Bone mineral
+//   varies much between people: override it for a patient when known.
 // - water 1000 (reference; 993 at 37 °C), for fluid-filled labels.
 const std::map<std::string, double>& default_tissue_densities() {
   static const std::map<std::string, double> d = {
