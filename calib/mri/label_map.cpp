@@ -46,8 +46,8 @@ std::string known_tissues(const std::map<std::string, double>& d) {
 }  // namespace
 
 // Densities of adult tissues at body temperature [kg/m³]:
-// - cortical_bone 1920, red_marrow 1030, yellow_marrow 980, muscle 1050,
-//   adipose 950, skin 1090, soft_tissue 1030: the ICRU 1992 compilation of
+// - 1920 for cortical_bone, 1030 red_marrow, 980 yellow_marrow, 1050 muscle,
+//   950 adipose, 1090 skin, 1030 soft_tissue: the ICRU 1992 compilation of
 //   body-tissue interaction data, with the compositions of White, Woodard and
 //   Hammond 1987 (Br J Radiol 60:907-913); ICRP's 2009 adult reference
 //   phantoms use the same media densities.
