@@ -25,11 +25,6 @@
 namespace bodytwin::app {
 namespace {
 
-/// Most shooting intervals of a walking stage, as of a lifting phase
-/// (predict/lifting_options.cpp): the count sizes every array of the
-/// transcription, and an NLP beyond it is one no one waits for.
-constexpr double kMaxWalkingIntervals = 1000;
-
 /// The device of a task when --exo is not given.
 const char* default_exo(const std::string& task) { return task == "walking" ? "ankle-spring" : "back-spring"; }
 
@@ -90,11 +85,8 @@ void run_walking(const OptimizeExoOptions& o) {
   study.device = device(o);
   if (o.intervals_given) {
     const std::vector<double> iv = parse_number_list(o.intervals, "--intervals");
-    const auto whole = [](double n) { return n >= 1 && n <= kMaxWalkingIntervals && n == std::floor(n); };
-    const char* expected = "2 whole numbers from 1 to 1000 (single, double support), e.g. 20,6";
-    if (iv.size() != 2 || !whole(iv[0]) || !whole(iv[1]))
-      throw InputError("--intervals: walking needs " + std::string(expected) + "; got '" + o.intervals + "'");
-    for (int k = 0; k < 2; ++k) study.walking.intervals[k] = static_cast<int>(std::lround(iv[k]));
+    if (const std::string bad = predict::walking_intervals(iv, study.walking.intervals); !bad.empty())
+      throw InputError("--intervals: " + bad + ", e.g. 20,6; got '" + o.intervals + "'");
   }
   if (!(o.speed >= 0.3 && o.speed <= 2.5))
     throw InputError("--speed: " + format_number(o.speed) +

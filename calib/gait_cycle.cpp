@@ -52,8 +52,8 @@ int measured_heel(const Model& model, const Recording& trial, const std::string&
 
 /// The measured heel at time t [s] (the nearest trial frame), NaN if not seen there.
 Eigen::Vector3d heel_at(const Recording& trial, int heel, double t) {
-  const double rate = trial.frames() > 1 ? (trial.frames() - 1) / (trial.time[trial.frames() - 1] - trial.time[0]) : 1;
-  const Eigen::Index f = static_cast<Eigen::Index>(std::lround((t - trial.time[0]) * rate));
+  if (trial.frames() == 0 || !(trial.point_rate > 0)) return Eigen::Vector3d::Constant(NAN);
+  const Eigen::Index f = static_cast<Eigen::Index>(std::lround((t - trial.time[0]) * trial.point_rate));
   if (f < 0 || f >= trial.frames() || !trial.markers[heel].visible(f)) return Eigen::Vector3d::Constant(NAN);
   return trial.markers[heel].at(f);
 }

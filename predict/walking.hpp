@@ -110,6 +110,12 @@ struct WalkingOptions {
   bool all_activation_dynamics = true;
 };
 
+/// `counts` as the walking task's shooting intervals (single, double
+/// support; a CLI list, a YAML sequence; NaN for an entry that is not a
+/// number): "" with `intervals` set, or what is wrong, for the caller to
+/// prefix with the option's name and follow with an example in its syntax.
+std::string walking_intervals(const std::vector<double>& counts, std::array<int, 2>& intervals);
+
 struct WalkingTask {
   Problem problem;
   InitialGuess guess;

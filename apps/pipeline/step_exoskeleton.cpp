@@ -155,14 +155,10 @@ void declare_walking(const SubjectFile& subj, json& settings) {
   settings["device"] =
       text_at(subj, "exoskeleton.device", "ankle-spring", devices::devices_fitting(predict::walking_dofs()));
   std::array<int, 2> intervals = predict::WalkingOptions{}.intervals;
-  if (const YAML::Node n = subj.node("exoskeleton.intervals"); n.IsDefined() && !n.IsNull()) {
-    const std::vector<double> c = interval_counts(subj);
-    const auto whole = [](double v) { return v >= 1 && v <= 1000 && v == std::floor(v); };
-    if (c.size() != 2 || !whole(c[0]) || !whole(c[1]))
+  if (const YAML::Node n = subj.node("exoskeleton.intervals"); n.IsDefined() && !n.IsNull())
+    if (const std::string bad = predict::walking_intervals(interval_counts(subj), intervals); !bad.empty())
       throw InputError(subj.path + ": exoskeleton.intervals: '" + subj.canonical("exoskeleton.intervals") +
-                       "': walking needs 2 whole numbers from 1 to 1000 (single, double support), e.g. [20, 6]");
-    intervals = {static_cast<int>(c[0]), static_cast<int>(c[1])};
-  }
+                       "': " + bad + ", e.g. [20, 6]");
   settings["intervals"] = intervals;
   settings["speed_m_per_s"] = number_at(subj, "exoskeleton.speed_m_per_s", predict::WalkingOptions{}.speed, 0.3, 2.5,
                                         " m/s; give the walking speed in m/s");

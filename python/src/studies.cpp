@@ -90,10 +90,8 @@ py::dict walking_study(const PyModel& model, const MuscleSet& muscles, const std
                        int max_iterations, double max_wall_time, const py::object& progress) {
   predict::WalkingStudyOptions o;
   o.device = task_device(device, predict::walking_dofs(), "walking");
-  const auto whole = [](double n) { return n >= 1 && n <= 1000 && n == std::floor(n); };
-  if (intervals.size() != 2 || !whole(intervals[0]) || !whole(intervals[1]))
-    throw InputError("intervals: walking needs 2 whole numbers from 1 to 1000 (single, double support), e.g. (20, 6)");
-  for (int k = 0; k < 2; ++k) o.walking.intervals[k] = static_cast<int>(intervals[k]);
+  if (const std::string bad = predict::walking_intervals(intervals, o.walking.intervals); !bad.empty())
+    throw InputError("intervals: " + bad + ", e.g. (20, 6)");
   if (!(speed >= 0.3 && speed <= 2.5)) throw InputError("speed: give the walking speed in m/s, 0.3 to 2.5");
   o.walking.speed = speed;
   o.solver = solver_options(tolerance, max_iterations, max_wall_time);
