@@ -1,4 +1,7 @@
-// Speed of the dynamics algorithms on the 39-DoF full-body template.
+// Speed of the dynamics algorithms on two models: the 39-DoF full-body
+// template (`/0`) and the peer benchmark model simple_humanoid.urdf (`/1`,
+// data/urdf: Pinocchio's test humanoid, 29 revolute joints on a floating base,
+// nv = 35), the model the peer Pinocchio and RBDL figures were timed on.
 //
 // Every benchmark also reports `allocs`, the heap allocations per call counted
 // by the replaced global operator new below: the algorithms work in their
@@ -16,6 +19,7 @@
 #include "model/crba.hpp"
 #include "model/fullbody_template.hpp"
 #include "model/rnea.hpp"
+#include "model/urdf.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -35,11 +39,16 @@ namespace {
 
 using namespace bodytwin;
 
+Model benchmark_model(int which) {
+  if (which == 0) return fullbody_template();
+  return load_urdf(std::string(BODYTWIN_DATA_DIR) + "/urdf/simple_humanoid.urdf");
+}
+
 struct State {
-  Model model = fullbody_template();
-  Data data{model};
+  Model model;
+  Data data;
   Eigen::VectorXd q, qd, qdd, tau;
-  State() {
+  explicit State(int which) : model(benchmark_model(which)), data(model) {
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> u(-0.5, 0.5);
     const int n = model.nv();
@@ -65,27 +74,27 @@ void timed(benchmark::State& st, F&& call) {
 }
 
 void BM_Rnea(benchmark::State& st) {
-  State s;
+  State s(int(st.range(0)));
   timed(st, [&] { benchmark::DoNotOptimize(rnea(s.model, s.data, s.q, s.qd, s.qdd).data()); });
 }
-BENCHMARK(BM_Rnea);
+BENCHMARK(BM_Rnea)->DenseRange(0, 1);
 
 void BM_Crba(benchmark::State& st) {
-  State s;
+  State s(int(st.range(0)));
   timed(st, [&] { benchmark::DoNotOptimize(crba(s.model, s.data, s.q).data()); });
 }
-BENCHMARK(BM_Crba);
+BENCHMARK(BM_Crba)->DenseRange(0, 1);
 
 void BM_Aba(benchmark::State& st) {
-  State s;
+  State s(int(st.range(0)));
   timed(st, [&] { benchmark::DoNotOptimize(aba(s.model, s.data, s.q, s.qd, s.tau).data()); });
 }
-BENCHMARK(BM_Aba);
+BENCHMARK(BM_Aba)->DenseRange(0, 1);
 
 /// Standing on both feet: heel and toe contact points of each foot held in
 /// x, y, z (12 rows, rank 10: the heel–toe distance is held twice per foot).
 void BM_ConstrainedForwardDynamics(benchmark::State& st) {
-  State s;
+  State s(int(st.range(0)));
   s.q.head(6).setZero();
   forward_kinematics(s.model, s.data, s.q);
   std::vector<Constraint> set;
@@ -105,28 +114,39 @@ void BM_ConstrainedForwardDynamics(benchmark::State& st) {
   });
   if (summary.rows != 12 || summary.rank != 10) st.SkipWithError("unexpected constraint rank");
 }
-BENCHMARK(BM_ConstrainedForwardDynamics);
+BENCHMARK(BM_ConstrainedForwardDynamics)->Arg(0);  // the template's foot contact markers
 
 /// ∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ (three 39 × 39 matrices) by Jet AD through the RNEA.
 void BM_AbaJacobianJetAD(benchmark::State& st) {
-  State s;
+  State s(int(st.range(0)));
   ForwardDynamicsDerivatives w(s.model);
   timed(st, [&] {
     forward_dynamics_derivatives(s.model, w, s.q, s.qd, s.tau);
     benchmark::DoNotOptimize(w.dqdd_dq.data());
   });
 }
-BENCHMARK(BM_AbaJacobianJetAD);
+BENCHMARK(BM_AbaJacobianJetAD)->DenseRange(0, 1);
 
 /// The same three matrices analytically (rnea_derivatives.hpp, then M^{-1}).
 void BM_AbaJacobianAnalytical(benchmark::State& st) {
-  State s;
+  State s(int(st.range(0)));
   AbaDerivatives w(s.model);
   timed(st, [&] {
     forward_dynamics_derivatives(s.model, w, s.q, s.qd, s.tau);
     benchmark::DoNotOptimize(w.dqdd_dq.data());
   });
 }
-BENCHMARK(BM_AbaJacobianAnalytical);
+BENCHMARK(BM_AbaJacobianAnalytical)->DenseRange(0, 1);
+
+/// Its first part alone: ∂τ/∂q, ∂τ/∂q̇ and M (rnea_derivatives.hpp).
+void BM_RneaDerivatives(benchmark::State& st) {
+  State s(int(st.range(0)));
+  RneaDerivatives w(s.model);
+  timed(st, [&] {
+    rnea_derivatives(s.model, s.data, w, s.q, s.qd, s.qdd);
+    benchmark::DoNotOptimize(w.dtau_dq.data());
+  });
+}
+BENCHMARK(BM_RneaDerivatives)->DenseRange(0, 1);
 
 }  // namespace

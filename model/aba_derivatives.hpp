@@ -27,6 +27,7 @@
 #include "model/crba.hpp"
 #include "model/rnea.hpp"
 #include "model/rnea_derivatives.hpp"
+#include "model/tree_ltl.hpp"
 
 namespace bodytwin {
 
@@ -113,34 +114,52 @@ void forward_dynamics_derivatives(const Model& model, ForwardDynamicsDerivatives
 template <typename S>
 struct AbaDerivativesTpl {
   explicit AbaDerivativesTpl(const ModelTpl<S>& model)
-      : data(model), rnea(model), n(model.nv()), llt(n), qdd(n), dqdd_dq(n, n), dqdd_dqd(n, n), dqdd_dtau(n, n) {}
+      : data(model),
+        rnea(model),
+        n(model.nv()),
+        ltl(model.parent),
+        rhs(n, 3 * n),
+        qdd(n),
+        dqdd_dq(rhs.data() + n, n, n, Eigen::OuterStride<>(3 * n)),
+        dqdd_dqd(rhs.data() + 2 * n, n, n, Eigen::OuterStride<>(3 * n)),
+        dqdd_dtau(rhs.data(), n, n, Eigen::OuterStride<>(3 * n)) {}
+  // The results are views into rhs: a copy would still look at the original.
+  AbaDerivativesTpl(const AbaDerivativesTpl&) = delete;
+  AbaDerivativesTpl& operator=(const AbaDerivativesTpl&) = delete;
+  using View = Eigen::Map<const RowMatX<S>, Eigen::Unaligned, Eigen::OuterStride<>>;
   DataTpl<S> data;
   RneaDerivativesTpl<S> rnea;  ///< ∂ID/∂q, ∂ID/∂q̇ at q̈ = FD
   int n;
-  Eigen::LLT<MatX<S>> llt;  ///< of M(q)
-  VecX<S> qdd;              ///< FD(q, q̇, τ) [rad/s² | m/s²]
-  MatX<S> dqdd_dq;          ///< ∂q̈/∂q [1/s² | ...] (nv × nv)
-  MatX<S> dqdd_dqd;         ///< ∂q̈/∂q̇ [1/s]
-  MatX<S> dqdd_dtau;        ///< ∂q̈/∂τ = M^{-1}
+  TreeLtlTpl<S> ltl;  ///< M(q) = LᵀL (tree_ltl.hpp)
+  RowMatX<S> rhs;     ///< [1 | −∂ID/∂q | −∂ID/∂q̇], then M⁻¹ times it
+  VecX<S> qdd;        ///< FD(q, q̇, τ) [rad/s² | m/s²]
+  View dqdd_dq;       ///< ∂q̈/∂q [1/s² | ...] (nv × nv)
+  View dqdd_dqd;      ///< ∂q̈/∂q̇ [1/s]
+  View dqdd_dtau;     ///< ∂q̈/∂τ = M^{-1}
 };
 using AbaDerivatives = AbaDerivativesTpl<double>;
 
 /// Fills w.qdd and the three Jacobians analytically:
-///   q̈ = ABA(q, q̇, τ),  ∂q̈/∂τ = M^{-1},  ∂q̈/∂(q, q̇) = −M^{-1} ∂ID/∂(q, q̇) at that q̈.
+///   q̈ = ABA(q, q̇, τ),  ∂q̈/∂τ = M^{-1},  ∂q̈/∂(q, q̇) = −M^{-1} ∂ID/∂(q, q̇) at that q̈,
+/// the three M⁻¹ products in one tree-sparse solve (tree_ltl.hpp) instead of
+/// a dense Cholesky factor and two n³ matrix products.
 /// q, q̇, τ (dim nv, SI); f_ext as for the RNEA (held fixed in the world).
 template <typename S, typename VecQ, typename VecV, typename VecT>
 void forward_dynamics_derivatives(const ModelTpl<S>& model, AbaDerivativesTpl<S>& w, const VecQ& q, const VecV& qd,
                                   const VecT& tau, const std::vector<Vec6<S>>& f_ext = {}) {
   if (w.n != model.nv()) throw InputError("forward dynamics derivatives: the workspace was built for another model");
   w.qdd = aba(model, w.data, q, qd, tau, f_ext);
-  rnea_derivatives(model, w.data, w.rnea, q, qd, w.qdd, f_ext);  // also leaves M in w.data.M
-  w.llt.compute(w.data.M);
-  if (w.llt.info() != Eigen::Success)
+  // ABA leaves the poses, velocities and accelerations at q̈ in w.data, which
+  // is all the RNEA derivatives need (no second RNEA); M lands in w.data.M.
+  detail::rnea_derivatives_at_motion(model, w.data, w.rnea, f_ext);
+  if (!tree_ltl_factor(w.data.M, w.ltl))
     throw NumericalError("forward dynamics derivatives: mass matrix is not positive definite");
-  w.dqdd_dtau.setIdentity();
-  w.llt.solveInPlace(w.dqdd_dtau);
-  w.dqdd_dq.noalias() = -w.dqdd_dtau * w.rnea.dtau_dq;
-  w.dqdd_dqd.noalias() = -w.dqdd_dtau * w.rnea.dtau_dqd;
+  const int n = w.n;
+  w.rhs.leftCols(n).setIdentity();
+  w.rhs.middleCols(n, n) = -w.rnea.dtau_dq;
+  w.rhs.rightCols(n) = -w.rnea.dtau_dqd;
+  static const std::vector<TreeBlock> blocks = {TreeBlock::Identity, TreeBlock::TreePattern, TreeBlock::TreePattern};
+  tree_ltl_solve_in_place(w.ltl, w.rhs, blocks);  // the three results are views into w.rhs
 }
 
 }  // namespace bodytwin

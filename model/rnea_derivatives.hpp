@@ -38,6 +38,40 @@
 
 namespace bodytwin {
 
+/// C = I [v×] + [v×]ᵀ I for a world inertia I = (m, h, Ī) (spatial.hpp) and a
+/// motion v = (ω; v_o), in the compact form its structure allows:
+///   C = [[A, [c×]], [−[c×], 0]],  A = P + Pᵀ,  P = Ī [ω×] + [h×][v_o×],  c = h × ω − m v_o
+/// (the lower-right block m[ω×] + m[ω×]ᵀ vanishes, and the off-diagonal one is
+/// [h×][ω×] − [ω×][h×] − m[v_o×] = [(h × ω − m v_o)×]). Nine numbers instead
+/// of 36, summed over subtrees like the matrices they stand for.
+template <typename S>
+struct VelocityInertiaTerm {
+  Mat3<S> A = Mat3<S>::Zero();
+  Vec3<S> c = Vec3<S>::Zero();
+  static VelocityInertiaTerm of(const SpatialInertia<S>& I, const Vec6<S>& v) {
+    const Vec3<S> w = v.template head<3>(), vo = v.template tail<3>();
+    // [h×][v_o×] = v_o hᵀ − (h·v_o) 1
+    Mat3<S> P = I.I * skew<S>(w) + vo * I.h.transpose();
+    P.diagonal().array() -= I.h.dot(vo);
+    VelocityInertiaTerm t;
+    t.A = P + P.transpose();
+    t.c = I.h.cross(w) - I.m * vo;
+    return t;
+  }
+  Vec6<S> operator*(const Vec6<S>& x) const {
+    const Vec3<S> xw = x.template head<3>(), xv = x.template tail<3>();
+    Vec6<S> out;
+    out.template head<3>() = A * xw + c.cross(xv);
+    out.template tail<3>() = -c.cross(xw);
+    return out;
+  }
+  VelocityInertiaTerm& operator+=(const VelocityInertiaTerm& o) {
+    A += o.A;
+    c += o.c;
+    return *this;
+  }
+};
+
 /// Workspace and results of rnea_derivatives (sized once from the model).
 template <typename S>
 struct RneaDerivativesTpl {
@@ -48,42 +82,26 @@ struct RneaDerivativesTpl {
         fext(model.nv()),
         Ic(model.nv()),
         C(model.nv()),
-        dtau_dq(MatX<S>::Zero(model.nv(), model.nv())),
-        dtau_dqd(MatX<S>::Zero(model.nv(), model.nv())) {}
-  std::vector<Vec6<S>> w, A;          ///< per joint j: S_j × v_λ(j) and A_j (file comment), world
-  std::vector<Vec6<S>> hc, fext;      ///< subtree momentum h_i and external force F^ext_i, world
-  std::vector<SpatialInertia<S>> Ic;  ///< composite inertia of the subtree of i, world
-  std::vector<Mat6<S>> C;             ///< Σ_k (I_k [v_k×] + [v_k×]ᵀ I_k) over the subtree, world
-  MatX<S> dtau_dq;                    ///< ∂τ/∂q (nv × nv) [N·m/rad | N/m | ...]
-  MatX<S> dtau_dqd;                   ///< ∂τ/∂q̇ (nv × nv) [N·m·s/rad | ...]
+        dtau_dq(RowMatX<S>::Zero(model.nv(), model.nv())),
+        dtau_dqd(RowMatX<S>::Zero(model.nv(), model.nv())) {}
+  std::vector<Vec6<S>> w, A;              ///< per joint j: S_j × v_λ(j) and A_j (file comment), world
+  std::vector<Vec6<S>> hc, fext;          ///< subtree momentum h_i and external force F^ext_i, world
+  std::vector<SpatialInertia<S>> Ic;      ///< composite inertia of the subtree of i, world
+  std::vector<VelocityInertiaTerm<S>> C;  ///< Σ_k (I_k [v_k×] + [v_k×]ᵀ I_k) over the subtree, world
+  RowMatX<S> dtau_dq;                     ///< ∂τ/∂q (nv × nv) [N·m/rad | N/m | ...]
+  RowMatX<S> dtau_dqd;                    ///< ∂τ/∂q̇ (nv × nv) [N·m·s/rad | ...]
 };
 using RneaDerivatives = RneaDerivativesTpl<double>;
 
 namespace detail {
 
-/// [v×] as a 6 × 6 matrix (motion cross product, RBDA eq. 2.31).
+/// rnea_derivatives once data holds the poses, world subspaces and inertias,
+/// velocities and accelerations (data.X_0, oS, oI, ov, oa) at (q, q̇, q̈), as
+/// rnea() and aba() leave them: the body forces and τ are computed here.
 template <typename S>
-inline Mat6<S> motion_cross_matrix(const Vec6<S>& v) {
-  Mat6<S> X = Mat6<S>::Zero();
-  const Mat3<S> wx = skew<S>(v.template head<3>()), vx = skew<S>(v.template tail<3>());
-  X.template topLeftCorner<3, 3>() = wx;
-  X.template bottomRightCorner<3, 3>() = wx;
-  X.template bottomLeftCorner<3, 3>() = vx;
-  return X;
-}
-
-}  // namespace detail
-
-/// ∂τ/∂q and ∂τ/∂q̇ into dd.dtau_dq, dd.dtau_dqd; τ itself into data.tau and
-/// the mass matrix ∂τ/∂q̈ into data.M (both triangles). Arguments as for
-/// rnea(): q, q̇, q̈ (dim nv, SI), f_ext empty or one world force per body.
-template <typename S, typename VecQ, typename VecV, typename VecA>
-void rnea_derivatives(const ModelTpl<S>& model, DataTpl<S>& data, RneaDerivativesTpl<S>& dd, const VecQ& q,
-                      const VecV& qd, const VecA& qdd, const std::vector<Vec6<S>>& f_ext = {}) {
+void rnea_derivatives_at_motion(const ModelTpl<S>& model, DataTpl<S>& data, RneaDerivativesTpl<S>& dd,
+                                const std::vector<Vec6<S>>& f_ext) {
   const int n = model.nv();
-  if (static_cast<int>(dd.w.size()) != n)
-    throw InputError("rnea derivatives: the workspace was built for another model");
-  rnea(model, data, q, qd, qdd, f_ext);  // poses, oS, ov, oa (with −g), oI and the subtree forces of
   Vec6<S> a_base;
   a_base << S(0), S(0), S(0), -model.gravity;
   for (int i = 0; i < n; ++i) {
@@ -96,15 +114,19 @@ void rnea_derivatives(const ModelTpl<S>& model, DataTpl<S>& data, RneaDerivative
     const SpatialInertia<S>& I = data.oI[i];
     dd.Ic[i] = I;
     dd.hc[i] = I * data.ov[i];
-    const Mat6<S> IX = I.matrix() * detail::motion_cross_matrix<S>(data.ov[i]);
-    dd.C[i] = IX + IX.transpose();
-    if (f_ext.empty())
+    data.of[i] = I * data.oa[i] + cross_force<S>(data.ov[i], dd.hc[i]);  // RNEA eq. 5.9, f_ext below
+    dd.C[i] = VelocityInertiaTerm<S>::of(I, data.ov[i]);
+    if (f_ext.empty()) {
       dd.fext[i].setZero();
-    else
+    } else {
       dd.fext[i] = f_ext[i];
+      data.of[i] -= f_ext[i];
+    }
   }
   for (int i = n - 1; i >= 0; --i) {
+    // data.of[i] holds the subtree's force now: every child was added below.
     const Vec6<S>& s = data.oS[i];
+    data.tau[i] = s.dot(data.of[i]);
     const SpatialInertia<S>& Ic = dd.Ic[i];
     const Vec6<S> u = Ic * s;
     const Vec6<S> Cs = dd.C[i] * s;
@@ -127,12 +149,27 @@ void rnea_derivatives(const ModelTpl<S>& model, DataTpl<S>& data, RneaDerivative
     }
     const int p = model.parent[i];
     if (p >= 0) {
+      data.of[p] += data.of[i];
       dd.Ic[p] += dd.Ic[i];
       dd.C[p] += dd.C[i];
       dd.hc[p] += dd.hc[i];
       dd.fext[p] += dd.fext[i];
     }
   }
+}
+
+}  // namespace detail
+
+/// ∂τ/∂q and ∂τ/∂q̇ into dd.dtau_dq, dd.dtau_dqd; τ itself into data.tau and
+/// the mass matrix ∂τ/∂q̈ into data.M (both triangles). Arguments as for
+/// rnea(): q, q̇, q̈ (dim nv, SI), f_ext empty or one world force per body.
+template <typename S, typename VecQ, typename VecV, typename VecA>
+void rnea_derivatives(const ModelTpl<S>& model, DataTpl<S>& data, RneaDerivativesTpl<S>& dd, const VecQ& q,
+                      const VecV& qd, const VecA& qdd, const std::vector<Vec6<S>>& f_ext = {}) {
+  if (static_cast<int>(dd.w.size()) != model.nv())
+    throw InputError("rnea derivatives: the workspace was built for another model");
+  rnea(model, data, q, qd, qdd, f_ext);  // the poses and motion (the forces are recomputed below)
+  detail::rnea_derivatives_at_motion(model, data, dd, f_ext);
 }
 
 }  // namespace bodytwin

@@ -35,6 +35,9 @@ template <typename S>
 using VecX = Eigen::Matrix<S, Eigen::Dynamic, 1>;
 template <typename S>
 using MatX = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
+/// Row-major: for matrices read or updated row by row (Jacobians of q̈, the right-hand sides of tree_ltl.hpp).
+template <typename S>
+using RowMatX = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 /// The skew-symmetric matrix [a]× with [a]× b = a × b.
 template <typename S>

@@ -7,6 +7,7 @@
 #include "model/aba_derivatives.hpp"
 #include "model/fullbody_template.hpp"
 #include "model/rnea_derivatives.hpp"
+#include "model/urdf.hpp"
 #include "tests/model/dynamics_test_util.hpp"
 
 namespace bodytwin {
@@ -152,6 +153,24 @@ TEST(AbaDerivatives, AnalyticalJacobianMatchesJetAdAndCentralDifferences) {
     }
     EXPECT_LT(relative_error(an.dqdd_dq, J), 1e-6);
   }
+}
+
+/// The peer benchmark model (data/urdf/simple_humanoid.urdf, Pinocchio's):
+/// its arms and legs hang from a 6-DoF root chain of mostly massless bodies,
+/// which the template lacks; the tree-sparse solve must agree with Jet AD.
+TEST(AbaDerivatives, PeerBenchmarkHumanoidMatchesJetAd) {
+  const Model m = load_urdf(std::string(BODYTWIN_DATA_DIR) + "/urdf/simple_humanoid.urdf");
+  ASSERT_EQ(m.nv(), 35);
+  EXPECT_NEAR(m.total_mass(), 130.8, 0.05);  // SOURCES.md of the shared data
+  ForwardDynamicsDerivatives ad(m);
+  AbaDerivatives an(m);
+  std::mt19937 rng(45);
+  const Eigen::VectorXd q = random_q(m, rng), qd = random_vector(35, rng), tau = random_vector(35, rng, 10);
+  forward_dynamics_derivatives(m, ad, q, qd, tau);
+  forward_dynamics_derivatives(m, an, q, qd, tau);
+  EXPECT_LT(relative_error(an.dqdd_dq, ad.dqdd_dq), 1e-10);
+  EXPECT_LT(relative_error(an.dqdd_dqd, ad.dqdd_dqd), 1e-10);
+  EXPECT_LT(relative_error(an.dqdd_dtau, ad.dqdd_dtau), 1e-10);
 }
 
 }  // namespace
