@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/format.hpp"
+#include "predict/intervals.hpp"
 #include "predict/lifting.hpp"
 
 namespace bodytwin::predict {
@@ -12,8 +13,6 @@ namespace {
 
 std::string number(double v) { return format_significant(v, 6); }
 
-/// Interval counts beyond this make an NLP no one waits for (the study's grid is 15/12/15).
-constexpr int kMaxIntervals = 1000;
 const char* const kIntervalsHint = "give 3 whole numbers from 1 to 1000 (bend, pause, lift), e.g. 15,12,15";
 
 }  // namespace
@@ -29,7 +28,7 @@ std::string LiftingOptions::validate(const std::map<std::string, std::string>& n
   if (!(box_size > 0 && box_size < 2))
     return name("box_size") + ": " + number(box_size) + " m is outside (0, 2); give the box's edge in m";
   for (int k = 0; k < 3; ++k) {
-    if (intervals[k] < 1 || intervals[k] > kMaxIntervals)
+    if (intervals[k] < 1 || intervals[k] > kMaxStageIntervals)
       return name("intervals") + ": " + std::to_string(intervals[k]) + " is out of range; " + kIntervalsHint;
     if (!(durations[k] > 0 && std::isfinite(durations[k])))
       return name("durations") + ": " + number(durations[k]) + " s; give 3 stage durations > 0 s";
@@ -42,8 +41,7 @@ std::string lifting_intervals(const std::vector<double>& counts, std::array<int,
   for (size_t k = 0; k < 3; ++k) {
     const double c = counts[k];
     if (!std::isfinite(c)) return "entry " + std::to_string(k + 1) + " is not a number; " + kIntervalsHint;
-    if (!(c >= 1 && c <= kMaxIntervals) || c != std::floor(c))
-      return "entry " + std::to_string(k + 1) + " is " + number(c) + "; " + kIntervalsHint;
+    if (!is_interval_count(c)) return "entry " + std::to_string(k + 1) + " is " + number(c) + "; " + kIntervalsHint;
   }
   for (int k = 0; k < 3; ++k) intervals[k] = static_cast<int>(counts[k]);
   return "";
