@@ -65,8 +65,8 @@ struct TreeLtlTpl {
 };
 using TreeLtl = TreeLtlTpl<double>;
 
-/// Factorises M = Lᵀ L (RBDA Table 6.3), reading only the entries of M in the
-/// tree's pattern (either triangle). \return false when M is not positive
+/// Factorises M = Lᵀ L (RBDA Table 6.3), reading only the entries of M's lower
+/// triangle in the tree's pattern. \return false when M is not positive
 /// definite (a pivot ≤ 0 or not finite); the factor is then unusable.
 template <typename S>
 bool tree_ltl_factor(const MatX<S>& M, TreeLtlTpl<S>& f) {
