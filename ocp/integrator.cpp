@@ -1,8 +1,12 @@
 #include "ocp/integrator.hpp"
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <limits>
+#include <type_traits>
 
 #include "model/scalar.hpp"
 
@@ -80,6 +84,8 @@ const Tableau& tableau(IntegratorMethod m) {
       return r4;
     case IntegratorMethod::RKF45:
       return f45;
+    case IntegratorMethod::SDIRK2:
+      break;  // implicit: sdirk2_step
   }
   return r4;
 }
@@ -144,6 +150,68 @@ void rk_step(IntervalOde<T>& ode, const Tableau& tb, double tau, double dtau, co
       (*err)[r] = e;
     }
   }
+}
+
+/// The largest magnitude in a scalar: its value, and for a Jet also its
+/// derivative parts (the Newton iterations of an implicit step must converge
+/// in both for the sensitivities to be those of the scheme).
+inline double magnitude(double v) { return std::abs(v); }
+inline double magnitude(const Jet& v) { return std::max(std::abs(v.a), v.v.cwiseAbs().maxCoeff()); }
+template <typename T>
+double magnitude(const T& v) {
+  return std::abs(scalar_value(v));
+}
+
+/// One SDIRK2 step of size dtau from tau (see IntegratorMethod::SDIRK2).
+/// `dode` is the same interval's right-hand side in double (for the Newton
+/// matrix). False if a stage's Newton iteration does not converge.
+template <typename T>
+bool sdirk2_step(IntervalOde<T>& ode, IntervalOde<double>& dode, double tau, double dtau, std::vector<T>& z) {
+  const int nz = ode.nz;
+  const double g = 1.0 - std::sqrt(0.5);
+  // Newton matrix (I − dtau·γ·J)⁻¹, J = ∂F/∂z by forward differences at (tau, z).
+  Eigen::VectorXd zd(nz), f0(nz), f1(nz);
+  for (int r = 0; r < nz; ++r) zd[r] = scalar_value(z[r]);
+  dode.rhs(tau, zd.data(), f0.data());
+  Eigen::MatrixXd M = Eigen::MatrixXd::Identity(nz, nz);
+  for (int c = 0; c < nz; ++c) {
+    const double dz = 1e-7 * std::max(1.0, std::abs(zd[c]));
+    Eigen::VectorXd zp = zd;
+    zp[c] += dz;
+    dode.rhs(tau, zp.data(), f1.data());
+    M.col(c) -= (dtau * g / dz) * (f1 - f0);
+  }
+  if (!M.allFinite()) return false;
+  const Eigen::MatrixXd Minv = M.partialPivLu().inverse();
+  const double a[2][2] = {{g, 0}, {1 - g, g}}, c[2] = {g, 1};
+  std::vector<std::vector<T>> K(2, std::vector<T>(nz));
+  std::vector<T> base(nz), y(nz), F(nz), G(nz);
+  for (int i = 0; i < 2; ++i) {
+    for (int r = 0; r < nz; ++r) {
+      base[r] = z[r];
+      for (int j = 0; j < i; ++j) base[r] += (dtau * a[i][j]) * K[j][r];
+      K[i][r] = i == 0 ? T(f0[r]) : K[0][r];
+    }
+    bool converged = false;
+    for (int it = 0; it < 12 && !converged; ++it) {
+      for (int r = 0; r < nz; ++r) y[r] = base[r] + (dtau * g) * K[i][r];
+      ode.rhs(tau + c[i] * dtau, y.data(), F.data());
+      for (int r = 0; r < nz; ++r) G[r] = F[r] - K[i][r];
+      double step = 0, size = 0;
+      for (int r = 0; r < nz; ++r) {
+        T d = Minv(r, 0) * G[0];
+        for (int q = 1; q < nz; ++q) d += Minv(r, q) * G[q];
+        K[i][r] += d;
+        step = std::max(step, magnitude(d));
+        size = std::max(size, magnitude(K[i][r]));
+      }
+      if (!std::isfinite(step)) return false;
+      converged = step <= 1e-10 * (1 + size);
+    }
+    if (!converged) return false;
+  }
+  for (int r = 0; r < nz; ++r) z[r] += dtau * ((1 - g) * K[0][r] + g * K[1][r]);
+  return true;
 }
 
 /// Value and Jacobian (dim × (nx + nu + np + 1), columns x | u | p | t,
@@ -233,6 +301,205 @@ bool sensitivities_by_jacobians(const IntervalSpec& spec, const IntegratorOption
   return Z.allFinite();
 }
 
+/// SDIRK2 in double with exact stage Jacobians (node_jacobian): the stage
+/// equations K = F(τ_i, base + dtau·γ·K), F = h·[f; l], solved by Newton
+/// with a Jacobian refreshed whenever the iteration contracts slowly, and
+/// differentiated at the solution ((I − dtau·γ·∂F/∂z) dK = ∂F/∂(inputs)·D).
+struct Sdirk2 {
+  using Mat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  static constexpr double kGamma = 0.29289321881345248;  // 1 − √2/2
+  /// A stage residual |K − F| this small (relative to |K|) is rounding: the
+  /// stage is solved (a damped step could not reduce it further).
+  static constexpr double kResidualFloor = 1e-11;
+  const IntervalSpec& spec;
+  const double *ua, *ub, *p;
+  double h;
+  int nx, nu, np, nz, nin;
+  bool quad;
+  Eigen::VectorXd u, f, l;
+  std::vector<double> Fj, Gj;
+  Mat JF;  ///< nz × nin: h·∂[f; l]/∂(x, u, p, t) at the last Jacobian point
+
+  Sdirk2(const IntervalSpec& s, const double* ua_, const double* ub_, const double* p_, double duration)
+      : spec(s), ua(ua_), ub(ub_), p(p_), h(duration / s.intervals), nx(s.nx), nu(s.nu), np(s.np) {
+    quad = spec.lagrange && !spec.lagrange->empty();
+    nz = nx + (quad ? 1 : 0);
+    nin = nx + nu + np + 1;
+    u.resize(nu);
+    f.resize(nx);
+    l.resize(1);
+    JF = Mat::Zero(nz, nin);
+  }
+  double time(double tau) const { return h * (spec.interval + tau); }
+  void controls(double tau) {
+    for (int k = 0; k < nu; ++k) u[k] = spec.piecewise_linear ? ua[k] * (1 - tau) + ub[k] * tau : ua[k];
+  }
+  void value(double tau, const Eigen::VectorXd& y, Eigen::VectorXd& F) {
+    controls(tau);
+    (*spec.dynamics)(time(tau), y.data(), u.data(), p, f.data());
+    F.head(nx) = h * f;
+    if (quad) {
+      (*spec.lagrange)(time(tau), y.data(), u.data(), p, l.data());
+      F[nx] = h * l[0];
+    }
+  }
+  /// JF and F at (τ, y).
+  void jacobian(double tau, const Eigen::VectorXd& y, Eigen::VectorXd& F) {
+    controls(tau);
+    node_jacobian(*spec.dynamics, nx, nu, np, time(tau), y.data(), u.data(), p, f.data(), Fj);
+    JF.topRows(nx) = h * Eigen::Map<const Mat>(Fj.data(), nx, nin);
+    F.head(nx) = h * f;
+    if (quad) {
+      node_jacobian(*spec.lagrange, nx, nu, np, time(tau), y.data(), u.data(), p, l.data(), Gj);
+      JF.row(nx) = h * Eigen::Map<const Mat>(Gj.data(), 1, nin);
+      F[nx] = h * l[0];
+    }
+  }
+  /// Newton matrix I − dtau·γ·∂F/∂z from JF (the quadrature does not feed back).
+  Eigen::PartialPivLU<Eigen::MatrixXd> newton_matrix(double dtau) const {
+    Eigen::MatrixXd M = Eigen::MatrixXd::Identity(nz, nz);
+    M.leftCols(nx) -= (dtau * kGamma) * JF.leftCols(nx);
+    return M.partialPivLu();
+  }
+  /// Solves stage K in place (K holds the start guess). Damped Newton: a
+  /// step that does not reduce the residual K − F is halved (trial points of
+  /// the NLP can be far from the motion the guess was made for); the Newton
+  /// matrix starts from the last Jacobian (JF, of an earlier stage) and is
+  /// refreshed at the current point whenever the residual falls by less than
+  /// 4× per step. With `jacobian_at_solution` JF is left at the solution
+  /// (the sensitivities need it exactly; the values take it too, so that both
+  /// runs take the same Newton steps and succeed or fail together).
+  bool solve_stage(double tau, const Eigen::VectorXd& base, double dtau, Eigen::VectorXd& K,
+                   bool jacobian_at_solution) {
+    Eigen::VectorXd y = base + (dtau * kGamma) * K, F(nz), Kt(nz), Ft(nz);
+    if (have_jacobian) {
+      value(tau, y, F);
+    } else {
+      jacobian(tau, y, F);
+      have_jacobian = true;
+    }
+    if (!F.allFinite()) return false;
+    Eigen::PartialPivLU<Eigen::MatrixXd> lu = newton_matrix(dtau);
+    Eigen::VectorXd r = F - K;
+    double rn = r.cwiseAbs().maxCoeff();
+    bool fresh = false;  // JF is at the current point
+    for (int it = 0; it < 40; ++it) {
+      if (rn <= kResidualFloor * (1 + K.cwiseAbs().maxCoeff())) {  // at the rounding floor: solved
+        if (jacobian_at_solution && !fresh) jacobian(tau, y, F);
+        return F.allFinite();
+      }
+      const Eigen::VectorXd d = lu.solve(r);
+      if (!d.allFinite()) return false;
+      double lambda = 1, rtn = std::numeric_limits<double>::infinity();
+      for (int ls = 0; ls < 10; ++ls, lambda *= 0.5) {
+        Kt = K + lambda * d;
+        y = base + (dtau * kGamma) * Kt;
+        value(tau, y, Ft);
+        rtn = (Ft - Kt).cwiseAbs().maxCoeff();
+        if (std::isfinite(rtn) && (rtn < rn || rtn <= kResidualFloor * (1 + Kt.cwiseAbs().maxCoeff()))) break;
+      }
+      if (!std::isfinite(rtn) || !(rtn < rn || rtn <= kResidualFloor * (1 + Kt.cwiseAbs().maxCoeff()))) {
+        if (fresh) return false;
+        y = base + (dtau * kGamma) * K;  // a stale Newton matrix: retry from here with a fresh one
+        jacobian(tau, y, F);
+        lu = newton_matrix(dtau);
+        fresh = true;
+        r = F - K;
+        rn = r.cwiseAbs().maxCoeff();
+        continue;
+      }
+      K = Kt;
+      F = Ft;
+      const bool done = lambda * d.cwiseAbs().maxCoeff() <= 1e-11 * (1 + K.cwiseAbs().maxCoeff());
+      if (done) {
+        if (jacobian_at_solution) jacobian(tau, y, F);
+        return F.allFinite();
+      }
+      fresh = false;
+      if (rtn > 0.25 * rn) {  // slow: the Jacobian at the new point
+        jacobian(tau, y, F);
+        lu = newton_matrix(dtau);
+        fresh = true;
+      }
+      r = F - K;
+      rn = r.cwiseAbs().maxCoeff();
+    }
+    return false;
+  }
+  bool have_jacobian = false;
+};
+
+/// Values of an SDIRK2 interval (double).
+bool sdirk2_values(const IntervalSpec& spec, const IntegratorOptions& opt, const double* x0, const double* ua,
+                   const double* ub, const double* p, double duration, double* x1, double& q) {
+  Sdirk2 s(spec, ua, ub ? ub : ua, p, duration);
+  const double dtau = 1.0 / opt.substeps, g = Sdirk2::kGamma;
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(s.nz), K0(s.nz), K1(s.nz), F(s.nz);
+  for (int i = 0; i < spec.nx; ++i) z[i] = x0[i];
+  for (int n = 0; n < opt.substeps; ++n) {
+    const double tau = n * dtau;
+    s.value(tau, z, F);
+    K0 = F;
+    if (!s.solve_stage(tau + g * dtau, z, dtau, K0, true)) return false;
+    K1 = K0;
+    const Eigen::VectorXd base1 = z + (dtau * (1 - g)) * K0;
+    if (!s.solve_stage(tau + dtau, base1, dtau, K1, true)) return false;
+    z += dtau * ((1 - g) * K0 + g * K1);
+  }
+  for (int i = 0; i < spec.nx; ++i) x1[i] = z[i];
+  q = s.quad ? z[spec.nx] : 0.0;
+  return z.allFinite();
+}
+
+/// Values and sensitivities of an SDIRK2 interval (columns as sensitivities_by_jacobians).
+bool sdirk2_sensitivities(const IntervalSpec& spec, const IntegratorOptions& opt, const double* x0, const double* ua,
+                          const double* ub, const double* p, double duration, bool with_duration, IntervalResult& out) {
+  using Mat = Sdirk2::Mat;
+  Sdirk2 s(spec, ua, ub ? ub : ua, p, duration);
+  const int nx = spec.nx, nu = spec.nu, np = spec.np, ncols = out.ncols, nz = s.nz, nin = s.nin;
+  const int cub = nx + nu, cp = nx + nu + (spec.piecewise_linear ? nu : 0), cT = with_duration ? ncols - 1 : -1;
+  const double dtau = 1.0 / opt.substeps, g = Sdirk2::kGamma;
+  const double a[2][2] = {{g, 0}, {1 - g, g}}, c[2] = {g, 1}, b[2] = {1 - g, g};
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(nz), F(nz), base(nz);
+  Mat Z = Mat::Zero(nz, ncols), Zb(nz, ncols), D(nin, ncols);
+  for (int i = 0; i < nx; ++i) z[i] = x0[i], Z(i, i) = 1.0;
+  std::array<Eigen::VectorXd, 2> K{Eigen::VectorXd(nz), Eigen::VectorXd(nz)};
+  std::array<Mat, 2> dK{Mat(nz, ncols), Mat(nz, ncols)};
+  for (int n = 0; n < opt.substeps; ++n) {
+    for (int i = 0; i < 2; ++i) {
+      const double tau = (n + c[i]) * dtau;
+      base = z, Zb = Z;
+      for (int j = 0; j < i; ++j) base += (dtau * a[i][j]) * K[j], Zb += (dtau * a[i][j]) * dK[j];
+      if (i == 0)
+        s.value(n * dtau, z, K[0]);
+      else
+        K[1] = K[0];
+      if (!s.solve_stage(tau, base, dtau, K[i], true)) return false;
+      // d(inputs of f)/d columns at the stage, without the implicit γ·dK term.
+      D.setZero();
+      D.topRows(nx) = Zb.topRows(nx);
+      for (int k = 0; k < nu; ++k) {
+        D(nx + k, nx + k) = spec.piecewise_linear ? 1 - tau : 1.0;
+        if (spec.piecewise_linear) D(nx + k, cub + k) = tau;
+      }
+      for (int k = 0; k < np; ++k) D(nx + nu + k, cp + k) = 1.0;
+      if (cT >= 0) D(nin - 1, cT) = (spec.interval + tau) / spec.intervals;
+      Mat R = s.JF * D;
+      if (cT >= 0) R.col(cT) += K[i] / duration;  // ∂h/∂T = 1/N: K = h·(…)
+      dK[i] = s.newton_matrix(dtau).solve(Eigen::MatrixXd(R));
+    }
+    for (int i = 0; i < 2; ++i) z += (dtau * b[i]) * K[i], Z += (dtau * b[i]) * dK[i];
+    if (!z.allFinite()) return false;
+  }
+  for (int r = 0; r < nx; ++r) {
+    out.x1[r] = z[r];
+    for (int col = 0; col < ncols; ++col) out.dx1[static_cast<size_t>(r) * ncols + col] = Z(r, col);
+  }
+  out.q = s.quad ? z[nx] : 0.0;
+  for (int col = 0; col < ncols && s.quad; ++col) out.dq[col] = Z(nx, col);
+  return Z.allFinite();
+}
+
 }  // namespace
 
 std::string IntegratorOptions::validate() const {
@@ -255,7 +522,20 @@ bool integrate_interval(const IntervalSpec& spec, const IntegratorOptions& opt, 
   for (int i = 0; i < spec.nx; ++i) z[i] = x0[i];
   if (nz > spec.nx) z[spec.nx] = T(0);
 
-  if (opt.method != IntegratorMethod::RKF45) {
+  if constexpr (std::is_same_v<T, double>)
+    if (opt.method == IntegratorMethod::SDIRK2) return sdirk2_values(spec, opt, x0, ua, ub, p, duration, x1, q);
+  if (opt.method == IntegratorMethod::SDIRK2) {
+    std::vector<double> uad(spec.nu), ubd(spec.nu), pd(spec.np);
+    for (int i = 0; i < spec.nu; ++i) {
+      uad[i] = scalar_value(ua[i]);
+      ubd[i] = ub ? scalar_value(ub[i]) : uad[i];
+    }
+    for (int i = 0; i < spec.np; ++i) pd[i] = scalar_value(p[i]);
+    IntervalOde<double> dode(spec, uad.data(), ubd.data(), spec.np ? pd.data() : nullptr, scalar_value(duration));
+    const double dtau = 1.0 / opt.substeps;
+    for (int n = 0; n < opt.substeps; ++n)
+      if (!sdirk2_step(ode, dode, n * dtau, dtau, z)) return false;
+  } else if (opt.method != IntegratorMethod::RKF45) {
     const double dtau = 1.0 / opt.substeps;
     for (int n = 0; n < opt.substeps; ++n) {
       rk_step(ode, tb, n * dtau, dtau, z, K, ztmp, znew, nullptr);
@@ -312,6 +592,8 @@ bool integrate_with_sensitivities(const IntervalSpec& spec, const IntegratorOpti
   out.x1.assign(nx, 0.0);
   out.dx1.assign(static_cast<size_t>(nx) * ncols, 0.0);
   out.dq.assign(ncols, 0.0);
+  if (opt.method == IntegratorMethod::SDIRK2)
+    return sdirk2_sensitivities(spec, opt, x0, ua, ub, p, duration, with_duration, out);
   if (spec.dynamics->has_jacobian() && opt.method != IntegratorMethod::RKF45)
     return sensitivities_by_jacobians(spec, opt, x0, ua, ub, p, duration, with_duration, out);
 

@@ -34,6 +34,14 @@ enum class IntegratorMethod {
   RK2,    ///< explicit midpoint, order 2
   RK4,    ///< classical Runge–Kutta, order 4 (default)
   RKF45,  ///< adaptive Fehlberg 4(5) pair (Fehlberg 1969), advances with the 5th-order solution
+  /// L-stable two-stage singly diagonally implicit RK, order 2 (Alexander
+  /// 1977, SIAM J. Numer. Anal. 14:1006, γ = 1 − √2/2), for stiff dynamics:
+  /// stable for any sub-step, where explicit RK4 needs |λ|·h < 2.78. Each
+  /// stage solves K = f(z + h(Σ a_ij K_j + γK)) by simplified Newton with a
+  /// finite-difference Jacobian of f at the sub-step's start; Jet scalars
+  /// iterate until their derivative parts converge too, so the sensitivities
+  /// are those of the discrete scheme. Fixed sub-steps (`substeps`).
+  SDIRK2,
 };
 
 struct IntegratorOptions {

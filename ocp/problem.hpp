@@ -43,6 +43,11 @@ struct PathConstraint {
   std::vector<double> lower, upper;  ///< size g.dim()
   /// Typical magnitude of each component for scaling (empty = 1): IPOPT sees g / scale.
   std::vector<double> scale = {};
+  /// false: not enforced at the stage's node 0. For a constraint the previous
+  /// stage already enforces at its last node, which is the same state and
+  /// (with continue_controls) the same control: the duplicated rows would make
+  /// the constraint Jacobian rank-deficient (LICQ fails where they are active).
+  bool at_first_node = true;
 };
 
 /// A constraint at one node: `stage`, `node` (0..N_s, or -1 for the last).
@@ -83,6 +88,12 @@ struct Stage {
   bool free_duration = false;  ///< T_s becomes an NLP variable
   double duration_min = 1e-3;  ///< [s] bounds of a free duration
   double duration_max = kInf;
+  /// The stage's dynamics are stiff (a fast decaying mode, e.g. a light body
+  /// between strong muscles, whose force–velocity slope acts as damping):
+  /// an explicit fixed-step method (IntegratorOptions::method Euler, RK2,
+  /// RK4) is replaced here by the L-stable SDIRK2 with the same sub-steps
+  /// (explicit RK4 is stable only for |λ|·h < 2.78). RKF45 is kept.
+  bool stiff = false;
 
   NodeFunction lagrange;             ///< dim 1: integrand of ∫ L dt (integrated with the ODE)
   NodeFunction mayer;                ///< dim 1: M(T_s, x_N, u_N, p) at the stage end (t = T_s)

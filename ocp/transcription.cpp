@@ -139,7 +139,7 @@ void Transcription::add_constraint_blocks() {
   for (int s = 0; s < S; ++s) {
     const auto& path = pb.stages[s].path;
     for (int c = 0; c < static_cast<int>(path.size()); ++c)
-      for (int k = 0; k <= pb.stages[s].intervals; ++k) {
+      for (int k = path[c].at_first_node ? 0 : 1; k <= pb.stages[s].intervals; ++k) {
         Block b{Kind::Path, s, k, c};
         b.dim = path[c].g.dim();
         b.cols = node_cols(s, k);
@@ -283,6 +283,12 @@ void Transcription::node_eval(const NodeFunction& fn, const double* z, int s, in
   }
 }
 
+IntegratorOptions Transcription::stage_integrator(int s) const {
+  IntegratorOptions o = integ_;
+  if (pb_.stages[s].stiff && o.method != IntegratorMethod::RKF45) o.method = IntegratorMethod::SDIRK2;
+  return o;
+}
+
 IntervalSpec Transcription::interval_spec(int s, int k) const {
   const Stage& st = pb_.stages[s];
   IntervalSpec spec;
@@ -333,8 +339,8 @@ bool Transcription::eval(const double* z, double& f, double* g) {
         const double *x0, *ua, *ub;
         interval_inputs(z, b.stage, b.node, x0, ua, ub);
         double q = 0;
-        if (!integrate_interval<double>(interval_spec(b.stage, b.node), integ_, x0, ua, ub, np_ ? z + p0_ : nullptr,
-                                        duration(z, b.stage), x1.data(), q))
+        if (!integrate_interval<double>(interval_spec(b.stage, b.node), stage_integrator(b.stage), x0, ua, ub,
+                                        np_ ? z + p0_ : nullptr, duration(z, b.stage), x1.data(), q))
           return false;
         const double* xn = z + x_index(b.stage, b.node + 1);
         for (int i = 0; i < nx_; ++i) gb[i] = x1[i] - xn[i];
@@ -401,8 +407,8 @@ bool Transcription::eval_derivatives(const double* z, double* grad, double* jac,
       case Kind::Continuity: {
         const double *x0, *ua, *ub;
         interval_inputs(z, b.stage, b.node, x0, ua, ub);
-        if (!integrate_with_sensitivities(interval_spec(b.stage, b.node), integ_, x0, ua, ub, np_ ? z + p0_ : nullptr,
-                                          duration(z, b.stage), T_[b.stage] >= 0, ir))
+        if (!integrate_with_sensitivities(interval_spec(b.stage, b.node), stage_integrator(b.stage), x0, ua, ub,
+                                          np_ ? z + p0_ : nullptr, duration(z, b.stage), T_[b.stage] >= 0, ir))
           return false;
         std::copy(ir.dx1.begin(), ir.dx1.end(), jb);
         if (!st.lagrange.empty())

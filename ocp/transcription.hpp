@@ -147,6 +147,8 @@ class Transcription {
 
   const Problem& pb_;
   IntegratorOptions integ_;
+  /// integ_, or SDIRK2 for a stiff stage (Stage::stiff).
+  IntegratorOptions stage_integrator(int s) const;
   int nx_, nu_, np_;
   int n_ = 0, m_ = 0, nnz_jac_ = 0, p0_ = 0;
   std::vector<int> x0_;                  // per stage: index of x_{s,0}

@@ -153,6 +153,53 @@ TEST(OcpSensitivities, Rk4IntervalHessianMatchesDifferencesOfSensitivities) {
   check_interval_hessian(rk4_three_substeps(), true, 1e-5);
 }
 
+TEST(OcpSensitivities, Sdirk2IntervalMatchesCentralDifferences) {
+  IntegratorOptions opt;
+  opt.method = IntegratorMethod::SDIRK2;
+  opt.substeps = 3;
+  // The stage equations are solved to 1e-11: differences of step 1e-5 see
+  // that as noise of ~1e-6 relative.
+  check_interval(opt, true, 1e-5);
+  check_interval(opt, false, 1e-5);
+}
+
+/// ẋ = −λ(x − cos t), λ = 2000/s: the stiff mode an explicit method must
+/// resolve (RK4 needs |λ|·h < 2.78, here λh = 400) and an L-stable one damps.
+struct StiffOde {
+  template <typename T>
+  void operator()(const T& t, const T* x, const T* u, const T*, T* xdot) const {
+    using std::cos;
+    xdot[0] = -2000.0 * (x[0] - cos(t)) + u[0];
+  }
+};
+
+TEST(OcpSensitivities, Sdirk2IsStableWhereRk4DivergesAndItsJetPathAgrees) {
+  const NodeFunction f(1, StiffOde{});
+  IntervalSpec spec{&f, nullptr, true, 1, 1, 0, 0, 5};  // interval 0 of 5 over T = 1 s: h = 0.2 s
+  const double x0 = 3.0, ua = 0.0, ub = 0.0;
+  double x1 = 0, q = 0;
+  IntegratorOptions opt;
+  opt.method = IntegratorMethod::RK4;
+  opt.substeps = 1;
+  const bool rk4 = integrate_interval<double>(spec, opt, &x0, &ua, &ub, nullptr, 1.0, &x1, q);
+  EXPECT_TRUE(!rk4 || std::abs(x1) > 1e6) << x1;  // |R(−400)| ≈ 1e9: diverged
+  opt.method = IntegratorMethod::SDIRK2;
+  opt.substeps = 2;
+  ASSERT_TRUE(integrate_interval<double>(spec, opt, &x0, &ua, &ub, nullptr, 1.0, &x1, q));
+  // The solution sits on the slow manifold x ≈ cos t: within 1 % of cos(0.2),
+  // the start transient (3 − 1 at t = 0) damped out (L-stability: the step's
+  // amplification R(z) → 0 as z → −∞; here |R(−200)|² ≈ 5e-4).
+  EXPECT_NEAR(x1, std::cos(0.2), 0.01);
+  // The Jet instance of the same scheme (used by exact Hessians) gives the same value.
+  Jet xj(x0), uaj(ua), ubj(ub), x1j, qj;
+  xj.v[0] = 1.0;
+  ASSERT_TRUE(integrate_interval<Jet>(spec, opt, &xj, &uaj, &ubj, nullptr, Jet(1.0), &x1j, qj));
+  EXPECT_NEAR(x1j.a, x1, 1e-9);
+  IntervalResult r;
+  ASSERT_TRUE(integrate_with_sensitivities(spec, opt, &x0, &ua, &ub, nullptr, 1.0, false, r));
+  EXPECT_NEAR(x1j.v[0], r.dx1[0], 1e-8);  // ∂x1/∂x0, tiny: the start is forgotten
+}
+
 TEST(OcpSensitivities, EulerAndMidpointIntervals) {
   IntegratorOptions opt;
   opt.method = IntegratorMethod::Euler;
