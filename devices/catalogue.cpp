@@ -1,6 +1,7 @@
 #include "devices/catalogue.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <tuple>
 
@@ -55,12 +56,22 @@ void build_back_spring(const DeviceDescription& d, const Model& m, Exoskeleton& 
   }
 }
 
+/// The DoF that moves `side`'s copy of `dof_prefix` ("hip_flexion", "l"):
+/// its own, or in a model that lumps both sides the lumped DoF (named without
+/// the side: each side's part then acts on it, so the pair's torque is twice one's).
+int sided_dof(const Model& m, const std::string& dof_prefix, const std::string& side) {
+  const int own = m.dof_index(dof_prefix + "_" + side);
+  if (own >= 0) return own;
+  const int lumped = m.dof_index(dof_prefix);
+  return lumped >= 0 ? lumped : m.require_dof(dof_prefix + "_" + side);
+}
+
 /// A spring across `dof_prefix`_l and _r each, sharing one design ("<group>.*"),
 /// pushing on a segment at the joint centre of the DoF's child body.
 void build_sided_springs(const DeviceDescription& d, const Model& m, Exoskeleton& exo, const std::string& dof_prefix,
                          const std::string& group, const std::string& segment_prefix, double inertia_per_kg) {
   for (const char* side : {"l", "r"}) {
-    const int dof = m.require_dof(dof_prefix + "_" + side);
+    const int dof = sided_dof(m, dof_prefix, side);
     exo.segments.push_back(segment_at(segment_prefix + "_" + side, dof, Eigen::Vector3d::Zero(), d.mass,
                                       Eigen::Matrix3d::Identity() * d.mass * inertia_per_kg));
     ExoSpring spring;
@@ -68,6 +79,7 @@ void build_sided_springs(const DeviceDescription& d, const Model& m, Exoskeleton
     spring.group = group;
     spring.dofs = {dof};
     spring.body = dof;
+    spring.segment = static_cast<int>(exo.segments.size()) - 1;
     spring.stiffness = d.stiffness;
     spring.rest_angle = d.rest_angle;
     spring.clutch_body = d.clutch ? dof : -1;  // the foot: engaged while it is on the ground
@@ -79,8 +91,87 @@ void build_ankle_spring(const DeviceDescription& d, const Model& m, Exoskeleton&
   build_sided_springs(d, m, exo, "ankle_flexion", "ankle_spring", "exo_foot", 0.01);  // ~ a 0.3 m plate
 }
 
+/// The thigh cuff of the hip devices: 0.2 m below the hip joint centre on the
+/// thigh's axis (thigh body frame), a 0.2 m cuff (I ≈ m·0.0067 m²).
+const Eigen::Vector3d kThighCuffOrigin{0.0, 0.0, -0.2};
+
+/// A hip device's frame: a thigh bar + cuff per side (on the lumped thigh in
+/// a lumped model) and, where the model moves the spine, a trunk bar + cuff
+/// on the thorax (the trunk frame's place) and a pelvis module with the
+/// hinges (2·mass: it carries both hips' drives) on the pelvis. Returns the
+/// DoFs each side's part spans: hip_flexion_<side> plus the spine DoFs the
+/// model moves (between trunk and thigh cuffs: the angle between trunk and
+/// thigh is their sum, hip flexion being about −y and trunk flexion about +y;
+/// with the spine locked, as in walking, trunk to thigh is pelvis to thigh).
+struct HipFrame {
+  std::array<std::vector<int>, 2> dofs;
+  std::array<int, 2> thigh_segment{-1, -1};
+  int trunk_segment = -1;  ///< -1 when the model does not move the spine
+};
+HipFrame build_hip_frame(const DeviceDescription& d, const Model& m, Exoskeleton& exo) {
+  HipFrame f;
+  const int lumbar = m.dof_index("lumbar_flexion"), thoracic = m.dof_index("thoracic_flexion");
+  const int pelvis = m.dof_index("root_tilt");
+  if (thoracic >= 0) {
+    exo.segments.push_back(
+        segment_at("exo_trunk", thoracic, kTrunkFrameOrigin, d.mass, plate_inertia(d.mass, 0.4, 0.3)));
+    f.trunk_segment = static_cast<int>(exo.segments.size()) - 1;
+  }
+  if (pelvis >= 0 && thoracic >= 0)
+    exo.segments.push_back(segment_at("exo_pelvis_module", pelvis, Eigen::Vector3d(-0.12, 0.0, 0.05), 2 * d.mass,
+                                      plate_inertia(2 * d.mass, 0.2, 0.35)));
+  const char* sides[2] = {"l", "r"};
+  for (int s = 0; s < 2; ++s) {
+    const int hip = sided_dof(m, "hip_flexion", sides[s]);
+    exo.segments.push_back(segment_at(std::string("exo_thigh_") + sides[s], hip, kThighCuffOrigin, d.mass,
+                                      Eigen::Matrix3d::Identity() * d.mass * 0.0067));
+    f.thigh_segment[s] = static_cast<int>(exo.segments.size()) - 1;
+    f.dofs[s] = {hip};
+    for (int i : {lumbar, thoracic})
+      if (i >= 0 && thoracic >= 0) f.dofs[s].push_back(i);
+  }
+  return f;
+}
+
+/// A spring per side across its HipFrame DoFs, one shared design.
+void add_hip_springs(const DeviceDescription& d, const HipFrame& f, Exoskeleton& exo) {
+  const char* sides[2] = {"l", "r"};
+  for (int s = 0; s < 2; ++s) {
+    ExoSpring spring;
+    spring.name = std::string("hip_spring_") + sides[s];
+    spring.group = "hip_spring";
+    spring.dofs = f.dofs[s];
+    spring.body = f.dofs[s].back();
+    spring.segment = f.trunk_segment >= 0 ? f.trunk_segment : f.thigh_segment[s];
+    spring.reaction_segment = f.trunk_segment >= 0 ? f.thigh_segment[s] : -1;
+    spring.stiffness = d.stiffness;
+    spring.rest_angle = d.rest_angle;
+    exo.springs.push_back(spring);
+  }
+}
+
 void build_hip_spring(const DeviceDescription& d, const Model& m, Exoskeleton& exo) {
-  build_sided_springs(d, m, exo, "hip_flexion", "hip_spring", "exo_thigh", 0.0067);  // ~ a 0.2 m cuff
+  add_hip_springs(d, build_hip_frame(d, m, exo), exo);
+}
+
+/// Motors across each hip between the trunk and thigh cuffs (the SPEXOR
+/// design of the lifting study), with a parallel spring per side when the
+/// description's stiffness is optimised or > 0.
+void build_hip_motor(const DeviceDescription& d, const Model& m, Exoskeleton& exo) {
+  const HipFrame f = build_hip_frame(d, m, exo);
+  const char* sides[2] = {"l", "r"};
+  for (int s = 0; s < 2; ++s) {
+    ExoActuator a;
+    a.name = std::string("hip_motor_") + sides[s];
+    a.dofs = f.dofs[s];
+    a.body = f.dofs[s].back();
+    a.segment = f.trunk_segment >= 0 ? f.trunk_segment : f.thigh_segment[s];
+    a.reaction_segment = f.trunk_segment >= 0 ? f.thigh_segment[s] : -1;
+    a.torque_max = d.torque_max;
+    a.power_max = d.power_max;
+    exo.actuators.push_back(a);
+  }
+  if (d.stiffness.optimise || d.stiffness.value > 0) add_hip_springs(d, f, exo);
 }
 
 std::vector<DeviceType> make_catalogue() {
@@ -110,10 +201,20 @@ std::vector<DeviceType> make_catalogue() {
   hip.stiffness = DesignValue::free(30.0, 0.0, 300.0);
   hip.rest_angle = DesignValue::free(0.0, -0.5, 0.5);
   c.push_back({"hip-spring",
-               "a spring at each hip, from the pelvis to a thigh cuff",
+               "a spring at each hip, from the trunk (or pelvis, spine locked) to a thigh cuff",
                {"hip_flexion_l", "hip_flexion_r"},
                hip,
                &build_hip_spring});
+  DeviceDescription motor;
+  motor.type = "hip-motor";
+  motor.stiffness = DesignValue::fixed(0.0);
+  motor.rest_angle = DesignValue::fixed(0.0);
+  motor.mass = 1.0;
+  c.push_back({"hip-motor",
+               "a torque- and power-limited motor at each hip, from a trunk cuff to a thigh cuff (SPEXOR)",
+               {"hip_flexion_l", "hip_flexion_r", "lumbar_flexion", "thoracic_flexion"},
+               motor,
+               &build_hip_motor});
   return c;
 }
 
@@ -155,17 +256,26 @@ DeviceDescription describe(const std::string& type) {
 
 std::vector<std::string> devices_fitting(const std::vector<std::string>& dofs) {
   std::vector<std::string> out;
+  auto has = [&](const std::string& d) {
+    return std::find(dofs.begin(), dofs.end(), d) != dofs.end() ||
+           std::find(dofs.begin(), dofs.end(), lumped_name(d)) != dofs.end();
+  };
   for (const auto& t : device_catalogue())
-    if (std::all_of(t.spans.begin(), t.spans.end(),
-                    [&](const std::string& d) { return std::find(dofs.begin(), dofs.end(), d) != dofs.end(); }))
-      out.push_back(t.name);
+    if (std::all_of(t.spans.begin(), t.spans.end(), has)) out.push_back(t.name);
   return out;
+}
+
+std::string lumped_name(const std::string& dof) {
+  const size_t n = dof.size();
+  if (n > 2 && dof[n - 2] == '_' && (dof[n - 1] == 'l' || dof[n - 1] == 'r')) return dof.substr(0, n - 2);
+  return dof;
 }
 
 std::string missing_dofs(const DeviceType& type, const Model& model) {
   std::string missing;
   for (const auto& dof : type.spans)
-    if (model.dof_index(dof) < 0) missing += (missing.empty() ? "" : ", ") + dof;
+    if (model.dof_index(dof) < 0 && model.dof_index(lumped_name(dof)) < 0)
+      missing += (missing.empty() ? "" : ", ") + dof;
   return missing;
 }
 
@@ -183,6 +293,13 @@ std::string DeviceDescription::validate(const std::map<std::string, std::string>
     if (v->optimise && !(v->lower <= v->value && v->value <= v->upper))
       return name(field) + ": the guess " + number(v->value) + " is outside the bounds [" + number(v->lower) + ", " +
              number(v->upper) + "]; give lower <= guess <= upper";
+  if (type == "hip-motor") {
+    if (!(torque_max > 0 && torque_max <= 1000))
+      return name("torque_max") + ": " + number(torque_max) +
+             " N·m is outside (0, 1000]; give each motor's peak torque";
+    if (!(power_max > 0))
+      return name("power_max") + ": " + number(power_max) + " W; give each motor's power limit > 0 W";
+  }
   if (!(stiffness.least() >= 0))
     return name("stiffness") + ": the spring stiffness must be >= 0 N·m/rad (its lower bound too, if optimised)";
   if (attachment == Attachment::Rigid) return "";

@@ -19,9 +19,23 @@
 ///   angle; with `clutch` each engages only while its foot is on the ground
 ///   (an ideal clutch: no engagement dynamics), as in passive ankle
 ///   exoskeletons (Collins, Wiggin & Sawicki 2015, Nature 522:212).
-/// - `hip-spring`: a spring across each hip_flexion, between the pelvis and a
-///   thigh cuff (massless by default), resisting flexion beyond the rest
-///   angle (a passive hip exoskeleton).
+/// - `hip-spring`: a spring across each hip, between a trunk cuff and a thigh
+///   cuff 0.2 m below the hip (massless by default), resisting flexion of
+///   trunk against thigh beyond the rest angle (a passive hip exoskeleton).
+///   It spans hip_flexion plus the spine DoFs the model moves (lumbar and
+///   thoracic flexion in the whole-body lifter: the trunk–thigh angle is
+///   their sum); with the spine locked (walking) it acts pelvis to thigh.
+/// - `hip-motor`: a motor across each hip between the trunk and thigh cuffs
+///   (the SPEXOR design of the lifting study, Millard et al. 2017: peak
+///   torque 66.7 N·m per motor), each an OCP control with |τ| ≤ torque_max
+///   and |τ·θ̇| ≤ power_max; segments: thigh bars + cuffs and a trunk bar +
+///   cuff of `mass` each and a pelvis module of 2·mass carrying the drives.
+///   With a stiffness (optimised or > 0) a parallel spring per side as
+///   `hip-spring`'s. Needs the spine (the whole-body lifter).
+/// A model that lumps the left and right limbs into one (the whole-body
+/// lifter: both legs move together) names the lumped DoF without the side
+/// suffix ("hip_flexion"); a device's `<dof>_l` and `<dof>_r` parts both act
+/// on it, so the lumped limb feels both sides' torques.
 /// Springs of a two-sided device share one stiffness and rest angle (the
 /// tasks are symmetric); each is fixed or optimised within bounds.
 
@@ -63,6 +77,12 @@ struct DeviceDescription {
   /// Schiebl's ≈ 0.2 N·m/° ≈ 11 N·m/rad about the cuff's transverse axes for
   /// pads ≈ 9 cm apart, a cuff's width.)
   double cuff_rotational_stiffness = 240;
+  /// hip-motor: peak torque of each motor [N·m] (the study's SPEXOR limit) and
+  /// its mechanical power limit [W]. The study gives no power limit; 150 W is
+  /// an assumed rating of a compact hip drive (about what a 66.7 N·m motor
+  /// delivers at 2.2 rad/s, the hip's speed in a brisk stoop): set the device's.
+  double torque_max = 66.7;
+  double power_max = 150;
 
   /// "" if the description can be built, else one line naming the bad value
   /// and what to do. `names` maps field names ("type", "stiffness",
@@ -82,6 +102,9 @@ struct DeviceType {
   void (*build)(const DeviceDescription& d, const Model& model, Exoskeleton& exo);
 };
 
+/// `dof` without a side suffix "_l"/"_r" (the lumped DoF's name); `dof` itself if it has none.
+std::string lumped_name(const std::string& dof);
+
 /// Every device, in the order --help lists them.
 const std::vector<DeviceType>& device_catalogue();
 /// "back-spring, ankle-spring, hip-spring": the names, for messages and help.
@@ -91,7 +114,7 @@ const DeviceType* find_device(const std::string& type);
 /// The defaults of `type`; throws InputError naming the catalogue for an unknown type.
 DeviceDescription describe(const std::string& type);
 /// The names of the devices that span only DoFs among `dofs` (a task's
-/// model's DoF names), in catalogue order.
+/// model's DoF names; a lumped DoF stands for both sides), in catalogue order.
 std::vector<std::string> devices_fitting(const std::vector<std::string>& dofs);
 /// The DoFs of `type` that `model` lacks, ", "-joined; "" if the device fits.
 std::string missing_dofs(const DeviceType& type, const Model& model);

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
+#include <utility>
 
 #include "core/error.hpp"
 
@@ -98,13 +100,20 @@ void Exoskeleton::validate(const Model& human) const {
       throw ModelError("exoskeleton '" + name + "': '" + part +
                        "' acts on a body without an exo segment; add the segment it pushes on");
   };
+  auto check_segments = [&](const std::string& part, int segment, int reaction) {
+    for (int k : {segment, reaction})
+      if (k < -1 || k >= static_cast<int>(segments.size()))
+        throw ModelError("exoskeleton '" + name + "': '" + part + "' names a segment the device does not have");
+  };
   for (const auto& sp : springs) {
     check_dofs(sp.name, sp.dofs, sp.body);
+    check_segments(sp.name, sp.segment, sp.reaction_segment);
     if (!sp.stiffness.optimise && sp.stiffness.value < 0)
       throw ModelError("exoskeleton '" + name + "': spring '" + sp.name + "' has a negative stiffness");
   }
   for (const auto& a : actuators) {
     check_dofs(a.name, a.dofs, a.body);
+    check_segments(a.name, a.segment, a.reaction_segment);
     if (!(a.torque_max > 0))
       throw ModelError("exoskeleton '" + name + "': actuator '" + a.name + "' needs torque_max > 0");
   }
@@ -146,19 +155,44 @@ std::vector<Vec6<double>> interaction_wrenches(const Exoskeleton& exo, const Mod
     const Vec6<double> f_body = Is * (data.a[b] - g) + cross_force(v, Vec6<double>(Is * v));
     out.push_back(-X.apply_transpose_force(f_body));
   }
-  auto credit = [&](int body, const std::vector<int>& dofs, double torque) {
-    for (size_t k = 0; k < exo.segments.size(); ++k)
-      if (exo.segments[k].body == body) {
-        const int last = dofs.back();
-        const Vec3<double> axis_world = data.X_0[last].E.transpose() * human.axis[last];
-        out[k].head<3>() += torque * axis_world;
-        return;
-      }
+  auto credit = [&](int body, int segment, int reaction, const std::vector<int>& dofs, double torque) {
+    if (segment < 0)
+      for (size_t k = 0; k < exo.segments.size() && segment < 0; ++k)
+        if (exo.segments[k].body == body) segment = static_cast<int>(k);
+    const int last = dofs.back();
+    const Vec3<double> moment = torque * (data.X_0[last].E.transpose() * human.axis[last]);
+    if (segment >= 0) out[segment].head<3>() += moment;
+    if (reaction >= 0) out[reaction].head<3>() -= moment;
   };
   for (const auto& sp : exo.springs)
-    credit(sp.body, sp.dofs, spring_torque(sp, p, span_sum<double>(sp.dofs, q), span_sum<double>(sp.dofs, qd)));
-  for (const auto& a : exo.actuators) credit(a.body, a.dofs, u[a.control]);
+    credit(sp.body, sp.segment, sp.reaction_segment, sp.dofs,
+           spring_torque(sp, p, span_sum<double>(sp.dofs, q), span_sum<double>(sp.dofs, qd)));
+  for (const auto& a : exo.actuators) credit(a.body, a.segment, a.reaction_segment, a.dofs, u[a.control]);
   return out;
+}
+
+ocp::PathConstraint actuator_power_limits(const Exoskeleton& exo, int rate_offset) {
+  std::vector<std::pair<std::vector<int>, int>> limited;  // (spanned DoFs, control) by value: the task copies exo
+  ocp::PathConstraint c;
+  for (const auto& a : exo.actuators)
+    if (std::isfinite(a.power_max)) {
+      limited.emplace_back(a.dofs, a.control);
+      c.lower.push_back(-a.power_max);
+      c.upper.push_back(a.power_max);
+      c.scale.push_back(a.power_max);
+    }
+  if (limited.empty()) return c;
+  c.name = "motor power limits";
+  c.g = ocp::NodeFunction(static_cast<int>(limited.size()),
+                          [limited, rate_offset](const auto&, const auto* x, const auto* u, const auto*, auto* g) {
+                            using T = std::decay_t<decltype(*x)>;
+                            for (size_t k = 0; k < limited.size(); ++k) {
+                              T rate(0);
+                              for (int i : limited[k].first) rate += x[rate_offset + i];
+                              g[k] = u[limited[k].second] * rate;
+                            }
+                          });
+  return c;
 }
 
 void actuator_control_bounds(const Exoskeleton& exo, std::vector<double>& lower, std::vector<double>& upper) {

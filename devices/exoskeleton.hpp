@@ -68,6 +68,11 @@ struct ExoSpring {
   DesignValue preload = DesignValue::fixed(0);     ///< [N·m] at θ0
   DesignValue damping = DesignValue::fixed(0);     ///< d [N·m·s/rad]
   int body = -1;  ///< body that receives the moment (the last spanned DoF's), for interaction output
+  /// Segments that pass the moment on to the human, for interaction output:
+  /// `segment` receives +τ about the last spanned DoF's axis (-1: the first
+  /// segment on `body`), `reaction_segment` the opposite moment (-1: none, the
+  /// other end is not a segment of the device, e.g. the pelvis).
+  int segment = -1, reaction_segment = -1;
   /// Clutch: engaged only while this human body is on the ground (a task
   /// knows its stages' contacts, see Exoskeleton::engaged); -1 = always engaged.
   int clutch_body = -1;
@@ -84,6 +89,7 @@ struct ExoActuator {
   double power_max = kInf;  ///< [W]
   int control = -1;         ///< OCP control index once added to a problem
   int body = -1;
+  int segment = -1, reaction_segment = -1;  ///< as ExoSpring's
 };
 
 /// Compliant cuff (strap) of one segment: instead of rigidly, the segment sits
@@ -207,13 +213,20 @@ void add_exo_torques(const Exoskeleton& exo, const T* p, const T* u, const V& q,
   }
 }
 
+/// The power limit of each actuator with a finite power_max, as a path
+/// constraint every stage of a task adds: τ·θ̇ ∈ [−power_max, power_max] [W]
+/// (θ̇ the sum of the spanned DoFs' rates, states at `rate_offset` + DoF).
+/// Empty without such an actuator.
+ocp::PathConstraint actuator_power_limits(const Exoskeleton& exo, int rate_offset);
+
 /// Interaction wrench of each segment on the human body it is strapped to:
 /// [moment; force] in world coordinates about the world origin (the f_ext
 /// convention of model/dynamics_common.hpp) [N·m; N]. `data` must hold
 /// forward_kinematics(human, data, q, qd, qdd) of the human model (with the
 /// cuff DoFs if there are cuffs; body-frame v and a). The moments of springs
-/// and actuators go to the first segment on their `body` (validate() requires
-/// one). With a compliant cuff this is the strap's wrench on the human.
+/// and actuators go to their `segment` (by default the first segment on their
+/// `body`; validate() requires one) and, opposite, to their
+/// `reaction_segment`. With a compliant cuff this is the strap's wrench on the human.
 std::vector<Vec6<double>> interaction_wrenches(const Exoskeleton& exo, const Model& human, const DataTpl<double>& data,
                                                const double* p, const double* u, const VecX<double>& q,
                                                const VecX<double>& qd);

@@ -28,7 +28,7 @@ const std::vector<std::string> kLegs = {"root_tx",        "root_tz",         "ro
                                         "knee_flexion_r", "ankle_flexion_l", "ankle_flexion_r"};
 
 TEST(DeviceCatalogue, ListsEveryDeviceWithTheJointsItSpans) {
-  EXPECT_EQ(device_names(), "back-spring, ankle-spring, hip-spring");
+  EXPECT_EQ(device_names(), "back-spring, ankle-spring, hip-spring, hip-motor");
   EXPECT_EQ(devices_fitting(kSpine), std::vector<std::string>{"back-spring"});
   EXPECT_EQ(devices_fitting(kLegs), (std::vector<std::string>{"ankle-spring", "hip-spring"}));
   for (const auto& t : device_catalogue()) {
@@ -42,7 +42,7 @@ TEST(DeviceCatalogue, ListsEveryDeviceWithTheJointsItSpans) {
   } catch (const InputError& e) {
     EXPECT_STREQ(e.what(),
                  "exoskeleton device 'knee-brace' is not in the catalogue; use one of: back-spring, ankle-spring, "
-                 "hip-spring");
+                 "hip-spring, hip-motor");
   }
 }
 
@@ -79,7 +79,16 @@ TEST(DeviceCatalogue, ValidateNamesTheValueAsTheCallerCallsItAndWhatToDo) {
   EXPECT_NE(d.validate().find("mass: -1 kg;"), std::string::npos) << d.validate();
   d.type = "exo";
   EXPECT_EQ(d.validate({{"type", "--exo"}}),
-            "--exo: 'exo' is not in the catalogue; use one of: back-spring, ankle-spring, hip-spring");
+            "--exo: 'exo' is not in the catalogue; use one of: back-spring, ankle-spring, hip-spring, hip-motor");
+
+  d = describe("hip-motor");
+  EXPECT_EQ(d.torque_max, 66.7);  // the study's SPEXOR limit
+  d.torque_max = 0;
+  EXPECT_EQ(d.validate({{"torque_max", "--motor-torque-max"}}),
+            "--motor-torque-max: 0 N·m is outside (0, 1000]; give each motor's peak torque");
+  d = describe("hip-motor");
+  d.power_max = -1;
+  EXPECT_NE(d.validate().find("power_max: -1 W;"), std::string::npos) << d.validate();
 
   Attachment a = Attachment::Rigid;
   EXPECT_TRUE(parse_attachment("compliant", a));
@@ -103,6 +112,82 @@ TEST(DeviceCatalogue, ADeviceFitsOnlyAModelWithTheJointsItSpans) {
   DeviceDescription bad = describe("ankle-spring");
   bad.stiffness = DesignValue::fixed(-5);
   EXPECT_THROW(build_exoskeleton({bad}, legs, "walking"), InputError);
+}
+
+/// The whole-body lifter's DoFs with the limbs lumped (named without a side),
+/// as predict/whole_body_lifting.hpp reduces them.
+Model lumped_whole_body() {
+  Model m = reduced(
+      {"root_tx", "root_tz", "root_tilt", "lumbar_flexion", "thoracic_flexion", "hip_flexion_r", "knee_flexion_r"});
+  for (auto& name : m.dof_name) name = lumped_name(name);
+  return m;
+}
+
+TEST(DeviceCatalogue, HipDevicesActFromTrunkToThighOnEachSideOfALumpedLeg) {
+  const std::vector<std::string> whole = {"root_tx",      "root_tz",        "root_tilt",       "hip_flexion",
+                                          "knee_flexion", "lumbar_flexion", "thoracic_flexion"};
+  EXPECT_EQ(devices_fitting(whole), (std::vector<std::string>{"back-spring", "hip-spring", "hip-motor"}));
+  EXPECT_EQ(lumped_name("hip_flexion_r"), "hip_flexion");
+  EXPECT_EQ(lumped_name("lumbar_flexion"), "lumbar_flexion");
+  const Model m = lumped_whole_body();
+  const int hip = m.require_dof("hip_flexion"), lumbar = m.require_dof("lumbar_flexion");
+  const int thoracic = m.require_dof("thoracic_flexion");
+  const Exoskeleton motor = build_exoskeleton({describe("hip-motor")}, m, "lifting");
+  // Trunk bar + cuff, pelvis module, a thigh bar + cuff per side; both motors on the lumped leg.
+  ASSERT_EQ(motor.segments.size(), 4u);
+  EXPECT_EQ(motor.segments[0].name, "exo_trunk");
+  EXPECT_EQ(motor.segments[1].mass, 2.0);  // the pelvis module carries both drives
+  ASSERT_EQ(motor.actuators.size(), 2u);
+  for (const auto& a : motor.actuators) {
+    EXPECT_EQ(a.dofs, (std::vector<int>{hip, lumbar, thoracic}));  // trunk–thigh angle
+    EXPECT_EQ(a.torque_max, 66.7);
+    EXPECT_EQ(a.power_max, 150.0);
+    EXPECT_EQ(a.segment, 0);
+  }
+  EXPECT_EQ(motor.actuators[0].reaction_segment, 2);
+  EXPECT_EQ(motor.actuators[1].reaction_segment, 3);
+  EXPECT_TRUE(motor.springs.empty());  // no parallel spring unless a stiffness is given
+  // With a stiffness: a parallel spring per side, one design.
+  DeviceDescription with_spring = describe("hip-motor");
+  with_spring.stiffness = DesignValue::free(20, 0, 200);
+  EXPECT_EQ(build_exoskeleton({with_spring}, m, "lifting").springs.size(), 2u);
+  // The hip spring spans the same angle; in walking (spine locked) only the hip.
+  const Exoskeleton spring = build_exoskeleton({describe("hip-spring")}, m, "lifting");
+  ASSERT_EQ(spring.springs.size(), 2u);
+  EXPECT_EQ(spring.springs[1].dofs, (std::vector<int>{hip, lumbar, thoracic}));
+  const Model legs = reduced(kLegs);
+  const Exoskeleton walking = build_exoskeleton({describe("hip-spring")}, legs, "walking");
+  EXPECT_EQ(walking.springs[0].dofs, std::vector<int>{legs.require_dof("hip_flexion_l")});
+  EXPECT_EQ(walking.segments.size(), 2u);  // thigh cuffs only: no trunk or pelvis module without the spine
+  EXPECT_THROW(build_exoskeleton({describe("hip-motor")}, legs, "walking"), ModelError);
+}
+
+TEST(DeviceCatalogue, MotorMomentsReachTheTrunkCuffAndTheirReactionTheThighCuffs) {
+  const Model m = lumped_whole_body();
+  Exoskeleton exo = build_exoskeleton({describe("hip-motor")}, m, "lifting");
+  for (auto& s : exo.segments) s.mass = 0, s.inertia_com.setZero();  // the moments alone
+  ocp::Problem pb;
+  exo.add_to_problem(pb);
+  DataTpl<double> data(m);
+  VecX<double> q = VecX<double>::Zero(m.nv()), qd = q;
+  q[m.require_dof("hip_flexion")] = 0.8;
+  forward_kinematics(m, data, q, qd, VecX<double>(VecX<double>::Zero(m.nv())));
+  const std::vector<double> u = {10.0, 30.0};  // hip_motor_l, hip_motor_r [N·m]
+  const auto w = interaction_wrenches(exo, m, data, nullptr, u.data(), q, qd);
+  EXPECT_NEAR(w[0][1], 40.0, 1e-12);   // trunk: both motors, about +y (trunk flexion axis)
+  EXPECT_NEAR(w[2][1], -10.0, 1e-12);  // each thigh cuff: its own motor's reaction
+  EXPECT_NEAR(w[3][1], -30.0, 1e-12);
+  EXPECT_NEAR(w[1].norm(), 0.0, 1e-12);  // the pelvis module passes no moment
+  // The power limit: τ·θ̇ of each motor, θ̇ the sum of the spanned rates.
+  const ocp::PathConstraint power = actuator_power_limits(exo, m.nv());
+  ASSERT_EQ(power.g.dim(), 2);
+  EXPECT_EQ(power.upper, (std::vector<double>{150.0, 150.0}));
+  std::vector<double> x(2 * m.nv(), 0.0), g(2);
+  x[m.nv() + m.require_dof("hip_flexion")] = 1.5;
+  x[m.nv() + m.require_dof("lumbar_flexion")] = 0.5;
+  power.g(0.0, x.data(), u.data(), nullptr, g.data());
+  EXPECT_NEAR(g[0], 20.0, 1e-12);
+  EXPECT_NEAR(g[1], 60.0, 1e-12);
 }
 
 TEST(DeviceCatalogue, TwoSidedDevicesShareOneDesignAndClutchOnTheirFoot) {
