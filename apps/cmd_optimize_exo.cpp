@@ -46,6 +46,7 @@ struct OptimizeExoOptions {
       intervals_text(predict::LiftingOptions{}.intervals);  // lifting; walking reads it only when given
   SolverFlags solver;                                       // per solve
   double speed = 1.2;                                       // [m/s] walking only
+  std::string model_detail = "spine";                       // lifting: spine or whole-body
   bool intervals_given = false;                             // --intervals on the command line (else the task's default)
 };
 
@@ -58,15 +59,23 @@ Progress study_progress() {
 /// The device of --exo on `task`'s model, with the strap's flags (lifting's back spring only).
 devices::DeviceDescription device(const OptimizeExoOptions& o) {
   const std::vector<std::string> fitting =
-      devices::devices_fitting(o.task == "walking" ? predict::walking_dofs() : predict::lifting_dofs());
+      devices::devices_fitting(o.task == "walking"              ? predict::walking_dofs()
+                               : o.model_detail == "whole-body" ? predict::whole_body_lifting_dofs()
+                                                                : predict::lifting_dofs());
   if (std::find(fitting.begin(), fitting.end(), o.exo) == fitting.end()) {
     std::string list;
     for (const auto& n : fitting) list += (list.empty() ? "" : ", ") + n;
-    throw InputError("--exo: " + o.exo + " spans joints the " + o.task + " task's model does not move; use " + list);
+    throw InputError("--exo: " + o.exo + " spans joints the " + o.task +
+                     (o.task == "lifting" ? " (" + o.model_detail + ")" : std::string()) +
+                     " task's model does not move; use " + list);
   }
   devices::DeviceDescription d = devices::describe(o.exo);
   if (!devices::parse_attachment(o.attachment, d.attachment))
     throw InputError("--attachment: '" + o.attachment + "' is not available; use rigid or compliant");
+  if (d.attachment == devices::Attachment::Compliant && o.task == "lifting" && o.model_detail != "spine")
+    throw InputError(
+        "--attachment: compliant is modelled by the spine lifter only; add --model-detail spine "
+        "(with --exo back-spring) or use rigid");
   if (o.cuff_given && d.attachment == devices::Attachment::Rigid)
     throw InputError("--cuff-*: the strap's values need --attachment compliant");
   d.cuff_stiffness = o.cuff.cuff_stiffness;
@@ -110,13 +119,16 @@ void run(const OptimizeExoOptions& o) {
   check_output_folder(o.out);  // -o FILE is refused before the work, not after it
   if (o.task == "walking") return run_walking(o);
   predict::LiftingStudyOptions study;
+  if (!predict::parse_lifting_detail(o.model_detail, study.detail))
+    throw InputError("--model-detail: '" + o.model_detail + "' is not a lifter; use whole-body or spine");
   study.device = device(o);
-  predict::LiftingOptions& lo = study.lifting;
-  if (const std::string bad = predict::lifting_intervals(parse_number_list(o.intervals, "--intervals"), lo.intervals);
+  std::array<int, 3> intervals{};
+  if (const std::string bad = predict::lifting_intervals(parse_number_list(o.intervals, "--intervals"), intervals);
       !bad.empty())
     throw InputError("--intervals: " + bad);
-  lo.box_mass = o.box_mass;
-  if (const std::string bad = lo.validate({{"box_mass", "--box-mass"}, {"intervals", "--intervals"}}); !bad.empty())
+  study.set_box_and_grid(o.box_mass, intervals);
+  if (const std::string bad = study.lifting.validate({{"box_mass", "--box-mass"}, {"intervals", "--intervals"}});
+      !bad.empty())
     throw InputError(bad);
   std::vector<std::string> warnings;
   const Model subject = load_urdf(o.model, {}, &warnings);
@@ -150,11 +162,17 @@ void setup(CLI::App& app) {
   }
   c->add_option("--exo", o->exo,
                 "device of the catalogue, fitting the task's joints (default: " + std::string(default_exo("lifting")) +
-                    " for lifting, " + default_exo("walking") +
+                    " for lifting, hip-motor with --model-detail whole-body, " + default_exo("walking") +
                     " for walking); its springs' stiffness and rest "
                     "angle are optimised" +
                     devices_help)
       ->check(CLI::IsMember(device_names));
+  c->add_option("--model-detail", o->model_detail,
+                "lifting: spine (lumbar and thoracic only, pelvis locked: fast; back-spring, also with "
+                "--attachment compliant) or whole-body (experimental, does not converge yet: the study's 12 "
+                "sagittal DoFs, feet on the ground, 18 muscles; hip-motor, hip-spring, back-spring)")
+      ->check(CLI::IsMember({"whole-body", "spine"}))
+      ->capture_default_str();
   c->add_option("--box-mass", o->box_mass, "box mass [kg], 0 to 100")->capture_default_str();
   c->add_option("--attachment", o->attachment,
                 "how the device's trunk frame sits on the trunk: rigid, or compliant (a quasi-static strap: "
@@ -204,7 +222,8 @@ void setup(CLI::App& app) {
       "      --task walking --exo hip-spring -o out/walk_hip");
   c->callback([o, c] {
     o->intervals_given = c->count("--intervals") > 0;
-    if (c->count("--exo") == 0) o->exo = default_exo(o->task);
+    if (c->count("--exo") == 0)
+      o->exo = o->task == "lifting" && o->model_detail == "whole-body" ? "hip-motor" : default_exo(o->task);
     run(*o);
   });
 }

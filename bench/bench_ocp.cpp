@@ -4,8 +4,11 @@
 // Solve_Succeeded), objective, solver_wall_s; the label is the final status.
 #include <benchmark/benchmark.h>
 
+#include "model/fullbody_template.hpp"
+#include "model/muscle_set.hpp"
 #include "ocp/examples.hpp"
 #include "ocp/solver.hpp"
+#include "predict/whole_body_lifting.hpp"
 
 namespace {
 
@@ -84,5 +87,26 @@ void BM_PlanarBody12SquatToStandBlockSr1(benchmark::State& st) {
   solve_squat(st, false, HessianApproximation::BlockSr1, 300);
 }
 BENCHMARK(BM_PlanarBody12SquatToStandBlockSr1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+
+/// The whole-body stoop lift of predict/whole_body_lifting.hpp without exo on
+/// the study's grid (15/12/15; its stages are stiff: SDIRK2, here 2 sub-steps
+/// per interval), the study's subject (1.73 m, 81.68 kg), from the task's
+/// guess, L-BFGS, IPOPT tol 1e-6, at most 3000 iterations or 600 s.
+void BM_WholeBodyStoopLiftNoExo(benchmark::State& st) {
+  bodytwin::FullBodyMuscleOptions mo;
+  mo.mass_kg = 81.68;
+  mo.height_m = 1.73;
+  const auto body = bodytwin::predict::make_whole_body_lifter(
+      bodytwin::build_fullbody_model(bodytwin::generic_dimensions(1.73, 81.68)), bodytwin::fullbody_muscle_set(mo));
+  const auto task = bodytwin::predict::whole_body_lifting_task(body, bodytwin::predict::WholeBodyLiftingOptions());
+  SolverOptions so;
+  so.tolerance = so.constraint_tolerance = 1e-6;
+  so.integrator.substeps = 2;
+  so.max_wall_time = 600;
+  Solution sol;
+  for (auto _ : st) sol = solve(task.problem, so, task.guess);
+  report(st, sol);
+}
+BENCHMARK(BM_WholeBodyStoopLiftNoExo)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
 }  // namespace

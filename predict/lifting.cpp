@@ -57,19 +57,8 @@ struct LiftShared {
 /// evaluation as failed).
 template <typename T>
 bool load_state(LiftShared& s, LiftWork<T>& w, int box, const T* x, const T* u, const T* p) {
-  for (int i = 0; i < 2 * kHuman; ++i)
-    if (!std::isfinite(scalar_value(x[i]))) return false;
-  for (size_t m = 0; m < s.body.drives.size(); ++m)
-    if (!std::isfinite(scalar_value(u[m]))) return false;
   apply_segment_inertias(s.exo, w.base[box], p, w.model);
-  for (int i = 0; i < kHuman; ++i) {
-    w.q[i] = x[i];
-    w.qd[i] = x[kHuman + i];
-    w.tau[i] = T(0);
-  }
-  add_drive_torques(
-      s.body.drives, s.body.muscles, p, [u](size_t m) { return u[m]; }, w.q, w.qd, w.tau);
-  return true;
+  return load_driven_state(s.body.drives, s.body.muscles, kHuman, x, u, p, w.q, w.qd, w.tau);
 }
 
 /// The back spring's torque and the strap's tilt δθ with a quasi-static strap

@@ -5,10 +5,12 @@
 /// with what gain and strength scale, and the one loop that sums their
 /// generalized forces, so a drive's strength counts the same in every task.
 
+#include <cmath>
 #include <vector>
 
 #include "devices/exoskeleton.hpp"
 #include "model/muscle_set.hpp"
+#include "model/scalar.hpp"
 #include "model/spatial.hpp"
 #include "predict/names.hpp"
 
@@ -43,6 +45,28 @@ void add_drive_torques(const std::vector<MuscleDrive>& drives, const MuscleSet& 
     const MuscleDrive& d = drives[m];
     tau[d.dof] += drive_torque<T>(d, muscles, p, q[d.dof], qd[d.dof], activation(m));
   }
+}
+
+/// Loads a task's state x = [q; q̇] (n DoFs each) into q and qd and sets tau
+/// to the drives' generalized forces with activations u (one per drive, the
+/// first controls). False, with nothing evaluated, if a state or one of these
+/// controls is not finite (IPOPT trial points can diverge; the muscle curves
+/// must not see NaN — the caller reports the evaluation as failed).
+template <typename T>
+bool load_driven_state(const std::vector<MuscleDrive>& drives, const MuscleSet& muscles, int n, const T* x, const T* u,
+                       const T* p, VecX<T>& q, VecX<T>& qd, VecX<T>& tau) {
+  for (int i = 0; i < 2 * n; ++i)
+    if (!std::isfinite(scalar_value(x[i]))) return false;
+  for (size_t m = 0; m < drives.size(); ++m)
+    if (!std::isfinite(scalar_value(u[m]))) return false;
+  for (int i = 0; i < n; ++i) {
+    q[i] = x[i];
+    qd[i] = x[n + i];
+    tau[i] = T(0);
+  }
+  add_drive_torques(
+      drives, muscles, p, [u](size_t m) { return u[m]; }, q, qd, tau);
+  return true;
 }
 
 /// `set` with every muscle's passive curve off (λP = 1). The sagittal tasks

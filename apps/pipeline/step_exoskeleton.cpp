@@ -7,16 +7,20 @@
 // Subject file (all keys but `task` optional):
 //   exoskeleton:
 //     task: lifting            # or walking (one periodic step, then the stride)
+//     model_detail: spine      # lifting: the 2-DoF spine lifter (predict/lifting.hpp),
+//                              # or whole-body, the study's 12-DoF body
+//                              # (predict/whole_body_lifting.hpp)
 //     device: back-spring      # a catalogue device (devices/catalogue.hpp) that
 //                              # fits the task's joints; default back-spring for
-//                              # lifting, ankle-spring for walking
+//                              # the spine lifter, hip-motor for the whole body,
+//                              # ankle-spring for walking
 //     box_mass_kg: 15          # lifting: [kg], 0 to 100
 //     intervals: [15, 12, 15]  # lifting: shooting intervals of bend, pause, lift;
 //                              # walking: [20, 6] of single, double support
 //     speed_m_per_s: 1.2       # walking: average forward speed [m/s], 0.3 to 2.5
 //     tolerance: 1.0e-6        # IPOPT tolerance and constraint tolerance
 //     max_time_s: 600          # wall-time limit per solve [s]
-//     attachment: rigid        # lifting: or compliant, the trunk frame on a strap
+//     attachment: rigid        # spine lifting: or compliant, the trunk frame on a strap
 //     cuff_stiffness_N_per_m: 3000              # compliant only; defaults and
 //     cuff_rotational_stiffness_Nm_per_rad: 240 # their sources in devices/catalogue.hpp
 //   (the strap is quasi-static: no damping keys, its damping would have no effect)
@@ -89,8 +93,8 @@ const std::vector<std::string> kRemovedCuffKeys = {"cuff_damping_Ns_per_m", "cuf
 /// Refuses a key of the exoskeleton section that no setting reads: a typo such
 /// as `box_mass: 40` would otherwise leave the 15 kg default in silence.
 void refuse_unknown_keys(const SubjectFile& subj, const devices::DeviceDescription& defaults) {
-  std::vector<std::string> known = {"task",          "device",    "box_mass_kg", "intervals",
-                                    "speed_m_per_s", "tolerance", "max_time_s",  "attachment"};
+  std::vector<std::string> known = {"task",      "device",     "box_mass_kg", "intervals",   "speed_m_per_s",
+                                    "tolerance", "max_time_s", "attachment",  "model_detail"};
   for (const auto& kv : cuff_keys(defaults)) known.push_back(kv.first);
   for (const auto& kv : subj.node("exoskeleton")) {
     const std::string key = kv.first.as<std::string>();
@@ -125,7 +129,7 @@ devices::DeviceDescription device_description(const json& settings) {
 /// A key of the other task, refused by name (a walking study with
 /// box_mass_kg would otherwise ignore it in silence).
 void refuse_other_task_keys(const SubjectFile& subj, const std::string& task) {
-  const std::vector<std::string> lifting_only = {"box_mass_kg", "attachment", "cuff_stiffness_N_per_m",
+  const std::vector<std::string> lifting_only = {"box_mass_kg", "attachment", "model_detail", "cuff_stiffness_N_per_m",
                                                  "cuff_rotational_stiffness_Nm_per_rad"};
   const std::vector<std::string> walking_only = {"speed_m_per_s"};
   for (const auto& key : task == "walking" ? lifting_only : walking_only)
@@ -205,8 +209,13 @@ Step exoskeleton_step() {
       declare_walking(subj, in.settings);
       return in;
     }
+    const std::string detail = text_at(subj, "exoskeleton.model_detail", "spine", {"spine", "whole-body"});
+    const bool spine = detail == "spine";
+    // Only the whole-body lifter adds the key (so a spine study's cache key is what it was).
+    if (!spine) in.settings["model_detail"] = detail;
     in.settings["device"] =
-        text_at(subj, "exoskeleton.device", "back-spring", devices::devices_fitting(predict::lifting_dofs()));
+        text_at(subj, "exoskeleton.device", spine ? "back-spring" : "hip-motor",
+                devices::devices_fitting(spine ? predict::lifting_dofs() : predict::whole_body_lifting_dofs()));
     in.settings["box_mass_kg"] = number_at(subj, "exoskeleton.box_mass_kg", 15.0);
     std::array<int, 3> intervals{15, 12, 15};
     if (const YAML::Node n = subj.node("exoskeleton.intervals"); n.IsDefined() && !n.IsNull()) {
@@ -217,6 +226,10 @@ Step exoskeleton_step() {
     in.settings["intervals"] = intervals;
     // Only a compliant attachment adds settings (so a rigid study's cache key is what it was).
     const bool compliant = text_at(subj, "exoskeleton.attachment", "rigid", {"rigid", "compliant"}) == "compliant";
+    if (compliant && !spine)
+      throw InputError(subj.path +
+                       ": exoskeleton.attachment: compliant is modelled by the spine lifter only; add "
+                       "'model_detail: spine' (with device back-spring) or use rigid");
     if (compliant) in.settings["attachment"] = "compliant";
     for (const std::string& key : kRemovedCuffKeys)
       if (subj.has("exoskeleton." + key))
@@ -257,7 +270,9 @@ Step exoskeleton_step() {
       return;
     }
     predict::LiftingStudyOptions o;
-    o.lifting = lifting_options(set);
+    o.detail = set.contains("model_detail") ? predict::LiftingDetail::WholeBody : predict::LiftingDetail::Spine;
+    const predict::LiftingOptions lo = lifting_options(set);
+    o.set_box_and_grid(lo.box_mass, lo.intervals);
     o.device = device_description(set);
     o.solver.tolerance = o.solver.constraint_tolerance = set["tolerance"];
     o.solver.max_wall_time = set["max_time_s"];

@@ -3,6 +3,7 @@
 // the catalogue whose design values are optimised, files written as the CLI
 // writes them, the design.json content returned.
 #include <pybind11/stl.h>
+#include <array>
 
 #include <algorithm>
 #include <cmath>
@@ -69,15 +70,22 @@ py::dict run_study(const std::string& out_dir, const py::object& progress, const
 
 py::dict lifting_study(const PyModel& model, const MuscleSet& muscles, const std::string& out_dir,
                        const std::string& device, double box_mass, const std::vector<double>& intervals,
-                       const std::string& attachment, double tolerance, int max_iterations, double max_wall_time,
-                       const py::object& progress) {
+                       const std::string& attachment, const std::string& model_detail, double tolerance,
+                       int max_iterations, double max_wall_time, const py::object& progress) {
   predict::LiftingStudyOptions o;
-  o.device = task_device(device, predict::lifting_dofs(), "lifting");
+  if (!predict::parse_lifting_detail(model_detail, o.detail))
+    throw InputError("model_detail: '" + model_detail + "' is not a lifter; use 'whole-body' or 'spine'");
+  const bool spine = o.detail == predict::LiftingDetail::Spine;
+  o.device = task_device(device.empty() ? (spine ? "back-spring" : "hip-motor") : device,
+                         spine ? predict::lifting_dofs() : predict::whole_body_lifting_dofs(), "lifting");
   if (!devices::parse_attachment(attachment, o.device.attachment))
     throw InputError("attachment: '" + attachment + "' is not rigid or compliant");
-  o.lifting.box_mass = box_mass;
-  if (const std::string bad = predict::lifting_intervals(intervals, o.lifting.intervals); !bad.empty())
+  if (!spine && o.device.attachment == devices::Attachment::Compliant)
+    throw InputError("attachment: compliant is modelled by the spine lifter only; use model_detail='spine'");
+  std::array<int, 3> grid{};
+  if (const std::string bad = predict::lifting_intervals(intervals, grid); !bad.empty())
     throw InputError("intervals: " + bad);
+  o.set_box_and_grid(box_mass, grid);
   if (const std::string bad = o.lifting.validate({{"box_mass", "box_mass"}}); !bad.empty()) throw InputError(bad);
   o.solver = solver_options(tolerance, max_iterations, max_wall_time);
   return run_study(out_dir, progress, [&](const std::string& dir, const Progress& log) {
@@ -111,17 +119,19 @@ constexpr const char* kReturns =
 
 void bind_studies(py::module_& m) {
   m.def("lifting_study", &lifting_study, py::arg("model"), py::arg("muscles"), py::arg("out_dir"),
-        py::arg("device") = "back-spring", py::arg("box_mass") = 15.0,
-        py::arg("intervals") = std::vector<double>{15, 12, 15}, py::arg("attachment") = "rigid",
-        py::arg("tolerance") = 1e-6, py::arg("max_iterations") = 3000, py::arg("max_wall_time") = 600.0,
-        py::arg("progress") = py::none(),
-        (std::string("The stoop-lifting study of `bodytwin optimize-exo --task lifting`: a lift of a box of "
-                     "box_mass [kg] (0-100) predicted on the model (a 39-DoF template URDF, e.g. the scaling's) "
-                     "and its muscle set, without and with the catalogue device (back-spring) whose stiffness "
-                     "and rest angle are optimised; intervals: shooting intervals of bend, pause, lift; "
-                     "attachment 'rigid' or 'compliant'; IPOPT tolerance, max_iterations and max_wall_time [s] "
-                     "per solve. Writes the CLI's files into out_dir (trajectories, solver, design.json, "
-                     "SVG plots).") +
+        py::arg("device") = "", py::arg("box_mass") = 15.0, py::arg("intervals") = std::vector<double>{15, 12, 15},
+        py::arg("attachment") = "rigid", py::arg("model_detail") = "spine", py::arg("tolerance") = 1e-6,
+        py::arg("max_iterations") = 3000, py::arg("max_wall_time") = 600.0, py::arg("progress") = py::none(),
+        (std::string(
+             "The stoop-lifting study of `bodytwin optimize-exo --task lifting`: a lift of a box of "
+             "box_mass [kg] (0-100) predicted on the model (a 39-DoF template URDF, e.g. the scaling's) "
+             "and its muscle set, without and with a catalogue device whose design is optimised "
+             "(device: '' = back-spring for model_detail 'spine', the 2-DoF spine lifter; hip-motor for "
+             "'whole-body', the study's 12-DoF body with the feet on the ground, which hip-spring and "
+             "back-spring also fit); intervals: shooting intervals of bend, pause, lift; "
+             "attachment 'rigid' or 'compliant' (spine only); IPOPT tolerance, max_iterations and max_wall_time [s] "
+             "per solve. Writes the CLI's files into out_dir (trajectories, solver, design.json, "
+             "SVG plots).") +
          kReturns)
             .c_str());
   m.def("walking_study", &walking_study, py::arg("model"), py::arg("muscles"), py::arg("out_dir"),

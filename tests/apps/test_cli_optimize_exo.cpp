@@ -122,7 +122,10 @@ std::string comma_list(const std::array<int, N>& v) {
 TEST(CliOptimizeExo, HelpShowsTheDefaultsOfEachTask) {
   const auto r = run_bodytwin("optimize-exo --help");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("(default: back-spring for lifting, ankle-spring for walking)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(default: back-spring for lifting, hip-motor with --model-detail whole-body, ankle-spring for "
+                       "walking)"),
+            std::string::npos)
+      << r.out;
   const std::string intervals = "(default: " + comma_list(bodytwin::predict::LiftingOptions{}.intervals) +
                                 " for lifting, " + comma_list(bodytwin::predict::WalkingOptions{}.intervals) +
                                 " for walking)";
@@ -226,9 +229,20 @@ TEST(CliOptimizeExo, CoarseWalkWritesTheFigureTwoSvgAndTheAnkleSpringDesign) {
     const auto l = run_bodytwin(args + "--task lifting --exo hip-spring -o '" + dir + "/bad'");
     EXPECT_EQ(l.exit_code, 1);
     EXPECT_EQ(l.err_lines(), 1) << l.err;
-    EXPECT_NE(l.err.find("--exo: hip-spring spans joints the lifting task's model does not move; use back-spring"),
-              std::string::npos)
+    EXPECT_NE(
+        l.err.find("--exo: hip-spring spans joints the lifting (spine) task's model does not move; use back-spring"),
+        std::string::npos)
         << l.err;
+    // The whole-body lifter has no strap model: refused before any work, with what to do.
+    const auto c = run_bodytwin(args +
+                                "--task lifting --model-detail whole-body --exo back-spring --attachment "
+                                "compliant -o '" +
+                                dir + "/bad'");
+    EXPECT_EQ(c.exit_code, 1);
+    EXPECT_EQ(c.err_lines(), 1) << c.err;
+    EXPECT_NE(c.err.find("--attachment: compliant is modelled by the spine lifter only; add --model-detail spine"),
+              std::string::npos)
+        << c.err;
     EXPECT_FALSE(std::filesystem::exists(dir + "/bad/design.json"));
   }
   // IPOPT tolerance 1e-4 (the default 1e-6 is for results people use): a
