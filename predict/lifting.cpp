@@ -10,6 +10,7 @@
 #include "model/aba.hpp"
 #include "model/kinematics.hpp"
 #include "model/rnea.hpp"
+#include "predict/grip_on_handle.hpp"
 
 namespace bodytwin::predict {
 
@@ -121,20 +122,6 @@ struct LiftOde {
       xdot[i] = x[kHuman + i];
       xdot[kHuman + i] = qdd[i];
     }
-  }
-};
-
-/// Grip point minus handle, world x and z [m].
-struct GripOnHandle {
-  std::shared_ptr<LiftShared> s;
-  template <typename T>
-  void operator()(const T&, const T* x, const T*, const T*, T* g) const {
-    LiftWork<T>& w = s->work.template get<T>();
-    for (int i = 0; i < kHuman; ++i) w.q[i] = x[i];
-    forward_kinematics(w.model, w.data, w.q);
-    const Vec3<T> pos = point_position(w.data, s->body.hand_body, Vec3<T>(s->body.grip.cast<T>()));
-    g[0] = pos.x() - s->handle.x();
-    g[1] = pos.z() - s->handle.z();
   }
 };
 
@@ -364,11 +351,16 @@ void add_stages(const std::shared_ptr<LiftShared>& shared, const LiftingOptions&
     st.u_lower = ul;
     st.u_upper = uu;
     if (k == 1)
-      st.path.push_back(PathConstraint{"grip on handle", NodeFunction(2, GripOnHandle{shared}), {0, 0}, {0, 0}});
+      st.path.push_back(
+          PathConstraint{"grip on handle", NodeFunction(2, GripOnHandle<LiftShared>{shared, kHuman}), {0, 0}, {0, 0}});
     pb.stages.push_back(st);
   }
-  pb.point_constraints.push_back(PointConstraint{
-      "grip on handle at the end of bend", 0, -1, NodeFunction(2, GripOnHandle{shared}), {0, 0}, {0, 0}});
+  pb.point_constraints.push_back(PointConstraint{"grip on handle at the end of bend",
+                                                 0,
+                                                 -1,
+                                                 NodeFunction(2, GripOnHandle<LiftShared>{shared, kHuman}),
+                                                 {0, 0},
+                                                 {0, 0}});
   // Upright rest at both ends (the lift's end with the box).
   const std::vector<double> rest(2 * kHuman, 0.0);
   pb.bound_state(0, 0, rest, rest);

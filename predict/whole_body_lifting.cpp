@@ -10,6 +10,7 @@
 #include "model/constrained_dynamics.hpp"
 #include "model/kinematics.hpp"
 #include "model/rnea.hpp"
+#include "predict/grip_on_handle.hpp"
 
 namespace bodytwin::predict {
 
@@ -125,20 +126,6 @@ struct FootForces {
     out[1] = l[2];
     out[2] = T(s->friction) * fn - l[0];
     out[3] = T(s->friction) * fn + l[0];
-  }
-};
-
-/// Grip point minus handle, world x and z [m].
-struct GripOnHandle {
-  std::shared_ptr<BodyShared> s;
-  template <typename T>
-  void operator()(const T&, const T* x, const T*, const T*, T* g) const {
-    BodyWork<T>& w = s->work.template get<T>();
-    for (int i = 0; i < kDofs; ++i) w.q[i] = x[i];
-    forward_kinematics(w.model, w.data, w.q);
-    const Vec3<T> pos = point_position(w.data, s->body.hand_body, Vec3<T>(s->body.grip.cast<T>()));
-    g[0] = pos.x() - s->handle.x();
-    g[1] = pos.z() - s->handle.z();
   }
 };
 
@@ -486,7 +473,8 @@ void add_stages(const std::shared_ptr<BodyShared>& shared, const WholeBodyLiftin
     st.x_upper = xu;
     if (k == 1) {  // pause: the hands hold the box, which rests on the floor, so the body is still
       for (int i = kDofs; i < 2 * kDofs; ++i) st.x_lower[i] = st.x_upper[i] = 0.0;
-      st.path.push_back(PathConstraint{"grip on handle", NodeFunction(2, GripOnHandle{shared}), {0, 0}, {0, 0}});
+      st.path.push_back(
+          PathConstraint{"grip on handle", NodeFunction(2, GripOnHandle<BodyShared>{shared, kDofs}), {0, 0}, {0, 0}});
     }
     st.u_lower = ul;
     st.u_upper = uu;
