@@ -107,6 +107,15 @@ struct HipFrame {
   std::array<std::vector<int>, 2> dofs;
   std::array<int, 2> thigh_segment{-1, -1};
   int trunk_segment = -1;  ///< -1 when the model does not move the spine
+  /// Side s's part pushes on the trunk cuff and the thigh cuff takes the
+  /// reaction; without the spine it pushes on the thigh cuff alone.
+  template <typename Part>
+  void attach(Part& part, int s) const {
+    part.dofs = dofs[s];
+    part.body = dofs[s].back();
+    part.segment = trunk_segment >= 0 ? trunk_segment : thigh_segment[s];
+    part.reaction_segment = trunk_segment >= 0 ? thigh_segment[s] : -1;
+  }
 };
 HipFrame build_hip_frame(const DeviceDescription& d, const Model& m, Exoskeleton& exo) {
   HipFrame f;
@@ -140,10 +149,7 @@ void add_hip_springs(const DeviceDescription& d, const HipFrame& f, Exoskeleton&
     ExoSpring spring;
     spring.name = std::string("hip_spring_") + sides[s];
     spring.group = "hip_spring";
-    spring.dofs = f.dofs[s];
-    spring.body = f.dofs[s].back();
-    spring.segment = f.trunk_segment >= 0 ? f.trunk_segment : f.thigh_segment[s];
-    spring.reaction_segment = f.trunk_segment >= 0 ? f.thigh_segment[s] : -1;
+    f.attach(spring, s);
     spring.stiffness = d.stiffness;
     spring.rest_angle = d.rest_angle;
     exo.springs.push_back(spring);
@@ -163,10 +169,7 @@ void build_hip_motor(const DeviceDescription& d, const Model& m, Exoskeleton& ex
   for (int s = 0; s < 2; ++s) {
     ExoActuator a;
     a.name = std::string("hip_motor_") + sides[s];
-    a.dofs = f.dofs[s];
-    a.body = f.dofs[s].back();
-    a.segment = f.trunk_segment >= 0 ? f.trunk_segment : f.thigh_segment[s];
-    a.reaction_segment = f.trunk_segment >= 0 ? f.thigh_segment[s] : -1;
+    f.attach(a, s);
     a.torque_max = d.torque_max;
     a.power_max = d.power_max;
     exo.actuators.push_back(a);
