@@ -15,11 +15,10 @@ namespace bodytwin::predict {
 template <typename Shared>
 struct GripOnHandle {
   std::shared_ptr<Shared> s;
-  int dofs = 0;  ///< the task's DoFs: x = [q; q̇]
   template <typename T>
   void operator()(const T&, const T* x, const T*, const T*, T* g) const {
     auto& w = s->work.template get<T>();
-    for (int i = 0; i < dofs; ++i) w.q[i] = x[i];
+    s->load_positions(w, x);
     forward_kinematics(w.model, w.data, w.q);
     const Vec3<T> pos = point_position(w.data, s->body.hand_body, Vec3<T>(s->body.grip.template cast<T>()));
     g[0] = pos.x() - s->handle.x();

@@ -44,6 +44,10 @@ struct LiftShared {
   Exoskeleton exo;
   Eigen::Vector3d handle;  ///< [m, world] box handle
   PerScalar<LiftWork> work;
+  template <typename T>
+  void load_positions(LiftWork<T>& w, const T* x) const {  // for GripOnHandle: x = [q; q̇]
+    for (int i = 0; i < kHuman; ++i) w.q[i] = x[i];
+  }
   /// Quasi-static strap (compliant attachment): the device's frame alone (no
   /// springs: its Newton–Euler load on the trunk), and the DoFs from the fixed
   /// pelvis to the trunk (their accelerations sum to the trunk's about y).
@@ -352,15 +356,11 @@ void add_stages(const std::shared_ptr<LiftShared>& shared, const LiftingOptions&
     st.u_upper = uu;
     if (k == 1)
       st.path.push_back(
-          PathConstraint{"grip on handle", NodeFunction(2, GripOnHandle<LiftShared>{shared, kHuman}), {0, 0}, {0, 0}});
+          PathConstraint{"grip on handle", NodeFunction(2, GripOnHandle<LiftShared>{shared}), {0, 0}, {0, 0}});
     pb.stages.push_back(st);
   }
-  pb.point_constraints.push_back(PointConstraint{"grip on handle at the end of bend",
-                                                 0,
-                                                 -1,
-                                                 NodeFunction(2, GripOnHandle<LiftShared>{shared, kHuman}),
-                                                 {0, 0},
-                                                 {0, 0}});
+  pb.point_constraints.push_back(PointConstraint{
+      "grip on handle at the end of bend", 0, -1, NodeFunction(2, GripOnHandle<LiftShared>{shared}), {0, 0}, {0, 0}});
   // Upright rest at both ends (the lift's end with the box).
   const std::vector<double> rest(2 * kHuman, 0.0);
   pb.bound_state(0, 0, rest, rest);

@@ -20,7 +20,9 @@ using namespace ocp;
 namespace {
 
 constexpr int kHinges = 9;
-constexpr int kDofs = 3 + kHinges;
+constexpr int kRoot = 3;  ///< root_tx, root_tz, root_tilt: the model's DoFs 0–2, set by the feet
+constexpr int kDofs = kRoot + kHinges;
+constexpr int kStates = 2 * kHinges;  ///< x = [q; q̇] of the hinges (model DoFs 3–11, in model order)
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 /// Hinges of the lumped left/right limbs (the others are the spine's).
 /// Weight of a motor's (τ/τ_max)² in the effort, beside the muscles' a²: small
@@ -43,7 +45,7 @@ std::vector<ConstraintTpl<T>> foot_set(const WholeBodyLifter& b, const Eigen::Ve
 template <typename T>
 struct BodyWork {
   BodyWork(const ModelTpl<T>& m, std::vector<ConstraintTpl<T>> c)
-      : model(m), data(model), set(std::move(c)), q(m.nv()), qd(m.nv()), tau(m.nv()) {
+      : model(m), data(model), set(std::move(c)), q(m.nv()), qd(m.nv()), tau(m.nv()), x_full(2 * m.nv()) {
     // In a vector: moving the workspace must not copy the Eigen factorisations,
     // whose `m_info` is uninitialised until the first compute() (UBSan: invalid enum load).
     cds.reserve(1);
@@ -55,7 +57,16 @@ struct BodyWork {
   std::vector<ConstraintTpl<T>> set;
   std::vector<ConstraintDataTpl<T>> cds;
   VecX<T> q, qd, tau;
+  VecX<T> x_full;                                      ///< [q; q̇] of all 12 DoFs
   std::array<std::vector<SpatialInertia<T>>, 2> base;  ///< human inertias without / with the box
+};
+
+/// The held foot pose and where the pelvis is at root = 0 (close_loop).
+struct FootHold {
+  Eigen::Matrix3d R;         ///< foot axes in world (upright, q = 0)
+  Eigen::Vector3d p;         ///< [m] foot origin in world (upright)
+  Eigen::Vector3d pelvis0;   ///< [m] pelvis origin in world at root_tx = root_tz = root_tilt = 0
+  double tilt_axis_y = 1.0;  ///< y component of root_tilt's axis (±1: a pitch)
 };
 
 struct BodyShared {
@@ -64,9 +75,62 @@ struct BodyShared {
   Eigen::Vector3d heel0, toe0;  ///< [m, world] held contact points
   Eigen::Vector3d handle;       ///< [m, world]
   double friction = 0.8;
-  ConstrainedDynamicsOptions cdo;
+  FootHold hold;
   PerScalar<BodyWork> work;
+  template <typename T>
+  void load_positions(BodyWork<T>& w, const T* x) const;  ///< for GripOnHandle
 };
+
+/// The feet close the kinematic loop: with the hinge angles (and rates) in
+/// w.q (w.qd), sets the root's three coordinates (and rates) that keep the
+/// foot at its held pose (coordinate partitioning, Wehage & Haug 1982: the
+/// hinges are the independent coordinates, the root the dependent ones). So
+/// the states are only the hinges', every state has the feet exactly on
+/// their points, and no constraint drifts (no Baumgarte term is needed).
+/// Closed form (planar chain): at root = 0 the pelvis is unrotated at
+/// pelvis0, so the foot's pose there is its pose relative to the pelvis; the
+/// pelvis pose is the held foot pose times its inverse. The rates: with the
+/// root's at 0 the foot moves with the hinges' spatial velocity V (world,
+/// [ω; v] at the origin); the root's prismatic x, z (along world x, z) and
+/// the tilt about the pelvis origin p ([a; p × a]) must cancel it. Leaves
+/// w.data's kinematics at root = 0 (its callers' dynamics run their own).
+template <typename T>
+void close_loop(const BodyShared& s, BodyWork<T>& w, bool rates) {
+  using std::atan2;
+  const WholeBodyLifter& b = s.body;
+  const FootHold& h = s.hold;
+  for (int i = 0; i < kRoot; ++i) w.q[i] = w.qd[i] = T(0);
+  forward_kinematics(w.model, w.data, w.q);
+  const Transform<T>& X = w.data.X_0[b.foot_body];
+  const Mat3<T> R = h.R.cast<T>() * X.E;  // held foot axes × (foot axes in the pelvis)ᵀ
+  const Vec3<T> p = h.p.cast<T>() - R * (X.r - h.pelvis0.cast<T>());
+  w.q[b.root_pitch] = T(h.tilt_axis_y) * atan2(R(0, 2), R(0, 0));  // R = R_y(tilt)
+  w.q[b.root_x] = p.x() - T(h.pelvis0.x());
+  w.q[b.root_z] = p.z() - T(h.pelvis0.z());
+  if (!rates) return;
+  forward_kinematics(w.model, w.data, w.q, w.qd);  // root rates 0: the foot moves with the hinges
+  const Vec6<T> V = w.data.X_0[b.foot_body].apply_inverse(w.data.v[b.foot_body]);  // world, at the origin
+  const T tilt_rate = -V[1] / T(h.tilt_axis_y);
+  w.qd[b.root_pitch] = tilt_rate;
+  // p × a with a = (0, a_y, 0): (−a_y p_z, 0, a_y p_x).
+  w.qd[b.root_x] = -(V[3] - tilt_rate * T(h.tilt_axis_y) * p.z());
+  w.qd[b.root_z] = -(V[5] + tilt_rate * T(h.tilt_axis_y) * p.x());
+}
+
+/// The hinges' angles (and rates) from the state, then close_loop.
+template <typename T>
+void load_hinges(const BodyShared& s, BodyWork<T>& w, const T* x, bool rates) {
+  for (int j = 0; j < kHinges; ++j) {
+    w.q[kRoot + j] = x[j];
+    w.qd[kRoot + j] = rates ? x[kHinges + j] : T(0);
+  }
+  close_loop(s, w, rates);
+}
+
+template <typename T>
+void BodyShared::load_positions(BodyWork<T>& w, const T* x) const {
+  load_hinges(*this, w, x, false);
+}
 
 /// Constrained forward dynamics of the loaded state; false where it has none
 /// (a diverged trial point of the integration: the mass matrix of huge
@@ -75,19 +139,23 @@ struct BodyShared {
 template <typename T>
 bool accelerations(const BodyShared& s, BodyWork<T>& w) {
   try {
-    constrained_forward_dynamics(w.model, w.data, w.cd(), w.set, w.q, w.qd, w.tau, s.cdo);
+    constrained_forward_dynamics(w.model, w.data, w.cd(), w.set, w.q, w.qd, w.tau);
     return true;
   } catch (const NumericalError&) {
     return false;
   }
 }
 
-/// Loads q, q̇ and the muscle generalized forces (and the device's with
-/// `with_exo`). False for a non-finite state or control.
+/// Loads q, q̇ (load_hinges) and the muscle generalized forces (and the
+/// device's with `with_exo`). False for a non-finite state or control.
 template <typename T>
 bool load_state(const BodyShared& s, BodyWork<T>& w, int box, const T* x, const T* u, const T* p, bool with_exo) {
+  for (int i = 0; i < kStates; ++i)
+    if (!std::isfinite(scalar_value(x[i]))) return false;
   apply_segment_inertias(s.exo, w.base[box], p, w.model);
-  if (!load_driven_state(s.body.drives, s.body.muscles, kDofs, x, u, p, w.q, w.qd, w.tau)) return false;
+  load_hinges(s, w, x, true);
+  w.x_full << w.q, w.qd;
+  if (!load_driven_state(s.body.drives, s.body.muscles, kDofs, w.x_full.data(), u, p, w.q, w.qd, w.tau)) return false;
   if (with_exo) add_exo_torques(s.exo, p, u, w.q, w.qd, w.tau);
   return true;
 }
@@ -99,12 +167,12 @@ struct BodyOde {
   void operator()(const T&, const T* x, const T* u, const T* p, T* xdot) const {
     BodyWork<T>& w = s->work.template get<T>();
     if (!load_state(*s, w, box, x, u, p, true) || !accelerations(*s, w)) {
-      for (int i = 0; i < 2 * kDofs; ++i) xdot[i] = T(kNaN);
+      for (int i = 0; i < kStates; ++i) xdot[i] = T(kNaN);
       return;
     }
-    for (int i = 0; i < kDofs; ++i) {
-      xdot[i] = x[kDofs + i];
-      xdot[kDofs + i] = w.data.qdd[i];
+    for (int j = 0; j < kHinges; ++j) {
+      xdot[j] = x[kHinges + j];
+      xdot[kHinges + j] = w.data.qdd[kRoot + j];
     }
   }
 };
@@ -138,14 +206,14 @@ std::vector<std::string> output_names(const Exoskeleton& exo) {
   std::vector<std::string> out;
   for (const char* h : whole_body_hinges()) out.push_back(joint_name(h) + "_moment_Nm");
   for (const char* n : {"lumbar_extension_moment_Nm", "grip_x_m", "grip_z_m", "heel_fx_N", "heel_fz_N", "toe_fz_N",
-                        "grf_x_N", "grf_z_N", "cop_x_m"})
+                        "grf_x_N", "grf_z_N", "cop_x_m", "root_tx_m", "root_tz_m", "root_tilt_rad"})
     out.push_back(n);
   for (const auto& name : device_output_names(exo)) out.push_back(name);
   for (const auto& seg : exo.segments)
     for (const char* part : kSegmentParts) out.push_back(seg.name + part);
   return out;
 }
-constexpr int kHumanOutputs = kHinges + 9;
+constexpr int kHumanOutputs = kHinges + 12;
 
 struct BodyOutputs {
   std::shared_ptr<BodyShared> s;
@@ -181,6 +249,9 @@ struct BodyOutputs {
       out[kHinges + 6] = l[0];
       out[kHinges + 7] = l[1] + l[2];
       out[kHinges + 8] = l[2] * (s->toe0.x() - s->heel0.x()) / (l[1] + l[2]);  // from the heel point
+      out[kHinges + 9] = w.q[b.root_x];  // the pelvis, which follows the feet (close_loop)
+      out[kHinges + 10] = w.q[b.root_z];
+      out[kHinges + 11] = w.q[b.root_pitch];
       double* o = out + kHumanOutputs;
       device_outputs(s->exo, s->exo, p, u, w.q, w.qd, o);
       o += device_output_names(s->exo).size();
@@ -199,35 +270,11 @@ struct BodyOutputs {
   }
 };
 
-/// Root pose (x, z, pitch) that puts the foot flat on its held points for the
-/// leg and other joint angles in w.q (Newton's method, finite differences).
-void place_feet(BodyWork<double>& w, const BodyShared& s) {
-  const std::array<int, 3> root{s.body.root_x, s.body.root_z, s.body.root_pitch};
-  auto residual = [&]() {
-    forward_kinematics(w.model, w.data, w.q);
-    const Eigen::Vector3d h = point_position(w.data, s.body.foot_body, s.body.heel);
-    const Eigen::Vector3d t = point_position(w.data, s.body.foot_body, s.body.toe);
-    return Eigen::Vector3d(h.x() - s.heel0.x(), h.z() - s.heel0.z(), t.z() - s.toe0.z());
-  };
-  for (int it = 0; it < 30; ++it) {
-    const Eigen::Vector3d r = residual();
-    if (r.norm() < 1e-12) break;
-    Eigen::Matrix3d J;
-    for (int j = 0; j < 3; ++j) {
-      w.q[root[j]] += 1e-7;
-      J.col(j) = (residual() - r) / 1e-7;
-      w.q[root[j]] -= 1e-7;
-    }
-    const Eigen::Vector3d step = J.colPivHouseholderQr().solve(-r);
-    for (int j = 0; j < 3; ++j) w.q[root[j]] += step[j];
-  }
-}
-
 /// The grasp pose of the guess: nearest to a stoop posture (hip 1.0, knee
 /// 0.15, lumbar 0.45, thoracic 0.2, shoulder 0.9 rad: bent mostly at the hip,
 /// as the study's subjects) with the grip on the handle, the feet flat and
 /// the centre of mass over the middle of the foot, where a person balances
-/// it (minimum-norm Gauss–Newton steps on the hinges, then place_feet).
+/// it (minimum-norm Gauss–Newton steps on the hinges; close_loop places the root).
 VecX<double> grasp_pose(BodyWork<double>& w, const BodyShared& s) {
   const WholeBodyLifter& b = s.body;
   w.model.I = w.base[0];
@@ -236,7 +283,8 @@ VecX<double> grasp_pose(BodyWork<double>& w, const BodyShared& s) {
   for (int k = 0; k < kHinges; ++k) w.q[b.hinge[k]] = nominal[k];
   const double balance_x = s.heel0.x() + 0.5 * (s.toe0.x() - s.heel0.x());
   auto residual = [&]() {
-    place_feet(w, s);
+    close_loop(s, w, false);
+    forward_kinematics(w.model, w.data, w.q);
     const Eigen::Vector3d g = point_position(w.data, b.hand_body, b.grip);
     const Eigen::Vector3d c = center_of_mass(w.model, w.data);
     return Eigen::Vector3d(g.x() - s.handle.x(), g.z() - s.handle.z(), c.x() - balance_x);
@@ -255,7 +303,7 @@ VecX<double> grasp_pose(BodyWork<double>& w, const BodyShared& s) {
     const double scale = std::min(1.0, 0.2 / std::max(1e-12, step.cwiseAbs().maxCoeff()));
     for (int k = 0; k < kHinges; ++k) w.q[b.hinge[k]] += scale * step[k];
   }
-  place_feet(w, s);
+  close_loop(s, w, false);
   return w.q;
 }
 
@@ -265,10 +313,10 @@ VecX<double> grasp_pose(BodyWork<double>& w, const BodyShared& s) {
 std::vector<double> path_activations(BodyShared& s, BodyWork<double>& w, int box, const VecX<double>& q,
                                      const VecX<double>& qd, const VecX<double>& qdd, const double* p, int nu) {
   const WholeBodyLifter& b = s.body;
-  std::vector<double> x(2 * kDofs, 0.0), u(nu, 0.0);
-  for (int i = 0; i < kDofs; ++i) {
-    x[i] = q[i];
-    x[kDofs + i] = qd[i];
+  std::vector<double> x(kStates, 0.0), u(nu, 0.0);
+  for (int j = 0; j < kHinges; ++j) {
+    x[j] = q[kRoot + j];
+    x[kHinges + j] = qd[kRoot + j];
   }
   load_state(s, w, box, x.data(), u.data(), p, true);  // muscle torques at zero activation, exo torques
   const VecX<double> tau0 = w.tau;
@@ -296,7 +344,7 @@ std::vector<double> path_activations(BodyShared& s, BodyWork<double>& w, int box
 
 /// Initial guess: a smooth joint-space path upright → grasp pose (bend),
 /// held (pause), back (lift), the root placing the feet on their points at
-/// every sample, velocities and accelerations by finite differences, and
+/// every sample (close_loop), velocities and accelerations by finite differences, and
 /// the activations of that motion (path_activations): close to a trajectory
 /// of the dynamics, so the shooting intervals start near continuity.
 void body_guess(BodyShared& s, const WholeBodyLiftingOptions& o, int nu, InitialGuess& guess) {
@@ -309,7 +357,7 @@ void body_guess(BodyShared& s, const WholeBodyLiftingOptions& o, int nu, Initial
     r = std::clamp(r, 0.0, 1.0);
     const double f = stage == 0 ? r * r * (3 - 2 * r) : stage == 1 ? 1.0 : 1 - r * r * (3 - 2 * r);
     w.q = f * grasp;
-    place_feet(w, s);
+    close_loop(s, w, false);
     return VecX<double>(w.q);
   };
   double t0 = 0;
@@ -322,10 +370,10 @@ void body_guess(BodyShared& s, const WholeBodyLiftingOptions& o, int nu, Initial
       const VecX<double> qd = (qb - qa) / ((std::min(1.0, r + h) - std::max(0.0, r - h)) * T);
       const VecX<double> qdd =
           j == 0 || j == per_stage ? VecX<double>::Zero(kDofs) : VecX<double>((qb - 2 * q + qa) / (h * h * T * T));
-      std::vector<double> x(2 * kDofs);
-      for (int i = 0; i < kDofs; ++i) {
-        x[i] = q[i];
-        x[kDofs + i] = qd[i];
+      std::vector<double> x(kStates);
+      for (int j = 0; j < kHinges; ++j) {
+        x[j] = q[kRoot + j];
+        x[kHinges + j] = qd[kRoot + j];
       }
       guess.sample_time.push_back(t0 + r * T);
       guess.sample_states.push_back(x);
@@ -365,6 +413,15 @@ WholeBodyLifter make_whole_body_lifter(const Model& subject, const MuscleSet& se
   out.root_x = m.require_dof("root_tx");
   out.root_z = m.require_dof("root_tz");
   out.root_pitch = m.require_dof("root_tilt");
+  // close_loop's closed form: the root's DoFs come first (x, z prismatic
+  // along world x, z; a pitch about the pelvis origin), the 9 hinges after.
+  const Eigen::Vector3d ax = m.axis[out.root_x], az = m.axis[out.root_z], at = m.axis[out.root_pitch];
+  if (m.nv() != kDofs || out.root_x != 0 || out.root_z != 1 || out.root_pitch != 2 ||
+      m.joint_type[0] != JointType::Prismatic || m.joint_type[1] != JointType::Prismatic ||
+      m.joint_type[2] != JointType::Revolute || !ax.isApprox(Eigen::Vector3d::UnitX()) ||
+      !az.isApprox(Eigen::Vector3d::UnitZ()) || std::abs(std::abs(at.y()) - 1) > 1e-12 ||
+      !(m.X_tree[0].E * m.X_tree[1].E * m.X_tree[2].E).isIdentity(1e-12))
+    throw ModelError("whole-body lifter: the model's root is not the template's (root_tx, root_tz, root_tilt first)");
   for (int k = 0; k < kHinges; ++k) out.hinge[k] = m.require_dof(whole_body_hinges()[k]);
   // Lumped limbs: both sides' inertia on the kept (right) one, named without the side.
   for (int b = 0; b < m.nv(); ++b) {
@@ -416,18 +473,16 @@ std::string WholeBodyLiftingOptions::validate(const std::map<std::string, std::s
 
 namespace {
 
-/// State bounds: the model's joint limits for the hinges [rad], the pelvis
-/// within 1 m of its upright place and tilted −0.5…2 rad, rates ±15 [rad/s | m/s].
+/// State bounds: the model's joint limits for the hinges [rad], rates ±15
+/// rad/s (the pelvis pose follows from the legs' angles: close_loop).
 void state_bounds(const WholeBodyLifter& b, std::vector<double>& xl, std::vector<double>& xu) {
   const Model& m = b.reduced.model;
-  xl.assign(2 * kDofs, -15.0);
-  xu.assign(2 * kDofs, 15.0);
-  for (int i = 0; i < kDofs; ++i) {
-    xl[i] = std::isfinite(m.q_min[i]) ? m.q_min[i] : -1.0;
-    xu[i] = std::isfinite(m.q_max[i]) ? m.q_max[i] : 1.0;
+  xl.assign(kStates, -15.0);
+  xu.assign(kStates, 15.0);
+  for (int j = 0; j < kHinges; ++j) {
+    xl[j] = std::isfinite(m.q_min[kRoot + j]) ? m.q_min[kRoot + j] : -1.0;
+    xu[j] = std::isfinite(m.q_max[kRoot + j]) ? m.q_max[kRoot + j] : 1.0;
   }
-  xl[b.root_pitch] = -0.5;
-  xu[b.root_pitch] = 2.0;
 }
 
 void add_stages(const std::shared_ptr<BodyShared>& shared, const WholeBodyLiftingOptions& o, LiftingTask& task) {
@@ -437,7 +492,9 @@ void add_stages(const std::shared_ptr<BodyShared>& shared, const WholeBodyLiftin
   const int nu = pb.nu(), nm = static_cast<int>(shared->body.drives.size());
   std::vector<double> ul(nu, 0.0), uu(nu, 1.0);
   actuator_control_bounds(task.exo, ul, uu);
-  const PathConstraint power = actuator_power_limits(task.exo, kDofs);
+  // The motors' rates: model DoF d ≥ kRoot (a device spans hinges only:
+  // whole_body_lifting_task checks) is state kHinges + d − kRoot.
+  const PathConstraint power = actuator_power_limits(task.exo, kHinges - kRoot);
   std::vector<std::pair<int, double>> motors;  // control, 1 / torque_max
   for (const auto& a : task.exo.actuators) motors.emplace_back(a.control, 1.0 / a.torque_max);
   const int dim = static_cast<int>(task.output_names.size());
@@ -448,7 +505,7 @@ void add_stages(const std::shared_ptr<BodyShared>& shared, const WholeBodyLiftin
     st.intervals = o.lifting.intervals[k];
     st.duration = o.lifting.durations[k];
     const int box = k == 2 ? 1 : 0;
-    st.dynamics = NodeFunction(2 * kDofs, BodyOde{shared, box});
+    st.dynamics = NodeFunction(kStates, BodyOde{shared, box});
     // The pelvis and the middle trunk, light bodies between the strong hip,
     // lumbar and thoracic muscles, make modes decaying at up to ~1000/s (the
     // muscles' force–velocity slope is their damping): explicit RK4 on the
@@ -472,9 +529,9 @@ void add_stages(const std::shared_ptr<BodyShared>& shared, const WholeBodyLiftin
     st.x_lower = xl;
     st.x_upper = xu;
     if (k == 1) {  // pause: the hands hold the box, which rests on the floor, so the body is still
-      for (int i = kDofs; i < 2 * kDofs; ++i) st.x_lower[i] = st.x_upper[i] = 0.0;
+      for (int i = kHinges; i < kStates; ++i) st.x_lower[i] = st.x_upper[i] = 0.0;
       st.path.push_back(
-          PathConstraint{"grip on handle", NodeFunction(2, GripOnHandle<BodyShared>{shared, kDofs}), {0, 0}, {0, 0}});
+          PathConstraint{"grip on handle", NodeFunction(2, GripOnHandle<BodyShared>{shared}), {0, 0}, {0, 0}});
     }
     st.u_lower = ul;
     st.u_upper = uu;
@@ -482,10 +539,11 @@ void add_stages(const std::shared_ptr<BodyShared>& shared, const WholeBodyLiftin
   }
   // (The grip reaches the handle at the bend's end: the pause's path constraint at its node 0, the same state.)
   // Upright rest at the start; at the end too, the arm holding the box where it is.
-  std::vector<double> rest(2 * kDofs, 0.0), end_lo = rest, end_hi = rest;
+  std::vector<double> rest(kStates, 0.0), end_lo = rest, end_hi = rest;
   for (int k = 6; k < kHinges; ++k) {
-    end_lo[shared->body.hinge[k]] = xl[shared->body.hinge[k]];
-    end_hi[shared->body.hinge[k]] = xu[shared->body.hinge[k]];
+    const int j = shared->body.hinge[k] - kRoot;
+    end_lo[j] = xl[j];
+    end_hi[j] = xu[j];
   }
   pb.bound_state(0, 0, rest, rest);
   pb.bound_state(2, -1, end_lo, end_hi);
@@ -508,10 +566,15 @@ LiftingTask whole_body_lifting_task(const WholeBodyLifter& body, const WholeBody
       throw InputError("whole-body lifting task: exoskeleton " + exo.name +
                        ": compliant cuffs are not modelled in the whole-body lifter; use attachment rigid, or "
                        "--model-detail spine for the back spring's strap");
+    for (const auto& a : exo.actuators)
+      for (int d : a.dofs)
+        if (d < kRoot)
+          throw InputError("whole-body lifting task: exoskeleton " + exo.name + ": a motor on " + m.dof_name[d] +
+                           " (the pelvis follows the feet here); span hinges only");
     task.exo.add_to_problem(pb);
   }
-  for (int i = 0; i < kDofs; ++i) pb.state_names.push_back(m.dof_name[i]);
-  for (int i = 0; i < kDofs; ++i) pb.state_names.push_back(m.dof_name[i] + "_dot");
+  for (int i = kRoot; i < kDofs; ++i) pb.state_names.push_back(m.dof_name[i]);
+  for (int i = kRoot; i < kDofs; ++i) pb.state_names.push_back(m.dof_name[i] + "_dot");
 
   // Held contact points: where the foot's are upright (q = 0).
   DataTpl<double> data(m);
@@ -519,18 +582,12 @@ LiftingTask whole_body_lifting_task(const WholeBodyLifter& body, const WholeBody
   const Eigen::Vector3d heel0 = point_position(data, body.foot_body, body.heel);
   Eigen::Vector3d toe0 = point_position(data, body.foot_body, body.toe);
   const Eigen::Vector3d handle = heel0 + Eigen::Vector3d(o.handle[0], 0, o.handle[1] - heel0.z());
+  const Transform<double>& foot = data.X_0[body.foot_body];
+  const FootHold hold{foot.pose_rotation(), foot.r, data.X_0[body.root_pitch].r, m.axis[body.root_pitch].y()};
   auto shared = std::make_shared<BodyShared>(
-      BodyShared{body,
-                 task.exo,
-                 heel0,
-                 toe0,
-                 handle,
-                 o.friction,
-                 {},
+      BodyShared{body, task.exo, heel0, toe0, handle, o.friction, hold,
                  PerScalar<BodyWork>{BodyWork<double>(m, foot_set<double>(body, heel0, toe0)),
                                      BodyWork<Jet>(m.cast<Jet>(), foot_set<Jet>(body, heel0, toe0))}});
-  shared->cdo.baumgarte_velocity_gain = 40.0;  // ω = 20/s, critically damped (as walking)
-  shared->cdo.baumgarte_position_gain = 400.0;
   std::array<std::vector<SpatialInertia<double>>, 2> base{m.I, m.I};
   const double e = o.lifting.box_size, mb = o.lifting.box_mass;
   base[1][body.hand_body] +=
@@ -541,8 +598,8 @@ LiftingTask whole_body_lifting_task(const WholeBodyLifter& body, const WholeBody
 
   task.output_names = output_names(task.exo);
   add_stages(shared, o, task);
-  pb.state_scale.assign(2 * kDofs, 1.0);
-  for (int i = kDofs; i < 2 * kDofs; ++i) pb.state_scale[i] = 3.0;
+  pb.state_scale.assign(kStates, 1.0);
+  for (int i = kHinges; i < kStates; ++i) pb.state_scale[i] = 3.0;
   for (const auto& [name, v] : task.exo.design_values())
     if (v->optimise) task.guess.parameters.push_back(v->value);
   body_guess(*shared, o, pb.nu(), task.guess);

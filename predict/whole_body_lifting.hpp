@@ -25,12 +25,18 @@
 ///
 /// Feet: flat on the ground for the whole lift, the foot's heel contact
 /// point held in x and z and its toe contact point in z (markers
-/// RHEEL_CONTACT, RTOE_CONTACT; 3 independent rows, at their positions in
-/// the upright pose q = 0) by constrained forward dynamics
-/// (model/constrained_dynamics.hpp) with Baumgarte stabilisation (ω = 20/s,
-/// as walking). Path constraints at every node: heel and toe normal forces
-/// ≥ 0 — which is the centre of pressure between heel and toe, inside the
-/// foot — and |Fx| ≤ μ·Fz (friction cone).
+/// RHEEL_CONTACT, RTOE_CONTACT; at their positions in the upright pose
+/// q = 0). The feet close the kinematic loop, so the pelvis (root_tx,
+/// root_tz, root_tilt) follows from the legs' angles: the task's states are
+/// the 9 hinges' angles and rates (model DoFs 3–11 in model order,
+/// `Problem::state_names`), and the pelvis pose and rates are computed from
+/// them in closed form at every evaluation (coordinate partitioning, Wehage
+/// & Haug 1982), so every state has the foot exactly on its points. The
+/// accelerations and the ground's forces are those of constrained forward
+/// dynamics of the 12-DoF body (model/constrained_dynamics.hpp). Path
+/// constraints at every node: heel and toe normal forces ≥ 0 — which is the
+/// centre of pressure between heel and toe, inside the foot — and
+/// |Fx| ≤ μ·Fz (friction cone).
 ///
 /// Stages: bend (from upright rest, q = 0 and q̇ = 0, until the grip point —
 /// the hand's centre of mass — is on the box handle), pause (the grip stays
@@ -55,7 +61,9 @@
 /// lumbar_extension_moment_Nm, grip_x_m, grip_z_m; the ground's force on
 /// the foot: heel_fx_N, heel_fz_N, toe_fz_N, grf_x_N, grf_z_N (world x, z)
 /// and the centre of pressure cop_x_m (forward of the heel contact point, on
-/// the ground; between 0 and the toe point: inside the foot); the device
+/// the ground; between 0 and the toe point: inside the foot); the pelvis
+/// pose root_tx_m, root_tz_m (from its upright place) and root_tilt_rad
+/// (forward pitch positive, as the model's root_tilt); the device
 /// outputs (devices/device_outputs.hpp); per exo segment its interaction
 /// wrench on the human at its attachment, `<segment>_fx_N`, `_fz_N` (world),
 /// `_my_Nm` (world y), and the same force in the body's axes: `_normal_N`

@@ -4,10 +4,12 @@
 // themselves are benchmarks: bench/results/ocp_solves.md.)
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.hpp"
 #include "devices/catalogue.hpp"
+#include "model/constrained_dynamics.hpp"
 #include "model/fullbody_template.hpp"
 #include "model/kinematics.hpp"
 #include "model/muscle_set.hpp"
@@ -74,6 +76,69 @@ TEST(WholeBodyLifter, OptionsNameTheBadValueAndTheDevicesThatFit) {
   }
 }
 
+int output_index(const LiftingTask& t, const std::string& name) {
+  const auto it = std::find(t.output_names.begin(), t.output_names.end(), name);
+  EXPECT_NE(it, t.output_names.end()) << name;
+  return static_cast<int>(it - t.output_names.begin());
+}
+
+/// The states are the hinges' (the pelvis follows the feet): the task's
+/// dynamics must be the constrained dynamics of the whole 12-DoF body with
+/// the foot held. Checked against constrained_forward_dynamics of the full
+/// model at a moving state of the guess, with the pelvis pose from the
+/// outputs and its rates by central differences of that pose along the
+/// hinges' rates (error O(h²) ≈ 1e-10; 1e-5 rad/s² leaves room for the
+/// differences' rounding, far below a wrong pelvis rate's effect, ~0.1).
+TEST(WholeBodyLifter, DynamicsAreTheFullBodysWithTheFootHeld) {
+  const WholeBodyLifter b = study_lifter();
+  WholeBodyLiftingOptions o;
+  o.lifting.intervals = {4, 3, 4};
+  const LiftingTask t = whole_body_lifting_task(b, o);
+  const ocp::Stage& bend = t.problem.stages[0];
+  const size_t k = t.guess.sample_time.size() / 6;  // mid-bend: moving
+  const std::vector<double> x = t.guess.sample_states[k], u = t.guess.sample_controls[k];
+  ASSERT_GT(std::abs(x[9]), 0.1);
+  const int tx = output_index(t, "root_tx_m");
+  auto root = [&](double h) {  // pelvis x, z, tilt at the hinge angles moved by h × their rates
+    std::vector<double> xs = x, out(bend.outputs.dim());
+    for (int j = 0; j < 9; ++j) xs[j] += h * x[9 + j];
+    bend.outputs(0.0, xs.data(), u.data(), nullptr, out.data());
+    return Eigen::Vector3d(out[tx], out[tx + 1], out[tx + 2]);
+  };
+  const Model& m = b.reduced.model;
+  VecX<double> q(12), qd(12), tau = VecX<double>::Zero(12);
+  const double h = 1e-5;
+  const Eigen::Vector3d r0 = root(0), rd = (root(h) - root(-h)) / (2 * h);
+  for (int i = 0; i < 3; ++i) {
+    q[i] = r0[i];
+    qd[i] = rd[i];
+  }
+  for (int j = 0; j < 9; ++j) {
+    q[3 + j] = x[j];
+    qd[3 + j] = x[9 + j];
+  }
+  add_drive_torques(
+      b.drives, b.muscles, static_cast<const double*>(nullptr), [&](size_t i) { return u[i]; }, q, qd, tau);
+  // The held points: heel (x, z) and toe (z) where they are upright.
+  DataTpl<double> data(m);
+  forward_kinematics(m, data, VecX<double>(VecX<double>::Zero(12)));
+  const std::vector<Constraint> feet = {
+      point_constraint<double>("heel", b.foot_body, b.heel, point_position(data, b.foot_body, b.heel),
+                               {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitZ()}),
+      point_constraint<double>("toe", b.foot_body, b.toe, point_position(data, b.foot_body, b.toe),
+                               {Eigen::Vector3d::UnitZ()})};
+  ConstraintData cd(m, feet);
+  constrained_forward_dynamics(m, data, cd, feet, q, qd, tau);
+  EXPECT_LT(cd.position.norm(), 1e-12);  // the outputs' pelvis puts the foot on its points
+  EXPECT_LT(cd.velocity.norm(), 1e-8);   // and moves it with the hinges
+  std::vector<double> xdot(18);
+  bend.dynamics(0.0, x.data(), u.data(), nullptr, xdot.data());
+  for (int j = 0; j < 9; ++j) {
+    EXPECT_EQ(xdot[j], x[9 + j]);
+    EXPECT_NEAR(xdot[9 + j], data.qdd[3 + j], 1e-5) << t.problem.state_names[j];
+  }
+}
+
 /// The guess the solves start from: the grasp pose puts the grip on the
 /// handle with the feet flat and the centre of mass over the foot, and its
 /// activations hold the pause statically (the pause's velocities are fixed
@@ -85,7 +150,7 @@ TEST(WholeBodyLifter, GuessHoldsTheGraspPoseWithTheFeetFlat) {
   o.lifting.intervals = {4, 3, 4};
   const LiftingTask t = whole_body_lifting_task(b, o);
   const Problem& pb = t.problem;
-  ASSERT_EQ(pb.nx(), 24);
+  ASSERT_EQ(pb.nx(), 18);  // the hinges' angles and rates: the pelvis follows the feet
   ASSERT_EQ(pb.nu(), 18);
   for (const auto& st : pb.stages) EXPECT_TRUE(st.stiff);  // SDIRK2 (see the task)
   const auto& g = t.guess;
@@ -96,9 +161,9 @@ TEST(WholeBodyLifter, GuessHoldsTheGraspPoseWithTheFeetFlat) {
     if (!pause) continue;
     ++pause_samples;
     const std::vector<double>& x = g.sample_states[k];
-    std::vector<double> xdot(24), grip(2), feet(4);
+    std::vector<double> xdot(18), grip(2), feet(4), out(pb.stages[1].outputs.dim());
     pb.stages[1].dynamics(time, x.data(), g.sample_controls[k].data(), nullptr, xdot.data());
-    for (int i = 12; i < 24; ++i) EXPECT_NEAR(xdot[i], 0.0, 1e-6) << pb.state_names[i];  // held statically
+    for (int i = 9; i < 18; ++i) EXPECT_NEAR(xdot[i], 0.0, 1e-6) << pb.state_names[i];  // held statically
     pb.stages[1].path.back().g(time, x.data(), g.sample_controls[k].data(), nullptr, grip.data());
     EXPECT_NEAR(grip[0], 0.0, 1e-6);  // grip on the handle
     EXPECT_NEAR(grip[1], 0.0, 1e-6);
@@ -106,7 +171,8 @@ TEST(WholeBodyLifter, GuessHoldsTheGraspPoseWithTheFeetFlat) {
     EXPECT_GT(feet[0], 0.0);  // heel and toe both pressed: the centre of pressure inside the foot
     EXPECT_GT(feet[1], 0.0);
     // Bent mostly at the hip, as the study's subjects (pelvis 1.25, lumbar 0.4 rad in data/lifting2017/id).
-    EXPECT_GT(x[b.root_pitch], 0.6);
+    pb.stages[1].outputs(time, x.data(), g.sample_controls[k].data(), nullptr, out.data());
+    EXPECT_GT(out[output_index(t, "root_tilt_rad")], 0.6);
   }
   EXPECT_GT(pause_samples, 3);
 }
