@@ -4,6 +4,12 @@
 // Solve_Succeeded), objective, solver_wall_s; the label is the final status.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
 #include "model/fullbody_template.hpp"
 #include "model/muscle_set.hpp"
 #include "ocp/examples.hpp"
@@ -88,10 +94,88 @@ void BM_PlanarBody12SquatToStandBlockSr1(benchmark::State& st) {
 }
 BENCHMARK(BM_PlanarBody12SquatToStandBlockSr1)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
+/// Stoop 1's inverse kinematics (data/lifting2017/ik: time, then the RBDL
+/// model's 18 coordinates; PROVENANCE.md there) mapped onto the whole-body
+/// lifter's angles: pelvis tilt (column 3), hip (4, extension positive: −),
+/// knee (5), ankle (6), lumbar (10), thoracic (11), shoulder (13, the arm
+/// reaching forward is negative there: −) [rad]. Angle offsets between the
+/// two models' upright poses are kept (both are 0 at their own upright).
+struct MeasuredStoop {
+  std::vector<double> time;
+  std::vector<std::vector<double>> angle;  ///< per row: tilt, hip, knee, ankle, lumbar, thoracic, shoulder
+};
+const char* const kStoopAngles[] = {"root_tilt",      "hip_flexion",      "knee_flexion",    "ankle_flexion",
+                                    "lumbar_flexion", "thoracic_flexion", "shoulder_flexion"};
+MeasuredStoop measured_stoop1() {
+  std::ifstream in(std::string(BODYTWIN_DATA_DIR) + "/lifting2017/ik/qIK_stoop1_2D.csv");
+  MeasuredStoop m;
+  std::string line;
+  const int column[7] = {3, 4, 5, 6, 10, 11, 13};
+  const double sign[7] = {1, -1, 1, 1, 1, 1, -1};
+  while (std::getline(in, line)) {
+    std::vector<double> v;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) v.push_back(std::stod(cell));
+    m.time.push_back(v.at(0));
+    std::vector<double> a(7);
+    for (int k = 0; k < 7; ++k) a[k] = sign[k] * v.at(column[k]);
+    m.angle.push_back(a);
+  }
+  return m;
+}
+
+/// RMS over the measured frames inside the predicted motion's time span
+/// (both start upright at t = 0) of predicted − measured angle [deg], as
+/// counters rms_<dof>_deg; the predicted angle is linear between nodes.
+void report_angle_rms(benchmark::State& st, const bodytwin::predict::LiftingTask& task, const Solution& sol) {
+  const MeasuredStoop m = measured_stoop1();
+  std::vector<double> t;
+  std::vector<std::vector<double>> pred;
+  const auto& pb = task.problem;
+  auto column = [&](const std::string& name, bool& is_output) {
+    for (size_t i = 0; i < pb.state_names.size(); ++i)
+      if (pb.state_names[i] == name) return (is_output = false, static_cast<int>(i));
+    const std::string out = name + "_rad";
+    for (size_t i = 0; i < task.output_names.size(); ++i)
+      if (task.output_names[i] == out) return (is_output = true, static_cast<int>(i));
+    return (is_output = false, -1);
+  };
+  for (const auto& stage : sol.stages)
+    for (size_t n = 0; n < stage.time.size(); ++n) {
+      std::vector<double> a;
+      for (const char* name : kStoopAngles) {
+        bool out = false;
+        const int c = column(name, out);
+        a.push_back(c < 0 ? NAN : out ? stage.outputs[n][c] : stage.states[n][c]);
+      }
+      t.push_back(stage.time[n]);
+      pred.push_back(a);
+    }
+  if (t.size() < 2) return;
+  for (int k = 0; k < 7; ++k) {
+    double sum = 0;
+    int frames = 0;
+    size_t j = 0;
+    for (size_t f = 0; f < m.time.size(); ++f) {
+      const double tf = m.time[f];
+      if (tf > t.back()) break;
+      while (j + 2 < t.size() && t[j + 1] < tf) ++j;
+      const double w = t[j + 1] > t[j] ? (tf - t[j]) / (t[j + 1] - t[j]) : 0.0;
+      const double e = (1 - w) * pred[j][k] + w * pred[j + 1][k] - m.angle[f][k];
+      sum += e * e;
+      ++frames;
+    }
+    st.counters[std::string("rms_") + kStoopAngles[k] + "_deg"] = std::sqrt(sum / frames) * 180 / M_PI;
+  }
+}
+
 /// The whole-body stoop lift of predict/whole_body_lifting.hpp without exo on
 /// the study's grid (15/12/15; its stages are stiff: SDIRK2, here 2 sub-steps
 /// per interval), the study's subject (1.73 m, 81.68 kg), from the task's
-/// guess, L-BFGS, IPOPT tol 1e-6, at most 3000 iterations or 600 s.
+/// guess, with the task's solver settings (whole_body_solver_options: block
+/// SR1), IPOPT tol 1e-6, at most 3000 iterations or 1800 s. Counters beside report()'s: peak lumbar extension [N·m]
+/// (the study's inverse dynamics: 199.6 / 199.5 / 199.1 N·m) and the RMS of the angles against stoop 1's inverse
+/// kinematics (report_angle_rms).
 void BM_WholeBodyStoopLiftNoExo(benchmark::State& st) {
   bodytwin::FullBodyMuscleOptions mo;
   mo.mass_kg = 81.68;
@@ -99,13 +183,14 @@ void BM_WholeBodyStoopLiftNoExo(benchmark::State& st) {
   const auto body = bodytwin::predict::make_whole_body_lifter(
       bodytwin::build_fullbody_model(bodytwin::generic_dimensions(1.73, 81.68)), bodytwin::fullbody_muscle_set(mo));
   const auto task = bodytwin::predict::whole_body_lifting_task(body, bodytwin::predict::WholeBodyLiftingOptions());
-  SolverOptions so;
+  SolverOptions so = bodytwin::predict::whole_body_solver_options(SolverOptions());
   so.tolerance = so.constraint_tolerance = 1e-6;
-  so.integrator.substeps = 2;
-  so.max_wall_time = 600;
+  so.max_wall_time = 1800;
   Solution sol;
   for (auto _ : st) sol = solve(task.problem, so, task.guess);
   report(st, sol);
+  st.counters["peak_lumbar_extension_Nm"] = bodytwin::predict::lifting_report(task, sol).peak_lumbar_extension;
+  report_angle_rms(st, task, sol);
 }
 BENCHMARK(BM_WholeBodyStoopLiftNoExo)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 

@@ -128,6 +128,7 @@ LiftingStudySummary run_lifting_study(const Model& subject, const MuscleSet& mus
   }
   const std::string dir = dir_in.empty() || dir_in.back() == '/' ? dir_in : dir_in + "/";
   const LiftingOptions& lo = whole ? o.whole_body.lifting : o.lifting;
+  const SolverOptions solver = whole ? whole_body_solver_options(o.solver) : o.solver;
   const std::string exo_name = o.device.type;
   const Exoskeleton device = build_exoskeleton({o.device}, *lifter.model, "lifting");
   nlohmann::json design, summary;
@@ -138,7 +139,7 @@ LiftingStudySummary run_lifting_study(const Model& subject, const MuscleSet& mus
     report(log, "solving lifting " + (with_exo ? "with the " + exo_name : std::string("without exo")));
     tasks.push_back(lifter.task(with_exo ? device : Exoskeleton{}));
     const LiftingTask& task = tasks.back();
-    sols.push_back(solve_case(task.problem, o.solver, task.guess, nullptr, dir, tag, log));
+    sols.push_back(solve_case(task.problem, solver, task.guess, nullptr, dir, tag, log));
     const Solution& sol = sols.back();
     const LiftingReport r = lifting_report(task, sol);
     summary[tag] = report_json(r);

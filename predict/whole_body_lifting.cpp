@@ -528,16 +528,19 @@ void add_stages(const std::shared_ptr<BodyShared>& shared, const WholeBodyLiftin
     for (auto& c : st.path) c.at_first_node = k == 0 || (k == 2 && c.name != power.name);
     st.x_lower = xl;
     st.x_upper = xu;
-    if (k == 1) {  // pause: the hands hold the box, which rests on the floor, so the body is still
+    if (k == 1)  // pause: the hands hold the box, which rests on the floor, so the body is still
       for (int i = kHinges; i < kStates; ++i) st.x_lower[i] = st.x_upper[i] = 0.0;
-      st.path.push_back(
-          PathConstraint{"grip on handle", NodeFunction(2, GripOnHandle<BodyShared>{shared}), {0, 0}, {0, 0}});
-    }
     st.u_lower = ul;
     st.u_upper = uu;
     pb.stages.push_back(st);
   }
-  // (The grip reaches the handle at the bend's end: the pause's path constraint at its node 0, the same state.)
+  // The grip reaches the handle at the bend's end (the pause's first node, the
+  // same state). Only there: with the velocities 0 at every node of the pause
+  // the body stays where it is, so the grip at a later node would repeat
+  // this one up to the interval's tiny motion — a nearly dependent row whose
+  // multiplier IPOPT cannot settle (dual infeasibility stalls at ~10).
+  pb.point_constraints.push_back(
+      PointConstraint{"grip on handle", 1, 0, NodeFunction(2, GripOnHandle<BodyShared>{shared}), {0, 0}, {0, 0}});
   // Upright rest at the start; at the end too, the arm holding the box where it is.
   std::vector<double> rest(kStates, 0.0), end_lo = rest, end_hi = rest;
   for (int k = 6; k < kHinges; ++k) {
@@ -604,6 +607,12 @@ LiftingTask whole_body_lifting_task(const WholeBodyLifter& body, const WholeBody
     if (v->optimise) task.guess.parameters.push_back(v->value);
   body_guess(*shared, o, pb.nu(), task.guess);
   return task;
+}
+
+SolverOptions whole_body_solver_options(SolverOptions base) {
+  base.hessian = HessianApproximation::BlockSr1;
+  base.integrator.substeps = 2;
+  return base;
 }
 
 WholeBodyLiftingReport whole_body_lifting_report(const LiftingTask& task, const Solution& sol) {

@@ -39,8 +39,9 @@
 /// |Fx| ≤ μ·Fz (friction cone).
 ///
 /// Stages: bend (from upright rest, q = 0 and q̇ = 0, until the grip point —
-/// the hand's centre of mass — is on the box handle), pause (the grip stays
-/// on the handle and the body is still: the box rests on the floor), lift
+/// the hand's centre of mass — is on the box handle: a point constraint at
+/// the pause's first node), pause (the body is still, q̇ = 0 at every node,
+/// so the grip stays on the handle: the box rests on the floor), lift
 /// (the box's mass and inertia added to the hand at the grip point — the
 /// hand–box constraint of a rigidly held box; its centre is put at the grip,
 /// as in the spine lifter — until upright rest again: every DoF but the arm's
@@ -141,6 +142,14 @@ struct WholeBodyLiftingOptions {
 /// InputError for bad options or a device with a compliant cuff.
 LiftingTask whole_body_lifting_task(const WholeBodyLifter& body, const WholeBodyLiftingOptions& options,
                                     const Exoskeleton& exo = {});
+
+/// `base` with the settings the whole-body task is solved with: the block
+/// SR1 Hessian (HessianApproximation::BlockSr1: one quasi-Newton block per
+/// shooting interval and constraint) and 2 SDIRK2 sub-steps per interval.
+/// Why: IPOPT's L-BFGS reaches the same objective (to 1e-4) but not the
+/// tolerance 1e-6 in 2500 iterations; block SR1 converges from the task's
+/// guess (bench/results/ocp_solves.md).
+SolverOptions whole_body_solver_options(SolverOptions base);
 
 /// Per-node figures of a solved whole-body task beyond LiftingReport's.
 struct WholeBodyLiftingReport {

@@ -164,7 +164,8 @@ TEST(WholeBodyLifter, GuessHoldsTheGraspPoseWithTheFeetFlat) {
     std::vector<double> xdot(18), grip(2), feet(4), out(pb.stages[1].outputs.dim());
     pb.stages[1].dynamics(time, x.data(), g.sample_controls[k].data(), nullptr, xdot.data());
     for (int i = 9; i < 18; ++i) EXPECT_NEAR(xdot[i], 0.0, 1e-6) << pb.state_names[i];  // held statically
-    pb.stages[1].path.back().g(time, x.data(), g.sample_controls[k].data(), nullptr, grip.data());
+    ASSERT_EQ(pb.point_constraints.size(), 1u);  // the grip, at the pause's first node
+    pb.point_constraints[0].g(time, x.data(), g.sample_controls[k].data(), nullptr, grip.data());
     EXPECT_NEAR(grip[0], 0.0, 1e-6);  // grip on the handle
     EXPECT_NEAR(grip[1], 0.0, 1e-6);
     pb.stages[1].path[0].g(time, x.data(), g.sample_controls[k].data(), nullptr, feet.data());
