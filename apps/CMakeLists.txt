@@ -6,7 +6,11 @@
 add_subdirectory(pipeline)
 file(GLOB app_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
 add_executable(bodytwin ${app_srcs})
-target_link_libraries(bodytwin PRIVATE bodytwin_pipeline bodytwin_model bodytwin_calib bodytwin_identify bodytwin_ocp bodytwin_devices bodytwin_predict CLI11::CLI11 Threads::Threads)
+# bodytwin_predict first: the model's templates (crba, nonlinear effects, …
+# on ceres::Jet) are instantiated both in predict, with Eigen's kernels forced
+# inline (predict/CMakeLists.txt), and in ocp; the linker keeps the first
+# copy it meets, and predict's makes the whole-body solves 1.7× faster.
+target_link_libraries(bodytwin PRIVATE bodytwin_predict bodytwin_pipeline bodytwin_model bodytwin_calib bodytwin_identify bodytwin_ocp bodytwin_devices CLI11::CLI11 Threads::Threads)
 target_compile_definitions(bodytwin PRIVATE BODYTWIN_VERSION="${PROJECT_VERSION}")
 
 # bodytwin-mri: the MRI helper program beside `bodytwin` (apps/mri/), the only

@@ -9,7 +9,7 @@ bodytwin_test_suite(test_devices devices DEPS bodytwin_devices)
 bodytwin_test_suite(test_predict predict DEPS bodytwin_predict
   ONE_PROCESS OcpLifting LiftingTracking
   FIRST OcpWalking.NoExoWalk* OcpLiftingCuff.*Converges*)
-bodytwin_test_suite(test_apps apps DEPS bodytwin_model bodytwin_pipeline
+bodytwin_test_suite(test_apps apps DEPS bodytwin_predict bodytwin_model bodytwin_pipeline  # predict first: apps/CMakeLists.txt
   ONE_PROCESS ReportInBrowser PipelineRunExo
   FIRST CliOptimizeExo.CoarseWalk* PipelineExoskeleton.IsOptimizeExo* Batch.Slurm*)
 
