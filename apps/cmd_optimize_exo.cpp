@@ -169,8 +169,8 @@ void setup(CLI::App& app) {
       ->check(CLI::IsMember(device_names));
   c->add_option("--model-detail", o->model_detail,
                 "lifting: spine (lumbar and thoracic only, pelvis locked: fast; back-spring, also with "
-                "--attachment compliant) or whole-body (experimental, does not converge yet: the study's 12 "
-                "sagittal DoFs, feet on the ground, 18 muscles; hip-motor, hip-spring, back-spring)")
+                "--attachment compliant) or whole-body (the study's 12 sagittal DoFs, feet on the ground, 18 "
+                "muscles; hip-motor, hip-spring, back-spring; about 2-6 min per solve at 15,12,15)")
       ->check(CLI::IsMember({"whole-body", "spine"}))
       ->capture_default_str();
   c->add_option("--box-mass", o->box_mass, "box mass [kg], 0 to 100")->capture_default_str();
