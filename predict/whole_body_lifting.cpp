@@ -11,154 +11,23 @@
 #include "model/kinematics.hpp"
 #include "model/rnea.hpp"
 #include "predict/grip_on_handle.hpp"
+#include "predict/whole_body_work.hpp"
 
 namespace bodytwin::predict {
 
 using namespace devices;
 using namespace ocp;
+using namespace whole_body;
 
 namespace {
 
-constexpr int kHinges = 9;
-constexpr int kRoot = 3;  ///< root_tx, root_tz, root_tilt: the model's DoFs 0–2, set by the feet
-constexpr int kDofs = kRoot + kHinges;
-constexpr int kStates = 2 * kHinges;  ///< x = [q; q̇] of the hinges (model DoFs 3–11, in model order)
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-/// Hinges of the lumped left/right limbs (the others are the spine's).
 /// Weight of a motor's (τ/τ_max)² in the effort, beside the muscles' a²: small
 /// (a motor at its limit costs what a muscle at 3 % activation does), so the
 /// optimum is the muscles' as the study's, but unique (without it a motor's
 /// torque is free wherever it does not change the activations).
 constexpr double kMotorWeight = 1e-3;
+/// Hinges of the lumped left/right limbs (the others are the spine's).
 constexpr bool kLumped[kHinges] = {true, true, true, false, false, false, true, true, true};
-
-/// Foot flat: heel x, heel z, toe z held at their upright positions (world).
-template <typename T>
-std::vector<ConstraintTpl<T>> foot_set(const WholeBodyLifter& b, const Eigen::Vector3d& heel0,
-                                       const Eigen::Vector3d& toe0) {
-  return {
-      point_constraint<T>("heel", b.foot_body, Vec3<T>(b.heel.cast<T>()), Vec3<T>(heel0.cast<T>()),
-                          {Vec3<T>::UnitX(), Vec3<T>::UnitZ()}),
-      point_constraint<T>("toe", b.foot_body, Vec3<T>(b.toe.cast<T>()), Vec3<T>(toe0.cast<T>()), {Vec3<T>::UnitZ()})};
-}
-
-template <typename T>
-struct BodyWork {
-  BodyWork(const ModelTpl<T>& m, std::vector<ConstraintTpl<T>> c)
-      : model(m), data(model), set(std::move(c)), q(m.nv()), qd(m.nv()), tau(m.nv()), x_full(2 * m.nv()) {
-    // In a vector: moving the workspace must not copy the Eigen factorisations,
-    // whose `m_info` is uninitialised until the first compute() (UBSan: invalid enum load).
-    cds.reserve(1);
-    cds.emplace_back(model, set);
-  }
-  ConstraintDataTpl<T>& cd() { return cds[0]; }
-  ModelTpl<T> model;
-  DataTpl<T> data;
-  std::vector<ConstraintTpl<T>> set;
-  std::vector<ConstraintDataTpl<T>> cds;
-  VecX<T> q, qd, tau;
-  VecX<T> x_full;                                      ///< [q; q̇] of all 12 DoFs
-  std::array<std::vector<SpatialInertia<T>>, 2> base;  ///< human inertias without / with the box
-};
-
-/// The held foot pose and where the pelvis is at root = 0 (close_loop).
-struct FootHold {
-  Eigen::Matrix3d R;         ///< foot axes in world (upright, q = 0)
-  Eigen::Vector3d p;         ///< [m] foot origin in world (upright)
-  Eigen::Vector3d pelvis0;   ///< [m] pelvis origin in world at root_tx = root_tz = root_tilt = 0
-  double tilt_axis_y = 1.0;  ///< y component of root_tilt's axis (±1: a pitch)
-};
-
-struct BodyShared {
-  WholeBodyLifter body;
-  Exoskeleton exo;
-  Eigen::Vector3d heel0, toe0;  ///< [m, world] held contact points
-  Eigen::Vector3d handle;       ///< [m, world]
-  double friction = 0.8;
-  FootHold hold;
-  PerScalar<BodyWork> work;
-  template <typename T>
-  void load_positions(BodyWork<T>& w, const T* x) const;  ///< for GripOnHandle
-};
-
-/// The feet close the kinematic loop: with the hinge angles (and rates) in
-/// w.q (w.qd), sets the root's three coordinates (and rates) that keep the
-/// foot at its held pose (coordinate partitioning, Wehage & Haug 1982: the
-/// hinges are the independent coordinates, the root the dependent ones). So
-/// the states are only the hinges', every state has the feet exactly on
-/// their points, and no constraint drifts (no Baumgarte term is needed).
-/// Closed form (planar chain): at root = 0 the pelvis is unrotated at
-/// pelvis0, so the foot's pose there is its pose relative to the pelvis; the
-/// pelvis pose is the held foot pose times its inverse. The rates: with the
-/// root's at 0 the foot moves with the hinges' spatial velocity V (world,
-/// [ω; v] at the origin); the root's prismatic x, z (along world x, z) and
-/// the tilt about the pelvis origin p ([a; p × a]) must cancel it. Leaves
-/// w.data's kinematics at root = 0 (its callers' dynamics run their own).
-template <typename T>
-void close_loop(const BodyShared& s, BodyWork<T>& w, bool rates) {
-  using std::atan2;
-  const WholeBodyLifter& b = s.body;
-  const FootHold& h = s.hold;
-  for (int i = 0; i < kRoot; ++i) w.q[i] = w.qd[i] = T(0);
-  forward_kinematics(w.model, w.data, w.q);
-  const Transform<T>& X = w.data.X_0[b.foot_body];
-  const Mat3<T> R = h.R.cast<T>() * X.E;  // held foot axes × (foot axes in the pelvis)ᵀ
-  const Vec3<T> p = h.p.cast<T>() - R * (X.r - h.pelvis0.cast<T>());
-  w.q[b.root_pitch] = T(h.tilt_axis_y) * atan2(R(0, 2), R(0, 0));  // R = R_y(tilt)
-  w.q[b.root_x] = p.x() - T(h.pelvis0.x());
-  w.q[b.root_z] = p.z() - T(h.pelvis0.z());
-  if (!rates) return;
-  forward_kinematics(w.model, w.data, w.q, w.qd);  // root rates 0: the foot moves with the hinges
-  const Vec6<T> V = w.data.X_0[b.foot_body].apply_inverse(w.data.v[b.foot_body]);  // world, at the origin
-  const T tilt_rate = -V[1] / T(h.tilt_axis_y);
-  w.qd[b.root_pitch] = tilt_rate;
-  // p × a with a = (0, a_y, 0): (−a_y p_z, 0, a_y p_x).
-  w.qd[b.root_x] = -(V[3] - tilt_rate * T(h.tilt_axis_y) * p.z());
-  w.qd[b.root_z] = -(V[5] + tilt_rate * T(h.tilt_axis_y) * p.x());
-}
-
-/// The hinges' angles (and rates) from the state, then close_loop.
-template <typename T>
-void load_hinges(const BodyShared& s, BodyWork<T>& w, const T* x, bool rates) {
-  for (int j = 0; j < kHinges; ++j) {
-    w.q[kRoot + j] = x[j];
-    w.qd[kRoot + j] = rates ? x[kHinges + j] : T(0);
-  }
-  close_loop(s, w, rates);
-}
-
-template <typename T>
-void BodyShared::load_positions(BodyWork<T>& w, const T* x) const {
-  load_hinges(*this, w, x, false);
-}
-
-/// Constrained forward dynamics of the loaded state; false where it has none
-/// (a diverged trial point of the integration: the mass matrix of huge
-/// coordinates is not numerically positive definite), for the caller to
-/// report NaN, which the integrator treats as a failed evaluation.
-template <typename T>
-bool accelerations(const BodyShared& s, BodyWork<T>& w) {
-  try {
-    constrained_forward_dynamics(w.model, w.data, w.cd(), w.set, w.q, w.qd, w.tau);
-    return true;
-  } catch (const NumericalError&) {
-    return false;
-  }
-}
-
-/// Loads q, q̇ (load_hinges) and the muscle generalized forces (and the
-/// device's with `with_exo`). False for a non-finite state or control.
-template <typename T>
-bool load_state(const BodyShared& s, BodyWork<T>& w, int box, const T* x, const T* u, const T* p, bool with_exo) {
-  for (int i = 0; i < kStates; ++i)
-    if (!std::isfinite(scalar_value(x[i]))) return false;
-  apply_segment_inertias(s.exo, w.base[box], p, w.model);
-  load_hinges(s, w, x, true);
-  w.x_full << w.q, w.qd;
-  if (!load_driven_state(s.body.drives, s.body.muscles, kDofs, w.x_full.data(), u, p, w.q, w.qd, w.tau)) return false;
-  if (with_exo) add_exo_torques(s.exo, p, u, w.q, w.qd, w.tau);
-  return true;
-}
 
 struct BodyOde {
   std::shared_ptr<BodyShared> s;
@@ -269,119 +138,6 @@ struct BodyOutputs {
     }
   }
 };
-
-/// The grasp pose of the guess: nearest to a stoop posture (hip 1.0, knee
-/// 0.15, lumbar 0.45, thoracic 0.2, shoulder 0.9 rad: bent mostly at the hip,
-/// as the study's subjects) with the grip on the handle, the feet flat and
-/// the centre of mass over the middle of the foot, where a person balances
-/// it (minimum-norm Gauss–Newton steps on the hinges; close_loop places the root).
-VecX<double> grasp_pose(BodyWork<double>& w, const BodyShared& s) {
-  const WholeBodyLifter& b = s.body;
-  w.model.I = w.base[0];
-  w.q.setZero();
-  const double nominal[kHinges] = {1.0, 0.15, 0.0, 0.45, 0.2, 0.0, 0.9, 0.1, 0.0};
-  for (int k = 0; k < kHinges; ++k) w.q[b.hinge[k]] = nominal[k];
-  const double balance_x = s.heel0.x() + 0.5 * (s.toe0.x() - s.heel0.x());
-  auto residual = [&]() {
-    close_loop(s, w, false);
-    forward_kinematics(w.model, w.data, w.q);
-    const Eigen::Vector3d g = point_position(w.data, b.hand_body, b.grip);
-    const Eigen::Vector3d c = center_of_mass(w.model, w.data);
-    return Eigen::Vector3d(g.x() - s.handle.x(), g.z() - s.handle.z(), c.x() - balance_x);
-  };
-  for (int it = 0; it < 60; ++it) {
-    const Eigen::Vector3d r = residual();
-    if (r.norm() < 1e-9) break;
-    Eigen::Matrix<double, 3, kHinges> J;
-    for (int k = 0; k < kHinges; ++k) {
-      const VecX<double> q = w.q;
-      w.q[b.hinge[k]] += 1e-6;
-      J.col(k) = (residual() - r) / 1e-6;
-      w.q = q;
-    }
-    const Eigen::Matrix<double, kHinges, 1> step = J.transpose() * (J * J.transpose()).ldlt().solve(-r);
-    const double scale = std::min(1.0, 0.2 / std::max(1e-12, step.cwiseAbs().maxCoeff()));
-    for (int k = 0; k < kHinges; ++k) w.q[b.hinge[k]] += scale * step[k];
-  }
-  close_loop(s, w, false);
-  return w.q;
-}
-
-/// Activations that move the body along (q, q̇, q̈) with the feet held: the
-/// ground's 3 forces take the root rows of the inverse dynamics, the hinges
-/// the rest, each split into its agonist (clamped to [0, 1]).
-std::vector<double> path_activations(BodyShared& s, BodyWork<double>& w, int box, const VecX<double>& q,
-                                     const VecX<double>& qd, const VecX<double>& qdd, const double* p, int nu) {
-  const WholeBodyLifter& b = s.body;
-  std::vector<double> x(kStates, 0.0), u(nu, 0.0);
-  for (int j = 0; j < kHinges; ++j) {
-    x[j] = q[kRoot + j];
-    x[kHinges + j] = qd[kRoot + j];
-  }
-  load_state(s, w, box, x.data(), u.data(), p, true);  // muscle torques at zero activation, exo torques
-  const VecX<double> tau0 = w.tau;
-  const VecX<double> need_all = rnea(w.model, w.data, w.q, w.qd, qdd) - tau0;  // muscles + ground
-  accelerations(s, w);                                                         // fills the constraint Jacobian G
-  const MatX<double>& G = w.cd().G;
-  const std::array<int, 3> root{b.root_x, b.root_z, b.root_pitch};
-  Eigen::Matrix3d Gr;
-  Eigen::Vector3d gr;
-  for (int j = 0; j < 3; ++j) {
-    gr[j] = need_all[root[j]];
-    for (int r = 0; r < 3; ++r) Gr(r, j) = G(r, root[j]);
-  }
-  const Eigen::Vector3d lambda = Gr.transpose().colPivHouseholderQr().solve(gr);
-  const VecX<double> need = need_all - G.transpose() * lambda;
-  for (size_t m = 0; m < b.drives.size(); ++m) {
-    const MuscleDrive& d = b.drives[m];
-    const TorqueMuscle& mu = b.muscles.muscles[d.muscle];
-    const double full =
-        d.gain * (mu.joint_torque(q[d.dof], qd[d.dof], 1.0) - mu.joint_torque(q[d.dof], qd[d.dof], 0.0));
-    u[m] = std::clamp(need[d.dof] / full, 0.0, 1.0);
-  }
-  return u;
-}
-
-/// Initial guess: a smooth joint-space path upright → grasp pose (bend),
-/// held (pause), back (lift), the root placing the feet on their points at
-/// every sample (close_loop), velocities and accelerations by finite differences, and
-/// the activations of that motion (path_activations): close to a trajectory
-/// of the dynamics, so the shooting intervals start near continuity.
-void body_guess(BodyShared& s, const WholeBodyLiftingOptions& o, int nu, InitialGuess& guess) {
-  BodyWork<double>& w = s.work.d;
-  const VecX<double> grasp = grasp_pose(w, s);
-  const int per_stage = 10;
-  const std::vector<double> p = guess.parameters;
-  const double* pp = p.empty() ? nullptr : p.data();
-  auto pose = [&](int stage, double r) {
-    r = std::clamp(r, 0.0, 1.0);
-    const double f = stage == 0 ? r * r * (3 - 2 * r) : stage == 1 ? 1.0 : 1 - r * r * (3 - 2 * r);
-    w.q = f * grasp;
-    close_loop(s, w, false);
-    return VecX<double>(w.q);
-  };
-  double t0 = 0;
-  for (int k = 0; k < 3; ++k) {
-    const double T = o.lifting.durations[k], h = 1e-3;
-    for (int j = k == 0 ? 0 : 1; j <= per_stage; ++j) {
-      const double r = static_cast<double>(j) / per_stage;
-      const VecX<double> q = pose(k, r), qa = pose(k, r - h), qb = pose(k, r + h);
-      // One-sided at the stage ends (the smoothstep has zero slope there).
-      const VecX<double> qd = (qb - qa) / ((std::min(1.0, r + h) - std::max(0.0, r - h)) * T);
-      const VecX<double> qdd =
-          j == 0 || j == per_stage ? VecX<double>::Zero(kDofs) : VecX<double>((qb - 2 * q + qa) / (h * h * T * T));
-      std::vector<double> x(kStates);
-      for (int j = 0; j < kHinges; ++j) {
-        x[j] = q[kRoot + j];
-        x[kHinges + j] = qd[kRoot + j];
-      }
-      guess.sample_time.push_back(t0 + r * T);
-      guess.sample_states.push_back(x);
-      guess.sample_controls.push_back(path_activations(s, w, k == 2 ? 1 : 0, q, qd, qdd, pp, nu));
-    }
-    t0 += T;
-  }
-}
 
 }  // namespace
 
