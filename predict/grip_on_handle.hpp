@@ -3,8 +3,9 @@
 /// The lifting tasks' grip constraint: the grip point (the hand's centre of
 /// mass) minus the box handle, world x and z [m]. One functor for the spine
 /// and the whole-body lifter, whose shared state both have `work` (a
-/// PerScalar workspace with model, data and q), `body.hand_body`, `body.grip`
-/// and `handle`.
+/// PerScalar workspace with model, data and q), `load_positions(work, x)`
+/// (the model's q from the task's state), `body.hand_body`, `body.grip` and
+/// `handle`.
 
 #include <memory>
 

@@ -42,7 +42,7 @@ std::vector<ConstraintTpl<T>> foot_set(const WholeBodyLifter& b, const Eigen::Ve
 template <typename T>
 struct BodyWork {
   BodyWork(const ModelTpl<T>& m, std::vector<ConstraintTpl<T>> c)
-      : model(m), data(model), set(std::move(c)), q(m.nv()), qd(m.nv()), tau(m.nv()), x_full(2 * m.nv()) {
+      : model(m), data(model), set(std::move(c)), q(m.nv()), qd(m.nv()), tau(m.nv()) {
     // In a vector: moving the workspace must not copy the Eigen factorisations,
     // whose `m_info` is uninitialised until the first compute() (UBSan: invalid enum load).
     cds.reserve(1);
@@ -54,7 +54,6 @@ struct BodyWork {
   std::vector<ConstraintTpl<T>> set;
   std::vector<ConstraintDataTpl<T>> cds;
   VecX<T> q, qd, tau;
-  VecX<T> x_full;                                      ///< [q; q̇] of all 12 DoFs
   std::array<std::vector<SpatialInertia<T>>, 2> base;  ///< human inertias without / with the box
 };
 
@@ -149,10 +148,13 @@ template <typename T>
 bool load_state(const BodyShared& s, BodyWork<T>& w, int box, const T* x, const T* u, const T* p, bool with_exo) {
   for (int i = 0; i < kStates; ++i)
     if (!std::isfinite(scalar_value(x[i]))) return false;
+  for (size_t m = 0; m < s.body.drives.size(); ++m)
+    if (!std::isfinite(scalar_value(u[m]))) return false;
   apply_segment_inertias(s.exo, w.base[box], p, w.model);
   load_hinges(s, w, x, true);
-  w.x_full << w.q, w.qd;
-  if (!load_driven_state(s.body.drives, s.body.muscles, kDofs, w.x_full.data(), u, p, w.q, w.qd, w.tau)) return false;
+  w.tau.setConstant(T(0));
+  add_drive_torques(
+      s.body.drives, s.body.muscles, p, [u](size_t m) { return u[m]; }, w.q, w.qd, w.tau);
   if (with_exo) add_exo_torques(s.exo, p, u, w.q, w.qd, w.tau);
   return true;
 }
